@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(gnep_cosim LANGUAGES CXX VERSION 0.1.0)
+
+# Every dependency is a Debian 12 package installed by tools/setup.sh; nothing
+# is fetched at configure or build time.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  # The closed loop runs thousands of solves; an unoptimised build is too slow
+  # for the wall-time targets of the issues.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+
+# SUMO 1.15 (Debian package `sumo`) ships its C++ client libraries and headers
+# without CMake config files.
+find_path(LIBSUMO_INCLUDE_DIR libsumo/libsumo.h REQUIRED)
+find_library(LIBSUMOCPP sumocpp REQUIRED)
+find_library(LIBTRACICPP tracicpp REQUIRED)
+find_program(NETCONVERT netconvert REQUIRED)
+find_program(SUMO_BINARY sumo REQUIRED)
+
+enable_testing()
+
+# Libraries in dependency order; folders that have no code yet are skipped so
+# that main builds at every step of the project. GNEP_FOLDERS narrows a build
+# to some folders (a developer's partial build); the default is all of them.
+set(GNEP_FOLDERS "planner;tracker;cosim;vil_bridge" CACHE STRING "source folders to build")
+foreach(dir planner tracker cosim vil_bridge)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt AND dir IN_LIST GNEP_FOLDERS)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+add_subdirectory(tests)

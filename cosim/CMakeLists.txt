@@ -1,0 +1,35 @@
+# gnep_cosim: the SUMO side (libsumo / libtraci), the step loop, metrics,
+# outputs and the command line. The only folder besides vil_bridge/ that
+# includes SUMO headers.
+add_library(gnep_cosim STATIC
+  atomic_file.cpp
+  command_line.cpp
+  controller_registry.cpp
+  cosim_run.cpp
+  fuel_model.cpp
+  geometric_collision.cpp
+  input_error.cpp
+  road_frame.cpp
+  run_command.cpp
+  run_metrics.cpp
+  run_summary.cpp
+  scenario.cpp
+  scenario_spawn.cpp
+  sumo_connection_libsumo.cpp
+  sumo_connection_traci.cpp
+  sumo_launch.cpp
+  traffic_snapshot.cpp
+  trajectory_log.cpp
+)
+target_include_directories(gnep_cosim PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(gnep_cosim SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
+target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
+target_link_libraries(gnep_cosim
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP})
+
+add_executable(gnep-cosim main.cpp)
+target_compile_definitions(gnep-cosim PRIVATE GNEP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gnep-cosim PRIVATE gnep_cosim)
+# The program lives at build/gnep-cosim, where the README's commands call it.
+set_target_properties(gnep-cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,57 @@
+#pragma once
+// The interface through which a planner drives the CAVs. A controller either
+// leaves the CAVs to SUMO's own models (the `sumo` reference) or takes them
+// over: then SUMO's speed and lane-change autonomy is off for them, and every
+// step the controller returns each CAV's pose at the end of the step, which
+// cosim writes into SUMO with moveToXY.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cosim/road_frame.hpp"
+#include "cosim/traffic_snapshot.hpp"
+
+namespace gnep::cosim {
+
+struct CavSpec {
+  std::string id;
+  double speed_preference_mps = 0.0;
+  double end_s_m = 0.0;  // where its travel time is measured
+};
+
+struct ControlSetup {
+  std::vector<CavSpec> cavs;  // CAV 1 (the ego) first
+  std::string ego_id;
+  double step_length_s = 0.1;
+  double lane_width_m = 3.2;
+  unsigned long long seed = 1;
+};
+
+struct CavPoseCommand {
+  std::string id;
+  RoadPose pose;  // centre at the end of the step
+  double speed_mps = 0.0;
+  double accel_mps2 = 0.0;
+  double heading_rel_road_rad = 0.0;
+};
+
+class CavController {
+ public:
+  virtual ~CavController() = default;
+
+  virtual std::string name() const = 0;
+  virtual bool takes_over_cavs() const = 0;
+  virtual void start(const ControlSetup& setup) = 0;
+  // The CAVs' poses at now.time_s + dt_s. Empty when SUMO drives them.
+  virtual std::vector<CavPoseCommand> advance(const TrafficSnapshot& now, double dt_s) = 0;
+  // Controller-specific figures for summary.json (solver statistics, ...).
+  virtual nlohmann::json summary() const { return nlohmann::json::object(); }
+};
+
+// The planners this build has; make_controller throws InputError for others.
+std::vector<std::string> controller_names();
+std::unique_ptr<CavController> make_controller(const std::string& name);
+
+}  // namespace gnep::cosim

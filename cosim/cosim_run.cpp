@@ -1,0 +1,108 @@
+#include "cosim/cosim_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "cosim/atomic_file.hpp"
+#include "cosim/controller.hpp"
+#include "cosim/input_error.hpp"
+#include "cosim/road_frame.hpp"
+#include "cosim/run_metrics.hpp"
+#include "cosim/run_summary.hpp"
+#include "cosim/scenario_spawn.hpp"
+#include "cosim/trajectory_log.hpp"
+
+namespace gnep::cosim {
+namespace {
+
+void write_poses(SumoConnection& sumo, const RoadFrame& road, const TrafficSnapshot& now,
+                 const std::vector<CavPoseCommand>& poses) {
+  for (const auto& pose : poses) {
+    const VehicleState* current = now.find(pose.id);
+    if (current == nullptr) continue;  // it has left the net
+    const double heading = road.heading_rad(pose.pose.s_m) + pose.heading_rel_road_rad;
+    const PointXY centre = road.to_xy(pose.pose);
+    // SUMO places vehicles by their front bumper.
+    const PointXY front = {centre.x_m + 0.5 * current->length_m * std::cos(heading),
+                           centre.y_m + 0.5 * current->length_m * std::sin(heading)};
+    sumo.move_to_xy(pose.id, front, heading_rad_to_sumo_angle(heading), pose.speed_mps);
+  }
+}
+
+void print_progress(const TrafficSnapshot& snapshot, const std::string& ego_id, double start_s) {
+  const VehicleState* ego = snapshot.find(ego_id);
+  if (ego == nullptr) return;
+  std::fprintf(stderr, "  t = %6.1f s   ego s = %6.1f m   v = %5.2f m/s   lane %.2f\n",
+               snapshot.time_s - start_s, ego->pose.s_m, ego->speed_mps, ego->pose.l_lanes);
+}
+
+struct LoopResult {
+  long steps = 0;
+  double sim_time_s = 0.0;
+};
+
+LoopResult step_loop(SumoConnection& sumo, const RoadFrame& road, TrafficReader& reader, CavController& controller,
+                     RunMetrics& metrics, TrajectoryLog& log, const RunOptions& options, const std::string& ego_id) {
+  const double dt = options.scenario.step_length_s;
+  TrafficSnapshot snapshot = reader.read();
+  metrics.start(snapshot);
+  log.record(snapshot);
+  const double start_s = snapshot.time_s;
+  double next_progress_s = start_s + options.progress_period_s;
+  LoopResult result;
+  // The small margin keeps round-off in SUMO's clock from adding one step.
+  while (!metrics.all_reached_end() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
+    write_poses(sumo, road, snapshot, controller.advance(snapshot, dt));
+    sumo.step();
+    ++result.steps;
+    snapshot = reader.read();
+    metrics.record_step(snapshot, dt, sumo.collisions_this_step());
+    log.record(snapshot);
+    if (options.progress_period_s > 0 && snapshot.time_s >= next_progress_s - 1e-9) {
+      print_progress(snapshot, ego_id, start_s);
+      next_progress_s += options.progress_period_s;
+    }
+  }
+  result.sim_time_s = snapshot.time_s - start_s;
+  return result;
+}
+
+}  // namespace
+
+nlohmann::json run_cosim(const RunOptions& options) { return run_cosim(options, make_controller(options.planner)); }
+
+nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavController> controller) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(options.out_dir);
+
+  const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log");
+  std::unique_ptr<SumoConnection> sumo = connect_sumo(options.sumo, args);
+  const RoadFrame road(*sumo, options.scenario.road_edge, options.scenario.road_origin_m);
+  check_fits_road(options.scenario, road, sumo->type_length_m(options.scenario.cav_type_id));
+  TrafficReader reader(*sumo, road);
+  const ControlSetup setup =
+      spawn_scenario(*sumo, road, options.scenario, controller->takes_over_cavs(), options.seed, reader);
+  controller->start(setup);
+
+  RunMetrics metrics(setup.cavs, options.scenario.fuel, setup.lane_width_m);
+  TrajectoryLog log;
+  const LoopResult loop = step_loop(*sumo, road, reader, *controller, metrics, log, options, setup.ego_id);
+
+  RunFacts facts;
+  facts.ego_id = setup.ego_id;
+  facts.sumo_version = sumo->sumo_version();
+  facts.sumo_backend = sumo->backend_name();
+  facts.steps = loop.steps;
+  facts.sim_time_s = loop.sim_time_s;
+  sumo->close();
+  facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  nlohmann::json summary = make_summary(options, metrics, facts, controller->summary());
+  log.write(options.out_dir / "trajectories.csv");
+  write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace gnep::cosim

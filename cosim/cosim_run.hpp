@@ -1,0 +1,33 @@
+#pragma once
+// One co-simulation run: SUMO, the scenario, a controller, the step loop and
+// the outputs (DIR/summary.json and DIR/trajectories.csv, both atomic; the
+// summary is written last, so its presence marks a complete run).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cosim/controller.hpp"
+#include "cosim/scenario.hpp"
+#include "cosim/sumo_launch.hpp"
+
+namespace gnep::cosim {
+
+struct RunOptions {
+  Scenario scenario;
+  std::string planner = "sumo";
+  std::uint64_t seed = 1;
+  std::filesystem::path out_dir;
+  SumoEndpoint sumo;
+  // Progress lines on stderr every progress_period_s of simulated time; 0 = none.
+  double progress_period_s = 10.0;
+};
+
+// Runs to the end and returns the summary it wrote. Throws InputError for bad
+// input found only once SUMO is loaded, std::runtime_error for SUMO failures.
+nlohmann::json run_cosim(const RunOptions& options);
+// The same with a controller of the caller's (options.planner only names it).
+nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavController> controller);
+
+}  // namespace gnep::cosim

@@ -1,0 +1,19 @@
+#pragma once
+// The one error type for bad user input (files, options, fields). The command
+// line prints what() as a single line and exits with status 2.
+#include <stdexcept>
+#include <string>
+
+namespace gnep::cosim {
+
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+// "<where>: field '<field>': expected <expected>, got <got>"; `where` is a file
+// (with ":line" where known) or "command line".
+InputError field_error(const std::string& where, const std::string& field,
+                       const std::string& expected, const std::string& got);
+
+}  // namespace gnep::cosim

@@ -1,0 +1,48 @@
+// gnep-cosim: the command line. Exit status 0 on success, 2 for bad input
+// (one line on stderr naming the file or option, the field and what was
+// expected), 1 when the simulation itself fails.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cosim/input_error.hpp"
+#include "cosim/run_command.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: gnep-cosim COMMAND [options]\n\n"
+    "SUMO co-simulation of GNEP-MPC for connected automated vehicles.\n\n"
+    "commands:\n"
+    "  run      run one scenario with one planner (gnep-cosim run --help)\n\n"
+    "  gnep-cosim --help      this text\n"
+    "  gnep-cosim --version   the version\n";
+
+int dispatch(const std::vector<std::string>& args) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << "gnep-cosim " << GNEP_VERSION << "\n";
+    return 0;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "run") return gnep::cosim::run_command(rest);
+  throw gnep::cosim::InputError("command line: unknown command '" + args[0] + "' (expected: run; see gnep-cosim --help)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const gnep::cosim::InputError& e) {
+    std::cerr << "gnep-cosim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "gnep-cosim: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,94 @@
+#include "cosim/run_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cosim/command_line.hpp"
+#include "cosim/controller.hpp"
+#include "cosim/cosim_run.hpp"
+#include "cosim/input_error.hpp"
+
+namespace gnep::cosim {
+namespace {
+
+std::string planner_list() {
+  std::string names;
+  for (const auto& n : controller_names()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+const std::vector<OptionSpec>& run_options() {
+  static const std::vector<OptionSpec> specs = {
+      {"--scenario", "FILE", "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml,\nthe paper's sub-scenario 1)"},
+      {"--planner", "NAME", "who drives the CAVs: " + planner_list() + " (default: sumo)"},
+      {"--seed", "N", "seed of every random draw in the run, SUMO's included (default: 1)"},
+      {"--out", "DIR", "output directory (default: runs/SCENARIO-PLANNER-seedN)"},
+      {"--gui", "", "run in sumo-gui over TraCI, paced for watching"},
+      {"--traci", "HOST:PORT", "join a SUMO already running with --remote-port PORT\n(it must have loaded the scenario's net and vehicle types)"},
+      {"--traci-order", "N", "this client's order among the shared SUMO's clients (default: 1)"},
+      {"--quiet", "", "no progress lines"},
+      {"--help", "", "this text"},
+  };
+  return specs;
+}
+
+void print_result(const nlohmann::json& s, const std::filesystem::path& out) {
+  std::printf("%s, planner %s, seed %llu: %.1f s simulated in %.2f s wall\n",
+              s["scenario"]["name"].get<std::string>().c_str(), s["planner"].get<std::string>().c_str(),
+              s["seed"].get<unsigned long long>(), s["sim_time_s"].get<double>(), s["wall_time_s"].get<double>());
+  std::printf("  %-7s %9s %14s %14s %8s %10s\n", "vehicle", "energy_g", "energy_sumo_g", "travel_time_s", "reached",
+              "min_gap_m");
+  auto fmt = [](const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); };
+  for (const auto& [id, v] : s["vehicles"].items()) {
+    std::printf("  %-7s %9.2f %14.2f %14.2f %8s %10.2f%s\n", id.c_str(), v["energy_g"].get<double>(),
+                v["energy_sumo_g"].get<double>(), fmt(v["travel_time_s"]), v["reached_end"].get<bool>() ? "yes" : "NO",
+                fmt(v["min_gap_m"]), id == s["ego_id"] ? "   (ego)" : "");
+  }
+  const auto& g = s["group"];
+  std::printf("  %-7s %9.2f %14.2f %14.2f %8s\n", "group", g["energy_g"].get<double>(),
+              g["energy_sumo_g"].get<double>(), fmt(g["travel_time_s"]), g["all_reached_end"].get<bool>() ? "yes" : "NO");
+  std::printf("  collisions: sumo %d, geometric %d\n", s["collisions"]["sumo"].get<int>(),
+              s["collisions"]["geometric"].get<int>());
+  std::printf("  wrote %s and %s\n", (out / "summary.json").c_str(), (out / "trajectories.csv").c_str());
+}
+
+}  // namespace
+
+std::string run_command_help() {
+  return "usage: gnep-cosim run [options]\n\n"
+         "Runs one scenario headless (embedded libsumo) and writes DIR/summary.json\n"
+         "and DIR/trajectories.csv (the README documents both).\n\noptions:\n" +
+         format_options_help(run_options());
+}
+
+int run_command(const std::vector<std::string>& args) {
+  const ParsedOptions parsed = parse_options(run_options(), args, "run");
+  if (parsed.has("--help")) {
+    std::cout << run_command_help();
+    return 0;
+  }
+  RunOptions options;
+  options.planner = parsed.get("--planner").value_or("sumo");
+  make_controller(options.planner);  // rejects an unknown planner before anything runs
+  options.seed = parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
+  options.scenario = load_scenario(parsed.get("--scenario").value_or(default_scenario_file().string()));
+  if (parsed.has("--gui") && parsed.has("--traci")) {
+    throw InputError("command line: --gui and --traci exclude each other (choose one way to reach SUMO)");
+  }
+  if (parsed.has("--gui")) options.sumo.mode = SumoMode::kGui;
+  if (auto endpoint = parsed.get("--traci")) options.sumo = parse_traci_endpoint(*endpoint);
+  if (auto order = parsed.get("--traci-order")) {
+    if (!parsed.has("--traci")) throw InputError("command line: --traci-order needs --traci HOST:PORT");
+    options.sumo.order = static_cast<int>(parse_count("--traci-order", *order, 1, 1000));
+  }
+  options.out_dir = parsed.get("--out").value_or(
+      "runs/" + options.scenario.name + "-" + options.planner + "-seed" + std::to_string(options.seed));
+  if (parsed.has("--quiet")) options.progress_period_s = 0.0;
+
+  const nlohmann::json summary = run_cosim(options);
+  print_result(summary, options.out_dir);
+  return 0;
+}
+
+}  // namespace gnep::cosim

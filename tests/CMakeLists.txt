@@ -1,0 +1,33 @@
+include(GoogleTest)
+
+# One test executable per source folder, one test file per source file.
+# gtest_discover_tests registers every TEST as its own CTest entry, so each runs
+# in its own process: libsumo allows one simulation per process.
+#
+# gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...])
+function(gnep_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${T_NAME} PRIVATE
+    GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    GNEP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${T_NAME}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300)
+endfunction()
+
+foreach(dir planner tracker cosim vil_bridge)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND dir IN_LIST GNEP_FOLDERS)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+# CI runs .ci/run, which must run the README's test command.
+add_test(NAME project.ci_runs_the_readme_test_command
+  COMMAND sh -c "cmd=$(grep -E '^bash tools/setup.sh && ctest ' README.md) && test -n \"$cmd\" && grep -qxF \"$cmd\" .ci/run"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(project.ci_runs_the_readme_test_command PROPERTIES LABELS unit)

@@ -1,0 +1,33 @@
+set(GNEP_SUMO_INCLUDE ${LIBSUMO_INCLUDE_DIR})
+
+gnep_add_test(NAME test_cosim_unit
+  SOURCES test_fuel_model.cpp test_geometric_collision.cpp test_run_metrics.cpp
+          test_atomic_file.cpp test_command_line.cpp test_scenario.cpp test_sumo_launch_args.cpp
+  LIBS gnep_cosim)
+target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
+
+# Tests that start a real SUMO (embedded libsumo, or sumo over TraCI).
+gnep_add_test(NAME test_cosim_sumo
+  SOURCES test_road_frame.cpp test_cosim_run.cpp test_traci_join.cpp
+  LIBS gnep_cosim
+  LABELS sumo)
+target_compile_definitions(test_cosim_sumo PRIVATE
+  GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
+  GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
+  SUMO_BINARY="${SUMO_BINARY}")
+add_dependencies(test_cosim_sumo gnep-cosim)
+
+# The command line as a user meets it: exit status, the one error line, outputs.
+gnep_add_test(NAME test_cosim_cli
+  SOURCES test_main.cpp
+  LIBS gnep_cosim
+  LABELS sumo)
+target_compile_definitions(test_cosim_cli PRIVATE
+  GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
+  GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
+add_dependencies(test_cosim_cli gnep-cosim)
+
+# The committed net is what netconvert builds from its plain-XML sources.
+add_test(NAME sumo_nets.two_lane_net_matches_sources
+  COMMAND ${CMAKE_SOURCE_DIR}/tools/build_net.sh --check)
+set_tests_properties(sumo_nets.two_lane_net_matches_sources PROPERTIES LABELS unit)

@@ -1,0 +1,139 @@
+#include "cosim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include "cosim/input_error.hpp"
+#include "test_support.hpp"
+
+namespace gnep::cosim {
+namespace {
+
+using testing::data_dir;
+using testing::fresh_temp_dir;
+using testing::write_text;
+
+// A valid scenario that points at the committed net, for the error cases to spoil.
+std::string valid_yaml() {
+  return "name: t\n"
+         "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n"
+         "additional_files: [" + (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n"
+         "speed_preferences_mps: [17, 14]\n";
+}
+
+std::string load_error(const std::string& yaml, const std::string& name = "bad") {
+  const auto dir = fresh_temp_dir("scenario_" + name);
+  const auto file = dir / (name + ".yaml");
+  write_text(file, yaml);
+  try {
+    load_scenario(file);
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file.string()), std::string::npos) << "names the file: " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+    return message;
+  }
+  ADD_FAILURE() << "no error for:\n" << yaml;
+  return "";
+}
+
+TEST(Scenario, PaperSubScenariosLoad) {
+  const std::vector<std::vector<double>> expected = {{17, 14, 11, 8}, {11, 14, 17, 8}, {14, 11, 17, 8}, {17, 14, 8, 11}};
+  for (int i = 1; i <= 4; ++i) {
+    const Scenario s = load_scenario(data_dir() / "scenarios" / ("paper_" + std::to_string(i) + ".yaml"));
+    EXPECT_EQ(s.name, "paper_" + std::to_string(i));
+    EXPECT_EQ(s.speed_preferences_mps, expected[i - 1]);
+    EXPECT_DOUBLE_EQ(s.cav_spacing_m, 15.0);
+    EXPECT_DOUBLE_EQ(s.impeding.start_m, 200.0);
+    EXPECT_DOUBLE_EQ(s.impeding.max_speed_mps, 5.0);
+    EXPECT_DOUBLE_EQ(s.travel_distance_m, 600.0);
+    EXPECT_TRUE(std::filesystem::is_regular_file(s.net_file));
+  }
+}
+
+TEST(Scenario, DefaultFileIsSubScenario1) {
+  EXPECT_EQ(load_scenario(default_scenario_file()).name, "paper_1");
+}
+
+TEST(Scenario, OmittedFieldsTakeTheDefaults) {
+  const auto dir = fresh_temp_dir("scenario_defaults");
+  write_text(dir / "s.yaml", valid_yaml());
+  const Scenario s = load_scenario(dir / "s.yaml");
+  const Scenario defaults;
+  EXPECT_DOUBLE_EQ(s.step_length_s, defaults.step_length_s);
+  EXPECT_DOUBLE_EQ(s.max_time_s, defaults.max_time_s);
+  EXPECT_DOUBLE_EQ(s.fuel.p0_g_per_s, 0.371);
+  EXPECT_EQ(s.speed_preferences_mps.size(), 2u);
+}
+
+TEST(Scenario, MissingFile) {
+  try {
+    load_scenario("/nonexistent/scenario.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml"), std::string::npos);
+  }
+}
+
+TEST(Scenario, MalformedYamlNamesTheLine) {
+  const std::string m = load_error(valid_yaml() + "impeding_vehicle: {start_m: [1, 2\n");
+  EXPECT_NE(m.find("not valid YAML"), std::string::npos) << m;
+  // yaml-cpp reports where it gave up: the broken line or the end after it.
+  EXPECT_TRUE(m.find("bad.yaml:5:") != std::string::npos || m.find("bad.yaml:6:") != std::string::npos) << m;
+}
+
+TEST(Scenario, UnknownFieldIsNamed) {
+  const std::string m = load_error(valid_yaml() + "cav_spaceing_m: 15\n");
+  EXPECT_NE(m.find("'cav_spaceing_m'"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown field"), std::string::npos) << m;
+  EXPECT_NE(m.find("cav_spacing_m"), std::string::npos) << "lists the known fields: " << m;
+}
+
+TEST(Scenario, UnknownNestedFieldIsNamedWithItsPath) {
+  const std::string m = load_error(valid_yaml() + "impeding_vehicle:\n  top_speed: 5\n");
+  EXPECT_NE(m.find("'impeding_vehicle.top_speed'"), std::string::npos) << m;
+}
+
+TEST(Scenario, WrongTypeSaysWhatWasExpected) {
+  const std::string m = load_error(valid_yaml() + "cav_spacing_m: fifteen\n");
+  EXPECT_NE(m.find(":5:"), std::string::npos) << "names the line: " << m;
+  EXPECT_NE(m.find("'cav_spacing_m'"), std::string::npos) << m;
+  EXPECT_NE(m.find("expected a number in [6, 500] m"), std::string::npos) << m;
+  EXPECT_NE(m.find("got 'fifteen'"), std::string::npos) << m;
+}
+
+TEST(Scenario, OutOfRangeValues) {
+  EXPECT_NE(load_error(valid_yaml() + "cav_spacing_m: 2\n").find("'cav_spacing_m'"), std::string::npos);
+  EXPECT_NE(load_error(valid_yaml() + "impeding_vehicle: {max_speed_mps: -5}\n").find("'impeding_vehicle.max_speed_mps'"),
+            std::string::npos);
+  EXPECT_NE(load_error(valid_yaml() + "cav_start_lane: 2\n").find("'cav_start_lane'"), std::string::npos);
+  EXPECT_NE(load_error(valid_yaml() + "cav_start_lane: 0.5\n").find("an integer"), std::string::npos);
+  EXPECT_NE(load_error(valid_yaml() + "max_time_s: .nan\n").find("'max_time_s'"), std::string::npos);
+}
+
+TEST(Scenario, SpeedPreferenceEntriesAreCheckedOneByOne) {
+  std::string yaml = valid_yaml();
+  yaml.replace(yaml.find("[17, 14]"), 8, "[17, 99]");
+  EXPECT_NE(load_error(yaml).find("'speed_preferences_mps[1]'"), std::string::npos);
+  yaml = valid_yaml();
+  yaml.replace(yaml.find("[17, 14]"), 8, "[]");
+  EXPECT_NE(load_error(yaml).find("'speed_preferences_mps'"), std::string::npos);
+}
+
+TEST(Scenario, StepLengthMustDivideThePlanningPeriod) {
+  EXPECT_NE(load_error(valid_yaml() + "step_length_s: 0.03\n").find("divides 0.1 s"), std::string::npos);
+}
+
+TEST(Scenario, MissingNetFieldAndMissingNetFile) {
+  EXPECT_NE(load_error("speed_preferences_mps: [17]\n").find("'net_file'"), std::string::npos);
+  const std::string m = load_error("net_file: no_such.net.xml\n");
+  EXPECT_NE(m.find("no_such.net.xml"), std::string::npos) << m;
+  EXPECT_NE(m.find("an existing file"), std::string::npos) << m;
+}
+
+TEST(Scenario, EmptyFileAndNonMappingTopLevel) {
+  EXPECT_NE(load_error("").find("empty"), std::string::npos);
+  EXPECT_NE(load_error("- a\n- b\n").find("mapping"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gnep::cosim

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine for gnep-cosim and builds it:
+#   1. installs every Debian package the project needs (skipped when all are
+#      already installed; otherwise apt-get, non-interactive);
+#   2. configures CMake in build/ and builds everything (2 parallel jobs,
+#      the size of the machines this project targets).
+# Safe to run again: both steps are idempotent.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  sumo sumo-tools                      # libsumocpp, libtracicpp, netconvert, sumo-gui
+  libeigen3-dev                        # linear algebra (planner, tracker)
+  coinor-libipopt-dev                  # NMPC (18) and Bonmin's NLP solver
+  coinor-libbonmin-dev                 # reference MIQP solver (B-BB)
+  libopencv-dev                        # Kalman filter (ViL), video
+  googletest libgtest-dev libgmock-dev # tests
+  nlohmann-json3-dev                   # summary.json, instance files
+  libyaml-cpp-dev                      # scenario files
+  libgps-dev gpsd gpsd-clients         # ViL pose source; gpsfake for its test
+  python3-matplotlib                   # figures (run under /usr/bin/python3)
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q "${missing[@]}"
+else
+  echo "setup: all ${#packages[@]} Debian packages are installed"
+fi
+
+echo "setup: configuring and building in build/"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DGNEP_FOLDERS="planner;tracker;cosim;vil_bridge" >/dev/null
+cmake --build build -j 2
+echo "setup: done; the program is build/gnep-cosim"
