@@ -21,6 +21,7 @@ packages=(
   libyaml-cpp-dev                      # scenario files
   libgps-dev gpsd gpsd-clients         # ViL pose source; gpsfake for its test
   python3-matplotlib                   # figures (run under /usr/bin/python3)
+  xvfb xauth                           # a display for the sumo-gui test
 )
 
 missing=()

@@ -95,6 +95,19 @@ TEST(Cli, BadOptions) {
   expect_input_error(c, c.run("fly"), {"'fly'"});
 }
 
+TEST(Cli, GuiRunsTheScenarioInSumoGuiOverTraci) {
+  // sumo-gui needs a display: Xvfb (tools/setup.sh installs it) provides one.
+  const Cli c = cli("gui");
+  write_text(c.dir / "s.yaml", scenario_with("max_time_s: 2\n"));
+  const ProcessResult gui = run_process("xvfb-run -a " + kBinary + " run --gui --quiet --scenario " +
+                                            (c.dir / "s.yaml").string() + " --out " + c.out().string(),
+                                        c.dir);
+  ASSERT_EQ(gui.exit_status, 0) << gui.err;
+  const auto s = nlohmann::json::parse(read_text(c.out() / "summary.json"));
+  EXPECT_EQ(s["sumo"]["backend"], "traci");
+  EXPECT_NEAR(s["sim_time_s"].get<double>(), 2.0, 1e-6);
+}
+
 nlohmann::json without_wall_time(nlohmann::json s) {
   s.erase("wall_time_s");
   s["scenario"].erase("file");
