@@ -7,6 +7,7 @@ add_library(gnep_cosim STATIC
   controller_registry.cpp
   cosim_run.cpp
   fuel_model.cpp
+  process_pool.cpp
   geometric_collision.cpp
   input_error.cpp
   road_frame.cpp
@@ -18,6 +19,10 @@ add_library(gnep_cosim STATIC
   sumo_connection_libsumo.cpp
   sumo_connection_traci.cpp
   sumo_launch.cpp
+  sweep_command.cpp
+  sweep_plan.cpp
+  sweep_progress.cpp
+  sweep_table.cpp
   traffic_snapshot.cpp
   trajectory_log.cpp
 )

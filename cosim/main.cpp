@@ -8,6 +8,7 @@
 
 #include "cosim/input_error.hpp"
 #include "cosim/run_command.hpp"
+#include "cosim/sweep_command.hpp"
 
 namespace {
 
@@ -15,7 +16,9 @@ const char* kUsage =
     "usage: gnep-cosim COMMAND [options]\n\n"
     "SUMO co-simulation of GNEP-MPC for connected automated vehicles.\n\n"
     "commands:\n"
-    "  run      run one scenario with one planner (gnep-cosim run --help)\n\n"
+    "  run      run one scenario with one planner (gnep-cosim run --help)\n"
+    "  sweep    run sub-scenarios x planners x trials, one process each, and\n"
+    "           tabulate them like the paper's Table I (gnep-cosim sweep --help)\n\n"
     "  gnep-cosim --help      this text\n"
     "  gnep-cosim --version   the version\n";
 
@@ -30,7 +33,9 @@ int dispatch(const std::vector<std::string>& args) {
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "run") return gnep::cosim::run_command(rest);
-  throw gnep::cosim::InputError("command line: unknown command '" + args[0] + "' (expected: run; see gnep-cosim --help)");
+  if (args[0] == "sweep") return gnep::cosim::sweep_command(rest);
+  throw gnep::cosim::InputError("command line: unknown command '" + args[0] +
+                                "' (expected run or sweep; see gnep-cosim --help)");
 }
 
 }  // namespace

@@ -195,6 +195,46 @@ Scenario load_scenario(const std::filesystem::path& file) {
   return parse(reader, root, file);
 }
 
+std::string scenario_to_yaml(const Scenario& s) {
+  std::ostringstream y;
+  y.precision(17);  // doubles survive the round trip exactly
+  auto list = [&](const auto& items) {
+    y << "[";
+    for (std::size_t i = 0; i < items.size(); ++i) y << (i ? ", " : "") << items[i];
+    y << "]\n";
+  };
+  y << "name: " << s.name << "\n";
+  y << "net_file: " << std::filesystem::absolute(s.net_file).string() << "\n";
+  std::vector<std::string> additional;
+  for (const auto& f : s.additional_files) additional.push_back(std::filesystem::absolute(f).string());
+  y << "additional_files: ";
+  list(additional);
+  y << "road_edge: " << s.road_edge << "\n"
+    << "road_origin_m: " << s.road_origin_m << "\n"
+    << "speed_preferences_mps: ";
+  list(s.speed_preferences_mps);
+  y << "cav_spacing_m: " << s.cav_spacing_m << "\n"
+    << "cav_start_speed_mps: " << s.cav_start_speed_mps << "\n"
+    << "cav_start_lane: " << s.cav_start_lane << "\n"
+    << "cav_type: " << s.cav_type_id << "\n"
+    << "travel_distance_m: " << s.travel_distance_m << "\n"
+    << "impeding_vehicle:\n"
+    << "  start_m: " << s.impeding.start_m << "\n"
+    << "  max_speed_mps: " << s.impeding.max_speed_mps << "\n"
+    << "  start_speed_mps: " << s.impeding.start_speed_mps << "\n"
+    << "  lane: " << s.impeding.lane << "\n"
+    << "  type: " << s.impeding.type_id << "\n"
+    << "step_length_s: " << s.step_length_s << "\n"
+    << "max_time_s: " << s.max_time_s << "\n"
+    << "fuel_model:\n"
+    << "  p0_g_per_s: " << s.fuel.p0_g_per_s << "\n"
+    << "  p1_g_s2_per_m2: " << s.fuel.p1_g_s2_per_m2 << "\n"
+    << "  beta_per_m: " << s.fuel.beta_per_m << "\n"
+    << "  rolling_resistance: " << s.fuel.rolling_resistance << "\n"
+    << "  u_max_mps2: " << s.fuel.u_max_mps2 << "\n";
+  return y.str();
+}
+
 std::filesystem::path default_scenario_file() {
   return std::filesystem::path(GNEP_DATA_DIR) / "scenarios" / "paper_1.yaml";
 }

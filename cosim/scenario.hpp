@@ -59,6 +59,10 @@ struct Scenario {
 // line, the field and what was expected.
 Scenario load_scenario(const std::filesystem::path& file);
 
+// The same scenario as a complete YAML file: every field written, so that
+// load_scenario of it gives back an equal scenario (paths become absolute).
+std::string scenario_to_yaml(const Scenario& scenario);
+
 // The scenario file that runs when none is given: sub-scenario 1.
 std::filesystem::path default_scenario_file();
 

@@ -3,6 +3,7 @@ set(GNEP_SUMO_INCLUDE ${LIBSUMO_INCLUDE_DIR})
 gnep_add_test(NAME test_cosim_unit
   SOURCES test_fuel_model.cpp test_geometric_collision.cpp test_run_metrics.cpp
           test_atomic_file.cpp test_command_line.cpp test_scenario.cpp test_sumo_launch_args.cpp
+          test_sweep_plan.cpp test_sweep_table.cpp
   LIBS gnep_cosim)
 target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
 
@@ -19,7 +20,7 @@ add_dependencies(test_cosim_sumo gnep-cosim)
 
 # The command line as a user meets it: exit status, the one error line, outputs.
 gnep_add_test(NAME test_cosim_cli
-  SOURCES test_main.cpp
+  SOURCES test_main.cpp test_sweep_command.cpp
   LIBS gnep_cosim
   LABELS sumo)
 target_compile_definitions(test_cosim_cli PRIVATE

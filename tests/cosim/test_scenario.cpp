@@ -65,6 +65,21 @@ TEST(Scenario, OmittedFieldsTakeTheDefaults) {
   EXPECT_EQ(s.speed_preferences_mps.size(), 2u);
 }
 
+TEST(Scenario, YamlRoundTripKeepsEveryField) {
+  Scenario s = load_scenario(data_dir() / "scenarios" / "paper_3.yaml");
+  s.max_time_s = 123.25;
+  s.fuel.beta_per_m = 1e-3 / 3.0;  // not exactly representable in decimal
+  s.impeding.start_speed_mps = 2.5;
+  const auto dir = fresh_temp_dir("scenario_roundtrip");
+  write_text(dir / "r.yaml", scenario_to_yaml(s));
+  const Scenario back = load_scenario(dir / "r.yaml");
+  EXPECT_EQ(scenario_to_yaml(back), scenario_to_yaml(s));
+  EXPECT_EQ(back.speed_preferences_mps, s.speed_preferences_mps);
+  EXPECT_EQ(back.fuel.beta_per_m, 1e-3 / 3.0);
+  EXPECT_DOUBLE_EQ(back.impeding.start_speed_mps, 2.5);
+  EXPECT_EQ(back.name, "paper_3");
+}
+
 TEST(Scenario, MissingFile) {
   try {
     load_scenario("/nonexistent/scenario.yaml");

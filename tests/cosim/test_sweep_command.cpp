@@ -1,0 +1,90 @@
+// gnep-cosim sweep end to end, with the `sumo` planner (cheap and real):
+// resumability, a killed and restarted sweep, failures recorded.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace gnep::cosim {
+namespace {
+
+using testing::fresh_temp_dir;
+using testing::read_text;
+using testing::run_process;
+using testing::write_text;
+
+const std::string kBinary = GNEP_COSIM_BINARY;
+
+std::string sweep(const std::filesystem::path& out, const std::string& extra = "") {
+  return kBinary + " sweep --planners sumo --trials 2 --jobs 2 --out " + out.string() + " " + extra;
+}
+
+TEST(SweepCommand, RestartSkipsCompleteRunsAndGivesTheSameTable) {
+  const auto dir = fresh_temp_dir("sweep_resume");
+  const auto first = run_process(sweep(dir / "s"), dir);
+  ASSERT_EQ(first.exit_status, 0) << first.err;
+  const std::string table = read_text(dir / "s" / "table.md");
+  EXPECT_NE(table.find("| (17, 14, 11, 8) | sumo | 2 |"), std::string::npos) << table;
+  const auto again = run_process(sweep(dir / "s"), dir);
+  ASSERT_EQ(again.exit_status, 0) << again.err;
+  EXPECT_NE(again.err.find("8 of 8 runs already complete"), std::string::npos) << again.err;
+  EXPECT_EQ(read_text(dir / "s" / "table.md"), table);
+}
+
+TEST(SweepCommand, KilledAndRestartedSweepMatchesAnUninterruptedOne) {
+  const auto dir = fresh_temp_dir("sweep_kill");
+  ASSERT_EQ(run_process(sweep(dir / "whole", "--jobs 1"), dir).exit_status, 0);
+  // Start the same sweep one run at a time and kill it (and its running
+  // child) after its first run completed.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    execl("/bin/sh", "sh", "-c", (sweep(dir / "killed", "--jobs 1") + " >/dev/null 2>&1").c_str(), nullptr);
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!std::filesystem::exists(dir / "killed/runs/paper_1/sumo/trial0/summary.json") &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(-pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_FALSE(std::filesystem::exists(dir / "killed/table.md")) << "killed before the end";
+  const auto resumed = run_process(sweep(dir / "killed", "--jobs 1"), dir);
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("already complete"), std::string::npos) << resumed.err;
+  EXPECT_EQ(read_text(dir / "killed/table.md"), read_text(dir / "whole/table.md"));
+}
+
+TEST(SweepCommand, FailedRunsAreRecordedAndTheSweepGoesOn) {
+  const auto dir = fresh_temp_dir("sweep_fail");
+  // Loads fine, but 5 km of travel does not fit the 1.5 km road: each run
+  // fails once SUMO has loaded the net.
+  write_text(dir / "base.yaml", "net_file: " + (testing::data_dir() / "two_lane/two_lane.net.xml").string() +
+                                    "\nadditional_files: [" + (testing::data_dir() / "two_lane/vtypes.add.xml").string() +
+                                    "]\ntravel_distance_m: 5000\n");
+  const auto r = run_process(sweep(dir / "s", "--trials 1 --scenario " + (dir / "base.yaml").string()), dir);
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  EXPECT_NE(r.err.find("4 run(s) failed"), std::string::npos) << r.err;
+  const std::string failure = read_text(dir / "s/runs/paper_3/sumo/trial0/failed.json");
+  EXPECT_NE(failure.find("travel_distance_m"), std::string::npos) << failure;
+  EXPECT_NE(failure.find("\"exit_status\": 2"), std::string::npos) << failure;
+  EXPECT_NE(read_text(dir / "s/table.md").find("- paper_4/sumo/trial0"), std::string::npos);
+}
+
+TEST(SweepCommand, BadOptionsAreInputErrors) {
+  const auto dir = fresh_temp_dir("sweep_bad");
+  EXPECT_EQ(run_process(kBinary + " sweep --trials 2", dir).exit_status, 2);  // no --out
+  EXPECT_EQ(run_process(sweep(dir / "s", "--set most"), dir).exit_status, 2);
+  EXPECT_EQ(run_process(kBinary + " sweep --planners warp --out " + (dir / "s").string(), dir).exit_status, 2);
+  EXPECT_EQ(run_process(sweep(dir / "s", "--jobs 0"), dir).exit_status, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "s"));
+}
+
+}  // namespace
+}  // namespace gnep::cosim
