@@ -18,6 +18,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio video)
 
 # SUMO 1.15 (Debian package `sumo`) ships its C++ client libraries and headers
 # without CMake config files.

@@ -3,6 +3,7 @@
 # includes SUMO headers.
 add_library(gnep_cosim STATIC
   atomic_file.cpp
+  birdseye_video.cpp
   command_line.cpp
   controller_registry.cpp
   cosim_run.cpp
@@ -31,7 +32,8 @@ target_include_directories(gnep_cosim SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
 target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
 target_link_libraries(gnep_cosim
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP})
+  PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP} ${OpenCV_LIBS})
+target_include_directories(gnep_cosim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(gnep-cosim main.cpp)
 target_compile_definitions(gnep-cosim PRIVATE GNEP_VERSION="${PROJECT_VERSION}")

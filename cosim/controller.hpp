@@ -37,6 +37,15 @@ struct CavPoseCommand {
   double heading_rel_road_rad = 0.0;
 };
 
+// A CAV's plan as it shared it over V2V: centre positions over the planner's
+// horizon, pose k at plan_time_s + k * dt_s.
+struct SharedIntention {
+  std::string id;
+  double plan_time_s = 0.0;
+  double dt_s = 0.0;
+  std::vector<RoadPose> poses;
+};
+
 class CavController {
  public:
   virtual ~CavController() = default;
@@ -46,6 +55,8 @@ class CavController {
   virtual void start(const ControlSetup& setup) = 0;
   // The CAVs' poses at now.time_s + dt_s. Empty when SUMO drives them.
   virtual std::vector<CavPoseCommand> advance(const TrafficSnapshot& now, double dt_s) = 0;
+  // The intentions the CAVs shared at the latest planning step (none when SUMO drives).
+  virtual std::vector<SharedIntention> shared_intentions() const { return {}; }
   // Controller-specific figures for summary.json (solver statistics, ...).
   virtual nlohmann::json summary() const { return nlohmann::json::object(); }
 };

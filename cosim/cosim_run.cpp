@@ -6,6 +6,7 @@
 #include <map>
 
 #include "cosim/atomic_file.hpp"
+#include "cosim/birdseye_video.hpp"
 #include "cosim/controller.hpp"
 #include "cosim/input_error.hpp"
 #include "cosim/road_frame.hpp"
@@ -43,31 +44,48 @@ struct LoopResult {
   double sim_time_s = 0.0;
 };
 
-LoopResult step_loop(SumoConnection& sumo, const RoadFrame& road, TrafficReader& reader, CavController& controller,
-                     RunMetrics& metrics, TrajectoryLog& log, const RunOptions& options, const std::string& ego_id) {
-  const double dt = options.scenario.step_length_s;
-  TrafficSnapshot snapshot = reader.read();
-  metrics.start(snapshot);
-  log.record(snapshot);
-  const double start_s = snapshot.time_s;
-  double next_progress_s = start_s + options.progress_period_s;
-  LoopResult result;
-  // The small margin keeps round-off in SUMO's clock from adding one step.
-  while (!metrics.all_reached_end() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
-    write_poses(sumo, road, snapshot, controller.advance(snapshot, dt));
-    sumo.step();
-    ++result.steps;
-    snapshot = reader.read();
-    metrics.record_step(snapshot, dt, sumo.collisions_this_step());
+// What one run's step loop works with.
+struct Loop {
+  SumoConnection& sumo;
+  const RoadFrame& road;
+  TrafficReader& reader;
+  CavController& controller;
+  RunMetrics& metrics;
+  TrajectoryLog& log;
+  BirdseyeVideo* video;  // null: no video
+  const RunOptions& options;
+  std::string ego_id;
+
+  void record(const TrafficSnapshot& snapshot) {
     log.record(snapshot);
-    if (options.progress_period_s > 0 && snapshot.time_s >= next_progress_s - 1e-9) {
-      print_progress(snapshot, ego_id, start_s);
-      next_progress_s += options.progress_period_s;
-    }
+    if (video) video->add_frame(snapshot, ego_id, controller.shared_intentions(), options.planner);
   }
-  result.sim_time_s = snapshot.time_s - start_s;
-  return result;
-}
+
+  LoopResult run() {
+    const double dt = options.scenario.step_length_s;
+    TrafficSnapshot snapshot = reader.read();
+    metrics.start(snapshot);
+    record(snapshot);
+    const double start_s = snapshot.time_s;
+    double next_progress_s = start_s + options.progress_period_s;
+    LoopResult result;
+    // The small margin keeps round-off in SUMO's clock from adding one step.
+    while (!metrics.all_reached_end() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
+      write_poses(sumo, road, snapshot, controller.advance(snapshot, dt));
+      sumo.step();
+      ++result.steps;
+      snapshot = reader.read();
+      metrics.record_step(snapshot, dt, sumo.collisions_this_step());
+      record(snapshot);
+      if (options.progress_period_s > 0 && snapshot.time_s >= next_progress_s - 1e-9) {
+        print_progress(snapshot, ego_id, start_s);
+        next_progress_s += options.progress_period_s;
+      }
+    }
+    result.sim_time_s = snapshot.time_s - start_s;
+    return result;
+  }
+};
 
 }  // namespace
 
@@ -88,7 +106,14 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
 
   RunMetrics metrics(setup.cavs, options.scenario.fuel, setup.lane_width_m);
   TrajectoryLog log;
-  const LoopResult loop = step_loop(*sumo, road, reader, *controller, metrics, log, options, setup.ego_id);
+  std::unique_ptr<BirdseyeVideo> video;
+  if (!options.video_file.empty()) {
+    if (options.video_file.has_parent_path()) std::filesystem::create_directories(options.video_file.parent_path());
+    video = std::make_unique<BirdseyeVideo>(options.video_file, 1.0 / options.scenario.step_length_s,
+                                            setup.lane_width_m);
+  }
+  Loop step_loop{*sumo, road, reader, *controller, metrics, log, video.get(), options, setup.ego_id};
+  const LoopResult loop = step_loop.run();
 
   RunFacts facts;
   facts.ego_id = setup.ego_id;
@@ -100,6 +125,7 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   nlohmann::json summary = make_summary(options, metrics, facts, controller->summary());
+  if (video) video->close();
   log.write(options.out_dir / "trajectories.csv");
   write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
   return summary;

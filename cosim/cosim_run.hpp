@@ -20,6 +20,8 @@ struct RunOptions {
   std::uint64_t seed = 1;
   std::filesystem::path out_dir;
   SumoEndpoint sumo;
+  // A bird's-eye MP4 of the run; empty: none.
+  std::filesystem::path video_file;
   // Progress lines on stderr every progress_period_s of simulated time; 0 = none.
   double progress_period_s = 10.0;
 };

@@ -27,6 +27,7 @@ const std::vector<OptionSpec>& run_options() {
       {"--gui", "", "run in sumo-gui over TraCI, paced for watching"},
       {"--traci", "HOST:PORT", "join a SUMO already running with --remote-port PORT\n(it must have loaded the scenario's net and vehicle types)"},
       {"--traci-order", "N", "this client's order among the shared SUMO's clients (default: 1)"},
+      {"--video", "FILE", "also write a bird's-eye MP4 of the run to FILE"},
       {"--quiet", "", "no progress lines"},
       {"--help", "", "this text"},
   };
@@ -85,6 +86,12 @@ int run_command(const std::vector<std::string>& args) {
   options.out_dir = parsed.get("--out").value_or(
       "runs/" + options.scenario.name + "-" + options.planner + "-seed" + std::to_string(options.seed));
   if (parsed.has("--quiet")) options.progress_period_s = 0.0;
+  if (auto video = parsed.get("--video")) {
+    options.video_file = *video;
+    if (options.video_file.extension() != ".mp4") {
+      throw field_error("command line", "--video", "a file name ending in .mp4", "'" + *video + "'");
+    }
+  }
 
   const nlohmann::json summary = run_cosim(options);
   print_result(summary, options.out_dir);

@@ -9,7 +9,7 @@ target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE
 
 # Tests that start a real SUMO (embedded libsumo, or sumo over TraCI).
 gnep_add_test(NAME test_cosim_sumo
-  SOURCES test_road_frame.cpp test_cosim_run.cpp test_traci_join.cpp
+  SOURCES test_road_frame.cpp test_cosim_run.cpp test_traci_join.cpp test_birdseye_video.cpp
   LIBS gnep_cosim
   LABELS sumo)
 target_compile_definitions(test_cosim_sumo PRIVATE
@@ -17,6 +17,8 @@ target_compile_definitions(test_cosim_sumo PRIVATE
   GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
   SUMO_BINARY="${SUMO_BINARY}")
 add_dependencies(test_cosim_sumo gnep-cosim)
+target_link_libraries(test_cosim_sumo PRIVATE ${OpenCV_LIBS})
+target_include_directories(test_cosim_sumo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The command line as a user meets it: exit status, the one error line, outputs.
 gnep_add_test(NAME test_cosim_cli

@@ -113,3 +113,4 @@ TEST(CosimRun, TakenOverCavsGoWhereTheControllerPutsThem) {
 
 }  // namespace
 }  // namespace gnep::cosim
+
