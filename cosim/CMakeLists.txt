@@ -29,7 +29,8 @@ add_library(gnep_cosim STATIC
 )
 target_include_directories(gnep_cosim PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(gnep_cosim SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
-target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
+target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
+  GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(gnep_cosim
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP} ${OpenCV_LIBS})

@@ -43,9 +43,27 @@ const std::vector<OptionSpec>& sweep_options() {
                                  join(controller_names()) + ")"},
       {"--seed", "SEED", "seed of trial 0 (default: 1)"},
       {"--scenario", "FILE", "base scenario whose speed preferences are permuted\n(default: sumo_nets/scenarios/paper_1.yaml)"},
+      {"--no-figures", "", "skip the figures (DIR/figures/*.png, drawn by tools/plot_figures.py\nwith Debian's /usr/bin/python3 and matplotlib)"},
       {"--help", "", "this text"},
   };
   return specs;
+}
+
+// Draws the figures of the first sub-scenario; a failure here is reported but
+// does not fail the sweep, whose results are already on disk.
+void draw_figures(const SweepOptions& options, const std::string& scenario) {
+  const ProcessSpec spec{{"/usr/bin/python3", std::string(GNEP_SOURCE_DIR) + "/tools/plot_figures.py",
+                          options.out_dir.string(), "--scenario", scenario},
+                         options.out_dir / "figures.log"};
+  bool ok = false;
+  try {
+    ProcessPool(1).run({spec}, [&](std::size_t, const ProcessOutcome& o) { ok = o.ok(); }, [] {});
+  } catch (const std::exception& e) {
+    std::cerr << "sweep: figures not drawn: " << e.what() << "\n";
+    return;
+  }
+  std::cerr << (ok ? "sweep: figures in " : "sweep: figures failed, see ")
+            << (ok ? (options.out_dir / "figures").string() : (options.out_dir / "figures.log").string()) << "\n";
 }
 
 std::vector<std::string> parse_planners(const std::string& text) {
@@ -202,6 +220,7 @@ int sweep_command(const std::vector<std::string>& args) {
   write_tables(options, records);
   std::cout << "sweep: wrote " << (options.out_dir / "table.md").string() << " and "
             << (options.out_dir / "table.csv").string() << "\n";
+  if (finished && !parsed.has("--no-figures")) draw_figures(options, jobs.front().scenario_name);
   if (!finished) {
     std::cerr << "sweep: interrupted; run the same command again to finish the rest\n";
     return 130;

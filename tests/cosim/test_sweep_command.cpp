@@ -21,7 +21,7 @@ using testing::write_text;
 const std::string kBinary = GNEP_COSIM_BINARY;
 
 std::string sweep(const std::filesystem::path& out, const std::string& extra = "") {
-  return kBinary + " sweep --planners sumo --trials 2 --jobs 2 --out " + out.string() + " " + extra;
+  return kBinary + " sweep --planners sumo --trials 2 --jobs 2 --no-figures --out " + out.string() + " " + extra;
 }
 
 TEST(SweepCommand, RestartSkipsCompleteRunsAndGivesTheSameTable) {
@@ -59,6 +59,15 @@ TEST(SweepCommand, KilledAndRestartedSweepMatchesAnUninterruptedOne) {
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("already complete"), std::string::npos) << resumed.err;
   EXPECT_EQ(read_text(dir / "killed/table.md"), read_text(dir / "whole/table.md"));
+}
+
+TEST(SweepCommand, DrawsTheFiguresOfTheFirstSubScenario) {
+  const auto dir = fresh_temp_dir("sweep_figures");
+  const auto r = run_process(kBinary + " sweep --planners sumo --trials 1 --out " + (dir / "s").string(), dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  // With only the sumo planner there is no MPC cost or intention to draw: Fig. 5 only.
+  EXPECT_GT(std::filesystem::file_size(dir / "s/figures/fig5_ego_trajectory.png"), 10000u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "s/figures/fig4_closed_loop_cost.png"));
 }
 
 TEST(SweepCommand, FailedRunsAreRecordedAndTheSweepGoesOn) {
