@@ -16,6 +16,7 @@ function(gnep_add_test)
     set(T_LABELS unit)
   endif()
   gtest_discover_tests(${T_NAME}
+    TEST_PREFIX "${T_NAME}."
     DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300)
 endfunction()

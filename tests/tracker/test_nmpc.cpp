@@ -1,0 +1,199 @@
+// The NMPC (18) in closed loop, with the SiL model (20) as the car: the
+// powertrain lag tau and the RK4-integrated continuous dynamics are model
+// mismatch the NMPC does not know about.
+#include "gnep/tracker/nmpc.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "gnep/tracker/kinematic_model.h"
+#include "gnep/tracker/trajectory_generator.h"
+
+namespace gnep::tracker {
+namespace {
+
+constexpr double kControlPeriod = 0.1;  // NMPC re-solved at 10 Hz
+constexpr double kLaneWidth = 3.2;
+
+LanePlan ConstantSpeedPlan(double speed) {
+  LanePlan plan;
+  for (int k = 0; k <= 10; ++k) {
+    plan.s_m.push_back(speed * 0.4 * k);
+    plan.speed_mps.push_back(speed);
+    plan.lane.push_back(0.0);
+    if (k < 10) plan.lane_command.push_back(0.0);
+  }
+  return plan;
+}
+
+struct LoopResult {
+  double max_cross_track_m = 0.0;  // from the path, over the whole run
+  double final_cross_track_m = 0.0;
+  double final_heading_error = 0.0;
+  double final_speed_error = 0.0;
+  double max_lane = -1e9;  // largest lane position reached
+  double max_abs_steer = 0.0;
+  double max_abs_steer_rate = 0.0;
+  double max_solve_s = 0.0;
+  int failed_solves = 0;
+  int solves = 0;
+};
+
+// Drives the car (model (20) plus a steering-angle state moved at the
+// NMPC's steering rate) along `path` at `speed` for `duration_s`.
+LoopResult RunClosedLoop(const LaneChangePath& path, double speed, VehicleState car,
+                         double duration_s) {
+  const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
+  const LanePlan plan = ConstantSpeedPlan(speed);
+  const KinematicModelParameters model;
+  Nmpc nmpc;
+  double steer = 0.0;
+  LoopResult r;
+  const int periods = static_cast<int>(std::lround(duration_s / kControlPeriod));
+  for (int p = 0; p < periods; ++p) {
+    const RoadPoint here = road.ToRoad({car.x, car.y});
+    const double arc = path.ArcLengthAt(here.s_m);
+    const std::vector<ReferencePose> ref = SampleReference({}, road, path, arc, plan, 0.0);
+    const NmpcSolution& sol =
+        nmpc.Solve({car.x, car.y, car.theta, car.v, steer}, ref, kControlPeriod);
+    ++r.solves;
+    if (!sol.converged) ++r.failed_solves;
+    r.max_solve_s = std::max(r.max_solve_s, sol.solve_time_s);
+    const NmpcControl u = sol.controls.front();
+    r.max_abs_steer_rate = std::max(r.max_abs_steer_rate, std::abs(u.steering_rate_radps));
+    // Apply u_0 for one control period in 10 RK4 sub-steps.
+    for (int k = 0; k < 10; ++k) {
+      steer += u.steering_rate_radps * kControlPeriod / 10;
+      car = Rk4Step(model, car, {u.acceleration_mps2, steer}, kControlPeriod / 10);
+    }
+    r.max_abs_steer = std::max(r.max_abs_steer, std::abs(steer));
+    const RoadPoint now = road.ToRoad({car.x, car.y});
+    const RoadPose on_path = path.At(path.ArcLengthAt(now.s_m));
+    const double cross_track = (now.lane - on_path.lane) * kLaneWidth;
+    r.max_cross_track_m = std::max(r.max_cross_track_m, std::abs(cross_track));
+    r.final_cross_track_m = cross_track;
+    r.final_heading_error = car.theta - on_path.heading_rad;
+    r.final_speed_error = car.v - speed;
+    r.max_lane = std::max(r.max_lane, now.lane);
+  }
+  std::printf(
+      "max cross-track %.3f m, final %.4f m, heading %.4f rad, speed %.3f m/s, "
+      "max lane %.4f, max steer %.3f, max rate %.3f, max solve %.1f ms, failed %d/%d\n",
+      r.max_cross_track_m, r.final_cross_track_m, r.final_heading_error, r.final_speed_error,
+      r.max_lane, r.max_abs_steer, r.max_abs_steer_rate, 1e3 * r.max_solve_s, r.failed_solves,
+      r.solves);
+  return r;
+}
+
+// Straight line from an offset start: 0.5 m to the left, 0.05 rad off, 1 m/s
+// slow. Tolerances after 8 s: 0.05 m cross-track, 0.01 rad, 0.1 m/s.
+TEST(TrackerNmpc, TracksAStraightLine) {
+  const LaneChangePath path({0.0, 0.0}, {2000.0, 0.0}, kLaneWidth, {});
+  const LoopResult r = RunClosedLoop(path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
+  EXPECT_EQ(r.failed_solves, 0);
+  EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
+  EXPECT_LT(std::abs(r.final_heading_error), 0.01);
+  EXPECT_LT(std::abs(r.final_speed_error), 0.1);
+  // It starts 0.5 m off and heading away at 0.7 m/s: the error peaks just
+  // after the start.
+  EXPECT_LE(r.max_cross_track_m, 0.8);
+}
+
+// Lane change at 17 m/s along the generated path (54 m, one lane left).
+// Tolerances: cross-track <= 0.3 m throughout, <= 0.05 m at the end of 12 s,
+// overshoot past the target lane <= 0.05 lane, steering rate within its
+// hard bounds, steering angle within its soft bounds.
+TEST(TrackerNmpc, TracksALaneChange) {
+  const LaneChangePath path({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
+  const LoopResult r = RunClosedLoop(path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
+  EXPECT_EQ(r.failed_solves, 0);
+  EXPECT_LE(r.max_cross_track_m, 0.3);
+  EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
+  EXPECT_LE(r.max_lane - 1.0, 0.05);
+  EXPECT_LE(r.max_abs_steer_rate, NmpcLimits{}.steering_rate_max_radps + 1e-6);
+  EXPECT_LE(r.max_abs_steer, NmpcLimits{}.steering_max_rad + 1e-3);
+}
+
+std::vector<ReferencePose> StraightReference(double speed) {
+  std::vector<ReferencePose> ref;
+  for (int i = 0; i <= 11; ++i) ref.push_back({speed * 0.5 * i, 0.0, 0.0, speed});
+  return ref;
+}
+
+// Solving the same problem again from the (unshifted) previous solution
+// takes Ipopt next to no iterations; a reset goes back to a cold start.
+TEST(TrackerNmpc, WarmStartFromThePreviousSolution) {
+  Nmpc nmpc;
+  const NmpcState start{0.0, 0.4, 0.02, 15.0, 0.0};
+  const std::vector<ReferencePose> ref = StraightReference(15.0);
+  const NmpcSolution cold = nmpc.Solve(start, ref, 0.0);
+  ASSERT_TRUE(cold.converged);
+  const NmpcSolution warm = nmpc.Solve(start, ref, 0.0);
+  ASSERT_TRUE(warm.converged);
+  EXPECT_LT(warm.iterations, cold.iterations);
+  EXPECT_LE(warm.iterations, 2);
+  EXPECT_NEAR(warm.cost, cold.cost, 1e-6 * (1.0 + cold.cost));
+  nmpc.ResetWarmStart();
+  EXPECT_EQ(nmpc.Solve(start, ref, 0.0).iterations, cold.iterations);
+  // The solution starts at the given state and is consistent in size.
+  ASSERT_EQ(warm.states.size(), 12u);
+  ASSERT_EQ(warm.controls.size(), 11u);
+  EXPECT_EQ(warm.states.front().y, 0.4);
+  // It steers right, towards the line.
+  EXPECT_LT(warm.controls.front().steering_rate_radps, 0.0);
+}
+
+// Reference headings a full turn away from the car's are the same heading.
+TEST(TrackerNmpc, ReferenceHeadingsAreUnwrapped) {
+  constexpr double kTwoPi = 6.283185307179586;
+  std::vector<ReferencePose> ref = StraightReference(10.0);
+  Nmpc plain;
+  const NmpcSolution a = plain.Solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
+  for (ReferencePose& pose : ref) pose.heading_rad += kTwoPi;
+  Nmpc wrapped;
+  const NmpcSolution b = wrapped.Solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
+  EXPECT_NEAR(a.cost, b.cost, 1e-9);
+  EXPECT_NEAR(b.cost, 0.0, 1e-6);
+}
+
+// The steering slack of (18c) with the tracking weights almost off, so that
+// only the bounds, the steering-rate weight R = 10 and the slack weight 1e4
+// matter. The car starts past the 0.5 rad limit; the rate is bounded by
+// 0.5 rad/s, so after the first 0.5 s step delta_1 >= delta_0 - 0.25.
+TEST(TrackerNmpc, SlackAbsorbsAnInfeasibleSteeringBound) {
+  NmpcOptions options;
+  options.weights.state << 0.0, 0.0, 0.0, 0.0, 1e-3;
+  options.weights.terminal = options.weights.state;
+  // delta_0 = 0.7: reachable (omega_0 = -0.4), but a whisker of slack is
+  // cheaper than the last bit of rate: minimising 10 w^2 + 1e4 eps^2 with
+  // eps = 0.7 + 0.5 w - 0.5 gives eps = 8e-4.
+  Nmpc feasible(options);
+  const NmpcSolution s = feasible.Solve({0.0, 0.0, 0.0, 5.0, 0.7}, StraightReference(5.0), 0.0);
+  EXPECT_TRUE(s.converged);
+  EXPECT_NEAR(s.steering_slack, 8e-4, 2e-4);
+  // delta_0 = 0.9: even at full rate delta_1 = 0.65, so eps_theta = 0.15.
+  Nmpc infeasible(options);
+  const NmpcSolution far = infeasible.Solve({0.0, 0.0, 0.0, 5.0, 0.9}, StraightReference(5.0), 0.0);
+  EXPECT_TRUE(far.converged);
+  EXPECT_NEAR(far.controls[0].steering_rate_radps, -0.5, 1e-6);
+  EXPECT_NEAR(far.steering_slack, 0.15, 1e-3);
+  EXPECT_LE(far.states[1].steering_rad, 0.5 + far.steering_slack + 1e-6);
+}
+
+TEST(TrackerNmpc, RejectsBadInput) {
+  NmpcOptions options;
+  options.horizon_steps = 0;
+  EXPECT_THROW(Nmpc{options}, std::invalid_argument);
+  options = {};
+  options.solver.ipopt_string_options["no_such_option"] = "yes";
+  EXPECT_THROW(Nmpc{options}, std::invalid_argument);
+  Nmpc nmpc;
+  EXPECT_THROW(nmpc.Solve({}, std::vector<ReferencePose>(5), 0.1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gnep::tracker

@@ -1,0 +1,172 @@
+// Problem (18) as an Ipopt TNLP: the hand-coded gradient, Jacobian and
+// Hessian of the Lagrangian are checked with Ipopt's own derivative checker
+// (derivative_test second-order, its default tolerance 1e-4) at random
+// points.
+#include "nmpc_problem.h"
+
+#include <cstdarg>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include <IpIpoptApplication.hpp>
+#include <gtest/gtest.h>
+
+namespace gnep::tracker::nmpc_detail {
+namespace {
+
+// Collects everything Ipopt prints.
+class StringJournal : public Ipopt::Journal {
+ public:
+  StringJournal() : Ipopt::Journal("capture", Ipopt::J_ITERSUMMARY) {}
+  std::string text;
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
+    text += str;
+  }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
+                  va_list ap) override {
+    char buffer[4096];
+    std::vsnprintf(buffer, sizeof buffer, format, ap);
+    text += buffer;
+  }
+  void FlushBufferImpl() override {}
+};
+
+double Uniform(std::mt19937_64& g, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(g() >> 11) * 0x1.0p-53;
+}
+
+std::vector<StateVector> Reference(int steps) {
+  std::vector<StateVector> ref;
+  for (int j = 0; j <= steps; ++j) {
+    ref.push_back(
+        (StateVector() << 8.0 * (j - 5.5), 0.3 * (j - 5.5), 0.05 * j, 16.0, 0.0).finished());
+  }
+  return ref;
+}
+
+// A point near the reference, well inside the variable bounds, with every
+// nonlinearity active (non-zero heading, speed and steering at every stage).
+// Near the reference the objective is small, so Ipopt's forward differences
+// are not drowned in rounding error.
+Iterate RandomPoint(const Layout& layout, const NmpcOptions& options,
+                    const std::vector<StateVector>& reference, std::uint64_t seed) {
+  std::mt19937_64 g(seed);
+  Iterate it;
+  it.x.resize(layout.variables());
+  for (int i = 0; i < layout.steps; ++i) {
+    it.x[layout.Control(i)] = Uniform(g, -2.0, 2.0);
+    it.x[layout.Control(i) + 1] = Uniform(g, 0.8 * options.limits.steering_rate_min_radps,
+                                          0.8 * options.limits.steering_rate_max_radps);
+    const int s = layout.State(i + 1);
+    const StateVector& r = reference[i + 1];
+    it.x[s + kX] = r(kX) + Uniform(g, -0.3, 0.3);
+    it.x[s + kY] = r(kY) + Uniform(g, -0.3, 0.3);
+    it.x[s + kHeading] = r(kHeading) + Uniform(g, -0.1, 0.1);
+    it.x[s + kSpeed] = r(kSpeed) + Uniform(g, -1.0, 1.0);
+    it.x[s + kSteer] = Uniform(g, -0.45, 0.45);
+  }
+  it.x[layout.SteeringSlack()] = Uniform(g, 0.005, 0.02);
+  it.x[layout.AccelerationSlack()] = Uniform(g, 0.005, 0.02);
+  return it;
+}
+
+// Runs the derivative checker on `problem` at its starting point and returns
+// Ipopt's output.
+std::string RunDerivativeChecker(const Ipopt::SmartPtr<NmpcProblem>& problem) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetStringValue("derivative_test", "second-order");
+  // Ipopt checks at a random point within point_perturbation_radius (default
+  // 10) of the start; with 10 rad headings and steering angles tan() is
+  // wild. Check exactly at our own random point instead.
+  app->Options()->SetNumericValue("point_perturbation_radius", 0.0);
+  app->Options()->SetIntegerValue("max_iter", 0);
+  // Check at the given point: do not push it into the interior first.
+  app->Options()->SetNumericValue("bound_push", 1e-12);
+  Ipopt::SmartPtr<StringJournal> journal = new StringJournal;
+  app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal));
+  EXPECT_EQ(app->Initialize(), Ipopt::Solve_Succeeded);
+  app->OptimizeTNLP(Ipopt::GetRawPtr(problem));
+  return journal->text;
+}
+
+class TrackerNmpcProblemDerivatives : public ::testing::TestWithParam<bool> {};
+
+// Both discretisations: the midpoint direction (default) and plain Euler.
+TEST_P(TrackerNmpcProblemDerivatives, DerivativeCheckerFindsNoErrors) {
+  NmpcOptions options;
+  options.direction_at_midpoint = GetParam();
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    Ipopt::SmartPtr<NmpcProblem> problem = new NmpcProblem(options);
+    const StateVector x0 = (StateVector() << -44.0, -1.6, 0.0, 15.0, 0.1).finished();
+    const std::vector<StateVector> ref = Reference(options.horizon_steps);
+    problem->Set(x0, ref, RandomPoint(problem->layout(), options, ref, seed), false);
+    const std::string output = RunDerivativeChecker(problem);
+    EXPECT_NE(output.find("Starting derivative checker for second derivatives"), std::string::npos)
+        << output;
+    EXPECT_NE(output.find("No errors detected by derivative checker."), std::string::npos)
+        << "seed " << seed << ":\n"
+        << output;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Discretisation, TrackerNmpcProblemDerivatives,
+                         ::testing::Values(true, false));
+
+// The checker is not vacuous: a Hessian with one wrong entry is caught.
+class WrongHessian : public NmpcProblem {
+ public:
+  using NmpcProblem::NmpcProblem;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
+              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess,
+              Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    const bool ok = NmpcProblem::eval_h(n, x, new_x, obj_factor, m, lambda, new_lambda, nele_hess,
+                                        iRow, jCol, values);
+    if (values != nullptr) values[nele_hess / 2] += 0.5;
+    return ok;
+  }
+};
+
+TEST(TrackerNmpcProblem, DerivativeCheckerCatchesAWrongHessian) {
+  const NmpcOptions options;
+  Ipopt::SmartPtr<NmpcProblem> problem = new WrongHessian(options);
+  const std::vector<StateVector> ref = Reference(options.horizon_steps);
+  problem->Set(ref[0], ref, RandomPoint(problem->layout(), options, ref, 9), false);
+  const std::string output = RunDerivativeChecker(problem);
+  EXPECT_NE(output.find("Derivative checker detected"), std::string::npos) << output;
+}
+
+TEST(TrackerNmpcProblem, LayoutIsDenseAndDisjoint) {
+  const Layout layout{11};
+  EXPECT_EQ(layout.variables(), 79);
+  EXPECT_EQ(layout.constraints(), 99);
+  EXPECT_EQ(layout.State(1), 2);
+  EXPECT_EQ(layout.Control(1), 7);
+  EXPECT_EQ(layout.State(11) + 5, layout.SteeringSlack());
+  EXPECT_EQ(layout.DynamicsRow(10) + 5, layout.SteeringRow(1));
+  EXPECT_EQ(layout.SteeringRow(11) + 2, layout.AccelerationRow(0));
+  EXPECT_EQ(layout.AccelerationRow(10) + 2, layout.constraints());
+}
+
+// The cost is (18a): zero at the reference with zero controls and slacks.
+TEST(TrackerNmpcProblem, CostIsZeroOnTheReference) {
+  const NmpcOptions options;
+  NmpcProblem problem(options);
+  const std::vector<StateVector> ref = Reference(options.horizon_steps);
+  Iterate start;
+  start.x.assign(problem.layout().variables(), 0.0);
+  for (int j = 1; j <= options.horizon_steps; ++j) {
+    for (int c = 0; c < 5; ++c) start.x[problem.layout().State(j) + c] = ref[j](c);
+  }
+  problem.Set(ref[0], ref, start, false);
+  EXPECT_EQ(problem.Cost(start.x.data()), 0.0);
+  start.x[problem.layout().SteeringSlack()] = 0.1;
+  EXPECT_NEAR(problem.Cost(start.x.data()), options.weights.steering_slack * 0.01, 1e-9);
+}
+
+}  // namespace
+}  // namespace gnep::tracker::nmpc_detail

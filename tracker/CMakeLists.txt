@@ -1,0 +1,26 @@
+# gnep_tracker: low-level vehicle control, plain C++ (no SUMO).
+#   SiL side: kinematic model (20) + RK4 + noise, steering law (21).
+#   ViL car side: lane-change logic (Fig. 8), trajectory generator (Fig. 9),
+#   NMPC (18) on Ipopt.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+add_library(gnep_tracker STATIC
+  src/gaussian_noise.cpp
+  src/kinematic_model.cpp
+  src/road_frame.cpp
+  src/steering_law.cpp
+  src/sil_tracker.cpp
+  src/lane_plan.cpp
+  src/lane_change_logic.cpp
+  src/trajectory_generator.cpp
+  src/nmpc_model.cpp
+  src/nmpc_problem.cpp
+  src/nmpc.cpp
+  src/car_side_tracker.cpp
+)
+target_include_directories(gnep_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gnep_tracker PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
+
+# Benchmark driver (not a test): tools/bench_tracker.cpp.
+add_executable(bench_tracker ${CMAKE_CURRENT_SOURCE_DIR}/../tools/bench_tracker.cpp)
+target_link_libraries(bench_tracker PRIVATE gnep_tracker)

@@ -1,0 +1,46 @@
+// The road frame shared by the planner and the tracker: s (m) along the road,
+// l (lane units) across it, 0 = centre of the right lane, 1 = centre of the
+// left lane, positive to the left of the direction of travel.
+//
+// Only a straight road is modelled here, which is what cosim uses for now. On
+// a curved road, cosim obtains (s, l) and the local road heading from SUMO's
+// lane geometry and passes them to the tracker directly (see RoadGeometry in
+// sil_tracker.h); nothing in the tracker needs more than that.
+#pragma once
+
+namespace gnep::tracker {
+
+struct RoadPoint {
+  double s_m = 0.0;
+  double lane = 0.0;  // l, in lane units
+};
+
+struct CartesianPoint {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+class StraightRoad {
+ public:
+  // origin: the centre of the right lane at s = 0; heading_rad: direction of
+  // travel (counter-clockwise from +x); lane_width_m > 0.
+  StraightRoad(CartesianPoint origin, double heading_rad, double lane_width_m);
+
+  RoadPoint ToRoad(CartesianPoint point) const;
+  CartesianPoint ToCartesian(RoadPoint point) const;
+
+  double heading_rad() const { return heading_rad_; }
+  double lane_width_m() const { return lane_width_m_; }
+
+ private:
+  CartesianPoint origin_;
+  double heading_rad_;
+  double lane_width_m_;
+  double cos_heading_;
+  double sin_heading_;
+};
+
+// Wraps an angle to [-pi, pi).
+double WrapAngle(double angle_rad);
+
+}  // namespace gnep::tracker

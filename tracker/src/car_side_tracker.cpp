@@ -1,0 +1,77 @@
+#include "gnep/tracker/car_side_tracker.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace gnep::tracker {
+namespace {
+
+// Far enough ahead that a lane-keeping line covers the NMPC's horizon
+// (5.5 s at 17 m/s is 94 m) many times over.
+constexpr double kLaneKeepingLengthM = 1000.0;
+
+}  // namespace
+
+CarSideTracker::CarSideTracker(const CarSideTrackerOptions& options, const StraightRoad& road)
+    : options_(options), road_(road), nmpc_(options.nmpc) {
+  if (!(options.lane_tolerance > 0.0)) {
+    throw std::invalid_argument("CarSideTrackerOptions.lane_tolerance: expected > 0");
+  }
+  const int samples = options.nmpc.horizon_steps + 1;
+  if (options.trajectory.sample_count != samples ||
+      std::abs(options.trajectory.sample_step_s - options.nmpc.step_s) > 1e-12) {
+    throw std::invalid_argument(
+        "CarSideTrackerOptions.trajectory: expected sample_count = nmpc.horizon_steps + 1 "
+        "and sample_step_s = nmpc.step_s");
+  }
+}
+
+void CarSideTracker::SetPlan(const LanePlan& plan, double plan_time_s) {
+  Validate(plan);
+  plan_ = plan;
+  plan_time_s_ = plan_time_s;
+  decision_ = DecideLaneChange(options_.lane_change, plan);
+}
+
+void CarSideTracker::UpdatePath(const RoadPoint& here) {
+  const double wanted_lane = decision_.end_point.lane;
+  const bool retarget = mode_ == CarSideMode::kChangingLane &&
+                        std::abs(wanted_lane - target_lane_) > options_.lane_tolerance;
+  if (mode_ == CarSideMode::kChangingLane && !retarget && here.s_m < path_->end().s_m) {
+    return;  // keep driving the lane change already laid out
+  }
+  target_lane_ = wanted_lane;
+  const double width = road_.lane_width_m();
+  if (std::abs(here.lane - target_lane_) > options_.lane_tolerance) {
+    // P_end from the plan; the path starts at the car, wherever it is.
+    path_.emplace(here, RoadPoint{decision_.end_point.s_m, target_lane_}, width,
+                  options_.trajectory);
+    mode_ = CarSideMode::kChangingLane;
+  } else {
+    path_.emplace(RoadPoint{here.s_m, target_lane_},
+                  RoadPoint{here.s_m + kLaneKeepingLengthM, target_lane_}, width,
+                  options_.trajectory);
+    mode_ = CarSideMode::kLaneKeeping;
+  }
+}
+
+CarCommand CarSideTracker::Update(const NmpcState& measured, double time_s) {
+  if (!plan_) throw std::logic_error("CarSideTracker::Update: no plan yet (call SetPlan)");
+  const RoadPoint here = road_.ToRoad({measured.x, measured.y});
+  UpdatePath(here);
+  reference_ = SampleReference(options_.trajectory, road_, *path_, path_->ArcLengthAt(here.s_m),
+                               *plan_, time_s - plan_time_s_);
+  const double elapsed_s = last_update_s_ ? time_s - *last_update_s_ : 0.0;
+  last_update_s_ = time_s;
+  const NmpcSolution& solution = nmpc_.Solve(measured, reference_, elapsed_s);
+  const NmpcControl& u = solution.controls.front();
+  if (!std::isfinite(u.acceleration_mps2) || !std::isfinite(u.steering_rate_radps)) {
+    // Never hand the actuators a NaN: hold the wheel and coast, and start the
+    // next solve afresh.
+    nmpc_.ResetWarmStart();
+    return {0.0, 0.0, false, solution.solve_time_s};
+  }
+  return {u.acceleration_mps2, u.steering_rate_radps, solution.converged, solution.solve_time_s};
+}
+
+}  // namespace gnep::tracker
