@@ -4,6 +4,7 @@
 add_library(gnep_cosim STATIC
   atomic_file.cpp
   birdseye_video.cpp
+  cav_plant.cpp
   command_line.cpp
   controller_registry.cpp
   cosim_run.cpp
@@ -32,7 +33,7 @@ target_include_directories(gnep_cosim SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
 target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
   GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(gnep_cosim
-  PUBLIC nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json gnep_tracker
   PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP} ${OpenCV_LIBS})
 target_include_directories(gnep_cosim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
