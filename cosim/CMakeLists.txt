@@ -11,7 +11,8 @@ add_library(gnep_cosim STATIC
   fuel_model.cpp
   process_pool.cpp
   geometric_collision.cpp
-  input_error.cpp
+  mpc_controller.cpp
+  plan_log.cpp
   road_frame.cpp
   run_command.cpp
   run_metrics.cpp
@@ -20,6 +21,7 @@ add_library(gnep_cosim STATIC
   scenario_spawn.cpp
   sumo_connection_libsumo.cpp
   sumo_connection_traci.cpp
+  solve_command.cpp
   sumo_launch.cpp
   sweep_command.cpp
   sweep_plan.cpp
@@ -33,7 +35,7 @@ target_include_directories(gnep_cosim SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
 target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
   GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(gnep_cosim
-  PUBLIC nlohmann_json::nlohmann_json gnep_tracker
+  PUBLIC nlohmann_json::nlohmann_json gnep_tracker gnep_planner
   PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP} ${OpenCV_LIBS})
 target_include_directories(gnep_cosim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -22,6 +22,7 @@ struct CavSpec {
 };
 
 struct ControlSetup {
+  const RoadFrame* road = nullptr;  // lives as long as the run
   std::vector<CavSpec> cavs;  // CAV 1 (the ego) first
   std::string ego_id;
   double step_length_s = 0.1;
@@ -35,6 +36,14 @@ struct CavPoseCommand {
   double speed_mps = 0.0;
   double accel_mps2 = 0.0;
   double heading_rel_road_rad = 0.0;
+};
+
+// The optimal MPC cost of one CAV at one planning step: the closed-loop cost
+// of the paper's Fig. 4 is its sequence over time.
+struct CostSample {
+  double time_s = 0.0;
+  std::string id;
+  double cost = 0.0;
 };
 
 // A CAV's plan as it shared it over V2V: centre positions over the planner's
@@ -57,12 +66,25 @@ class CavController {
   virtual std::vector<CavPoseCommand> advance(const TrafficSnapshot& now, double dt_s) = 0;
   // The intentions the CAVs shared at the latest planning step (none when SUMO drives).
   virtual std::vector<SharedIntention> shared_intentions() const { return {}; }
+  // Every CAV's MPC cost at every planning step so far (none when SUMO drives).
+  virtual std::vector<CostSample> cost_history() const { return {}; }
   // Controller-specific figures for summary.json (solver statistics, ...).
   virtual nlohmann::json summary() const { return nlohmann::json::object(); }
 };
 
+// How the MPC planners run, from the command line.
+struct PlannerConfig {
+  std::string solver = "bnb";         // bnb (ours, exact), bonmin (B-BB), enumeration
+  std::string plant = "tracker";      // tracker (SiL tracker, Appendix A) or ideal (the MPC's model)
+  int gne_iterations = 1;             // iterated best response rounds per planning step
+  int v2v_latency_steps = 0;          // ideal V2V by default
+  double v2v_loss_probability = 0.0;
+  double solver_time_limit_s = 0.0;   // 0: none
+  std::string dump_miqp_dir;          // non-empty: record every MIQP solved
+};
+
 // The planners this build has; make_controller throws InputError for others.
 std::vector<std::string> controller_names();
-std::unique_ptr<CavController> make_controller(const std::string& name);
+std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config = {});
 
 }  // namespace gnep::cosim

@@ -1,13 +1,45 @@
 #include "cosim/controller.hpp"
 #include "cosim/input_error.hpp"
+#include "cosim/mpc_controller.hpp"
 #include "cosim/sumo_controller.hpp"
 
 namespace gnep::cosim {
+namespace {
 
-std::vector<std::string> controller_names() { return {"sumo"}; }
+planner::SolverKind solver_kind(const std::string& name) {
+  try {
+    return planner::parse_solver_kind(name);
+  } catch (const std::invalid_argument&) {
+    throw field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + name + "'");
+  }
+}
 
-std::unique_ptr<CavController> make_controller(const std::string& name) {
+MpcControllerOptions mpc_options(const PlannerConfig& config) {
+  if (config.plant != "tracker" && config.plant != "ideal") {
+    throw field_error("command line", "--plant", "tracker or ideal", "'" + config.plant + "'");
+  }
+  MpcControllerOptions options;
+  options.plant = config.plant;
+  options.planner.solver = solver_kind(config.solver);
+  if (config.solver_time_limit_s > 0) options.planner.solver_settings.time_limit_s = config.solver_time_limit_s;
+  options.planner.best_response_iterations = config.gne_iterations;
+  options.planner.channel.latency_steps = config.v2v_latency_steps;
+  options.planner.channel.loss_probability = config.v2v_loss_probability;
+  options.planner.dump_directory = config.dump_miqp_dir;
+  return options;
+}
+
+}  // namespace
+
+std::vector<std::string> controller_names() { return {"gnep", "sumo"}; }
+
+std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config) {
   if (name == "sumo") return std::make_unique<SumoController>();
+  if (name == "gnep") {
+    MpcControllerOptions options = mpc_options(config);
+    options.planner.share_intentions = true;
+    return std::make_unique<MpcController>(name, std::move(options));
+  }
   std::string known;
   for (const auto& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
   throw field_error("command line", "--planner", "one of: " + known, "'" + name + "'");

@@ -9,6 +9,7 @@
 #include "cosim/birdseye_video.hpp"
 #include "cosim/controller.hpp"
 #include "cosim/input_error.hpp"
+#include "cosim/plan_log.hpp"
 #include "cosim/road_frame.hpp"
 #include "cosim/run_metrics.hpp"
 #include "cosim/run_summary.hpp"
@@ -23,6 +24,13 @@ void write_poses(SumoConnection& sumo, const RoadFrame& road, const TrafficSnaps
   for (const auto& pose : poses) {
     const VehicleState* current = now.find(pose.id);
     if (current == nullptr) continue;  // it has left the net
+    if (pose.pose.s_m + current->length_m >= road.length_m()) {
+      // A taken-over CAV at the end of the road leaves it, as SUMO's own
+      // vehicles do when their route ends (all figures of a CAV are measured
+      // well before: check_fits_road).
+      sumo.remove_vehicle(pose.id);
+      continue;
+    }
     const double heading = road.heading_rad(pose.pose.s_m) + pose.heading_rel_road_rad;
     const PointXY centre = road.to_xy(pose.pose);
     // SUMO places vehicles by their front bumper.
@@ -53,12 +61,14 @@ struct Loop {
   RunMetrics& metrics;
   TrajectoryLog& log;
   BirdseyeVideo* video;  // null: no video
+  IntentionLog* intentions;  // null: not asked for
   const RunOptions& options;
   std::string ego_id;
 
   void record(const TrafficSnapshot& snapshot) {
     log.record(snapshot);
     if (video) video->add_frame(snapshot, ego_id, controller.shared_intentions(), options.planner);
+    if (intentions) intentions->record(controller.shared_intentions());
   }
 
   LoopResult run() {
@@ -89,7 +99,9 @@ struct Loop {
 
 }  // namespace
 
-nlohmann::json run_cosim(const RunOptions& options) { return run_cosim(options, make_controller(options.planner)); }
+nlohmann::json run_cosim(const RunOptions& options) {
+  return run_cosim(options, make_controller(options.planner, options.planner_config));
+}
 
 nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavController> controller) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -112,7 +124,9 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
     video = std::make_unique<BirdseyeVideo>(options.video_file, 1.0 / options.scenario.step_length_s,
                                             setup.lane_width_m);
   }
-  Loop step_loop{*sumo, road, reader, *controller, metrics, log, video.get(), options, setup.ego_id};
+  IntentionLog intentions;
+  Loop step_loop{*sumo,       road,    reader, *controller, metrics, log, video.get(),
+                 options.write_intentions ? &intentions : nullptr, options, setup.ego_id};
   const LoopResult loop = step_loop.run();
 
   RunFacts facts;
@@ -127,6 +141,10 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   nlohmann::json summary = make_summary(options, metrics, facts, controller->summary());
   if (video) video->close();
   log.write(options.out_dir / "trajectories.csv");
+  if (options.write_intentions) intentions.write(options.out_dir / "intentions.csv");
+  if (const auto costs = controller->cost_history(); !costs.empty()) {
+    write_cost_history(options.out_dir / "closed_loop_cost.csv", costs);
+  }
   write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }

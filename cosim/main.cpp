@@ -8,6 +8,7 @@
 
 #include "cosim/input_error.hpp"
 #include "cosim/run_command.hpp"
+#include "cosim/solve_command.hpp"
 #include "cosim/sweep_command.hpp"
 
 namespace {
@@ -18,7 +19,8 @@ const char* kUsage =
     "commands:\n"
     "  run      run one scenario with one planner (gnep-cosim run --help)\n"
     "  sweep    run sub-scenarios x planners x trials, one process each, and\n"
-    "           tabulate them like the paper's Table I (gnep-cosim sweep --help)\n\n"
+    "           tabulate them like the paper's Table I (gnep-cosim sweep --help)\n"
+    "  solve    solve one recorded MIQP instance (gnep-cosim solve --help)\n\n"
     "  gnep-cosim --help      this text\n"
     "  gnep-cosim --version   the version\n";
 
@@ -34,8 +36,9 @@ int dispatch(const std::vector<std::string>& args) {
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "run") return gnep::cosim::run_command(rest);
   if (args[0] == "sweep") return gnep::cosim::sweep_command(rest);
+  if (args[0] == "solve") return gnep::cosim::solve_command(rest);
   throw gnep::cosim::InputError("command line: unknown command '" + args[0] +
-                                "' (expected run or sweep; see gnep-cosim --help)");
+                                "' (expected run, sweep or solve; see gnep-cosim --help)");
 }
 
 }  // namespace

@@ -24,6 +24,14 @@ const std::vector<OptionSpec>& run_options() {
       {"--planner", "NAME", "who drives the CAVs: " + planner_list() + " (default: sumo)"},
       {"--seed", "N", "seed of every random draw in the run, SUMO's included (default: 1)"},
       {"--out", "DIR", "output directory (default: runs/SCENARIO-PLANNER-seedN)"},
+      {"--solver", "NAME", "MIQP solver of gnep/baseline: bnb (ours, exact; default),\nbonmin (Bonmin B-BB, reference; slow), enumeration (tiny horizons)"},
+      {"--solver-time-limit", "S", "wall-clock limit per MIQP solve in s; the best incumbent and its\ngap are used at the limit (default: none)"},
+      {"--plant", "NAME", "what moves taken-over CAVs: tracker (the SiL tracker with noise,\npaper Appendix A; default) or ideal (the MPC's own model)"},
+      {"--gne-iterations", "K", "best-response rounds per planning step, until the\nNikaido-Isoda gap is below tolerance (default: 1, Algorithm 1)"},
+      {"--v2v-latency", "STEPS", "V2V latency of shared intentions in planning steps (default: 0)"},
+      {"--v2v-loss", "P", "probability that a shared intention is lost (default: 0)"},
+      {"--dump-miqp", "DIR", "write every MIQP solved to DIR (gnep-cosim solve reads them)"},
+      {"--intentions", "", "also write DIR/intentions.csv, every shared intention of every step"},
       {"--gui", "", "run in sumo-gui over TraCI, paced for watching"},
       {"--traci", "HOST:PORT", "join a SUMO already running with --remote-port PORT\n(it must have loaded the scenario's net and vehicle types)"},
       {"--traci-order", "N", "this client's order among the shared SUMO's clients (default: 1)"},
@@ -54,6 +62,38 @@ void print_result(const nlohmann::json& s, const std::filesystem::path& out) {
   std::printf("  wrote %s and %s\n", (out / "summary.json").c_str(), (out / "trajectories.csv").c_str());
 }
 
+double parse_probability(const std::string& option, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double p = std::stod(text, &used);
+    if (used == text.size() && p >= 0.0 && p <= 1.0) return p;
+  } catch (const std::exception&) {
+  }
+  throw field_error("command line", option, "a probability in [0, 1]", "'" + text + "'");
+}
+
+double parse_seconds(const std::string& option, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double s = std::stod(text, &used);
+    if (used == text.size() && s > 0.0 && s <= 3600.0) return s;
+  } catch (const std::exception&) {
+  }
+  throw field_error("command line", option, "a time in (0, 3600] s", "'" + text + "'");
+}
+
+PlannerConfig planner_config(const ParsedOptions& parsed) {
+  PlannerConfig config;
+  config.solver = parsed.get("--solver").value_or(config.solver);
+  config.plant = parsed.get("--plant").value_or(config.plant);
+  if (auto k = parsed.get("--gne-iterations")) config.gne_iterations = static_cast<int>(parse_count("--gne-iterations", *k, 1, 100));
+  if (auto l = parsed.get("--v2v-latency")) config.v2v_latency_steps = static_cast<int>(parse_count("--v2v-latency", *l, 0, 100));
+  if (auto p = parsed.get("--v2v-loss")) config.v2v_loss_probability = parse_probability("--v2v-loss", *p);
+  if (auto t = parsed.get("--solver-time-limit")) config.solver_time_limit_s = parse_seconds("--solver-time-limit", *t);
+  config.dump_miqp_dir = parsed.get("--dump-miqp").value_or("");
+  return config;
+}
+
 }  // namespace
 
 std::string run_command_help() {
@@ -71,7 +111,9 @@ int run_command(const std::vector<std::string>& args) {
   }
   RunOptions options;
   options.planner = parsed.get("--planner").value_or("sumo");
-  make_controller(options.planner);  // rejects an unknown planner before anything runs
+  options.planner_config = planner_config(parsed);
+  make_controller(options.planner, options.planner_config);  // rejects bad planner options before anything runs
+  options.write_intentions = parsed.has("--intentions");
   options.seed = parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
   options.scenario = load_scenario(parsed.get("--scenario").value_or(default_scenario_file().string()));
   if (parsed.has("--gui") && parsed.has("--traci")) {

@@ -8,7 +8,7 @@ namespace gnep::cosim {
 namespace {
 
 Footprint footprint(const VehicleState& v, double lane_width_m) {
-  return {v.pose.s_m, v.pose.l_lanes * lane_width_m, v.length_m, v.width_m};
+  return {v.pose.s_m, v.pose.l_lanes * lane_width_m, v.length_m, v.width_m, v.heading_rel_road_rad};
 }
 
 }  // namespace

@@ -75,6 +75,9 @@ class SumoConnection {
   virtual void move_to_xy(const std::string& vehicle_id, PointXY front, double angle_deg,
                           double speed_mps) = 0;
 
+  // Takes a vehicle out of the simulation, as SUMO does at the end of its route.
+  virtual void remove_vehicle(const std::string& vehicle_id) = 0;
+
   virtual SumoRoadPosition convert_road(PointXY point) = 0;
   virtual PointXY convert_2d(const std::string& edge_id, double lane_pos_m, int lane_index) = 0;
   // Geo (lon, lat in degrees) <-> net coordinates, through the net's projection.

@@ -150,6 +150,14 @@ class BACKEND_CLASS final : public SumoConnection {
     });
   }
 
+  void remove_vehicle(const std::string& id) override {
+    guarded("Vehicle::remove", [&] {
+      // Its subscription would otherwise be served once more at the next step.
+      api::Vehicle::unsubscribe(id);
+      api::Vehicle::remove(id, libsumo::REMOVE_ARRIVED);
+    });
+  }
+
   SumoRoadPosition convert_road(PointXY point) override {
     return guarded("Simulation::convertRoad", [&] {
       const libsumo::TraCIRoadPosition r = api::Simulation::convertRoad(point.x_m, point.y_m);

@@ -20,6 +20,7 @@ packages=(
   nlohmann-json3-dev                   # summary.json, instance files
   libyaml-cpp-dev                      # scenario files
   libgps-dev gpsd gpsd-clients         # ViL pose source; gpsfake for its test
+  libssl-dev                           # HMAC-SHA256 of the ViL messages (libcrypto)
   python3-matplotlib                   # figures (run under /usr/bin/python3)
   xvfb xauth                           # a display for the sumo-gui test
 )

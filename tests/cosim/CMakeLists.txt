@@ -10,7 +10,7 @@ target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE
 # Tests that start a real SUMO (embedded libsumo, or sumo over TraCI).
 gnep_add_test(NAME test_cosim_sumo
   SOURCES test_road_frame.cpp test_cosim_run.cpp test_traci_join.cpp test_birdseye_video.cpp
-          test_cav_plant.cpp
+          test_cav_plant.cpp test_mpc_controller.cpp
   LIBS gnep_cosim
   LABELS sumo)
 target_compile_definitions(test_cosim_sumo PRIVATE

@@ -29,5 +29,18 @@ TEST(GeometricCollision, HalfWayLaneChangeOverlapsBothLanes) {
   EXPECT_TRUE(rectangles_overlap(changing, left));
 }
 
+TEST(GeometricCollision, YawSwingsACornerIntoTheNextLane) {
+  // 2.0 m apart laterally (> 1.8 m): apart when straight, but a yaw of 0.2 rad
+  // swings the front corner 0.5 m sideways, into the other vehicle's rear.
+  const Footprint ahead{4.0, 0.0, 5.0, 1.8, 0.0};
+  Footprint turning{0.0, 2.0, 5.0, 1.8, 0.0};
+  EXPECT_FALSE(rectangles_overlap(turning, ahead));
+  turning.yaw_rad = -0.2;
+  EXPECT_TRUE(rectangles_overlap(turning, ahead));
+  EXPECT_TRUE(rectangles_overlap(ahead, turning));
+  turning.yaw_rad = 0.2;  // turning away
+  EXPECT_FALSE(rectangles_overlap(turning, ahead));
+}
+
 }  // namespace
 }  // namespace gnep::cosim

@@ -108,6 +108,23 @@ TEST(Cli, GuiRunsTheScenarioInSumoGuiOverTraci) {
   EXPECT_NEAR(s["sim_time_s"].get<double>(), 2.0, 1e-6);
 }
 
+TEST(Cli, SolveReadsARecordedInstance) {
+  const Cli c = cli("solve");
+  write_text(c.dir / "s.yaml", scenario_with("max_time_s: 1\n"));
+  const ProcessResult run = c.run("run --planner gnep --quiet --scenario " + (c.dir / "s.yaml").string() +
+                                  " --dump-miqp " + (c.dir / "miqp").string() + " --out " + c.out().string());
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  const auto instance = c.dir / "miqp" / "step000002_cav2.json";
+  ASSERT_TRUE(std::filesystem::exists(instance));
+  const ProcessResult ours = c.run("solve " + instance.string());
+  ASSERT_EQ(ours.exit_status, 0) << ours.err;
+  EXPECT_NE(ours.out.find("status     Optimal"), std::string::npos) << ours.out;
+  EXPECT_NE(ours.out.find("gap        0"), std::string::npos) << ours.out;
+  const Cli errors = cli("solve_errors");
+  expect_input_error(errors, errors.run("solve " + (c.dir / "none.json").string()), {"none.json"});
+  expect_input_error(errors, errors.run("solve " + instance.string() + " --solver simplex"), {"--solver", "'simplex'"});
+}
+
 nlohmann::json without_wall_time(nlohmann::json s) {
   s.erase("wall_time_s");
   s["scenario"].erase("file");

@@ -1,0 +1,76 @@
+#pragma once
+// The `gnep` and `baseline` planners as cosim controllers: the MIQP MPC of
+// planner/ plans every CAV at 10 Hz (Algorithm 1; the baseline shares no
+// intentions and predicts every neighbour), and each CAV's plant (the SiL
+// tracker, or the MPC's own model as an ideal plant) carries the held
+// commands through the SUMO steps between two planning steps.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cosim/cav_plant.hpp"
+#include "cosim/controller.hpp"
+#include "gnep/planner/gnep_planner.h"
+
+namespace gnep::cosim {
+
+struct MpcControllerOptions {
+  planner::GnepOptions planner;
+  std::shared_ptr<const planner::Predictor> predictor;  // null: the planner's default
+  std::string plant = "tracker";
+  tracker::SilTrackerOptions tracker;
+  // Paper: the planner runs at 10 Hz.
+  double planning_period_s = 0.1;
+};
+
+class MpcController final : public CavController {
+ public:
+  MpcController(std::string name, MpcControllerOptions options);
+
+  std::string name() const override { return name_; }
+  bool takes_over_cavs() const override { return true; }
+  void start(const ControlSetup& setup) override;
+  std::vector<CavPoseCommand> advance(const TrafficSnapshot& now, double dt_s) override;
+  std::vector<SharedIntention> shared_intentions() const override { return intentions_; }
+  std::vector<CostSample> cost_history() const override { return costs_; }
+  nlohmann::json summary() const override;
+
+ private:
+  struct Held {
+    double u_a_mps2 = 0.0;
+    int u_l = 0;
+  };
+  void create_plants(const TrafficSnapshot& now);
+  std::vector<planner::VehicleObservation> observe(const TrafficSnapshot& now) const;
+  void plan(const TrafficSnapshot& now);
+
+  std::string name_;
+  MpcControllerOptions options_;
+  ControlSetup setup_;
+  std::unique_ptr<planner::GnepPlanner> planner_;
+  std::map<std::string, std::unique_ptr<CavPlant>> plants_;
+  std::map<std::string, Held> held_;
+  double next_plan_time_s_ = -1.0;
+  std::vector<SharedIntention> intentions_;
+  std::vector<CostSample> costs_;
+  std::vector<double> solve_times_ms_;
+  long proven_optimal_ = 0;
+  long fallbacks_ = 0;
+  std::vector<double> nash_gaps_;
+};
+
+// The MPC's own model (8) as the plant: no mismatch, no noise.
+class IdealPlant final : public CavPlant {
+ public:
+  IdealPlant(const PlantState& initial, const planner::ModelParams& model, double lane_width_m);
+  PlantState state() const override;
+  void step(double accel_command_mps2, double lane_command, double dt_s) override;
+
+ private:
+  planner::VehicleObservation vehicle_;
+  planner::ModelParams model_;
+  double lane_width_m_;
+};
+
+}  // namespace gnep::cosim

@@ -1,0 +1,102 @@
+#include "cosim/solve_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cosim/command_line.hpp"
+#include "cosim/input_error.hpp"
+#include "gnep/planner/bonmin_backend.h"
+#include "gnep/planner/enumeration_oracle.h"
+#include "gnep/planner/miqp_io.h"
+#include "gnep/planner/solver.h"
+
+namespace gnep::cosim {
+namespace {
+
+const std::vector<OptionSpec>& solve_options() {
+  static const std::vector<OptionSpec> specs = {
+      {"--solver", "NAME", "bnb (ours, exact; default), bonmin (Bonmin B-BB), enumeration\n(every integer assignment; tiny instances only)"},
+      {"--time-limit", "S", "wall-clock limit in s (default: none)"},
+      {"--help", "", "this text"},
+  };
+  return specs;
+}
+
+planner::SolveInfo solve(const planner::MiqpInstance& instance, planner::SolverKind kind,
+                         const planner::SolverSettings& settings, const std::string& file) {
+  if (instance.mpc) return planner::make_solver(kind, settings)->solve(*instance.mpc).info;
+  // Without the MPC structure only the backends that take a Big-M MIQP apply.
+  switch (kind) {
+    case planner::SolverKind::Bonmin: return planner::solve_with_bonmin(instance.miqp, settings).info;
+    case planner::SolverKind::Enumeration: return planner::solve_by_enumeration(instance.miqp, settings).info;
+    default:
+      throw InputError(file + ": the instance has no \"mpc\" section, which the bnb solver needs; use --solver bonmin or enumeration");
+  }
+}
+
+}  // namespace
+
+std::string solve_command_help() {
+  return "usage: gnep-cosim solve FILE [--solver NAME] [--time-limit S]\n\n"
+         "Solves one recorded MIQP (written by 'gnep-cosim run --dump-miqp DIR') and prints\n"
+         "status, objective, proven bound and gap, nodes and solve time; with the instance's\n"
+         "reference optimum, also the difference to it. Exit status: 0 when a solution was\n"
+         "found, 1 when none was, 2 for bad input.\n\noptions:\n" +
+         format_options_help(solve_options());
+}
+
+int solve_command(const std::vector<std::string>& args) {
+  std::vector<std::string> options_only;
+  std::string file;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const bool takes_value = args[i] == "--solver" || args[i] == "--time-limit";
+    if (args[i].rfind("--", 0) != 0 && file.empty()) {
+      file = args[i];
+      continue;
+    }
+    options_only.push_back(args[i]);
+    if (takes_value && i + 1 < args.size()) options_only.push_back(args[++i]);
+  }
+  const ParsedOptions parsed = parse_options(solve_options(), options_only, "solve");
+  if (parsed.has("--help")) {
+    std::cout << solve_command_help();
+    return 0;
+  }
+  if (file.empty()) throw InputError("command line: solve needs an instance FILE (see 'gnep-cosim solve --help')");
+  const std::string solver_name = parsed.get("--solver").value_or("bnb");
+  planner::SolverKind kind;
+  try {
+    kind = planner::parse_solver_kind(solver_name);
+  } catch (const std::invalid_argument&) {
+    throw field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + solver_name + "'");
+  }
+  planner::SolverSettings settings;
+  if (auto t = parsed.get("--time-limit")) {
+    char* end = nullptr;
+    settings.time_limit_s = std::strtod(t->c_str(), &end);
+    if (end == t->c_str() || *end != '\0' || !(settings.time_limit_s > 0)) {
+      throw field_error("command line", "--time-limit", "a positive number of seconds", "'" + *t + "'");
+    }
+  }
+  planner::MiqpInstance instance;
+  try {
+    instance = planner::read_instance(file);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  const planner::SolveInfo info = solve(instance, kind, settings, file);
+  std::printf("instance   %s\nsolver     %s\nstatus     %s\nobjective  %.12g\nbound      %.12g\ngap        %.3g\n"
+              "nodes      %lld\ntime_ms    %.3f\n",
+              file.c_str(), solver_name.c_str(), planner::to_string(info.status), info.objective, info.bound, info.gap,
+              static_cast<long long>(info.nodes), info.solve_time_s * 1e3);
+  if (instance.reference_objective) {
+    const double ref = *instance.reference_objective;
+    std::printf("reference  %.12g (%s), relative difference %.3g\n", ref, instance.reference_solver.c_str(),
+                std::abs(info.objective - ref) / std::max(1.0, std::abs(ref)));
+  }
+  if (!info.message.empty()) std::printf("message    %s\n", info.message.c_str());
+  return planner::has_solution(info.status) ? 0 : 1;
+}
+
+}  // namespace gnep::cosim

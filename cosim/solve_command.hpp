@@ -1,0 +1,13 @@
+#pragma once
+// `gnep-cosim solve FILE --solver NAME`: solves one recorded MIQP instance
+// (planner/'s instance format, written by `run --dump-miqp DIR`) and prints
+// status, objective, gap and time.
+#include <string>
+#include <vector>
+
+namespace gnep::cosim {
+
+std::string solve_command_help();
+int solve_command(const std::vector<std::string>& args);
+
+}  // namespace gnep::cosim

@@ -1,0 +1,47 @@
+# gnep_planner: vehicle model (8), the MIQP MPC (2),(5),(9)-(12), its solvers
+# and GNEP-MPC (Algorithm 1). A plain library: it knows nothing of SUMO.
+pkg_check_modules(BONMIN REQUIRED IMPORTED_TARGET bonmin)
+
+add_library(gnep_planner STATIC
+  src/vehicle_model.cpp
+  src/mpc_problem.cpp
+  src/horizon_response.cpp
+  src/miqp.cpp
+  src/miqp_io.cpp
+  src/dense_qp.cpp
+  src/condensed_qp.cpp
+  src/lane_sequences.cpp
+  src/solver.cpp
+  src/enumeration_oracle.cpp
+  src/bonmin_backend.cpp
+  src/branch_and_bound.cpp
+  src/intent_board.cpp
+  src/predictor.cpp
+  src/gnep_planner.cpp
+  src/instance_generator.cpp
+)
+target_include_directories(gnep_planner PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(gnep_planner
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::BONMIN)
+# Bonmin's headers trip -Wpedantic/-Wextra; they are third-party.
+target_compile_options(gnep_planner PRIVATE -Wno-unused-parameter)
+
+# Optional Gurobi backend: compiled only where CMake finds Gurobi.
+find_path(GUROBI_INCLUDE_DIR gurobi_c.h PATHS $ENV{GUROBI_HOME}/include)
+find_library(GUROBI_LIBRARY NAMES gurobi110 gurobi100 gurobi95 gurobi
+  PATHS $ENV{GUROBI_HOME}/lib)
+if(GUROBI_INCLUDE_DIR AND GUROBI_LIBRARY)
+  message(STATUS "gnep_planner: Gurobi found, building the Gurobi backend")
+  target_sources(gnep_planner PRIVATE src/gurobi_backend.cpp)
+  target_include_directories(gnep_planner PRIVATE ${GUROBI_INCLUDE_DIR})
+  target_link_libraries(gnep_planner PRIVATE ${GUROBI_LIBRARY})
+  target_compile_definitions(gnep_planner PUBLIC GNEP_HAVE_GUROBI=1)
+else()
+  message(STATUS "gnep_planner: Gurobi not found, Gurobi backend disabled")
+endif()
+
+# Benchmark driver (not a test): tools/bench_planner.cpp.
+add_executable(bench_planner ${CMAKE_SOURCE_DIR}/tools/bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE gnep_planner nlohmann_json::nlohmann_json)

@@ -1,0 +1,179 @@
+// The MIQP MPC of one CAV at one planning step: (2) with the slacks of (5a),
+// admissible lane change (9), no lane change below a speed (10), collision
+// avoidance (11)-(12), speed and acceleration bounds.
+//
+// This header holds the problem data (MpcProblem), its parameters with their
+// documented defaults (MpcParams), and the evaluation of the cost of a given
+// control sequence. The Big-M MIQP built from it (miqp.h) is the
+// specification every solver must meet.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gnep/planner/vehicle_model.h"
+
+namespace gnep::planner {
+
+// Weights of (2a). q_{i,k} is taken constant over the horizon.
+struct CostWeights {
+  // q_1: speed tracking, per (m/s)^2. Our choice (scale of the cost).
+  double speed = 1.0;
+  // q_2: acceleration and acceleration command, per (m/s^2)^2. Our choice:
+  // 2x the speed weight, so that energy (acceleration) dominates small speed
+  // errors, as the paper's energy-efficiency aim asks.
+  double accel = 2.0;
+  // q_3: lane position and lane command vs l_ref, per lane^2. Our choice: a
+  // step in the left lane costs 2*q_3 = 10, so staying behind a vehicle 12 m/s
+  // slower (144 per step) loses against passing it, while a small speed
+  // deficit (< ~3 m/s) does not justify leaving the right lane.
+  double lane = 5.0;
+  // q_4: terminal position vs s_ref, per m^2. Our choice: small, it only
+  // favours progress when speed tracking is tied.
+  double terminal_position = 0.01;
+  // q_{1,T}, q_{2,T}, q_{3,T}: terminal weights, our choice (= stage weights).
+  double terminal_speed = 1.0;
+  double terminal_accel = 2.0;
+  double terminal_lane = 5.0;
+};
+
+// Slacks of (5a). Each slack is the infinity norm of a vector of violations
+// over the horizon (and neighbours), so it is one non-negative scalar bounding
+// every component; the penalty is linear in it as in (5a), plus a small
+// quadratic term (our addition) that makes every QP strictly convex, so each
+// has a unique optimum and the dual active-set QP solver applies. With the
+// linear weights dominant, the soft constraints remain exact penalties.
+enum SlackIndex { kSlackLaneSpeed = 0, kSlackSpeedBound = 1, kSlackCollision = 2 };
+inline constexpr int kNumSlacks = 3;
+
+struct SlackWeights {
+  // q_eps1: epsilon_1 of (10), per m/s. Our choice: 1e3, far above any
+  // tracking cost a lane change at low speed could save.
+  double lane_speed = 1e3;
+  // q_eps2: soft speed bounds v_min - eps_2 <= v <= v_max + eps_2, per m/s.
+  // Our choice (the paper's P slacks; a measured acceleration or speed
+  // slightly outside the bounds must not make the MIQP infeasible).
+  double speed_bound = 1e4;
+  // q_eps3: epsilon_3 of (11b)-(11c), per m. Our choice: 1e5, the highest
+  // priority: a 1 cm intrusion costs more than any tracking term.
+  double collision = 1e5;
+  // Quadratic weight on every slack, per unit^2. Our choice (see above).
+  double quadratic = 1.0;
+};
+
+struct MpcParams {
+  // T. 20 steps of 0.4 s = 8 s: at 17 m/s that is 136 m of look-ahead, about
+  // three times the 48 m a 3 m/s^2 stop from 17 m/s needs, and it holds a full
+  // manoeuvre around a slow vehicle (change ~2.6 s with the default lateral
+  // model, pass, change back). Shorter horizons see the slow vehicle too late
+  // to choose between passing and following; longer ones cost solve time.
+  int horizon_steps = 20;
+  // dt_h: the paper's 0.4 s.
+  double dt_s = 0.4;
+  ModelParams model;
+  CostWeights weights;
+  SlackWeights slack_weights;
+  // Speed bounds: the paper's maximum speed 17 m/s; no reversing.
+  double v_min_mps = 0.0;
+  double v_max_mps = 17.0;
+  // Hard bounds on the acceleration command u_a, which also bound the realised
+  // acceleration a (a first-order lag of u_a, (6)) once its initial value has
+  // decayed. Our choice: comfortable-to-firm passenger-car limits.
+  double u_a_min_mps2 = -5.0;
+  double u_a_max_mps2 = 3.0;
+  // delta_l of (9): the lane command may change only once the lane position is
+  // within delta_l of the previous command. Our choice, in lane units.
+  double lane_tolerance = 0.1;
+  // v_low (underline v) of (10): no lane change below this speed. Our choice:
+  // no lane changes from (near) standstill, but still possible behind the
+  // 5 m/s impeding vehicle of the paper's scenario.
+  double lane_change_min_speed_mps = 2.0;
+  // gamma of (10): the paper's 1e-3.
+  double lane_change_speed_tolerance = 1e-3;
+  // d of (11b)-(11c): bumper-to-bumper gap margin. Our choice: SUMO flags a
+  // collision when a gap drops below the vehicle type's minGap (2.5 m by
+  // default), so d must exceed it; 0.5 m on top for tracking error.
+  double gap_margin_m = 3.0;
+  // Lane width for converting vehicle widths to lane units (SUMO default 3.2).
+  double lane_width_m = 3.2;
+  // Extra lateral margin added to delta of (11a), lane units. The paper adds
+  // only half the ego width; our choice is 0.2 lane (0.64 m). In closed loop
+  // with the SiL tracker (model mismatch, noise, and a yaw of up to 0.2 rad
+  // that swings a corner 0.5 m sideways) a zero margin let CAVs cut back in
+  // while still overlapping the impeding vehicle's length by a metre, 0.2 m
+  // beside it: SUMO counted those as collisions in 3 of the 4 sub-scenarios
+  // (seed 1); with 0.2 lane none of them had one.
+  double lateral_margin_lane = 0.2;
+  // l_ref of (2a): the right lane (keep-right road discipline). Our reading.
+  double reference_lane = 0.0;
+  // Lanes 0 .. num_lanes-1 (the paper's road has two).
+  int num_lanes = 2;
+};
+
+// A neighbouring vehicle's predicted (or shared) trajectory at the MPC's
+// horizon steps k = 0..T, already shifted to the current time.
+struct NeighbourTrajectory {
+  std::string id;
+  double length_m = 5.0;
+  double width_m = 1.8;
+  std::vector<double> s_m;     // centre position, size T+1
+  std::vector<double> l_lane;  // lane position, size T+1
+};
+
+struct MpcProblem {
+  MpcParams params;
+  State x0 = State::Zero();       // [s (centre), v, a, l, l_dot] now
+  int previous_lane_command = 0;  // u_{l,-1}, the command applied until now
+  double v_ref_mps = 0.0;         // speed preference
+  double s_ref_m = 0.0;           // terminal position reference of (2a)
+  double ego_length_m = 5.0;      // SUMO passenger default
+  double ego_width_m = 1.8;       // SUMO passenger default
+  std::vector<NeighbourTrajectory> neighbours;
+};
+
+// Our reading of s_ref (the paper does not define it): where the vehicle would
+// be at the end of the horizon driving at its preferred speed from now.
+double default_terminal_reference(const State& x0, double v_ref_mps,
+                                  const MpcParams& params);
+
+// Throws std::invalid_argument naming the field when the problem is malformed
+// (horizon < 1, neighbour trajectories of the wrong length, bad bounds...).
+void validate(const MpcProblem& problem);
+
+// Half-lengths and lateral half-widths of the obstacle set O of (11) for
+// neighbour j: L (ego half-length + neighbour half-length) and the lateral band
+// [l_nv - w_nv/2, l_nv + w_nv/2] widened by delta (half ego width + margin).
+struct ObstacleGeometry {
+  double half_length_m = 0.0;   // L
+  double half_band_lane = 0.0;  // (w_nv/2)/lane_width + delta
+};
+ObstacleGeometry obstacle_geometry(const MpcProblem& problem, int neighbour);
+
+// States x_0..x_T under the given controls (u_a and u_l of length T).
+std::vector<State> simulate(const MpcProblem& problem,
+                            const std::vector<double>& u_a,
+                            const std::vector<int>& u_l);
+
+// Whether a lane command sequence satisfies (9) for all k (and the lane range).
+bool lane_sequence_admissible(const MpcProblem& problem,
+                              const std::vector<int>& u_l);
+
+// The tracking cost (2a) (without slack penalties) of a state/control
+// trajectory, including the constant k = 0 terms.
+double tracking_cost(const MpcProblem& problem, const std::vector<State>& x,
+                     const std::vector<double>& u_a, const std::vector<int>& u_l);
+
+struct FixedControlEvaluation {
+  bool admissible = false;  // lane sequence satisfies (9) and u_a its bounds
+  double cost = 0.0;        // optimum of the MIQP with the controls fixed
+  double slacks[kNumSlacks] = {0.0, 0.0, 0.0};
+};
+
+// The MIQP objective (5a) with the controls fixed: the state follows from the
+// dynamics, the binaries and slacks take their best values (each slack is the
+// smallest that makes its constraints hold). Used for the Nikaido-Isoda gap.
+FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& problem,
+                                               const std::vector<double>& u_a,
+                                               const std::vector<int>& u_l);
+
+}  // namespace gnep::planner

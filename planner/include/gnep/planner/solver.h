@@ -1,0 +1,103 @@
+// One interface for every MPC solver, with explicit settings and status codes
+// that say exactly what happened (in the style of OSQP/DAQP).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gnep/planner/miqp.h"
+#include "gnep/planner/mpc_problem.h"
+
+namespace gnep::planner {
+
+enum class SolveStatus {
+  Optimal,                 // proven optimal within the gap tolerances
+  TimeLimitWithIncumbent,  // stopped at the time limit; best solution and its gap
+  TimeLimitNoIncumbent,    // stopped at the time limit before any solution
+  NodeLimitWithIncumbent,  // stopped at the node limit; best solution and its gap
+  NodeLimitNoIncumbent,
+  Infeasible,              // proven infeasible
+  NumericalError,          // a QP failed (cycling, loss of definiteness)
+  InvalidProblem,          // malformed input (see SolveInfo::message)
+  BackendUnavailable,      // the backend is not compiled in (e.g. Gurobi)
+};
+const char* to_string(SolveStatus status);
+bool has_solution(SolveStatus status);
+
+struct SolverSettings {
+  // Wall-clock limit for one solve. Default: none.
+  double time_limit_s = std::numeric_limits<double>::infinity();
+  // Optimality is proven when (objective - bound) <= max(absolute_gap,
+  // relative_gap * |objective|). Defaults are tight: the solvers must agree on
+  // the optimum to 1e-6 relative.
+  double relative_gap = 1e-9;
+  double absolute_gap = 1e-9;
+  // Branch-and-bound nodes (or enumerated leaves); < 0: no limit.
+  int64_t node_limit = -1;
+  // 0 = silent.
+  int verbosity = 0;
+};
+
+struct SolveInfo {
+  SolveStatus status = SolveStatus::NumericalError;
+  double objective = std::numeric_limits<double>::infinity();  // incumbent
+  double bound = -std::numeric_limits<double>::infinity();     // proven lower bound
+  double gap = std::numeric_limits<double>::infinity();  // (objective-bound)/max(|objective|,1)
+  double solve_time_s = 0.0;
+  int64_t nodes = 0;      // B&B nodes / enumerated leaves
+  int64_t qp_solves = 0;  // QPs (or NLPs) solved
+  std::string message;    // details for errors
+};
+
+// A generic MIQP result (backends that work on the Big-M MIQP directly).
+struct MiqpResult {
+  SolveInfo info;
+  std::vector<double> x;
+};
+
+// Which side of neighbour j the ego is at step k, when laterally aligned.
+enum class Side : int8_t { None = 0, Behind = 1 /* sigma_front */, Ahead = -1 /* sigma_rear */ };
+
+struct MpcSolution {
+  SolveInfo info;
+  std::vector<double> u_a;     // T acceleration commands
+  std::vector<int> u_l;        // T lane commands
+  std::vector<State> states;   // x_0..x_T
+  double slacks[kNumSlacks] = {0.0, 0.0, 0.0};
+  std::vector<std::vector<Side>> sides;  // [neighbour][k], k = 0..T (0 unused)
+};
+
+// A guess of the integer decisions (e.g. the previous plan shifted in time),
+// used as the first incumbent. Neighbours are matched by id.
+struct WarmStart {
+  std::vector<int> u_l;
+  std::vector<std::string> neighbour_ids;
+  std::vector<std::vector<Side>> sides;
+};
+
+class MpcSolver {
+ public:
+  virtual ~MpcSolver() = default;
+  virtual std::string name() const = 0;
+  virtual MpcSolution solve(const MpcProblem& problem, const WarmStart* warm = nullptr) = 0;
+};
+
+enum class SolverKind {
+  BranchAndBound,  // default: our exact structured B&B (branch_and_bound.h)
+  Bonmin,          // reference: Bonmin B-BB on the Big-M MIQP
+  Enumeration,     // oracle for tiny instances
+  Gurobi,          // only where CMake found Gurobi
+};
+// "bnb", "bonmin", "enumeration", "gurobi"; throws std::invalid_argument.
+SolverKind parse_solver_kind(const std::string& name);
+const char* to_string(SolverKind kind);
+std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverSettings& settings = {});
+
+// Maps a Big-M MIQP solution vector back to the MPC's quantities.
+MpcSolution extract_solution(const MpcProblem& problem, const BigMLayout& layout,
+                             const MiqpResult& result);
+
+}  // namespace gnep::planner

@@ -1,0 +1,46 @@
+// Internal: the longitudinal QP of the MPC once the lane sequence is fixed,
+// condensed onto y = [u_a,0 .. u_a,T-1, eps_1, eps_2, eps_3] (the states are
+// affine in u_a). Its objective is the longitudinal part of (2a) plus the
+// slack penalties; the lateral part is a constant per lane sequence.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "gnep/planner/dense_qp.h"
+#include "gnep/planner/mpc_problem.h"
+
+namespace gnep::planner::detail {
+
+struct CondensedLongitudinal {
+  int T = 0;
+  Eigen::MatrixXd H;    // (T+3) x (T+3), positive definite
+  Eigen::VectorXd g;
+  double constant = 0;  // objective = 0.5 y'Hy + g'y + constant
+  // s_k = s_free(k) + S.row(k) u, likewise v; rows k = 0..T.
+  Eigen::MatrixXd S, V;
+  Eigen::VectorXd s_free, v_free;
+
+  int num_variables() const { return T + 3; }
+  int slack(int i) const { return T + i; }
+  double position(const Eigen::VectorXd& y, int k) const {
+    return s_free(k) + S.row(k).dot(y.head(T));
+  }
+};
+
+CondensedLongitudinal condense(const MpcProblem& problem);
+
+// Rows that hold for every lane sequence: u_a bounds, soft speed bounds at
+// k = 1..T, slacks >= 0, and (10) with Delta u_k = 0 at k = 0..T-1.
+void add_base_constraints(const CondensedLongitudinal& c, const MpcProblem& problem,
+                          DenseQp& qp);
+
+// (10) at step k when the lane command changes there by |Delta u| = change:
+// v_k + eps_1 >= v_low (change - gamma).
+void add_lane_change_speed_row(const CondensedLongitudinal& c, const MpcProblem& problem,
+                               int k, int change, DenseQp& qp);
+
+// (11b) (ego behind: s_k - eps_3 <= limit) or (11c) (ego ahead: s_k + eps_3 >= limit).
+void add_side_row(const CondensedLongitudinal& c, int k, bool behind, double limit_m,
+                  DenseQp& qp);
+
+}  // namespace gnep::planner::detail

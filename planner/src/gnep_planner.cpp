@@ -1,0 +1,215 @@
+#include "gnep/planner/gnep_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+
+#include "gnep/planner/miqp_io.h"
+
+namespace gnep::planner {
+
+GnepPlanner::GnepPlanner(GnepOptions options)
+    : options_(std::move(options)),
+      solver_(make_solver(options_.solver, options_.solver_settings)),
+      predictor_(std::make_shared<ConstantSpeedPredictor>()),
+      board_(options_.channel) {}
+
+void GnepPlanner::set_predictor(std::shared_ptr<const Predictor> predictor) {
+  if (!predictor) throw std::invalid_argument("GnepPlanner::set_predictor: null predictor");
+  predictor_ = std::move(predictor);
+}
+
+MpcProblem GnepPlanner::build_problem(const VehicleObservation& ego,
+                                      std::vector<NeighbourTrajectory> neighbours) const {
+  MpcProblem pb;
+  pb.params = options_.mpc;
+  pb.x0 = to_state(ego);
+  const auto it = memory_.find(ego.id);
+  const int last_lane = pb.params.num_lanes - 1;
+  pb.previous_lane_command =
+      it != memory_.end() ? it->second.lane_command
+                          : std::clamp(static_cast<int>(std::lround(ego.l_lane)), 0, last_lane);
+  pb.v_ref_mps = ego.speed_preference_mps;
+  pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, pb.params);
+  pb.ego_length_m = ego.length_m;
+  pb.ego_width_m = ego.width_m;
+  pb.neighbours = std::move(neighbours);
+  return pb;
+}
+
+std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
+    const VehicleObservation& ego, const std::vector<VehicleObservation>& all, double time_s,
+    bool use_board, const std::unordered_map<std::string, Intention>* final_intentions) const {
+  const MpcParams& p = options_.mpc;
+  std::vector<const VehicleObservation*> near;
+  for (const auto& v : all)
+    if (v.id != ego.id && std::abs(v.s_m - ego.s_m) <= options_.neighbour_range_m)
+      near.push_back(&v);
+  std::stable_sort(near.begin(), near.end(), [&](auto* a, auto* b) {
+    return std::abs(a->s_m - ego.s_m) < std::abs(b->s_m - ego.s_m);
+  });
+  if (static_cast<int>(near.size()) > options_.max_neighbours)
+    near.resize(static_cast<size_t>(options_.max_neighbours));
+  const double horizon_s = p.horizon_steps * p.dt_s;
+  std::vector<NeighbourTrajectory> out;
+  for (const VehicleObservation* v : near) {
+    std::optional<Intention> intent;
+    if (v->is_cav && options_.share_intentions) {
+      if (final_intentions) {
+        const auto it = final_intentions->find(v->id);
+        if (it != final_intentions->end()) intent = it->second;
+      } else if (use_board) {
+        intent = board_.latest(ego.id, v->id, step_);
+      }
+    }
+    if (intent && time_s - intent->plan_time_s < horizon_s)
+      out.push_back(shift_intention(*intent, p.model, time_s, p.dt_s, p.horizon_steps));
+    else
+      out.push_back(predictor_->predict(*v, p));
+  }
+  return out;
+}
+
+WarmStart GnepPlanner::warm_start(const Memory& m, double time_s) const {
+  const int T = options_.mpc.horizon_steps;
+  const int shift = std::max(0, static_cast<int>(std::lround((time_s - m.plan_time_s) / options_.mpc.dt_s)));
+  WarmStart w;
+  for (int k = 0; k < T; ++k)
+    w.u_l.push_back(m.last.u_l[static_cast<size_t>(std::min(k + shift, T - 1))]);
+  w.neighbour_ids = m.neighbour_ids;
+  for (const auto& sides : m.last.sides) {
+    std::vector<Side> shifted(static_cast<size_t>(T) + 1, Side::None);
+    for (int k = 1; k <= T; ++k) shifted[k] = sides[static_cast<size_t>(std::min(k + shift, T))];
+    w.sides.push_back(shifted);
+  }
+  return w;
+}
+
+void GnepPlanner::dump(const MpcProblem& pb, const std::string& id) const {
+  if (options_.dump_directory.empty()) return;
+  char name[64];
+  std::snprintf(name, sizeof name, "step%06lld_", static_cast<long long>(step_));
+  write_instance(options_.dump_directory + "/" + name + id + ".json", make_instance(pb));
+}
+
+CavPlan GnepPlanner::plan_one(const VehicleObservation& ego,
+                              const std::vector<VehicleObservation>& all, double time_s) {
+  const MpcParams& p = options_.mpc;
+  std::vector<NeighbourTrajectory> nbs = neighbours_of(ego, all, time_s, true, nullptr);
+  std::vector<std::string> ids;
+  for (const auto& nb : nbs) ids.push_back(nb.id);
+  const MpcProblem pb = build_problem(ego, std::move(nbs));
+  dump(pb, ego.id);
+  auto mem_it = memory_.find(ego.id);
+  const bool warm = mem_it != memory_.end() && mem_it->second.has_plan;
+  const WarmStart ws = warm ? warm_start(mem_it->second, time_s) : WarmStart{};
+  const MpcSolution sol = solver_->solve(pb, warm ? &ws : nullptr);
+  if (options_.on_solve) options_.on_solve(pb, sol);
+
+  CavPlan plan;
+  plan.id = ego.id;
+  plan.solve = sol.info;
+  Intention& in = plan.intention;
+  in.vehicle_id = ego.id;
+  in.plan_time_s = time_s;
+  in.dt_s = p.dt_s;
+  in.length_m = ego.length_m;
+  in.width_m = ego.width_m;
+  std::vector<double> u_a;
+  std::vector<int> u_l;
+  if (!sol.u_a.empty()) {
+    u_a = sol.u_a;
+    u_l = sol.u_l;
+    Memory& m = memory_[ego.id];
+    m.has_plan = true;
+    m.plan_time_s = time_s;
+    m.last = sol;
+    m.neighbour_ids = ids;
+  } else {  // nothing from the solver: hold the lane, brake
+    plan.fallback = true;
+    u_a.assign(static_cast<size_t>(p.horizon_steps),
+               std::max(p.u_a_min_mps2, std::min(options_.fallback_accel_mps2, p.u_a_max_mps2)));
+    u_l.assign(static_cast<size_t>(p.horizon_steps), pb.previous_lane_command);
+  }
+  for (int k = 0; k < p.horizon_steps; ++k) in.controls.push_back(Control(u_a[k], u_l[k]));
+  in.states = simulate(pb, u_a, u_l);
+  plan.u_a_mps2 = u_a.front();
+  plan.u_l = u_l.front();
+  std::vector<std::string> receivers;
+  for (const auto& v : all)
+    if (v.is_cav && v.id != ego.id) receivers.push_back(v.id);
+  board_.post(in, step_, receivers);
+  return plan;
+}
+
+NashGapReport GnepPlanner::measure_nash_gap(const std::vector<VehicleObservation>& all,
+                                            const std::vector<CavPlan>& plans, double time_s) {
+  std::unordered_map<std::string, Intention> final_intentions;
+  for (const CavPlan& p : plans) final_intentions[p.id] = p.intention;
+  NashGapReport r;
+  r.computed = true;
+  for (const CavPlan& plan : plans) {
+    const VehicleObservation& ego =
+        *std::find_if(all.begin(), all.end(), [&](const auto& v) { return v.id == plan.id; });
+    const MpcProblem pb = build_problem(ego, neighbours_of(ego, all, time_s, false, &final_intentions));
+    const MpcSolution best = solver_->solve(pb);
+    std::vector<double> u_a;
+    std::vector<int> u_l;
+    for (const Control& u : plan.intention.controls) {
+      u_a.push_back(u(kUa));
+      u_l.push_back(static_cast<int>(std::lround(u(kUl))));
+    }
+    const FixedControlEvaluation posted = evaluate_fixed_controls(pb, u_a, u_l);
+    double gap = 0.0;
+    if (has_solution(best.info.status) && posted.admissible)
+      gap = std::max(0.0, posted.cost - best.info.objective);
+    else if (!posted.admissible)
+      gap = std::numeric_limits<double>::infinity();
+    r.per_cav.push_back(gap);
+    r.max = std::max(r.max, gap);
+    r.mean += gap / static_cast<double>(plans.size());
+  }
+  return r;
+}
+
+PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObservation>& vehicles) {
+  std::set<std::string> ids;
+  for (const auto& v : vehicles) {
+    if (!ids.insert(v.id).second)
+      throw std::invalid_argument("GnepPlanner::plan: duplicate vehicle id '" + v.id + "'");
+    if (v.is_cav && !(v.speed_preference_mps > 0.0))
+      throw std::invalid_argument("GnepPlanner::plan: CAV '" + v.id +
+                                  "': speed_preference_mps must be > 0");
+  }
+  PlanningStepResult result;
+  result.time_s = time_s;
+  const int rounds = std::max(1, options_.best_response_iterations);
+  for (int round = 0; round < rounds; ++round) {
+    result.plans.clear();
+    for (const auto& v : vehicles)
+      if (v.is_cav) result.plans.push_back(plan_one(v, vehicles, time_s));
+    if (!options_.compute_nash_gap) break;
+    result.nash_gap = measure_nash_gap(vehicles, result.plans, time_s);
+    result.nash_gap.rounds = round + 1;
+    if (result.nash_gap.max <= options_.nash_gap_tolerance) break;
+  }
+  for (const CavPlan& p : result.plans) memory_[p.id].lane_command = p.u_l;  // now applied
+  ++step_;
+  return result;
+}
+
+VehicleObservation advance_ideal(const VehicleObservation& v, const CavPlan& plan,
+                                 const ModelParams& model, double dt_s) {
+  const State x = propagate_ideal(model, to_state(v), plan.u_a_mps2, plan.u_l, dt_s);
+  VehicleObservation out = v;
+  out.s_m = x(kS);
+  out.speed_mps = x(kV);
+  out.accel_mps2 = x(kA);
+  out.l_lane = x(kL);
+  out.lateral_rate_lane_ps = x(kLdot);
+  return out;
+}
+
+}  // namespace gnep::planner

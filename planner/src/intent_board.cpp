@@ -1,0 +1,75 @@
+#include "gnep/planner/intent_board.h"
+
+#include <cmath>
+
+namespace gnep::planner {
+
+IntentBoard::IntentBoard(V2vChannelOptions options) : options_(options), rng_(options.seed) {}
+
+void IntentBoard::post(const Intention& intention, int64_t step,
+                       const std::vector<std::string>& receivers) {
+  std::bernoulli_distribution lose(options_.loss_probability);
+  for (const std::string& r : receivers) {
+    ++sent_;
+    if (options_.loss_probability > 0.0 && lose(rng_)) {
+      ++lost_;
+      continue;
+    }
+    auto& packets = links_[{r, intention.vehicle_id}];
+    packets.push_back({step + options_.latency_steps, intention});
+    // Keep the newest delivered packet and the ones still in flight.
+    size_t newest_delivered = 0;
+    for (size_t i = 0; i < packets.size(); ++i)
+      if (packets[i].deliver_step <= step) newest_delivered = i;
+    packets.erase(packets.begin(), packets.begin() + static_cast<long>(newest_delivered));
+  }
+}
+
+std::optional<Intention> IntentBoard::latest(const std::string& receiver,
+                                             const std::string& sender, int64_t step) const {
+  const auto it = links_.find({receiver, sender});
+  if (it == links_.end()) return std::nullopt;
+  const Packet* best = nullptr;
+  for (const Packet& p : it->second)
+    if (p.deliver_step <= step) best = &p;  // posted in order: the last one is newest
+  if (!best) return std::nullopt;
+  return best->intention;
+}
+
+NeighbourTrajectory shift_intention(const Intention& in, const ModelParams& model, double now_s,
+                                    double dt_s, int T) {
+  NeighbourTrajectory nb;
+  nb.id = in.vehicle_id;
+  nb.length_m = in.length_m;
+  nb.width_m = in.width_m;
+  const int n = static_cast<int>(in.controls.size());
+  const double offset = now_s - in.plan_time_s;
+  // Every sample sits the same fraction into a step of the intention when
+  // dt_s is a multiple of the intention's step (the usual case): one
+  // discretisation for all of them; otherwise one per sample.
+  LinearModel part;
+  double part_dt = -1.0;
+  for (int k = 0; k <= T; ++k) {
+    const double tau = offset + k * dt_s;
+    State x;
+    const int i = static_cast<int>(std::floor(tau / in.dt_s + 1e-9));
+    if (i < 0) {
+      x = in.states.front();
+    } else if (i >= n) {  // past the end: constant speed, current lane
+      x = in.states[static_cast<size_t>(n)];
+      x(kS) += x(kV) * (tau - n * in.dt_s);
+    } else {
+      const double frac = std::max(0.0, tau - i * in.dt_s);
+      if (std::abs(frac - part_dt) > 1e-12) {
+        part = discretize_zoh(model, frac);
+        part_dt = frac;
+      }
+      x = part.A * in.states[static_cast<size_t>(i)] + part.B * in.controls[static_cast<size_t>(i)];
+    }
+    nb.s_m.push_back(x(kS));
+    nb.l_lane.push_back(x(kL));
+  }
+  return nb;
+}
+
+}  // namespace gnep::planner

@@ -1,0 +1,139 @@
+#include "gnep/planner/solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "gnep/planner/bonmin_backend.h"
+#include "gnep/planner/branch_and_bound.h"
+#include "gnep/planner/enumeration_oracle.h"
+#include "gnep/planner/gurobi_backend.h"
+
+namespace gnep::planner {
+
+const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::Optimal: return "Optimal";
+    case SolveStatus::TimeLimitWithIncumbent: return "TimeLimitWithIncumbent";
+    case SolveStatus::TimeLimitNoIncumbent: return "TimeLimitNoIncumbent";
+    case SolveStatus::NodeLimitWithIncumbent: return "NodeLimitWithIncumbent";
+    case SolveStatus::NodeLimitNoIncumbent: return "NodeLimitNoIncumbent";
+    case SolveStatus::Infeasible: return "Infeasible";
+    case SolveStatus::NumericalError: return "NumericalError";
+    case SolveStatus::InvalidProblem: return "InvalidProblem";
+    case SolveStatus::BackendUnavailable: return "BackendUnavailable";
+  }
+  return "?";
+}
+
+bool has_solution(SolveStatus s) {
+  return s == SolveStatus::Optimal || s == SolveStatus::TimeLimitWithIncumbent ||
+         s == SolveStatus::NodeLimitWithIncumbent;
+}
+
+SolverKind parse_solver_kind(const std::string& name) {
+  if (name == "bnb") return SolverKind::BranchAndBound;
+  if (name == "bonmin") return SolverKind::Bonmin;
+  if (name == "enumeration") return SolverKind::Enumeration;
+  if (name == "gurobi") return SolverKind::Gurobi;
+  throw std::invalid_argument("solver: expected one of bnb, bonmin, enumeration, gurobi; got '" +
+                              name + "'");
+}
+
+const char* to_string(SolverKind k) {
+  switch (k) {
+    case SolverKind::BranchAndBound: return "bnb";
+    case SolverKind::Bonmin: return "bonmin";
+    case SolverKind::Enumeration: return "enumeration";
+    case SolverKind::Gurobi: return "gurobi";
+  }
+  return "?";
+}
+
+MpcSolution extract_solution(const MpcProblem& pb, const BigMLayout& L,
+                             const MiqpResult& res) {
+  MpcSolution sol;
+  sol.info = res.info;
+  if (!has_solution(res.info.status) || res.x.empty()) return sol;
+  const int T = L.horizon_steps;
+  sol.states.resize(static_cast<size_t>(T) + 1);
+  for (int k = 0; k <= T; ++k)
+    for (int c = 0; c < kStateDim; ++c) sol.states[k](c) = res.x[L.state(k, c)];
+  for (int k = 0; k < T; ++k) {
+    sol.u_a.push_back(res.x[L.accel_command(k)]);
+    sol.u_l.push_back(static_cast<int>(std::lround(res.x[L.lane_command(k)])));
+  }
+  for (int i = 0; i < kNumSlacks; ++i) sol.slacks[i] = res.x[L.slack(i)];
+  sol.sides.assign(pb.neighbours.size(), std::vector<Side>(T + 1, Side::None));
+  for (int j = 0; j < L.num_neighbours; ++j)
+    for (int k = 1; k <= T; ++k) {
+      if (res.x[L.binary(j, k, BigMLayout::kSigmaFront)] > 0.5) sol.sides[j][k] = Side::Behind;
+      if (res.x[L.binary(j, k, BigMLayout::kSigmaRear)] > 0.5) sol.sides[j][k] = Side::Ahead;
+    }
+  return sol;
+}
+
+namespace {
+
+using MiqpBackend = MiqpResult (*)(const Miqp&, const SolverSettings&);
+
+MiqpResult bonmin_default(const Miqp& m, const SolverSettings& s) {
+  return solve_with_bonmin(m, s);
+}
+
+// Any backend that solves the Big-M MIQP itself.
+class BigMSolver final : public MpcSolver {
+ public:
+  BigMSolver(std::string name, MiqpBackend backend, SolverSettings settings)
+      : name_(std::move(name)), backend_(backend), settings_(settings) {}
+  std::string name() const override { return name_; }
+  MpcSolution solve(const MpcProblem& problem, const WarmStart*) override {
+    const auto start = std::chrono::steady_clock::now();
+    BigMLayout layout;
+    Miqp miqp;
+    try {
+      miqp = build_big_m_miqp(problem, &layout);
+    } catch (const std::invalid_argument& e) {
+      MpcSolution bad;
+      bad.info.status = SolveStatus::InvalidProblem;
+      bad.info.message = e.what();
+      return bad;
+    }
+    MpcSolution sol = extract_solution(problem, layout, backend_(miqp, settings_));
+    sol.info.solve_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return sol;
+  }
+
+ private:
+  std::string name_;
+  MiqpBackend backend_;
+  SolverSettings settings_;
+};
+
+}  // namespace
+
+std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverSettings& settings) {
+  switch (kind) {
+    case SolverKind::BranchAndBound: return std::make_unique<BranchAndBoundSolver>(settings);
+    case SolverKind::Bonmin:
+      return std::make_unique<BigMSolver>("bonmin", &bonmin_default, settings);
+    case SolverKind::Enumeration:
+      return std::make_unique<BigMSolver>("enumeration", &solve_by_enumeration, settings);
+    case SolverKind::Gurobi:
+      return std::make_unique<BigMSolver>("gurobi", &solve_with_gurobi, settings);
+  }
+  throw std::invalid_argument("make_solver: unknown solver kind");
+}
+
+#ifndef GNEP_HAVE_GUROBI
+bool gurobi_available() { return false; }
+MiqpResult solve_with_gurobi(const Miqp&, const SolverSettings&) {
+  MiqpResult r;
+  r.info.status = SolveStatus::BackendUnavailable;
+  r.info.message = "gnep_planner was built without Gurobi (CMake did not find it)";
+  return r;
+}
+#endif
+
+}  // namespace gnep::planner

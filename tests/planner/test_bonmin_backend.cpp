@@ -1,0 +1,55 @@
+#include "gnep/planner/bonmin_backend.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gnep/planner/branch_and_bound.h"
+#include "gnep/planner/instance_generator.h"
+
+namespace gnep::planner {
+namespace {
+
+TEST(planner_bonmin_backend, SolvesAHandMiqp) {
+  // min (x - 0.3)^2 + (y - 2.6)^2 + z,  x + y <= 3 + 2 z: optimum 0.25 at (0, 3, 0).
+  Miqp m;
+  m.add_variable("x", VariableType::Continuous, -10, 10);
+  m.add_variable("y", VariableType::Integer, 0, 4);
+  m.add_variable("z", VariableType::Binary, 0, 1);
+  m.hessian = {{0, 0, 2.0}, {1, 1, 2.0}};
+  m.linear = {-0.6, -5.2, 1.0};
+  m.constant = 0.09 + 6.76;
+  const int r = m.add_row("cap", -kInf, 3.0);
+  m.rows = {{r, 0, 1.0}, {r, 1, 1.0}, {r, 2, -2.0}};
+  const MiqpResult res = solve_with_bonmin(m);
+  ASSERT_EQ(res.info.status, SolveStatus::Optimal) << res.info.message;
+  EXPECT_NEAR(res.info.objective, 0.25, 1e-7);
+  EXPECT_NEAR(res.x[1], 3.0, 1e-9);
+}
+
+TEST(planner_bonmin_backend, AgreesWithBranchAndBoundOnAnMpc) {
+  std::mt19937_64 rng(4);
+  MpcParams p;
+  p.horizon_steps = 4;
+  RandomInstanceOptions o;
+  o.num_neighbours = 2;
+  MpcProblem pb = random_scenario_problem(rng, p, o);
+  while (lateral_decision_margin(pb) < 1e-4) pb = random_scenario_problem(rng, p, o);
+  const MiqpResult b = solve_with_bonmin(build_big_m_miqp(pb));
+  const MpcSolution a = BranchAndBoundSolver().solve(pb);
+  ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+  EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * std::max(1.0, a.info.objective));
+}
+
+TEST(planner_bonmin_backend, ReportsInfeasibility) {
+  Miqp m;
+  m.add_variable("y", VariableType::Binary, 0, 1);
+  m.hessian = {{0, 0, 1.0}};
+  m.linear = {0.0};
+  const int r = m.add_row("y>=2", 2.0, kInf);
+  m.rows = {{r, 0, 1.0}};
+  EXPECT_EQ(solve_with_bonmin(m).info.status, SolveStatus::Infeasible);
+}
+
+}  // namespace
+}  // namespace gnep::planner

@@ -1,0 +1,118 @@
+#include "gnep/planner/branch_and_bound.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "gnep/planner/enumeration_oracle.h"
+#include "gnep/planner/instance_generator.h"
+#include "gnep/planner/miqp.h"
+
+namespace gnep::planner {
+namespace {
+
+double relative_difference(double a, double b) {
+  return std::abs(a - b) / std::max(1.0, std::max(std::abs(a), std::abs(b)));
+}
+
+// Random small instances whose enumeration stays cheap and whose lateral
+// decisions are unambiguous.
+std::vector<MpcProblem> small_instances(int count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<MpcProblem> out;
+  while (static_cast<int>(out.size()) < count) {
+    MpcParams p;
+    p.horizon_steps = 3 + static_cast<int>(rng() % 3);
+    RandomInstanceOptions o;
+    o.num_neighbours = 1 + static_cast<int>(rng() % 4);
+    MpcProblem pb = random_scenario_problem(rng, p, o);
+    if (lateral_decision_margin(pb) < 1e-4 || enumeration_leaf_count(pb) > 2048) continue;
+    out.push_back(pb);
+  }
+  return out;
+}
+
+TEST(planner_branch_and_bound, MatchesEnumerationOnRandomSmallInstances) {
+  BranchAndBoundSolver bnb;
+  int i = 0;
+  for (const MpcProblem& pb : small_instances(40, 7)) {
+    const MpcSolution ours = bnb.solve(pb);
+    const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
+    ASSERT_EQ(ours.info.status, SolveStatus::Optimal) << "instance " << i;
+    ASSERT_EQ(oracle.info.status, SolveStatus::Optimal) << "instance " << i;
+    EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
+        << "instance " << i << ": bnb " << ours.info.objective << " enumeration "
+        << oracle.info.objective;
+    ++i;
+  }
+}
+
+}  // namespace
+}  // namespace gnep::planner
+
+namespace gnep::planner {
+namespace {
+
+MpcProblem busy_problem() {
+  // T = 20, four neighbours, a real search.
+  std::mt19937_64 rng(5);
+  MpcProblem pb = random_scenario_problem(rng, MpcParams{});
+  for (int i = 0; i < 100; ++i) {
+    const MpcSolution s = BranchAndBoundSolver().solve(pb);
+    if (s.info.nodes > 50) break;
+    pb = random_scenario_problem(rng, MpcParams{});
+  }
+  return pb;
+}
+
+TEST(planner_branch_and_bound, TimeLimitZeroGivesNoIncumbent) {
+  SolverSettings s;
+  s.time_limit_s = 0.0;
+  const MpcSolution sol = BranchAndBoundSolver(s).solve(busy_problem());
+  EXPECT_EQ(sol.info.status, SolveStatus::TimeLimitNoIncumbent);
+  EXPECT_TRUE(sol.u_a.empty());
+}
+
+TEST(planner_branch_and_bound, NodeLimitKeepsTheIncumbentWithAProvenGap) {
+  const MpcProblem pb = busy_problem();
+  const MpcSolution full = BranchAndBoundSolver().solve(pb);
+  ASSERT_EQ(full.info.status, SolveStatus::Optimal);
+  SolverSettings s;
+  s.node_limit = 25;
+  const MpcSolution cut = BranchAndBoundSolver(s).solve(pb);
+  if (cut.info.status == SolveStatus::Optimal) GTEST_SKIP() << "solved within the limit";
+  ASSERT_EQ(cut.info.status, SolveStatus::NodeLimitWithIncumbent);
+  EXPECT_GE(cut.info.objective, full.info.objective - 1e-9);
+  EXPECT_LE(cut.info.bound, full.info.objective + 1e-6);
+  EXPECT_GE(cut.info.gap, 0.0);
+  EXPECT_NEAR(cut.info.gap, (cut.info.objective - cut.info.bound) / std::max(1.0, cut.info.objective), 1e-12);
+}
+
+TEST(planner_branch_and_bound, WarmStartChangesTheWorkNotTheOptimum) {
+  const MpcProblem pb = busy_problem();
+  const MpcSolution cold = BranchAndBoundSolver().solve(pb);
+  WarmStart w;
+  w.u_l = cold.u_l;
+  for (const auto& nb : pb.neighbours) w.neighbour_ids.push_back(nb.id);
+  w.sides = cold.sides;
+  const MpcSolution warm = BranchAndBoundSolver().solve(pb, &w);
+  ASSERT_EQ(warm.info.status, SolveStatus::Optimal);
+  EXPECT_NEAR(warm.info.objective, cold.info.objective, 1e-9 * std::max(1.0, cold.info.objective));
+  EXPECT_LE(warm.info.nodes, cold.info.nodes);
+}
+
+TEST(planner_branch_and_bound, ReportedObjectiveIsTheCostOfTheReturnedControls) {
+  std::mt19937_64 rng(8);
+  for (int i = 0; i < 20; ++i) {
+    const MpcProblem pb = random_scenario_problem(rng, MpcParams{});
+    const MpcSolution s = BranchAndBoundSolver().solve(pb);
+    ASSERT_EQ(s.info.status, SolveStatus::Optimal);
+    const FixedControlEvaluation ev = evaluate_fixed_controls(pb, s.u_a, s.u_l);
+    ASSERT_TRUE(ev.admissible);
+    EXPECT_NEAR(ev.cost, s.info.objective, 1e-7 * std::max(1.0, s.info.objective));
+  }
+}
+
+}  // namespace
+}  // namespace gnep::planner

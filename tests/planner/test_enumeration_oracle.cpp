@@ -1,0 +1,52 @@
+#include "gnep/planner/enumeration_oracle.h"
+
+#include <gtest/gtest.h>
+
+namespace gnep::planner {
+namespace {
+
+// min (x - 0.3)^2 + (y - 2.6)^2 + z,  x continuous, y integer in [0, 4],
+// z binary, subject to x + y <= 3 + 2 z.
+Miqp hand_miqp() {
+  Miqp m;
+  m.add_variable("x", VariableType::Continuous, -10, 10);
+  m.add_variable("y", VariableType::Integer, 0, 4);
+  m.add_variable("z", VariableType::Binary, 0, 1);
+  m.hessian = {{0, 0, 2.0}, {1, 1, 2.0}};
+  m.linear = {-0.6, -5.2, 1.0};
+  m.constant = 0.09 + 6.76;
+  const int r = m.add_row("cap", -kInf, 3.0);
+  m.rows = {{r, 0, 1.0}, {r, 1, 1.0}, {r, 2, -2.0}};
+  return m;
+}
+
+TEST(planner_enumeration_oracle, SolvesHandCase) {
+  // z = 0: y = 3 forces x <= 0 -> (0, 3): 0.09 + 0.16 = 0.25; y = 2, x = 0.3: 0.36.
+  // z = 1: y = 3, x = 0.3: 0.16 + 1. Optimum 0.25.
+  const MiqpResult r = solve_by_enumeration(hand_miqp());
+  ASSERT_EQ(r.info.status, SolveStatus::Optimal);
+  EXPECT_NEAR(r.info.objective, 0.25, 1e-12);
+  EXPECT_NEAR(r.x[0], 0.0, 1e-9);
+  EXPECT_EQ(r.x[1], 3.0);
+  EXPECT_EQ(r.x[2], 0.0);
+  EXPECT_EQ(r.info.nodes, 10);  // 5 values of y times 2 of z, all feasible
+}
+
+TEST(planner_enumeration_oracle, ProvesInfeasibility) {
+  Miqp m = hand_miqp();
+  const int r = m.add_row("impossible", 20.0, kInf);  // x + y >= 20 with x <= 10, y <= 4
+  m.rows.push_back({r, 0, 1.0});
+  m.rows.push_back({r, 1, 1.0});
+  EXPECT_EQ(solve_by_enumeration(m).info.status, SolveStatus::Infeasible);
+}
+
+TEST(planner_enumeration_oracle, ReportsTheLeafLimit) {
+  SolverSettings s;
+  s.node_limit = 3;
+  const MiqpResult r = solve_by_enumeration(hand_miqp(), s);
+  EXPECT_EQ(r.info.status, SolveStatus::NodeLimitWithIncumbent);
+  EXPECT_EQ(r.info.nodes, 3);
+}
+
+}  // namespace
+}  // namespace gnep::planner

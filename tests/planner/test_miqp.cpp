@@ -1,0 +1,100 @@
+#include "gnep/planner/miqp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "gnep/planner/branch_and_bound.h"
+#include "gnep/planner/instance_generator.h"
+
+namespace gnep::planner {
+namespace {
+
+// The Big-M MIQP vector of an MPC solution: states, controls, slacks and the
+// binaries that the lateral trajectory and the chosen sides imply.
+std::vector<double> big_m_point(const MpcProblem& pb, const BigMLayout& L, const MpcSolution& s) {
+  std::vector<double> x(static_cast<size_t>(L.num_variables()), 0.0);
+  const int T = L.horizon_steps;
+  for (int k = 0; k <= T; ++k)
+    for (int c = 0; c < kStateDim; ++c) x[L.state(k, c)] = s.states[k](c);
+  for (int k = 0; k < T; ++k) {
+    x[L.accel_command(k)] = s.u_a[k];
+    x[L.lane_command(k)] = s.u_l[k];
+  }
+  for (int i = 0; i < kNumSlacks; ++i) x[L.slack(i)] = s.slacks[i];
+  for (int j = 0; j < L.num_neighbours; ++j) {
+    const ObstacleGeometry g = obstacle_geometry(pb, j);
+    for (int k = 1; k <= T; ++k) {
+      const double dl = s.states[k](kL) - pb.neighbours[j].l_lane[k];
+      const bool inside = std::abs(dl) < g.half_band_lane;
+      x[L.binary(j, k, BigMLayout::kLambda)] = inside;
+      x[L.binary(j, k, BigMLayout::kMuBelow)] = !inside && dl < 0;
+      x[L.binary(j, k, BigMLayout::kMuAbove)] = !inside && dl > 0;
+      x[L.binary(j, k, BigMLayout::kSigmaFront)] = inside && s.sides[j][k] == Side::Behind;
+      x[L.binary(j, k, BigMLayout::kSigmaRear)] = inside && s.sides[j][k] == Side::Ahead;
+    }
+  }
+  return x;
+}
+
+TEST(planner_miqp, LayoutCountsEveryVariable) {
+  MpcProblem pb;
+  pb.params.horizon_steps = 4;
+  pb.neighbours.resize(2);
+  for (auto& nb : pb.neighbours) nb.s_m.assign(5, 50.0), nb.l_lane.assign(5, 0.0);
+  BigMLayout L;
+  const Miqp m = build_big_m_miqp(pb, &L);
+  EXPECT_EQ(m.num_variables(), 5 * 5 + 4 + 4 + 3 + 2 * 4 * 5);
+  EXPECT_EQ(L.num_variables(), m.num_variables());
+  EXPECT_EQ(m.variable_names[L.lane_command(2)], "u_l[2]");
+  EXPECT_EQ(m.variable_names[L.binary(1, 3, BigMLayout::kSigmaRear)], "sigma_rear[1][3]");
+  EXPECT_EQ(m.variable_types[L.lane_command(0)], VariableType::Integer);
+  EXPECT_EQ(m.variable_types[L.binary(0, 1, BigMLayout::kLambda)], VariableType::Binary);
+  // x_0 is fixed at the measured state.
+  EXPECT_EQ(m.var_lower[L.state(0, kV)], m.var_upper[L.state(0, kV)]);
+}
+
+TEST(planner_miqp, SolutionsOfTheMpcAreFeasiblePointsWithTheSameObjective) {
+  std::mt19937_64 rng(11);
+  BranchAndBoundSolver bnb;
+  for (int i = 0; i < 30; ++i) {
+    MpcParams p;
+    p.horizon_steps = 8;
+    const MpcProblem pb = random_scenario_problem(rng, p);
+    if (lateral_decision_margin(pb) < 1e-6) continue;
+    const MpcSolution s = bnb.solve(pb);
+    ASSERT_EQ(s.info.status, SolveStatus::Optimal);
+    BigMLayout L;
+    const Miqp m = build_big_m_miqp(pb, &L);
+    const std::vector<double> x = big_m_point(pb, L, s);
+    EXPECT_LT(m.max_violation(x), 1e-8) << i;
+    EXPECT_NEAR(m.objective(x), s.info.objective, 1e-8 * std::max(1.0, s.info.objective)) << i;
+    // Putting the ego on the other side of an aligned neighbour breaks a row.
+    for (int j = 0; j < L.num_neighbours; ++j)
+      for (int k = 1; k <= L.horizon_steps; ++k) {
+        if (x[L.binary(j, k, BigMLayout::kLambda)] < 0.5) continue;
+        std::vector<double> flipped = x;
+        std::swap(flipped[L.binary(j, k, BigMLayout::kSigmaFront)],
+                  flipped[L.binary(j, k, BigMLayout::kSigmaRear)]);
+        EXPECT_GT(m.max_violation(flipped), 1e-3);
+        j = L.num_neighbours;
+        break;
+      }
+  }
+}
+
+TEST(planner_miqp, ObjectiveOfHandCase) {
+  Miqp m;
+  m.add_variable("x", VariableType::Continuous, 0, 1);
+  m.add_variable("y", VariableType::Binary, 0, 1);
+  m.hessian = {{0, 0, 2.0}, {1, 0, 1.0}};
+  m.linear = {1.0, -1.0};
+  m.constant = 3.0;
+  // 0.5*2*x^2 + x*y + x - y + 3 at (0.5, 1) = 0.25 + 0.5 + 0.5 - 1 + 3
+  EXPECT_DOUBLE_EQ(m.objective({0.5, 1.0}), 3.25);
+  EXPECT_DOUBLE_EQ(m.max_violation({0.5, 0.4}), 0.4);
+}
+
+}  // namespace
+}  // namespace gnep::planner

@@ -1,0 +1,64 @@
+#include "gnep/planner/miqp_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+
+#include "gnep/planner/instance_generator.h"
+
+namespace gnep::planner {
+namespace {
+
+TEST(planner_miqp_io, RoundTripIsExact) {
+  std::mt19937_64 rng(1);
+  MpcParams p;
+  p.horizon_steps = 5;
+  p.weights.lane = 7.25;
+  const MiqpInstance a = make_instance(random_scenario_problem(rng, p));
+  const std::string path = std::string(GNEP_BINARY_DIR) + "/planner_io_roundtrip.json";
+  write_instance(path, a);
+  const MiqpInstance b = read_instance(path);
+  std::remove(path.c_str());
+  ASSERT_TRUE(b.mpc.has_value());
+  EXPECT_EQ(b.mpc->params.weights.lane, 7.25);
+  EXPECT_EQ(b.mpc->x0, a.mpc->x0);
+  EXPECT_EQ(b.mpc->neighbours[0].s_m, a.mpc->neighbours[0].s_m);
+  EXPECT_EQ(b.miqp.variable_names, a.miqp.variable_names);
+  EXPECT_EQ(b.miqp.var_lower, a.miqp.var_lower);  // infinities survive as null
+  EXPECT_EQ(b.miqp.row_upper, a.miqp.row_upper);
+  EXPECT_EQ(b.miqp.linear, a.miqp.linear);
+  ASSERT_EQ(b.miqp.rows.size(), a.miqp.rows.size());
+  for (size_t i = 0; i < a.miqp.rows.size(); ++i) EXPECT_EQ(b.miqp.rows[i].value, a.miqp.rows[i].value);
+  const std::vector<double> x(static_cast<size_t>(a.miqp.num_variables()), 0.5);
+  EXPECT_EQ(a.miqp.objective(x), b.miqp.objective(x));
+}
+
+TEST(planner_miqp_io, MiqpIsRebuiltWhenOnlyTheMpcIsGiven) {
+  const std::string text = R"({"format": "gnep-miqp", "version": 1, "mpc": {
+    "params": {"horizon_steps": 2}, "x0": [0, 5, 0, 0, 0], "previous_lane_command": 0,
+    "v_ref_mps": 5, "s_ref_m": 4, "neighbours": []}})";
+  const MiqpInstance inst = instance_from_json(text);
+  EXPECT_EQ(inst.miqp.num_variables(), 5 * 3 + 2 + 2 + 3);
+}
+
+TEST(planner_miqp_io, ErrorsNameTheSourceAndTheField) {
+  const std::string text = R"({"format": "gnep-miqp", "version": 1, "mpc": {
+    "params": {}, "x0": [0, 5, 0], "previous_lane_command": 0,
+    "v_ref_mps": 5, "s_ref_m": 4, "neighbours": []}})";
+  try {
+    instance_from_json(text, "bad.json");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("bad.json"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("mpc.x0"), std::string::npos) << msg;
+  }
+  EXPECT_THROW(instance_from_json("{not json", "x.json"), std::runtime_error);
+  EXPECT_THROW(instance_from_json(R"({"format": "other"})", "x.json"), std::runtime_error);
+  EXPECT_THROW(read_instance("/nonexistent/file.json"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace gnep::planner

@@ -1,0 +1,98 @@
+#include "gnep/planner/mpc_problem.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace gnep::planner {
+namespace {
+
+MpcProblem cruising(int T) {
+  MpcProblem pb;
+  pb.params.horizon_steps = T;
+  pb.x0 = (State() << 0.0, 10.0, 0.0, 0.0, 0.0).finished();
+  pb.v_ref_mps = 10.0;
+  pb.s_ref_m = default_terminal_reference(pb.x0, 10.0, pb.params);
+  return pb;
+}
+
+TEST(planner_mpc_problem, CruisingAtTheReferenceCostsNothing) {
+  const MpcProblem pb = cruising(4);
+  EXPECT_DOUBLE_EQ(pb.s_ref_m, 16.0);
+  const auto ev = evaluate_fixed_controls(pb, std::vector<double>(4, 0.0), std::vector<int>(4, 0));
+  ASSERT_TRUE(ev.admissible);
+  EXPECT_NEAR(ev.cost, 0.0, 1e-18);
+}
+
+TEST(planner_mpc_problem, TrackingCostByHand) {
+  // One step, u_a = 1, u_l = 0 from rest: cost = q1 (0-2)^2 + q2 (0 + 1) + terminal terms.
+  MpcProblem pb = cruising(1);
+  pb.x0(kV) = 0.0;
+  pb.v_ref_mps = 2.0;
+  pb.s_ref_m = 0.0;
+  const std::vector<State> x = simulate(pb, {1.0}, {0});
+  const CostWeights& q = pb.params.weights;
+  const double expected = q.speed * 4.0 + q.accel * 1.0 + q.terminal_position * x[1](kS) * x[1](kS) +
+                          q.terminal_speed * (x[1](kV) - 2.0) * (x[1](kV) - 2.0) +
+                          q.terminal_accel * x[1](kA) * x[1](kA);
+  EXPECT_NEAR(tracking_cost(pb, x, {1.0}, {0}), expected, 1e-12);
+}
+
+TEST(planner_mpc_problem, AdmissibleLaneChangeNeedsASettledVehicle) {
+  MpcProblem pb = cruising(6);
+  EXPECT_TRUE(lane_sequence_admissible(pb, {1, 1, 1, 1, 1, 1}));   // change now
+  EXPECT_FALSE(lane_sequence_admissible(pb, {1, 0, 0, 0, 0, 0}));  // and back at once: (9b)
+  EXPECT_FALSE(lane_sequence_admissible(pb, {0, 2, 0, 0, 0, 0}));  // no lane 2
+  pb.params.horizon_steps = 12;
+  // Back once settled within delta_l of lane 1 (about 7 steps with the defaults).
+  EXPECT_TRUE(lane_sequence_admissible(pb, {1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0}));
+  pb.x0(kL) = 0.5;  // mid-change towards lane 0: no new change yet
+  EXPECT_FALSE(lane_sequence_admissible(pb, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
+}
+
+TEST(planner_mpc_problem, LaneChangeBelowMinimumSpeedNeedsSlack) {
+  MpcProblem pb = cruising(3);
+  pb.x0(kV) = 1.0;
+  pb.v_ref_mps = 1.0;
+  pb.s_ref_m = default_terminal_reference(pb.x0, 1.0, pb.params);
+  const auto ev = evaluate_fixed_controls(pb, {0.0, 0.0, 0.0}, {1, 1, 1});
+  ASSERT_TRUE(ev.admissible);
+  const MpcParams& p = pb.params;
+  EXPECT_NEAR(ev.slacks[kSlackLaneSpeed],
+              p.lane_change_min_speed_mps * (1 - p.lane_change_speed_tolerance) - 1.0, 1e-12);
+}
+
+TEST(planner_mpc_problem, CollisionSlackIsTheSmallerIntrusion) {
+  MpcProblem pb = cruising(2);
+  NeighbourTrajectory nb;
+  nb.id = "lead";
+  // 10 m ahead at 10 m/s, same lane: needs L + d = 5 + 3 = 8 m, has 10 m.
+  nb.s_m = {10.0, 14.0, 18.0};
+  nb.l_lane = {0.0, 0.0, 0.0};
+  pb.neighbours.push_back(nb);
+  auto ev = evaluate_fixed_controls(pb, {0.0, 0.0}, {0, 0});
+  EXPECT_DOUBLE_EQ(ev.slacks[kSlackCollision], 0.0);
+  pb.neighbours[0].s_m = {7.0, 11.0, 14.0};  // 7 m then 6 m: intrusions 1 m and 2 m
+  ev = evaluate_fixed_controls(pb, {0.0, 0.0}, {0, 0});
+  EXPECT_NEAR(ev.slacks[kSlackCollision], 2.0, 1e-12);
+  pb.neighbours[0].l_lane = {1.0, 1.0, 1.0};  // other lane: no overlap
+  ev = evaluate_fixed_controls(pb, {0.0, 0.0}, {0, 0});
+  EXPECT_DOUBLE_EQ(ev.slacks[kSlackCollision], 0.0);
+}
+
+TEST(planner_mpc_problem, ValidateNamesTheField) {
+  MpcProblem pb = cruising(3);
+  NeighbourTrajectory nb;
+  nb.s_m = {1.0};
+  nb.l_lane = {0.0};
+  pb.neighbours.push_back(nb);
+  try {
+    validate(pb);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("neighbours[0].s_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gnep::planner

@@ -1,0 +1,70 @@
+#include "gnep/planner/solver.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+#include "gnep/planner/gurobi_backend.h"
+#include "gnep/planner/instance_generator.h"
+
+namespace gnep::planner {
+namespace {
+
+MpcProblem small_problem(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  MpcParams p;
+  p.horizon_steps = 3;
+  RandomInstanceOptions o;
+  o.num_neighbours = 2;
+  MpcProblem pb = random_scenario_problem(rng, p, o);
+  while (lateral_decision_margin(pb) < 1e-4) pb = random_scenario_problem(rng, p, o);
+  return pb;
+}
+
+TEST(planner_solver, ParsesSolverNames) {
+  EXPECT_EQ(parse_solver_kind("bnb"), SolverKind::BranchAndBound);
+  EXPECT_EQ(parse_solver_kind("bonmin"), SolverKind::Bonmin);
+  EXPECT_EQ(parse_solver_kind("enumeration"), SolverKind::Enumeration);
+  EXPECT_EQ(parse_solver_kind("gurobi"), SolverKind::Gurobi);
+  EXPECT_THROW(parse_solver_kind("cplex"), std::invalid_argument);
+  EXPECT_STREQ(to_string(SolveStatus::TimeLimitWithIncumbent), "TimeLimitWithIncumbent");
+}
+
+TEST(planner_solver, EveryBackendGivesTheSameOptimumThroughTheInterface) {
+  const MpcProblem pb = small_problem(21);
+  const MpcSolution a = make_solver(SolverKind::BranchAndBound)->solve(pb);
+  const MpcSolution b = make_solver(SolverKind::Bonmin)->solve(pb);
+  const MpcSolution e = make_solver(SolverKind::Enumeration)->solve(pb);
+  ASSERT_EQ(a.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(b.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(e.info.status, SolveStatus::Optimal);
+  const double tol = 1e-6 * std::max(1.0, a.info.objective);
+  EXPECT_NEAR(a.info.objective, b.info.objective, tol);
+  EXPECT_NEAR(a.info.objective, e.info.objective, tol);
+  // Extracted controls reproduce the objective.
+  for (const MpcSolution* s : {&a, &b, &e}) {
+    ASSERT_EQ(s->u_a.size(), 3u);
+    EXPECT_NEAR(evaluate_fixed_controls(pb, s->u_a, s->u_l).cost, s->info.objective, 1e-5 * std::max(1.0, s->info.objective));
+  }
+}
+
+TEST(planner_solver, GurobiIsReportedUnavailableWhenNotBuilt) {
+  if (gurobi_available()) GTEST_SKIP() << "built with Gurobi";
+  const MpcSolution s = make_solver(SolverKind::Gurobi)->solve(small_problem(1));
+  EXPECT_EQ(s.info.status, SolveStatus::BackendUnavailable);
+  EXPECT_FALSE(s.info.message.empty());
+}
+
+TEST(planner_solver, MalformedProblemIsInvalidNotACrash) {
+  MpcProblem pb = small_problem(2);
+  pb.neighbours[0].s_m.pop_back();
+  for (SolverKind k : {SolverKind::BranchAndBound, SolverKind::Bonmin, SolverKind::Enumeration}) {
+    const MpcSolution s = make_solver(k)->solve(pb);
+    EXPECT_EQ(s.info.status, SolveStatus::InvalidProblem) << to_string(k);
+    EXPECT_NE(s.info.message.find("neighbours[0].s_m"), std::string::npos) << s.info.message;
+  }
+}
+
+}  // namespace
+}  // namespace gnep::planner

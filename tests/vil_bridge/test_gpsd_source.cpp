@@ -1,0 +1,282 @@
+// The gpsd source against a real gpsd: gpsfake (gpsd-clients) starts gpsd on
+// a loopback port and feeds it an NMEA log this test writes: a vehicle
+// driving due east at a known speed, one GGA + RMC pair per second.
+#include "vil_bridge/gpsd_source.hpp"
+
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fcntl.h>
+#include <map>
+#include <thread>
+
+#include "cosim/input_error.hpp"
+#include "vil_bridge/vil_clock.hpp"
+#include "vil_test_support.hpp"
+
+namespace gnep::vil {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr double kLat0 = 34.795;   // the ITIC test track (Sec. III-D)
+constexpr double kLon0 = -82.31;
+constexpr double kSpeed_mps = 10.0;
+constexpr int kEpochs = 40;
+// 2024-05-01T12:00:00Z, the time of the log's first epoch.
+constexpr double kStartUnix_s = 1714564800.0;
+// Metres per degree of longitude at kLat0 on WGS84 (see test_geo_to_net.cpp).
+constexpr double kMetresPerDegLon = 91515.25738082295;
+
+struct Epoch {
+  double time_s;
+  double lat_deg;
+  double lon_deg;
+};
+
+Epoch epoch(int k) { return {kStartUnix_s + k, kLat0, kLon0 + kSpeed_mps * k / kMetresPerDegLon}; }
+
+std::string with_checksum(const std::string& body) {
+  unsigned char sum = 0;
+  for (char c : body) sum ^= static_cast<unsigned char>(c);
+  char tail[8];
+  std::snprintf(tail, sizeof tail, "*%02X\r\n", sum);
+  return "$" + body + tail;
+}
+
+// ddmm.mmmmmm / dddmm.mmmmmm and the hemisphere letter.
+std::string nmea_angle(double deg, bool latitude) {
+  const double a = std::abs(deg);
+  const int whole = static_cast<int>(a);
+  const double minutes = (a - whole) * 60.0;
+  char text[32];
+  std::snprintf(text, sizeof text, latitude ? "%02d%09.6f,%c" : "%03d%09.6f,%c", whole, minutes,
+                latitude ? (deg >= 0 ? 'N' : 'S') : (deg >= 0 ? 'E' : 'W'));
+  return text;
+}
+
+std::string nmea_log() {
+  std::string log;
+  for (int k = 0; k < kEpochs; ++k) {
+    const Epoch e = epoch(k);
+    const int seconds = 12 * 3600 + k;
+    char hms[16];
+    std::snprintf(hms, sizeof hms, "%02d%02d%02d.00", seconds / 3600, (seconds / 60) % 60, seconds % 60);
+    const std::string lat = nmea_angle(e.lat_deg, true), lon = nmea_angle(e.lon_deg, false);
+    // GGA quality 4 = RTK fixed, 12 satellites, HDOP 0.8.
+    log += with_checksum("GPGGA," + std::string(hms) + "," + lat + "," + lon + ",4,12,0.8,250.0,M,-30.0,M,1.0,0001");
+    char knots[16];
+    std::snprintf(knots, sizeof knots, "%.3f", kSpeed_mps / 0.514444);  // 1 knot = 0.514444 m/s
+    log += with_checksum("GPRMC," + std::string(hms) + ",A," + lat + "," + lon + "," + knots + ",90.0,010524,,,D");
+  }
+  return log;
+}
+
+// A free loopback TCP port (free when this returns; gpsd binds it next).
+std::uint16_t free_tcp_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t length = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &length) != 0) {
+    if (fd >= 0) ::close(fd);
+    return 0;
+  }
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+// gpsfake in its own process group, so that gpsd (its child) goes with it.
+// The destructor always ends both: SIGTERM to the group, SIGKILL after 3 s,
+// and reaps them. This process is made a child subreaper, so that gpsd, should
+// gpsfake die first, is reparented here and reaped too (not left a zombie).
+class Gpsfake {
+ public:
+  Gpsfake(std::uint16_t port, const std::filesystem::path& log, const std::filesystem::path& output) {
+    ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      const int out = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out >= 0) {
+        ::dup2(out, 1);
+        ::dup2(out, 2);
+      }
+      const std::string port_text = std::to_string(port);
+      // -1: feed the log once; -q: quiet; -c 0.1: 0.1 s between sentences,
+      // so the 80 sentences take 8 s, time for the client to connect; -P: port.
+      ::execl(GPSFAKE_BINARY, GPSFAKE_BINARY, "-1", "-q", "-c", "0.1", "-P", port_text.c_str(), log.c_str(),
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    if (pid_ > 0) ::setpgid(pid_, pid_);  // also from here, whichever runs first
+  }
+  ~Gpsfake() { stop(); }
+  bool started() const { return pid_ > 0; }
+  bool running() {
+    if (pid_ <= 0) return false;
+    int status;
+    return ::waitpid(pid_, &status, WNOHANG) == 0;
+  }
+  void stop() {
+    if (pid_ <= 0) return;
+    ::kill(-pid_, SIGTERM);
+    // Reap the whole group (gpsfake, and gpsd once reparented here).
+    bool killed = false;
+    for (int i = 0; i < 100; ++i) {
+      int status;
+      const pid_t r = ::waitpid(-pid_, &status, WNOHANG);
+      if (r < 0 && errno == ECHILD) break;  // nothing of the group is left
+      if (r == 0) {
+        if (i == 60 && !killed) {  // 3 s: no more asking
+          ::kill(-pid_, SIGKILL);
+          killed = true;
+        }
+        std::this_thread::sleep_for(50ms);
+      }
+    }
+    ::kill(-pid_, SIGKILL);
+    while (::waitpid(-pid_, nullptr, WNOHANG) > 0) {
+    }
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+TEST(GpsdSource, ParsesAddresses) {
+  GpsdAddress a = parse_gpsd_address("gpsd://127.0.0.1:29470", "x");
+  EXPECT_EQ(a.host, "127.0.0.1");
+  EXPECT_EQ(a.port, 29470);
+  EXPECT_EQ(parse_gpsd_address("gpsd://localhost", "x").port, 2947);
+  a = parse_gpsd_address("gpsd://[::1]:3000", "x");
+  EXPECT_EQ(a.host, "::1");
+  EXPECT_EQ(a.to_string(), "gpsd://[::1]:3000");
+  for (const std::string bad : {"udp://127.0.0.1:2947", "gpsd://", "gpsd://host:", "gpsd://host:0", "gpsd://host:99999",
+                                "gpsd://host:12a", "gpsd://::1:2947", "gpsd://[::1"}) {
+    try {
+      parse_gpsd_address(bad, "vil.yaml");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const cosim::InputError& e) {
+      EXPECT_TRUE(testing::contains(e.what(), "vil.yaml")) << e.what();
+      EXPECT_TRUE(testing::contains(e.what(), "gpsd://HOST[:PORT]")) << e.what();
+      EXPECT_TRUE(testing::contains(e.what(), "'" + bad + "'")) << e.what();
+    }
+  }
+}
+
+TEST(GpsdSource, NoGpsdIsAnErrorNamingTheAddress) {
+  const GpsdAddress a{"127.0.0.1", free_tcp_port()};
+  try {
+    GpsdSource source(a);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_TRUE(testing::contains(e.what(), a.to_string())) << e.what();
+    EXPECT_TRUE(testing::contains(e.what(), "cannot connect to gpsd")) << e.what();
+  }
+}
+
+TEST(GpsdSource, FixToPoseMeasurement) {
+  GnssFix fix;
+  fix.time_s = kStartUnix_s;
+  fix.lat_deg = kLat0;
+  fix.lon_deg = kLon0;
+  fix.speed_mps = 3.0;
+  fix.track_deg = 0.0;  // north
+  const PoseMeasurement m = to_pose_measurement(fix);
+  EXPECT_EQ(m.frame, PositionFrame::Geodetic);
+  EXPECT_EQ(m.time_s, kStartUnix_s);
+  EXPECT_EQ(m.geo.lat_deg, kLat0);
+  EXPECT_EQ(m.speed_mps, 3.0);
+  EXPECT_NEAR(*m.heading_rad, 3.14159265358979 / 2, 1e-12);
+  EXPECT_FALSE(m.accel_mps2);
+  fix.track_deg.reset();
+  EXPECT_FALSE(to_pose_measurement(fix).heading_rad);
+}
+
+TEST(GpsdSource, ReadsFixesFromGpsfake) {
+  const auto dir = testing::fresh_temp_dir("gpsd");
+  const auto log = dir / "east_10mps.nmea";
+  testing::write_text(log, nmea_log());
+
+  std::vector<GnssFix> fixes;
+  std::string diagnostics;
+  // A port can be taken between free_tcp_port() and gpsd's bind: try up to 3.
+  for (int attempt = 0; attempt < 3 && fixes.empty(); ++attempt) {
+    const std::uint16_t port = free_tcp_port();
+    ASSERT_NE(port, 0);
+    Gpsfake gpsfake(port, log, dir / "gpsfake.out");
+    ASSERT_TRUE(gpsfake.started());
+    // Wait (at most 15 s) for gpsd to accept connections.
+    std::unique_ptr<GpsdSource> source;
+    const double deadline = monotonic_clock_s() + 15.0;
+    while (!source && monotonic_clock_s() < deadline && gpsfake.running()) {
+      try {
+        source = std::make_unique<GpsdSource>(GpsdAddress{"127.0.0.1", port});
+      } catch (const std::runtime_error& e) {
+        diagnostics = e.what();
+        std::this_thread::sleep_for(50ms);
+      }
+    }
+    if (!source) continue;
+    // Read until every epoch came, or none for 3 s after the first (the log
+    // is over: gpsfake -1 keeps gpsd up after it), or gpsd closes; 30 s at most.
+    const double read_deadline = monotonic_clock_s() + 30.0;
+    double last_fix = monotonic_clock_s();
+    while (monotonic_clock_s() < read_deadline && fixes.size() < static_cast<std::size_t>(kEpochs)) {
+      const std::size_t before = fixes.size();
+      if (source->poll(fixes, 0.2) == GpsdPollStatus::Closed) break;
+      if (fixes.size() > before) last_fix = monotonic_clock_s();
+      if (!fixes.empty() && monotonic_clock_s() - last_fix > 3.0) break;
+    }
+    const GpsdCounters& c = source->counters();
+    diagnostics = "reports " + std::to_string(c.reports) + ", TPV " + std::to_string(c.tpv_reports) + ", fixes " +
+                  std::to_string(c.fixes) + ", without fix " + std::to_string(c.without_fix) + ", without time " +
+                  std::to_string(c.without_time) + ", repeated " + std::to_string(c.repeated_time);
+    EXPECT_EQ(c.fixes, fixes.size());
+  }
+  std::printf("gpsd: %zu fixes of %d epochs (%s)\n", fixes.size(), kEpochs, diagnostics.c_str());
+  // gpsd needs a few sentences to recognise NMEA, and the client connects
+  // while the log is already playing: not every epoch arrives, but most do.
+  ASSERT_GE(fixes.size(), 10u) << diagnostics;
+  int with_speed = 0;
+  double previous = 0;
+  for (const GnssFix& f : fixes) {
+    const double k = f.time_s - kStartUnix_s;
+    ASSERT_NEAR(k, std::round(k), 1e-6) << "fix at " << f.time_s;
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, kEpochs);
+    EXPECT_GE(f.time_s, previous);
+    previous = f.time_s;
+    const Epoch truth = epoch(static_cast<int>(std::round(k)));
+    EXPECT_NEAR(f.lat_deg, truth.lat_deg, 1e-6) << "epoch " << k;
+    EXPECT_NEAR(f.lon_deg, truth.lon_deg, 1e-6) << "epoch " << k;
+    EXPECT_GE(f.mode, 2);
+    if (f.speed_mps) {
+      ++with_speed;
+      EXPECT_NEAR(*f.speed_mps, kSpeed_mps, 0.1) << "epoch " << k;
+    }
+    if (f.track_deg) {
+      EXPECT_NEAR(*f.track_deg, 90.0, 0.1) << "epoch " << k;
+      EXPECT_NEAR(*to_pose_measurement(f).heading_rad, 0.0, 2e-3);  // due east
+    }
+  }
+  EXPECT_GE(with_speed, static_cast<int>(fixes.size()) - 1);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace gnep::vil

@@ -1,0 +1,66 @@
+#include "vil_bridge/pose_measurement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vil_test_support.hpp"
+
+namespace gnep::vil {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(PoseMeasurement, ValidPosesHaveNoProblem) {
+  PoseMeasurement p;
+  p.time_s = 1.7e9;
+  p.net = {1e6, -1e6};
+  EXPECT_EQ(pose_problem(p), "");
+  p.heading_rad = -6.0;
+  p.speed_mps = -2.0;  // reversing
+  p.accel_mps2 = 9.0;
+  EXPECT_EQ(pose_problem(p), "");
+  p.frame = PositionFrame::Geodetic;
+  p.geo = {-90.0, 180.0};
+  EXPECT_EQ(pose_problem(p), "");
+}
+
+TEST(PoseMeasurement, ProblemsNameTheFieldAndTheRange) {
+  PoseMeasurement p;
+  p.time_s = 1.7e9;
+  p.speed_mps = NAN;
+  const std::string s = pose_problem(p);
+  EXPECT_TRUE(testing::contains(s, "speed_mps = nan")) << s;
+  EXPECT_TRUE(testing::contains(s, "[-100, 100]")) << s;
+  p.speed_mps.reset();
+  p.time_s = 0;
+  EXPECT_TRUE(testing::contains(pose_problem(p), "time_s"));
+  p.time_s = 1;
+  p.frame = PositionFrame::Geodetic;
+  p.geo.lat_deg = 90.5;
+  EXPECT_TRUE(testing::contains(pose_problem(p), "lat_deg"));
+  p.geo.lat_deg = 0;
+  p.heading_rad = 7.0;
+  EXPECT_TRUE(testing::contains(pose_problem(p), "heading_rad"));
+  p.heading_rad.reset();
+  p.accel_mps2 = 51.0;
+  EXPECT_TRUE(testing::contains(pose_problem(p), "accel_mps2"));
+  p.accel_mps2.reset();
+  p.frame = static_cast<PositionFrame>(5);
+  EXPECT_TRUE(testing::contains(pose_problem(p), "frame"));
+}
+
+TEST(PoseMeasurement, CourseAndHeadingConventions) {
+  EXPECT_NEAR(heading_from_course_deg(90.0), 0.0, 1e-12);         // east
+  EXPECT_NEAR(heading_from_course_deg(0.0), kPi / 2, 1e-12);       // north
+  EXPECT_NEAR(heading_from_course_deg(180.0), -kPi / 2, 1e-12);    // south
+  EXPECT_NEAR(heading_from_course_deg(270.0), kPi, 1e-12);         // west
+  EXPECT_NEAR(heading_from_course_deg(45.0), kPi / 4, 1e-12);      // north-east
+  for (double c = 0.0; c < 360.0; c += 7.5) EXPECT_NEAR(course_deg_from_heading(heading_from_course_deg(c)), c, 1e-9);
+  EXPECT_NEAR(wrap_angle_rad(3 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(wrap_angle_rad(-kPi), kPi, 1e-12);
+  EXPECT_NEAR(wrap_angle_rad(-kPi / 2 - 4 * kPi), -kPi / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace gnep::vil

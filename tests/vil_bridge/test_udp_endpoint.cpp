@@ -1,0 +1,175 @@
+#include "vil_bridge/udp_endpoint.hpp"
+
+#include <gtest/gtest.h>
+
+#include "cosim/input_error.hpp"
+#include "vil_bridge/pose_message.hpp"
+#include "vil_test_support.hpp"
+
+namespace gnep::vil {
+namespace {
+
+std::string address_error(const std::string& text) {
+  try {
+    parse_udp_address(text, "scenario.yaml");
+  } catch (const cosim::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(UdpEndpoint, ParsesAddresses) {
+  UdpAddress a = parse_udp_address("udp://127.0.0.1:50710", "x");
+  EXPECT_EQ(a.host, "127.0.0.1");
+  EXPECT_EQ(a.port, 50710);
+  EXPECT_FALSE(a.is_ipv6());
+  EXPECT_EQ(a.to_string(), "udp://127.0.0.1:50710");
+  a = parse_udp_address("udp://[::1]:9", "x");
+  EXPECT_EQ(a.host, "::1");
+  EXPECT_TRUE(a.is_ipv6());
+  EXPECT_EQ(a.to_string(), "udp://[::1]:9");
+  EXPECT_EQ(parse_udp_address("udp://localhost:65535", "x").host, "127.0.0.1");
+  EXPECT_EQ(parse_udp_address("udp://0.0.0.0:0", "x", true).port, 0);
+  EXPECT_EQ(parse_udp_address(kDefaultPoseAddress, "x").port, 50710);
+  EXPECT_EQ(parse_udp_address(kDefaultCommandAddress, "x").host, "127.0.0.1");
+}
+
+TEST(UdpEndpoint, BadAddressesAreClearErrors) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"127.0.0.1:5000", "does not start with udp://"},
+      {"tcp://127.0.0.1:5000", "does not start with udp://"},
+      {"udp://127.0.0.1", "no :PORT"},
+      {"udp://127.0.0.1:", "not a number"},
+      {"udp://127.0.0.1:5x", "not a number"},
+      {"udp://127.0.0.1:70000", "port out of range"},
+      {"udp://127.0.0.1:0", "port out of range"},
+      {"udp://::1:5000", "IPv6 addresses go in brackets"},
+      {"udp://[::1:5000", "no closing ']'"},
+      {"udp://[::1]5000", "no :PORT after ']'"},
+      {"udp://[1.2.3.4]:5000", "not a numeric IPv6 address"},
+      {"udp://car.local:5000", "not a numeric IPv4 address"},
+      {"udp://256.1.1.1:5000", "not a numeric IPv4 address"},
+      {"udp://:5000", "no address"},
+  };
+  for (const auto& [text, why] : cases) {
+    const std::string e = address_error(text);
+    EXPECT_TRUE(testing::contains(e, "scenario.yaml")) << text << ": " << e;
+    EXPECT_TRUE(testing::contains(e, "udp://ADDR:PORT")) << text << ": " << e;
+    EXPECT_TRUE(testing::contains(e, "'" + text + "'")) << text << ": " << e;
+    EXPECT_TRUE(testing::contains(e, why)) << text << ": " << e;
+  }
+}
+
+TEST(UdpEndpoint, LoopbackSendAndReceiveIpv4) {
+  UdpReceiver receiver(parse_udp_address("udp://127.0.0.1:0", "test", true));
+  const std::uint16_t port = receiver.port();
+  ASSERT_NE(port, 0);
+  EXPECT_EQ(receiver.local_address().host, "127.0.0.1");
+  std::vector<Datagram> got;
+  EXPECT_EQ(receiver.receive_pending(got), 0u);  // nothing yet, and no blocking
+
+  UdpSender sender(UdpAddress{"127.0.0.1", port});
+  const auto key = testing::test_key();
+  PoseEncoder encoder(key, 1, 1);
+  constexpr int kCount = 50;
+  for (int i = 0; i < kCount; ++i) {
+    PoseMeasurement p;
+    p.time_s = 1.7e9 + 0.1 * i;
+    p.net = {double(i), 0.0};
+    const SendResult r = sender.send(encoder.encode(p));
+    ASSERT_EQ(r.status, SendStatus::Sent) << to_string(r.status) << " errno " << r.error_number;
+  }
+  // All pending datagrams come in one poll (loopback does not drop 50 small ones).
+  ASSERT_TRUE(receiver.wait_readable(2.0));
+  for (int tries = 0; tries < 100 && got.size() < kCount; ++tries) {
+    receiver.receive_pending(got);
+    if (got.size() < kCount) receiver.wait_readable(0.02);
+  }
+  ASSERT_EQ(got.size(), static_cast<std::size_t>(kCount));
+  PoseDecoder decoder(key);
+  for (int i = 0; i < kCount; ++i) {
+    EXPECT_EQ(got[i].bytes.size(), kPoseFrameBytes);
+    EXPECT_TRUE(testing::contains(got[i].source, "127.0.0.1:")) << got[i].source;
+    PoseMessage m;
+    ASSERT_EQ(decoder.decode(got[i].bytes, 1.7e9 + 0.1 * i, m), DecodeStatus::Ok);
+    EXPECT_EQ(m.pose.net.x_m, double(i));
+  }
+}
+
+TEST(UdpEndpoint, MaxDatagramsBoundsOnePoll) {
+  UdpReceiver receiver(UdpAddress{"127.0.0.1", 0});
+  UdpSender sender(UdpAddress{"127.0.0.1", receiver.port()});
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(sender.send(std::vector<std::uint8_t>{std::uint8_t(i)}).status, SendStatus::Sent);
+  ASSERT_TRUE(receiver.wait_readable(2.0));
+  std::vector<Datagram> got;
+  EXPECT_EQ(receiver.receive_pending(got, 4), 4u);
+  for (int tries = 0; tries < 100 && got.size() < 10; ++tries) {
+    receiver.receive_pending(got);
+    receiver.wait_readable(0.02);
+  }
+  ASSERT_EQ(got.size(), 10u);
+  EXPECT_EQ(got[9].bytes, std::vector<std::uint8_t>{9});
+}
+
+TEST(UdpEndpoint, LoopbackIpv6) {
+  std::unique_ptr<UdpReceiver> receiver;
+  try {
+    receiver = std::make_unique<UdpReceiver>(UdpAddress{"::1", 0});
+  } catch (const std::runtime_error& e) {
+    GTEST_SKIP() << "no IPv6 loopback here: " << e.what();
+  }
+  UdpSender sender(UdpAddress{"::1", receiver->port()});
+  ASSERT_EQ(sender.send(std::vector<std::uint8_t>{1, 2, 3}).status, SendStatus::Sent);
+  ASSERT_TRUE(receiver->wait_readable(2.0));
+  std::vector<Datagram> got;
+  ASSERT_EQ(receiver->receive_pending(got), 1u);
+  EXPECT_EQ(got[0].bytes, (std::vector<std::uint8_t>{1, 2, 3}));
+  EXPECT_TRUE(testing::contains(got[0].source, "[::1]:")) << got[0].source;
+}
+
+TEST(UdpEndpoint, SendingToNobodyIsReportedAsRefused) {
+  // Bind a port, then free it, so that nobody listens there.
+  std::uint16_t port;
+  {
+    UdpReceiver probe(UdpAddress{"127.0.0.1", 0});
+    port = probe.port();
+  }
+  UdpSender sender(UdpAddress{"127.0.0.1", port});
+  // The first datagram draws an ICMP "port unreachable"; the kernel reports
+  // it on a later send on the connected socket.
+  SendResult r = sender.send(std::vector<std::uint8_t>{1});
+  for (int i = 0; i < 20 && r.status == SendStatus::Sent; ++i) {
+    UdpReceiver(UdpAddress{"127.0.0.1", 0}).wait_readable(0.01);
+    r = sender.send(std::vector<std::uint8_t>{1});
+  }
+  EXPECT_EQ(r.status, SendStatus::Refused) << to_string(r.status);
+  EXPECT_EQ(r.error_number, ECONNREFUSED);
+}
+
+TEST(UdpEndpoint, BindingATakenPortNamesTheAddress) {
+  UdpReceiver first(UdpAddress{"127.0.0.1", 0});
+  const UdpAddress taken{"127.0.0.1", first.port()};
+  try {
+    UdpReceiver second(taken);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_TRUE(testing::contains(e.what(), taken.to_string())) << e.what();
+    EXPECT_TRUE(testing::contains(e.what(), "cannot bind")) << e.what();
+  }
+}
+
+TEST(UdpEndpoint, OversizedDatagramIsCutNotLost) {
+  UdpReceiver receiver(UdpAddress{"127.0.0.1", 0});
+  UdpSender sender(UdpAddress{"127.0.0.1", receiver.port()});
+  ASSERT_EQ(sender.send(std::vector<std::uint8_t>(5000, 0x55)).status, SendStatus::Sent);
+  ASSERT_TRUE(receiver.wait_readable(2.0));
+  std::vector<Datagram> got;
+  ASSERT_EQ(receiver.receive_pending(got), 1u);
+  EXPECT_EQ(got[0].bytes.size(), UdpReceiver::kMaxDatagramBytes);
+  PoseDecoder d(testing::test_key());
+  PoseMessage m;
+  EXPECT_EQ(d.decode(got[0].bytes, 1.7e9, m), DecodeStatus::BadMagic);
+}
+
+}  // namespace
+}  // namespace gnep::vil

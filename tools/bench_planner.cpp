@@ -1,0 +1,185 @@
+// Benchmark of the planner's MIQP solvers (not a test).
+//
+//   bench_planner [closed-loop] [random] [small]      (default: all three)
+//   bench_planner write-instances DIR [COUNT]         (the committed small set)
+//
+// closed-loop: the paper's four sub-scenarios with the ideal plant, every
+//   solve of every CAV at every planning step (T = 20, the IV + 3 CAVs as
+//   neighbours): p50 / p99 / max solve time per agent per step, the proven
+//   optimal fraction, the Nikaido-Isoda gap.
+// random: random scenario-like instances, T = 20, 4 neighbours.
+// small: T <= 5 instances, our B&B vs Bonmin B-BB (time ratio, agreement).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "gnep/planner/bonmin_backend.h"
+#include "gnep/planner/branch_and_bound.h"
+#include "gnep/planner/enumeration_oracle.h"
+#include "gnep/planner/instance_generator.h"
+#include "gnep/planner/miqp_io.h"
+
+using namespace gnep::planner;
+
+namespace {
+
+struct Stats {
+  std::vector<double> ms;
+  int optimal = 0;
+  void add(const SolveInfo& info) {
+    ms.push_back(info.solve_time_s * 1e3);
+    optimal += info.status == SolveStatus::Optimal;
+  }
+  void print(const char* what) {
+    if (ms.empty()) return;
+    std::vector<double> s = ms;
+    std::sort(s.begin(), s.end());
+    auto pct = [&](double p) { return s[std::min(s.size() - 1, static_cast<size_t>(p * s.size()))]; };
+    std::printf("%-28s n=%zu  p50 %.3f ms  p99 %.3f ms  max %.3f ms  proven optimal %.4f\n", what,
+                s.size(), pct(0.5), pct(0.99), s.back(), optimal / static_cast<double>(s.size()));
+  }
+};
+
+void closed_loop() {
+  const double subs[4][4] = {{17, 14, 11, 8}, {11, 14, 17, 8}, {14, 11, 17, 8}, {17, 14, 8, 11}};
+  Stats all;
+  double gap_max = 0, gap_sum = 0;
+  int gap_n = 0;
+  for (const auto& prefs : subs) {
+    PaperScenarioOptions o;
+    std::copy(prefs, prefs + 4, o.preferences_mps);
+    Stats one;
+    o.planner.on_solve = [&](const MpcProblem&, const MpcSolution& s) {
+      one.add(s.info);
+      all.add(s.info);
+    };
+    const PaperScenarioRun run = run_paper_scenario(o);
+    for (const auto& step : run.steps) {
+      gap_max = std::max(gap_max, step.nash_gap.max);
+      gap_sum += step.nash_gap.mean;
+      ++gap_n;
+    }
+    char name[96];
+    std::snprintf(name, sizeof name, "closed loop (%g,%g,%g,%g)", prefs[0], prefs[1], prefs[2], prefs[3]);
+    one.print(name);
+    std::printf("    ego at %.1f m after %.0f s, min gap %.2f m\n", run.ego_final_s_m, o.duration_s,
+                run.min_gap_m);
+  }
+  all.print("closed loop, all");
+  std::printf("    Nikaido-Isoda gap per step: max %.4g, mean of means %.4g\n", gap_max, gap_sum / gap_n);
+}
+
+void random_instances(int count) {
+  std::mt19937_64 rng(2024);
+  BranchAndBoundSolver bnb;
+  Stats st, no_slack;
+  for (int i = 0; i < count; ++i) {
+    const MpcProblem pb = random_scenario_problem(rng, MpcParams{});
+    const MpcSolution s = bnb.solve(pb);
+    st.add(s.info);
+    if (s.slacks[kSlackCollision] < 1e-9) no_slack.add(s.info);
+  }
+  st.print("random T=20, 4 neighbours");
+  no_slack.print("  of which eps_3 = 0");
+}
+
+// Keeps the `count` neighbours nearest to the ego now.
+MpcProblem nearest_neighbours(MpcProblem pb, size_t count) {
+  std::stable_sort(pb.neighbours.begin(), pb.neighbours.end(), [&](const auto& a, const auto& b) {
+    return std::abs(a.s_m[0] - pb.x0(kS)) < std::abs(b.s_m[0] - pb.x0(kS));
+  });
+  if (pb.neighbours.size() > count) pb.neighbours.resize(count);
+  return pb;
+}
+
+// Small instances (T = 3..5, 1-2 neighbours: Bonmin B-BB needs minutes with
+// four): half from closed-loop states, half random.
+std::vector<MpcProblem> small_set(int count, uint64_t seed) {
+  std::vector<MpcProblem> pool;
+  PaperScenarioOptions o;
+  o.duration_s = 30.0;
+  o.planner.compute_nash_gap = false;
+  int n = 0;
+  o.planner.on_solve = [&](const MpcProblem& pb, const MpcSolution&) {
+    if (n++ % 23 == 0) pool.push_back(pb);
+  };
+  run_paper_scenario(o);
+  std::mt19937_64 rng(seed);
+  std::vector<MpcProblem> out;
+  std::shuffle(pool.begin(), pool.end(), rng);
+  for (const MpcProblem& full : pool) {
+    if (static_cast<int>(out.size()) >= count / 2) break;
+    const MpcProblem pb = nearest_neighbours(truncate_horizon(full, 3 + static_cast<int>(rng() % 3)),
+                                             1 + rng() % 2);
+    if (lateral_decision_margin(pb) >= 1e-4 && enumeration_leaf_count(pb) <= 256) out.push_back(pb);
+  }
+  while (static_cast<int>(out.size()) < count) {
+    MpcParams p;
+    p.horizon_steps = 3 + static_cast<int>(rng() % 3);
+    RandomInstanceOptions ro;
+    ro.num_neighbours = 1 + static_cast<int>(rng() % 2);
+    const MpcProblem pb = random_scenario_problem(rng, p, ro);
+    if (lateral_decision_margin(pb) >= 1e-4 && enumeration_leaf_count(pb) <= 256) out.push_back(pb);
+  }
+  return out;
+}
+
+void small_vs_bonmin(int count) {
+  BranchAndBoundSolver bnb;
+  Stats ours, bonmin;
+  double worst = 0;
+  for (const MpcProblem& pb : small_set(count, 99)) {
+    const MpcSolution a = bnb.solve(pb);
+    const MiqpResult b = solve_with_bonmin(build_big_m_miqp(pb));
+    ours.add(a.info);
+    bonmin.add(b.info);
+    worst = std::max(worst, std::abs(a.info.objective - b.info.objective) /
+                                std::max(1.0, std::abs(b.info.objective)));
+  }
+  ours.print("small T<=5: bnb");
+  bonmin.print("small T<=5: bonmin B-BB");
+  double sa = 0, sb = 0;
+  for (double t : ours.ms) sa += t;
+  for (double t : bonmin.ms) sb += t;
+  std::printf("    total time ratio bonmin/bnb %.0f, worst relative objective difference %.2e\n", sb / sa, worst);
+}
+
+int write_instances(const std::string& dir, int count) {
+  int i = 0;
+  for (const MpcProblem& pb : small_set(count, 1234)) {
+    MiqpInstance inst = make_instance(pb);
+    const MiqpResult oracle = solve_by_enumeration(inst.miqp);
+    if (oracle.info.status != SolveStatus::Optimal) continue;
+    inst.reference_objective = oracle.info.objective;
+    inst.reference_solver = "enumeration";
+    char name[32];
+    std::snprintf(name, sizeof name, "/small_%03d.json", i++);
+    write_instance(dir + name, inst);
+  }
+  std::printf("wrote %d instances to %s\n", i, dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "write-instances") {
+    if (args.size() < 2) {
+      std::fprintf(stderr, "usage: bench_planner write-instances DIR [COUNT]\n");
+      return 2;
+    }
+    return write_instances(args[1], args.size() > 2 ? std::stoi(args[2]) : 60);
+  }
+  const bool all = args.empty();
+  auto want = [&](const char* m) { return all || std::find(args.begin(), args.end(), m) != args.end(); };
+  if (want("closed-loop")) closed_loop();
+  if (want("random")) random_instances(300);
+  if (want("small")) small_vs_bonmin(12);
+  return 0;
+}
