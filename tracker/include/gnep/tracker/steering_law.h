@@ -8,16 +8,20 @@ namespace gnep::tracker {
 
 // The paper names k1..k4 "tuning parameters" and gives no values. These are
 // our own tuning for the default vehicle (2.75 m wheelbase) on 3.2 m lanes,
-// chosen in closed loop with the model (20): a one-lane step command settles
-// to within 0.05 lane in about 6 s at 5-17 m/s with under 3 % overshoot and a
-// peak lateral acceleration of about 3.5 m/s^2 at 17 m/s.
+// chosen in closed loop with the model (20) so that the tracker's lane change
+// matches what the planner's lateral model (7) assumes (omega_n = 1.5 rad/s,
+// zeta = 1: 90 % of a lane in 2.6 s): a one-lane step command reaches 90 % in
+// 2.4-2.6 s at 5-17 m/s (3.1 s at 3 m/s) with at most 4 % overshoot. With a
+// slower tracker (k1 = 0.4, k2 = 0.6 took 4.7 s) the planner's collision
+// constraints hold for its model but not for the car, which then clips the
+// vehicle it is passing.
 // (Linearised about a lane centre the loop is second order with
 //  omega_n^2 = v^2 c / L and 2 zeta omega_n = v (c/2 + k1/L), where
 //  c = k2 / (w (k3 v + k4)); with k4 small against k3 v, omega_n grows like
 //  sqrt(v) and the lane change takes about as long at every speed.)
 struct SteeringGains {
-  double k1 = 0.4;  // heading-error gain (rad of steer per rad of heading error)
-  double k2 = 0.6;  // lane-error gain (m/s per lane)
+  double k1 = 0.8;  // heading-error gain (rad of steer per rad of heading error)
+  double k2 = 2.5;  // lane-error gain (m/s per lane)
   double k3 = 1.0;  // speed scaling in the denominator (dimensionless)
   double k4 = 1.0;  // denominator offset (m/s): keeps the law finite at v = 0
 };
