@@ -38,9 +38,4 @@ target_link_libraries(gnep_cosim
   PUBLIC nlohmann_json::nlohmann_json gnep_tracker gnep_planner
   PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP} ${OpenCV_LIBS})
 target_include_directories(gnep_cosim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-
-add_executable(gnep-cosim main.cpp)
-target_compile_definitions(gnep-cosim PRIVATE GNEP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gnep-cosim PRIVATE gnep_cosim)
-# The program lives at build/gnep-cosim, where the README's commands call it.
-set_target_properties(gnep-cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The gnep-cosim program is defined at the top level, after vil_bridge/.

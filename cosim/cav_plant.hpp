@@ -25,6 +25,9 @@ class CavPlant {
   virtual ~CavPlant() = default;
   virtual PlantState state() const = 0;
   virtual void step(double accel_command_mps2, double lane_command, double dt_s) = 0;
+  // Whether the CAV plans and shares its intention now. A real car whose
+  // pose stream went silent does not: the other CAVs predict it instead.
+  virtual bool shares_intention() const { return true; }
 };
 
 // The SiL tracker of Appendix A in SUMO's net coordinates: its (x, y) is the

@@ -22,7 +22,8 @@ struct CavSpec {
 };
 
 struct ControlSetup {
-  const RoadFrame* road = nullptr;  // lives as long as the run
+  const RoadFrame* road = nullptr;  // both live as long as the run
+  SumoConnection* sumo = nullptr;
   std::vector<CavSpec> cavs;  // CAV 1 (the ego) first
   std::string ego_id;
   double step_length_s = 0.1;

@@ -14,7 +14,9 @@ planner::SolverKind solver_kind(const std::string& name) {
   }
 }
 
-MpcControllerOptions mpc_options(const PlannerConfig& config) {
+}  // namespace
+
+MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config) {
   if (config.plant != "tracker" && config.plant != "ideal") {
     throw field_error("command line", "--plant", "tracker or ideal", "'" + config.plant + "'");
   }
@@ -26,20 +28,15 @@ MpcControllerOptions mpc_options(const PlannerConfig& config) {
   options.planner.channel.latency_steps = config.v2v_latency_steps;
   options.planner.channel.loss_probability = config.v2v_loss_probability;
   options.planner.dump_directory = config.dump_miqp_dir;
+  options.planner.share_intentions = name == "gnep";
   return options;
 }
-
-}  // namespace
 
 std::vector<std::string> controller_names() { return {"gnep", "sumo"}; }
 
 std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config) {
   if (name == "sumo") return std::make_unique<SumoController>();
-  if (name == "gnep") {
-    MpcControllerOptions options = mpc_options(config);
-    options.planner.share_intentions = true;
-    return std::make_unique<MpcController>(name, std::move(options));
-  }
+  if (name == "gnep") return std::make_unique<MpcController>(name, mpc_controller_options(name, config));
   std::string known;
   for (const auto& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
   throw field_error("command line", "--planner", "one of: " + known, "'" + name + "'");

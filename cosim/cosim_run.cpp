@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <thread>
 
 #include "cosim/atomic_file.hpp"
 #include "cosim/birdseye_video.hpp"
@@ -79,9 +80,13 @@ struct Loop {
     const double start_s = snapshot.time_s;
     double next_progress_s = start_s + options.progress_period_s;
     LoopResult result;
+    const auto wall_start = std::chrono::steady_clock::now();
     // The small margin keeps round-off in SUMO's clock from adding one step.
     while (!metrics.all_reached_end() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
       write_poses(sumo, road, snapshot, controller.advance(snapshot, dt));
+      if (options.real_time) {
+        std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(snapshot.time_s + dt - start_s));
+      }
       sumo.step();
       ++result.steps;
       snapshot = reader.read();

@@ -25,6 +25,9 @@ struct RunOptions {
   SumoEndpoint sumo;
   // A bird's-eye MP4 of the run; empty: none.
   std::filesystem::path video_file;
+  // Pace the steps to the wall clock (one SUMO step per step length of real
+  // time), as vehicle-in-the-loop needs; off: as fast as it goes.
+  bool real_time = false;
   // Progress lines on stderr every progress_period_s of simulated time; 0 = none.
   double progress_period_s = 10.0;
 };

@@ -10,6 +10,9 @@
 #include "cosim/run_command.hpp"
 #include "cosim/solve_command.hpp"
 #include "cosim/sweep_command.hpp"
+#ifdef GNEP_HAVE_VIL
+#include "vil_bridge/vil_command.hpp"
+#endif
 
 namespace {
 
@@ -20,7 +23,9 @@ const char* kUsage =
     "  run      run one scenario with one planner (gnep-cosim run --help)\n"
     "  sweep    run sub-scenarios x planners x trials, one process each, and\n"
     "           tabulate them like the paper's Table I (gnep-cosim sweep --help)\n"
-    "  solve    solve one recorded MIQP instance (gnep-cosim solve --help)\n\n"
+    "  solve    solve one recorded MIQP instance (gnep-cosim solve --help)\n"
+    "  vil      vehicle-in-the-loop: one CAV driven by a real car's live poses\n"
+    "           (gnep-cosim vil --help)\n\n"
     "  gnep-cosim --help      this text\n"
     "  gnep-cosim --version   the version\n";
 
@@ -37,8 +42,11 @@ int dispatch(const std::vector<std::string>& args) {
   if (args[0] == "run") return gnep::cosim::run_command(rest);
   if (args[0] == "sweep") return gnep::cosim::sweep_command(rest);
   if (args[0] == "solve") return gnep::cosim::solve_command(rest);
+#ifdef GNEP_HAVE_VIL
+  if (args[0] == "vil") return gnep::vil::vil_command(rest);
+#endif
   throw gnep::cosim::InputError("command line: unknown command '" + args[0] +
-                                "' (expected run, sweep or solve; see gnep-cosim --help)");
+                                "' (expected run, sweep, solve or vil; see gnep-cosim --help)");
 }
 
 }  // namespace

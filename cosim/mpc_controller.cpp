@@ -66,6 +66,12 @@ void MpcController::create_plants(const TrafficSnapshot& now) {
   for (std::size_t i = 0; i < setup_.cavs.size(); ++i) {
     const VehicleState* v = now.find(setup_.cavs[i].id);
     if (v == nullptr) continue;
+    if (options_.plant_for) {
+      if (auto plant = options_.plant_for(setup_.cavs[i], initial_state(*v), setup_, now.time_s)) {
+        plants_[v->id] = std::move(plant);
+        continue;
+      }
+    }
     if (options_.plant == "ideal") {
       plants_[v->id] = std::make_unique<IdealPlant>(initial_state(*v), options_.planner.mpc.model, setup_.lane_width_m);
     } else {
@@ -92,7 +98,7 @@ std::vector<planner::VehicleObservation> MpcController::observe(const TrafficSna
     o.lateral_rate_lane_ps = s.lateral_rate_lanes_per_s;
     o.length_m = v->length_m;
     o.width_m = v->width_m;
-    o.is_cav = true;
+    o.is_cav = plant->second->shares_intention();
     o.speed_preference_mps = cav.speed_preference_mps;
     observations.push_back(o);
   }
@@ -117,6 +123,7 @@ void MpcController::plan(const TrafficSnapshot& now) {
   intentions_.clear();
   for (const auto& p : result.plans) {
     held_[p.id] = {p.u_a_mps2, p.u_l};
+    if (options_.on_plan) options_.on_plan(p, now.time_s);
     solve_times_ms_.push_back(p.solve.solve_time_s * 1e3);
     proven_optimal_ += p.solve.status == planner::SolveStatus::Optimal;
     fallbacks_ += p.fallback;
@@ -148,6 +155,12 @@ std::vector<CavPoseCommand> MpcController::advance(const TrafficSnapshot& now, d
 }
 
 nlohmann::json MpcController::summary() const {
+  nlohmann::json out = mpc_summary();
+  if (options_.extra_summary) out.update(options_.extra_summary());
+  return out;
+}
+
+nlohmann::json MpcController::mpc_summary() const {
   const double solves = static_cast<double>(solve_times_ms_.size());
   double gap_max = NAN, gap_sum = 0.0;
   for (double g : nash_gaps_) {

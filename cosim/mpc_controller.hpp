@@ -4,6 +4,7 @@
 // intentions and predicts every neighbour), and each CAV's plant (the SiL
 // tracker, or the MPC's own model as an ideal plant) carries the held
 // commands through the SUMO steps between two planning steps.
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -22,6 +23,13 @@ struct MpcControllerOptions {
   tracker::SilTrackerOptions tracker;
   // Paper: the planner runs at 10 Hz.
   double planning_period_s = 0.1;
+  // Hooks for vehicle-in-the-loop: a plant of the caller's for some CAVs
+  // (null: the default plant), each plan as it is made, and figures of the
+  // caller's for summary.json.
+  std::function<std::unique_ptr<CavPlant>(const CavSpec&, const PlantState&, const ControlSetup&, double time_s)>
+      plant_for;
+  std::function<void(const planner::CavPlan&, double time_s)> on_plan;
+  std::function<nlohmann::json()> extra_summary;
 };
 
 class MpcController final : public CavController {
@@ -44,6 +52,7 @@ class MpcController final : public CavController {
   void create_plants(const TrafficSnapshot& now);
   std::vector<planner::VehicleObservation> observe(const TrafficSnapshot& now) const;
   void plan(const TrafficSnapshot& now);
+  nlohmann::json mpc_summary() const;
 
   std::string name_;
   MpcControllerOptions options_;
@@ -59,6 +68,10 @@ class MpcController final : public CavController {
   long fallbacks_ = 0;
   std::vector<double> nash_gaps_;
 };
+
+// The options of the MPC planner `name` (gnep, ...) as the command line sets
+// them; throws InputError for a bad solver or plant name.
+MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config);
 
 // The MPC's own model (8) as the plant: no mismatch, no noise.
 class IdealPlant final : public CavPlant {

@@ -50,6 +50,7 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
   const double iv_length = sumo.type_length_m(scenario.impeding.type_id);
   ControlSetup setup;
   setup.road = &road;
+  setup.sumo = &sumo;
   setup.step_length_s = scenario.step_length_s;
   setup.seed = seed;
   setup.lane_width_m = reader.lane_width_m(0.0);

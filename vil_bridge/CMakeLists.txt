@@ -13,6 +13,7 @@ pkg_check_modules(LIBGPS REQUIRED IMPORTED_TARGET libgps) # gpsd client (3.22)
 
 add_library(gnep_vil STATIC
   auth_key.cpp
+  bridge_session.cpp
   byte_order.cpp
   command_message.cpp
   decode_status.cpp
@@ -26,10 +27,15 @@ add_library(gnep_vil STATIC
   stream_watchdog.cpp
   udp_endpoint.cpp
   vil_clock.cpp
+  vil_command.cpp
 )
 target_include_directories(gnep_vil PUBLIC ${CMAKE_SOURCE_DIR})
 # OpenCV, libcrypto and libgps stay behind the public headers (pimpl), so
 # users of gnep_vil need none of their headers.
 target_include_directories(gnep_vil SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The bridge loop and the `vil` command run cosim's step loop with the
+# planner; gnep_cosim itself does not link gnep_vil, so there is no cycle.
 target_link_libraries(gnep_vil
+  PUBLIC gnep_cosim gnep_planner
   PRIVATE OpenSSL::Crypto PkgConfig::LIBGPS ${OpenCV_LIBS})
+add_subdirectory(car_sim)
