@@ -32,11 +32,15 @@ MpcControllerOptions mpc_controller_options(const std::string& name, const Plann
   return options;
 }
 
-std::vector<std::string> controller_names() { return {"gnep", "sumo"}; }
+std::vector<std::string> controller_names() { return {"gnep", "baseline", "sumo"}; }
 
 std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config) {
   if (name == "sumo") return std::make_unique<SumoController>();
-  if (name == "gnep") return std::make_unique<MpcController>(name, mpc_controller_options(name, config));
+  // Both run the same MIQP MPC; the baseline shares no intentions and
+  // predicts every neighbour with the planner's prediction model (13)-(16).
+  if (name == "gnep" || name == "baseline") {
+    return std::make_unique<MpcController>(name, mpc_controller_options(name, config));
+  }
   std::string known;
   for (const auto& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
   throw field_error("command line", "--planner", "one of: " + known, "'" + name + "'");

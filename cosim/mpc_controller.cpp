@@ -1,21 +1,14 @@
 #include "cosim/mpc_controller.hpp"
 
+#include "cosim/percentile.hpp"
+#include "cosim/run_summary.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 namespace gnep::cosim {
 namespace {
-
-// Nearest-rank percentile of an unsorted sample; NaN for an empty one.
-double percentile(std::vector<double> xs, double p) {
-  if (xs.empty()) return NAN;
-  std::sort(xs.begin(), xs.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(xs.size())));
-  return xs[std::clamp<std::size_t>(rank, 1, xs.size()) - 1];
-}
-
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 PlantState initial_state(const VehicleState& v) {
   return {v.pose, v.speed_mps, v.accel_mps2, v.lateral_rate_lanes_per_s, v.heading_rel_road_rad};

@@ -3,12 +3,11 @@
 #include <cmath>
 
 namespace gnep::cosim {
-namespace {
-
-// JSON has no NaN or infinity: figures that do not exist are null.
 nlohmann::json number_or_null(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
+
+namespace {
 
 nlohmann::json fuel_to_json(const FuelModelParams& f) {
   return {{"p0_g_per_s", f.p0_g_per_s},     {"p1_g_s2_per_m2", f.p1_g_s2_per_m2},

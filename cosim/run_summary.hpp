@@ -23,5 +23,7 @@ struct RunFacts {
 nlohmann::json make_summary(const RunOptions& options, const RunMetrics& metrics, const RunFacts& facts,
                             const nlohmann::json& controller_summary);
 nlohmann::json scenario_to_json(const Scenario& scenario);
+// JSON has no NaN or infinity: figures that do not exist are null.
+nlohmann::json number_or_null(double value);
 
 }  // namespace gnep::cosim

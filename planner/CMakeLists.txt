@@ -16,7 +16,10 @@ add_library(gnep_planner STATIC
   src/bonmin_backend.cpp
   src/branch_and_bound.cpp
   src/intent_board.cpp
+  src/neighbour_selection.cpp
   src/predictor.cpp
+  src/baseline_predictor.cpp
+  src/chance_constraints.cpp
   src/gnep_planner.cpp
   src/instance_generator.cpp
 )

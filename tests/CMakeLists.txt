@@ -32,3 +32,12 @@ add_test(NAME project.ci_runs_the_readme_test_command
   COMMAND sh -c "cmd=$(grep -E '^bash tools/setup.sh && ctest ' README.md) && test -n \"$cmd\" && grep -qxF \"$cmd\" .ci/run"
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(project.ci_runs_the_readme_test_command PROPERTIES LABELS unit)
+
+# Regression on 2 cores: the four sub-scenarios for gnep and baseline, two
+# runs at a time, against tests/regression/golden.json (tools/regression.py
+# states the tolerances; `tools/regression.py update build` regenerates).
+if(TARGET gnep-cosim)
+  add_test(NAME regression.paper_subscenarios
+    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/regression.py check ${CMAKE_BINARY_DIR})
+  set_tests_properties(regression.paper_subscenarios PROPERTIES LABELS regression TIMEOUT 600 PROCESSORS 2)
+endif()

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "cosim/input_error.hpp"
+#include "cosim/percentile.hpp"
+#include "cosim/run_summary.hpp"
 #include "vil_bridge/vil_clock.hpp"
 
 namespace gnep::vil {
@@ -15,15 +17,6 @@ namespace {
 // lateral model. The car side's own logic may look elsewhere; this is the
 // bridge's suggestion, as the protocol carries one.
 constexpr std::size_t kLaneChangeLookahead = 8;
-
-double percentile(std::vector<double> xs, double p) {
-  if (xs.empty()) return NAN;
-  std::sort(xs.begin(), xs.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(xs.size())));
-  return xs[std::clamp<std::size_t>(rank, 1, xs.size()) - 1];
-}
-
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 double lane_width_at(const cosim::RoadFrame& road, double s_m) {
   const cosim::PointXY right = road.to_xy({s_m, 0.0}), left = road.to_xy({s_m, 1.0});
@@ -160,9 +153,9 @@ nlohmann::json BridgeSession::summary() const {
             {"commands_sent", commands_sent_},
             {"command_send_failures", command_send_failures_},
             {"latency_samples", latencies_ms_.size()},
-            {"latency_ms_p50", number_or_null(percentile(latencies_ms_, 50))},
-            {"latency_ms_p99", number_or_null(percentile(latencies_ms_, 99))},
-            {"latency_ms_max", number_or_null(percentile(latencies_ms_, 100))}}}};
+            {"latency_ms_p50", cosim::number_or_null(cosim::percentile(latencies_ms_, 50))},
+            {"latency_ms_p99", cosim::number_or_null(cosim::percentile(latencies_ms_, 99))},
+            {"latency_ms_max", cosim::number_or_null(cosim::percentile(latencies_ms_, 100))}}}};
 }
 
 LiveCarPlant::LiveCarPlant(BridgeSession& session, const cosim::RoadFrame& road, cosim::SumoConnection& sumo,

@@ -121,11 +121,12 @@ class Search {
     for (size_t j = 0; j < pb_.neighbours.size(); ++j) {
       const NeighbourTrajectory& nb = pb_.neighbours[j];
       const ObstacleGeometry g = obstacle_geometry(pb_, static_cast<int>(j));
-      const double reach = g.half_length_m + pb_.params.gap_margin_m;
-      for (int k = 1; k <= T; ++k)
-        if (std::abs(seq.l[k] - nb.l_lane[k]) < g.half_band_lane)
-          disj.push_back({static_cast<int>(j), k, nb.s_m[k] - reach, nb.s_m[k] + reach,
-                          hints_[j][k]});
+      for (int k = 1; k <= T; ++k) {
+        if (std::abs(seq.l[k] - nb.l_lane[k]) >= g.half_band_lane) continue;
+        const double reach = collision_reach(pb_, static_cast<int>(j), k);
+        disj.push_back({static_cast<int>(j), k, nb.s_m[k] - reach, nb.s_m[k] + reach,
+                        hints_[j][k]});
+      }
     }
     DenseQp node = root;
     for (int k = 0; k < T; ++k)

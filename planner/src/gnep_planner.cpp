@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "gnep/planner/baseline_predictor.h"
 #include "gnep/planner/miqp_io.h"
 
 namespace gnep::planner {
@@ -13,8 +14,9 @@ namespace gnep::planner {
 GnepPlanner::GnepPlanner(GnepOptions options)
     : options_(std::move(options)),
       solver_(make_solver(options_.solver, options_.solver_settings)),
-      predictor_(std::make_shared<ConstantSpeedPredictor>()),
-      board_(options_.channel) {}
+      predictor_(std::make_shared<BaselinePredictor>()),
+      board_(options_.channel),
+      chance_gaps_(chance_constraint_gaps(options_.chance_constraints, options_.mpc)) {}
 
 void GnepPlanner::set_predictor(std::shared_ptr<const Predictor> predictor) {
   if (!predictor) throw std::invalid_argument("GnepPlanner::set_predictor: null predictor");
@@ -39,35 +41,45 @@ MpcProblem GnepPlanner::build_problem(const VehicleObservation& ego,
   return pb;
 }
 
+EgoContext GnepPlanner::ego_context(const VehicleObservation& ego, double time_s) const {
+  const MpcParams& p = options_.mpc;
+  EgoContext c;
+  c.observation = ego;
+  const auto it = memory_.find(ego.id);
+  if (it != memory_.end() && it->second.has_posted &&
+      time_s - it->second.posted.plan_time_s < p.horizon_steps * p.dt_s)
+    c.trajectory = shift_intention_states(it->second.posted, p.model, time_s, p.dt_s, p.horizon_steps);
+  else
+    c.trajectory = constant_speed_states(ego, p);
+  return c;
+}
+
 std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
     const VehicleObservation& ego, const std::vector<VehicleObservation>& all, double time_s,
     bool use_board, const std::unordered_map<std::string, Intention>* final_intentions) const {
   const MpcParams& p = options_.mpc;
-  std::vector<const VehicleObservation*> near;
-  for (const auto& v : all)
-    if (v.id != ego.id && std::abs(v.s_m - ego.s_m) <= options_.neighbour_range_m)
-      near.push_back(&v);
-  std::stable_sort(near.begin(), near.end(), [&](auto* a, auto* b) {
-    return std::abs(a->s_m - ego.s_m) < std::abs(b->s_m - ego.s_m);
-  });
-  if (static_cast<int>(near.size()) > options_.max_neighbours)
-    near.resize(static_cast<size_t>(options_.max_neighbours));
+  const EgoContext& context = contexts_.at(ego.id);
   const double horizon_s = p.horizon_steps * p.dt_s;
   std::vector<NeighbourTrajectory> out;
-  for (const VehicleObservation* v : near) {
+  for (const SelectedNeighbour& n : select_neighbours(ego, all, options_.neighbours, p.num_lanes)) {
+    const VehicleObservation& v = all[n.index];
     std::optional<Intention> intent;
-    if (v->is_cav && options_.share_intentions) {
+    if (v.is_cav && options_.share_intentions) {
       if (final_intentions) {
-        const auto it = final_intentions->find(v->id);
+        const auto it = final_intentions->find(v.id);
         if (it != final_intentions->end()) intent = it->second;
       } else if (use_board) {
-        intent = board_.latest(ego.id, v->id, step_);
+        intent = board_.latest(ego.id, v.id, step_);
       }
     }
-    if (intent && time_s - intent->plan_time_s < horizon_s)
+    if (intent && time_s - intent->plan_time_s < horizon_s) {
       out.push_back(shift_intention(*intent, p.model, time_s, p.dt_s, p.horizon_steps));
-    else
-      out.push_back(predictor_->predict(*v, p));
+      continue;
+    }
+    out.push_back(predictor_->predict(v, n.role, context, p));
+    out.back().extra_gap_m.clear();  // the chance constraints are ours to decide
+    if (!options_.share_intentions && n.role != NeighbourRole::Other)
+      out.back().extra_gap_m = chance_gaps_;  // (16)
   }
   return out;
 }
@@ -135,6 +147,9 @@ CavPlan GnepPlanner::plan_one(const VehicleObservation& ego,
   }
   for (int k = 0; k < p.horizon_steps; ++k) in.controls.push_back(Control(u_a[k], u_l[k]));
   in.states = simulate(pb, u_a, u_l);
+  Memory& memory = memory_[ego.id];
+  memory.has_posted = true;
+  memory.posted = in;
   plan.u_a_mps2 = u_a.front();
   plan.u_l = u_l.front();
   std::vector<std::string> receivers;
@@ -183,6 +198,9 @@ PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObs
       throw std::invalid_argument("GnepPlanner::plan: CAV '" + v.id +
                                   "': speed_preference_mps must be > 0");
   }
+  contexts_.clear();  // every CAV's context before anyone plans this step
+  for (const auto& v : vehicles)
+    if (v.is_cav) contexts_[v.id] = ego_context(v, time_s);
   PlanningStepResult result;
   result.time_s = time_s;
   const int rounds = std::max(1, options_.best_response_iterations);

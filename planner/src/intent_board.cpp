@@ -1,5 +1,6 @@
 #include "gnep/planner/intent_board.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gnep::planner {
@@ -36,12 +37,8 @@ std::optional<Intention> IntentBoard::latest(const std::string& receiver,
   return best->intention;
 }
 
-NeighbourTrajectory shift_intention(const Intention& in, const ModelParams& model, double now_s,
-                                    double dt_s, int T) {
-  NeighbourTrajectory nb;
-  nb.id = in.vehicle_id;
-  nb.length_m = in.length_m;
-  nb.width_m = in.width_m;
+std::vector<State> shift_intention_states(const Intention& in, const ModelParams& model,
+                                          double now_s, double dt_s, int T) {
   const int n = static_cast<int>(in.controls.size());
   const double offset = now_s - in.plan_time_s;
   // Every sample sits the same fraction into a step of the intention when
@@ -49,6 +46,7 @@ NeighbourTrajectory shift_intention(const Intention& in, const ModelParams& mode
   // discretisation for all of them; otherwise one per sample.
   LinearModel part;
   double part_dt = -1.0;
+  std::vector<State> out;
   for (int k = 0; k <= T; ++k) {
     const double tau = offset + k * dt_s;
     State x;
@@ -66,6 +64,18 @@ NeighbourTrajectory shift_intention(const Intention& in, const ModelParams& mode
       }
       x = part.A * in.states[static_cast<size_t>(i)] + part.B * in.controls[static_cast<size_t>(i)];
     }
+    out.push_back(x);
+  }
+  return out;
+}
+
+NeighbourTrajectory shift_intention(const Intention& in, const ModelParams& model, double now_s,
+                                    double dt_s, int T) {
+  NeighbourTrajectory nb;
+  nb.id = in.vehicle_id;
+  nb.length_m = in.length_m;
+  nb.width_m = in.width_m;
+  for (const State& x : shift_intention_states(in, model, now_s, dt_s, T)) {
     nb.s_m.push_back(x(kS));
     nb.l_lane.push_back(x(kL));
   }

@@ -237,7 +237,7 @@ class BigMBuilder {
     coef(r, front, 1.0);
     coef(r, rear, 1.0);
     coef(r, lam, -1.0);
-    const double reach = g.half_length_m + p_.gap_margin_m;
+    const double reach = collision_reach(pb_, j, k);
     const double s_front = nb.s_m[k] - reach, s_rear = nb.s_m[k] + reach;
     M = big_m(smax - s_front);  // (11b): sigma_front -> s - eps3 <= s_nv - L - d
     r = m_.add_row("front" + tag, -kInf, s_front + M);

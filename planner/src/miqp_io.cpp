@@ -136,9 +136,12 @@ MpcParams params_from_json(const json& j, const Reader& r, const std::string& pa
 
 json mpc_to_json(const MpcProblem& pb) {
   json nbs = json::array();
-  for (const auto& nb : pb.neighbours)
-    nbs.push_back({{"id", nb.id}, {"length_m", nb.length_m}, {"width_m", nb.width_m},
-                   {"s_m", nb.s_m}, {"l_lane", nb.l_lane}});
+  for (const auto& nb : pb.neighbours) {
+    json j = {{"id", nb.id}, {"length_m", nb.length_m}, {"width_m", nb.width_m},
+              {"s_m", nb.s_m}, {"l_lane", nb.l_lane}};
+    if (!nb.extra_gap_m.empty()) j["extra_gap_m"] = nb.extra_gap_m;  // optional field
+    nbs.push_back(std::move(j));
+  }
   return {{"params", params_to_json(pb.params)},
           {"x0", std::vector<double>(pb.x0.data(), pb.x0.data() + kStateDim)},
           {"previous_lane_command", pb.previous_lane_command},
@@ -170,6 +173,8 @@ MpcProblem mpc_from_json(const json& j, const Reader& r) {
     r.optional_real(nbs[i], "width_m", f, &nb.width_m);
     nb.s_m = r.reals(r.at(nbs[i], "s_m", f), f + "s_m");
     nb.l_lane = r.reals(r.at(nbs[i], "l_lane", f), f + "l_lane");
+    if (nbs[i].contains("extra_gap_m"))
+      nb.extra_gap_m = r.reals(nbs[i]["extra_gap_m"], f + "extra_gap_m");
     pb.neighbours.push_back(std::move(nb));
   }
   try {

@@ -45,6 +45,10 @@ void validate(const MpcProblem& pb) {
     require(nb.s_m.size() == n, f + ".s_m", "horizon_steps+1 values");
     require(nb.l_lane.size() == n, f + ".l_lane", "horizon_steps+1 values");
     require(nb.length_m > 0.0 && nb.width_m > 0.0, f + ".length_m/width_m", "> 0");
+    require(nb.extra_gap_m.empty() || nb.extra_gap_m.size() == n, f + ".extra_gap_m",
+            "empty or horizon_steps+1 values");
+    for (double gap : nb.extra_gap_m)
+      require(std::isfinite(gap) && gap >= 0.0, f + ".extra_gap_m", "finite values >= 0");
   }
 }
 
@@ -56,6 +60,13 @@ ObstacleGeometry obstacle_geometry(const MpcProblem& pb, int j) {
   g.half_band_lane = 0.5 * nb.width_m / w + 0.5 * pb.ego_width_m / w +
                      pb.params.lateral_margin_lane;
   return g;
+}
+
+double collision_reach(const MpcProblem& pb, int j, int k) {
+  const NeighbourTrajectory& nb = pb.neighbours[static_cast<size_t>(j)];
+  double reach = obstacle_geometry(pb, j).half_length_m + pb.params.gap_margin_m;
+  if (!nb.extra_gap_m.empty()) reach += nb.extra_gap_m[static_cast<size_t>(k)];
+  return reach;
 }
 
 std::vector<State> simulate(const MpcProblem& pb, const std::vector<double>& u_a,
@@ -129,9 +140,9 @@ FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb,
   for (size_t j = 0; j < pb.neighbours.size(); ++j) {
     const auto& nb = pb.neighbours[j];
     const ObstacleGeometry g = obstacle_geometry(pb, static_cast<int>(j));
-    const double reach = g.half_length_m + p.gap_margin_m;
     for (int k = 1; k <= T; ++k) {
       if (std::abs(x[k](kL) - nb.l_lane[k]) >= g.half_band_lane) continue;
+      const double reach = collision_reach(pb, static_cast<int>(j), k);
       const double behind = x[k](kS) - (nb.s_m[k] - reach);  // (11b) violation
       const double ahead = (nb.s_m[k] + reach) - x[k](kS);   // (11c) violation
       eps[kSlackCollision] = std::max(eps[kSlackCollision], std::min(behind, ahead));

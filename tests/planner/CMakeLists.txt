@@ -1,7 +1,7 @@
 # One test executable per planner source file (tests/README.md).
 foreach(name vehicle_model mpc_problem miqp miqp_io dense_qp enumeration_oracle
-             bonmin_backend branch_and_bound solver intent_board predictor gnep_planner
-             instance_set)
+             bonmin_backend branch_and_bound solver intent_board neighbour_selection
+             predictor baseline_predictor chance_constraints gnep_planner instance_set)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.cpp)
     gnep_add_test(NAME test_planner_${name} SOURCES test_${name}.cpp LIBS gnep_planner)
   endif()

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "gnep/planner/branch_and_bound.h"
+#include "gnep/planner/chance_constraints.h"
 #include "gnep/planner/instance_generator.h"
 
 namespace gnep::planner {
@@ -38,6 +39,34 @@ TEST(planner_bonmin_backend, AgreesWithBranchAndBoundOnAnMpc) {
   const MiqpResult b = solve_with_bonmin(build_big_m_miqp(pb));
   const MpcSolution a = BranchAndBoundSolver().solve(pb);
   ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+  EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * std::max(1.0, a.info.objective));
+}
+
+TEST(planner_bonmin_backend, AgreesWithBranchAndBoundWithAnExtraGap) {
+  // The chance-constraint tightening (16) on every neighbour, in an instance
+  // where it changes the optimum.
+  std::mt19937_64 rng(4);
+  MpcParams p;
+  p.horizon_steps = 4;
+  RandomInstanceOptions o;
+  o.num_neighbours = 2;
+  ChanceConstraintParams c;
+  c.sigma0_m = 1.0;
+  c.sigma_rate_mps = 1.0;
+  MpcProblem pb;
+  MpcSolution a;
+  for (int tries = 0; tries < 200; ++tries) {
+    const MpcProblem plain = random_scenario_problem(rng, p, o);
+    if (lateral_decision_margin(plain) < 1e-4) continue;
+    pb = plain;
+    for (auto& nb : pb.neighbours) nb.extra_gap_m = chance_constraint_gaps(c, p);
+    a = BranchAndBoundSolver().solve(pb);
+    const double without = BranchAndBoundSolver().solve(plain).info.objective;
+    if (a.info.objective > without + 1e-3 * std::max(1.0, without)) break;
+  }
+  const MiqpResult b = solve_with_bonmin(build_big_m_miqp(pb));
+  ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+  ASSERT_EQ(a.info.status, SolveStatus::Optimal);
   EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * std::max(1.0, a.info.objective));
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "gnep/planner/chance_constraints.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/instance_generator.h"
 #include "gnep/planner/miqp.h"
@@ -46,6 +47,43 @@ TEST(planner_branch_and_bound, MatchesEnumerationOnRandomSmallInstances) {
         << oracle.info.objective;
     ++i;
   }
+}
+
+// The tightening of (16) with random sigma_0, sigma_rate in [0.5, 3] (large,
+// so that it binds often in these short horizons) on the first neighbour, and
+// on each other one with probability 1/2.
+MpcProblem with_extra_gaps(MpcProblem pb, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.5, 3.0);
+  for (size_t j = 0; j < pb.neighbours.size(); ++j) {
+    if (j > 0 && rng() % 2 == 0) continue;
+    ChanceConstraintParams c;
+    c.sigma0_m = unit(rng);
+    c.sigma_rate_mps = unit(rng);
+    pb.neighbours[j].extra_gap_m = chance_constraint_gaps(c, pb.params);
+  }
+  return pb;
+}
+
+TEST(planner_branch_and_bound, MatchesEnumerationWithExtraGaps) {
+  // The per-step extra gap (chance constraints (16)) in both formulations.
+  BranchAndBoundSolver bnb;
+  std::mt19937_64 rng(17);
+  int i = 0, changed = 0;
+  for (const MpcProblem& plain : small_instances(40, 9)) {
+    const MpcProblem pb = with_extra_gaps(plain, rng);
+    const MpcSolution ours = bnb.solve(pb);
+    const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
+    ASSERT_EQ(ours.info.status, SolveStatus::Optimal) << "instance " << i;
+    ASSERT_EQ(oracle.info.status, SolveStatus::Optimal) << "instance " << i;
+    EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
+        << "instance " << i << ": bnb " << ours.info.objective << " enumeration "
+        << oracle.info.objective;
+    const FixedControlEvaluation ev = evaluate_fixed_controls(pb, ours.u_a, ours.u_l);
+    EXPECT_NEAR(ev.cost, ours.info.objective, 1e-7 * std::max(1.0, ours.info.objective));
+    changed += relative_difference(ours.info.objective, bnb.solve(plain).info.objective) > 1e-6;
+    ++i;
+  }
+  EXPECT_GE(changed, 4);  // the gaps bind in a good share of the instances (6 of 40)
 }
 
 }  // namespace

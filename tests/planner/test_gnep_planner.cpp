@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <memory>
 #include <stdexcept>
+
+#include "gnep/planner/baseline_predictor.h"
 
 namespace gnep::planner {
 namespace {
@@ -100,15 +104,135 @@ TEST(planner_gnep_planner, RejectsBadInput) {
 
 TEST(planner_gnep_planner, CallbackSeesEverySolve) {
   GnepOptions o;
-  int solves = 0;
+  std::vector<std::vector<std::string>> seen;
   o.on_solve = [&](const MpcProblem& pb, const MpcSolution&) {
-    ++solves;
-    // The other three CAVs always; the IV (200 m) once within range.
-    EXPECT_GE(pb.neighbours.size(), 3u);
+    seen.emplace_back();
+    for (const auto& nb : pb.neighbours) seen.back().push_back(nb.id);
   };
   GnepPlanner planner(o);
   planner.plan(0.0, paper_start());
-  EXPECT_EQ(solves, 4);
+  // All in the right lane: up to two ahead and two behind, nearest first;
+  // the IV (200 m) is 170 m ahead of cav3 (within 250 m).
+  const std::vector<std::vector<std::string>> expected = {
+      {"cav2", "cav3"}, {"cav1", "cav3", "cav4"}, {"cav2", "cav4", "cav1", "iv"},
+      {"cav3", "cav2", "iv"}};
+  EXPECT_EQ(seen, expected);
+}
+
+// The problems of the planning solves of the last of `steps` planning steps
+// from the paper's start (vehicles held there), by ego.
+std::map<std::string, MpcProblem> last_step_problems(GnepOptions o, int steps) {
+  std::map<std::string, MpcProblem> out;
+  o.compute_nash_gap = false;
+  o.on_solve = [&](const MpcProblem& pb, const MpcSolution&) {
+    // The ego is the CAV at x0 (the paper start has them 15 m apart).
+    out[pb.x0(kS) == 0 ? "cav1" : pb.x0(kS) == 15 ? "cav2" : pb.x0(kS) == 30 ? "cav3" : "cav4"] = pb;
+  };
+  GnepPlanner planner(o);
+  for (int n = 0; n < steps; ++n) planner.plan(0.1 * n, paper_start());
+  return out;
+}
+
+const NeighbourTrajectory& neighbour(const MpcProblem& pb, const std::string& id) {
+  return *std::find_if(pb.neighbours.begin(), pb.neighbours.end(),
+                       [&](const auto& nb) { return nb.id == id; });
+}
+
+TEST(planner_gnep_planner, BaselinePredictsCavsInsteadOfTakingTheirIntentions) {
+  // Second step: every CAV has posted an intention (accelerating from rest).
+  // The vehicles are held at rest with zero acceleration, so the baseline
+  // model predicts them standing still.
+  GnepOptions gnep;
+  GnepOptions baseline;
+  baseline.share_intentions = false;
+  const MpcProblem shared = last_step_problems(gnep, 2).at("cav2");
+  const MpcProblem predicted = last_step_problems(baseline, 2).at("cav2");
+  EXPECT_GT(neighbour(shared, "cav4").s_m.back(), 45.0 + 10.0);    // from the board
+  EXPECT_EQ(neighbour(predicted, "cav4").s_m.back(), 45.0);        // predicted
+  EXPECT_EQ(neighbour(predicted, "cav3").s_m.back(), 30.0);
+  // Chance constraints (16): the baseline's immediate preceding (cav3) and
+  // trailing (cav1) vehicles only; none in gnep.
+  const std::vector<double> gaps = chance_constraint_gaps({}, baseline.mpc);
+  EXPECT_EQ(neighbour(predicted, "cav3").extra_gap_m, gaps);
+  EXPECT_EQ(neighbour(predicted, "cav1").extra_gap_m, gaps);
+  EXPECT_TRUE(neighbour(predicted, "cav4").extra_gap_m.empty());
+  for (const auto& nb : shared.neighbours) EXPECT_TRUE(nb.extra_gap_m.empty()) << nb.id;
+}
+
+TEST(planner_gnep_planner, DefaultPredictorIsTheBaselineModel) {
+  // The IV measured accelerating at 1 m/s^2 from 5 m/s: (13) predicts a_0 =
+  // 1.15 m/s^2 (cav3 wants 11 m/s > 5), not constant speed.
+  GnepOptions o;
+  std::vector<NeighbourTrajectory> iv;
+  o.compute_nash_gap = false;
+  o.on_solve = [&](const MpcProblem& pb, const MpcSolution&) {
+    if (pb.v_ref_mps == 11.0) iv.push_back(neighbour(pb, "iv"));
+  };
+  GnepPlanner planner(o);
+  std::vector<VehicleObservation> v = paper_start();
+  v.back().accel_mps2 = 1.0;
+  planner.plan(0.0, v);
+  ASSERT_EQ(iv.size(), 1u);
+  EXPECT_NEAR(iv[0].s_m[5], 200.0 + 5.0 * 2.0 + 0.5 * 1.15 * 4.0, 1e-9);
+}
+
+// Records what predict() is given; predicts constant speed.
+class RecordingPredictor final : public Predictor {
+ public:
+  struct Call {
+    std::string ego, vehicle;
+    NeighbourRole role;
+    std::vector<State> ego_trajectory;
+  };
+  NeighbourTrajectory predict(const VehicleObservation& v, NeighbourRole role, const EgoContext& ego,
+                              const MpcParams& p) const override {
+    calls->push_back({ego.observation.id, v.id, role, ego.trajectory});
+    return ConstantSpeedPredictor().predict(v, role, ego, p);
+  }
+  std::shared_ptr<std::vector<Call>> calls = std::make_shared<std::vector<Call>>();
+};
+
+TEST(planner_gnep_planner, PredictorSeesTheEgosPreviousPlanShiftedToNow) {
+  GnepOptions o;
+  o.share_intentions = false;
+  o.compute_nash_gap = false;  // its re-solves would call predict() again
+  GnepPlanner planner(o);
+  auto recorder = std::make_shared<RecordingPredictor>();
+  planner.set_predictor(recorder);
+  const PlanningStepResult first = planner.plan(0.0, paper_start());
+  const MpcParams& p = o.mpc;
+  for (const auto& call : *recorder->calls) {
+    if (call.ego != "cav1") continue;
+    // No plan yet: the constant-speed guess (standing at 0 m).
+    EXPECT_EQ(call.ego_trajectory.size(), static_cast<size_t>(p.horizon_steps) + 1);
+    EXPECT_EQ(call.ego_trajectory.back()(kS), 0.0);
+    EXPECT_EQ(call.role, call.vehicle == "cav2" ? NeighbourRole::ImmediatePreceding : NeighbourRole::Other);
+  }
+  recorder->calls->clear();
+  planner.plan(0.1, paper_start());
+  const std::vector<State> shifted =
+      shift_intention_states(first.plans[0].intention, p.model, 0.1, p.dt_s, p.horizon_steps);
+  int seen = 0;
+  for (const auto& call : *recorder->calls) {
+    if (call.ego != "cav1") continue;
+    ++seen;
+    ASSERT_EQ(call.ego_trajectory.size(), shifted.size());
+    for (size_t k = 0; k < shifted.size(); ++k) EXPECT_EQ(call.ego_trajectory[k], shifted[k]);
+  }
+  EXPECT_EQ(seen, 2);  // cav2 and cav3
+}
+
+TEST(planner_gnep_planner, BaselineNashGapUsesTheSameContexts) {
+  // The baseline's re-solves face the problems it planned with (the contexts
+  // are taken once per step), so every gap vanishes.
+  GnepOptions o;
+  o.share_intentions = false;
+  GnepPlanner planner(o);
+  for (int n = 0; n < 3; ++n) {
+    const PlanningStepResult r = planner.plan(0.1 * n, paper_start());
+    for (size_t i = 0; i < r.plans.size(); ++i)
+      EXPECT_LT(r.nash_gap.per_cav[i], 1e-6 * std::max(1.0, r.plans[i].solve.objective)) << i;
+  }
 }
 
 TEST(planner_gnep_planner, IdealPlantAdvancesWithTheModel) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -82,6 +83,39 @@ TEST(planner_miqp, SolutionsOfTheMpcAreFeasiblePointsWithTheSameObjective) {
         break;
       }
   }
+}
+
+TEST(planner_miqp, ExtraGapTightensTheOrderingRowsOfItsStep) {
+  // One neighbour 40 m ahead in the ego's lane, T = 3; an extra gap of 2.5 m
+  // at k = 2 only. The MIQP solution of the MPC respects it, and the ego placed
+  // exactly at the untightened limit at k = 2 violates the row by 2.5 m.
+  MpcProblem pb;
+  pb.params.horizon_steps = 3;
+  pb.x0 = (State() << 0.0, 10.0, 0.0, 0.0, 0.0).finished();
+  pb.v_ref_mps = 17.0;
+  pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, pb.params);
+  NeighbourTrajectory nb;
+  nb.id = "pv";
+  nb.s_m = {40.0, 40.0, 40.0, 40.0};
+  nb.l_lane.assign(4, 0.0);
+  nb.extra_gap_m = {0.0, 0.0, 2.5, 0.0};
+  pb.neighbours.push_back(nb);
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 2), 5.0 + 3.0 + 2.5);  // L + d + extra
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 3), 5.0 + 3.0);
+  BigMLayout L;
+  const Miqp m = build_big_m_miqp(pb, &L);
+  const MpcSolution s = BranchAndBoundSolver().solve(pb);
+  ASSERT_EQ(s.info.status, SolveStatus::Optimal);
+  std::vector<double> x = big_m_point(pb, L, s);
+  EXPECT_LT(m.max_violation(x), 1e-8);
+  EXPECT_LE(s.states[2](kS), 40.0 - 10.5 + 1e-9);
+  x[L.state(2, kS)] = 40.0 - 8.0;  // at the untightened limit
+  const int front = static_cast<int>(
+      std::find(m.row_names.begin(), m.row_names.end(), "front[0][2]") - m.row_names.begin());
+  double ax = 0.0;
+  for (const Triplet& t : m.rows)
+    if (t.row == front) ax += t.value * x[t.col];
+  EXPECT_NEAR(ax - m.row_upper[front], 2.5, 1e-9);
 }
 
 TEST(planner_miqp, ObjectiveOfHandCase) {

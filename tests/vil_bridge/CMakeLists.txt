@@ -28,7 +28,7 @@ target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINAR
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
 gnep_add_test(NAME test_vil_bridge
   SOURCES test_bridge_session.cpp
-  LIBS gnep_vil
+  LIBS gnep_vil_bridge
   LABELS sumo)
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_bridge gnep-cosim)
@@ -47,4 +47,17 @@ if(TARGET gnep-car-sim)
     LABELS unit)
   target_compile_definitions(test_car_sim PRIVATE GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
   add_dependencies(test_car_sim gnep-car-sim)
+endif()
+
+# The whole ViL loop on loopback, bridge and car emulator as two processes;
+# real time, about 100 s.
+if(TARGET gnep-car-sim)
+  gnep_add_test(NAME test_vil_loop
+    SOURCES test_vil_loop.cpp
+    LIBS gnep_vil
+    LABELS vil)
+  target_compile_definitions(test_vil_loop PRIVATE
+    GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
+    GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
+  add_dependencies(test_vil_loop gnep-cosim gnep-car-sim)
 endif()

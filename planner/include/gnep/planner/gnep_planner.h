@@ -1,14 +1,30 @@
 // GNEP-MPC (Algorithm 1) behind a SUMO-free API that the co-simulation calls
 // once per planning step (10 Hz).
 //
-// Each step the CAVs plan in turn (input order). CAV v takes the others'
-// latest intentions from the intent board, shifted to the current time;
-// every vehicle that shares nothing, or whose intention is missing or has
-// run out, is predicted by the pluggable Predictor. v solves its MIQP and
-// posts its plan. Afterwards the Nikaido-Isoda gap (3)-(4) is measured:
-// for each CAV, the improvement a best response against the others' final
-// intentions would bring over its posted plan, evaluated against the same
-// constraints.
+// Each step the CAVs plan in turn (input order). CAV v considers the
+// vehicles select_neighbours() picks (neighbour_selection.h: up to two ahead
+// and two behind per lane, its own and the adjacent ones, within 250 m).
+//
+// gnep (share_intentions = true): v takes the other CAVs' latest intentions
+// from the intent board, shifted to the current time; every vehicle that
+// shares nothing, or whose intention is missing or has run out, is predicted
+// by the pluggable Predictor (default: the baseline model (13)-(15)). No
+// chance constraints, as in the paper: its (16) belongs to the baseline.
+//
+// baseline (share_intentions = false): every neighbour, CAVs included, is
+// predicted, and the chance constraints (16) tighten the gap to the
+// immediate preceding and trailing vehicles in v's lane
+// (chance_constraints.h).
+//
+// The Predictor sees v's context: its observation and its last predicted
+// trajectory (its plan of the previous planning step shifted to now; a
+// constant-speed guess before its first plan), taken once per planning step,
+// so the Nash-gap re-solves and best-response rounds see the same predictions.
+//
+// v solves its MIQP and posts its plan. Afterwards the Nikaido-Isoda gap
+// (3)-(4) is measured: for each CAV, the improvement a best response against
+// the others' final intentions would bring over its posted plan, evaluated
+// against the same constraints.
 #pragma once
 
 #include <functional>
@@ -17,7 +33,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "gnep/planner/chance_constraints.h"
 #include "gnep/planner/intent_board.h"
+#include "gnep/planner/neighbour_selection.h"
 #include "gnep/planner/predictor.h"
 #include "gnep/planner/solver.h"
 #include "gnep/planner/vehicle_observation.h"
@@ -29,13 +47,15 @@ struct GnepOptions {
   SolverKind solver = SolverKind::BranchAndBound;
   SolverSettings solver_settings;
   V2vChannelOptions channel;
-  // Vehicles farther than this along the road are left out of a CAV's MIQP,
-  // and at most max_neighbours nearest are kept. Our choice: the horizon
-  // covers at most 17 m/s * 8 s = 136 m of relative motion.
-  double neighbour_range_m = 150.0;
-  int max_neighbours = 6;
-  // false: CAVs share nothing and predict everyone (no intention sharing).
+  // Which vehicles enter a CAV's MIQP (the paper's sensor model; both
+  // planners use it).
+  NeighbourSelectionOptions neighbours;
+  // true: gnep (intentions shared). false: baseline, CAVs share nothing and
+  // predict everyone, with the chance constraints (16).
   bool share_intentions = true;
+  // (16), applied only when share_intentions == false. alpha = 0.5 turns the
+  // tightening off.
+  ChanceConstraintParams chance_constraints;
   // Measure the Nikaido-Isoda gap after each step (one extra solve per CAV).
   bool compute_nash_gap = true;
   // Iterated best response: repeat the round of solves up to this many times
@@ -78,7 +98,8 @@ class GnepPlanner {
  public:
   explicit GnepPlanner(GnepOptions options = {});
 
-  // Replaces predict() (default: ConstantSpeedPredictor).
+  // Replaces predict() (default: BaselinePredictor with its default
+  // parameters, the paper's model).
   void set_predictor(std::shared_ptr<const Predictor> predictor);
 
   // One planning step at time_s. Throws std::invalid_argument on bad input
@@ -100,8 +121,11 @@ class GnepPlanner {
     double plan_time_s = 0.0;
     MpcSolution last;
     std::vector<std::string> neighbour_ids;
+    bool has_posted = false;
+    Intention posted;  // the last plan posted (a fallback one included)
   };
 
+  EgoContext ego_context(const VehicleObservation& ego, double time_s) const;
   std::vector<NeighbourTrajectory> neighbours_of(
       const VehicleObservation& ego, const std::vector<VehicleObservation>& all,
       double time_s, bool use_board, const std::unordered_map<std::string, Intention>* final_intentions) const;
@@ -117,6 +141,8 @@ class GnepPlanner {
   std::shared_ptr<const Predictor> predictor_;
   IntentBoard board_;
   std::unordered_map<std::string, Memory> memory_;
+  std::unordered_map<std::string, EgoContext> contexts_;  // this planning step's
+  std::vector<double> chance_gaps_;  // (16) tightening per step k = 0..T
   int64_t step_ = 0;
 };
 

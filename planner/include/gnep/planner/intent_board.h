@@ -68,4 +68,9 @@ class IntentBoard {
 NeighbourTrajectory shift_intention(const Intention& intention, const ModelParams& model,
                                     double now_s, double dt_s, int horizon_steps);
 
+// The same re-sampling, as full states (e.g. a CAV's own last plan, shifted
+// to now, for the prediction of its trailing vehicle (14)).
+std::vector<State> shift_intention_states(const Intention& intention, const ModelParams& model,
+                                          double now_s, double dt_s, int horizon_steps);
+
 }  // namespace gnep::planner

@@ -118,6 +118,10 @@ struct NeighbourTrajectory {
   double width_m = 1.8;
   std::vector<double> s_m;     // centre position, size T+1
   std::vector<double> l_lane;  // lane position, size T+1
+  // Extra bumper-to-bumper gap (m, >= 0) added to d of (11b)-(11c) at each
+  // step k = 0..T (size T+1), e.g. the chance-constraint tightening of (16)
+  // (chance_constraints.h). Empty: none.
+  std::vector<double> extra_gap_m;
 };
 
 struct MpcProblem {
@@ -148,6 +152,11 @@ struct ObstacleGeometry {
   double half_band_lane = 0.0;  // (w_nv/2)/lane_width + delta
 };
 ObstacleGeometry obstacle_geometry(const MpcProblem& problem, int neighbour);
+
+// L + d + extra_gap_m[k]: the distance between the ego's and neighbour j's
+// centres that (11b)-(11c) demand at step k when they are laterally aligned.
+// Every solver and evaluator takes it from here.
+double collision_reach(const MpcProblem& problem, int neighbour, int k);
 
 // States x_0..x_T under the given controls (u_a and u_l of length T).
 std::vector<State> simulate(const MpcProblem& problem,

@@ -1,0 +1,20 @@
+#pragma once
+// Nearest-rank percentile, the one definition behind every p50/p99/max this
+// project reports (solve times, latencies). Header-only, so that programs
+// which do not link gnep_cosim (the car emulator) report the same way.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace gnep::cosim {
+
+// p in [0, 100]; NaN for an empty sample.
+inline double percentile(std::vector<double> sample, double p) {
+  if (sample.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(sample.begin(), sample.end());
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(sample.size()));
+  return sample[static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(sample.size()))) - 1];
+}
+
+}  // namespace gnep::cosim

@@ -1,0 +1,111 @@
+#include "gnep/planner/neighbour_selection.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace gnep::planner {
+namespace {
+
+VehicleObservation at(const std::string& id, double s, double l) {
+  VehicleObservation v;
+  v.id = id;
+  v.s_m = s;
+  v.l_lane = l;
+  return v;
+}
+
+// id -> role of the selected vehicles.
+std::map<std::string, NeighbourRole> selected(const VehicleObservation& ego,
+                                              const std::vector<VehicleObservation>& all,
+                                              int num_lanes = 2,
+                                              const NeighbourSelectionOptions& o = {}) {
+  std::map<std::string, NeighbourRole> out;
+  for (const SelectedNeighbour& n : select_neighbours(ego, all, o, num_lanes))
+    out[all[n.index].id] = n.role;
+  return out;
+}
+
+TEST(planner_neighbour_selection, TwoAheadAndTwoBehindPerLane) {
+  const VehicleObservation ego = at("ego", 100, 0);
+  const std::vector<VehicleObservation> all = {
+      ego,
+      at("r_a1", 110, 0), at("r_a2", 130, 0.1), at("r_a3", 150, 0),  // ego lane, ahead
+      at("r_b1", 90, 0), at("r_b2", 70, -0.1), at("r_b3", 50, 0),    // ego lane, behind
+      at("l_a1", 105, 1), at("l_a2", 120, 0.9), at("l_a3", 140, 1),  // left lane, ahead
+      at("l_b1", 99, 1), at("l_b2", 95, 1.1), at("l_b3", 60, 1),     // left lane, behind
+  };
+  using R = NeighbourRole;
+  const std::map<std::string, R> expected = {
+      {"r_a1", R::ImmediatePreceding}, {"r_a2", R::Other}, {"r_b1", R::ImmediateTrailing},
+      {"r_b2", R::Other}, {"l_a1", R::Other}, {"l_a2", R::Other}, {"l_b1", R::Other},
+      {"l_b2", R::Other}};
+  EXPECT_EQ(selected(ego, all), expected);
+}
+
+TEST(planner_neighbour_selection, RangeIs250mInclusive) {
+  const VehicleObservation ego = at("ego", 300, 1);
+  const std::vector<VehicleObservation> all = {at("edge_ahead", 550, 1), at("too_far", 550.5, 0),
+                                               at("edge_behind", 50, 0), at("far_behind", 49, 1)};
+  const auto s = selected(ego, all);
+  EXPECT_EQ(s.size(), 2u);
+  EXPECT_EQ(s.at("edge_ahead"), NeighbourRole::ImmediatePreceding);
+  EXPECT_EQ(s.at("edge_behind"), NeighbourRole::Other);  // the adjacent lane
+}
+
+TEST(planner_neighbour_selection, OnlyAdjacentLanesOfTheRoad) {
+  const std::vector<VehicleObservation> all = {at("lane0", 110, 0), at("lane1", 110, 1),
+                                               at("lane2", 110, 2), at("changing", 120, 1.6)};
+  // Ego in lane 0 of 3: lane 2 is not adjacent; the changing vehicle (1.6) is in lane 2.
+  auto s = selected(at("ego", 100, 0), all, 3);
+  EXPECT_EQ(s.size(), 2u);
+  EXPECT_TRUE(s.count("lane0") && s.count("lane1"));
+  // Ego in the middle lane: all of them.
+  s = selected(at("ego", 100, 1), all, 3);
+  EXPECT_EQ(s.size(), 4u);
+  EXPECT_EQ(s.at("lane1"), NeighbourRole::ImmediatePreceding);
+  // On two lanes, 1.6 and 2 clamp to lane 1, the leftmost.
+  s = selected(at("ego", 100, 0), all, 2);
+  EXPECT_EQ(s.size(), 3u);  // lane0, and the two nearest ahead in lane 1
+  EXPECT_FALSE(s.count("changing"));
+}
+
+TEST(planner_neighbour_selection, EgoLaneFromItsPositionAndTiesCountAsAhead) {
+  // Ego mid-change at 0.6: its lane is 1.
+  const std::vector<VehicleObservation> all = {at("beside", 100, 1), at("behind", 90, 1)};
+  const auto s = selected(at("ego", 100, 0.6), all);
+  EXPECT_EQ(s.at("beside"), NeighbourRole::ImmediatePreceding);
+  EXPECT_EQ(s.at("behind"), NeighbourRole::ImmediateTrailing);
+}
+
+TEST(planner_neighbour_selection, NearestFirstAndCountsAreOptions) {
+  const VehicleObservation ego = at("ego", 0, 0);
+  const std::vector<VehicleObservation> all = {at("far", 40, 0), ego, at("near", 10, 0),
+                                               at("mid", -20, 0)};
+  NeighbourSelectionOptions o;
+  const auto order = select_neighbours(ego, all, o, 2);
+  ASSERT_EQ(order.size(), 3u);
+  EXPECT_EQ(all[order[0].index].id, "near");
+  EXPECT_EQ(all[order[1].index].id, "mid");
+  EXPECT_EQ(all[order[2].index].id, "far");
+  o.preceding_per_lane = 1;
+  o.trailing_per_lane = 0;
+  const auto s = selected(ego, all, 2, o);
+  EXPECT_EQ(s.size(), 1u);
+  EXPECT_EQ(s.at("near"), NeighbourRole::ImmediatePreceding);
+  o.trailing_per_lane = -1;
+  EXPECT_THROW(select_neighbours(ego, all, o, 2), std::invalid_argument);
+}
+
+TEST(planner_neighbour_selection, LaneOfRoundsAndClamps) {
+  EXPECT_EQ(lane_of(0.49, 2), 0);
+  EXPECT_EQ(lane_of(0.5, 2), 1);
+  EXPECT_EQ(lane_of(-0.7, 2), 0);
+  EXPECT_EQ(lane_of(2.2, 2), 1);
+  EXPECT_EQ(lane_of(2.2, 3), 2);
+}
+
+}  // namespace
+}  // namespace gnep::planner

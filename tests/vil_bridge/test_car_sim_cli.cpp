@@ -1,0 +1,94 @@
+// The gnep-car-sim command line.
+#include "vil_bridge/car_sim/car_sim_cli.hpp"
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cosim/input_error.hpp"
+
+namespace gnep::vil::car_sim {
+namespace {
+
+const std::vector<std::string> kRequired = {"--poses-to", "udp://127.0.0.1:50710", "--commands-on",
+                                            "udp://127.0.0.1:50711", "--key-file", "vil.key"};
+
+std::vector<std::string> with(std::vector<std::string> extra) {
+  std::vector<std::string> args = kRequired;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+std::string error_of(const std::vector<std::string>& args) {
+  try {
+    parse_car_sim_command_line(args);
+  } catch (const cosim::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CarSimCli, DefaultsMatchTheTwoLaneNet) {
+  const CarSimConfig c = parse_car_sim_command_line(kRequired).config;
+  EXPECT_EQ(c.poses_to.port, 50710);
+  EXPECT_EQ(c.commands_on.host, "127.0.0.1");
+  EXPECT_EQ(c.commands_on.port, 50711);
+  EXPECT_EQ(c.key_file, "vil.key");
+  EXPECT_EQ(c.sender_id, 1u);
+  EXPECT_EQ(c.seed, 1u);
+  EXPECT_DOUBLE_EQ(c.pose_rate_hz, 20.0);
+  EXPECT_DOUBLE_EQ(c.road.origin.x, 20.0);
+  EXPECT_DOUBLE_EQ(c.road.origin.y, -4.8);
+  EXPECT_DOUBLE_EQ(c.road.heading_deg, 0.0);
+  EXPECT_DOUBLE_EQ(c.road.lane_width_m, 3.2);
+  EXPECT_DOUBLE_EQ(c.idle_timeout_s, 5.0);
+  EXPECT_DOUBLE_EQ(c.max_time_s, 600.0);
+}
+
+TEST(CarSimCli, ReadsEveryOption) {
+  const CarSimConfig c =
+      parse_car_sim_command_line(with({"--sender-id", "7", "--seed", "18446744073709551615", "--pose-rate-hz", "50",
+                                       "--road-origin", "-1.5,2e3", "--road-heading-deg", "90", "--lane-width",
+                                       "3.5", "--idle-timeout", "0.5", "--max-time", "12"}))
+          .config;
+  EXPECT_EQ(c.sender_id, 7u);
+  EXPECT_EQ(c.seed, 18446744073709551615ull);
+  EXPECT_DOUBLE_EQ(c.pose_rate_hz, 50.0);
+  EXPECT_DOUBLE_EQ(c.road.origin.x, -1.5);
+  EXPECT_DOUBLE_EQ(c.road.origin.y, 2000.0);
+  EXPECT_DOUBLE_EQ(c.road.heading_deg, 90.0);
+  EXPECT_DOUBLE_EQ(c.road.lane_width_m, 3.5);
+  EXPECT_DOUBLE_EQ(c.idle_timeout_s, 0.5);
+  EXPECT_DOUBLE_EQ(c.max_time_s, 12.0);
+  EXPECT_TRUE(parse_car_sim_command_line({"--help"}).help);
+  EXPECT_NE(car_sim_usage().find("--idle-timeout"), std::string::npos);
+}
+
+TEST(CarSimCli, BadOptionsNameTheOptionAndWhatWasExpected) {
+  EXPECT_EQ(error_of(with({"--pose-rate-hz", "fast"})),
+            "command line: field '--pose-rate-hz': expected a number in (0, 100], got 'fast'");
+  EXPECT_EQ(error_of(with({"--pose-rate-hz", "0"})),
+            "command line: field '--pose-rate-hz': expected a number in (0, 100], got '0'");
+  EXPECT_EQ(error_of(with({"--sender-id", "-1"})),
+            "command line: field '--sender-id': expected a whole number in [0, 4294967295], got '-1'");
+  EXPECT_EQ(error_of(with({"--sender-id", "4294967296"})),
+            "command line: field '--sender-id': expected a whole number in [0, 4294967295], got '4294967296'");
+  EXPECT_NE(error_of(with({"--road-origin", "20"})).find("field '--road-origin': expected X,Y"), std::string::npos);
+  EXPECT_NE(error_of(with({"--road-origin", "20,nan"})).find("'--road-origin'"), std::string::npos);
+  EXPECT_NE(error_of(with({"--lane-width", "-3"})).find("'--lane-width'"), std::string::npos);
+  EXPECT_NE(error_of(with({"--idle-timeout", "0"})).find("'--idle-timeout'"), std::string::npos);
+  EXPECT_NE(error_of(with({"--max-time", "inf"})).find("'--max-time'"), std::string::npos);
+  EXPECT_NE(error_of(with({"--seed"})).find("field '--seed': expected a value N"), std::string::npos);
+  EXPECT_NE(error_of(with({"--seed", "1", "--seed", "2"})).find("'--seed'"), std::string::npos);
+  EXPECT_EQ(error_of(with({"--bogus"})), "command line: unknown option '--bogus' (see gnep-car-sim --help)");
+  EXPECT_NE(error_of({"--poses-to", "udp://127.0.0.1:1", "--key-file", "k"}).find("field '--commands-on'"),
+            std::string::npos);
+  const std::string address = error_of({"--poses-to", "127.0.0.1:50710", "--commands-on", "udp://127.0.0.1:1",
+                                        "--key-file", "k"});
+  EXPECT_NE(address.find("--poses-to"), std::string::npos) << address;
+  EXPECT_NE(address.find("expected udp://ADDR:PORT"), std::string::npos) << address;
+}
+
+}  // namespace
+}  // namespace gnep::vil::car_sim

@@ -1,0 +1,315 @@
+// gnep-car-sim end to end on loopback: the test plays the bridge. It runs the
+// binary as a child process, sends it commands for a straight constant-speed
+// plan at 10 Hz (CommandEncoder) and receives its poses (UdpReceiver +
+// PoseDecoder) for about 3 s; then it stops sending and the car must stop by
+// itself after its idle timeout. Only 127.0.0.1 is used.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "vil_bridge/command_message.hpp"
+#include "vil_bridge/pose_message.hpp"
+#include "vil_bridge/udp_endpoint.hpp"
+#include "vil_bridge/vil_clock.hpp"
+#include "vil_test_support.hpp"
+
+extern char** environ;
+
+namespace gnep::vil {
+namespace {
+
+// A child process that is killed (SIGKILL) if the test leaves it running.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::string& out_file, const std::string& err_file) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    const int error = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (error != 0) pid_ = -1;
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool running_ok() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
+
+  // The exit status once the child ended within timeout_s (128 + signal if a
+  // signal ended it); nothing if it is still running.
+  std::optional<int> wait_for(double timeout_s) {
+    const double until = monotonic_clock_s() + timeout_s;
+    while (pid_ > 0) {
+      int status = 0;
+      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      if (monotonic_clock_s() >= until) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return std::nullopt;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string key_hex(const AuthKey& key) {
+  std::string hex;
+  char digits[3];
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    std::snprintf(digits, sizeof digits, "%02x", key.data()[i]);
+    hex += digits;
+  }
+  return "# test key\n" + hex + "\n";
+}
+
+// A port nobody listens on right now: bind port 0, note the port, close.
+std::uint16_t free_udp_port() {
+  UdpReceiver probe(UdpAddress{"127.0.0.1", 0});
+  return probe.port();
+}
+
+struct Fixture {
+  std::filesystem::path dir;
+  std::filesystem::path key_file;
+  UdpReceiver poses{UdpAddress{"127.0.0.1", 0}};
+  std::uint16_t car_port = free_udp_port();
+
+  explicit Fixture(const std::string& name) : dir(testing::fresh_temp_dir(name)), key_file(dir / "vil.key") {
+    testing::write_text(key_file, key_hex(testing::test_key(3)));
+  }
+  ~Fixture() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+  }
+  std::vector<std::string> args(std::vector<std::string> extra) const {
+    std::vector<std::string> a = {GNEP_CAR_SIM_BINARY,
+                                  "--poses-to",
+                                  "udp://127.0.0.1:" + std::to_string(poses.port()),
+                                  "--commands-on",
+                                  "udp://127.0.0.1:" + std::to_string(car_port),
+                                  "--key-file",
+                                  key_file.string()};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  std::string out() const { return (dir / "out.txt").string(); }
+  std::string err() const { return (dir / "err.txt").string(); }
+};
+
+// The bridge's plan at wall time t for a "ghost" at s_start + v (t - t0) on
+// the right lane: 12 points 0.4 s apart.
+CommandMessage straight_command(double now_wall, double t0, double s_start, double v) {
+  CommandMessage c;
+  c.plan_time_s = now_wall;
+  c.frame = PlanFrame::Road;
+  c.lane_command = 0;
+  c.accel_command_mps2 = 0.0;
+  const double s = s_start + v * (now_wall - t0);
+  for (int k = 0; k < 12; ++k) c.trajectory.push_back({0.4 * k, {s + v * 0.4 * k, 0.0}, v});
+  return c;
+}
+
+struct ReceivedPose {
+  double time_s;
+  double s_m;
+  double lane;
+  double speed_mps;
+  std::uint64_t sequence;
+  std::uint32_t sender;
+};
+
+TEST(CarSimLoopback, TracksAStraightPlanAndStopsWhenIdle) {
+  Fixture f("car_sim_loopback");
+  Child car(f.args({"--sender-id", "5", "--seed", "3", "--idle-timeout", "1", "--max-time", "60"}), f.out(),
+            f.err());
+  ASSERT_TRUE(car.running_ok());
+
+  // The car sends nothing before its first command.
+  std::vector<Datagram> datagrams;
+  EXPECT_FALSE(f.poses.wait_readable(0.4));
+
+  const AuthKey key = testing::test_key(3);
+  CommandEncoder encoder(key, 2);
+  PoseDecoder decoder(key);
+  UdpSender to_car(UdpAddress{"127.0.0.1", f.car_port});
+  const double v = 10.0;
+  const double s_start = 50.0;
+  const double t0_wall = wall_clock_s();
+  const double give_up = monotonic_clock_s() + 15.0;
+  double next_command = monotonic_clock_s();
+  double last_command_mono = 0.0;
+  std::optional<double> first_pose_mono;
+  std::vector<ReceivedPose> received;
+  int not_ok = 0;
+
+  while (monotonic_clock_s() < give_up && !(first_pose_mono && monotonic_clock_s() > *first_pose_mono + 3.0)) {
+    const double now = monotonic_clock_s();
+    if (now >= next_command) {
+      const double wall = wall_clock_s();
+      // No pose yet: the bridge's watchdog sees the stream as stale.
+      CommandMessage c = straight_command(wall, t0_wall, s_start, v);
+      c.pose_stream_stale = received.empty();
+      to_car.send(encoder.encode(c, wall));
+      last_command_mono = now;
+      next_command += 0.1;
+    }
+    f.poses.wait_readable(std::max(0.0, next_command - monotonic_clock_s()));
+    datagrams.clear();
+    f.poses.receive_pending(datagrams);
+    for (const Datagram& d : datagrams) {
+      PoseMessage pose;
+      if (decoder.decode(d.bytes, wall_clock_s(), pose) != DecodeStatus::Ok) {
+        ++not_ok;
+        continue;
+      }
+      if (!first_pose_mono) first_pose_mono = monotonic_clock_s();
+      ASSERT_EQ(pose.pose.frame, PositionFrame::Net);
+      ASSERT_TRUE(pose.pose.heading_rad && pose.pose.speed_mps && pose.pose.accel_mps2);
+      // Road frame of the two_lane defaults: s = x - 20, l = (y + 4.8) / 3.2.
+      received.push_back({pose.pose.time_s, pose.pose.net.x_m - 20.0, (pose.pose.net.y_m + 4.8) / 3.2,
+                          *pose.pose.speed_mps, pose.sequence, pose.sender_id});
+    }
+  }
+  ASSERT_TRUE(first_pose_mono.has_value()) << "no pose from the car; its log:\n" << read_text(f.err());
+
+  // Authenticated: every datagram decoded Ok (tag, freshness, sequence).
+  EXPECT_EQ(not_ok, 0) << decoder.counters().summary();
+  ASSERT_GE(received.size(), 2u);
+  // About 20 Hz over about 3 s.
+  const double span_s = received.back().time_s - received.front().time_s;
+  const double rate_hz = (received.size() - 1) / span_s;
+  EXPECT_NEAR(rate_hz, 20.0, 2.0) << received.size() << " poses in " << span_s << " s";
+  EXPECT_GE(received.size(), 50u);
+  EXPECT_LE(received.size(), 70u);
+  // Following the plan: s grows at the commanded speed, on the ghost's line,
+  // in the right lane's centre.
+  for (std::size_t i = 0; i < received.size(); ++i) {
+    const ReceivedPose& p = received[i];
+    EXPECT_EQ(p.sender, 5u);
+    EXPECT_NEAR(p.lane, 0.0, 0.1) << "pose " << i;
+    EXPECT_NEAR(p.speed_mps, v, 0.5) << "pose " << i;
+    EXPECT_NEAR(p.s_m, s_start + v * (p.time_s - t0_wall), 1.0) << "pose " << i;
+    if (i > 0) {
+      EXPECT_GT(p.sequence, received[i - 1].sequence);
+      EXPECT_GT(p.time_s, received[i - 1].time_s);
+      EXPECT_GT(p.s_m, received[i - 1].s_m);
+    }
+  }
+  const double slope = (received.back().s_m - received.front().s_m) / span_s;
+  EXPECT_NEAR(slope, v, 0.05 * v);
+  // Poses are stamped with the wall clock of the state they describe: fresh.
+  EXPECT_NEAR(received.back().time_s, wall_clock_s(), 0.5);
+
+  // No more commands: the car stops by itself after its 1 s idle timeout.
+  const std::optional<int> status = car.wait_for(4.0);
+  const double stopped_after_s = monotonic_clock_s() - last_command_mono;
+  ASSERT_TRUE(status.has_value()) << "the car did not stop after its idle timeout";
+  EXPECT_EQ(*status, 0) << read_text(f.err());
+  EXPECT_GE(stopped_after_s, 0.9);
+  EXPECT_LE(stopped_after_s, 2.5);
+
+  const std::string summary = read_text(f.out());
+  EXPECT_TRUE(testing::contains(summary, "stopped (idle timeout")) << summary;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(summary, m, std::regex("poses sent ([0-9]+)"))) << summary;
+  EXPECT_GE(std::stoul(m[1]), received.size());
+  EXPECT_TRUE(testing::contains(summary, "command decoder: accepted")) << summary;
+  EXPECT_TRUE(std::regex_search(summary, std::regex("NMPC solves [1-9][0-9]+"))) << summary;
+  EXPECT_TRUE(testing::contains(summary, "p99")) << summary;
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 1) << summary;
+  EXPECT_TRUE(testing::contains(read_text(f.err()), "started at s")) << read_text(f.err());
+}
+
+TEST(CarSimLoopback, IgnoresCommandsUnderAnotherKeyAndStopsAtMaxTime) {
+  Fixture f("car_sim_wrong_key");
+  Child car(f.args({"--max-time", "1", "--idle-timeout", "0.2"}), f.out(), f.err());
+  ASSERT_TRUE(car.running_ok());
+  CommandEncoder forger(testing::test_key(99), 2);
+  UdpSender to_car(UdpAddress{"127.0.0.1", f.car_port});
+  for (int i = 0; i < 6; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const double wall = wall_clock_s();
+    to_car.send(forger.encode(straight_command(wall, wall, 0.0, 10.0), wall));
+  }
+  const std::optional<int> status = car.wait_for(3.0);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(*status, 0);
+  EXPECT_FALSE(f.poses.wait_readable(0.0)) << "the car sent a pose without a valid command";
+  const std::string summary = read_text(f.out());
+  EXPECT_TRUE(testing::contains(summary, "stopped (max time")) << summary;
+  EXPECT_TRUE(testing::contains(summary, "never started")) << summary;
+  EXPECT_TRUE(testing::contains(summary, "BadTag")) << summary;
+}
+
+TEST(CarSimLoopback, StopsOnSigterm) {
+  Fixture f("car_sim_sigterm");
+  Child car(f.args({}), f.out(), f.err());
+  ASSERT_TRUE(car.running_ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(::kill(car.pid(), SIGTERM), 0);
+  const std::optional<int> status = car.wait_for(3.0);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(*status, 0);
+  EXPECT_TRUE(testing::contains(read_text(f.out()), "stopped (signal)")) << read_text(f.out());
+}
+
+TEST(CarSimLoopback, BadOptionsExitWithStatus2AndOneLine) {
+  Fixture f("car_sim_bad_option");
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--pose-rate-hz", "fast"}, std::vector<std::string>{"--no-such-option"}}) {
+    Child car(f.args(extra), f.out(), f.err());
+    ASSERT_TRUE(car.running_ok());
+    const std::optional<int> status = car.wait_for(5.0);
+    ASSERT_TRUE(status.has_value());
+    EXPECT_EQ(*status, 2);
+    const std::string err = read_text(f.err());
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_TRUE(testing::contains(err, extra.front())) << err;
+  }
+  // A key file that does not exist names the file.
+  std::vector<std::string> args = f.args({});
+  args[6] = (f.dir / "missing.key").string();
+  Child car(args, f.out(), f.err());
+  const std::optional<int> status = car.wait_for(5.0);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(*status, 2);
+  EXPECT_TRUE(testing::contains(read_text(f.err()), "missing.key")) << read_text(f.err());
+}
+
+}  // namespace
+}  // namespace gnep::vil
