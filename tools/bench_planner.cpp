@@ -1,7 +1,9 @@
 // Benchmark of the planner's MIQP solvers (not a test).
 //
 //   bench_planner [closed-loop] [random] [small]      (default: all three)
-//   bench_planner write-instances DIR [COUNT]         (the committed small set)
+//   bench_planner from-dumps OUT_DIR COUNT DUMP_DIR...  (the committed small set,
+//                                                      from `gnep-cosim run --dump-miqp`)
+//   bench_planner write-instances DIR [COUNT]         (a synthetic small set)
 //
 // closed-loop: the paper's four sub-scenarios with the ideal plant, every
 //   solve of every CAV at every planning step (T = 20, the IV + 3 CAVs as
@@ -10,6 +12,7 @@
 // random: random scenario-like instances, T = 20, 4 neighbours.
 // small: T <= 5 instances, our B&B vs Bonmin B-BB (time ratio, agreement).
 #include <algorithm>
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -165,10 +168,48 @@ int write_instances(const std::string& dir, int count) {
   return 0;
 }
 
+// Small instances from MIQPs recorded in real co-simulation runs
+// (`gnep-cosim run --dump-miqp DIR`, SUMO and the SiL tracker in the loop):
+// each recorded problem with its horizon cut to T = 3..5 and its 1-2 nearest
+// neighbours kept, under the same filters as small_set().
+int write_instances_from_dumps(const std::vector<std::string>& dump_dirs, const std::string& out_dir, int count) {
+  std::vector<std::string> files;
+  for (const auto& dir : dump_dirs) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::mt19937_64 rng(4321);
+  std::shuffle(files.begin(), files.end(), rng);
+  int written = 0;
+  for (const auto& file : files) {
+    if (written >= count) break;
+    const MiqpInstance recorded = read_instance(file);
+    if (!recorded.mpc || recorded.mpc->neighbours.empty()) continue;
+    const MpcProblem pb = nearest_neighbours(truncate_horizon(*recorded.mpc, 3 + static_cast<int>(rng() % 3)),
+                                             1 + rng() % 2);
+    if (lateral_decision_margin(pb) < 1e-4 || enumeration_leaf_count(pb) > 256) continue;
+    MiqpInstance inst = make_instance(pb);
+    const MiqpResult oracle = solve_by_enumeration(inst.miqp);
+    if (oracle.info.status != SolveStatus::Optimal) continue;
+    inst.reference_objective = oracle.info.objective;
+    inst.reference_solver = "enumeration";
+    char name[32];
+    std::snprintf(name, sizeof name, "/run_%03d.json", written++);
+    write_instance(out_dir + name, inst);
+  }
+  std::printf("wrote %d instances recorded in real runs to %s\n", written, out_dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.size() >= 4 && args[0] == "from-dumps") {
+    // bench_planner from-dumps OUT_DIR COUNT DUMP_DIR...
+    return write_instances_from_dumps(std::vector<std::string>(args.begin() + 3, args.end()), args[1],
+                                      std::stoi(args[2]));
+  }
   if (!args.empty() && args[0] == "write-instances") {
     if (args.size() < 2) {
       std::fprintf(stderr, "usage: bench_planner write-instances DIR [COUNT]\n");

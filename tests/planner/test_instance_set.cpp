@@ -1,5 +1,5 @@
-// The committed small instances (tests/planner/data, T <= 5, written by
-// `bench_planner write-instances`): our B&B, the enumeration oracle and
+// The committed small instances (tests/planner/data, T <= 5, recorded in
+// real co-simulation runs and written by `bench_planner from-dumps`): our B&B, the enumeration oracle and
 // Bonmin B-BB must agree on the optimum within 1e-6 relative on every one.
 // Bonmin is slow, so the set is split into chunks, one TEST each.
 #include <gtest/gtest.h>
