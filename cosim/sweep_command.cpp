@@ -143,10 +143,14 @@ std::string log_tail(const std::filesystem::path& file, int lines) {
   return tail;
 }
 
-ProcessSpec run_spec(const SweepJob& job, const std::string& program) {
-  return {{program, "run", "--quiet", "--scenario", job.scenario_file.string(), "--planner", job.planner, "--seed",
-           std::to_string(job.seed), "--out", job.run_dir.string()},
-          job.run_dir / "run.log"};
+// The MPC runs of the first sub-scenario also record their shared intentions:
+// the input of the figure of the neighbours' shared plans (paper Fig. 6).
+ProcessSpec run_spec(const SweepJob& job, const std::string& program, bool record_intentions) {
+  ProcessSpec spec{{program, "run", "--quiet", "--scenario", job.scenario_file.string(), "--planner", job.planner,
+                    "--seed", std::to_string(job.seed), "--out", job.run_dir.string()},
+                   job.run_dir / "run.log"};
+  if (record_intentions && job.planner != "sumo") spec.argv.push_back("--intentions");
+  return spec;
 }
 
 std::string label(const SweepJob& job) {
@@ -202,7 +206,7 @@ int sweep_command(const std::vector<std::string>& args) {
     std::filesystem::create_directories(job.run_dir);
     std::filesystem::remove(job.run_dir / "failed.json");
     write_file_atomically(job.run_dir / "job.json", job.spec().dump(2) + "\n");
-    specs.push_back(run_spec(job, program));
+    specs.push_back(run_spec(job, program, job.scenario_name == jobs.front().scenario_name));
   }
 
   SweepProgress progress(static_cast<int>(jobs.size()), static_cast<int>(jobs.size() - pending.size()));
