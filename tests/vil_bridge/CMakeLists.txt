@@ -61,3 +61,13 @@ if(TARGET gnep-car-sim)
     GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
   add_dependencies(test_vil_loop gnep-cosim gnep-car-sim)
 endif()
+
+# The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time.
+gnep_add_test(NAME test_vil_gpsd_bridge
+  SOURCES test_vil_gpsd_bridge.cpp
+  LIBS gnep_vil_bridge
+  LABELS gpsd)
+target_compile_definitions(test_vil_gpsd_bridge PRIVATE
+  GPSFAKE_BINARY="${GPSFAKE_BINARY}"
+  GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
+add_dependencies(test_vil_gpsd_bridge gnep-cosim)

@@ -1,0 +1,123 @@
+#pragma once
+// gpsfake (gpsd-clients) for tests: NMEA sentences with checksums, a free
+// loopback port, and gpsfake (with the gpsd it starts) in a process group of
+// its own that is always ended and reaped.
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+namespace gnep::vil::testing {
+
+using namespace std::chrono_literals;
+
+inline std::string with_checksum(const std::string& body) {
+  unsigned char sum = 0;
+  for (char c : body) sum ^= static_cast<unsigned char>(c);
+  char tail[8];
+  std::snprintf(tail, sizeof tail, "*%02X\r\n", sum);
+  return "$" + body + tail;
+}
+
+// ddmm.mmmmmm / dddmm.mmmmmm and the hemisphere letter.
+inline std::string nmea_angle(double deg, bool latitude) {
+  const double a = std::abs(deg);
+  const int whole = static_cast<int>(a);
+  const double minutes = (a - whole) * 60.0;
+  char text[32];
+  std::snprintf(text, sizeof text, latitude ? "%02d%09.6f,%c" : "%03d%09.6f,%c", whole, minutes,
+                latitude ? (deg >= 0 ? 'N' : 'S') : (deg >= 0 ? 'E' : 'W'));
+  return text;
+}
+
+
+// A free loopback TCP port (free when this returns; gpsd binds it next).
+inline std::uint16_t free_tcp_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t length = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &length) != 0) {
+    if (fd >= 0) ::close(fd);
+    return 0;
+  }
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+// gpsfake in its own process group, so that gpsd (its child) goes with it.
+// The destructor always ends both: SIGTERM to the group, SIGKILL after 3 s,
+// and reaps them. This process is made a child subreaper, so that gpsd, should
+// gpsfake die first, is reparented here and reaped too (not left a zombie).
+class Gpsfake {
+ public:
+  Gpsfake(std::uint16_t port, const std::filesystem::path& log, const std::filesystem::path& output,
+          double cycle_s = 0.1) {
+    ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      const int out = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out >= 0) {
+        ::dup2(out, 1);
+        ::dup2(out, 2);
+      }
+      const std::string port_text = std::to_string(port);
+      // -1: feed the log once; -q: quiet; -c: seconds between sentences; -P: port.
+      const std::string cycle_text = std::to_string(cycle_s);
+      ::execl(GPSFAKE_BINARY, GPSFAKE_BINARY, "-1", "-q", "-c", cycle_text.c_str(), "-P", port_text.c_str(),
+              log.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    if (pid_ > 0) ::setpgid(pid_, pid_);  // also from here, whichever runs first
+  }
+  ~Gpsfake() { stop(); }
+  bool started() const { return pid_ > 0; }
+  bool running() {
+    if (pid_ <= 0) return false;
+    int status;
+    return ::waitpid(pid_, &status, WNOHANG) == 0;
+  }
+  void stop() {
+    if (pid_ <= 0) return;
+    ::kill(-pid_, SIGTERM);
+    // Reap the whole group (gpsfake, and gpsd once reparented here).
+    bool killed = false;
+    for (int i = 0; i < 100; ++i) {
+      int status;
+      const pid_t r = ::waitpid(-pid_, &status, WNOHANG);
+      if (r < 0 && errno == ECHILD) break;  // nothing of the group is left
+      if (r == 0) {
+        if (i == 60 && !killed) {  // 3 s: no more asking
+          ::kill(-pid_, SIGKILL);
+          killed = true;
+        }
+        std::this_thread::sleep_for(50ms);
+      }
+    }
+    ::kill(-pid_, SIGKILL);
+    while (::waitpid(-pid_, nullptr, WNOHANG) > 0) {
+    }
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+}  // namespace gnep::vil::testing
