@@ -19,8 +19,8 @@ namespace {
 
 // The ego's energy in ViL may differ from SiL: the car is a different
 // controller (NMPC on a kinematic bicycle) with its own noise, and poses
-// reach SUMO a step late. 25 % is our stated band (SiL runs of this
-// scenario spread by about +-7 % over seeds).
+// reach SUMO a step late. 25 % is our stated band (a manual run of this
+// build: ViL 45.7 g, SiL 48.6-48.8 g over seeds 1-3).
 constexpr double kEnergyBand = 0.25;
 
 std::string slurp(const std::filesystem::path& file) {
