@@ -152,18 +152,23 @@ void small_vs_bonmin(int count) {
   std::printf("    total time ratio bonmin/bnb %.0f, worst relative objective difference %.2e\n", sb / sa, worst);
 }
 
+// Writes DIR/PREFIX_NNN.json with the enumeration oracle's optimum as its
+// reference; false (nothing written) when the oracle proves no optimum.
+bool write_with_reference(const MpcProblem& pb, const std::string& dir, const char* prefix, int index) {
+  MiqpInstance inst = make_instance(pb);
+  const MiqpResult oracle = solve_by_enumeration(inst.miqp);
+  if (oracle.info.status != SolveStatus::Optimal) return false;
+  inst.reference_objective = oracle.info.objective;
+  inst.reference_solver = "enumeration";
+  char name[64];
+  std::snprintf(name, sizeof name, "/%s_%03d.json", prefix, index);
+  write_instance(dir + name, inst);
+  return true;
+}
+
 int write_instances(const std::string& dir, int count) {
   int i = 0;
-  for (const MpcProblem& pb : small_set(count, 1234)) {
-    MiqpInstance inst = make_instance(pb);
-    const MiqpResult oracle = solve_by_enumeration(inst.miqp);
-    if (oracle.info.status != SolveStatus::Optimal) continue;
-    inst.reference_objective = oracle.info.objective;
-    inst.reference_solver = "enumeration";
-    char name[32];
-    std::snprintf(name, sizeof name, "/small_%03d.json", i++);
-    write_instance(dir + name, inst);
-  }
+  for (const MpcProblem& pb : small_set(count, 1234)) i += write_with_reference(pb, dir, "small", i);
   std::printf("wrote %d instances to %s\n", i, dir.c_str());
   return 0;
 }
@@ -188,14 +193,7 @@ int write_instances_from_dumps(const std::vector<std::string>& dump_dirs, const 
     const MpcProblem pb = nearest_neighbours(truncate_horizon(*recorded.mpc, 3 + static_cast<int>(rng() % 3)),
                                              1 + rng() % 2);
     if (lateral_decision_margin(pb) < 1e-4 || enumeration_leaf_count(pb) > 256) continue;
-    MiqpInstance inst = make_instance(pb);
-    const MiqpResult oracle = solve_by_enumeration(inst.miqp);
-    if (oracle.info.status != SolveStatus::Optimal) continue;
-    inst.reference_objective = oracle.info.objective;
-    inst.reference_solver = "enumeration";
-    char name[32];
-    std::snprintf(name, sizeof name, "/run_%03d.json", written++);
-    write_instance(out_dir + name, inst);
+    written += write_with_reference(pb, out_dir, "run", written);
   }
   std::printf("wrote %d instances recorded in real runs to %s\n", written, out_dir.c_str());
   return 0;

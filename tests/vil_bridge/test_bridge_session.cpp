@@ -21,13 +21,6 @@ namespace {
 
 constexpr const char* kKeyHex = "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff";
 
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
   const auto dir = testing::fresh_temp_dir("bridge_udp");
   std::ofstream(dir / "vil.key") << kKeyHex << "\n";
@@ -75,8 +68,8 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   bridge.join();
-  ASSERT_EQ(status, 0) << slurp(dir / "vil.log");
-  const auto s = nlohmann::json::parse(slurp(dir / "out/summary.json"));
+  ASSERT_EQ(status, 0) << testing::read_text(dir / "vil.log");
+  const auto s = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
   const auto& vil = s["vil"];
   EXPECT_GT(vil["poses_accepted"].get<int>(), 80) << vil;
   // Every bad packet was dropped and counted under its reason.
@@ -92,7 +85,7 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
   // The stream ended before the run: the watchdog saw it go stale.
   EXPECT_GE(vil["stale_episodes"].get<int>(), 1) << vil;
   // The ego went where the stream put it: forward along the right lane.
-  const std::string csv = slurp(dir / "out/trajectories.csv");
+  const std::string csv = testing::read_text(dir / "out/trajectories.csv");
   const auto at = csv.rfind(",cav1,cav,");
   ASSERT_NE(at, std::string::npos);
   std::istringstream row(csv.substr(at + 10));

@@ -29,13 +29,6 @@ constexpr int kEpochs = 140;      // 14 s of driving
 constexpr double kLaneTolerance = 0.1;
 constexpr double kSpeedTolerance_mps = 0.3;
 
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // GGA + RMC per epoch along the right-lane centre from road s = 0, with UTC
 // times from `start_unix_s` (so that fix times are about the wall clock).
 std::string nmea_log(double start_unix_s) {
@@ -77,12 +70,12 @@ TEST(VilGpsdBridge, EgoFollowsAnNmeaLogReplayedThroughGpsd) {
                                   (dir / "vil.log").string() + " 2>&1")
                                      .c_str());
   gpsfake.stop();
-  ASSERT_EQ(status, 0) << slurp(dir / "vil.log");
-  const auto s = nlohmann::json::parse(slurp(dir / "out/summary.json"));
+  ASSERT_EQ(status, 0) << testing::read_text(dir / "vil.log");
+  const auto s = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
   EXPECT_GT(s["vil"]["poses_accepted"].get<int>(), 30) << s["vil"];
   // The ego's rows while it moved with the fixes (after the filter's first
   // second): on the lane centre, at the log's speed.
-  std::istringstream csv(slurp(dir / "out/trajectories.csv"));
+  std::istringstream csv(testing::read_text(dir / "out/trajectories.csv"));
   std::string line;
   std::getline(csv, line);
   int moving = 0;

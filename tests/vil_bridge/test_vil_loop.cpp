@@ -23,13 +23,6 @@ namespace {
 // build: ViL 45.7 g, SiL 48.6-48.8 g over seeds 1-3).
 constexpr double kEnergyBand = 0.25;
 
-std::string slurp(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::uint16_t free_udp_port() {
   UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
   return probe.port();
@@ -54,9 +47,9 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
                    " 2>&1")
                       .c_str());
   car.join();
-  ASSERT_EQ(bridge_status, 0) << slurp(dir / "bridge.log");
-  EXPECT_EQ(car_status, 0) << slurp(dir / "car.log");
-  const auto vil = nlohmann::json::parse(slurp(dir / "vil/summary.json"));
+  ASSERT_EQ(bridge_status, 0) << testing::read_text(dir / "bridge.log");
+  EXPECT_EQ(car_status, 0) << testing::read_text(dir / "car.log");
+  const auto vil = nlohmann::json::parse(testing::read_text(dir / "vil/summary.json"));
   const auto& ego = vil["vehicles"]["cav1"];
   EXPECT_TRUE(ego["reached_end"].get<bool>()) << ego;
   EXPECT_EQ(vil["collisions"]["sumo"], 0);
@@ -68,8 +61,8 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
                          (dir / "sil").string() + " >" + (dir / "sil.log").string() + " 2>&1")
                             .c_str()),
             0)
-      << slurp(dir / "sil.log");
-  const auto sil = nlohmann::json::parse(slurp(dir / "sil/summary.json"));
+      << testing::read_text(dir / "sil.log");
+  const auto sil = nlohmann::json::parse(testing::read_text(dir / "sil/summary.json"));
   const double e_vil = ego["energy_g"].get<double>(), e_sil = sil["vehicles"]["cav1"]["energy_g"].get<double>();
   EXPECT_LE(std::abs(e_vil - e_sil) / e_sil, kEnergyBand) << "ViL " << e_vil << " g, SiL " << e_sil << " g";
 }
