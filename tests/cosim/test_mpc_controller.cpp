@@ -47,11 +47,9 @@ TEST(MpcController, GnepShortRunReportsSolverAndGapFigures) {
   EXPECT_EQ(std::count(intentions.begin(), intentions.end(), '\n'), 1 + 4 * 150 * 21);
 }
 
-TEST(MpcController, IdealPlantFollowsTheMpcModelExactly) {
-  // With the MPC's own model as the plant, each CAV's first planned state
-  // after a planning step is where the plant is 0.4 s later only if nothing
-  // replans in between; here we check the simpler fact that the plant moves
-  // the CAVs as the held command says: from rest, under u_a > 0, forward.
+TEST(MpcController, IdealPlantRunMovesTheCavsAsCommanded) {
+  // With the MPC's own model as the plant (--plant ideal) the run goes
+  // through: from rest, the CAVs move forward under their commands.
   const RunOptions options = gnep_run("mpc_ideal", 3.0, "ideal");
   const nlohmann::json s = run_cosim(options);
   EXPECT_EQ(s["plant"], "ideal");
