@@ -5,6 +5,7 @@
 #include <random>
 
 #include "gnep/planner/branch_and_bound.h"
+#include "hand_miqp.hpp"
 #include "gnep/planner/chance_constraints.h"
 #include "gnep/planner/instance_generator.h"
 
@@ -12,17 +13,8 @@ namespace gnep::planner {
 namespace {
 
 TEST(planner_bonmin_backend, SolvesAHandMiqp) {
-  // min (x - 0.3)^2 + (y - 2.6)^2 + z,  x + y <= 3 + 2 z: optimum 0.25 at (0, 3, 0).
-  Miqp m;
-  m.add_variable("x", VariableType::Continuous, -10, 10);
-  m.add_variable("y", VariableType::Integer, 0, 4);
-  m.add_variable("z", VariableType::Binary, 0, 1);
-  m.hessian = {{0, 0, 2.0}, {1, 1, 2.0}};
-  m.linear = {-0.6, -5.2, 1.0};
-  m.constant = 0.09 + 6.76;
-  const int r = m.add_row("cap", -kInf, 3.0);
-  m.rows = {{r, 0, 1.0}, {r, 1, 1.0}, {r, 2, -2.0}};
-  const MiqpResult res = solve_with_bonmin(m);
+  // Optimum 0.25 at (0, 3, 0) (hand_miqp.hpp).
+  const MiqpResult res = solve_with_bonmin(testing::hand_miqp());
   ASSERT_EQ(res.info.status, SolveStatus::Optimal) << res.info.message;
   EXPECT_NEAR(res.info.objective, 0.25, 1e-7);
   EXPECT_NEAR(res.x[1], 3.0, 1e-9);

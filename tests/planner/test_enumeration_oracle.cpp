@@ -2,23 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "hand_miqp.hpp"
+
 namespace gnep::planner {
 namespace {
 
-// min (x - 0.3)^2 + (y - 2.6)^2 + z,  x continuous, y integer in [0, 4],
-// z binary, subject to x + y <= 3 + 2 z.
-Miqp hand_miqp() {
-  Miqp m;
-  m.add_variable("x", VariableType::Continuous, -10, 10);
-  m.add_variable("y", VariableType::Integer, 0, 4);
-  m.add_variable("z", VariableType::Binary, 0, 1);
-  m.hessian = {{0, 0, 2.0}, {1, 1, 2.0}};
-  m.linear = {-0.6, -5.2, 1.0};
-  m.constant = 0.09 + 6.76;
-  const int r = m.add_row("cap", -kInf, 3.0);
-  m.rows = {{r, 0, 1.0}, {r, 1, 1.0}, {r, 2, -2.0}};
-  return m;
-}
+using testing::hand_miqp;
 
 TEST(planner_enumeration_oracle, SolvesHandCase) {
   // z = 0: y = 3 forces x <= 0 -> (0, 3): 0.09 + 0.16 = 0.25; y = 2, x = 0.3: 0.36.
