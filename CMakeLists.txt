@@ -33,8 +33,12 @@ enable_testing()
 # Libraries in dependency order; folders that have no code yet are skipped so
 # that main builds at every step of the project. GNEP_FOLDERS narrows a build
 # to some folders (a developer's partial build); the default is all of them.
-set(GNEP_FOLDERS "planner;tracker;cosim;vil_bridge" CACHE STRING "source folders to build")
-foreach(dir planner tracker cosim vil_bridge)
+# core/ is the base every other folder links.
+set(GNEP_FOLDERS "core;planner;tracker;cosim;vil_bridge" CACHE STRING "source folders to build")
+if(NOT "core" IN_LIST GNEP_FOLDERS)
+  message(FATAL_ERROR "GNEP_FOLDERS must contain core (every other folder links gnep_core)")
+endif()
+foreach(dir core planner tracker cosim vil_bridge)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt AND dir IN_LIST GNEP_FOLDERS)
     add_subdirectory(${dir})
   endif()

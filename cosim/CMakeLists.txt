@@ -35,7 +35,7 @@ target_include_directories(gnep_cosim SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
 target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
   GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(gnep_cosim
-  PUBLIC nlohmann_json::nlohmann_json gnep_tracker gnep_planner
+  PUBLIC gnep_core nlohmann_json::nlohmann_json gnep_tracker gnep_planner
   PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP} ${OpenCV_LIBS})
 target_include_directories(gnep_cosim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # The gnep-cosim program is defined at the top level, after vil_bridge/.

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "gnep/core/angle.h"
+
 namespace gnep::cosim {
 namespace {
 
@@ -30,7 +32,7 @@ PlantState SilTrackerPlant::read_back() const {
   s.pose = road_.to_road({v.x, v.y});
   s.speed_mps = v.v;
   s.accel_mps2 = v.a;
-  s.heading_rel_road_rad = std::remainder(v.theta - road_.heading_rad(s.pose.s_m), 2.0 * M_PI);
+  s.heading_rel_road_rad = core::wrap_rad_closed(v.theta - road_.heading_rad(s.pose.s_m));
   s.lateral_rate_lanes_per_s = v.v * std::sin(s.heading_rel_road_rad) / lane_width_m_;
   return s;
 }

@@ -25,12 +25,12 @@ class ParsedOptions {
   std::map<std::string, std::string> values_;
 };
 
-// Throws InputError for an unknown option or a missing value.
+// Throws core::InputError for an unknown option or a missing value.
 ParsedOptions parse_options(const std::vector<OptionSpec>& specs, const std::vector<std::string>& args,
                             const std::string& command);
 std::string format_options_help(const std::vector<OptionSpec>& specs);
 
-// Reads a whole number in [lo, hi] given to `option`; throws InputError.
+// Reads a whole number in [lo, hi] given to `option`; throws core::InputError.
 unsigned long long parse_count(const std::string& option, const std::string& text, unsigned long long lo,
                                unsigned long long hi);
 

@@ -12,6 +12,7 @@
 
 #include "cosim/road_frame.hpp"
 #include "cosim/traffic_snapshot.hpp"
+#include "gnep/core/lane_width.h"
 
 namespace gnep::cosim {
 
@@ -27,7 +28,7 @@ struct ControlSetup {
   std::vector<CavSpec> cavs;  // CAV 1 (the ego) first
   std::string ego_id;
   double step_length_s = 0.1;
-  double lane_width_m = 3.2;
+  double lane_width_m = core::kDefaultLaneWidth_m;
   unsigned long long seed = 1;
 };
 
@@ -84,7 +85,7 @@ struct PlannerConfig {
   std::string dump_miqp_dir;          // non-empty: record every MIQP solved
 };
 
-// The planners this build has; make_controller throws InputError for others.
+// The planners this build has; make_controller throws core::InputError for others.
 std::vector<std::string> controller_names();
 std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config = {});
 

@@ -1,5 +1,5 @@
 #include "cosim/controller.hpp"
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "cosim/mpc_controller.hpp"
 #include "cosim/sumo_controller.hpp"
 
@@ -10,7 +10,7 @@ planner::SolverKind solver_kind(const std::string& name) {
   try {
     return planner::parse_solver_kind(name);
   } catch (const std::invalid_argument&) {
-    throw field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + name + "'");
+    throw core::field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + name + "'");
   }
 }
 
@@ -18,7 +18,7 @@ planner::SolverKind solver_kind(const std::string& name) {
 
 MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config) {
   if (config.plant != "tracker" && config.plant != "ideal") {
-    throw field_error("command line", "--plant", "tracker or ideal", "'" + config.plant + "'");
+    throw core::field_error("command line", "--plant", "tracker or ideal", "'" + config.plant + "'");
   }
   MpcControllerOptions options;
   options.plant = config.plant;
@@ -43,7 +43,7 @@ std::unique_ptr<CavController> make_controller(const std::string& name, const Pl
   }
   std::string known;
   for (const auto& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
-  throw field_error("command line", "--planner", "one of: " + known, "'" + name + "'");
+  throw core::field_error("command line", "--planner", "one of: " + known, "'" + name + "'");
 }
 
 }  // namespace gnep::cosim

@@ -9,7 +9,7 @@
 #include "cosim/atomic_file.hpp"
 #include "cosim/birdseye_video.hpp"
 #include "cosim/controller.hpp"
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "cosim/plan_log.hpp"
 #include "cosim/road_frame.hpp"
 #include "cosim/run_metrics.hpp"

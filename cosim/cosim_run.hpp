@@ -32,7 +32,7 @@ struct RunOptions {
   double progress_period_s = 10.0;
 };
 
-// Runs to the end and returns the summary it wrote. Throws InputError for bad
+// Runs to the end and returns the summary it wrote. Throws core::InputError for bad
 // input found only once SUMO is loaded, std::runtime_error for SUMO failures.
 nlohmann::json run_cosim(const RunOptions& options);
 // The same with a controller of the caller's (options.planner only names it).

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "cosim/run_command.hpp"
 #include "cosim/solve_command.hpp"
 #include "cosim/sweep_command.hpp"
@@ -45,7 +45,7 @@ int dispatch(const std::vector<std::string>& args) {
 #ifdef GNEP_HAVE_VIL
   if (args[0] == "vil") return gnep::vil::vil_command(rest);
 #endif
-  throw gnep::cosim::InputError("command line: unknown command '" + args[0] +
+  throw gnep::core::InputError("command line: unknown command '" + args[0] +
                                 "' (expected run, sweep, solve or vil; see gnep-cosim --help)");
 }
 
@@ -54,7 +54,7 @@ int dispatch(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   try {
     return dispatch(std::vector<std::string>(argv + 1, argv + argc));
-  } catch (const gnep::cosim::InputError& e) {
+  } catch (const gnep::core::InputError& e) {
     std::cerr << "gnep-cosim: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

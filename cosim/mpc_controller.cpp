@@ -1,6 +1,6 @@
 #include "cosim/mpc_controller.hpp"
 
-#include "cosim/percentile.hpp"
+#include "gnep/core/percentile.h"
 #include "cosim/run_summary.hpp"
 
 #include <algorithm>
@@ -164,9 +164,9 @@ nlohmann::json MpcController::mpc_summary() const {
            {{"name", options_.planner.solver == planner::SolverKind::BranchAndBound ? "bnb"
                                                                                       : planner::to_string(options_.planner.solver)},
             {"solves", solve_times_ms_.size()},
-            {"time_ms_p50", number_or_null(percentile(solve_times_ms_, 50))},
-            {"time_ms_p99", number_or_null(percentile(solve_times_ms_, 99))},
-            {"time_ms_max", number_or_null(percentile(solve_times_ms_, 100))},
+            {"time_ms_p50", number_or_null(core::percentile(solve_times_ms_, 50))},
+            {"time_ms_p99", number_or_null(core::percentile(solve_times_ms_, 99))},
+            {"time_ms_max", number_or_null(core::percentile(solve_times_ms_, 100))},
             {"proven_optimal_fraction", number_or_null(solves > 0 ? proven_optimal_ / solves : NAN)},
             {"fallbacks", fallbacks_}}},
           {"ni_gap_max", number_or_null(gap_max)},

@@ -7,13 +7,11 @@
 #include <string>
 
 #include "cosim/sumo_connection.hpp"
+#include "gnep/core/road_pose.h"
 
 namespace gnep::cosim {
 
-struct RoadPose {
-  double s_m = 0.0;
-  double l_lanes = 0.0;
-};
+using core::RoadPose;
 
 class RoadFrame {
  public:

@@ -7,7 +7,7 @@
 #include "cosim/command_line.hpp"
 #include "cosim/controller.hpp"
 #include "cosim/cosim_run.hpp"
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::cosim {
 namespace {
@@ -69,7 +69,7 @@ double parse_probability(const std::string& option, const std::string& text) {
     if (used == text.size() && p >= 0.0 && p <= 1.0) return p;
   } catch (const std::exception&) {
   }
-  throw field_error("command line", option, "a probability in [0, 1]", "'" + text + "'");
+  throw core::field_error("command line", option, "a probability in [0, 1]", "'" + text + "'");
 }
 
 double parse_seconds(const std::string& option, const std::string& text) {
@@ -79,7 +79,7 @@ double parse_seconds(const std::string& option, const std::string& text) {
     if (used == text.size() && s > 0.0 && s <= 3600.0) return s;
   } catch (const std::exception&) {
   }
-  throw field_error("command line", option, "a time in (0, 3600] s", "'" + text + "'");
+  throw core::field_error("command line", option, "a time in (0, 3600] s", "'" + text + "'");
 }
 
 PlannerConfig planner_config(const ParsedOptions& parsed) {
@@ -117,12 +117,12 @@ int run_command(const std::vector<std::string>& args) {
   options.seed = parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
   options.scenario = load_scenario(parsed.get("--scenario").value_or(default_scenario_file().string()));
   if (parsed.has("--gui") && parsed.has("--traci")) {
-    throw InputError("command line: --gui and --traci exclude each other (choose one way to reach SUMO)");
+    throw core::InputError("command line: --gui and --traci exclude each other (choose one way to reach SUMO)");
   }
   if (parsed.has("--gui")) options.sumo.mode = SumoMode::kGui;
   if (auto endpoint = parsed.get("--traci")) options.sumo = parse_traci_endpoint(*endpoint);
   if (auto order = parsed.get("--traci-order")) {
-    if (!parsed.has("--traci")) throw InputError("command line: --traci-order needs --traci HOST:PORT");
+    if (!parsed.has("--traci")) throw core::InputError("command line: --traci-order needs --traci HOST:PORT");
     options.sumo.order = static_cast<int>(parse_count("--traci-order", *order, 1, 1000));
   }
   options.out_dir = parsed.get("--out").value_or(
@@ -131,7 +131,7 @@ int run_command(const std::vector<std::string>& args) {
   if (auto video = parsed.get("--video")) {
     options.video_file = *video;
     if (options.video_file.extension() != ".mp4") {
-      throw field_error("command line", "--video", "a file name ending in .mp4", "'" + *video + "'");
+      throw core::field_error("command line", "--video", "a file name ending in .mp4", "'" + *video + "'");
     }
   }
 

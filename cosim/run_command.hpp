@@ -6,7 +6,7 @@
 namespace gnep::cosim {
 
 std::string run_command_help();
-// Returns the process exit status; throws InputError for bad input.
+// Returns the process exit status; throws core::InputError for bad input.
 int run_command(const std::vector<std::string>& args);
 
 }  // namespace gnep::cosim

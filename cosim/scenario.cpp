@@ -8,7 +8,7 @@
 #include <map>
 #include <sstream>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 #ifndef GNEP_DATA_DIR
 #error "GNEP_DATA_DIR must name the sumo_nets folder"
@@ -33,12 +33,12 @@ class FieldReader {
     return mark.line >= 0 ? file_.string() + ":" + std::to_string(mark.line + 1) : file_.string();
   }
 
-  InputError error(const YAML::Node& node, const std::string& field, const std::string& expected) const {
+  core::InputError error(const YAML::Node& node, const std::string& field, const std::string& expected) const {
     std::string got;
     if (node.IsScalar()) got = "'" + node.Scalar() + "'";
     else if (node.IsSequence()) got = "a list";
     else if (node.IsMap()) got = "a mapping";
-    return field_error(where(node), field, expected, got);
+    return core::field_error(where(node), field, expected, got);
   }
 
   double number(const YAML::Node& node, const std::string& field, double lo, double hi,
@@ -76,7 +76,7 @@ class FieldReader {
     if (path.is_relative()) path = file_.parent_path() / path;
     path = path.lexically_normal();
     if (!std::filesystem::is_regular_file(path)) {
-      throw field_error(where(node), field, "an existing file", "'" + path.string() + "' (not found)");
+      throw core::field_error(where(node), field, "an existing file", "'" + path.string() + "' (not found)");
     }
     return path;
   }
@@ -93,7 +93,7 @@ class FieldReader {
       if (handler == handlers.end()) {
         std::string known;
         for (const auto& [name, unused] : handlers) known += (known.empty() ? "" : ", ") + name;
-        throw field_error(where(entry.first), field, "one of the known fields (" + known + ")",
+        throw core::field_error(where(entry.first), field, "one of the known fields (" + known + ")",
                           "an unknown field");
       }
       handler->second(entry.second, field);
@@ -173,7 +173,7 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
       {"max_time_s", [&](auto& n, auto& f) { s.max_time_s = r.number(n, f, 1.0, 36000.0, "s"); }},
       {"fuel_model", [&](auto& n, auto& f) { read_fuel(r, n, f, s.fuel); }},
   });
-  if (!has_net) throw field_error(file.string(), "net_file", "the SUMO net to load", "nothing (field missing)");
+  if (!has_net) throw core::field_error(file.string(), "net_file", "the SUMO net to load", "nothing (field missing)");
   return s;
 }
 
@@ -181,17 +181,17 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
 
 Scenario load_scenario(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file)) {
-    throw InputError(file.string() + ": scenario file not found");
+    throw core::InputError(file.string() + ": scenario file not found");
   }
   FieldReader reader(file);
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::Exception& e) {
-    throw InputError(file.string() + ":" + std::to_string(e.mark.line + 1) +
+    throw core::InputError(file.string() + ":" + std::to_string(e.mark.line + 1) +
                      ": not valid YAML: " + e.msg);
   }
-  if (!root.IsDefined() || root.IsNull()) throw InputError(file.string() + ": scenario file is empty");
+  if (!root.IsDefined() || root.IsNull()) throw core::InputError(file.string() + ": scenario file is empty");
   return parse(reader, root, file);
 }
 

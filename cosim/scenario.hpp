@@ -55,7 +55,7 @@ struct Scenario {
   FuelModelParams fuel;
 };
 
-// Loads and validates a scenario file. Throws InputError naming the file, the
+// Loads and validates a scenario file. Throws core::InputError naming the file, the
 // line, the field and what was expected.
 Scenario load_scenario(const std::filesystem::path& file);
 

@@ -4,7 +4,7 @@
 #include <set>
 #include <sstream>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::cosim {
 namespace {
@@ -29,7 +29,7 @@ void check_on_road(const Scenario& scenario, const RoadFrame& road, const std::s
              << "] m";
     std::ostringstream got;
     got << s_m << " m";
-    throw field_error(where(scenario), field, expected.str(), got.str());
+    throw core::field_error(where(scenario), field, expected.str(), got.str());
   }
 }
 

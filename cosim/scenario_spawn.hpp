@@ -10,7 +10,7 @@
 
 namespace gnep::cosim {
 
-// Checks the scenario against the loaded net; throws InputError naming the
+// Checks the scenario against the loaded net; throws core::InputError naming the
 // scenario file and field when a vehicle would start or end off the road.
 void check_fits_road(const Scenario& scenario, const RoadFrame& road, double cav_length_m);
 

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "cosim/command_line.hpp"
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "gnep/planner/bonmin_backend.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/miqp_io.h"
@@ -31,7 +31,7 @@ planner::SolveInfo solve(const planner::MiqpInstance& instance, planner::SolverK
     case planner::SolverKind::Bonmin: return planner::solve_with_bonmin(instance.miqp, settings).info;
     case planner::SolverKind::Enumeration: return planner::solve_by_enumeration(instance.miqp, settings).info;
     default:
-      throw InputError(file + ": the instance has no \"mpc\" section, which the bnb solver needs; use --solver bonmin or enumeration");
+      throw core::InputError(file + ": the instance has no \"mpc\" section, which the bnb solver needs; use --solver bonmin or enumeration");
   }
 }
 
@@ -63,27 +63,27 @@ int solve_command(const std::vector<std::string>& args) {
     std::cout << solve_command_help();
     return 0;
   }
-  if (file.empty()) throw InputError("command line: solve needs an instance FILE (see 'gnep-cosim solve --help')");
+  if (file.empty()) throw core::InputError("command line: solve needs an instance FILE (see 'gnep-cosim solve --help')");
   const std::string solver_name = parsed.get("--solver").value_or("bnb");
   planner::SolverKind kind;
   try {
     kind = planner::parse_solver_kind(solver_name);
   } catch (const std::invalid_argument&) {
-    throw field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + solver_name + "'");
+    throw core::field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + solver_name + "'");
   }
   planner::SolverSettings settings;
   if (auto t = parsed.get("--time-limit")) {
     char* end = nullptr;
     settings.time_limit_s = std::strtod(t->c_str(), &end);
     if (end == t->c_str() || *end != '\0' || !(settings.time_limit_s > 0)) {
-      throw field_error("command line", "--time-limit", "a positive number of seconds", "'" + *t + "'");
+      throw core::field_error("command line", "--time-limit", "a positive number of seconds", "'" + *t + "'");
     }
   }
   planner::MiqpInstance instance;
   try {
     instance = planner::read_instance(file);
   } catch (const std::runtime_error& e) {
-    throw InputError(e.what());
+    throw core::InputError(e.what());
   }
   const planner::SolveInfo info = solve(instance, kind, settings, file);
   std::printf("instance   %s\nsolver     %s\nstatus     %s\nobjective  %.12g\nbound      %.12g\ngap        %.3g\n"

@@ -8,12 +8,11 @@
 #include <utility>
 #include <vector>
 
+#include "gnep/core/point_xy.h"
+
 namespace gnep::cosim {
 
-struct PointXY {
-  double x_m = 0.0;
-  double y_m = 0.0;
-};
+using core::PointXY;
 
 struct SumoRoadPosition {
   std::string edge_id;

@@ -1,13 +1,13 @@
 #include "cosim/sumo_launch.hpp"
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::cosim {
 
 SumoEndpoint parse_traci_endpoint(const std::string& text) {
   const auto colon = text.rfind(':');
   const std::string expected = "HOST:PORT with PORT in [1, 65535]";
-  if (colon == std::string::npos || colon == 0) throw field_error("command line", "--traci", expected, "'" + text + "'");
+  if (colon == std::string::npos || colon == 0) throw core::field_error("command line", "--traci", expected, "'" + text + "'");
   SumoEndpoint endpoint;
   endpoint.mode = SumoMode::kJoin;
   endpoint.host = text.substr(0, colon);
@@ -16,9 +16,9 @@ SumoEndpoint parse_traci_endpoint(const std::string& text) {
     endpoint.port = std::stoi(text.substr(colon + 1), &used);
     if (used != text.size() - colon - 1) throw std::invalid_argument("trailing");
   } catch (const std::exception&) {
-    throw field_error("command line", "--traci", expected, "'" + text + "'");
+    throw core::field_error("command line", "--traci", expected, "'" + text + "'");
   }
-  if (endpoint.port < 1 || endpoint.port > 65535) throw field_error("command line", "--traci", expected, "'" + text + "'");
+  if (endpoint.port < 1 || endpoint.port > 65535) throw core::field_error("command line", "--traci", expected, "'" + text + "'");
   return endpoint;
 }
 

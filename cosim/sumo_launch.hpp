@@ -20,7 +20,7 @@ struct SumoEndpoint {
   int order = 1;  // place among the clients of a shared SUMO
 };
 
-// Parses "HOST:PORT"; throws InputError naming the option.
+// Parses "HOST:PORT"; throws core::InputError naming the option.
 SumoEndpoint parse_traci_endpoint(const std::string& text);
 
 // SUMO's options for a scenario. log_file receives SUMO's warnings and errors.

@@ -11,7 +11,7 @@
 #include "cosim/atomic_file.hpp"
 #include "cosim/command_line.hpp"
 #include "cosim/controller.hpp"
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "cosim/process_pool.hpp"
 #include "cosim/scenario.hpp"
 #include "cosim/sweep_plan.hpp"
@@ -72,11 +72,11 @@ std::vector<std::string> parse_planners(const std::string& text) {
   for (std::string name; std::getline(in, name, ',');) {
     const auto known = controller_names();
     if (std::find(known.begin(), known.end(), name) == known.end()) {
-      throw field_error("command line", "--planners", "a comma-separated list of " + join(known), "'" + name + "'");
+      throw core::field_error("command line", "--planners", "a comma-separated list of " + join(known), "'" + name + "'");
     }
     if (std::find(planners.begin(), planners.end(), name) == planners.end()) planners.push_back(name);
   }
-  if (planners.empty()) throw field_error("command line", "--planners", "at least one planner", "'" + text + "'");
+  if (planners.empty()) throw core::field_error("command line", "--planners", "at least one planner", "'" + text + "'");
   return planners;
 }
 
@@ -92,11 +92,11 @@ std::vector<std::string> default_planners() {
 SweepOptions parse_sweep_options(const ParsedOptions& parsed) {
   SweepOptions options;
   const auto out = parsed.get("--out");
-  if (!out) throw InputError("command line: sweep needs --out DIR (see 'gnep-cosim sweep --help')");
+  if (!out) throw core::InputError("command line: sweep needs --out DIR (see 'gnep-cosim sweep --help')");
   options.out_dir = *out;
   options.set = parsed.get("--set").value_or("paper");
   if (options.set != "paper" && options.set != "all") {
-    throw field_error("command line", "--set", "paper or all", "'" + options.set + "'");
+    throw core::field_error("command line", "--set", "paper or all", "'" + options.set + "'");
   }
   options.trials = static_cast<int>(parse_count("--trials", parsed.get("--trials").value_or("3"), 1, 1000));
   options.jobs = static_cast<int>(

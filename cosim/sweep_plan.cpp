@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "cosim/atomic_file.hpp"
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "cosim/scenario.hpp"
 
 namespace gnep::cosim {
@@ -39,7 +39,7 @@ nlohmann::json SweepJob::spec() const {
 
 std::vector<std::pair<std::string, std::vector<double>>> sweep_scenarios(const std::string& set) {
   if (set == "paper") return paper_scenarios();
-  if (set != "all") throw field_error("command line", "--set", "paper or all", "'" + set + "'");
+  if (set != "all") throw core::field_error("command line", "--set", "paper or all", "'" + set + "'");
   std::vector<double> speeds = {8, 11, 14, 17};
   std::vector<std::pair<std::string, std::vector<double>>> all;
   do {

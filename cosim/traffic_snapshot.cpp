@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include "gnep/core/angle.h"
+
 namespace gnep::cosim {
 
 const char* role_name(VehicleRole role) {
@@ -44,7 +46,7 @@ VehicleState TrafficReader::to_state(const std::string& id, const Tracked& track
   state.centre = {reading.front.x_m - 0.5 * tracked.length_m * std::cos(heading),
                   reading.front.y_m - 0.5 * tracked.length_m * std::sin(heading)};
   state.pose = road_.to_road(state.centre);
-  state.heading_rel_road_rad = std::remainder(heading - road_.heading_rad(state.pose.s_m), 2.0 * M_PI);
+  state.heading_rel_road_rad = core::wrap_rad_closed(heading - road_.heading_rad(state.pose.s_m));
   state.speed_mps = reading.speed_mps;
   state.accel_mps2 = reading.accel_mps2;
   state.lateral_rate_lanes_per_s =

@@ -26,7 +26,7 @@ add_library(gnep_planner STATIC
 target_include_directories(gnep_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gnep_planner
-  PUBLIC Eigen3::Eigen
+  PUBLIC gnep_core Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::BONMIN)
 # Bonmin's headers trip -Wpedantic/-Wextra; they are third-party.
 target_compile_options(gnep_planner PRIVATE -Wno-unused-parameter)

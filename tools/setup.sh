@@ -41,6 +41,6 @@ fi
 
 echo "setup: configuring and building in build/"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DGNEP_FOLDERS="planner;tracker;cosim;vil_bridge" >/dev/null
+  -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" >/dev/null
 cmake --build build -j 2
 echo "setup: done; the program is build/gnep-cosim"

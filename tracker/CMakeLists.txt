@@ -19,7 +19,7 @@ add_library(gnep_tracker STATIC
   src/car_side_tracker.cpp
 )
 target_include_directories(gnep_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gnep_tracker PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
+target_link_libraries(gnep_tracker PUBLIC gnep_core Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
 
 # Benchmark driver (not a test): tools/bench_tracker.cpp.
 add_executable(bench_tracker ${CMAKE_CURRENT_SOURCE_DIR}/../tools/bench_tracker.cpp)

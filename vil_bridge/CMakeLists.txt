@@ -3,9 +3,9 @@
 # source, the Kalman filter, the stream watchdog and the geodetic -> net frame
 # interface. Nothing here needs SUMO: geodetic -> net conversion is an
 # interface (geo_to_net.hpp) that cosim implements through SumoConnection.
-# It uses cosim's headers only (cosim::PointXY, cosim::InputError, both
-# header-only) and does not link gnep_cosim, so that the car emulator
-# (car_sim/) links it without the simulator. The bridge loop is
+# It uses gnep_core (core::PointXY, core::InputError) and not gnep_cosim, so
+# that the car emulator (car_sim/) links it without the simulator. The bridge
+# loop is
 # gnep_vil_bridge, below.
 find_package(OpenCV 4 REQUIRED COMPONENTS core video)   # cv::KalmanFilter
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)       # HMAC-SHA256
@@ -32,6 +32,7 @@ target_include_directories(gnep_vil PUBLIC ${CMAKE_SOURCE_DIR})
 # users of gnep_vil need none of their headers.
 target_include_directories(gnep_vil SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(gnep_vil
+  PUBLIC gnep_core
   PRIVATE OpenSSL::Crypto PkgConfig::LIBGPS ${OpenCV_LIBS})
 
 # The bridge loop and the `vil` command: they run cosim's step loop with the

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::vil {
 namespace {
@@ -75,7 +75,7 @@ AuthKey parse_auth_key_hex(const std::string& text, const std::string& where) {
     const int v = hex_value(c);
     if (v < 0) {
       OPENSSL_cleanse(bytes.data(), bytes.size());
-      throw cosim::field_error(where + ":" + std::to_string(line), "key", "hexadecimal digits",
+      throw core::field_error(where + ":" + std::to_string(line), "key", "hexadecimal digits",
                                shown(c) + " (column " + std::to_string(column) + ")");
     }
     if (pending < 0) {
@@ -86,19 +86,19 @@ AuthKey parse_auth_key_hex(const std::string& text, const std::string& where) {
     }
     if (bytes.size() > kMaxKeyBytes) {
       OPENSSL_cleanse(bytes.data(), bytes.size());
-      throw cosim::field_error(where, "key", "at most " + std::to_string(kMaxKeyBytes) + " bytes",
+      throw core::field_error(where, "key", "at most " + std::to_string(kMaxKeyBytes) + " bytes",
                                "more");
     }
   }
   if (pending >= 0) {
     OPENSSL_cleanse(bytes.data(), bytes.size());
-    throw cosim::field_error(where, "key", "an even number of hexadecimal digits (two per byte)",
+    throw core::field_error(where, "key", "an even number of hexadecimal digits (two per byte)",
                              "an odd number");
   }
   if (bytes.size() < kMinKeyBytes) {
     const std::size_t n = bytes.size();
     OPENSSL_cleanse(bytes.data(), bytes.size());
-    throw cosim::field_error(where, "key",
+    throw core::field_error(where, "key",
                              "at least " + std::to_string(kMinKeyBytes) + " bytes (" +
                                  std::to_string(2 * kMinKeyBytes) + " hex digits)",
                              std::to_string(n) + " bytes");
@@ -109,11 +109,11 @@ AuthKey parse_auth_key_hex(const std::string& text, const std::string& where) {
 AuthKey load_auth_key(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    throw cosim::InputError(file.string() + ": cannot read key file: " + std::strerror(errno));
+    throw core::InputError(file.string() + ": cannot read key file: " + std::strerror(errno));
   }
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw cosim::InputError(file.string() + ": cannot read key file");
+  if (in.bad()) throw core::InputError(file.string() + ": cannot read key file");
   std::string contents = text.str();
   try {
     AuthKey key = parse_auth_key_hex(contents, file.string());

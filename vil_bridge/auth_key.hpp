@@ -45,12 +45,12 @@ class AuthKey {
 };
 
 // Parses the key file format above. `where` names the source in errors
-// (a file name). Throws cosim::InputError, e.g.
+// (a file name). Throws core::InputError, e.g.
 //   "vil.key:2: field 'key': expected hexadecimal digits, got 'z' (column 7)"
 //   "vil.key: field 'key': expected at least 32 bytes (64 hex digits), got 16 bytes"
 AuthKey parse_auth_key_hex(const std::string& text, const std::string& where);
 
-// Reads and parses a key file; throws cosim::InputError naming the file when it
+// Reads and parses a key file; throws core::InputError naming the file when it
 // cannot be read or is malformed.
 AuthKey load_auth_key(const std::filesystem::path& file);
 

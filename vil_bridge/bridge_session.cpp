@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cosim/input_error.hpp"
-#include "cosim/percentile.hpp"
+#include "gnep/core/angle.h"
+#include "gnep/core/input_error.h"
+#include "gnep/core/percentile.h"
 #include "cosim/run_summary.hpp"
 #include "vil_bridge/vil_clock.hpp"
 
@@ -19,7 +20,7 @@ namespace {
 constexpr std::size_t kLaneChangeLookahead = 8;
 
 double lane_width_at(const cosim::RoadFrame& road, double s_m) {
-  const cosim::PointXY right = road.to_xy({s_m, 0.0}), left = road.to_xy({s_m, 1.0});
+  const core::PointXY right = road.to_xy({s_m, 0.0}), left = road.to_xy({s_m, 1.0});
   return std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
 }
 
@@ -40,17 +41,17 @@ std::optional<PlanPosition> lane_change_end(const planner::Intention& intention)
 BridgeSession::BridgeSession(BridgeOptions options)
     : options_(std::move(options)), filter_(options_.filter), watchdog_(options_.watchdog) {
   if (options_.source.rfind("udp://", 0) == 0) {
-    if (!options_.key) throw cosim::InputError("command line: a udp:// source needs --key-file (the stream is authenticated)");
+    if (!options_.key) throw core::InputError("command line: a udp:// source needs --key-file (the stream is authenticated)");
     udp_ = std::make_unique<UdpReceiver>(parse_udp_address(options_.source, "--source"));
     decoder_ = std::make_unique<PoseDecoder>(*options_.key);
   } else if (options_.source.rfind("gpsd://", 0) == 0) {
     gpsd_ = std::make_unique<GpsdSource>(parse_gpsd_address(options_.source, "--source"));
   } else {
-    throw cosim::field_error("command line", "--source", "gpsd://HOST:PORT or udp://ADDR:PORT",
+    throw core::field_error("command line", "--source", "gpsd://HOST:PORT or udp://ADDR:PORT",
                              "'" + options_.source + "'");
   }
   if (options_.command_to) {
-    if (!options_.key) throw cosim::InputError("command line: commands to the car need --key-file (they are authenticated)");
+    if (!options_.key) throw core::InputError("command line: commands to the car need --key-file (they are authenticated)");
     command_sender_ = std::make_unique<UdpSender>(*options_.command_to);
     command_encoder_ = std::make_unique<CommandEncoder>(*options_.key, options_.sender_id);
   }
@@ -110,7 +111,7 @@ std::optional<cosim::PlantState> BridgeSession::car_state(double sim_time_s, con
   s.pose = road.to_road(estimate->position);
   s.speed_mps = estimate->speed_mps;
   s.accel_mps2 = estimate->accel_mps2;
-  s.heading_rel_road_rad = std::remainder(estimate->heading_rad - road.heading_rad(s.pose.s_m), 2.0 * M_PI);
+  s.heading_rel_road_rad = core::wrap_rad_closed(estimate->heading_rad - road.heading_rad(s.pose.s_m));
   s.lateral_rate_lanes_per_s = s.speed_mps * std::sin(s.heading_rel_road_rad) / lane_width_at(road, s.pose.s_m);
   return s;
 }
@@ -153,9 +154,9 @@ nlohmann::json BridgeSession::summary() const {
             {"commands_sent", commands_sent_},
             {"command_send_failures", command_send_failures_},
             {"latency_samples", latencies_ms_.size()},
-            {"latency_ms_p50", cosim::number_or_null(cosim::percentile(latencies_ms_, 50))},
-            {"latency_ms_p99", cosim::number_or_null(cosim::percentile(latencies_ms_, 99))},
-            {"latency_ms_max", cosim::number_or_null(cosim::percentile(latencies_ms_, 100))}}}};
+            {"latency_ms_p50", cosim::number_or_null(core::percentile(latencies_ms_, 50))},
+            {"latency_ms_p99", cosim::number_or_null(core::percentile(latencies_ms_, 99))},
+            {"latency_ms_max", cosim::number_or_null(core::percentile(latencies_ms_, 100))}}}};
 }
 
 LiveCarPlant::LiveCarPlant(BridgeSession& session, const cosim::RoadFrame& road, cosim::SumoConnection& sumo,

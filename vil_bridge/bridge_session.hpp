@@ -42,7 +42,7 @@ struct BridgeOptions {
 class SumoGeoToNet final : public GeoToNet {
  public:
   explicit SumoGeoToNet(cosim::SumoConnection& sumo) : sumo_(sumo) {}
-  cosim::PointXY to_net(const GeoPoint& point) override { return sumo_.geo_to_xy(point.lon_deg, point.lat_deg); }
+  core::PointXY to_net(const GeoPoint& point) override { return sumo_.geo_to_xy(point.lon_deg, point.lat_deg); }
 
  private:
   cosim::SumoConnection& sumo_;
@@ -50,7 +50,7 @@ class SumoGeoToNet final : public GeoToNet {
 
 class BridgeSession {
  public:
-  // Opens the source and the command socket; throws cosim::InputError for a
+  // Opens the source and the command socket; throws core::InputError for a
   // malformed address, std::runtime_error when a socket cannot be opened.
   explicit BridgeSession(BridgeOptions options);
   ~BridgeSession();

@@ -42,23 +42,23 @@ PoseMeasurement to_net_frame(const PoseMeasurement& pose, GeoToNet& geo) {
     GeoPoint ahead = pose.geo;
     ahead.lat_deg += kHeadingProbe_m * std::sin(*pose.heading_rad) / per_lat;
     if (per_lon > 1e-9) ahead.lon_deg += kHeadingProbe_m * std::cos(*pose.heading_rad) / per_lon;
-    const cosim::PointXY p1 = geo.to_net(ahead);
+    const core::PointXY p1 = geo.to_net(ahead);
     out.heading_rad = std::atan2(p1.y_m - out.net.y_m, p1.x_m - out.net.x_m);
   }
   return out;
 }
 
-LocalTangentPlane::LocalTangentPlane(GeoPoint origin, cosim::PointXY origin_net)
+LocalTangentPlane::LocalTangentPlane(GeoPoint origin, core::PointXY origin_net)
     : origin_(origin), origin_net_(origin_net) {
   radii(origin.lat_deg, m_per_deg_lat_, m_per_deg_lon_);
 }
 
-cosim::PointXY LocalTangentPlane::to_net(const GeoPoint& p) {
+core::PointXY LocalTangentPlane::to_net(const GeoPoint& p) {
   return {origin_net_.x_m + (p.lon_deg - origin_.lon_deg) * m_per_deg_lon_,
           origin_net_.y_m + (p.lat_deg - origin_.lat_deg) * m_per_deg_lat_};
 }
 
-GeoPoint LocalTangentPlane::to_geo(cosim::PointXY net) const {
+GeoPoint LocalTangentPlane::to_geo(core::PointXY net) const {
   return {origin_.lat_deg + (net.y_m - origin_net_.y_m) / m_per_deg_lat_,
           origin_.lon_deg + (net.x_m - origin_net_.x_m) / m_per_deg_lon_};
 }

@@ -7,14 +7,14 @@
 // (Simulation::convertGeo), e.g.
 //
 //   class SumoGeoToNet : public vil::GeoToNet {
-//     cosim::PointXY to_net(const vil::GeoPoint& p) override {
+//     core::PointXY to_net(const vil::GeoPoint& p) override {
 //       return sumo_.geo_to_xy(p.lon_deg, p.lat_deg);  // note: lon first
 //     }
 //   };
 //
 // Poses that arrive in the net frame (PositionFrame::Net) need no conversion:
 // x/y are the net's, heading is radians counter-clockwise from +x.
-#include "cosim/sumo_connection.hpp"
+#include "gnep/core/point_xy.h"
 #include "vil_bridge/pose_measurement.hpp"
 
 namespace gnep::vil {
@@ -24,7 +24,7 @@ class GeoToNet {
   virtual ~GeoToNet() = default;
   // The net x/y (m) of a WGS84 point. May throw (e.g. the net has no
   // projection); to_net_frame passes that on.
-  virtual cosim::PointXY to_net(const GeoPoint& point) = 0;
+  virtual core::PointXY to_net(const GeoPoint& point) = 0;
 };
 
 // A pose in the net frame. Net-frame poses come back unchanged. For geodetic
@@ -44,17 +44,17 @@ PoseMeasurement to_net_frame(const PoseMeasurement& pose, GeoToNet& geo);
 class LocalTangentPlane final : public GeoToNet {
  public:
   // `origin` maps to `origin_net`.
-  LocalTangentPlane(GeoPoint origin, cosim::PointXY origin_net = {});
+  LocalTangentPlane(GeoPoint origin, core::PointXY origin_net = {});
 
-  cosim::PointXY to_net(const GeoPoint& point) override;
-  GeoPoint to_geo(cosim::PointXY net) const;  // the exact inverse of to_net
+  core::PointXY to_net(const GeoPoint& point) override;
+  GeoPoint to_geo(core::PointXY net) const;  // the exact inverse of to_net
 
   double metres_per_deg_lat() const { return m_per_deg_lat_; }
   double metres_per_deg_lon() const { return m_per_deg_lon_; }
 
  private:
   GeoPoint origin_;
-  cosim::PointXY origin_net_;
+  core::PointXY origin_net_;
   double m_per_deg_lat_;
   double m_per_deg_lon_;
 };

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::vil {
 namespace {
@@ -16,7 +16,7 @@ namespace {
 constexpr const char* kScheme = "gpsd://";
 
 [[noreturn]] void bad_address(const std::string& text, const std::string& where, const std::string& why) {
-  throw cosim::field_error(where, "address", "gpsd://HOST[:PORT] (PORT 1-65535, default 2947)",
+  throw core::field_error(where, "address", "gpsd://HOST[:PORT] (PORT 1-65535, default 2947)",
                            "'" + text + "' (" + why + ")");
 }
 

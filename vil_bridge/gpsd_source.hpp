@@ -22,7 +22,7 @@ struct GpsdAddress {
   std::string to_string() const;  // "gpsd://127.0.0.1:2947"
 };
 
-// Throws cosim::InputError naming `where`, the field 'address' and the text.
+// Throws core::InputError naming `where`, the field 'address' and the text.
 GpsdAddress parse_gpsd_address(const std::string& text, const std::string& where);
 
 struct GnssFix {

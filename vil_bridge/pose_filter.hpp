@@ -25,7 +25,7 @@
 #include <memory>
 #include <optional>
 
-#include "cosim/sumo_connection.hpp"
+#include "gnep/core/point_xy.h"
 #include "vil_bridge/pose_measurement.hpp"
 
 namespace gnep::vil {
@@ -78,7 +78,7 @@ const char* to_string(FilterUpdateStatus status);
 
 struct StateEstimate {
   double time_s = 0.0;
-  cosim::PointXY position;
+  core::PointXY position;
   double vx_mps = 0.0;
   double vy_mps = 0.0;
   // Direction of travel (radians counter-clockwise from +x); when slower than

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "gnep/core/angle.h"
+
 namespace gnep::vil {
 namespace {
 
@@ -54,13 +56,7 @@ std::string pose_problem(const PoseMeasurement& pose) {
   return {};
 }
 
-double wrap_angle_rad(double angle_rad) {
-  double a = std::fmod(angle_rad + kPi, 2.0 * kPi);
-  if (a <= 0.0) a += 2.0 * kPi;
-  return a - kPi;
-}
-
-double heading_from_course_deg(double course_deg) { return wrap_angle_rad(kPi / 2.0 - course_deg * kPi / 180.0); }
+double heading_from_course_deg(double course_deg) { return core::wrap_rad_excl_minus_pi(kPi / 2.0 - course_deg * kPi / 180.0); }
 
 double course_deg_from_heading(double heading_rad) {
   double c = std::fmod((kPi / 2.0 - heading_rad) * 180.0 / kPi, 360.0);

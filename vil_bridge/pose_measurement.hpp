@@ -20,7 +20,7 @@
 #include <optional>
 #include <string>
 
-#include "cosim/sumo_connection.hpp"
+#include "gnep/core/point_xy.h"
 
 namespace gnep::vil {
 
@@ -40,7 +40,7 @@ struct PoseMeasurement {
   double time_s = 0.0;
   PositionFrame frame = PositionFrame::Net;
   GeoPoint geo;       // meaningful when frame == Geodetic
-  cosim::PointXY net;  // meaningful when frame == Net
+  core::PointXY net;  // meaningful when frame == Net
   std::optional<double> heading_rad;
   std::optional<double> speed_mps;
   std::optional<double> accel_mps2;
@@ -69,7 +69,5 @@ std::string pose_problem(const PoseMeasurement& pose);
 // the east-north plane (radians counter-clockwise from east), in (-pi, pi].
 double heading_from_course_deg(double course_deg);
 double course_deg_from_heading(double heading_rad);
-// Wraps an angle to (-pi, pi].
-double wrap_angle_rad(double angle_rad);
 
 }  // namespace gnep::vil

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::vil {
 namespace {
@@ -19,7 +19,7 @@ namespace {
 constexpr const char* kScheme = "udp://";
 
 [[noreturn]] void bad_address(const std::string& text, const std::string& where, const std::string& why) {
-  throw cosim::field_error(where, "address",
+  throw core::field_error(where, "address",
                            "udp://ADDR:PORT (ADDR a numeric IPv4 address, a numeric IPv6 address in "
                            "brackets, or localhost; PORT 1-65535)",
                            "'" + text + "' (" + why + ")");

@@ -27,7 +27,7 @@ struct UdpAddress {
 inline constexpr const char* kDefaultPoseAddress = "udp://127.0.0.1:50710";     // bridge listens
 inline constexpr const char* kDefaultCommandAddress = "udp://127.0.0.1:50711";  // car listens
 
-// Throws cosim::InputError: "<where>: field 'address': expected
+// Throws core::InputError: "<where>: field 'address': expected
 // udp://ADDR:PORT with ..., got '...'". Port 0 is allowed (bind: any free
 // port) when allow_port_zero.
 UdpAddress parse_udp_address(const std::string& text, const std::string& where, bool allow_port_zero = false);

@@ -4,7 +4,7 @@
 
 #include "cosim/command_line.hpp"
 #include "cosim/cosim_run.hpp"
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "cosim/mpc_controller.hpp"
 #include "vil_bridge/bridge_session.hpp"
 
@@ -31,7 +31,7 @@ const std::vector<cosim::OptionSpec>& vil_options() {
 BridgeOptions bridge_options(const cosim::ParsedOptions& parsed) {
   BridgeOptions options;
   const auto source = parsed.get("--source");
-  if (!source) throw cosim::InputError("command line: vil needs --source gpsd://HOST:PORT or udp://ADDR:PORT");
+  if (!source) throw core::InputError("command line: vil needs --source gpsd://HOST:PORT or udp://ADDR:PORT");
   options.source = *source;
   if (auto key = parsed.get("--key-file")) options.key = load_auth_key(*key);
   if (auto to = parsed.get("--command-to")) options.command_to = parse_udp_address(*to, "--command-to");
@@ -58,14 +58,14 @@ int vil_command(const std::vector<std::string>& args) {
   }
   cosim::RunOptions run;
   run.planner = parsed.get("--planner").value_or("gnep");
-  if (run.planner != "gnep") throw cosim::field_error("command line", "--planner", "gnep", "'" + run.planner + "'");
+  if (run.planner != "gnep") throw core::field_error("command line", "--planner", "gnep", "'" + run.planner + "'");
   run.scenario = cosim::load_scenario(parsed.get("--scenario").value_or(cosim::default_scenario_file().string()));
   if (auto t = parsed.get("--max-time")) {
     run.scenario.max_time_s = static_cast<double>(cosim::parse_count("--max-time", *t, 1, 36000));
   }
   run.seed = cosim::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
   const auto out = parsed.get("--out");
-  if (!out) throw cosim::InputError("command line: vil needs --out DIR");
+  if (!out) throw core::InputError("command line: vil needs --out DIR");
   run.out_dir = *out;
   run.real_time = true;
   if (parsed.has("--quiet")) run.progress_period_s = 0.0;
@@ -74,7 +74,7 @@ int vil_command(const std::vector<std::string>& args) {
   bool known = false;
   for (std::size_t i = 0; i < cavs; ++i) known |= cosim::cav_id(i) == ego;
   if (!known) {
-    throw cosim::field_error("command line", "--ego", "a CAV of the scenario, cav1 ... cav" + std::to_string(cavs),
+    throw core::field_error("command line", "--ego", "a CAV of the scenario, cav1 ... cav" + std::to_string(cavs),
                              "'" + ego + "'");
   }
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::cosim {
 namespace {
@@ -17,19 +17,19 @@ TEST(CommandLine, ParsesValuesAndFlags) {
 }
 
 TEST(CommandLine, UnknownOptionIsAnInputError) {
-  EXPECT_THROW(parse_options(kSpecs, {"--bogus"}, "run"), InputError);
+  EXPECT_THROW(parse_options(kSpecs, {"--bogus"}, "run"), core::InputError);
 }
 
 TEST(CommandLine, MissingValueIsAnInputError) {
-  EXPECT_THROW(parse_options(kSpecs, {"--out"}, "run"), InputError);
+  EXPECT_THROW(parse_options(kSpecs, {"--out"}, "run"), core::InputError);
 }
 
 TEST(CommandLine, CountsAreRangeChecked) {
   EXPECT_EQ(parse_count("--seed", "42", 0, 100), 42u);
-  EXPECT_THROW(parse_count("--seed", "-1", 0, 100), InputError);
-  EXPECT_THROW(parse_count("--seed", "101", 0, 100), InputError);
-  EXPECT_THROW(parse_count("--seed", "4x", 0, 100), InputError);
-  EXPECT_THROW(parse_count("--seed", "99999999999999999999999", 0, 100), InputError);
+  EXPECT_THROW(parse_count("--seed", "-1", 0, 100), core::InputError);
+  EXPECT_THROW(parse_count("--seed", "101", 0, 100), core::InputError);
+  EXPECT_THROW(parse_count("--seed", "4x", 0, 100), core::InputError);
+  EXPECT_THROW(parse_count("--seed", "99999999999999999999999", 0, 100), core::InputError);
 }
 
 TEST(CommandLine, HelpListsEveryOption) {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "test_support.hpp"
 
 namespace gnep::cosim {
@@ -26,7 +26,7 @@ std::string load_error(const std::string& yaml, const std::string& name = "bad")
   write_text(file, yaml);
   try {
     load_scenario(file);
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find(file.string()), std::string::npos) << "names the file: " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
@@ -84,7 +84,7 @@ TEST(Scenario, MissingFile) {
   try {
     load_scenario("/nonexistent/scenario.yaml");
     FAIL();
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml"), std::string::npos);
   }
 }

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "cosim/sumo_launch.hpp"
 
 namespace gnep::cosim {
@@ -17,7 +17,7 @@ TEST(SumoLaunch, ParsesHostAndPort) {
 
 TEST(SumoLaunch, RejectsMalformedEndpoints) {
   for (const char* bad : {"localhost", ":8813", "host:", "host:0", "host:70000", "host:12ab"}) {
-    EXPECT_THROW(parse_traci_endpoint(bad), InputError) << bad;
+    EXPECT_THROW(parse_traci_endpoint(bad), core::InputError) << bad;
   }
 }
 

@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::cosim {
 namespace {
@@ -31,7 +31,7 @@ TEST(SweepPlan, AllSetIsEveryPermutationOnce) {
   // The Table I permutations keep their paper names.
   EXPECT_EQ(names.count("paper_4"), 1u);
   EXPECT_EQ(names.count("perm_8_11_14_17"), 1u);
-  EXPECT_THROW(sweep_scenarios("some"), InputError);
+  EXPECT_THROW(sweep_scenarios("some"), core::InputError);
 }
 
 TEST(SweepPlan, TrialsDifferBySeedAndEveryRunHasItsOwnFolder) {

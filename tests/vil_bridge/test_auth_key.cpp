@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "vil_test_support.hpp"
 
 namespace gnep::vil {
@@ -17,7 +17,7 @@ const std::string kHex64 = "000102030405060708090a0b0c0d0e0f10111213141516171819
 std::string error_of(const std::string& text) {
   try {
     parse_auth_key_hex(text, "vil.key");
-  } catch (const cosim::InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "";
@@ -66,14 +66,14 @@ TEST(AuthKey, LoadsAKeyFileAndNamesAMissingOrBadOne) {
   try {
     load_auth_key(dir / "short.key");
     FAIL() << "expected an error";
-  } catch (const cosim::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_TRUE(contains(e.what(), (dir / "short.key").string())) << e.what();
     EXPECT_TRUE(contains(e.what(), "at least 32 bytes")) << e.what();
   }
   try {
     load_auth_key(dir / "missing.key");
     FAIL() << "expected an error";
-  } catch (const cosim::InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_TRUE(contains(e.what(), (dir / "missing.key").string())) << e.what();
     EXPECT_TRUE(contains(e.what(), "cannot read key file")) << e.what();
   }

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 
 namespace gnep::vil::car_sim {
 namespace {
@@ -23,7 +23,7 @@ std::vector<std::string> with(std::vector<std::string> extra) {
 std::string error_of(const std::vector<std::string>& args) {
   try {
     parse_car_sim_command_line(args);
-  } catch (const cosim::InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "(no error)";

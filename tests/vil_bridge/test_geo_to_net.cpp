@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "gnep/core/angle.h"
+
 namespace gnep::vil {
 namespace {
 
@@ -17,10 +19,10 @@ TEST(GeoToNet, LocalTangentPlaneScalesAndInverts) {
   // 0.118 cos 5p = 91515.2 m per degree of longitude.
   EXPECT_NEAR(plane.metres_per_deg_lat(), 110936.8, 1.0);
   EXPECT_NEAR(plane.metres_per_deg_lon(), 91515.2, 1.0);
-  const cosim::PointXY origin = plane.to_net(kItic);
+  const core::PointXY origin = plane.to_net(kItic);
   EXPECT_DOUBLE_EQ(origin.x_m, 750.0);
   EXPECT_DOUBLE_EQ(origin.y_m, 0.0);
-  const cosim::PointXY p = plane.to_net({kItic.lat_deg + 0.001, kItic.lon_deg + 0.002});
+  const core::PointXY p = plane.to_net({kItic.lat_deg + 0.001, kItic.lon_deg + 0.002});
   EXPECT_NEAR(p.x_m - 750.0, 0.002 * plane.metres_per_deg_lon(), 1e-9);
   EXPECT_NEAR(p.y_m, 0.001 * plane.metres_per_deg_lat(), 1e-9);
   const GeoPoint back = plane.to_geo(p);
@@ -55,7 +57,7 @@ TEST(GeoToNet, GeodeticPosesConvertPositionAndHeading) {
     EXPECT_NEAR(q.net.x_m, 130.0, 1e-6);
     EXPECT_NEAR(q.net.y_m, 40.0, 1e-6);
     // This map is not rotated: east-based heading is the net's heading.
-    EXPECT_NEAR(wrap_angle_rad(*q.heading_rad - h), 0.0, 1e-6) << h;
+    EXPECT_NEAR(core::wrap_rad_excl_minus_pi(*q.heading_rad - h), 0.0, 1e-6) << h;
     EXPECT_EQ(q.speed_mps, 10.0);
     EXPECT_EQ(q.accel_mps2, 0.5);
   }
@@ -64,8 +66,8 @@ TEST(GeoToNet, GeodeticPosesConvertPositionAndHeading) {
 // A net rotated against east by 2 degrees (as UTM grid convergence does).
 class RotatedNet : public GeoToNet {
  public:
-  cosim::PointXY to_net(const GeoPoint& g) override {
-    const cosim::PointXY e = plane_.to_net(g);
+  core::PointXY to_net(const GeoPoint& g) override {
+    const core::PointXY e = plane_.to_net(g);
     const double c = std::cos(kRotation), s = std::sin(kRotation);
     return {c * e.x_m - s * e.y_m, s * e.x_m + c * e.y_m};
   }

@@ -19,7 +19,7 @@
 #include <map>
 #include <thread>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "vil_bridge/vil_clock.hpp"
 #include "gpsfake_support.hpp"
 #include "vil_test_support.hpp"
@@ -80,7 +80,7 @@ TEST(GpsdSource, ParsesAddresses) {
     try {
       parse_gpsd_address(bad, "vil.yaml");
       ADD_FAILURE() << "accepted " << bad;
-    } catch (const cosim::InputError& e) {
+    } catch (const core::InputError& e) {
       EXPECT_TRUE(testing::contains(e.what(), "vil.yaml")) << e.what();
       EXPECT_TRUE(testing::contains(e.what(), "gpsd://HOST[:PORT]")) << e.what();
       EXPECT_TRUE(testing::contains(e.what(), "'" + bad + "'")) << e.what();

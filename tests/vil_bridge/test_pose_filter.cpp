@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <random>
 
+#include "gnep/core/angle.h"
+
 namespace gnep::vil {
 namespace {
 
@@ -157,7 +159,7 @@ TEST(PoseFilter, FollowsACurve) {
     const StateEstimate e = *f.estimate_at(kT0 + t + 0.1);
     const double p1 = omega * (t + 0.1);
     max_pos = std::max(max_pos, std::hypot(e.position.x_m - radius * std::sin(p1), e.position.y_m - radius * (1 - std::cos(p1))));
-    max_heading = std::max(max_heading, std::abs(wrap_angle_rad(e.heading_rad - p1)));
+    max_heading = std::max(max_heading, std::abs(core::wrap_rad_excl_minus_pi(e.heading_rad - p1)));
   }
   EXPECT_LT(max_pos, 0.06);
   EXPECT_LT(max_heading, 0.01);

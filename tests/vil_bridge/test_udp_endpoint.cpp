@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "vil_bridge/pose_message.hpp"
 #include "vil_test_support.hpp"
 
@@ -12,7 +12,7 @@ namespace {
 std::string address_error(const std::string& text) {
   try {
     parse_udp_address(text, "scenario.yaml");
-  } catch (const cosim::InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "";

@@ -30,11 +30,4 @@ CartesianPoint StraightRoad::ToCartesian(RoadPoint point) const {
           origin_.y + point.s_m * sin_heading_ + left_m * cos_heading_};
 }
 
-double WrapAngle(double angle_rad) {
-  constexpr double kPi = 3.14159265358979323846;
-  double wrapped = std::fmod(angle_rad + kPi, 2.0 * kPi);
-  if (wrapped < 0.0) wrapped += 2.0 * kPi;
-  return wrapped - kPi;
-}
-
 }  // namespace gnep::tracker

@@ -10,7 +10,7 @@
 #include <map>
 #include <optional>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "vil_bridge/pose_measurement.hpp"
 
 namespace gnep::vil::car_sim {
@@ -65,7 +65,7 @@ double number(const std::string& option, const std::string& text, double lo, dou
       "a number in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
   const std::optional<double> value = to_double(text);
   if (!value || (lo_open ? *value <= lo : *value < lo) || *value > hi) {
-    throw cosim::field_error(kWhere, option, expected, quoted(text));
+    throw core::field_error(kWhere, option, expected, quoted(text));
   }
   return *value;
 }
@@ -73,22 +73,22 @@ double number(const std::string& option, const std::string& text, double lo, dou
 unsigned long long whole_number(const std::string& option, const std::string& text, unsigned long long hi) {
   const std::string expected = "a whole number in [0, " + std::to_string(hi) + "]";
   if (text.empty() || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    throw cosim::field_error(kWhere, option, expected, quoted(text));
+    throw core::field_error(kWhere, option, expected, quoted(text));
   }
   errno = 0;
   const unsigned long long value = std::strtoull(text.c_str(), nullptr, 10);
-  if (errno == ERANGE || value > hi) throw cosim::field_error(kWhere, option, expected, quoted(text));
+  if (errno == ERANGE || value > hi) throw core::field_error(kWhere, option, expected, quoted(text));
   return value;
 }
 
 tracker::CartesianPoint point(const std::string& option, const std::string& text) {
   const std::string expected = "X,Y: two numbers (net x and y in metres, each within +-1e7) separated by a comma";
   const std::size_t comma = text.find(',');
-  if (comma == std::string::npos) throw cosim::field_error(kWhere, option, expected, quoted(text));
+  if (comma == std::string::npos) throw core::field_error(kWhere, option, expected, quoted(text));
   const std::optional<double> x = to_double(text.substr(0, comma));
   const std::optional<double> y = to_double(text.substr(comma + 1));
   if (!x || !y || std::abs(*x) > kMaxAbsNetCoordinate_m || std::abs(*y) > kMaxAbsNetCoordinate_m) {
-    throw cosim::field_error(kWhere, option, expected, quoted(text));
+    throw core::field_error(kWhere, option, expected, quoted(text));
   }
   return {*x, *y};
 }
@@ -120,17 +120,17 @@ CarSimCommandLine parse_car_sim_command_line(const std::vector<std::string>& arg
     const std::string& arg = args[i];
     auto spec = std::find_if(options().begin(), options().end(), [&](const Option& o) { return arg == o.name; });
     if (spec == options().end()) {
-      throw cosim::InputError(std::string(kWhere) + ": unknown option " + quoted(arg) + " (see gnep-car-sim --help)");
+      throw core::InputError(std::string(kWhere) + ": unknown option " + quoted(arg) + " (see gnep-car-sim --help)");
     }
     if (spec->value_name == nullptr) {
       out.help = true;
       continue;
     }
     if (i + 1 >= args.size()) {
-      throw cosim::field_error(kWhere, arg, std::string("a value ") + spec->value_name, "nothing");
+      throw core::field_error(kWhere, arg, std::string("a value ") + spec->value_name, "nothing");
     }
     if (!given.emplace(arg, args[i + 1]).second) {
-      throw cosim::field_error(kWhere, arg, "the option once", "it twice");
+      throw core::field_error(kWhere, arg, "the option once", "it twice");
     }
     ++i;
   }
@@ -141,13 +141,13 @@ CarSimCommandLine parse_car_sim_command_line(const std::vector<std::string>& arg
     if (!given.count(required)) {
       const auto& spec = *std::find_if(options().begin(), options().end(),
                                        [&](const Option& o) { return std::string(required) == o.name; });
-      throw cosim::field_error(kWhere, required, std::string(spec.value_name) + ", " + spec.help, "nothing");
+      throw core::field_error(kWhere, required, std::string(spec.value_name) + ", " + spec.help, "nothing");
     }
   }
   c.poses_to = parse_udp_address(given["--poses-to"], "command line (--poses-to)");
   c.commands_on = parse_udp_address(given["--commands-on"], "command line (--commands-on)");
   c.key_file = given["--key-file"];
-  if (c.key_file.empty()) throw cosim::field_error(kWhere, "--key-file", "a file name", "''");
+  if (c.key_file.empty()) throw core::field_error(kWhere, "--key-file", "a file name", "''");
   auto has = [&](const char* name) { return given.count(name) > 0; };
   if (has("--sender-id")) {
     c.sender_id = static_cast<std::uint32_t>(

@@ -6,7 +6,7 @@
 //                [--road-origin X,Y] [--road-heading-deg D] [--lane-width M]
 //                [--idle-timeout S] [--max-time S] [--help]
 //
-// Bad options throw cosim::InputError, one line naming the option and what was
+// Bad options throw core::InputError, one line naming the option and what was
 // expected: "command line: field '--pose-rate-hz': expected a number in
 // (0, 100], got 'fast'".
 #include <string>

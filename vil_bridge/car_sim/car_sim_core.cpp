@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "gnep/core/angle.h"
+
 namespace gnep::vil::car_sim {
 namespace {
 
@@ -134,7 +136,7 @@ PoseMeasurement CarSimCore::pose() const {
   pose.frame = PositionFrame::Net;
   pose.net.x_m = s.x;
   pose.net.y_m = s.y;
-  pose.heading_rad = wrap_angle_rad(s.theta);
+  pose.heading_rad = core::wrap_rad_excl_minus_pi(s.theta);
   pose.speed_mps = s.v;
   pose.accel_mps2 = s.a;
   return pose;

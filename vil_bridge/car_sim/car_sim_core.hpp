@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "gnep/core/lane_width.h"
 #include "gnep/tracker/car_side_tracker.h"
 #include "gnep/tracker/road_frame.h"
 #include "vil_bridge/car_sim/car_plant.hpp"
@@ -47,7 +48,7 @@ namespace gnep::vil::car_sim {
 struct RoadOptions {
   tracker::CartesianPoint origin{20.0, -4.8};  // right lane's centre at s = 0 (net x, y in m)
   double heading_deg = 0.0;                    // direction of travel, counter-clockwise from +x
-  double lane_width_m = 3.2;
+  double lane_width_m = core::kDefaultLaneWidth_m;
 };
 
 tracker::StraightRoad make_road(const RoadOptions& road);

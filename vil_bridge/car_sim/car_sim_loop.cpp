@@ -1,7 +1,5 @@
 #include "vil_bridge/car_sim/car_sim_loop.hpp"
 
-#include "cosim/percentile.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "gnep/core/percentile.h"
 #include "vil_bridge/command_message.hpp"
 #include "vil_bridge/pose_message.hpp"
 #include "vil_bridge/vil_clock.hpp"
@@ -31,6 +30,12 @@ std::string fixed(double value, int digits) {
   return text;
 }
 
+// The stop line prints 0 ms when the NMPC never ran (a car that never
+// started), where core::percentile has no figure.
+double percentile_or_zero(std::vector<double> values, double p) {
+  return values.empty() ? 0.0 : core::percentile(std::move(values), p);
+}
+
 }  // namespace
 
 const char* to_string(StopReason reason) {
@@ -40,10 +45,6 @@ const char* to_string(StopReason reason) {
     case StopReason::Signal: return "signal";
   }
   return "?";
-}
-
-double percentile(std::vector<double> values, double p) {
-  return values.empty() ? 0.0 : cosim::percentile(std::move(values), p);
 }
 
 CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_atomic_t* stop_requested,
@@ -185,8 +186,8 @@ std::string format_summary(const CarSimReport& r) {
       << r.core.commands_stale << ", rejected " << r.core.commands_rejected << ")"
       << "; command decoder: " << r.command_counters.summary() << "; NMPC solves " << r.core.solve_times_s.size()
       << " (not converged " << r.core.nmpc_not_converged << ", errors " << r.core.control_errors << ")"
-      << ", solve time p50 " << fixed(1e3 * percentile(r.core.solve_times_s, 50.0), 2) << " ms, p99 "
-      << fixed(1e3 * percentile(r.core.solve_times_s, 99.0), 2) << " ms";
+      << ", solve time p50 " << fixed(1e3 * percentile_or_zero(r.core.solve_times_s, 50.0), 2) << " ms, p99 "
+      << fixed(1e3 * percentile_or_zero(r.core.solve_times_s, 99.0), 2) << " ms";
   if (r.core.skipped_plant_steps > 0) out << "; plant steps skipped (loop stalled) " << r.core.skipped_plant_steps;
   return out.str();
 }

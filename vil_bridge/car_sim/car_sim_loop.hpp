@@ -60,7 +60,7 @@ struct CarSimReport {
   double max_time_s = 0.0;
 };
 
-// Throws cosim::InputError for a bad key file, std::runtime_error when a
+// Throws core::InputError for a bad key file, std::runtime_error when a
 // socket cannot be opened or bound. `log` gets progress lines (start, stale
 // transitions, rejected commands, send failures).
 CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_atomic_t* stop_requested,
@@ -68,8 +68,5 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
 
 // The one-line summary printed on exit.
 std::string format_summary(const CarSimReport& report);
-
-// Nearest-rank percentile (p in [0, 100]) of `values`; 0 when empty.
-double percentile(std::vector<double> values, double p);
 
 }  // namespace gnep::vil::car_sim

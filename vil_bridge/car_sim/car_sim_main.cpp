@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "cosim/input_error.hpp"
+#include "gnep/core/input_error.h"
 #include "vil_bridge/car_sim/car_sim_cli.hpp"
 #include "vil_bridge/car_sim/car_sim_loop.hpp"
 
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     const CarSimReport report = run_car_sim(command_line.config, &g_stop_requested, std::cerr);
     std::cout << format_summary(report) << std::endl;
     return 0;
-  } catch (const gnep::cosim::InputError& e) {
+  } catch (const gnep::core::InputError& e) {
     std::cerr << "gnep-car-sim: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

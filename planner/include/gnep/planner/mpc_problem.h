@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "gnep/core/lane_width.h"
 #include "gnep/planner/vehicle_model.h"
 
 namespace gnep::planner {
@@ -95,7 +96,7 @@ struct MpcParams {
   // default), so d must exceed it; 0.5 m on top for tracking error.
   double gap_margin_m = 3.0;
   // Lane width for converting vehicle widths to lane units (SUMO default 3.2).
-  double lane_width_m = 3.2;
+  double lane_width_m = core::kDefaultLaneWidth_m;
   // Extra lateral margin added to delta of (11a), lane units. The paper adds
   // only half the ego width; our choice is 0.2 lane (0.64 m). In closed loop
   // with the SiL tracker (model mismatch, noise, and a yaw of up to 0.2 rad

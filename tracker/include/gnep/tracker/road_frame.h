@@ -8,6 +8,8 @@
 // sil_tracker.h); nothing in the tracker needs more than that.
 #pragma once
 
+#include "gnep/core/angle.h"
+
 namespace gnep::tracker {
 
 struct RoadPoint {
@@ -41,6 +43,6 @@ class StraightRoad {
 };
 
 // Wraps an angle to [-pi, pi).
-double WrapAngle(double angle_rad);
+inline double WrapAngle(double angle_rad) { return core::wrap_rad_excl_plus_pi(angle_rad); }
 
 }  // namespace gnep::tracker

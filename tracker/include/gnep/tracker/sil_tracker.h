@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "gnep/core/lane_width.h"
 #include "gnep/tracker/gaussian_noise.h"
 #include "gnep/tracker/kinematic_model.h"
 #include "gnep/tracker/road_frame.h"
@@ -27,7 +28,7 @@ struct SilTrackerOptions {
   SteeringLawOptions steering;
   // Converts lateral displacement (m) to lane units inside a step. Default:
   // SUMO's default lane width, 3.2 m. Must match the road cosim builds.
-  double lane_width_m = 3.2;
+  double lane_width_m = core::kDefaultLaneWidth_m;
   // RK4 sub-steps per Step(). 10 gives 10 ms sub-steps at SUMO's 0.1 s step,
   // where the RK4 error is far below the noise (our choice). The steering law
   // is re-evaluated at every sub-step, as a low-level controller running

@@ -1,15 +1,16 @@
-#pragma once
 // Nearest-rank percentile, the one definition behind every p50/p99/max this
-// project reports (solve times, latencies). Header-only, so that programs
-// which do not link gnep_cosim (the car emulator) report the same way.
+// project reports (solve times, latencies).
+#pragma once
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
-namespace gnep::cosim {
+namespace gnep::core {
 
-// p in [0, 100]; NaN for an empty sample.
+// p in [0, 100]; NaN for an empty sample (summary.json writes it as null:
+// a figure that does not exist).
 inline double percentile(std::vector<double> sample, double p) {
   if (sample.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(sample.begin(), sample.end());
@@ -17,4 +18,4 @@ inline double percentile(std::vector<double> sample, double p) {
   return sample[static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(sample.size()))) - 1];
 }
 
-}  // namespace gnep::cosim
+}  // namespace gnep::core

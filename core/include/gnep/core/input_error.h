@@ -1,10 +1,11 @@
+// The one error type for bad user input (files, options, fields). The
+// programs print what() as a single line and exit with status 2.
 #pragma once
-// The one error type for bad user input (files, options, fields). The command
-// line prints what() as a single line and exits with status 2.
+
 #include <stdexcept>
 #include <string>
 
-namespace gnep::cosim {
+namespace gnep::core {
 
 class InputError : public std::runtime_error {
  public:
@@ -12,8 +13,7 @@ class InputError : public std::runtime_error {
 };
 
 // "<where>: field '<field>': expected <expected>, got <got>"; `where` is a file
-// (with ":line" where known) or "command line". Inline, so that libraries
-// which must not link gnep_cosim (vil_bridge) report errors the same way.
+// (with ":line" where known) or "command line".
 inline InputError field_error(const std::string& where, const std::string& field, const std::string& expected,
                               const std::string& got) {
   std::string message = where + ": field '" + field + "': expected " + expected;
@@ -21,4 +21,4 @@ inline InputError field_error(const std::string& where, const std::string& field
   return InputError(message);
 }
 
-}  // namespace gnep::cosim
+}  // namespace gnep::core
