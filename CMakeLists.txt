@@ -30,6 +30,20 @@ find_program(SUMO_BINARY sumo REQUIRED)
 
 enable_testing()
 
+# Only cosim's sumo room (target gnep_cosim_sumo) may include SUMO's client
+# headers. Debian installs them in /usr/include, which no include path can
+# hide, so every other target searches a fence first: one stub per SUMO
+# header that stops the compile with the rule. gnep_cosim_sumo drops the
+# fence (cosim/CMakeLists.txt).
+set(GNEP_SUMO_FENCE ${CMAKE_BINARY_DIR}/sumo_fence)
+file(GLOB gnep_sumo_headers RELATIVE ${LIBSUMO_INCLUDE_DIR}
+  ${LIBSUMO_INCLUDE_DIR}/libsumo/* ${LIBSUMO_INCLUDE_DIR}/libtraci/*)
+foreach(header ${gnep_sumo_headers})
+  file(CONFIGURE OUTPUT ${GNEP_SUMO_FENCE}/${header} CONTENT
+    "#error \"<${header}> is SUMO's: only cosim's sumo room (cosim/src/sumo/, target gnep_cosim_sumo) includes SUMO headers\"\n")
+endforeach()
+include_directories(BEFORE ${GNEP_SUMO_FENCE})
+
 # Libraries in dependency order; folders that have no code yet are skipped so
 # that main builds at every step of the project. GNEP_FOLDERS narrows a build
 # to some folders (a developer's partial build); the default is all of them.

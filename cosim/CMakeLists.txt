@@ -1,41 +1,56 @@
-# gnep_cosim: the SUMO side (libsumo / libtraci), the step loop, metrics,
-# outputs and the command line. The only folder besides vil_bridge/ that
-# includes SUMO headers.
-add_library(gnep_cosim STATIC
-  atomic_file.cpp
-  birdseye_video.cpp
-  cav_plant.cpp
-  command_line.cpp
-  controller_registry.cpp
-  cosim_run.cpp
-  fuel_model.cpp
-  process_pool.cpp
-  geometric_collision.cpp
-  mpc_controller.cpp
-  plan_log.cpp
-  road_frame.cpp
-  run_command.cpp
-  run_metrics.cpp
-  run_summary.cpp
-  scenario.cpp
-  scenario_spawn.cpp
-  sumo_connection_libsumo.cpp
-  sumo_connection_traci.cpp
-  solve_command.cpp
-  sumo_launch.cpp
-  sweep_command.cpp
-  sweep_plan.cpp
-  sweep_progress.cpp
-  sweep_table.cpp
-  traffic_snapshot.cpp
-  trajectory_log.cpp
+# cosim: the SUMO side, in rooms (README.md). Public headers in
+# include/gnep/cosim/<room>/, sources in src/<room>/.
+
+# The sumo room: the SUMO adapter (the TraCI subset behind SumoConnection, its
+# libsumo and libtraci backends, the road frame and the traffic snapshot).
+# It is the only target that gets SUMO's include directory, so any other
+# file that includes libsumo/ or libtraci/ does not compile.
+add_library(gnep_cosim_sumo STATIC
+  src/sumo/road_frame.cpp
+  src/sumo/sumo_connection_libsumo.cpp
+  src/sumo/sumo_connection_traci.cpp
+  src/sumo/traffic_snapshot.cpp
 )
-target_include_directories(gnep_cosim PUBLIC ${CMAKE_SOURCE_DIR})
-target_include_directories(gnep_cosim SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
+# No SUMO fence here (top-level CMakeLists.txt): this room includes SUMO.
+set_property(TARGET gnep_cosim_sumo PROPERTY INCLUDE_DIRECTORIES "")
+target_include_directories(gnep_cosim_sumo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(gnep_cosim_sumo SYSTEM PRIVATE ${LIBSUMO_INCLUDE_DIR})
+target_link_libraries(gnep_cosim_sumo
+  PUBLIC gnep_core
+  PRIVATE ${LIBSUMOCPP} ${LIBTRACICPP})
+
+# The other rooms: the step loop (loop/), metrics/, output/ and sweep/. Their
+# headers use each other's types (README.md), so they are one library.
+add_library(gnep_cosim STATIC
+  src/loop/cav_plant.cpp
+  src/loop/controller_registry.cpp
+  src/loop/cosim_run.cpp
+  src/loop/mpc_controller.cpp
+  src/loop/scenario.cpp
+  src/loop/scenario_spawn.cpp
+  src/loop/sumo_launch.cpp
+  src/metrics/fuel_model.cpp
+  src/metrics/geometric_collision.cpp
+  src/metrics/run_metrics.cpp
+  src/output/atomic_file.cpp
+  src/output/birdseye_video.cpp
+  src/output/plan_log.cpp
+  src/output/run_summary.cpp
+  src/output/trajectory_log.cpp
+  src/sweep/process_pool.cpp
+  src/sweep/sweep_plan.cpp
+  src/sweep/sweep_progress.cpp
+  src/sweep/sweep_table.cpp
+  command_line.cpp
+  run_command.cpp
+  solve_command.cpp
+  sweep_command.cpp
+)
+target_include_directories(gnep_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR})
 target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
   GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(gnep_cosim
-  PUBLIC gnep_core nlohmann_json::nlohmann_json gnep_tracker gnep_planner
-  PRIVATE yaml-cpp ${LIBSUMOCPP} ${LIBTRACICPP} ${OpenCV_LIBS})
+  PUBLIC gnep_cosim_sumo gnep_core nlohmann_json::nlohmann_json gnep_tracker gnep_planner
+  PRIVATE yaml-cpp ${OpenCV_LIBS})
 target_include_directories(gnep_cosim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # The gnep-cosim program is defined at the top level, after vil_bridge/.

@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "cosim/command_line.hpp"
-#include "cosim/controller.hpp"
-#include "cosim/cosim_run.hpp"
 #include "gnep/core/input_error.h"
+#include "gnep/cosim/loop/controller.h"
+#include "gnep/cosim/loop/cosim_run.h"
 
 namespace gnep::cosim {
 namespace {

@@ -8,15 +8,15 @@
 #include <sstream>
 #include <thread>
 
-#include "cosim/atomic_file.hpp"
 #include "cosim/command_line.hpp"
-#include "cosim/controller.hpp"
 #include "gnep/core/input_error.h"
-#include "cosim/process_pool.hpp"
-#include "cosim/scenario.hpp"
-#include "cosim/sweep_plan.hpp"
-#include "cosim/sweep_progress.hpp"
-#include "cosim/sweep_table.hpp"
+#include "gnep/cosim/loop/controller.h"
+#include "gnep/cosim/loop/scenario.h"
+#include "gnep/cosim/output/atomic_file.h"
+#include "gnep/cosim/sweep/process_pool.h"
+#include "gnep/cosim/sweep/sweep_plan.h"
+#include "gnep/cosim/sweep/sweep_progress.h"
+#include "gnep/cosim/sweep/sweep_table.h"
 
 namespace gnep::cosim {
 namespace {

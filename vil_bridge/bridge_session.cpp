@@ -6,7 +6,7 @@
 #include "gnep/core/angle.h"
 #include "gnep/core/input_error.h"
 #include "gnep/core/percentile.h"
-#include "cosim/run_summary.hpp"
+#include "gnep/cosim/output/run_summary.h"
 #include "vil_bridge/vil_clock.hpp"
 
 namespace gnep::vil {

@@ -14,9 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cosim/cav_plant.hpp"
-#include "cosim/road_frame.hpp"
-#include "cosim/sumo_connection.hpp"
+#include "gnep/cosim/loop/cav_plant.h"
+#include "gnep/cosim/sumo/road_frame.h"
+#include "gnep/cosim/sumo/sumo_connection.h"
 #include "gnep/planner/gnep_planner.h"
 #include "vil_bridge/auth_key.hpp"
 #include "vil_bridge/command_message.hpp"

@@ -3,9 +3,9 @@
 #include <iostream>
 
 #include "cosim/command_line.hpp"
-#include "cosim/cosim_run.hpp"
 #include "gnep/core/input_error.h"
-#include "cosim/mpc_controller.hpp"
+#include "gnep/cosim/loop/cosim_run.h"
+#include "gnep/cosim/loop/mpc_controller.h"
 #include "vil_bridge/bridge_session.hpp"
 
 namespace gnep::vil {

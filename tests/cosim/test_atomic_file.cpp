@@ -1,4 +1,4 @@
-#include "cosim/atomic_file.hpp"
+#include "gnep/cosim/output/atomic_file.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The bird's-eye video of a real (short) run, read back with OpenCV.
-#include "cosim/birdseye_video.hpp"
+#include "gnep/cosim/output/birdseye_video.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "cosim/cosim_run.hpp"
+#include "gnep/cosim/loop/cosim_run.h"
 #include "test_support.hpp"
 
 namespace gnep::cosim {

@@ -1,11 +1,11 @@
 // The SiL tracker as cosim runs it: in SUMO's net coordinates, with the road
 // orientation and lane position from SUMO's lane geometry.
-#include "cosim/cav_plant.hpp"
+#include "gnep/cosim/loop/cav_plant.h"
 
 #include <gtest/gtest.h>
 
-#include "cosim/scenario.hpp"
-#include "cosim/sumo_launch.hpp"
+#include "gnep/cosim/loop/scenario.h"
+#include "gnep/cosim/loop/sumo_launch.h"
 #include "test_support.hpp"
 
 namespace gnep::cosim {

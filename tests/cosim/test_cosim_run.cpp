@@ -1,6 +1,6 @@
 // Whole runs through libsumo: the `sumo` planner on a short scenario, and a
 // scripted controller that takes the CAVs over, to check the take-over path.
-#include "cosim/cosim_run.hpp"
+#include "gnep/cosim/loop/cosim_run.h"
 
 #include <gtest/gtest.h>
 

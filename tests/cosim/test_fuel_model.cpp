@@ -1,4 +1,4 @@
-#include "cosim/fuel_model.hpp"
+#include "gnep/cosim/metrics/fuel_model.h"
 
 #include <gtest/gtest.h>
 

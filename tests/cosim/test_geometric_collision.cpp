@@ -1,4 +1,4 @@
-#include "cosim/geometric_collision.hpp"
+#include "gnep/cosim/metrics/geometric_collision.h"
 
 #include <gtest/gtest.h>
 

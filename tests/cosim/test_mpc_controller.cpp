@@ -1,9 +1,9 @@
 // The gnep planner as a cosim controller, through a real SUMO (libsumo).
-#include "cosim/mpc_controller.hpp"
+#include "gnep/cosim/loop/mpc_controller.h"
 
 #include <gtest/gtest.h>
 
-#include "cosim/cosim_run.hpp"
+#include "gnep/cosim/loop/cosim_run.h"
 #include "test_support.hpp"
 
 namespace gnep::cosim {

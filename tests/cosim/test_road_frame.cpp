@@ -1,13 +1,13 @@
 // Road-frame conversions through a real SUMO (embedded libsumo). Each TEST
 // runs in its own process (gtest_discover_tests), one simulation each.
-#include "cosim/road_frame.hpp"
+#include "gnep/cosim/sumo/road_frame.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "cosim/scenario.hpp"
-#include "cosim/sumo_launch.hpp"
+#include "gnep/cosim/loop/scenario.h"
+#include "gnep/cosim/loop/sumo_launch.h"
 #include "test_support.hpp"
 
 namespace gnep::cosim {

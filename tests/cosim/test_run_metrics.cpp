@@ -1,4 +1,4 @@
-#include "cosim/run_metrics.hpp"
+#include "gnep/cosim/metrics/run_metrics.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cosim/scenario.hpp"
+#include "gnep/cosim/loop/scenario.h"
 
 #include <gtest/gtest.h>
 

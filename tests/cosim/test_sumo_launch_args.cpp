@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "gnep/core/input_error.h"
-#include "cosim/sumo_launch.hpp"
+#include "gnep/cosim/loop/sumo_launch.h"
 
 namespace gnep::cosim {
 namespace {

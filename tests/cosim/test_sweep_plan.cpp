@@ -1,4 +1,4 @@
-#include "cosim/sweep_plan.hpp"
+#include "gnep/cosim/sweep/sweep_plan.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cosim/sweep_table.hpp"
+#include "gnep/cosim/sweep/sweep_table.h"
 
 #include <gtest/gtest.h>
 

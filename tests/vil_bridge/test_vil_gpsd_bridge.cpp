@@ -11,9 +11,9 @@
 #include <sstream>
 #include <vector>
 
-#include "cosim/road_frame.hpp"
-#include "cosim/scenario.hpp"
-#include "cosim/sumo_launch.hpp"
+#include "gnep/cosim/loop/scenario.h"
+#include "gnep/cosim/loop/sumo_launch.h"
+#include "gnep/cosim/sumo/road_frame.h"
 #include "gpsfake_support.hpp"
 #include "vil_test_support.hpp"
 

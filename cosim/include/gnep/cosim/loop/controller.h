@@ -1,0 +1,92 @@
+#pragma once
+// The interface through which a planner drives the CAVs. A controller either
+// leaves the CAVs to SUMO's own models (the `sumo` reference) or takes them
+// over: then SUMO's speed and lane-change autonomy is off for them, and every
+// step the controller returns each CAV's pose at the end of the step, which
+// cosim writes into SUMO with moveToXY.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gnep/core/lane_width.h"
+#include "gnep/cosim/sumo/road_frame.h"
+#include "gnep/cosim/sumo/traffic_snapshot.h"
+
+namespace gnep::cosim {
+
+struct CavSpec {
+  std::string id;
+  double speed_preference_mps = 0.0;
+  double end_s_m = 0.0;  // where its travel time is measured
+};
+
+struct ControlSetup {
+  const RoadFrame* road = nullptr;  // both live as long as the run
+  SumoConnection* sumo = nullptr;
+  std::vector<CavSpec> cavs;  // CAV 1 (the ego) first
+  std::string ego_id;
+  double step_length_s = 0.1;
+  double lane_width_m = core::kDefaultLaneWidth_m;
+  unsigned long long seed = 1;
+};
+
+struct CavPoseCommand {
+  std::string id;
+  RoadPose pose;  // centre at the end of the step
+  double speed_mps = 0.0;
+  double accel_mps2 = 0.0;
+  double heading_rel_road_rad = 0.0;
+};
+
+// The optimal MPC cost of one CAV at one planning step: the closed-loop cost
+// of the paper's Fig. 4 is its sequence over time.
+struct CostSample {
+  double time_s = 0.0;
+  std::string id;
+  double cost = 0.0;
+};
+
+// A CAV's plan as it shared it over V2V: centre positions over the planner's
+// horizon, pose k at plan_time_s + k * dt_s.
+struct SharedIntention {
+  std::string id;
+  double plan_time_s = 0.0;
+  double dt_s = 0.0;
+  std::vector<RoadPose> poses;
+};
+
+class CavController {
+ public:
+  virtual ~CavController() = default;
+
+  virtual std::string name() const = 0;
+  virtual bool takes_over_cavs() const = 0;
+  virtual void start(const ControlSetup& setup) = 0;
+  // The CAVs' poses at now.time_s + dt_s. Empty when SUMO drives them.
+  virtual std::vector<CavPoseCommand> advance(const TrafficSnapshot& now, double dt_s) = 0;
+  // The intentions the CAVs shared at the latest planning step (none when SUMO drives).
+  virtual std::vector<SharedIntention> shared_intentions() const { return {}; }
+  // Every CAV's MPC cost at every planning step so far (none when SUMO drives).
+  virtual std::vector<CostSample> cost_history() const { return {}; }
+  // Controller-specific figures for summary.json (solver statistics, ...).
+  virtual nlohmann::json summary() const { return nlohmann::json::object(); }
+};
+
+// How the MPC planners run, from the command line.
+struct PlannerConfig {
+  std::string solver = "bnb";         // bnb (ours, exact), bonmin (B-BB), enumeration
+  std::string plant = "tracker";      // tracker (SiL tracker, Appendix A) or ideal (the MPC's model)
+  int gne_iterations = 1;             // iterated best response rounds per planning step
+  int v2v_latency_steps = 0;          // ideal V2V by default
+  double v2v_loss_probability = 0.0;
+  double solver_time_limit_s = 0.0;   // 0: none
+  std::string dump_miqp_dir;          // non-empty: record every MIQP solved
+};
+
+// The planners this build has; make_controller throws core::InputError for others.
+std::vector<std::string> controller_names();
+std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config = {});
+
+}  // namespace gnep::cosim

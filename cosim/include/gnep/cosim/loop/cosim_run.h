@@ -1,0 +1,41 @@
+#pragma once
+// One co-simulation run: SUMO, the scenario, a controller, the step loop and
+// the outputs (DIR/summary.json and DIR/trajectories.csv, both atomic; the
+// summary is written last, so its presence marks a complete run).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "gnep/cosim/loop/controller.h"
+#include "gnep/cosim/loop/scenario.h"
+#include "gnep/cosim/loop/sumo_launch.h"
+
+namespace gnep::cosim {
+
+struct RunOptions {
+  Scenario scenario;
+  std::string planner = "sumo";
+  PlannerConfig planner_config;  // how gnep/baseline run
+  // Also write DIR/intentions.csv: every shared intention at every planning step.
+  bool write_intentions = false;
+  std::uint64_t seed = 1;
+  std::filesystem::path out_dir;
+  SumoEndpoint sumo;
+  // A bird's-eye MP4 of the run; empty: none.
+  std::filesystem::path video_file;
+  // Pace the steps to the wall clock (one SUMO step per step length of real
+  // time), as vehicle-in-the-loop needs; off: as fast as it goes.
+  bool real_time = false;
+  // Progress lines on stderr every progress_period_s of simulated time; 0 = none.
+  double progress_period_s = 10.0;
+};
+
+// Runs to the end and returns the summary it wrote. Throws core::InputError for bad
+// input found only once SUMO is loaded, std::runtime_error for SUMO failures.
+nlohmann::json run_cosim(const RunOptions& options);
+// The same with a controller of the caller's (options.planner only names it).
+nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavController> controller);
+
+}  // namespace gnep::cosim

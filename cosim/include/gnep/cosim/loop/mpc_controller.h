@@ -1,0 +1,89 @@
+#pragma once
+// The `gnep` and `baseline` planners as cosim controllers: the MIQP MPC of
+// planner/ plans every CAV at 10 Hz (Algorithm 1; the baseline shares no
+// intentions and predicts every neighbour), and each CAV's plant (the SiL
+// tracker, or the MPC's own model as an ideal plant) carries the held
+// commands through the SUMO steps between two planning steps.
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gnep/cosim/loop/cav_plant.h"
+#include "gnep/cosim/loop/controller.h"
+#include "gnep/planner/gnep_planner.h"
+
+namespace gnep::cosim {
+
+struct MpcControllerOptions {
+  planner::GnepOptions planner;
+  std::shared_ptr<const planner::Predictor> predictor;  // null: the planner's default
+  std::string plant = "tracker";
+  tracker::SilTrackerOptions tracker;
+  // Paper: the planner runs at 10 Hz.
+  double planning_period_s = 0.1;
+  // Hooks for vehicle-in-the-loop: a plant of the caller's for some CAVs
+  // (null: the default plant), each plan as it is made, and figures of the
+  // caller's for summary.json.
+  std::function<std::unique_ptr<CavPlant>(const CavSpec&, const PlantState&, const ControlSetup&, double time_s)>
+      plant_for;
+  std::function<void(const planner::CavPlan&, double time_s)> on_plan;
+  std::function<nlohmann::json()> extra_summary;
+};
+
+class MpcController final : public CavController {
+ public:
+  MpcController(std::string name, MpcControllerOptions options);
+
+  std::string name() const override { return name_; }
+  bool takes_over_cavs() const override { return true; }
+  void start(const ControlSetup& setup) override;
+  std::vector<CavPoseCommand> advance(const TrafficSnapshot& now, double dt_s) override;
+  std::vector<SharedIntention> shared_intentions() const override { return intentions_; }
+  std::vector<CostSample> cost_history() const override { return costs_; }
+  nlohmann::json summary() const override;
+
+ private:
+  struct Held {
+    double u_a_mps2 = 0.0;
+    int u_l = 0;
+  };
+  void create_plants(const TrafficSnapshot& now);
+  std::vector<planner::VehicleObservation> observe(const TrafficSnapshot& now) const;
+  void plan(const TrafficSnapshot& now);
+  nlohmann::json mpc_summary() const;
+
+  std::string name_;
+  MpcControllerOptions options_;
+  ControlSetup setup_;
+  std::unique_ptr<planner::GnepPlanner> planner_;
+  std::map<std::string, std::unique_ptr<CavPlant>> plants_;
+  std::map<std::string, Held> held_;
+  double next_plan_time_s_ = -1.0;
+  std::vector<SharedIntention> intentions_;
+  std::vector<CostSample> costs_;
+  std::vector<double> solve_times_ms_;
+  long proven_optimal_ = 0;
+  long fallbacks_ = 0;
+  std::vector<double> nash_gaps_;
+};
+
+// The options of the MPC planner `name` (gnep, ...) as the command line sets
+// them; throws core::InputError for a bad solver or plant name.
+MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config);
+
+// The MPC's own model (8) as the plant: no mismatch, no noise.
+class IdealPlant final : public CavPlant {
+ public:
+  IdealPlant(const PlantState& initial, const planner::ModelParams& model, double lane_width_m);
+  PlantState state() const override;
+  void step(double accel_command_mps2, double lane_command, double dt_s) override;
+
+ private:
+  planner::VehicleObservation vehicle_;
+  planner::ModelParams model_;
+  double lane_width_m_;
+};
+
+}  // namespace gnep::cosim

@@ -1,0 +1,157 @@
+#include "gnep/cosim/loop/cosim_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <thread>
+
+#include "gnep/core/input_error.h"
+#include "gnep/cosim/loop/controller.h"
+#include "gnep/cosim/loop/scenario_spawn.h"
+#include "gnep/cosim/metrics/run_metrics.h"
+#include "gnep/cosim/output/atomic_file.h"
+#include "gnep/cosim/output/birdseye_video.h"
+#include "gnep/cosim/output/plan_log.h"
+#include "gnep/cosim/output/run_summary.h"
+#include "gnep/cosim/output/trajectory_log.h"
+#include "gnep/cosim/sumo/road_frame.h"
+
+namespace gnep::cosim {
+namespace {
+
+void write_poses(SumoConnection& sumo, const RoadFrame& road, const TrafficSnapshot& now,
+                 const std::vector<CavPoseCommand>& poses) {
+  for (const auto& pose : poses) {
+    const VehicleState* current = now.find(pose.id);
+    if (current == nullptr) continue;  // it has left the net
+    if (pose.pose.s_m + current->length_m >= road.length_m()) {
+      // A taken-over CAV at the end of the road leaves it, as SUMO's own
+      // vehicles do when their route ends (all figures of a CAV are measured
+      // well before: check_fits_road).
+      sumo.remove_vehicle(pose.id);
+      continue;
+    }
+    const double heading = road.heading_rad(pose.pose.s_m) + pose.heading_rel_road_rad;
+    const PointXY centre = road.to_xy(pose.pose);
+    // SUMO places vehicles by their front bumper.
+    const PointXY front = {centre.x_m + 0.5 * current->length_m * std::cos(heading),
+                           centre.y_m + 0.5 * current->length_m * std::sin(heading)};
+    sumo.move_to_xy(pose.id, front, heading_rad_to_sumo_angle(heading), pose.speed_mps);
+  }
+}
+
+void print_progress(const TrafficSnapshot& snapshot, const std::string& ego_id, double start_s) {
+  const VehicleState* ego = snapshot.find(ego_id);
+  if (ego == nullptr) return;
+  std::fprintf(stderr, "  t = %6.1f s   ego s = %6.1f m   v = %5.2f m/s   lane %.2f\n",
+               snapshot.time_s - start_s, ego->pose.s_m, ego->speed_mps, ego->pose.l_lanes);
+}
+
+struct LoopResult {
+  long steps = 0;
+  double sim_time_s = 0.0;
+};
+
+// What one run's step loop works with.
+struct Loop {
+  SumoConnection& sumo;
+  const RoadFrame& road;
+  TrafficReader& reader;
+  CavController& controller;
+  RunMetrics& metrics;
+  TrajectoryLog& log;
+  BirdseyeVideo* video;  // null: no video
+  IntentionLog* intentions;  // null: not asked for
+  const RunOptions& options;
+  std::string ego_id;
+
+  void record(const TrafficSnapshot& snapshot) {
+    log.record(snapshot);
+    if (video) video->add_frame(snapshot, ego_id, controller.shared_intentions(), options.planner);
+    if (intentions) intentions->record(controller.shared_intentions());
+  }
+
+  LoopResult run() {
+    const double dt = options.scenario.step_length_s;
+    TrafficSnapshot snapshot = reader.read();
+    metrics.start(snapshot);
+    record(snapshot);
+    const double start_s = snapshot.time_s;
+    double next_progress_s = start_s + options.progress_period_s;
+    LoopResult result;
+    const auto wall_start = std::chrono::steady_clock::now();
+    // The small margin keeps round-off in SUMO's clock from adding one step.
+    while (!metrics.all_reached_end() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
+      write_poses(sumo, road, snapshot, controller.advance(snapshot, dt));
+      if (options.real_time) {
+        std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(snapshot.time_s + dt - start_s));
+      }
+      sumo.step();
+      ++result.steps;
+      snapshot = reader.read();
+      metrics.record_step(snapshot, dt, sumo.collisions_this_step());
+      record(snapshot);
+      if (options.progress_period_s > 0 && snapshot.time_s >= next_progress_s - 1e-9) {
+        print_progress(snapshot, ego_id, start_s);
+        next_progress_s += options.progress_period_s;
+      }
+    }
+    result.sim_time_s = snapshot.time_s - start_s;
+    return result;
+  }
+};
+
+}  // namespace
+
+nlohmann::json run_cosim(const RunOptions& options) {
+  return run_cosim(options, make_controller(options.planner, options.planner_config));
+}
+
+nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavController> controller) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(options.out_dir);
+
+  const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log");
+  std::unique_ptr<SumoConnection> sumo = connect_sumo(options.sumo, args);
+  const RoadFrame road(*sumo, options.scenario.road_edge, options.scenario.road_origin_m);
+  check_fits_road(options.scenario, road, sumo->type_length_m(options.scenario.cav_type_id));
+  TrafficReader reader(*sumo, road);
+  const ControlSetup setup =
+      spawn_scenario(*sumo, road, options.scenario, controller->takes_over_cavs(), options.seed, reader);
+  controller->start(setup);
+
+  RunMetrics metrics(setup.cavs, options.scenario.fuel, setup.lane_width_m);
+  TrajectoryLog log;
+  std::unique_ptr<BirdseyeVideo> video;
+  if (!options.video_file.empty()) {
+    if (options.video_file.has_parent_path()) std::filesystem::create_directories(options.video_file.parent_path());
+    video = std::make_unique<BirdseyeVideo>(options.video_file, 1.0 / options.scenario.step_length_s,
+                                            setup.lane_width_m);
+  }
+  IntentionLog intentions;
+  Loop step_loop{*sumo,       road,    reader, *controller, metrics, log, video.get(),
+                 options.write_intentions ? &intentions : nullptr, options, setup.ego_id};
+  const LoopResult loop = step_loop.run();
+
+  RunFacts facts;
+  facts.ego_id = setup.ego_id;
+  facts.sumo_version = sumo->sumo_version();
+  facts.sumo_backend = sumo->backend_name();
+  facts.steps = loop.steps;
+  facts.sim_time_s = loop.sim_time_s;
+  sumo->close();
+  facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  nlohmann::json summary = make_summary(options, metrics, facts, controller->summary());
+  if (video) video->close();
+  log.write(options.out_dir / "trajectories.csv");
+  if (options.write_intentions) intentions.write(options.out_dir / "intentions.csv");
+  if (const auto costs = controller->cost_history(); !costs.empty()) {
+    write_cost_history(options.out_dir / "closed_loop_cost.csv", costs);
+  }
+  write_file_atomically(options.out_dir / "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace gnep::cosim

@@ -1,0 +1,179 @@
+#include "gnep/cosim/loop/mpc_controller.h"
+
+#include "gnep/core/percentile.h"
+#include "gnep/cosim/output/run_summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace gnep::cosim {
+namespace {
+
+PlantState initial_state(const VehicleState& v) {
+  return {v.pose, v.speed_mps, v.accel_mps2, v.lateral_rate_lanes_per_s, v.heading_rel_road_rad};
+}
+
+}  // namespace
+
+IdealPlant::IdealPlant(const PlantState& initial, const planner::ModelParams& model, double lane_width_m)
+    : model_(model), lane_width_m_(lane_width_m) {
+  vehicle_.s_m = initial.pose.s_m;
+  vehicle_.l_lane = initial.pose.l_lanes;
+  vehicle_.speed_mps = initial.speed_mps;
+  vehicle_.accel_mps2 = initial.accel_mps2;
+  vehicle_.lateral_rate_lane_ps = initial.lateral_rate_lanes_per_s;
+}
+
+PlantState IdealPlant::state() const {
+  PlantState s;
+  s.pose = {vehicle_.s_m, vehicle_.l_lane};
+  s.speed_mps = vehicle_.speed_mps;
+  s.accel_mps2 = vehicle_.accel_mps2;
+  s.lateral_rate_lanes_per_s = vehicle_.lateral_rate_lane_ps;
+  // The model has no heading; the direction of travel stands in for it.
+  s.heading_rel_road_rad = std::atan2(vehicle_.lateral_rate_lane_ps * lane_width_m_, std::max(vehicle_.speed_mps, 0.1));
+  return s;
+}
+
+void IdealPlant::step(double accel_command_mps2, double lane_command, double dt_s) {
+  planner::CavPlan held;
+  held.u_a_mps2 = accel_command_mps2;
+  held.u_l = static_cast<int>(std::lround(lane_command));
+  vehicle_ = planner::advance_ideal(vehicle_, held, model_, dt_s);
+}
+
+MpcController::MpcController(std::string name, MpcControllerOptions options)
+    : name_(std::move(name)), options_(std::move(options)) {}
+
+void MpcController::start(const ControlSetup& setup) {
+  setup_ = setup;
+  options_.planner.mpc.lane_width_m = setup.lane_width_m;
+  options_.tracker.lane_width_m = setup.lane_width_m;
+  if (!options_.planner.dump_directory.empty()) std::filesystem::create_directories(options_.planner.dump_directory);
+  planner_ = std::make_unique<planner::GnepPlanner>(options_.planner);
+  if (options_.predictor) planner_->set_predictor(options_.predictor);
+}
+
+void MpcController::create_plants(const TrafficSnapshot& now) {
+  for (std::size_t i = 0; i < setup_.cavs.size(); ++i) {
+    const VehicleState* v = now.find(setup_.cavs[i].id);
+    if (v == nullptr) continue;
+    if (options_.plant_for) {
+      if (auto plant = options_.plant_for(setup_.cavs[i], initial_state(*v), setup_, now.time_s)) {
+        plants_[v->id] = std::move(plant);
+        continue;
+      }
+    }
+    if (options_.plant == "ideal") {
+      plants_[v->id] = std::make_unique<IdealPlant>(initial_state(*v), options_.planner.mpc.model, setup_.lane_width_m);
+    } else {
+      plants_[v->id] = std::make_unique<SilTrackerPlant>(*setup_.road, initial_state(*v), options_.tracker,
+                                                          cav_seed(setup_.seed, i));
+    }
+  }
+}
+
+std::vector<planner::VehicleObservation> MpcController::observe(const TrafficSnapshot& now) const {
+  std::vector<planner::VehicleObservation> observations;
+  for (const auto& cav : setup_.cavs) {
+    auto plant = plants_.find(cav.id);
+    const VehicleState* v = now.find(cav.id);
+    if (plant == plants_.end() || v == nullptr) continue;
+    // A CAV knows its own state exactly: the plant's, not SUMO's rounding of it.
+    const PlantState s = plant->second->state();
+    planner::VehicleObservation o;
+    o.id = cav.id;
+    o.s_m = s.pose.s_m;
+    o.l_lane = s.pose.l_lanes;
+    o.speed_mps = s.speed_mps;
+    o.accel_mps2 = s.accel_mps2;
+    o.lateral_rate_lane_ps = s.lateral_rate_lanes_per_s;
+    o.length_m = v->length_m;
+    o.width_m = v->width_m;
+    o.is_cav = plant->second->shares_intention();
+    o.speed_preference_mps = cav.speed_preference_mps;
+    observations.push_back(o);
+  }
+  for (const auto& v : now.vehicles) {
+    if (v.role == VehicleRole::kCav) continue;
+    planner::VehicleObservation o;
+    o.id = v.id;
+    o.s_m = v.pose.s_m;
+    o.l_lane = v.pose.l_lanes;
+    o.speed_mps = v.speed_mps;
+    o.accel_mps2 = v.accel_mps2;
+    o.lateral_rate_lane_ps = v.lateral_rate_lanes_per_s;
+    o.length_m = v.length_m;
+    o.width_m = v.width_m;
+    observations.push_back(o);
+  }
+  return observations;
+}
+
+void MpcController::plan(const TrafficSnapshot& now) {
+  const planner::PlanningStepResult result = planner_->plan(now.time_s, observe(now));
+  intentions_.clear();
+  for (const auto& p : result.plans) {
+    held_[p.id] = {p.u_a_mps2, p.u_l};
+    if (options_.on_plan) options_.on_plan(p, now.time_s);
+    solve_times_ms_.push_back(p.solve.solve_time_s * 1e3);
+    proven_optimal_ += p.solve.status == planner::SolveStatus::Optimal;
+    fallbacks_ += p.fallback;
+    costs_.push_back({now.time_s, p.id, p.solve.objective});
+    SharedIntention intention{p.id, p.intention.plan_time_s, p.intention.dt_s, {}};
+    for (const auto& x : p.intention.states) intention.poses.push_back({x(0), x(3)});
+    intentions_.push_back(std::move(intention));
+  }
+  if (result.nash_gap.computed) {
+    nash_gaps_.insert(nash_gaps_.end(), result.nash_gap.per_cav.begin(), result.nash_gap.per_cav.end());
+  }
+}
+
+std::vector<CavPoseCommand> MpcController::advance(const TrafficSnapshot& now, double dt_s) {
+  if (plants_.empty()) create_plants(now);
+  if (next_plan_time_s_ < 0 || now.time_s >= next_plan_time_s_ - 1e-9) {
+    plan(now);
+    next_plan_time_s_ = now.time_s + options_.planning_period_s;
+  }
+  std::vector<CavPoseCommand> poses;
+  for (auto& [id, plant] : plants_) {
+    if (now.find(id) == nullptr) continue;
+    const Held& held = held_[id];
+    plant->step(held.u_a_mps2, held.u_l, dt_s);
+    const PlantState s = plant->state();
+    poses.push_back({id, s.pose, s.speed_mps, s.accel_mps2, s.heading_rel_road_rad});
+  }
+  return poses;
+}
+
+nlohmann::json MpcController::summary() const {
+  nlohmann::json out = mpc_summary();
+  if (options_.extra_summary) out.update(options_.extra_summary());
+  return out;
+}
+
+nlohmann::json MpcController::mpc_summary() const {
+  const double solves = static_cast<double>(solve_times_ms_.size());
+  double gap_max = NAN, gap_sum = 0.0;
+  for (double g : nash_gaps_) {
+    gap_max = std::isnan(gap_max) ? g : std::max(gap_max, g);
+    gap_sum += g;
+  }
+  return {{"solver",
+           {{"name", options_.planner.solver == planner::SolverKind::BranchAndBound ? "bnb"
+                                                                                      : planner::to_string(options_.planner.solver)},
+            {"solves", solve_times_ms_.size()},
+            {"time_ms_p50", number_or_null(core::percentile(solve_times_ms_, 50))},
+            {"time_ms_p99", number_or_null(core::percentile(solve_times_ms_, 99))},
+            {"time_ms_max", number_or_null(core::percentile(solve_times_ms_, 100))},
+            {"proven_optimal_fraction", number_or_null(solves > 0 ? proven_optimal_ / solves : NAN)},
+            {"fallbacks", fallbacks_}}},
+          {"ni_gap_max", number_or_null(gap_max)},
+          {"ni_gap_mean", number_or_null(nash_gaps_.empty() ? NAN : gap_sum / nash_gaps_.size())},
+          {"plant", options_.plant},
+          {"horizon_steps", options_.planner.mpc.horizon_steps},
+          {"share_intentions", options_.planner.share_intentions}};
+}
+
+}  // namespace gnep::cosim

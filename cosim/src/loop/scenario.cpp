@@ -1,0 +1,244 @@
+#include "gnep/cosim/loop/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "gnep/core/input_error.h"
+
+#ifndef GNEP_DATA_DIR
+#error "GNEP_DATA_DIR must name the sumo_nets folder"
+#endif
+
+namespace gnep::cosim {
+namespace {
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// Reads the fields of one YAML file, with every error naming file, line and field.
+class FieldReader {
+ public:
+  explicit FieldReader(std::filesystem::path file) : file_(std::move(file)) {}
+
+  std::string where(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    return mark.line >= 0 ? file_.string() + ":" + std::to_string(mark.line + 1) : file_.string();
+  }
+
+  core::InputError error(const YAML::Node& node, const std::string& field, const std::string& expected) const {
+    std::string got;
+    if (node.IsScalar()) got = "'" + node.Scalar() + "'";
+    else if (node.IsSequence()) got = "a list";
+    else if (node.IsMap()) got = "a mapping";
+    return core::field_error(where(node), field, expected, got);
+  }
+
+  double number(const YAML::Node& node, const std::string& field, double lo, double hi,
+                const std::string& unit) const {
+    const std::string expected = "a number in [" + format_number(lo) + ", " + format_number(hi) + "]" +
+                                 (unit.empty() ? "" : " " + unit);
+    if (!node.IsScalar()) throw error(node, field, expected);
+    double value = 0.0;
+    try {
+      std::size_t used = 0;
+      value = std::stod(node.Scalar(), &used);
+      if (used != node.Scalar().size()) throw std::invalid_argument("trailing text");
+    } catch (const std::exception&) {
+      throw error(node, field, expected);
+    }
+    if (!std::isfinite(value) || value < lo || value > hi) throw error(node, field, expected);
+    return value;
+  }
+
+  int integer(const YAML::Node& node, const std::string& field, int lo, int hi) const {
+    const double value = number(node, field, lo, hi, "");
+    if (value != std::floor(value)) {
+      throw error(node, field, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return static_cast<int>(value);
+  }
+
+  std::string text(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar() || node.Scalar().empty()) throw error(node, field, "a non-empty string");
+    return node.Scalar();
+  }
+
+  std::filesystem::path existing_file(const YAML::Node& node, const std::string& field) const {
+    std::filesystem::path path = text(node, field);
+    if (path.is_relative()) path = file_.parent_path() / path;
+    path = path.lexically_normal();
+    if (!std::filesystem::is_regular_file(path)) {
+      throw core::field_error(where(node), field, "an existing file", "'" + path.string() + "' (not found)");
+    }
+    return path;
+  }
+
+  // Calls handlers[key] for each key of the mapping; an unknown key is an error.
+  using Handler = std::function<void(const YAML::Node&, const std::string& field)>;
+  void each_field(const YAML::Node& map, const std::string& prefix,
+                  const std::map<std::string, Handler>& handlers) const {
+    if (!map.IsMap()) throw error(map, prefix.empty() ? "(top level)" : prefix, "a mapping of fields");
+    for (const auto& entry : map) {
+      const std::string key = entry.first.as<std::string>();
+      const std::string field = prefix.empty() ? key : prefix + "." + key;
+      auto handler = handlers.find(key);
+      if (handler == handlers.end()) {
+        std::string known;
+        for (const auto& [name, unused] : handlers) known += (known.empty() ? "" : ", ") + name;
+        throw core::field_error(where(entry.first), field, "one of the known fields (" + known + ")",
+                          "an unknown field");
+      }
+      handler->second(entry.second, field);
+    }
+  }
+
+ private:
+  std::filesystem::path file_;
+};
+
+void read_impeding(const FieldReader& r, const YAML::Node& node, const std::string& prefix,
+                   ImpedingVehicleSpec& iv) {
+  r.each_field(node, prefix, {
+      {"start_m", [&](auto& n, auto& f) { iv.start_m = r.number(n, f, -1000.0, 10000.0, "m"); }},
+      {"max_speed_mps", [&](auto& n, auto& f) { iv.max_speed_mps = r.number(n, f, 0.1, 40.0, "m/s"); }},
+      {"start_speed_mps", [&](auto& n, auto& f) { iv.start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
+      {"lane", [&](auto& n, auto& f) { iv.lane = r.integer(n, f, 0, 1); }},
+      {"type", [&](auto& n, auto& f) { iv.type_id = r.text(n, f); }},
+  });
+}
+
+void read_fuel(const FieldReader& r, const YAML::Node& node, const std::string& prefix, FuelModelParams& fuel) {
+  r.each_field(node, prefix, {
+      {"p0_g_per_s", [&](auto& n, auto& f) { fuel.p0_g_per_s = r.number(n, f, 0.0, 10.0, "g/s"); }},
+      {"p1_g_s2_per_m2", [&](auto& n, auto& f) { fuel.p1_g_s2_per_m2 = r.number(n, f, 0.0, 10.0, "g s^2/m^2"); }},
+      {"beta_per_m", [&](auto& n, auto& f) { fuel.beta_per_m = r.number(n, f, 0.0, 0.01, "1/m"); }},
+      {"rolling_resistance", [&](auto& n, auto& f) { fuel.rolling_resistance = r.number(n, f, 0.0, 0.1, ""); }},
+      {"u_max_mps2", [&](auto& n, auto& f) { fuel.u_max_mps2 = r.number(n, f, 0.1, 20.0, "m/s^2"); }},
+  });
+}
+
+std::vector<double> read_speed_preferences(const FieldReader& r, const YAML::Node& node, const std::string& field) {
+  if (!node.IsSequence() || node.size() < 1 || node.size() > 8) {
+    throw r.error(node, field, "a list of 1 to 8 speeds in m/s, CAV 1 (the ego) first");
+  }
+  std::vector<double> speeds;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    speeds.push_back(r.number(node[i], field + "[" + std::to_string(i) + "]", 1.0, 40.0, "m/s"));
+  }
+  return speeds;
+}
+
+void read_step_length(const FieldReader& r, const YAML::Node& node, const std::string& field, double& step) {
+  step = r.number(node, field, 0.01, 0.1, "s");
+  // The planner runs at 10 Hz, so a whole number of SUMO steps must fill 0.1 s.
+  const double steps_per_plan = 0.1 / step;
+  if (std::abs(steps_per_plan - std::round(steps_per_plan)) > 1e-9) {
+    throw r.error(node, field, "a step that divides 0.1 s (0.1, 0.05, 0.025, 0.02 or 0.01)");
+  }
+}
+
+Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesystem::path& file) {
+  Scenario s;
+  s.source_file = file;
+  s.name = file.stem().string();
+  bool has_net = false;
+  r.each_field(root, "", {
+      {"name", [&](auto& n, auto& f) { s.name = r.text(n, f); }},
+      {"description", [&](auto& n, auto& f) { r.text(n, f); }},
+      {"net_file", [&](auto& n, auto& f) { s.net_file = r.existing_file(n, f); has_net = true; }},
+      {"additional_files", [&](auto& n, auto& f) {
+         if (!n.IsSequence()) throw r.error(n, f, "a list of file names");
+         for (std::size_t i = 0; i < n.size(); ++i) {
+           s.additional_files.push_back(r.existing_file(n[i], f + "[" + std::to_string(i) + "]"));
+         }
+       }},
+      {"road_edge", [&](auto& n, auto& f) { s.road_edge = r.text(n, f); }},
+      {"road_origin_m", [&](auto& n, auto& f) { s.road_origin_m = r.number(n, f, 0.0, 10000.0, "m"); }},
+      {"speed_preferences_mps", [&](auto& n, auto& f) { s.speed_preferences_mps = read_speed_preferences(r, n, f); }},
+      {"cav_spacing_m", [&](auto& n, auto& f) { s.cav_spacing_m = r.number(n, f, 6.0, 500.0, "m"); }},
+      {"cav_start_speed_mps", [&](auto& n, auto& f) { s.cav_start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
+      {"cav_start_lane", [&](auto& n, auto& f) { s.cav_start_lane = r.integer(n, f, 0, 1); }},
+      {"cav_type", [&](auto& n, auto& f) { s.cav_type_id = r.text(n, f); }},
+      {"travel_distance_m", [&](auto& n, auto& f) { s.travel_distance_m = r.number(n, f, 1.0, 10000.0, "m"); }},
+      {"impeding_vehicle", [&](auto& n, auto& f) { read_impeding(r, n, f, s.impeding); }},
+      {"step_length_s", [&](auto& n, auto& f) { read_step_length(r, n, f, s.step_length_s); }},
+      {"max_time_s", [&](auto& n, auto& f) { s.max_time_s = r.number(n, f, 1.0, 36000.0, "s"); }},
+      {"fuel_model", [&](auto& n, auto& f) { read_fuel(r, n, f, s.fuel); }},
+  });
+  if (!has_net) throw core::field_error(file.string(), "net_file", "the SUMO net to load", "nothing (field missing)");
+  return s;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) {
+    throw core::InputError(file.string() + ": scenario file not found");
+  }
+  FieldReader reader(file);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw core::InputError(file.string() + ":" + std::to_string(e.mark.line + 1) +
+                     ": not valid YAML: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw core::InputError(file.string() + ": scenario file is empty");
+  return parse(reader, root, file);
+}
+
+std::string scenario_to_yaml(const Scenario& s) {
+  std::ostringstream y;
+  y.precision(17);  // doubles survive the round trip exactly
+  auto list = [&](const auto& items) {
+    y << "[";
+    for (std::size_t i = 0; i < items.size(); ++i) y << (i ? ", " : "") << items[i];
+    y << "]\n";
+  };
+  y << "name: " << s.name << "\n";
+  y << "net_file: " << std::filesystem::absolute(s.net_file).string() << "\n";
+  std::vector<std::string> additional;
+  for (const auto& f : s.additional_files) additional.push_back(std::filesystem::absolute(f).string());
+  y << "additional_files: ";
+  list(additional);
+  y << "road_edge: " << s.road_edge << "\n"
+    << "road_origin_m: " << s.road_origin_m << "\n"
+    << "speed_preferences_mps: ";
+  list(s.speed_preferences_mps);
+  y << "cav_spacing_m: " << s.cav_spacing_m << "\n"
+    << "cav_start_speed_mps: " << s.cav_start_speed_mps << "\n"
+    << "cav_start_lane: " << s.cav_start_lane << "\n"
+    << "cav_type: " << s.cav_type_id << "\n"
+    << "travel_distance_m: " << s.travel_distance_m << "\n"
+    << "impeding_vehicle:\n"
+    << "  start_m: " << s.impeding.start_m << "\n"
+    << "  max_speed_mps: " << s.impeding.max_speed_mps << "\n"
+    << "  start_speed_mps: " << s.impeding.start_speed_mps << "\n"
+    << "  lane: " << s.impeding.lane << "\n"
+    << "  type: " << s.impeding.type_id << "\n"
+    << "step_length_s: " << s.step_length_s << "\n"
+    << "max_time_s: " << s.max_time_s << "\n"
+    << "fuel_model:\n"
+    << "  p0_g_per_s: " << s.fuel.p0_g_per_s << "\n"
+    << "  p1_g_s2_per_m2: " << s.fuel.p1_g_s2_per_m2 << "\n"
+    << "  beta_per_m: " << s.fuel.beta_per_m << "\n"
+    << "  rolling_resistance: " << s.fuel.rolling_resistance << "\n"
+    << "  u_max_mps2: " << s.fuel.u_max_mps2 << "\n";
+  return y.str();
+}
+
+std::filesystem::path default_scenario_file() {
+  return std::filesystem::path(GNEP_DATA_DIR) / "scenarios" / "paper_1.yaml";
+}
+
+std::string cav_id(std::size_t index) { return "cav" + std::to_string(index + 1); }
+
+}  // namespace gnep::cosim

@@ -1,0 +1,89 @@
+#include "gnep/cosim/loop/scenario_spawn.h"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+
+#include "gnep/core/input_error.h"
+
+namespace gnep::cosim {
+namespace {
+
+constexpr const char* kRouteId = "scenario_route";
+
+double cav_start_s(const Scenario& scenario, std::size_t index) {
+  return static_cast<double>(index) * scenario.cav_spacing_m;
+}
+
+std::string where(const Scenario& scenario) {
+  return scenario.source_file.empty() ? std::string("scenario") : scenario.source_file.string();
+}
+
+void check_on_road(const Scenario& scenario, const RoadFrame& road, const std::string& field, double s_m,
+                   double half_length_m) {
+  const double lo = -scenario.road_origin_m + half_length_m;
+  const double hi = road.length_m() - half_length_m;
+  if (s_m < lo || s_m > hi) {
+    std::ostringstream expected;
+    expected << "a position that keeps the vehicle on edge '" << road.edge_id() << "', s in [" << lo << ", " << hi
+             << "] m";
+    std::ostringstream got;
+    got << s_m << " m";
+    throw core::field_error(where(scenario), field, expected.str(), got.str());
+  }
+}
+
+}  // namespace
+
+void check_fits_road(const Scenario& scenario, const RoadFrame& road, double cav_length_m) {
+  const std::size_t n = scenario.speed_preferences_mps.size();
+  check_on_road(scenario, road, "cav_spacing_m", cav_start_s(scenario, n - 1), cav_length_m / 2);
+  check_on_road(scenario, road, "travel_distance_m",
+                cav_start_s(scenario, n - 1) + scenario.travel_distance_m, cav_length_m / 2);
+  check_on_road(scenario, road, "impeding_vehicle.start_m", scenario.impeding.start_m, cav_length_m / 2);
+}
+
+ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const Scenario& scenario,
+                            bool controller_takes_over, unsigned long long seed, TrafficReader& reader) {
+  sumo.add_route(kRouteId, {road.edge_id()});
+  const double cav_length = sumo.type_length_m(scenario.cav_type_id);
+  const double iv_length = sumo.type_length_m(scenario.impeding.type_id);
+  ControlSetup setup;
+  setup.road = &road;
+  setup.sumo = &sumo;
+  setup.step_length_s = scenario.step_length_s;
+  setup.seed = seed;
+  setup.lane_width_m = reader.lane_width_m(0.0);
+  for (std::size_t i = 0; i < scenario.speed_preferences_mps.size(); ++i) {
+    const double s = cav_start_s(scenario, i);
+    const std::string id = cav_id(i);
+    sumo.add_vehicle(id, kRouteId, scenario.cav_type_id, scenario.cav_start_lane,
+                     s + scenario.road_origin_m + cav_length / 2, scenario.cav_start_speed_mps);
+    setup.cavs.push_back({id, scenario.speed_preferences_mps[i], s + scenario.travel_distance_m});
+  }
+  setup.ego_id = setup.cavs.front().id;
+  sumo.add_vehicle(kImpedingVehicleId, kRouteId, scenario.impeding.type_id, scenario.impeding.lane,
+                   scenario.impeding.start_m + scenario.road_origin_m + iv_length / 2,
+                   scenario.impeding.start_speed_mps);
+  sumo.step();
+
+  const std::vector<std::string> present = sumo.vehicle_ids();
+  const std::set<std::string> departed(present.begin(), present.end());
+  for (const auto& cav : setup.cavs) {
+    if (!departed.count(cav.id)) throw std::runtime_error("SUMO did not insert " + cav.id + " (start position blocked?)");
+    reader.track(cav.id, VehicleRole::kCav);
+    if (controller_takes_over) {
+      sumo.take_over(cav.id);
+    } else {
+      sumo.set_max_speed(cav.id, cav.speed_preference_mps);
+    }
+  }
+  if (!departed.count(kImpedingVehicleId)) throw std::runtime_error("SUMO did not insert the impeding vehicle");
+  reader.track(kImpedingVehicleId, VehicleRole::kImpeding);
+  sumo.set_max_speed(kImpedingVehicleId, scenario.impeding.max_speed_mps);
+  // The paper's impeding vehicle keeps to its lane.
+  sumo.set_lane_change_mode(kImpedingVehicleId, 0);
+  return setup;
+}
+
+}  // namespace gnep::cosim

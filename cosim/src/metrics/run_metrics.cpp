@@ -1,0 +1,99 @@
+#include "gnep/cosim/metrics/run_metrics.h"
+
+#include <algorithm>
+
+#include "gnep/cosim/metrics/geometric_collision.h"
+
+namespace gnep::cosim {
+namespace {
+
+Footprint footprint(const VehicleState& v, double lane_width_m) {
+  return {v.pose.s_m, v.pose.l_lanes * lane_width_m, v.length_m, v.width_m, v.heading_rel_road_rad};
+}
+
+}  // namespace
+
+RunMetrics::RunMetrics(const std::vector<CavSpec>& cavs, FuelModelParams fuel, double lane_width_m)
+    : fuel_(fuel), lane_width_m_(lane_width_m) {
+  for (const auto& cav : cavs) cavs_[cav.id].end_s_m = cav.end_s_m;
+}
+
+void RunMetrics::start(const TrafficSnapshot& initial) {
+  start_time_s_ = initial.time_s;
+  for (auto& [id, metrics] : cavs_) {
+    if (const VehicleState* v = initial.find(id)) {
+      metrics.start_s_m = v->pose.s_m;
+      last_s_m_[id] = v->pose.s_m;
+    }
+  }
+}
+
+void RunMetrics::record_cav(const VehicleState& cav, const TrafficSnapshot& snapshot, double dt_s) {
+  CavMetrics& m = cavs_.at(cav.id);
+  if (m.reached_end) return;
+  const double previous_s = last_s_m_.count(cav.id) ? last_s_m_[cav.id] : cav.pose.s_m;
+  last_s_m_[cav.id] = cav.pose.s_m;
+  // The fraction of this step before the CAV crossed its end position.
+  double fraction = 1.0;
+  if (cav.pose.s_m >= m.end_s_m) {
+    const double travelled = cav.pose.s_m - previous_s;
+    fraction = travelled > 0.0 ? std::clamp((m.end_s_m - previous_s) / travelled, 0.0, 1.0) : 1.0;
+    m.reached_end = true;
+    m.travel_time_s = snapshot.time_s - dt_s * (1.0 - fraction) - start_time_s_;
+  }
+  m.energy_g += fraction * fuel_rate_g_per_s(fuel_, cav.speed_mps, cav.accel_mps2) * dt_s;
+  m.energy_sumo_g += fraction * cav.sumo_fuel_mg_per_s * 1e-3 * dt_s;
+  const Footprint own = footprint(cav, lane_width_m_);
+  for (const auto& other : snapshot.vehicles) {
+    if (other.id == cav.id) continue;
+    const Footprint theirs = footprint(other, lane_width_m_);
+    if (laterally_overlapping(own, theirs)) m.min_gap_m = std::min(m.min_gap_m, bumper_gap_m(own, theirs));
+  }
+}
+
+void RunMetrics::note_collision(double time_s, Pair pair, const std::string& source, std::set<Pair>& now) {
+  if (pair.second < pair.first) std::swap(pair.first, pair.second);
+  const std::set<Pair>& before = source == "sumo" ? colliding_sumo_ : colliding_geometric_;
+  if (before.count(pair) == 0 && now.count(pair) == 0) {
+    events_.push_back({time_s, pair.first, pair.second, source});
+  }
+  now.insert(pair);
+}
+
+void RunMetrics::record_geometric_collisions(const TrafficSnapshot& snapshot) {
+  std::set<Pair> now;
+  const auto& vs = snapshot.vehicles;
+  for (std::size_t i = 0; i < vs.size(); ++i) {
+    for (std::size_t j = i + 1; j < vs.size(); ++j) {
+      if (rectangles_overlap(footprint(vs[i], lane_width_m_), footprint(vs[j], lane_width_m_))) {
+        note_collision(snapshot.time_s, {vs[i].id, vs[j].id}, "geometric", now);
+      }
+    }
+  }
+  colliding_geometric_ = std::move(now);
+}
+
+void RunMetrics::record_sumo_collisions(double time_s, const std::vector<SumoCollision>& sumo) {
+  std::set<Pair> now;
+  for (const auto& c : sumo) note_collision(time_s, {c.collider, c.victim}, "sumo", now);
+  colliding_sumo_ = std::move(now);
+}
+
+void RunMetrics::record_step(const TrafficSnapshot& snapshot, double dt_s, const std::vector<SumoCollision>& sumo) {
+  for (const auto& v : snapshot.vehicles) {
+    if (cavs_.count(v.id)) record_cav(v, snapshot, dt_s);
+  }
+  record_geometric_collisions(snapshot);
+  record_sumo_collisions(snapshot.time_s, sumo);
+}
+
+bool RunMetrics::all_reached_end() const {
+  return std::all_of(cavs_.begin(), cavs_.end(), [](const auto& entry) { return entry.second.reached_end; });
+}
+
+int RunMetrics::collision_count(const std::string& source) const {
+  return static_cast<int>(std::count_if(events_.begin(), events_.end(),
+                                        [&](const CollisionEvent& e) { return e.source == source; }));
+}
+
+}  // namespace gnep::cosim

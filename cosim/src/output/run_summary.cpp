@@ -1,0 +1,98 @@
+#include "gnep/cosim/output/run_summary.h"
+
+#include <cmath>
+
+namespace gnep::cosim {
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+namespace {
+
+nlohmann::json fuel_to_json(const FuelModelParams& f) {
+  return {{"p0_g_per_s", f.p0_g_per_s},     {"p1_g_s2_per_m2", f.p1_g_s2_per_m2},
+          {"beta_per_m", f.beta_per_m},     {"rolling_resistance", f.rolling_resistance},
+          {"u_max_mps2", f.u_max_mps2},     {"gravity_mps2", f.gravity_mps2}};
+}
+
+nlohmann::json vehicles_to_json(const RunMetrics& metrics) {
+  nlohmann::json vehicles = nlohmann::json::object();
+  for (const auto& [id, m] : metrics.cavs()) {
+    vehicles[id] = {{"energy_g", m.energy_g},
+                    {"energy_sumo_g", m.energy_sumo_g},
+                    {"travel_time_s", number_or_null(m.travel_time_s)},
+                    {"reached_end", m.reached_end},
+                    {"start_s_m", m.start_s_m},
+                    {"end_s_m", m.end_s_m},
+                    {"min_gap_m", number_or_null(m.min_gap_m)}};
+  }
+  return vehicles;
+}
+
+nlohmann::json group_to_json(const RunMetrics& metrics) {
+  double energy = 0, energy_sumo = 0, travel = 0;
+  for (const auto& [id, m] : metrics.cavs()) {
+    energy += m.energy_g;
+    energy_sumo += m.energy_sumo_g;
+    travel += m.travel_time_s;  // NaN when any CAV did not arrive
+  }
+  return {{"energy_g", energy},
+          {"energy_sumo_g", energy_sumo},
+          {"travel_time_s", number_or_null(travel)},
+          {"all_reached_end", metrics.all_reached_end()}};
+}
+
+nlohmann::json collisions_to_json(const RunMetrics& metrics) {
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : metrics.collisions()) {
+    events.push_back({{"time_s", e.time_s}, {"vehicles", {e.first, e.second}}, {"source", e.source}});
+  }
+  return {{"sumo", metrics.collision_count("sumo")},
+          {"geometric", metrics.collision_count("geometric")},
+          {"events", events}};
+}
+
+}  // namespace
+
+nlohmann::json scenario_to_json(const Scenario& s) {
+  return {{"name", s.name},
+          {"file", s.source_file.string()},
+          {"net_file", s.net_file.string()},
+          {"road_edge", s.road_edge},
+          {"road_origin_m", s.road_origin_m},
+          {"speed_preferences_mps", s.speed_preferences_mps},
+          {"cav_spacing_m", s.cav_spacing_m},
+          {"cav_start_speed_mps", s.cav_start_speed_mps},
+          {"cav_start_lane", s.cav_start_lane},
+          {"travel_distance_m", s.travel_distance_m},
+          {"impeding_vehicle",
+           {{"start_m", s.impeding.start_m},
+            {"max_speed_mps", s.impeding.max_speed_mps},
+            {"start_speed_mps", s.impeding.start_speed_mps},
+            {"lane", s.impeding.lane}}},
+          {"step_length_s", s.step_length_s},
+          {"max_time_s", s.max_time_s},
+          {"fuel_model", fuel_to_json(s.fuel)}};
+}
+
+nlohmann::json make_summary(const RunOptions& options, const RunMetrics& metrics, const RunFacts& facts,
+                            const nlohmann::json& controller_summary) {
+  nlohmann::json summary = {
+      {"schema_version", kSummarySchemaVersion},
+      {"planner", options.planner},
+      {"seed", options.seed},
+      {"scenario", scenario_to_json(options.scenario)},
+      {"ego_id", facts.ego_id},
+      {"vehicles", vehicles_to_json(metrics)},
+      {"group", group_to_json(metrics)},
+      {"collisions", collisions_to_json(metrics)},
+      {"wall_time_s", facts.wall_time_s},
+      {"sim_time_s", facts.sim_time_s},
+      {"steps", facts.steps},
+      {"sumo", {{"version", facts.sumo_version}, {"backend", facts.sumo_backend}}},
+  };
+  for (const auto& [key, value] : controller_summary.items()) summary[key] = value;
+  return summary;
+}
+
+}  // namespace gnep::cosim

@@ -1,0 +1,71 @@
+#include "gnep/cosim/sumo/traffic_snapshot.h"
+
+#include <cmath>
+#include <set>
+
+#include "gnep/core/angle.h"
+
+namespace gnep::cosim {
+
+const char* role_name(VehicleRole role) {
+  switch (role) {
+    case VehicleRole::kCav: return "cav";
+    case VehicleRole::kImpeding: return "impeding";
+    case VehicleRole::kTraffic: return "traffic";
+  }
+  return "traffic";
+}
+
+const VehicleState* TrafficSnapshot::find(const std::string& id) const {
+  for (const auto& vehicle : vehicles) {
+    if (vehicle.id == id) return &vehicle;
+  }
+  return nullptr;
+}
+
+void TrafficReader::track(const std::string& id, VehicleRole role) {
+  sumo_.subscribe_vehicle(id);
+  tracked_[id] = {role, sumo_.vehicle_length_m(id), sumo_.vehicle_width_m(id)};
+}
+
+double TrafficReader::lane_width_m(double s_m) const {
+  const PointXY right = road_.to_xy({s_m, 0.0});
+  const PointXY left = road_.to_xy({s_m, 1.0});
+  return std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
+}
+
+VehicleState TrafficReader::to_state(const std::string& id, const Tracked& tracked,
+                                     const SumoVehicleReading& reading) const {
+  VehicleState state;
+  state.id = id;
+  state.role = tracked.role;
+  state.length_m = tracked.length_m;
+  state.width_m = tracked.width_m;
+  const double heading = sumo_angle_to_heading_rad(reading.angle_deg);
+  // SUMO reports the front bumper; the planner's s is the centre.
+  state.centre = {reading.front.x_m - 0.5 * tracked.length_m * std::cos(heading),
+                  reading.front.y_m - 0.5 * tracked.length_m * std::sin(heading)};
+  state.pose = road_.to_road(state.centre);
+  state.heading_rel_road_rad = core::wrap_rad_closed(heading - road_.heading_rad(state.pose.s_m));
+  state.speed_mps = reading.speed_mps;
+  state.accel_mps2 = reading.accel_mps2;
+  state.lateral_rate_lanes_per_s =
+      reading.speed_mps * std::sin(state.heading_rel_road_rad) / lane_width_m(state.pose.s_m);
+  state.lane_index = reading.lane_index;
+  state.sumo_fuel_mg_per_s = reading.fuel_mg_per_s;
+  return state;
+}
+
+TrafficSnapshot TrafficReader::read() {
+  TrafficSnapshot snapshot;
+  snapshot.time_s = sumo_.time_s();
+  const std::vector<std::string> present = sumo_.vehicle_ids();
+  const std::set<std::string> in_net(present.begin(), present.end());
+  for (const auto& [id, tracked] : tracked_) {
+    if (in_net.count(id) == 0) continue;
+    snapshot.vehicles.push_back(to_state(id, tracked, sumo_.read_vehicle(id)));
+  }
+  return snapshot;
+}
+
+}  // namespace gnep::cosim

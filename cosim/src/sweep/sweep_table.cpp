@@ -1,0 +1,224 @@
+#include "gnep/cosim/sweep/sweep_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace gnep::cosim {
+namespace {
+
+// The paper's Table I (SiL, mean of three trials): energy ego, energy group,
+// travel time ego, travel time group, in %.
+const std::map<std::string, std::vector<double>>& paper_table_1() {
+  static const std::map<std::string, std::vector<double>> table = {
+      {"paper_1", {8.2, 12.7, 7.9, 6.9}},
+      {"paper_2", {2.9, 4.3, 4.3, 1.7}},
+      {"paper_3", {7.6, 8.3, 8.8, 1.8}},
+      {"paper_4", {3.1, 7.2, 7.7, 0.6}},
+  };
+  return table;
+}
+
+struct Metric {
+  std::string name;    // column heading
+  std::string key;     // csv key
+  bool group;          // group or ego
+  bool travel_time;    // travel time or energy
+};
+
+const std::vector<Metric>& metrics() {
+  static const std::vector<Metric> m = {{"% Energy Ego", "energy_ego", false, false},
+                                        {"% Energy Group", "energy_group", true, false},
+                                        {"% Travel Time Ego", "travel_time_ego", false, true},
+                                        {"% Travel Time Group", "travel_time_group", true, true}};
+  return m;
+}
+
+// One figure of a run's summary; NaN when it does not exist (e.g. a CAV that
+// never arrived has no travel time).
+double figure(const nlohmann::json& s, const Metric& m, const std::string& energy_key) {
+  const nlohmann::json& node =
+      m.group ? s["group"] : s["vehicles"][s["ego_id"].get<std::string>()];
+  const nlohmann::json& value = node[m.travel_time ? "travel_time_s" : energy_key];
+  return value.is_number() ? value.get<double>() : NAN;
+}
+
+struct Stats {
+  double mean = NAN, sd = NAN;
+  int n = 0;
+};
+
+Stats stats(const std::vector<double>& xs) {
+  Stats s;
+  s.n = static_cast<int>(xs.size());
+  if (s.n == 0) return s;
+  double sum = 0;
+  for (double x : xs) sum += x;
+  s.mean = sum / s.n;
+  if (s.n > 1) {
+    double ss = 0;
+    for (double x : xs) ss += (x - s.mean) * (x - s.mean);
+    s.sd = std::sqrt(ss / (s.n - 1));
+  }
+  return s;
+}
+
+std::string cell(const Stats& s) {
+  if (s.n == 0) return "n/a";
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  out << s.mean;
+  if (s.n > 1) out << " ± " << s.sd;
+  return out.str();
+}
+
+std::string speeds_text(const std::vector<double>& v) {
+  std::ostringstream out;
+  out << "(";
+  for (std::size_t i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v[i];
+  out << ")";
+  return out.str();
+}
+
+// Summaries indexed by scenario, planner and trial; scenarios in plan order.
+struct Index {
+  std::vector<std::pair<std::string, std::vector<double>>> scenarios;
+  std::map<std::string, std::map<std::string, std::map<int, const nlohmann::json*>>> runs;
+  int trials = 0;
+  bool has(const std::string& planner) const {
+    for (const auto& [scenario, by_planner] : runs) {
+      if (by_planner.count(planner)) return true;
+    }
+    return false;
+  }
+};
+
+Index index_records(const std::vector<SweepRecord>& records) {
+  Index index;
+  for (const auto& r : records) {
+    if (index.scenarios.empty() || index.scenarios.back().first != r.job.scenario_name) {
+      bool seen = false;
+      for (const auto& s : index.scenarios) seen |= s.first == r.job.scenario_name;
+      if (!seen) index.scenarios.emplace_back(r.job.scenario_name, r.job.speed_preferences_mps);
+    }
+    index.trials = std::max(index.trials, r.job.trial + 1);
+    if (r.summary) index.runs[r.job.scenario_name][r.job.planner][r.job.trial] = &*r.summary;
+  }
+  return index;
+}
+
+// Improvement of `planner` over `reference` per trial where both completed.
+Stats improvement(const Index& index, const std::string& scenario, const std::string& planner,
+                  const std::string& reference, const Metric& m, const std::string& energy_key) {
+  std::vector<double> xs;
+  auto scenario_runs = index.runs.find(scenario);
+  if (scenario_runs == index.runs.end()) return {};
+  const auto& by_planner = scenario_runs->second;
+  if (!by_planner.count(planner) || !by_planner.count(reference)) return {};
+  for (const auto& [trial, ours] : by_planner.at(planner)) {
+    auto theirs = by_planner.at(reference).find(trial);
+    if (theirs == by_planner.at(reference).end()) continue;
+    const double a = figure(*ours, m, energy_key), b = figure(*theirs->second, m, energy_key);
+    if (std::isfinite(a) && std::isfinite(b) && b != 0.0) xs.push_back(100.0 * (b - a) / b);
+  }
+  return stats(xs);
+}
+
+void improvement_table(std::ostringstream& md, std::ostringstream& csv, const Index& index, const std::string& title,
+                       const std::string& planner, const std::string& reference, const std::string& energy_key,
+                       bool with_paper) {
+  md << "### " << title << "\n\n| S.No. | Sub-scenario [m/s] |";
+  for (const auto& m : metrics()) md << " " << m.name << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < metrics().size(); ++i) md << "---|";
+  md << "\n";
+  int row = 0;
+  for (const auto& [scenario, speeds] : index.scenarios) {
+    md << "| " << ++row << " | " << speeds_text(speeds) << " |";
+    auto paper = paper_table_1().find(scenario);
+    for (std::size_t i = 0; i < metrics().size(); ++i) {
+      const Metric& m = metrics()[i];
+      const Stats s = improvement(index, scenario, planner, reference, m, energy_key);
+      md << " " << cell(s);
+      const bool paper_cell = with_paper && paper != paper_table_1().end();
+      if (paper_cell) md << " (paper " << paper->second[i] << ")";
+      md << " |";
+      csv << scenario << ",\"" << speeds_text(speeds) << "\"," << planner << "," << reference << "," << energy_key << ","
+          << m.key << "," << (s.n ? std::to_string(s.mean) : "") << "," << (s.n > 1 ? std::to_string(s.sd) : "") << ","
+          << s.n << "," << (paper_cell ? std::to_string(paper->second[i]) : "") << "\n";
+    }
+    md << "\n";
+  }
+  md << "\n";
+}
+
+void absolute_table(std::ostringstream& md, const Index& index, const std::vector<std::string>& planners) {
+  md << "### Mean figures per planner (fuel model (17); travel times in s)\n\n"
+     << "| Sub-scenario [m/s] | planner | runs | energy ego [g] | energy group [g] | travel time ego [s] | "
+        "travel time group [s] | collisions |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [scenario, speeds] : index.scenarios) {
+    for (const auto& planner : planners) {
+      auto sr = index.runs.find(scenario);
+      if (sr == index.runs.end() || !sr->second.count(planner)) continue;
+      std::vector<std::vector<double>> columns(metrics().size());
+      int collisions = 0;
+      for (const auto& [trial, s] : sr->second.at(planner)) {
+        for (std::size_t i = 0; i < metrics().size(); ++i) {
+          const double v = figure(*s, metrics()[i], "energy_g");
+          if (std::isfinite(v)) columns[i].push_back(v);
+        }
+        collisions += (*s)["collisions"]["sumo"].get<int>() + (*s)["collisions"]["geometric"].get<int>();
+      }
+      md << "| " << speeds_text(speeds) << " | " << planner << " | " << sr->second.at(planner).size() << " |";
+      for (const auto& c : columns) md << " " << cell(stats(c)) << " |";
+      md << " " << collisions << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+}  // namespace
+
+SweepTables make_sweep_tables(const std::vector<SweepRecord>& records) {
+  const Index index = index_records(records);
+  std::vector<std::string> planners;
+  for (const auto& r : records) {
+    if (std::find(planners.begin(), planners.end(), r.job.planner) == planners.end()) planners.push_back(r.job.planner);
+  }
+  std::ostringstream md, csv;
+  csv << "scenario,speed_preferences_mps,planner,reference,energy_measure,metric,mean_percent,sd_percent,trials,paper_percent\n";
+  md << "# Sweep results\n\n"
+     << "% improvement = 100 (reference - planner) / reference, per trial (same seed), then mean ± sample "
+        "standard deviation over trials; the paper's Table I figure is in brackets. n/a: no trial where both "
+        "planners completed (or the figure does not exist, e.g. a CAV that never arrived).\n\n";
+  const bool have_gnep = index.has("gnep"), have_baseline = index.has("baseline"), have_sumo = index.has("sumo");
+  if (have_gnep && have_baseline) {
+    improvement_table(md, csv, index, "Table I: gnep over baseline, energy by the fuel model (17)", "gnep", "baseline",
+                      "energy_g", true);
+    improvement_table(md, csv, index, "Table I: gnep over baseline, energy by SUMO's emission model (HBEFA3/PC_G_EU4)",
+                      "gnep", "baseline", "energy_sumo_g", true);
+  }
+  if (have_gnep && have_sumo) {
+    improvement_table(md, csv, index, "Reference: gnep over the sumo planner, fuel model (17)", "gnep", "sumo",
+                      "energy_g", false);
+  }
+  if (have_baseline && have_sumo) {
+    improvement_table(md, csv, index, "Reference: baseline over the sumo planner, fuel model (17)", "baseline", "sumo",
+                      "energy_g", false);
+  }
+  absolute_table(md, index, planners);
+  std::vector<std::string> missing;
+  for (const auto& r : records) {
+    if (!r.summary) missing.push_back(r.job.scenario_name + "/" + r.job.planner + "/trial" + std::to_string(r.job.trial));
+  }
+  if (!missing.empty()) {
+    md << "### Runs without a result\n\n";
+    for (const auto& m : missing) md << "- " << m << "\n";
+    md << "\n";
+  }
+  return {md.str(), csv.str()};
+}
+
+}  // namespace gnep::cosim
