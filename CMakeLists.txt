@@ -57,17 +57,10 @@ foreach(dir core planner tracker cosim vil_bridge)
     add_subdirectory(${dir})
   endif()
 endforeach()
-# The program: cosim's commands, and vil_bridge's when it is built.
+# The program, on top of every library: cosim's commands, planner's solve,
+# and vil_bridge's vil when it is built.
 if(TARGET gnep_cosim)
-add_executable(gnep-cosim cosim/main.cpp)
-target_compile_definitions(gnep-cosim PRIVATE GNEP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gnep-cosim PRIVATE gnep_cosim)
-if(TARGET gnep_vil_bridge)
-  target_link_libraries(gnep-cosim PRIVATE gnep_vil_bridge)
-  target_compile_definitions(gnep-cosim PRIVATE GNEP_HAVE_VIL=1)
-endif()
-# It lives at build/gnep-cosim, where the README's commands call it.
-set_target_properties(gnep-cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  add_subdirectory(cosim/src/cli)
 endif()
 
 add_subdirectory(tests)

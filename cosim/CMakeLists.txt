@@ -41,16 +41,12 @@ add_library(gnep_cosim STATIC
   src/sweep/sweep_plan.cpp
   src/sweep/sweep_progress.cpp
   src/sweep/sweep_table.cpp
-  command_line.cpp
-  run_command.cpp
-  solve_command.cpp
-  sweep_command.cpp
 )
-target_include_directories(gnep_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR})
-target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets"
-  GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(gnep_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(gnep_cosim PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
 target_link_libraries(gnep_cosim
   PUBLIC gnep_cosim_sumo gnep_core nlohmann_json::nlohmann_json gnep_tracker gnep_planner
   PRIVATE yaml-cpp ${OpenCV_LIBS})
 target_include_directories(gnep_cosim SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-# The gnep-cosim program is defined at the top level, after vil_bridge/.
+# The command line (src/cli/) sits on top of every library, vil_bridge's
+# included: the top level adds it after all the folders.

@@ -45,6 +45,11 @@ else()
   message(STATUS "gnep_planner: Gurobi not found, Gurobi backend disabled")
 endif()
 
+# Planner tools: `gnep-cosim solve` (src/tools/solve_command.cpp), a command
+# on a recorded MIQP that needs no SUMO. The gnep-cosim program links it.
+add_library(gnep_planner_tools STATIC src/tools/solve_command.cpp)
+target_link_libraries(gnep_planner_tools PUBLIC gnep_planner gnep_core)
+
 # Benchmark driver (not a test): tools/bench_planner.cpp.
 add_executable(bench_planner ${CMAKE_SOURCE_DIR}/tools/bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE gnep_planner nlohmann_json::nlohmann_json)

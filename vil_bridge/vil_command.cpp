@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "cosim/command_line.hpp"
+#include "gnep/core/command_line.h"
 #include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/cosim_run.h"
 #include "gnep/cosim/loop/mpc_controller.h"
@@ -11,8 +11,8 @@
 namespace gnep::vil {
 namespace {
 
-const std::vector<cosim::OptionSpec>& vil_options() {
-  static const std::vector<cosim::OptionSpec> specs = {
+const std::vector<core::OptionSpec>& vil_options() {
+  static const std::vector<core::OptionSpec> specs = {
       {"--scenario", "FILE", "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml)"},
       {"--ego", "ID", "the CAV the real car drives (default: cav1, the paper's ego)"},
       {"--source", "URL", "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT (TPV reports)"},
@@ -28,7 +28,7 @@ const std::vector<cosim::OptionSpec>& vil_options() {
   return specs;
 }
 
-BridgeOptions bridge_options(const cosim::ParsedOptions& parsed) {
+BridgeOptions bridge_options(const core::ParsedOptions& parsed) {
   BridgeOptions options;
   const auto source = parsed.get("--source");
   if (!source) throw core::InputError("command line: vil needs --source gpsd://HOST:PORT or udp://ADDR:PORT");
@@ -47,11 +47,11 @@ std::string vil_command_help() {
          "its plan sent back to the car; the other CAVs and the impeding vehicle are\n"
          "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
          "stale episodes, commands sent, pose-to-injection latency p50/p99/max.\n\noptions:\n" +
-         cosim::format_options_help(vil_options());
+         core::format_options_help(vil_options());
 }
 
 int vil_command(const std::vector<std::string>& args) {
-  const cosim::ParsedOptions parsed = cosim::parse_options(vil_options(), args, "vil");
+  const core::ParsedOptions parsed = core::parse_options(vil_options(), args, "vil");
   if (parsed.has("--help")) {
     std::cout << vil_command_help();
     return 0;
@@ -61,9 +61,9 @@ int vil_command(const std::vector<std::string>& args) {
   if (run.planner != "gnep") throw core::field_error("command line", "--planner", "gnep", "'" + run.planner + "'");
   run.scenario = cosim::load_scenario(parsed.get("--scenario").value_or(cosim::default_scenario_file().string()));
   if (auto t = parsed.get("--max-time")) {
-    run.scenario.max_time_s = static_cast<double>(cosim::parse_count("--max-time", *t, 1, 36000));
+    run.scenario.max_time_s = static_cast<double>(core::parse_count("--max-time", *t, 1, 36000));
   }
-  run.seed = cosim::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
+  run.seed = core::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
   const auto out = parsed.get("--out");
   if (!out) throw core::InputError("command line: vil needs --out DIR");
   run.out_dir = *out;

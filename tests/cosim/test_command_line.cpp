@@ -1,10 +1,10 @@
-#include "cosim/command_line.hpp"
+#include "gnep/core/command_line.h"
 
 #include <gtest/gtest.h>
 
 #include "gnep/core/input_error.h"
 
-namespace gnep::cosim {
+namespace gnep::core {
 namespace {
 
 const std::vector<OptionSpec> kSpecs = {{"--out", "DIR", "where"}, {"--quiet", "", "hush"}};
@@ -39,4 +39,4 @@ TEST(CommandLine, HelpListsEveryOption) {
 }
 
 }  // namespace
-}  // namespace gnep::cosim
+}  // namespace gnep::core

@@ -1,10 +1,10 @@
-#include "cosim/command_line.hpp"
+#include "gnep/core/command_line.h"
 
 #include <algorithm>
 
 #include "gnep/core/input_error.h"
 
-namespace gnep::cosim {
+namespace gnep::core {
 
 std::optional<std::string> ParsedOptions::get(const std::string& name) const {
   auto it = values_.find(name);
@@ -19,14 +19,14 @@ ParsedOptions parse_options(const std::vector<OptionSpec>& specs, const std::vec
     const std::string& arg = args[i];
     auto spec = std::find_if(specs.begin(), specs.end(), [&](const OptionSpec& s) { return s.name == arg; });
     if (spec == specs.end()) {
-      throw core::InputError("command line: unknown option '" + arg + "' (see 'gnep-cosim " + command + " --help')");
+      throw InputError("command line: unknown option '" + arg + "' (see 'gnep-cosim " + command + " --help')");
     }
     if (spec->value_name.empty()) {
       parsed.set(arg, "");
       continue;
     }
     if (i + 1 >= args.size()) {
-      throw core::InputError("command line: option '" + arg + "' expects a value " + spec->value_name);
+      throw InputError("command line: option '" + arg + "' expects a value " + spec->value_name);
     }
     parsed.set(arg, args[++i]);
   }
@@ -53,16 +53,16 @@ unsigned long long parse_count(const std::string& option, const std::string& tex
                                unsigned long long hi) {
   const std::string expected = "a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (text.empty() || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    throw core::field_error("command line", option, expected, "'" + text + "'");
+    throw field_error("command line", option, expected, "'" + text + "'");
   }
   unsigned long long value = 0;
   try {
     value = std::stoull(text);
   } catch (const std::exception&) {
-    throw core::field_error("command line", option, expected, "'" + text + "'");
+    throw field_error("command line", option, expected, "'" + text + "'");
   }
-  if (value < lo || value > hi) throw core::field_error("command line", option, expected, "'" + text + "'");
+  if (value < lo || value > hi) throw field_error("command line", option, expected, "'" + text + "'");
   return value;
 }
 
-}  // namespace gnep::cosim
+}  // namespace gnep::core

@@ -1,10 +1,10 @@
-#include "cosim/run_command.hpp"
+#include "gnep/cosim/cli/run_command.h"
 
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
-#include "cosim/command_line.hpp"
+#include "gnep/core/command_line.h"
 #include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/controller.h"
 #include "gnep/cosim/loop/cosim_run.h"
@@ -18,8 +18,8 @@ std::string planner_list() {
   return names;
 }
 
-const std::vector<OptionSpec>& run_options() {
-  static const std::vector<OptionSpec> specs = {
+const std::vector<core::OptionSpec>& run_options() {
+  static const std::vector<core::OptionSpec> specs = {
       {"--scenario", "FILE", "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml,\nthe paper's sub-scenario 1)"},
       {"--planner", "NAME", "who drives the CAVs: " + planner_list() + " (default: sumo)"},
       {"--seed", "N", "seed of every random draw in the run, SUMO's included (default: 1)"},
@@ -82,12 +82,12 @@ double parse_seconds(const std::string& option, const std::string& text) {
   throw core::field_error("command line", option, "a time in (0, 3600] s", "'" + text + "'");
 }
 
-PlannerConfig planner_config(const ParsedOptions& parsed) {
+PlannerConfig planner_config(const core::ParsedOptions& parsed) {
   PlannerConfig config;
   config.solver = parsed.get("--solver").value_or(config.solver);
   config.plant = parsed.get("--plant").value_or(config.plant);
-  if (auto k = parsed.get("--gne-iterations")) config.gne_iterations = static_cast<int>(parse_count("--gne-iterations", *k, 1, 100));
-  if (auto l = parsed.get("--v2v-latency")) config.v2v_latency_steps = static_cast<int>(parse_count("--v2v-latency", *l, 0, 100));
+  if (auto k = parsed.get("--gne-iterations")) config.gne_iterations = static_cast<int>(core::parse_count("--gne-iterations", *k, 1, 100));
+  if (auto l = parsed.get("--v2v-latency")) config.v2v_latency_steps = static_cast<int>(core::parse_count("--v2v-latency", *l, 0, 100));
   if (auto p = parsed.get("--v2v-loss")) config.v2v_loss_probability = parse_probability("--v2v-loss", *p);
   if (auto t = parsed.get("--solver-time-limit")) config.solver_time_limit_s = parse_seconds("--solver-time-limit", *t);
   config.dump_miqp_dir = parsed.get("--dump-miqp").value_or("");
@@ -100,11 +100,11 @@ std::string run_command_help() {
   return "usage: gnep-cosim run [options]\n\n"
          "Runs one scenario headless (embedded libsumo) and writes DIR/summary.json\n"
          "and DIR/trajectories.csv (the README documents both).\n\noptions:\n" +
-         format_options_help(run_options());
+         core::format_options_help(run_options());
 }
 
 int run_command(const std::vector<std::string>& args) {
-  const ParsedOptions parsed = parse_options(run_options(), args, "run");
+  const core::ParsedOptions parsed = core::parse_options(run_options(), args, "run");
   if (parsed.has("--help")) {
     std::cout << run_command_help();
     return 0;
@@ -114,7 +114,7 @@ int run_command(const std::vector<std::string>& args) {
   options.planner_config = planner_config(parsed);
   make_controller(options.planner, options.planner_config);  // rejects bad planner options before anything runs
   options.write_intentions = parsed.has("--intentions");
-  options.seed = parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
+  options.seed = core::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
   options.scenario = load_scenario(parsed.get("--scenario").value_or(default_scenario_file().string()));
   if (parsed.has("--gui") && parsed.has("--traci")) {
     throw core::InputError("command line: --gui and --traci exclude each other (choose one way to reach SUMO)");
@@ -123,7 +123,7 @@ int run_command(const std::vector<std::string>& args) {
   if (auto endpoint = parsed.get("--traci")) options.sumo = parse_traci_endpoint(*endpoint);
   if (auto order = parsed.get("--traci-order")) {
     if (!parsed.has("--traci")) throw core::InputError("command line: --traci-order needs --traci HOST:PORT");
-    options.sumo.order = static_cast<int>(parse_count("--traci-order", *order, 1, 1000));
+    options.sumo.order = static_cast<int>(core::parse_count("--traci-order", *order, 1, 1000));
   }
   options.out_dir = parsed.get("--out").value_or(
       "runs/" + options.scenario.name + "-" + options.planner + "-seed" + std::to_string(options.seed));

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "gnep/core/input_error.h"
-#include "cosim/run_command.hpp"
-#include "cosim/solve_command.hpp"
-#include "cosim/sweep_command.hpp"
+#include "gnep/cosim/cli/run_command.h"
+#include "gnep/cosim/cli/sweep_command.h"
+#include "gnep/planner/tools/solve_command.h"
 #ifdef GNEP_HAVE_VIL
 #include "vil_bridge/vil_command.hpp"
 #endif
@@ -41,7 +41,7 @@ int dispatch(const std::vector<std::string>& args) {
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "run") return gnep::cosim::run_command(rest);
   if (args[0] == "sweep") return gnep::cosim::sweep_command(rest);
-  if (args[0] == "solve") return gnep::cosim::solve_command(rest);
+  if (args[0] == "solve") return gnep::planner::solve_command(rest);
 #ifdef GNEP_HAVE_VIL
   if (args[0] == "vil") return gnep::vil::vil_command(rest);
 #endif

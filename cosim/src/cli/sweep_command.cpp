@@ -1,4 +1,4 @@
-#include "cosim/sweep_command.hpp"
+#include "gnep/cosim/cli/sweep_command.h"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <thread>
 
-#include "cosim/command_line.hpp"
+#include "gnep/core/command_line.h"
 #include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/controller.h"
 #include "gnep/cosim/loop/scenario.h"
@@ -32,8 +32,8 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
-const std::vector<OptionSpec>& sweep_options() {
-  static const std::vector<OptionSpec> specs = {
+const std::vector<core::OptionSpec>& sweep_options() {
+  static const std::vector<core::OptionSpec> specs = {
       {"--out", "DIR", "sweep directory (required); a sweep started again in the same\n"
                        "DIR skips the runs that are complete"},
       {"--set", "paper|all", "paper: the four sub-scenarios of Table I (default);\nall: the 24 permutations of (17, 14, 11, 8) m/s"},
@@ -89,7 +89,7 @@ std::vector<std::string> default_planners() {
   return planners;
 }
 
-SweepOptions parse_sweep_options(const ParsedOptions& parsed) {
+SweepOptions parse_sweep_options(const core::ParsedOptions& parsed) {
   SweepOptions options;
   const auto out = parsed.get("--out");
   if (!out) throw core::InputError("command line: sweep needs --out DIR (see 'gnep-cosim sweep --help')");
@@ -98,11 +98,11 @@ SweepOptions parse_sweep_options(const ParsedOptions& parsed) {
   if (options.set != "paper" && options.set != "all") {
     throw core::field_error("command line", "--set", "paper or all", "'" + options.set + "'");
   }
-  options.trials = static_cast<int>(parse_count("--trials", parsed.get("--trials").value_or("3"), 1, 1000));
+  options.trials = static_cast<int>(core::parse_count("--trials", parsed.get("--trials").value_or("3"), 1, 1000));
   options.jobs = static_cast<int>(
-      parse_count("--jobs", parsed.get("--jobs").value_or(std::to_string(default_jobs())), 1, 256));
+      core::parse_count("--jobs", parsed.get("--jobs").value_or(std::to_string(default_jobs())), 1, 256));
   options.planners = parsed.has("--planners") ? parse_planners(*parsed.get("--planners")) : default_planners();
-  options.base_seed = parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
+  options.base_seed = core::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
   options.base_scenario = parsed.get("--scenario").value_or(default_scenario_file().string());
   load_scenario(options.base_scenario);  // reports a bad base scenario before anything runs
   return options;
@@ -180,11 +180,11 @@ std::string sweep_command_help() {
          "Table I. Each run's outputs go to DIR/runs/SCENARIO/PLANNER/trialK/; a failed\n"
          "run leaves failed.json there. Exit status: 0 when every run completed, 1\n"
          "when some failed, 2 for bad input, 130 when interrupted.\n\noptions:\n" +
-         format_options_help(sweep_options());
+         core::format_options_help(sweep_options());
 }
 
 int sweep_command(const std::vector<std::string>& args) {
-  const ParsedOptions parsed = parse_options(sweep_options(), args, "sweep");
+  const core::ParsedOptions parsed = core::parse_options(sweep_options(), args, "sweep");
   if (parsed.has("--help")) {
     std::cout << sweep_command_help();
     return 0;

@@ -1,13 +1,13 @@
 #pragma once
-// A small option parser for gnep-cosim's subcommands: --name VALUE options and
-// --name flags, each with its help text, so that --help and the errors come
+// A small option parser for the programs' commands (gnep-cosim run, sweep,
+// solve, vil): --name VALUE options and --name flags, each with its help text, so that --help and the errors come
 // from the same table.
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace gnep::cosim {
+namespace gnep::core {
 
 struct OptionSpec {
   std::string name;        // "--scenario"
@@ -34,4 +34,4 @@ std::string format_options_help(const std::vector<OptionSpec>& specs);
 unsigned long long parse_count(const std::string& option, const std::string& text, unsigned long long lo,
                                unsigned long long hi);
 
-}  // namespace gnep::cosim
+}  // namespace gnep::core

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-namespace gnep::cosim {
+namespace gnep::planner {
 
 std::string solve_command_help();
 int solve_command(const std::vector<std::string>& args);
 
-}  // namespace gnep::cosim
+}  // namespace gnep::planner

@@ -1,21 +1,21 @@
-#include "cosim/solve_command.hpp"
+#include "gnep/planner/tools/solve_command.h"
 
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
-#include "cosim/command_line.hpp"
+#include "gnep/core/command_line.h"
 #include "gnep/core/input_error.h"
 #include "gnep/planner/bonmin_backend.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/miqp_io.h"
 #include "gnep/planner/solver.h"
 
-namespace gnep::cosim {
+namespace gnep::planner {
 namespace {
 
-const std::vector<OptionSpec>& solve_options() {
-  static const std::vector<OptionSpec> specs = {
+const std::vector<core::OptionSpec>& solve_options() {
+  static const std::vector<core::OptionSpec> specs = {
       {"--solver", "NAME", "bnb (ours, exact; default), bonmin (Bonmin B-BB), enumeration\n(every integer assignment; tiny instances only)"},
       {"--time-limit", "S", "wall-clock limit in s (default: none)"},
       {"--help", "", "this text"},
@@ -43,7 +43,7 @@ std::string solve_command_help() {
          "status, objective, proven bound and gap, nodes and solve time; with the instance's\n"
          "reference optimum, also the difference to it. Exit status: 0 when a solution was\n"
          "found, 1 when none was, 2 for bad input.\n\noptions:\n" +
-         format_options_help(solve_options());
+         core::format_options_help(solve_options());
 }
 
 int solve_command(const std::vector<std::string>& args) {
@@ -58,7 +58,7 @@ int solve_command(const std::vector<std::string>& args) {
     options_only.push_back(args[i]);
     if (takes_value && i + 1 < args.size()) options_only.push_back(args[++i]);
   }
-  const ParsedOptions parsed = parse_options(solve_options(), options_only, "solve");
+  const core::ParsedOptions parsed = core::parse_options(solve_options(), options_only, "solve");
   if (parsed.has("--help")) {
     std::cout << solve_command_help();
     return 0;
@@ -99,4 +99,4 @@ int solve_command(const std::vector<std::string>& args) {
   return planner::has_solution(info.status) ? 0 : 1;
 }
 
-}  // namespace gnep::cosim
+}  // namespace gnep::planner
