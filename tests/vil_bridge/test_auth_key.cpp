@@ -1,4 +1,4 @@
-#include "vil_bridge/auth_key.hpp"
+#include "gnep/vil/auth_key.h"
 
 #include <gtest/gtest.h>
 

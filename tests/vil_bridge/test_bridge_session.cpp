@@ -3,7 +3,7 @@
 // driving the right lane at 3 m/s (slow enough that the CAVs ahead, which
 // this scripted car ignores, pull away from it), in real time, with garbage, wrong-key and
 // replayed packets mixed in.
-#include "vil_bridge/bridge_session.hpp"
+#include "gnep/vil/bridge/bridge_session.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "vil_bridge/vil_clock.hpp"
+#include "gnep/vil/vil_clock.h"
 #include "vil_test_support.hpp"
 
 namespace gnep::vil {

@@ -1,4 +1,4 @@
-#include "vil_bridge/byte_order.hpp"
+#include "gnep/vil/byte_order.h"
 
 #include <gtest/gtest.h>
 

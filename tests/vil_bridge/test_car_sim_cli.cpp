@@ -1,5 +1,5 @@
 // The gnep-car-sim command line.
-#include "vil_bridge/car_sim/car_sim_cli.hpp"
+#include "gnep/vil/car_sim/car_sim_cli.h"
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 // CommandMessage (road frame) -> tracker::LanePlan for the car emulator.
-#include "vil_bridge/car_sim/command_to_plan.hpp"
+#include "gnep/vil/car_sim/command_to_plan.h"
 
 #include <stdexcept>
 #include <vector>

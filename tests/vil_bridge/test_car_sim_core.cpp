@@ -1,6 +1,6 @@
 // The car emulator without network and clock: commands in, plant and car
 // side (lane-change logic, NMPC) stepped in simulated time.
-#include "vil_bridge/car_sim/car_sim_core.hpp"
+#include "gnep/vil/car_sim/car_sim_core.h"
 
 #include <algorithm>
 #include <cmath>

@@ -23,10 +23,10 @@
 
 #include <gtest/gtest.h>
 
-#include "vil_bridge/command_message.hpp"
-#include "vil_bridge/pose_message.hpp"
-#include "vil_bridge/udp_endpoint.hpp"
-#include "vil_bridge/vil_clock.hpp"
+#include "gnep/vil/command_message.h"
+#include "gnep/vil/pose_message.h"
+#include "gnep/vil/udp_endpoint.h"
+#include "gnep/vil/vil_clock.h"
 #include "vil_test_support.hpp"
 
 extern char** environ;

@@ -1,6 +1,6 @@
 // The car emulator's plant: model (20) with the acceleration lag, a
 // steering-angle state integrated from the NMPC's steering rate, noise.
-#include "vil_bridge/car_sim/car_plant.hpp"
+#include "gnep/vil/car_sim/car_plant.h"
 
 #include <cmath>
 

@@ -1,11 +1,11 @@
-#include "vil_bridge/command_message.hpp"
+#include "gnep/vil/command_message.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "vil_bridge/pose_message.hpp"
+#include "gnep/vil/pose_message.h"
 #include "vil_test_support.hpp"
 
 namespace gnep::vil {

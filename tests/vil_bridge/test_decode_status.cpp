@@ -1,4 +1,4 @@
-#include "vil_bridge/decode_status.hpp"
+#include "gnep/vil/decode_status.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "vil_bridge/geo_to_net.hpp"
+#include "gnep/vil/geo_to_net.h"
 
 #include <gtest/gtest.h>
 

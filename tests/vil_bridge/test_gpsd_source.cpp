@@ -1,7 +1,7 @@
 // The gpsd source against a real gpsd: gpsfake (gpsd-clients) starts gpsd on
 // a loopback port and feeds it an NMEA log this test writes: a vehicle
 // driving due east at a known speed, one GGA + RMC pair per second.
-#include "vil_bridge/gpsd_source.hpp"
+#include "gnep/vil/gpsd_source.h"
 
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -20,7 +20,7 @@
 #include <thread>
 
 #include "gnep/core/input_error.h"
-#include "vil_bridge/vil_clock.hpp"
+#include "gnep/vil/vil_clock.h"
 #include "gpsfake_support.hpp"
 #include "vil_test_support.hpp"
 

@@ -1,12 +1,12 @@
-#include "vil_bridge/message_frame.hpp"
+#include "gnep/vil/message_frame.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "vil_bridge/byte_order.hpp"
-#include "vil_bridge/vil_clock.hpp"
+#include "gnep/vil/byte_order.h"
+#include "gnep/vil/vil_clock.h"
 #include "vil_test_support.hpp"
 
 namespace gnep::vil {

@@ -1,4 +1,4 @@
-#include "vil_bridge/pose_filter.hpp"
+#include "gnep/vil/pose_filter.h"
 
 #include <gtest/gtest.h>
 

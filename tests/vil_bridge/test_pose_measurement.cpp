@@ -1,4 +1,4 @@
-#include "vil_bridge/pose_measurement.hpp"
+#include "gnep/vil/pose_measurement.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "vil_bridge/replay_guard.hpp"
+#include "gnep/vil/replay_guard.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "vil_bridge/stream_watchdog.hpp"
+#include "gnep/vil/stream_watchdog.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-#include "vil_bridge/udp_endpoint.hpp"
+#include "gnep/vil/udp_endpoint.h"
 
 #include <gtest/gtest.h>
 
 #include "gnep/core/input_error.h"
-#include "vil_bridge/pose_message.hpp"
+#include "gnep/vil/pose_message.h"
 #include "vil_test_support.hpp"
 
 namespace gnep::vil {

@@ -1,4 +1,4 @@
-#include "vil_bridge/vil_clock.hpp"
+#include "gnep/vil/vil_clock.h"
 
 #include <gtest/gtest.h>
 

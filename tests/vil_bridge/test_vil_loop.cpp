@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "vil_bridge/udp_endpoint.hpp"
+#include "gnep/vil/udp_endpoint.h"
 #include "vil_test_support.hpp"
 
 namespace gnep::vil {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "vil_bridge/auth_key.hpp"
+#include "gnep/vil/auth_key.h"
 
 namespace gnep::vil::testing {
 

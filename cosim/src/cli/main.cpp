@@ -11,7 +11,7 @@
 #include "gnep/cosim/cli/sweep_command.h"
 #include "gnep/planner/tools/solve_command.h"
 #ifdef GNEP_HAVE_VIL
-#include "vil_bridge/vil_command.hpp"
+#include "gnep/vil/bridge/vil_command.h"
 #endif
 
 namespace {

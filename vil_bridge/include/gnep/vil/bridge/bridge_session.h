@@ -1,0 +1,111 @@
+#pragma once
+// The live side of vehicle-in-the-loop: one real car stands in for one CAV
+// of the scenario. The session reads the car's poses (an authenticated UDP
+// stream or gpsd), maps them into the SUMO net, fuses them in the Kalman
+// filter and watches the stream; each SUMO step it gives the car's state at
+// the current simulation time (latency compensated), and after each planning
+// step it sends the car its plan. The run is paced to the wall clock, so
+// simulation time maps onto wall time by a fixed offset.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gnep/cosim/loop/cav_plant.h"
+#include "gnep/cosim/sumo/road_frame.h"
+#include "gnep/cosim/sumo/sumo_connection.h"
+#include "gnep/planner/gnep_planner.h"
+#include "gnep/vil/auth_key.h"
+#include "gnep/vil/command_message.h"
+#include "gnep/vil/geo_to_net.h"
+#include "gnep/vil/gpsd_source.h"
+#include "gnep/vil/pose_filter.h"
+#include "gnep/vil/pose_message.h"
+#include "gnep/vil/stream_watchdog.h"
+#include "gnep/vil/udp_endpoint.h"
+
+namespace gnep::vil {
+
+struct BridgeOptions {
+  std::string source;  // "udp://ADDR:PORT" (listen) or "gpsd://HOST:PORT"
+  std::optional<AuthKey> key;  // required for udp sources and for commands
+  std::optional<UdpAddress> command_to;  // where the plans go; none: not sent
+  PoseFilterOptions filter;
+  StreamWatchdogOptions watchdog;
+  std::uint32_t sender_id = 100;  // the bridge's id in its command messages
+};
+
+// SUMO's projection of the net, for geodetic poses (gpsd).
+class SumoGeoToNet final : public GeoToNet {
+ public:
+  explicit SumoGeoToNet(cosim::SumoConnection& sumo) : sumo_(sumo) {}
+  core::PointXY to_net(const GeoPoint& point) override { return sumo_.geo_to_xy(point.lon_deg, point.lat_deg); }
+
+ private:
+  cosim::SumoConnection& sumo_;
+};
+
+class BridgeSession {
+ public:
+  // Opens the source and the command socket; throws core::InputError for a
+  // malformed address, std::runtime_error when a socket cannot be opened.
+  explicit BridgeSession(BridgeOptions options);
+  ~BridgeSession();
+
+  // Reads every pose that arrived; `sumo` converts geodetic poses.
+  void poll(double sim_time_s, cosim::SumoConnection& sumo);
+  // The car's state at sim_time_s in the road frame, once poses arrived.
+  std::optional<cosim::PlantState> car_state(double sim_time_s, const cosim::RoadFrame& road);
+  // Fresh once poses arrive; stale when they stop (the watchdog).
+  bool started() const { return started_; }
+  bool stale() const { return watchdog_.stale(); }
+  // Sends the car its plan (or, when it is stale, the news that it is).
+  void send_plan(const planner::CavPlan* plan, double sim_time_s);
+  nlohmann::json summary() const;
+
+ private:
+  double wall_at(double sim_time_s) const;
+  void accept(const PoseMeasurement& pose, cosim::SumoConnection& sumo);
+
+  BridgeOptions options_;
+  std::unique_ptr<UdpReceiver> udp_;
+  std::unique_ptr<PoseDecoder> decoder_;
+  std::unique_ptr<GpsdSource> gpsd_;
+  std::unique_ptr<UdpSender> command_sender_;
+  std::unique_ptr<CommandEncoder> command_encoder_;
+  PoseFilter filter_;
+  StreamWatchdog watchdog_;
+  bool started_ = false;
+  std::optional<double> wall_minus_sim_s_;
+  std::uint64_t last_pose_sequence_ = 0;
+  std::uint64_t poses_accepted_ = 0, filter_rejects_ = 0, commands_sent_ = 0, command_send_failures_ = 0;
+  std::vector<double> pending_pose_times_s_;  // stamped, not yet injected
+  std::vector<double> latencies_ms_;
+};
+
+// The plant of the CAV that the real car drives: it does not integrate the
+// planner's commands (the car carries them out); each step it takes the car's
+// filtered state from the session.
+class LiveCarPlant final : public cosim::CavPlant {
+ public:
+  LiveCarPlant(BridgeSession& session, const cosim::RoadFrame& road, cosim::SumoConnection& sumo,
+               const cosim::PlantState& spawn, double start_time_s);
+  cosim::PlantState state() const override { return state_; }
+  void step(double accel_command_mps2, double lane_command, double dt_s) override;
+  // Until the first pose the car is taken to stand where the scenario put it,
+  // and the plan it gets is made for that; once the stream goes silent, the
+  // other CAVs predict it.
+  bool shares_intention() const override { return !session_.started() || !session_.stale(); }
+
+ private:
+  BridgeSession& session_;
+  const cosim::RoadFrame& road_;
+  cosim::SumoConnection& sumo_;
+  cosim::PlantState state_;
+  double time_s_;
+};
+
+}  // namespace gnep::vil

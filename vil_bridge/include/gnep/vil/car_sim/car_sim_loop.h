@@ -1,0 +1,72 @@
+#pragma once
+// The car emulator's real-time loop: commands from the bridge over UDP in,
+// poses to the bridge over UDP out, CarSimCore in between, on the wall clock.
+//
+//  - Waits, sending nothing, until the first command that decodes Ok and
+//    carries a usable plan (CarSimCore::on_command); then runs in real time:
+//    plant at 100 Hz, CarSideTracker::Update at 10 Hz, a pose every
+//    1 / pose_rate_hz seconds (the first right at the start).
+//  - Poses: PoseMessage in the net frame (x, y of the car's centre, heading
+//    counter-clockwise from +x, speed, acceleration), sender id sender_id,
+//    sequence numbers from first_sequence_from_clock(), timestamped with the
+//    wall clock (vil::wall_clock_s()) of the plant state they describe.
+//  - Commands: CommandDecoder (tag, values, freshness against
+//    vil::wall_clock_s(), replay) with the shared key.
+//  - Stops, returning a report, after idle_timeout_s without a valid command
+//    (decoded Ok and not rejected) once started, after max_time_s from the
+//    call, or when *stop_requested becomes non-zero (signal handler).
+// Scheduling runs on the monotonic clock; the car clock of CarSimCore is
+// vil::monotonic_clock_s().
+#include <csignal>
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include "gnep/vil/auth_key.h"
+#include "gnep/vil/car_sim/car_sim_core.h"
+#include "gnep/vil/decode_status.h"
+#include "gnep/vil/udp_endpoint.h"
+
+namespace gnep::vil::car_sim {
+
+struct CarSimConfig {
+  UdpAddress poses_to;     // the bridge's pose address (--poses-to)
+  UdpAddress commands_on;  // where the car listens for commands (--commands-on)
+  std::string key_file;    // the shared key (--key-file)
+  std::uint32_t sender_id = 1;
+  std::uint64_t seed = 1;
+  // 20 Hz: the rate of a typical GNSS/INS solution (the paper's PwrPak 7 does
+  // up to 100 Hz; 20 Hz keeps the bridge's Kalman filter fed well above the
+  // planner's 10 Hz).
+  double pose_rate_hz = 20.0;
+  RoadOptions road;
+  double idle_timeout_s = 5.0;
+  double max_time_s = 600.0;
+};
+
+enum class StopReason { IdleTimeout, MaxTime, Signal };
+const char* to_string(StopReason reason);
+
+struct CarSimReport {
+  StopReason reason = StopReason::MaxTime;
+  bool started = false;
+  double run_time_s = 0.0;
+  std::uint64_t poses_sent = 0;
+  std::uint64_t poses_not_sent = 0;  // the socket refused or failed them
+  std::uint64_t commands_received = 0;  // decoded Ok
+  DropCounters command_counters;         // the decoder's counters
+  CarSimStats core;
+  double idle_timeout_s = 0.0;
+  double max_time_s = 0.0;
+};
+
+// Throws core::InputError for a bad key file, std::runtime_error when a
+// socket cannot be opened or bound. `log` gets progress lines (start, stale
+// transitions, rejected commands, send failures).
+CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_atomic_t* stop_requested,
+                         std::ostream& log);
+
+// The one-line summary printed on exit.
+std::string format_summary(const CarSimReport& report);
+
+}  // namespace gnep::vil::car_sim

@@ -1,0 +1,80 @@
+#pragma once
+// CommandMessage (bridge -> car, road frame) -> tracker::LanePlan, what the
+// car side (tracker::CarSideTracker) tracks.
+//
+// What the message carries and what the plan needs:
+//  - The trajectory points (time offset, s, l, speed) are the planner's states
+//    k = 0..T. They are resampled at the plan step (0.4 s, the MIQP's dt_h) by
+//    linear interpolation in time, starting at point 0; points that already lie
+//    on that grid (what the bridge sends) come through unchanged. The plan's
+//    k = 0 is at plan_time_s + point 0's offset (the sender's clock). A plan
+//    that spans less than one step (a single point) is extended by one step at
+//    point 0's speed, since a LanePlan has at least two states.
+//  - The lane commands u_{l,0..T-1}: the message carries only u_{l,0}
+//    (lane_command) and, while a lane change is planned, its end point P_end.
+//    The rest is derived (our choice, see derive_lane_commands):
+//      u_{l,0} = lane_command;
+//      target lane L* = round(P_end.l) if P_end is present, else round(l_T)
+//      (the lane the plan ends in);
+//      if L* == u_{l,0}: every u_{l,k} = u_{l,0} (lane keeping, or a change
+//      already commanded at k = 0);
+//      otherwise the change is commanded at step j: u_{l,k} = u_{l,0} for
+//      k < j and L* for k >= j. The planner's lateral model (7) makes l_{k+1}
+//      the first state that responds to u_{l,k}, so j = m - 1 with m >= 2 the
+//      first step whose l_m has moved more than onset_threshold_lane from
+//      u_{l,0} towards L*. With the planner's critically damped lateral model
+//      (omega_n 1.5 rad/s) l moves 0.12 lane in the first 0.4 s, so j is
+//      exact for a car that starts on its lane's centre and at most one step
+//      late otherwise. If no point moves that far, the change lies beyond the
+//      horizon and every u_{l,k} = u_{l,0}.
+//    This is better than round(l_k), which switches only half-way through the
+//    planned lane change and so shows the lane-change logic (Fig. 8, its
+//    window of k steps) the change about 1.3 s late.
+//  - P_end's s is not used: CarSideTracker takes P_end from the plan itself
+//    (s at step k of the lane-change logic, Fig. 8), as the paper does.
+//  - u_a (accel_command_mps2) is not used: the NMPC plans its own
+//    acceleration from the planned speeds.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gnep/tracker/lane_plan.h"
+#include "gnep/vil/command_message.h"
+
+namespace gnep::vil::car_sim {
+
+struct PlanConversionOptions {
+  // dt_h of the MIQP (DESIGN.md, "The MIQP"): the step of the plans the
+  // planner makes.
+  double step_s = 0.4;
+  // How far (lane units) the planned l must have moved from u_{l,0} towards
+  // the target lane to count as the start of the planned lane change. Our
+  // choice: above lane-keeping wobble in a plan that starts from a noisy
+  // measured l, below the 0.12 lane the planner's model moves in its first
+  // step after the command changes.
+  double onset_threshold_lane = 0.1;
+};
+
+struct ConvertedPlan {
+  tracker::LanePlan plan;
+  // Time of the plan's k = 0 on the sender's wall clock (s, Unix time).
+  double plan_time_s = 0.0;
+  // The lane the plan heads for (L* above) and the step j at which its lane
+  // command switches to it (-1: no switch within the horizon).
+  int target_lane = 0;
+  int lane_change_step = -1;
+};
+
+// Throws std::invalid_argument naming the field when the command cannot be
+// turned into a plan: a net-frame plan (the car emulator takes road-frame
+// plans only), no trajectory points, or values a LanePlan cannot hold.
+ConvertedPlan command_to_plan(const CommandMessage& command, const PlanConversionOptions& options = {});
+
+// The lane commands u_{l,0..T-1} for planned lane positions l_0..l_T (T >= 1)
+// by the rule above. Exposed for tests.
+std::vector<double> derive_lane_commands(int lane_command, const std::vector<double>& lane,
+                                         const std::optional<PlanPosition>& lane_change_end,
+                                         double onset_threshold_lane, int* lane_change_step = nullptr,
+                                         int* target_lane = nullptr);
+
+}  // namespace gnep::vil::car_sim

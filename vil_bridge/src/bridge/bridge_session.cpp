@@ -1,0 +1,175 @@
+#include "gnep/vil/bridge/bridge_session.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gnep/core/angle.h"
+#include "gnep/core/input_error.h"
+#include "gnep/core/percentile.h"
+#include "gnep/cosim/output/run_summary.h"
+#include "gnep/vil/vil_clock.h"
+
+namespace gnep::vil {
+namespace {
+
+// The plan point whose position is the lane change's end point P_end(s_k, l_k)
+// (Fig. 8/9) when the lane commands of the first kLaneChangeLookahead steps
+// differ: 8 steps of 0.4 s = 3.2 s, about one lane change of the planner's
+// lateral model. The car side's own logic may look elsewhere; this is the
+// bridge's suggestion, as the protocol carries one.
+constexpr std::size_t kLaneChangeLookahead = 8;
+
+double lane_width_at(const cosim::RoadFrame& road, double s_m) {
+  const core::PointXY right = road.to_xy({s_m, 0.0}), left = road.to_xy({s_m, 1.0});
+  return std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
+}
+
+std::optional<PlanPosition> lane_change_end(const planner::Intention& intention) {
+  const auto& u = intention.controls;
+  if (u.empty() || intention.states.size() <= kLaneChangeLookahead) return std::nullopt;
+  for (std::size_t k = 1; k < std::min(u.size(), kLaneChangeLookahead); ++k) {
+    if (std::lround(u[k](1)) != std::lround(u[0](1))) {
+      const auto& x = intention.states[kLaneChangeLookahead];
+      return PlanPosition{x(0), x(3)};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+BridgeSession::BridgeSession(BridgeOptions options)
+    : options_(std::move(options)), filter_(options_.filter), watchdog_(options_.watchdog) {
+  if (options_.source.rfind("udp://", 0) == 0) {
+    if (!options_.key) throw core::InputError("command line: a udp:// source needs --key-file (the stream is authenticated)");
+    udp_ = std::make_unique<UdpReceiver>(parse_udp_address(options_.source, "--source"));
+    decoder_ = std::make_unique<PoseDecoder>(*options_.key);
+  } else if (options_.source.rfind("gpsd://", 0) == 0) {
+    gpsd_ = std::make_unique<GpsdSource>(parse_gpsd_address(options_.source, "--source"));
+  } else {
+    throw core::field_error("command line", "--source", "gpsd://HOST:PORT or udp://ADDR:PORT",
+                             "'" + options_.source + "'");
+  }
+  if (options_.command_to) {
+    if (!options_.key) throw core::InputError("command line: commands to the car need --key-file (they are authenticated)");
+    command_sender_ = std::make_unique<UdpSender>(*options_.command_to);
+    command_encoder_ = std::make_unique<CommandEncoder>(*options_.key, options_.sender_id);
+  }
+}
+
+BridgeSession::~BridgeSession() = default;
+
+double BridgeSession::wall_at(double sim_time_s) const { return sim_time_s + wall_minus_sim_s_.value_or(0.0); }
+
+void BridgeSession::accept(const PoseMeasurement& measured, cosim::SumoConnection& sumo) {
+  PoseMeasurement pose = measured;
+  if (pose.frame == PositionFrame::Geodetic) {
+    SumoGeoToNet geo(sumo);
+    pose = to_net_frame(pose, geo);
+  }
+  const FilterUpdateStatus fused = filter_.update(pose);
+  if (fused != FilterUpdateStatus::Initialised && fused != FilterUpdateStatus::Updated) {
+    ++filter_rejects_;
+    return;
+  }
+  watchdog_.on_pose(monotonic_clock_s());
+  started_ = true;
+  ++poses_accepted_;
+  pending_pose_times_s_.push_back(pose.time_s);
+}
+
+void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo) {
+  if (!wall_minus_sim_s_) wall_minus_sim_s_ = wall_clock_s() - sim_time_s;
+  if (udp_) {
+    std::vector<Datagram> datagrams;
+    udp_->receive_pending(datagrams);
+    for (const auto& d : datagrams) {
+      PoseMessage message;
+      if (decoder_->decode(d.bytes, wall_clock_s(), message) != DecodeStatus::Ok) continue;  // counted by the decoder
+      last_pose_sequence_ = message.sequence;
+      accept(message.pose, sumo);
+    }
+  }
+  if (gpsd_) {
+    std::vector<GnssFix> fixes;
+    gpsd_->poll(fixes, 0.0);
+    for (const auto& fix : fixes) accept(to_pose_measurement(fix), sumo);
+  }
+  // A filter that coasted through a silence would start from a stale state.
+  if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::BecameStale) filter_.reset();
+}
+
+std::optional<cosim::PlantState> BridgeSession::car_state(double sim_time_s, const cosim::RoadFrame& road) {
+  if (!started_ || stale()) return std::nullopt;
+  const std::optional<StateEstimate> estimate = filter_.estimate_at(wall_at(sim_time_s));
+  if (!estimate) return std::nullopt;
+  // Each pose fused since the last injection reaches SUMO now.
+  const double now = wall_clock_s();
+  for (double stamped : pending_pose_times_s_) latencies_ms_.push_back((now - stamped) * 1e3);
+  pending_pose_times_s_.clear();
+  cosim::PlantState s;
+  s.pose = road.to_road(estimate->position);
+  s.speed_mps = estimate->speed_mps;
+  s.accel_mps2 = estimate->accel_mps2;
+  s.heading_rel_road_rad = core::wrap_rad_closed(estimate->heading_rad - road.heading_rad(s.pose.s_m));
+  s.lateral_rate_lanes_per_s = s.speed_mps * std::sin(s.heading_rel_road_rad) / lane_width_at(road, s.pose.s_m);
+  return s;
+}
+
+void BridgeSession::send_plan(const planner::CavPlan* plan, double sim_time_s) {
+  if (!command_sender_) return;
+  CommandMessage m;
+  m.plan_time_s = wall_at(sim_time_s);
+  m.pose_sequence = last_pose_sequence_;
+  m.pose_stream_stale = started_ && stale();
+  m.frame = PlanFrame::Road;
+  if (plan) {
+    m.accel_command_mps2 = plan->u_a_mps2;
+    m.lane_command = plan->u_l;
+    const auto& states = plan->intention.states;
+    for (std::size_t k = 0; k < states.size() && k < kMaxPlanPoints; ++k) {
+      m.trajectory.push_back({static_cast<double>(k) * plan->intention.dt_s, {states[k](0), states[k](3)}, states[k](1)});
+    }
+    m.lane_change_end = lane_change_end(plan->intention);
+  }
+  const SendResult sent = command_sender_->send(command_encoder_->encode(m, wall_clock_s()));
+  if (sent.status == SendStatus::Sent) ++commands_sent_;
+  else ++command_send_failures_;
+}
+
+nlohmann::json BridgeSession::summary() const {
+  nlohmann::json drops = nlohmann::json::object();
+  if (decoder_) {
+    for (int status = 0; status <= static_cast<int>(DecodeStatus::TooManySenders); ++status) {
+      const auto s = static_cast<DecodeStatus>(status);
+      if (s != DecodeStatus::Ok && decoder_->counters().count(s) > 0) drops[to_string(s)] = decoder_->counters().count(s);
+    }
+  }
+  return {{"vil",
+           {{"source", options_.source},
+            {"poses_accepted", poses_accepted_},
+            {"pose_drops", drops},
+            {"filter_rejects", filter_rejects_},
+            {"stale_episodes", watchdog_.stale_episodes()},
+            {"commands_sent", commands_sent_},
+            {"command_send_failures", command_send_failures_},
+            {"latency_samples", latencies_ms_.size()},
+            {"latency_ms_p50", cosim::number_or_null(core::percentile(latencies_ms_, 50))},
+            {"latency_ms_p99", cosim::number_or_null(core::percentile(latencies_ms_, 99))},
+            {"latency_ms_max", cosim::number_or_null(core::percentile(latencies_ms_, 100))}}}};
+}
+
+LiveCarPlant::LiveCarPlant(BridgeSession& session, const cosim::RoadFrame& road, cosim::SumoConnection& sumo,
+                           const cosim::PlantState& spawn, double start_time_s)
+    : session_(session), road_(road), sumo_(sumo), state_(spawn), time_s_(start_time_s) {}
+
+void LiveCarPlant::step(double, double, double dt_s) {
+  time_s_ += dt_s;
+  session_.poll(time_s_, sumo_);
+  if (auto s = session_.car_state(time_s_, road_)) state_ = *s;
+  // While the car is stale it gets no plan (the others predict it); it is
+  // told so every step.
+  if (session_.started() && session_.stale()) session_.send_plan(nullptr, time_s_);
+}
+
+}  // namespace gnep::vil

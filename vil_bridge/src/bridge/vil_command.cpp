@@ -1,0 +1,103 @@
+#include "gnep/vil/bridge/vil_command.h"
+
+#include <iostream>
+
+#include "gnep/core/command_line.h"
+#include "gnep/core/input_error.h"
+#include "gnep/cosim/loop/cosim_run.h"
+#include "gnep/cosim/loop/mpc_controller.h"
+#include "gnep/vil/bridge/bridge_session.h"
+
+namespace gnep::vil {
+namespace {
+
+const std::vector<core::OptionSpec>& vil_options() {
+  static const std::vector<core::OptionSpec> specs = {
+      {"--scenario", "FILE", "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml)"},
+      {"--ego", "ID", "the CAV the real car drives (default: cav1, the paper's ego)"},
+      {"--source", "URL", "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT (TPV reports)"},
+      {"--key-file", "FILE", "shared HMAC-SHA256 key (hex) of the UDP poses and the commands"},
+      {"--command-to", "URL", "udp://ADDR:PORT where the car takes its commands (default: none)"},
+      {"--planner", "NAME", "gnep (default)"},
+      {"--seed", "N", "seed of the ghost vehicles' noise and SUMO (default: 1)"},
+      {"--max-time", "S", "stop after S simulated (= wall) seconds (default: the scenario's)"},
+      {"--out", "DIR", "output directory (required)"},
+      {"--quiet", "", "no progress lines"},
+      {"--help", "", "this text"},
+  };
+  return specs;
+}
+
+BridgeOptions bridge_options(const core::ParsedOptions& parsed) {
+  BridgeOptions options;
+  const auto source = parsed.get("--source");
+  if (!source) throw core::InputError("command line: vil needs --source gpsd://HOST:PORT or udp://ADDR:PORT");
+  options.source = *source;
+  if (auto key = parsed.get("--key-file")) options.key = load_auth_key(*key);
+  if (auto to = parsed.get("--command-to")) options.command_to = parse_udp_address(*to, "--command-to");
+  return options;
+}
+
+}  // namespace
+
+std::string vil_command_help() {
+  return "usage: gnep-cosim vil --source URL --out DIR [options]\n\n"
+         "Runs a scenario paced to the wall clock, with the ego's SUMO vehicle driven by\n"
+         "the live pose stream of a real car (Kalman-filtered, latency compensated) and\n"
+         "its plan sent back to the car; the other CAVs and the impeding vehicle are\n"
+         "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
+         "stale episodes, commands sent, pose-to-injection latency p50/p99/max.\n\noptions:\n" +
+         core::format_options_help(vil_options());
+}
+
+int vil_command(const std::vector<std::string>& args) {
+  const core::ParsedOptions parsed = core::parse_options(vil_options(), args, "vil");
+  if (parsed.has("--help")) {
+    std::cout << vil_command_help();
+    return 0;
+  }
+  cosim::RunOptions run;
+  run.planner = parsed.get("--planner").value_or("gnep");
+  if (run.planner != "gnep") throw core::field_error("command line", "--planner", "gnep", "'" + run.planner + "'");
+  run.scenario = cosim::load_scenario(parsed.get("--scenario").value_or(cosim::default_scenario_file().string()));
+  if (auto t = parsed.get("--max-time")) {
+    run.scenario.max_time_s = static_cast<double>(core::parse_count("--max-time", *t, 1, 36000));
+  }
+  run.seed = core::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
+  const auto out = parsed.get("--out");
+  if (!out) throw core::InputError("command line: vil needs --out DIR");
+  run.out_dir = *out;
+  run.real_time = true;
+  if (parsed.has("--quiet")) run.progress_period_s = 0.0;
+  const std::string ego = parsed.get("--ego").value_or("cav1");
+  const std::size_t cavs = run.scenario.speed_preferences_mps.size();
+  bool known = false;
+  for (std::size_t i = 0; i < cavs; ++i) known |= cosim::cav_id(i) == ego;
+  if (!known) {
+    throw core::field_error("command line", "--ego", "a CAV of the scenario, cav1 ... cav" + std::to_string(cavs),
+                             "'" + ego + "'");
+  }
+
+  BridgeSession session(bridge_options(parsed));
+  cosim::MpcControllerOptions options = cosim::mpc_controller_options(run.planner, {});
+  options.plant_for = [&](const cosim::CavSpec& cav, const cosim::PlantState& spawn, const cosim::ControlSetup& setup,
+                          double time_s) -> std::unique_ptr<cosim::CavPlant> {
+    if (cav.id != ego) return nullptr;
+    return std::make_unique<LiveCarPlant>(session, *setup.road, *setup.sumo, spawn, time_s);
+  };
+  options.on_plan = [&](const planner::CavPlan& plan, double time_s) {
+    if (plan.id == ego) session.send_plan(&plan, time_s);
+  };
+  options.extra_summary = [&] { return session.summary(); };
+  const nlohmann::json summary =
+      cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
+  const auto& v = summary["vehicles"][ego];
+  std::cout << "vil: " << ego << (v["reached_end"].get<bool>() ? " reached its end" : " did NOT reach its end")
+            << ", energy " << v["energy_g"] << " g; poses accepted " << summary["vil"]["poses_accepted"]
+            << ", latency p50 " << summary["vil"]["latency_ms_p50"] << " ms, p99 " << summary["vil"]["latency_ms_p99"]
+            << " ms; collisions sumo " << summary["collisions"]["sumo"] << ", geometric "
+            << summary["collisions"]["geometric"] << "\nvil: wrote " << (run.out_dir / "summary.json").string() << "\n";
+  return 0;
+}
+
+}  // namespace gnep::vil

@@ -1,0 +1,50 @@
+#include "gnep/vil/stream_watchdog.h"
+
+#include <limits>
+
+namespace gnep::vil {
+
+const char* to_string(StreamState state) {
+  switch (state) {
+    case StreamState::NeverSeen: return "NeverSeen";
+    case StreamState::Fresh: return "Fresh";
+    case StreamState::Stale: return "Stale";
+  }
+  return "Unknown";
+}
+
+StreamWatchdog::StreamWatchdog(StreamWatchdogOptions options) : options_(options) {
+  if (options_.poses_to_recover < 1) options_.poses_to_recover = 1;
+}
+
+WatchdogTransition StreamWatchdog::on_pose(double now_s) {
+  // A silence that update() has not seen yet still counts.
+  WatchdogTransition transition = update(now_s);
+  const bool at_rate = have_pose_ && now_s - last_pose_s_ <= options_.stale_after_s;
+  have_pose_ = true;
+  last_pose_s_ = now_s;
+  if (state_ == StreamState::Fresh) return transition;
+  streak_ = at_rate ? streak_ + 1 : 1;
+  if (streak_ >= options_.poses_to_recover) {
+    state_ = StreamState::Fresh;
+    streak_ = 0;
+    return WatchdogTransition::BecameFresh;
+  }
+  return transition;
+}
+
+WatchdogTransition StreamWatchdog::update(double now_s) {
+  if (state_ == StreamState::Fresh && silence_s(now_s) > options_.stale_after_s) {
+    state_ = StreamState::Stale;
+    streak_ = 0;
+    ++stale_episodes_;
+    return WatchdogTransition::BecameStale;
+  }
+  return WatchdogTransition::None;
+}
+
+double StreamWatchdog::silence_s(double now_s) const {
+  return have_pose_ ? now_s - last_pose_s_ : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace gnep::vil

@@ -1,0 +1,264 @@
+#include "gnep/vil/udp_endpoint.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "gnep/core/input_error.h"
+
+namespace gnep::vil {
+namespace {
+
+constexpr const char* kScheme = "udp://";
+
+[[noreturn]] void bad_address(const std::string& text, const std::string& where, const std::string& why) {
+  throw core::field_error(where, "address",
+                           "udp://ADDR:PORT (ADDR a numeric IPv4 address, a numeric IPv6 address in "
+                           "brackets, or localhost; PORT 1-65535)",
+                           "'" + text + "' (" + why + ")");
+}
+
+socklen_t to_sockaddr(const UdpAddress& a, sockaddr_storage& out) {
+  std::memset(&out, 0, sizeof out);
+  if (a.is_ipv6()) {
+    auto* s6 = reinterpret_cast<sockaddr_in6*>(&out);
+    s6->sin6_family = AF_INET6;
+    s6->sin6_port = htons(a.port);
+    if (::inet_pton(AF_INET6, a.host.c_str(), &s6->sin6_addr) != 1) {
+      throw std::runtime_error(a.to_string() + ": not a numeric IPv6 address");
+    }
+    return sizeof(sockaddr_in6);
+  }
+  auto* s4 = reinterpret_cast<sockaddr_in*>(&out);
+  s4->sin_family = AF_INET;
+  s4->sin_port = htons(a.port);
+  if (::inet_pton(AF_INET, a.host.c_str(), &s4->sin_addr) != 1) {
+    throw std::runtime_error(a.to_string() + ": not a numeric IPv4 address");
+  }
+  return sizeof(sockaddr_in);
+}
+
+UdpAddress from_sockaddr(const sockaddr_storage& s) {
+  UdpAddress a;
+  char text[INET6_ADDRSTRLEN] = {0};
+  if (s.ss_family == AF_INET6) {
+    const auto* s6 = reinterpret_cast<const sockaddr_in6*>(&s);
+    ::inet_ntop(AF_INET6, &s6->sin6_addr, text, sizeof text);
+    a.port = ntohs(s6->sin6_port);
+  } else if (s.ss_family == AF_INET) {
+    const auto* s4 = reinterpret_cast<const sockaddr_in*>(&s);
+    ::inet_ntop(AF_INET, &s4->sin_addr, text, sizeof text);
+    a.port = ntohs(s4->sin_port);
+  }
+  a.host = text;
+  return a;
+}
+
+std::string endpoint_text(const UdpAddress& a) {
+  return (a.is_ipv6() ? "[" + a.host + "]" : a.host) + ":" + std::to_string(a.port);
+}
+
+[[noreturn]] void socket_failure(const UdpAddress& a, const char* action, int error) {
+  throw std::runtime_error(a.to_string() + ": cannot " + action + ": " + std::strerror(error));
+}
+
+int open_socket(const UdpAddress& a) {
+  const int fd = ::socket(a.is_ipv6() ? AF_INET6 : AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) socket_failure(a, "open a UDP socket", errno);
+  if (a.is_ipv6()) {
+    const int on = 1;
+    // An IPv6 socket takes IPv6 only: "[::]" does not silently take IPv4 too.
+    ::setsockopt(fd, IPPROTO_IPV6, IPV6_V6ONLY, &on, sizeof on);
+  }
+  return fd;
+}
+
+}  // namespace
+
+std::string UdpAddress::to_string() const { return std::string(kScheme) + endpoint_text(*this); }
+
+UdpAddress parse_udp_address(const std::string& text, const std::string& where, bool allow_port_zero) {
+  if (text.compare(0, std::strlen(kScheme), kScheme) != 0) bad_address(text, where, "it does not start with udp://");
+  const std::string rest = text.substr(std::strlen(kScheme));
+  std::string host;
+  std::string port_text;
+  if (!rest.empty() && rest[0] == '[') {
+    const auto close = rest.find(']');
+    if (close == std::string::npos) bad_address(text, where, "no closing ']'");
+    host = rest.substr(1, close - 1);
+    if (close + 1 >= rest.size() || rest[close + 1] != ':') bad_address(text, where, "no :PORT after ']'");
+    port_text = rest.substr(close + 2);
+    in6_addr probe{};
+    if (::inet_pton(AF_INET6, host.c_str(), &probe) != 1) bad_address(text, where, "not a numeric IPv6 address");
+  } else {
+    const auto colon = rest.find(':');
+    if (colon == std::string::npos) bad_address(text, where, "no :PORT");
+    host = rest.substr(0, colon);
+    port_text = rest.substr(colon + 1);
+    if (port_text.find(':') != std::string::npos) bad_address(text, where, "IPv6 addresses go in brackets");
+    if (host == "localhost") host = "127.0.0.1";
+    in_addr probe{};
+    if (::inet_pton(AF_INET, host.c_str(), &probe) != 1) {
+      bad_address(text, where, host.empty() ? "no address" : "not a numeric IPv4 address");
+    }
+  }
+  if (port_text.empty() || port_text.size() > 5 ||
+      port_text.find_first_not_of("0123456789") != std::string::npos) {
+    bad_address(text, where, "the port is not a number");
+  }
+  const long port = std::stol(port_text);
+  if (port > 65535 || (port == 0 && !allow_port_zero)) bad_address(text, where, "port out of range");
+  UdpAddress a;
+  a.host = host;
+  a.port = static_cast<std::uint16_t>(port);
+  return a;
+}
+
+UdpReceiver::UdpReceiver(const UdpAddress& address) : buffer_(kMaxDatagramBytes) {
+  sockaddr_storage s{};
+  const socklen_t length = to_sockaddr(address, s);
+  fd_ = open_socket(address);
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&s), length) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    fd_ = -1;
+    socket_failure(address, "bind", error);
+  }
+}
+
+UdpReceiver::~UdpReceiver() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+UdpReceiver::UdpReceiver(UdpReceiver&& other) noexcept : fd_(other.fd_), buffer_(std::move(other.buffer_)) {
+  other.fd_ = -1;
+}
+
+UdpReceiver& UdpReceiver::operator=(UdpReceiver&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    buffer_ = std::move(other.buffer_);
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+std::size_t UdpReceiver::receive_pending(std::vector<Datagram>& out, std::size_t max_datagrams) {
+  if (fd_ < 0) throw std::runtime_error("UDP receiver: socket is closed (moved from)");
+  buffer_.resize(kMaxDatagramBytes);
+  std::size_t received = 0;
+  while (received < max_datagrams) {
+    sockaddr_storage from{};
+    socklen_t from_length = sizeof from;
+    const ssize_t n = ::recvfrom(fd_, buffer_.data(), buffer_.size(), MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr*>(&from), &from_length);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) break;
+      // An ICMP error queued on the socket by an earlier send; nothing to read.
+      if (errno == ECONNREFUSED) continue;
+      throw std::runtime_error(local_address().to_string() + ": cannot receive: " + std::strerror(errno));
+    }
+    Datagram d;
+    d.bytes.assign(buffer_.begin(), buffer_.begin() + n);
+    d.source = endpoint_text(from_sockaddr(from));
+    out.push_back(std::move(d));
+    ++received;
+  }
+  return received;
+}
+
+bool UdpReceiver::wait_readable(double timeout_s) {
+  if (fd_ < 0) return false;
+  pollfd p{};
+  p.fd = fd_;
+  p.events = POLLIN;
+  const int timeout_ms = timeout_s <= 0.0 ? 0 : static_cast<int>(std::ceil(timeout_s * 1000.0));
+  int r;
+  do {
+    r = ::poll(&p, 1, timeout_ms);
+  } while (r < 0 && errno == EINTR);
+  return r > 0 && (p.revents & POLLIN) != 0;
+}
+
+UdpAddress UdpReceiver::local_address() const {
+  sockaddr_storage s{};
+  socklen_t length = sizeof s;
+  if (fd_ < 0 || ::getsockname(fd_, reinterpret_cast<sockaddr*>(&s), &length) != 0) return {};
+  return from_sockaddr(s);
+}
+
+const char* to_string(SendStatus status) {
+  switch (status) {
+    case SendStatus::Sent: return "Sent";
+    case SendStatus::WouldBlock: return "WouldBlock";
+    case SendStatus::Refused: return "Refused";
+    case SendStatus::TooLarge: return "TooLarge";
+    case SendStatus::Failed: return "Failed";
+  }
+  return "Unknown";
+}
+
+UdpSender::UdpSender(const UdpAddress& destination) : destination_(destination) {
+  sockaddr_storage s{};
+  const socklen_t length = to_sockaddr(destination, s);
+  fd_ = open_socket(destination);
+  if (::connect(fd_, reinterpret_cast<const sockaddr*>(&s), length) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    fd_ = -1;
+    socket_failure(destination, "connect", error);
+  }
+}
+
+UdpSender::~UdpSender() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+UdpSender::UdpSender(UdpSender&& other) noexcept : fd_(other.fd_), destination_(std::move(other.destination_)) {
+  other.fd_ = -1;
+}
+
+UdpSender& UdpSender::operator=(UdpSender&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    destination_ = std::move(other.destination_);
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+SendResult UdpSender::send(const std::uint8_t* data, std::size_t size) {
+  if (fd_ < 0) return {SendStatus::Failed, EBADF};
+  ssize_t n;
+  do {
+    n = ::send(fd_, data, size, MSG_DONTWAIT | MSG_NOSIGNAL);
+  } while (n < 0 && errno == EINTR);
+  if (n >= 0) {
+    if (static_cast<std::size_t>(n) == size) return {SendStatus::Sent, 0};
+    return {SendStatus::Failed, EIO};  // UDP sends all or nothing; kept for completeness
+  }
+  const int error = errno;
+  switch (error) {
+    case EAGAIN:
+#if EWOULDBLOCK != EAGAIN
+    case EWOULDBLOCK:
+#endif
+    case ENOBUFS:
+      return {SendStatus::WouldBlock, error};
+    case ECONNREFUSED: return {SendStatus::Refused, error};
+    case EMSGSIZE: return {SendStatus::TooLarge, error};
+    default: return {SendStatus::Failed, error};
+  }
+}
+
+}  // namespace gnep::vil
