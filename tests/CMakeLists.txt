@@ -33,6 +33,17 @@ add_test(NAME project.ci_runs_the_readme_test_command
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(project.ci_runs_the_readme_test_command PROPERTIES LABELS unit)
 
+# The module layering of DESIGN.md (tools/check_layering.py states the rules):
+# no target exports the repo root, planner/ and tracker/ include only their
+# own module, core, Eigen and Ipopt (Bonmin and nlohmann in planner/src), no
+# cosim library includes vil_bridge, only cosim's sumo room includes SUMO.
+# The second test plants a violation of each rule and expects it reported.
+add_test(NAME project.layering
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layering.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+add_test(NAME project.layering_check_detects_violations
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layering.py --self-test)
+set_tests_properties(project.layering project.layering_check_detects_violations PROPERTIES LABELS unit)
+
 # Regression on 2 cores: the four sub-scenarios for gnep and baseline, two
 # runs at a time, against tests/regression/golden.json (tools/regression.py
 # states the tolerances; `tools/regression.py update build` regenerates).
