@@ -1,6 +1,7 @@
 include(GoogleTest)
 
-# One test executable per source folder, one test file per source file.
+# The tests mirror the sources: tests/<module>/[<room>/]test_<file>.cpp, one
+# test executable per module (or per kind of test within it).
 # gtest_discover_tests registers every TEST as its own CTest entry, so each runs
 # in its own process: libsumo allows one simulation per process.
 #
@@ -9,6 +10,8 @@ function(gnep_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  # The module's test helpers (test_support.h, ...) sit in its test folder.
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${T_NAME} PRIVATE
     GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GNEP_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -21,7 +24,7 @@ function(gnep_add_test)
     PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300)
 endfunction()
 
-foreach(dir planner tracker cosim vil_bridge)
+foreach(dir core planner tracker cosim vil_bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND dir IN_LIST GNEP_FOLDERS)
     add_subdirectory(${dir})
   endif()

@@ -1,16 +1,14 @@
-set(GNEP_SUMO_INCLUDE ${LIBSUMO_INCLUDE_DIR})
-
 gnep_add_test(NAME test_cosim_unit
-  SOURCES test_fuel_model.cpp test_geometric_collision.cpp test_run_metrics.cpp
-          test_atomic_file.cpp test_command_line.cpp test_scenario.cpp test_sumo_launch_args.cpp
-          test_sweep_plan.cpp test_sweep_table.cpp
+  SOURCES metrics/test_fuel_model.cpp metrics/test_geometric_collision.cpp metrics/test_run_metrics.cpp
+          output/test_atomic_file.cpp loop/test_scenario.cpp loop/test_sumo_launch.cpp
+          sweep/test_sweep_plan.cpp sweep/test_sweep_table.cpp
   LIBS gnep_cosim)
 target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
 
 # Tests that start a real SUMO (embedded libsumo, or sumo over TraCI).
 gnep_add_test(NAME test_cosim_sumo
-  SOURCES test_road_frame.cpp test_cosim_run.cpp test_traci_join.cpp test_birdseye_video.cpp
-          test_cav_plant.cpp test_mpc_controller.cpp
+  SOURCES sumo/test_road_frame.cpp sumo/test_traci_join.cpp loop/test_cosim_run.cpp
+          loop/test_cav_plant.cpp loop/test_mpc_controller.cpp output/test_birdseye_video.cpp
   LIBS gnep_cosim
   LABELS sumo)
 target_compile_definitions(test_cosim_sumo PRIVATE
@@ -23,7 +21,7 @@ target_include_directories(test_cosim_sumo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS}
 
 # The command line as a user meets it: exit status, the one error line, outputs.
 gnep_add_test(NAME test_cosim_cli
-  SOURCES test_main.cpp test_sweep_command.cpp
+  SOURCES cli/test_main.cpp cli/test_sweep_command.cpp
   LIBS gnep_cosim
   LABELS sumo)
 target_compile_definitions(test_cosim_cli PRIVATE

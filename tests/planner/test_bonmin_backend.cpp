@@ -5,9 +5,9 @@
 #include <random>
 
 #include "gnep/planner/branch_and_bound.h"
-#include "hand_miqp.hpp"
 #include "gnep/planner/chance_constraints.h"
 #include "gnep/planner/instance_generator.h"
+#include "hand_miqp.h"
 
 namespace gnep::planner {
 namespace {

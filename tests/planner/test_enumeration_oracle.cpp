@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hand_miqp.hpp"
+#include "hand_miqp.h"
 
 namespace gnep::planner {
 namespace {

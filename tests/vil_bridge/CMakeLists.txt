@@ -27,22 +27,22 @@ target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINAR
 
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
 gnep_add_test(NAME test_vil_bridge
-  SOURCES test_bridge_session.cpp
+  SOURCES bridge/test_bridge_session.cpp
   LIBS gnep_vil_bridge
   LABELS sumo)
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_bridge gnep-cosim)
 
-# The car emulator (vil_bridge/car_sim): its pieces without the network, and
+# The car emulator (vil_bridge/src/car_sim): its pieces without the network, and
 # the gnep-car-sim binary end to end on loopback (the test plays the bridge).
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_car_sim
     SOURCES
-      test_car_sim_cli.cpp
-      test_car_sim_command_to_plan.cpp
-      test_car_sim_core.cpp
-      test_car_sim_loopback.cpp
-      test_car_sim_plant.cpp
+      car_sim/test_car_plant.cpp
+      car_sim/test_car_sim_cli.cpp
+      car_sim/test_car_sim_core.cpp
+      car_sim/test_car_sim_loopback.cpp
+      car_sim/test_command_to_plan.cpp
     LIBS gnep_car_sim
     LABELS unit)
   target_compile_definitions(test_car_sim PRIVATE GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
@@ -64,7 +64,7 @@ endif()
 
 # The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time.
 gnep_add_test(NAME test_vil_gpsd_bridge
-  SOURCES test_vil_gpsd_bridge.cpp
+  SOURCES bridge/test_vil_gpsd_bridge.cpp
   LIBS gnep_vil_bridge
   LABELS gpsd)
 target_compile_definitions(test_vil_gpsd_bridge PRIVATE

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "gnep/core/input_error.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "gnep/vil/pose_message.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

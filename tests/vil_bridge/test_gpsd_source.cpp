@@ -21,8 +21,8 @@
 
 #include "gnep/core/input_error.h"
 #include "gnep/vil/vil_clock.h"
-#include "gpsfake_support.hpp"
-#include "vil_test_support.hpp"
+#include "gpsfake_support.h"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "gnep/vil/byte_order.h"
 #include "gnep/vil/vil_clock.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

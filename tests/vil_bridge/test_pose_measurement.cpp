@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "gnep/core/angle.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

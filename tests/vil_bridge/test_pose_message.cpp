@@ -10,7 +10,7 @@
 #include <random>
 
 #include "gnep/vil/command_message.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

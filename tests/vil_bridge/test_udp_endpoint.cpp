@@ -4,7 +4,7 @@
 
 #include "gnep/core/input_error.h"
 #include "gnep/vil/pose_message.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

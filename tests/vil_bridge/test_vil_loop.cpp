@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "gnep/vil/udp_endpoint.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

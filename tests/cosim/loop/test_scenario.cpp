@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "gnep/core/input_error.h"
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

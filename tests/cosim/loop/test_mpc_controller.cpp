@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "gnep/cosim/loop/cosim_run.h"
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

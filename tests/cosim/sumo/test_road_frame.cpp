@@ -8,7 +8,7 @@
 
 #include "gnep/cosim/loop/scenario.h"
 #include "gnep/cosim/loop/sumo_launch.h"
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

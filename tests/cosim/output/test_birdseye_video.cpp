@@ -8,7 +8,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "gnep/cosim/loop/cosim_run.h"
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

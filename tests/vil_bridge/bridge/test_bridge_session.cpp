@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "gnep/vil/vil_clock.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <thread>
 
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

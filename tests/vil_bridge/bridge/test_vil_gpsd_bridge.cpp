@@ -14,8 +14,8 @@
 #include "gnep/cosim/loop/scenario.h"
 #include "gnep/cosim/loop/sumo_launch.h"
 #include "gnep/cosim/sumo/road_frame.h"
-#include "gpsfake_support.hpp"
-#include "vil_test_support.hpp"
+#include "gpsfake_support.h"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-#include "test_support.hpp"
+#include "test_support.h"
 
 namespace gnep::cosim {
 namespace {

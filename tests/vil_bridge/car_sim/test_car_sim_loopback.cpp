@@ -27,7 +27,7 @@
 #include "gnep/vil/pose_message.h"
 #include "gnep/vil/udp_endpoint.h"
 #include "gnep/vil/vil_clock.h"
-#include "vil_test_support.hpp"
+#include "vil_test_support.h"
 
 extern char** environ;
 
