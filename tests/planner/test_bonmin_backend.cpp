@@ -13,7 +13,7 @@ namespace gnep::planner {
 namespace {
 
 TEST(planner_bonmin_backend, SolvesAHandMiqp) {
-  // Optimum 0.25 at (0, 3, 0) (hand_miqp.hpp).
+  // Optimum 0.25 at (0, 3, 0) (hand_miqp.h).
   const MiqpResult res = solve_with_bonmin(testing::hand_miqp());
   ASSERT_EQ(res.info.status, SolveStatus::Optimal) << res.info.message;
   EXPECT_NEAR(res.info.objective, 0.25, 1e-7);

@@ -1,6 +1,6 @@
 #pragma once
 // The command message (bridge -> car), message type 2, in the authenticated
-// frame of message_frame.hpp: what the car's low-level side needs from the
+// frame of message_frame.h: what the car's low-level side needs from the
 // high-level planner each planning step (Sec. III-D of the paper): the ego's
 // planned trajectory, the acceleration command u_a, the lane command u_l, the
 // lane-change end point P_end(s_k, l_k) of Fig. 8/9, and whether the bridge

@@ -33,8 +33,8 @@ inline constexpr std::size_t kMaxPayloadBytes = 1392;
 inline constexpr std::size_t kMaxFrameBytes = kFrameHeaderBytes + kMaxPayloadBytes + kTagBytes;
 
 enum class MessageType : std::uint8_t {
-  Pose = 1,     // car -> bridge: the car's localisation (pose_message.hpp)
-  Command = 2,  // bridge -> car: the ego's plan and commands (command_message.hpp)
+  Pose = 1,     // car -> bridge: the car's localisation (pose_message.h)
+  Command = 2,  // bridge -> car: the ego's plan and commands (command_message.h)
 };
 
 struct FrameHeader {

@@ -1,6 +1,6 @@
 #pragma once
 // The pose message (car -> bridge), message type 1, in the authenticated
-// frame of message_frame.hpp. Payload, 42 bytes (PROTOCOL.md):
+// frame of message_frame.h. Payload, 42 bytes (PROTOCOL.md):
 //
 //   offset size  field
 //   0      1     frame: 0 = geodetic (WGS84), 1 = SUMO net x/y
@@ -8,7 +8,7 @@
 //                bits 3-7 reserved, zero
 //   2      8     latitude (deg) | x (m)
 //   10     8     longitude (deg) | y (m)
-//   18     8     heading (rad; see pose_measurement.hpp for the frame's convention)
+//   18     8     heading (rad; see pose_measurement.h for the frame's convention)
 //   26     8     speed along the heading (m/s)
 //   34     8     longitudinal acceleration (m/s^2)
 //
@@ -65,7 +65,7 @@ class PoseDecoder {
  public:
   explicit PoseDecoder(AuthKey key, ReplayOptions options = {});
 
-  // receiver_now_s: the receiver's wall clock (vil_clock.hpp), seconds since
+  // receiver_now_s: the receiver's wall clock (vil_clock.h), seconds since
   // the Unix epoch. `out` is written only when the result is Ok.
   DecodeStatus decode(const std::uint8_t* data, std::size_t size, double receiver_now_s, PoseMessage& out);
   DecodeStatus decode(const std::vector<std::uint8_t>& datagram, double receiver_now_s, PoseMessage& out) {

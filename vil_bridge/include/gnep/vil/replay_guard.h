@@ -2,7 +2,7 @@
 // Replay protection for authenticated messages: a message is accepted only if
 // its timestamp is within a window around the receiver's clock and its
 // sequence number is newer than every one accepted before from the same
-// sender. The tag check comes first (message_frame.hpp), so only authentic
+// sender. The tag check comes first (message_frame.h), so only authentic
 // messages ever change this state: a forger cannot advance a sender's
 // sequence number to lock it out.
 //

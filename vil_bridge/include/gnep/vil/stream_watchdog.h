@@ -1,7 +1,7 @@
 #pragma once
 // Watches the pose stream: silent for longer than a limit, it is stale; it is
 // fresh again once poses come at the normal rate again. All times are the
-// receiver's monotonic clock at receipt (vil_clock.hpp: monotonic_clock_s),
+// receiver's monotonic clock at receipt (vil_clock.h: monotonic_clock_s),
 // never the sender's timestamps, so a sender's clock error cannot hide a
 // silence. Feed it accepted poses only (DecodeStatus::Ok): forged or replayed
 // packets must not keep a dead stream alive.

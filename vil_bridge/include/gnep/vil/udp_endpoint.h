@@ -61,7 +61,7 @@ class UdpReceiver {
   std::uint16_t port() const { return local_address().port; }
   int native_handle() const { return fd_; }
 
-  // Anything longer than the largest frame (message_frame.hpp) plus margin.
+  // Anything longer than the largest frame (message_frame.h) plus margin.
   static constexpr std::size_t kMaxDatagramBytes = 2048;
 
  private:

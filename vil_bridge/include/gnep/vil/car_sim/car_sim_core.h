@@ -1,8 +1,8 @@
 #pragma once
 // The car emulator without the network and without a real clock: the noisy
-// plant (car_plant.hpp), the car side (tracker::CarSideTracker: lane-change
+// plant (car_plant.h), the car side (tracker::CarSideTracker: lane-change
 // logic, trajectory generator, NMPC) and the plans built from the bridge's
-// commands (command_to_plan.hpp). The real-time loop (car_sim_loop.hpp) feeds
+// commands (command_to_plan.h). The real-time loop (car_sim_loop.h) feeds
 // it decoded commands and the time; tests drive it with a simulated time.
 //
 // Times are on the "car clock" (seconds, any origin; the loop uses the
