@@ -5,9 +5,11 @@ include(GoogleTest)
 # gtest_discover_tests registers every TEST as its own CTest entry, so each runs
 # in its own process: libsumo allows one simulation per process.
 #
-# gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...])
+# gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...]
+#               [RUN_SERIAL])
+# RUN_SERIAL: the test runs with no other test of the suite beside it.
 function(gnep_add_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "RUN_SERIAL" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   # The module's test helpers (test_support.h, ...) sit in its test folder.
@@ -18,10 +20,14 @@ function(gnep_add_test)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  set(serial)
+  if(T_RUN_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${T_NAME}
     TEST_PREFIX "${T_NAME}."
     DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300)
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300 ${serial})
 endfunction()
 
 foreach(dir core planner tracker cosim vil_bridge)

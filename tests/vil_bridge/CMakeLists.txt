@@ -50,12 +50,16 @@ if(TARGET gnep-car-sim)
 endif()
 
 # The whole ViL loop on loopback, bridge and car emulator as two processes;
-# real time, about 100 s.
+# real time, about 100 s. It and the gpsd bridge test below keep real-time
+# loops against the wall clock; beside other tests under -j 2 (the gpsd
+# bridge test, the planner's Bonmin tests) on a loaded machine the car
+# emulator fell behind (collisions, off the road), so they run alone.
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_vil_loop
     SOURCES test_vil_loop.cpp
     LIBS gnep_vil
-    LABELS vil)
+    LABELS vil
+    RUN_SERIAL)
   target_compile_definitions(test_vil_loop PRIVATE
     GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
     GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
@@ -66,7 +70,8 @@ endif()
 gnep_add_test(NAME test_vil_gpsd_bridge
   SOURCES bridge/test_vil_gpsd_bridge.cpp
   LIBS gnep_vil_bridge
-  LABELS gpsd)
+  LABELS gpsd
+  RUN_SERIAL)
 target_compile_definitions(test_vil_gpsd_bridge PRIVATE
   GPSFAKE_BINARY="${GPSFAKE_BINARY}"
   GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
