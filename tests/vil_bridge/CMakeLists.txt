@@ -31,22 +31,22 @@ target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINAR
 
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
 gnep_add_test(NAME test_vil_bridge
-  SOURCES test_bridge_session.cpp
+  SOURCES bridge/test_bridge_session.cpp
   LIBS gnep_vil_bridge
   LABELS sumo)
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_bridge gnep-cosim)
 
-# The car emulator (vil_bridge/car_sim): its pieces without the network, and
+# The car emulator (vil_bridge/src/car_sim): its pieces without the network, and
 # the gnep-car-sim binary end to end on loopback (the test plays the bridge).
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_car_sim
     SOURCES
-      test_car_sim_cli.cpp
-      test_car_sim_command_to_plan.cpp
-      test_car_sim_core.cpp
-      test_car_sim_loopback.cpp
-      test_car_sim_plant.cpp
+      car_sim/test_car_plant.cpp
+      car_sim/test_car_sim_cli.cpp
+      car_sim/test_car_sim_core.cpp
+      car_sim/test_car_sim_loopback.cpp
+      car_sim/test_command_to_plan.cpp
     LIBS gnep_car_sim
     LABELS unit)
   target_compile_definitions(test_car_sim PRIVATE GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
@@ -54,12 +54,16 @@ if(TARGET gnep-car-sim)
 endif()
 
 # The whole ViL loop on loopback, bridge and car emulator as two processes;
-# real time, about 100 s.
+# real time, about 100 s. It and the gpsd bridge test below keep real-time
+# loops against the wall clock; beside other tests under -j 2 (the gpsd
+# bridge test, the planner's Bonmin tests) on a loaded machine the car
+# emulator fell behind (collisions, off the road), so they run alone.
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_vil_loop
     SOURCES test_vil_loop.cpp
     LIBS gnep_vil
-    LABELS vil)
+    LABELS vil
+    RUN_SERIAL)
   target_compile_definitions(test_vil_loop PRIVATE
     GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
     GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
@@ -68,9 +72,10 @@ endif()
 
 # The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time.
 gnep_add_test(NAME test_vil_gpsd_bridge
-  SOURCES test_vil_gpsd_bridge.cpp
+  SOURCES bridge/test_vil_gpsd_bridge.cpp
   LIBS gnep_vil_bridge
-  LABELS gpsd)
+  LABELS gpsd
+  RUN_SERIAL)
 target_compile_definitions(test_vil_gpsd_bridge PRIVATE
   GPSFAKE_BINARY="${GPSFAKE_BINARY}"
   GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")

@@ -11,8 +11,8 @@
 #include <sstream>
 #include <thread>
 
-#include "vil_bridge/udp_endpoint.hpp"
-#include "vil_test_support.hpp"
+#include "gnep/vil/udp_endpoint.h"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {

@@ -1,0 +1,59 @@
+#include "gnep/core/input_error.h"
+#include "gnep/cosim/loop/controller.h"
+#include "gnep/cosim/loop/mpc_controller.h"
+#include "sumo_controller.h"
+
+namespace gnep::cosim {
+namespace {
+
+planner::SolverKind solver_kind(const std::string& name) {
+  try {
+    return planner::parse_solver_kind(name);
+  } catch (const std::invalid_argument&) {
+    throw core::field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + name + "'");
+  }
+}
+
+}  // namespace
+
+MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config) {
+  if (config.plant != "tracker" && config.plant != "ideal") {
+    throw core::field_error("command line", "--plant", "tracker or ideal", "'" + config.plant + "'");
+  }
+  MpcControllerOptions options;
+  options.plant = config.plant;
+  options.planner.solver = solver_kind(config.solver);
+  if (config.solver_time_limit_s > 0) options.planner.solver_settings.time_limit_s = config.solver_time_limit_s;
+  options.planner.best_response_rounds = config.gne_rounds.value_or(config.mpc.gne_rounds.value_or(1));
+  options.planner.gne_epsilon = config.gne_epsilon;
+  options.planner.compute_nash_gap = config.ni_gap;
+  options.planner.channel.latency_steps = config.v2v_latency_steps;
+  options.planner.channel.loss_probability = config.v2v_loss_probability;
+  options.planner.dump_directory = config.dump_miqp_dir;
+  options.planner.share_intentions = name == "gnep";
+  options.record_predictions = config.record_predictions;
+  const MpcOverrides& m = config.mpc;
+  planner::MpcParams& mpc = options.planner.mpc;
+  if (m.horizon_steps) mpc.horizon_steps = *m.horizon_steps;
+  if (m.lane_weight) mpc.weights.lane = mpc.weights.terminal_lane = *m.lane_weight;
+  planner::ChanceConstraintParams& cc = options.planner.chance_constraints;
+  if (m.chance_alpha) cc.alpha = *m.chance_alpha;
+  if (m.chance_error_scale) cc.growth_scale = *m.chance_error_scale;
+  return options;
+}
+
+std::vector<std::string> controller_names() { return {"gnep", "baseline", "sumo"}; }
+
+std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config) {
+  if (name == "sumo") return std::make_unique<SumoController>();
+  // Both run the same MIQP MPC; the baseline shares no intentions and
+  // predicts every neighbour with the planner's prediction model (13)-(16).
+  if (name == "gnep" || name == "baseline") {
+    return std::make_unique<MpcController>(name, mpc_controller_options(name, config));
+  }
+  std::string known;
+  for (const auto& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
+  throw core::field_error("command line", "--planner", "one of: " + known, "'" + name + "'");
+}
+
+}  // namespace gnep::cosim
