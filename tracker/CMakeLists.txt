@@ -1,7 +1,8 @@
 # gnep_tracker: low-level vehicle control, plain C++ (no SUMO).
 #   SiL side: kinematic model (20) + RK4 + noise, steering law (21).
 #   ViL car side: lane-change logic (Fig. 8), trajectory generator (Fig. 9),
-#   NMPC (18) on Ipopt.
+#   NMPC (18): real-time iteration on our own dense QP, Ipopt as the
+#   reference backend.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(gnep_tracker STATIC
@@ -14,7 +15,11 @@ add_library(gnep_tracker STATIC
   src/lane_change_logic.cpp
   src/trajectory_generator.cpp
   src/nmpc_model.cpp
+  src/nmpc_backend.cpp
+  src/dense_qp.cpp
+  src/nmpc_rti.cpp
   src/nmpc_problem.cpp
+  src/nmpc_ipopt.cpp
   src/nmpc.cpp
   src/car_side_tracker.cpp
 )

@@ -10,13 +10,18 @@ gnep_add_test(NAME test_tracker
     test_lane_change_logic.cpp
     test_trajectory_generator.cpp
     test_nmpc_model.cpp
+    test_nmpc_backend.cpp
+    test_dense_qp.cpp
     test_nmpc_problem.cpp
+    test_nmpc_ipopt.cpp
+    test_nmpc_rti.cpp
     test_nmpc.cpp
     test_car_side_tracker.cpp
   LIBS gnep_tracker
   LABELS unit)
-# test_nmpc_problem.cpp and test_nmpc_model.cpp check the library's internal
-# Ipopt problem; they include its private headers and Ipopt's.
+# test_nmpc_problem.cpp, test_nmpc_model.cpp, test_nmpc_backend.cpp and
+# test_dense_qp.cpp check the library's internals; they include its private
+# headers (and Ipopt's).
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_include_directories(test_tracker PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../tracker/src)
 target_link_libraries(test_tracker PRIVATE PkgConfig::IPOPT)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -37,8 +38,10 @@ struct DriveLog {
   int failed = 0;
 };
 
-DriveLog Drive(double switch_time_s, double duration_s) {
-  CarSideTracker car_side({}, kRoad);
+DriveLog Drive(NmpcBackend backend, double switch_time_s, double duration_s) {
+  CarSideTrackerOptions options;
+  options.nmpc.backend = backend;
+  CarSideTracker car_side(options, kRoad);
   const KinematicModelParameters model;
   VehicleState car{0.0, 0.0, 17.0, 0.0, 0.0};
   double steer = 0.0;
@@ -47,7 +50,7 @@ DriveLog Drive(double switch_time_s, double duration_s) {
     const double t = p * kPeriod;
     car_side.SetPlan(SyntheticPlan(car.x, t, switch_time_s, 0.0, 1.0), t);
     const CarCommand cmd = car_side.Update({car.x, car.y, car.theta, car.v, steer}, t);
-    if (!cmd.converged) ++run.failed;
+    if (!has_solution(cmd.status)) ++run.failed;
     for (int k = 0; k < 10; ++k) {
       steer += cmd.steering_rate_radps * kPeriod / 10;
       car = Rk4Step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
@@ -58,8 +61,15 @@ DriveLog Drive(double switch_time_s, double duration_s) {
   return run;
 }
 
-TEST(TrackerCarSideTracker, KeepsTheLaneWhenThePlanDoes) {
-  const DriveLog run = Drive(1e9, 5.0);
+// Both NMPC backends drive the car side.
+class TrackerCarSideTrackerBackends : public ::testing::TestWithParam<NmpcBackend> {};
+
+INSTANTIATE_TEST_SUITE_P(Backend, TrackerCarSideTrackerBackends,
+                         ::testing::Values(NmpcBackend::kRealTimeIteration, NmpcBackend::kIpopt),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+TEST_P(TrackerCarSideTrackerBackends, KeepsTheLaneWhenThePlanDoes) {
+  const DriveLog run = Drive(GetParam(), 1e9, 5.0);
   EXPECT_EQ(run.failed, 0);
   for (std::size_t i = 0; i < run.lane.size(); ++i) {
     ASSERT_EQ(run.modes[i], CarSideMode::kLaneKeeping);
@@ -71,8 +81,8 @@ TEST(TrackerCarSideTracker, KeepsTheLaneWhenThePlanDoes) {
 // 0.4 s) sees it from t = 4 - 7 * 0.4 = 1.2 s, drives the rounded path and
 // returns to lane keeping. Bounds: overshoot <= 0.05 lane; within 0.02 lane
 // of the left lane's centre after 8 s.
-TEST(TrackerCarSideTracker, ChangesLaneAheadOfTheCommand) {
-  const DriveLog run = Drive(4.0, 12.0);
+TEST_P(TrackerCarSideTrackerBackends, ChangesLaneAheadOfTheCommand) {
+  const DriveLog run = Drive(GetParam(), 4.0, 12.0);
   EXPECT_EQ(run.failed, 0);
   // Lane keeping until the change enters the window, then changing lane.
   EXPECT_EQ(run.modes[10], CarSideMode::kLaneKeeping);   // t = 1.0 s

@@ -1,12 +1,14 @@
 // The NMPC (18) in closed loop, with the SiL model (20) as the car: the
 // powertrain lag tau and the RK4-integrated continuous dynamics are model
-// mismatch the NMPC does not know about.
+// mismatch the NMPC does not know about. Every behaviour test runs on both
+// backends (the real-time iteration and Ipopt).
 #include "gnep/tracker/nmpc.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -45,12 +47,12 @@ struct LoopResult {
 
 // Drives the car (model (20) plus a steering-angle state moved at the
 // NMPC's steering rate) along `path` at `speed` for `duration_s`.
-LoopResult RunClosedLoop(const LaneChangePath& path, double speed, VehicleState car,
-                         double duration_s) {
+LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path, double speed,
+                         VehicleState car, double duration_s) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
   const LanePlan plan = ConstantSpeedPlan(speed);
   const KinematicModelParameters model;
-  Nmpc nmpc;
+  Nmpc nmpc(options);
   double steer = 0.0;
   LoopResult r;
   const int periods = static_cast<int>(std::lround(duration_s / kControlPeriod));
@@ -61,7 +63,7 @@ LoopResult RunClosedLoop(const LaneChangePath& path, double speed, VehicleState 
     const NmpcSolution& sol =
         nmpc.Solve({car.x, car.y, car.theta, car.v, steer}, ref, kControlPeriod);
     ++r.solves;
-    if (!sol.converged) ++r.failed_solves;
+    if (!has_solution(sol.status)) ++r.failed_solves;
     r.max_solve_s = std::max(r.max_solve_s, sol.solve_time_s);
     const NmpcControl u = sol.controls.front();
     r.max_abs_steer_rate = std::max(r.max_abs_steer_rate, std::abs(u.steering_rate_radps));
@@ -89,11 +91,32 @@ LoopResult RunClosedLoop(const LaneChangePath& path, double speed, VehicleState 
   return r;
 }
 
+NmpcOptions WithBackend(NmpcBackend backend) {
+  NmpcOptions options;
+  options.backend = backend;
+  return options;
+}
+
+// Options under which either backend solves to convergence (the real-time
+// iteration stops after 3 SQP steps by default).
+NmpcOptions Converging(NmpcBackend backend) {
+  NmpcOptions options = WithBackend(backend);
+  options.rti.max_sqp_iterations = 100;
+  return options;
+}
+
+class TrackerNmpcBackends : public ::testing::TestWithParam<NmpcBackend> {};
+
+INSTANTIATE_TEST_SUITE_P(Backend, TrackerNmpcBackends,
+                         ::testing::Values(NmpcBackend::kRealTimeIteration, NmpcBackend::kIpopt),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
 // Straight line from an offset start: 0.5 m to the left, 0.05 rad off, 1 m/s
 // slow. Tolerances after 8 s: 0.05 m cross-track, 0.01 rad, 0.1 m/s.
-TEST(TrackerNmpc, TracksAStraightLine) {
+TEST_P(TrackerNmpcBackends, TracksAStraightLine) {
   const LaneChangePath path({0.0, 0.0}, {2000.0, 0.0}, kLaneWidth, {});
-  const LoopResult r = RunClosedLoop(path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
+  const LoopResult r =
+      RunClosedLoop(WithBackend(GetParam()), path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
   EXPECT_LT(std::abs(r.final_heading_error), 0.01);
@@ -107,9 +130,10 @@ TEST(TrackerNmpc, TracksAStraightLine) {
 // Tolerances: cross-track <= 0.3 m throughout, <= 0.05 m at the end of 12 s,
 // overshoot past the target lane <= 0.05 lane, steering rate within its
 // hard bounds, steering angle within its soft bounds.
-TEST(TrackerNmpc, TracksALaneChange) {
+TEST_P(TrackerNmpcBackends, TracksALaneChange) {
   const LaneChangePath path({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
-  const LoopResult r = RunClosedLoop(path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
+  const LoopResult r =
+      RunClosedLoop(WithBackend(GetParam()), path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LE(r.max_cross_track_m, 0.3);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
@@ -125,17 +149,19 @@ std::vector<ReferencePose> StraightReference(double speed) {
 }
 
 // Solving the same problem again from the (unshifted) previous solution
-// takes Ipopt next to no iterations; a reset goes back to a cold start.
-TEST(TrackerNmpc, WarmStartFromThePreviousSolution) {
-  Nmpc nmpc;
+// takes next to no iterations; a reset goes back to a cold start.
+TEST_P(TrackerNmpcBackends, WarmStartFromThePreviousSolution) {
+  Nmpc nmpc(Converging(GetParam()));
   const NmpcState start{0.0, 0.4, 0.02, 15.0, 0.0};
   const std::vector<ReferencePose> ref = StraightReference(15.0);
   const NmpcSolution cold = nmpc.Solve(start, ref, 0.0);
-  ASSERT_TRUE(cold.converged);
+  ASSERT_EQ(cold.status, NmpcStatus::kOptimal);
   const NmpcSolution warm = nmpc.Solve(start, ref, 0.0);
-  ASSERT_TRUE(warm.converged);
+  ASSERT_EQ(warm.status, NmpcStatus::kOptimal);
   EXPECT_LT(warm.iterations, cold.iterations);
-  EXPECT_LE(warm.iterations, 2);
+  // Ipopt: at most 2 iterations; the SQP: its first step is already below
+  // the step tolerance.
+  EXPECT_LE(warm.iterations, GetParam() == NmpcBackend::kIpopt ? 2 : 1);
   EXPECT_NEAR(warm.cost, cold.cost, 1e-6 * (1.0 + cold.cost));
   nmpc.ResetWarmStart();
   EXPECT_EQ(nmpc.Solve(start, ref, 0.0).iterations, cold.iterations);
@@ -145,16 +171,19 @@ TEST(TrackerNmpc, WarmStartFromThePreviousSolution) {
   EXPECT_EQ(warm.states.front().y, 0.4);
   // It steers right, towards the line.
   EXPECT_LT(warm.controls.front().steering_rate_radps, 0.0);
+  EXPECT_EQ(warm.backend, GetParam());
+  EXPECT_GT(warm.cpu_time_s, 0.0);
+  EXPECT_GE(warm.solve_time_s, 0.0);
 }
 
 // Reference headings a full turn away from the car's are the same heading.
-TEST(TrackerNmpc, ReferenceHeadingsAreUnwrapped) {
+TEST_P(TrackerNmpcBackends, ReferenceHeadingsAreUnwrapped) {
   constexpr double kTwoPi = 6.283185307179586;
   std::vector<ReferencePose> ref = StraightReference(10.0);
-  Nmpc plain;
+  Nmpc plain(WithBackend(GetParam()));
   const NmpcSolution a = plain.Solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   for (ReferencePose& pose : ref) pose.heading_rad += kTwoPi;
-  Nmpc wrapped;
+  Nmpc wrapped(WithBackend(GetParam()));
   const NmpcSolution b = wrapped.Solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   EXPECT_NEAR(a.cost, b.cost, 1e-9);
   EXPECT_NEAR(b.cost, 0.0, 1e-6);
@@ -164,8 +193,8 @@ TEST(TrackerNmpc, ReferenceHeadingsAreUnwrapped) {
 // only the bounds, the steering-rate weight R = 10 and the slack weight 1e4
 // matter. The car starts past the 0.5 rad limit; the rate is bounded by
 // 0.5 rad/s, so after the first 0.5 s step delta_1 >= delta_0 - 0.25.
-TEST(TrackerNmpc, SlackAbsorbsAnInfeasibleSteeringBound) {
-  NmpcOptions options;
+TEST_P(TrackerNmpcBackends, SlackAbsorbsAnInfeasibleSteeringBound) {
+  NmpcOptions options = Converging(GetParam());
   options.weights.state << 0.0, 0.0, 0.0, 0.0, 1e-3;
   options.weights.terminal = options.weights.state;
   // delta_0 = 0.7: reachable (omega_0 = -0.4), but a whisker of slack is
@@ -173,15 +202,37 @@ TEST(TrackerNmpc, SlackAbsorbsAnInfeasibleSteeringBound) {
   // eps = 0.7 + 0.5 w - 0.5 gives eps = 8e-4.
   Nmpc feasible(options);
   const NmpcSolution s = feasible.Solve({0.0, 0.0, 0.0, 5.0, 0.7}, StraightReference(5.0), 0.0);
-  EXPECT_TRUE(s.converged);
+  EXPECT_EQ(s.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(s.steering_slack, 8e-4, 2e-4);
   // delta_0 = 0.9: even at full rate delta_1 = 0.65, so eps_theta = 0.15.
   Nmpc infeasible(options);
   const NmpcSolution far = infeasible.Solve({0.0, 0.0, 0.0, 5.0, 0.9}, StraightReference(5.0), 0.0);
-  EXPECT_TRUE(far.converged);
+  EXPECT_EQ(far.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(far.controls[0].steering_rate_radps, -0.5, 1e-6);
   EXPECT_NEAR(far.steering_slack, 0.15, 1e-3);
   EXPECT_LE(far.states[1].steering_rad, 0.5 + far.steering_slack + 1e-6);
+}
+
+// A state with NaN in it is a numerical error, never a crash, on both.
+TEST_P(TrackerNmpcBackends, NanStateIsANumericalError) {
+  Nmpc nmpc(WithBackend(GetParam()));
+  const double nan = std::nan("");
+  const NmpcSolution& s = nmpc.Solve({0.0, nan, 0.0, 15.0, 0.0}, StraightReference(15.0), 0.1);
+  EXPECT_EQ(s.status, NmpcStatus::kNumericalError);
+  EXPECT_FALSE(has_solution(s.status));
+}
+
+TEST(TrackerNmpc, StatusNames) {
+  EXPECT_STREQ(to_string(NmpcStatus::kOptimal), "Optimal");
+  EXPECT_STREQ(to_string(NmpcStatus::kRealTimeIteration), "RealTimeIteration");
+  EXPECT_STREQ(to_string(NmpcStatus::kIterationLimit), "IterationLimit");
+  EXPECT_STREQ(to_string(NmpcStatus::kNumericalError), "NumericalError");
+  EXPECT_TRUE(has_solution(NmpcStatus::kAcceptable));
+  EXPECT_TRUE(has_solution(NmpcStatus::kRealTimeIteration));
+  EXPECT_FALSE(has_solution(NmpcStatus::kIterationLimit));
+  EXPECT_FALSE(has_solution(NmpcStatus::kTimeLimit));
+  EXPECT_STREQ(to_string(NmpcBackend::kIpopt), "ipopt");
+  EXPECT_STREQ(to_string(NmpcBackend::kRealTimeIteration), "rti");
 }
 
 TEST(TrackerNmpc, RejectsBadInput) {
@@ -189,7 +240,11 @@ TEST(TrackerNmpc, RejectsBadInput) {
   options.horizon_steps = 0;
   EXPECT_THROW(Nmpc{options}, std::invalid_argument);
   options = {};
-  options.solver.ipopt_string_options["no_such_option"] = "yes";
+  options.rti.max_sqp_iterations = 0;
+  EXPECT_THROW(Nmpc{options}, std::invalid_argument);
+  options = {};
+  options.backend = NmpcBackend::kIpopt;
+  options.ipopt.ipopt_string_options["no_such_option"] = "yes";
   EXPECT_THROW(Nmpc{options}, std::invalid_argument);
   Nmpc nmpc;
   EXPECT_THROW(nmpc.Solve({}, std::vector<ReferencePose>(5), 0.1), std::invalid_argument);

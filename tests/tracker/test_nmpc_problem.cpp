@@ -140,6 +140,37 @@ TEST(TrackerNmpcProblem, DerivativeCheckerCatchesAWrongHessian) {
   EXPECT_NE(output.find("Derivative checker detected"), std::string::npos) << output;
 }
 
+// The declared structure is minimal: at a generic point (random x and
+// multipliers) every declared entry of the Jacobian and of the Hessian of the
+// Lagrangian is non-zero. With the derivative checker above (which flags
+// entries missing from the structure) the structure is exactly right.
+TEST(TrackerNmpcProblem, EveryDeclaredNonzeroIsNonzero) {
+  const NmpcOptions options;
+  NmpcProblem problem(options);
+  const Layout& layout = problem.layout();
+  const std::vector<StateVector> ref = Reference(options.horizon_steps);
+  const Iterate point = RandomPoint(layout, options, ref, 11);
+  problem.Set((StateVector() << -44.0, -1.6, 0.0, 15.0, 0.1).finished(), ref, point, false);
+  Ipopt::Index n, m, nnz_jac, nnz_hess;
+  Ipopt::TNLP::IndexStyleEnum style;
+  ASSERT_TRUE(problem.get_nlp_info(n, m, nnz_jac, nnz_hess, style));
+  std::mt19937_64 g(12);
+  std::vector<double> lambda(m);
+  for (double& l : lambda) l = Uniform(g, 0.5, 2.0) * (g() % 2 == 0 ? 1.0 : -1.0);
+  std::vector<double> jac(nnz_jac), hess(nnz_hess);
+  ASSERT_TRUE(problem.eval_jac_g(n, point.x.data(), true, m, nnz_jac, nullptr, nullptr, jac.data()));
+  ASSERT_TRUE(problem.eval_h(n, point.x.data(), true, 1.0, m, lambda.data(), true, nnz_hess, nullptr,
+                             nullptr, hess.data()));
+  for (int k = 0; k < nnz_jac; ++k) EXPECT_NE(jac[k], 0.0) << "Jacobian entry " << k;
+  for (int k = 0; k < nnz_hess; ++k) EXPECT_NE(hess[k], 0.0) << "Hessian entry " << k;
+  // Per stage: dynamics 5 + 2 (u) + 13 (X_i, not for i = 0); (18c) and (18d)
+  // 4 each. Hessian: 2 (u) + 5 + 3 (X_j, the 3 only where X_j feeds a stage)
+  // per stage, plus the two slacks.
+  const int t = options.horizon_steps;
+  EXPECT_EQ(nnz_jac, 7 * t + 13 * (t - 1) + 8 * t);
+  EXPECT_EQ(nnz_hess, 7 * t + 3 * (t - 1) + 2);
+}
+
 TEST(TrackerNmpcProblem, LayoutIsDenseAndDisjoint) {
   const Layout layout{11};
   EXPECT_EQ(layout.variables(), 79);

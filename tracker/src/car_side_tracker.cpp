@@ -69,9 +69,9 @@ CarCommand CarSideTracker::Update(const NmpcState& measured, double time_s) {
     // Never hand the actuators a NaN: hold the wheel and coast, and start the
     // next solve afresh.
     nmpc_.ResetWarmStart();
-    return {0.0, 0.0, false, solution.solve_time_s};
+    return {0.0, 0.0, NmpcStatus::kNumericalError, solution.solve_time_s};
   }
-  return {u.acceleration_mps2, u.steering_rate_radps, solution.converged, solution.solve_time_s};
+  return {u.acceleration_mps2, u.steering_rate_radps, solution.status, solution.solve_time_s};
 }
 
 }  // namespace gnep::tracker

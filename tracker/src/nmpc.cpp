@@ -1,58 +1,52 @@
 #include "gnep/tracker/nmpc.h"
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
-#include <IpIpoptApplication.hpp>
-#include <IpSolveStatistics.hpp>
-
 #include "gnep/tracker/road_frame.h"
-#include "nmpc_model.h"
-#include "nmpc_problem.h"
+#include "nmpc_backend.h"
 
 namespace gnep::tracker {
 
-using nmpc_detail::ControlVector;
-using nmpc_detail::Iterate;
-using nmpc_detail::Layout;
-using nmpc_detail::NmpcProblem;
 using nmpc_detail::StateVector;
 
 namespace {
 
-StateVector ToVector(const NmpcState& s) {
-  return (StateVector() << s.x, s.y, s.heading_rad, s.speed_mps, s.steering_rad).finished();
-}
-
-NmpcState FromVector(const StateVector& v) { return {v(0), v(1), v(2), v(3), v(4)}; }
-
-// Copies `blocks` blocks of `size` values, `stride` apart from `offset`,
-// taking block i from the fractional position i + shift of the source
-// (linear interpolation, held at the last block): the previous solution as
-// seen `shift` steps later.
-void ShiftBlocks(const std::vector<double>& source, std::vector<double>& target, int offset,
-                 int stride, int size, int blocks, double shift) {
-  for (int i = 0; i < blocks; ++i) {
-    const double position = std::min(i + shift, static_cast<double>(blocks - 1));
-    const int k = static_cast<int>(std::floor(position));
-    const int next = std::min(k + 1, blocks - 1);
-    const double fraction = position - k;
-    for (int e = 0; e < size; ++e) {
-      const double a = source[offset + stride * k + e];
-      const double b = source[offset + stride * next + e];
-      target[offset + stride * i + e] = a + fraction * (b - a);
-    }
-  }
-}
-
-bool Converged(Ipopt::ApplicationReturnStatus status) {
-  return status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 }  // namespace
+
+const char* to_string(NmpcBackend backend) {
+  switch (backend) {
+    case NmpcBackend::kRealTimeIteration: return "rti";
+    case NmpcBackend::kIpopt: return "ipopt";
+  }
+  return "?";
+}
+
+const char* to_string(NmpcStatus status) {
+  switch (status) {
+    case NmpcStatus::kOptimal: return "Optimal";
+    case NmpcStatus::kAcceptable: return "Acceptable";
+    case NmpcStatus::kRealTimeIteration: return "RealTimeIteration";
+    case NmpcStatus::kIterationLimit: return "IterationLimit";
+    case NmpcStatus::kTimeLimit: return "TimeLimit";
+    case NmpcStatus::kInfeasible: return "Infeasible";
+    case NmpcStatus::kNumericalError: return "NumericalError";
+  }
+  return "?";
+}
+
+bool has_solution(NmpcStatus status) {
+  return status == NmpcStatus::kOptimal || status == NmpcStatus::kAcceptable ||
+         status == NmpcStatus::kRealTimeIteration;
+}
 
 void Validate(const NmpcOptions& options) {
   auto require = [](bool ok, const std::string& what) {
@@ -74,141 +68,27 @@ void Validate(const NmpcOptions& options) {
           "limits: expected acceleration_min_mps2 < acceleration_max_mps2");
   require(l.steering_rate_min_radps < l.steering_rate_max_radps,
           "limits: expected steering_rate_min_radps < steering_rate_max_radps");
-  require(options.solver.max_iterations >= 0, "solver.max_iterations: expected >= 0");
-  require(options.solver.tolerance > 0.0, "solver.tolerance: expected > 0");
-  require(options.solver.max_cpu_time_s > 0.0, "solver.max_cpu_time_s: expected > 0");
+  require(options.ipopt.max_iterations >= 0, "ipopt.max_iterations: expected >= 0");
+  require(options.ipopt.tolerance > 0.0, "ipopt.tolerance: expected > 0");
+  require(options.ipopt.max_cpu_time_s > 0.0, "ipopt.max_cpu_time_s: expected > 0");
+  require(options.ipopt.min_refinement_steps >= 0, "ipopt.min_refinement_steps: expected >= 0");
+  require(options.rti.max_sqp_iterations >= 1, "rti.max_sqp_iterations: expected >= 1");
+  require(options.rti.step_tolerance > 0.0, "rti.step_tolerance: expected > 0");
+  require(options.rti.qp_max_iterations >= 1, "rti.qp_max_iterations: expected >= 1");
+  require(options.rti.qp_tolerance > 0.0, "rti.qp_tolerance: expected > 0");
 }
 
 struct Nmpc::Impl {
   explicit Impl(const NmpcOptions& opts)
       : options(opts),
-        layout{opts.horizon_steps},
-        problem(new NmpcProblem(opts)),
-        app(IpoptApplicationFactory()) {
-    Ipopt::OptionsList& o = *app->Options();
-    o.SetIntegerValue("print_level", opts.solver.print_level);
-    o.SetStringValue("sb", "yes");  // no banner
-    o.SetStringValue("linear_solver", opts.solver.linear_solver);
-    o.SetIntegerValue("max_iter", opts.solver.max_iterations);
-    o.SetNumericValue("tol", opts.solver.tolerance);
-    o.SetNumericValue("max_cpu_time", opts.solver.max_cpu_time_s);
-    o.SetIntegerValue("mumps_mem_percent", opts.solver.mumps_mem_percent);
-    o.SetStringValue("mu_strategy", opts.solver.mu_strategy);
-    auto accepted = [](bool ok, const std::string& field, const std::string& name) {
-      if (!ok) {
-        throw std::invalid_argument("NmpcOptions.solver." + field + ": Ipopt rejected option '" +
-                                    name + "'");
-      }
-    };
-    for (const auto& [name, value] : opts.solver.ipopt_string_options) {
-      accepted(o.SetStringValue(name, value), "ipopt_string_options", name);
-    }
-    for (const auto& [name, value] : opts.solver.ipopt_numeric_options) {
-      accepted(o.SetNumericValue(name, value), "ipopt_numeric_options", name);
-    }
-    for (const auto& [name, value] : opts.solver.ipopt_integer_options) {
-      accepted(o.SetIntegerValue(name, value), "ipopt_integer_options", name);
-    }
-    if (app->Initialize() != Ipopt::Solve_Succeeded) {
-      throw std::runtime_error("Nmpc: Ipopt failed to initialise");
-    }
-  }
-
-  Iterate InitialGuess(const StateVector& x0, double elapsed_s) const;
-  void SetWarmStartOptions(bool with_multipliers);
-  void Publish(const StateVector& x0, const Iterate& guess, Ipopt::ApplicationReturnStatus status,
-               double seconds);
+        backend(opts.backend == NmpcBackend::kIpopt ? nmpc_detail::MakeIpoptBackend(opts)
+                                                    : nmpc_detail::MakeRtiBackend(opts)) {}
 
   NmpcOptions options;
-  Layout layout;
-  Ipopt::SmartPtr<NmpcProblem> problem;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  bool has_previous = false;
-  bool previous_has_multipliers = false;
-  Iterate previous;
+  std::unique_ptr<nmpc_detail::Backend> backend;
   NmpcSolution solution;
+  std::vector<StateVector> targets;
 };
-
-Iterate Nmpc::Impl::InitialGuess(const StateVector& x0, double elapsed_s) const {
-  Iterate guess;
-  guess.x.assign(layout.variables(), 0.0);
-  const int steps = layout.steps;
-  if (has_previous) {
-    const double shift = std::max(0.0, elapsed_s / options.step_s);
-    ShiftBlocks(previous.x, guess.x, 0, 7, 2, steps, shift);  // controls
-    guess.x[layout.SteeringSlack()] = previous.x[layout.SteeringSlack()];
-    guess.x[layout.AccelerationSlack()] = previous.x[layout.AccelerationSlack()];
-    if (options.solver.warm_start_multipliers && previous_has_multipliers) {
-      guess.z_lower.assign(layout.variables(), 0.0);
-      guess.z_upper.assign(layout.variables(), 0.0);
-      guess.lambda.assign(layout.constraints(), 0.0);
-      ShiftBlocks(previous.z_lower, guess.z_lower, 0, 7, 7, steps, shift);
-      ShiftBlocks(previous.z_upper, guess.z_upper, 0, 7, 7, steps, shift);
-      for (int s = layout.SteeringSlack(); s < layout.variables(); ++s) {
-        guess.z_lower[s] = previous.z_lower[s];
-        guess.z_upper[s] = previous.z_upper[s];
-      }
-      ShiftBlocks(previous.lambda, guess.lambda, layout.DynamicsRow(0), 5, 5, steps, shift);
-      ShiftBlocks(previous.lambda, guess.lambda, layout.SteeringRow(1), 2, 2, steps, shift);
-      ShiftBlocks(previous.lambda, guess.lambda, layout.AccelerationRow(0), 2, 2, steps, shift);
-    }
-  }
-  // States: roll the controls out from the measured state, so that the guess
-  // satisfies the dynamics exactly.
-  StateVector state = x0;
-  const double rear_length_m = 0.5 * options.wheelbase_m;
-  const double lookahead_s = nmpc_detail::LookaheadS(options);
-  for (int i = 0; i < steps; ++i) {
-    const Eigen::Map<const ControlVector> u(guess.x.data() + layout.Control(i));
-    state = nmpc_detail::EulerStep(state, u, rear_length_m, lookahead_s, options.step_s);
-    Eigen::Map<StateVector>(guess.x.data() + layout.State(i + 1)) = state;
-  }
-  return guess;
-}
-
-void Nmpc::Impl::SetWarmStartOptions(bool with_multipliers) {
-  Ipopt::OptionsList& o = *app->Options();
-  if (with_multipliers) {
-    // A start close to the solution: keep it (small pushes) and start with a
-    // small barrier parameter.
-    o.SetStringValue("warm_start_init_point", "yes");
-    o.SetNumericValue("warm_start_bound_push", 1e-6);
-    o.SetNumericValue("warm_start_mult_bound_push", 1e-6);
-    o.SetNumericValue("mu_init", 1e-4);
-  } else {
-    o.SetStringValue("warm_start_init_point", "no");
-    o.SetNumericValue("mu_init", 0.1);  // Ipopt's default
-  }
-}
-
-void Nmpc::Impl::Publish(const StateVector& x0, const Iterate& guess,
-                         Ipopt::ApplicationReturnStatus status, double seconds) {
-  const bool have_result =
-      problem->result().x.size() == static_cast<std::size_t>(layout.variables());
-  const std::vector<double>& x = have_result ? problem->result().x : guess.x;
-  NmpcSolution& s = solution;
-  s.converged = have_result && Converged(status);
-  s.ipopt_status = static_cast<int>(status);
-  s.solve_time_s = seconds;
-  const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
-  s.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
-  s.cost = problem->Cost(x.data());
-  s.states.assign(1, FromVector(x0));
-  s.controls.clear();
-  for (int i = 0; i < layout.steps; ++i) {
-    s.controls.push_back({x[layout.Control(i)], x[layout.Control(i) + 1]});
-    s.states.push_back(FromVector(Eigen::Map<const StateVector>(x.data() + layout.State(i + 1))));
-  }
-  s.steering_slack = x[layout.SteeringSlack()];
-  s.acceleration_slack = x[layout.AccelerationSlack()];
-
-  // Only a converged solution seeds the next solve; after a failure the next
-  // solve starts from the failed guess shifted, which is still the best
-  // information available.
-  has_previous = true;
-  previous = have_result ? problem->result() : guess;
-  previous_has_multipliers = have_result;
-}
 
 Nmpc::Nmpc(const NmpcOptions& options) {
   Validate(options);
@@ -220,38 +100,34 @@ Nmpc::~Nmpc() = default;
 const NmpcSolution& Nmpc::Solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
                                 double elapsed_s) {
   Impl& m = *impl_;
-  const int steps = m.layout.steps;
+  const int steps = m.options.horizon_steps;
   if (reference.size() != static_cast<std::size_t>(steps + 1)) {
     throw std::invalid_argument(
         "Nmpc::Solve: reference: expected horizon_steps + 1 = " + std::to_string(steps + 1) +
         " poses, got " + std::to_string(reference.size()));
   }
-  const StateVector x0 = ToVector(state);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuSeconds();
+  const StateVector x0 =
+      (StateVector() << state.x, state.y, state.heading_rad, state.speed_mps, state.steering_rad)
+          .finished();
   // Headings continuous from the current one, so that a reference at
   // +179 deg and a car at -179 deg are 2 deg apart, not 358.
-  std::vector<StateVector> targets;
-  targets.reserve(reference.size());
+  m.targets.clear();
   double heading = state.heading_rad;
   for (const ReferencePose& pose : reference) {
     heading += WrapAngle(pose.heading_rad - heading);
-    targets.push_back((StateVector() << pose.x, pose.y, heading, pose.speed_mps, 0.0).finished());
+    m.targets.push_back(
+        (StateVector() << pose.x, pose.y, heading, pose.speed_mps, 0.0).finished());
   }
-
-  const bool with_multipliers =
-      m.has_previous && m.previous_has_multipliers && m.options.solver.warm_start_multipliers;
-  const Iterate guess = m.InitialGuess(x0, elapsed_s);
-  m.problem->Set(x0, targets, guess, with_multipliers);
-  m.SetWarmStartOptions(with_multipliers);
-
-  const auto start = std::chrono::steady_clock::now();
-  const Ipopt::ApplicationReturnStatus status = m.app->OptimizeTNLP(m.problem);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  m.Publish(x0, guess, status, seconds);
+  m.backend->Solve(x0, m.targets, elapsed_s, m.solution);
+  m.solution.cpu_time_s = ThreadCpuSeconds() - cpu_start;
+  m.solution.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return m.solution;
 }
 
-void Nmpc::ResetWarmStart() { impl_->has_previous = false; }
+void Nmpc::ResetWarmStart() { impl_->backend->ResetWarmStart(); }
 const NmpcSolution& Nmpc::solution() const { return impl_->solution; }
 const NmpcOptions& Nmpc::options() const { return impl_->options; }
 

@@ -84,8 +84,10 @@ bool NmpcProblem::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Num
     x_l[layout_.Control(i) + kSteerRate] = lim.steering_rate_min_radps;
     x_u[layout_.Control(i) + kSteerRate] = lim.steering_rate_max_radps;
   }
-  x_l[layout_.SteeringSlack()] = 0.0;  // (18f)
-  x_l[layout_.AccelerationSlack()] = 0.0;
+  if (options_.ipopt.explicit_slack_bounds) {  // (18f)
+    x_l[layout_.SteeringSlack()] = 0.0;
+    x_l[layout_.AccelerationSlack()] = 0.0;
+  }
 
   std::fill(g_l, g_l + m, -kInfinity);
   std::fill(g_u, g_u + m, kInfinity);

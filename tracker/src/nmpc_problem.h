@@ -9,6 +9,8 @@
 //   steering   delta_j - eps_theta <= theta_max,
 //              delta_j + eps_theta >= theta_min          2 per j = 1..T
 //   accel      a_i - eps_a <= a_max, a_i + eps_a >= a_min 2 per i = 0..T-1
+// The slacks' own bounds (18f) only with ipopt.explicit_slack_bounds (see
+// there why they are off by default).
 #pragma once
 
 #include <vector>
@@ -16,6 +18,7 @@
 #include <IpTNLP.hpp>
 
 #include "gnep/tracker/nmpc.h"
+#include "nmpc_backend.h"
 #include "nmpc_model.h"
 
 namespace gnep::tracker::nmpc_detail {
@@ -35,11 +38,6 @@ struct Layout {
   int AccelerationRow(int i) const { return 7 * steps + 2 * i; }    // upper; lower at +1
   int constraints() const { return 9 * steps; }
 };
-
-// h of the prediction model (nmpc_model.h) for these options.
-inline double LookaheadS(const NmpcOptions& options) {
-  return options.direction_at_midpoint ? 0.5 * options.step_s : 0.0;
-}
 
 // Primal-dual point, in Ipopt's layout.
 struct Iterate {

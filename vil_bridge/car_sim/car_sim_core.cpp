@@ -94,8 +94,12 @@ void CarSimCore::control(double time_s) {
   ++stats_.control_updates;
   try {
     const tracker::CarCommand command = car_side_.Update(plant_->measured(), time_s - start_time_s_);
+    const tracker::NmpcSolution& solution = car_side_.nmpc().solution();
     stats_.solve_times_s.push_back(command.solve_time_s);
-    if (!command.converged) ++stats_.nmpc_not_converged;
+    stats_.solve_cpu_times_s.push_back(solution.cpu_time_s);
+    stats_.nmpc_iterations.push_back(solution.iterations);
+    ++stats_.nmpc_statuses[tracker::to_string(command.status)];
+    if (!tracker::has_solution(command.status)) ++stats_.nmpc_not_converged;
     acceleration_command_ = command.acceleration_mps2;
     steering_rate_ = command.steering_rate_radps;
   } catch (const std::exception&) {

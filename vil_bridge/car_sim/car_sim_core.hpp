@@ -28,6 +28,7 @@
 //    Update runs on the plant's state first, and its acceleration and
 //    steering rate are held until the next update.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,9 +84,14 @@ struct CarSimStats {
   std::uint64_t plant_steps = 0;
   std::uint64_t skipped_plant_steps = 0;  // given up by the catch-up limit
   std::uint64_t control_updates = 0;      // CarSideTracker::Update calls
+  // NMPC solves whose status has no solution (tracker::has_solution false:
+  // a budget hit or a failure; the car still applied a finite command).
   std::uint64_t nmpc_not_converged = 0;
   std::uint64_t control_errors = 0;  // Update threw; the car coasted with the wheel held
-  std::vector<double> solve_times_s;  // of every NMPC solve
+  std::vector<double> solve_times_s;      // of every NMPC solve, wall clock
+  std::vector<double> solve_cpu_times_s;  // the same solves, CPU time of the thread
+  std::vector<int> nmpc_iterations;       // Ipopt iterations or SQP steps per solve
+  std::map<std::string, std::uint64_t> nmpc_statuses;  // solves per tracker::NmpcStatus name
 };
 
 class CarSimCore {

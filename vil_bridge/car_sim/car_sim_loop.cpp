@@ -25,6 +25,12 @@ constexpr double kIdlePollS = 0.05;
 // in the summary count them all).
 constexpr int kMaxLoggedProblems = 5;
 
+double mean(const std::vector<int>& values) {
+  double sum = 0.0;
+  for (int v : values) sum += v;
+  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+}
+
 std::string fixed(double value, int digits) {
   char text[64];
   std::snprintf(text, sizeof text, "%.*f", digits, value);
@@ -171,6 +177,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
   report.run_time_s = monotonic_clock_s() - t0;
   report.command_counters = decoder.counters();
   report.core = core.stats();
+  report.nmpc_backend = core.car_side().nmpc().options().backend;
   return report;
 }
 
@@ -183,10 +190,20 @@ std::string format_summary(const CarSimReport& r) {
       << "; poses sent " << r.poses_sent << " (not sent " << r.poses_not_sent << ")"
       << "; commands received " << r.commands_received << " (used " << r.core.commands_used << ", stale "
       << r.core.commands_stale << ", rejected " << r.core.commands_rejected << ")"
-      << "; command decoder: " << r.command_counters.summary() << "; NMPC solves " << r.core.solve_times_s.size()
-      << " (not converged " << r.core.nmpc_not_converged << ", errors " << r.core.control_errors << ")"
+      << "; command decoder: " << r.command_counters.summary() << "; NMPC solves " << r.core.solve_times_s.size() << " ("
+      << tracker::to_string(r.nmpc_backend) << ", without solution " << r.core.nmpc_not_converged << ", errors "
+      << r.core.control_errors << ")"
       << ", solve time p50 " << fixed(1e3 * percentile(r.core.solve_times_s, 50.0), 2) << " ms, p99 "
-      << fixed(1e3 * percentile(r.core.solve_times_s, 99.0), 2) << " ms";
+      << fixed(1e3 * percentile(r.core.solve_times_s, 99.0), 2) << " ms, max "
+      << fixed(1e3 * percentile(r.core.solve_times_s, 100.0), 2) << " ms; CPU p50 "
+      << fixed(1e3 * percentile(r.core.solve_cpu_times_s, 50.0), 2) << " ms, p99 "
+      << fixed(1e3 * percentile(r.core.solve_cpu_times_s, 99.0), 2) << " ms; iterations mean "
+      << fixed(mean(r.core.nmpc_iterations), 2) << ", max "
+      << (r.core.nmpc_iterations.empty()
+              ? 0
+              : *std::max_element(r.core.nmpc_iterations.begin(), r.core.nmpc_iterations.end()))
+      << "; statuses";
+  for (const auto& [status, count] : r.core.nmpc_statuses) out << " " << status << " " << count;
   if (r.core.skipped_plant_steps > 0) out << "; plant steps skipped (loop stalled) " << r.core.skipped_plant_steps;
   return out.str();
 }

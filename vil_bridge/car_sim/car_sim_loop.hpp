@@ -56,6 +56,7 @@ struct CarSimReport {
   std::uint64_t commands_received = 0;  // decoded Ok
   DropCounters command_counters;         // the decoder's counters
   CarSimStats core;
+  tracker::NmpcBackend nmpc_backend = tracker::NmpcBackend::kRealTimeIteration;
   double idle_timeout_s = 0.0;
   double max_time_s = 0.0;
 };

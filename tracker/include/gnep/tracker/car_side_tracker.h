@@ -38,8 +38,11 @@ enum class CarSideMode { kLaneKeeping, kChangingLane };
 struct CarCommand {
   double acceleration_mps2 = 0.0;    // a_0 of the NMPC: to the pedal robot
   double steering_rate_radps = 0.0;  // delta_0 (rate) of the NMPC: to the steering robot
-  bool converged = false;            // the NMPC solve converged
-  double solve_time_s = 0.0;
+  // How the NMPC solve ended; the full result is nmpc().solution(). When the
+  // NMPC returned a non-finite control the command is to coast with the wheel
+  // held, and the status kNumericalError.
+  NmpcStatus status = NmpcStatus::kNumericalError;
+  double solve_time_s = 0.0;  // wall clock of the NMPC solve
 };
 
 class CarSideTracker {

@@ -1,7 +1,6 @@
 // The car-side NMPC of the paper's eq. (18) (section III-D-2): tracks the
 // reference poses of the trajectory generator with an Euler-discretised
-// kinematic bicycle, solved by Ipopt with exact first and second derivatives
-// and warm-started from the previous solution.
+// kinematic bicycle, warm-started from the previous solution shifted in time.
 //
 //   min  sum_{i<T} |X_i - X_i^ref|_Q^2 + |u_i|_R^2 + |X_T - X_T^ref|_QT^2
 //        + q_eps_a eps_a^2 + q_eps_theta eps_theta^2                  (18a)
@@ -15,8 +14,17 @@
 // with phi the heading and theta the steering angle; u = [a, delta] with
 // delta the steering RATE. In code the names say what they are.
 //
-// The paper used ACADO; Ipopt (Debian's, with MUMPS) is what is available
-// here. Ipopt stays out of this header.
+// Two backends solve it (NmpcBackend):
+//  - kRealTimeIteration (default): one Gauss-Newton SQP step per control
+//    period, the real-time iteration of Diehl et al. that ACADO (the paper's
+//    tool) implements. The dynamics are linearised along the rollout of the
+//    shifted previous controls from the measured state, the states are
+//    condensed out, and the resulting dense QP in the 2T controls and two
+//    slacks is solved by our own small interior-point QP solver.
+//  - kIpopt: the full NLP, solved to convergence by Ipopt (Debian's, with
+//    MUMPS) with exact sparse first and second derivatives. The reference
+//    the real-time iteration is tested against.
+// Ipopt stays out of this header.
 #pragma once
 
 #include <map>
@@ -81,23 +89,55 @@ struct NmpcLimits {
   double steering_rate_max_radps = 0.5;
 };
 
-struct NmpcSolverOptions {
-  int max_iterations = 100;
-  // Ipopt's tol (its default is 1e-8; 1e-6 is ample for tracking).
-  double tolerance = 1e-6;
-  // Ipopt's max_cpu_time (s): a bound on one solve, well above the 20 ms p99
-  // target so that a hard problem fails visibly instead of hanging the car.
-  double max_cpu_time_s = 0.2;
+// How the Ipopt backend runs. The defaults were chosen on the NMPC problems
+// recorded in a ViL loop run (bridge + car emulator, sub-scenario 1: 962
+// solves whose references move by ~0.9 m per tick and at times jump a lane),
+// replayed offline; instruction counts are callgrind's over 200 of those
+// solves (tools/README.md has the table).
+struct NmpcIpoptOptions {
+  // Ipopt's max_iter. With these defaults the recorded loop needs at most 15
+  // iterations (p99 9); 30 leaves room for a hard tick and still bounds a
+  // solve to a fraction of the 0.1 s control period (Ipopt with MUMPS costs
+  // ~1 ms per iteration here). Hitting it is NmpcStatus::kIterationLimit.
+  int max_iterations = 30;
+  // Ipopt's tol (its default is 1e-8). Criterion: the applied control u_0
+  // may differ from a 1e-10 solve by at most 1 % of what one 0.1 s step of
+  // the plant's process noise does: 1e-3 m/s^2 (speed noise 0.01 m/s) and
+  // 3e-4 rad/s (heading noise 1e-3 rad; at 17 m/s a rate error w turns the
+  // car by ~0.03 w rad in 0.1 s). On the recorded loop 1e-5 gives at most
+  // 2.6e-4 m/s^2 and 1.3e-4 rad/s; 1e-4 gives 1.9e-3 m/s^2 and 4.8e-4 rad/s.
+  // 1e-5 also saves 17 % of the instructions against 1e-6.
+  double tolerance = 1e-5;
+  // Ipopt's max_cpu_time (s): half the 0.1 s control period, so that even a
+  // solve that hits it leaves the command on time. Hitting it is
+  // NmpcStatus::kTimeLimit.
+  double max_cpu_time_s = 0.05;
   // Also pass the previous multipliers to Ipopt (warm_start_init_point,
   // with small bound pushes and mu_init = 1e-4), not only the shifted primal
-  // point. Our choice: on (see mu_strategy).
+  // point. On: 4.1 iterations per solve on the recorded loop, 6.7 without.
   bool warm_start_multipliers = true;
-  // Ipopt's barrier update. "adaptive" (ours) with the multiplier warm start
-  // needs 1-2 iterations per solve in the closed-loop lane change, against
-  // 7 for Ipopt's default "monotone", which restarts the barrier at mu_init
-  // however good the start is.
-  std::string mu_strategy = "adaptive";
-  std::string linear_solver = "mumps";  // what Debian's Ipopt is built with
+  // Ipopt's barrier update. "monotone" (ours): with the multiplier warm start
+  // it takes 4.1 iterations per solve against 3.7 for "adaptive", but
+  // adaptive's mu oracle costs extra linear solves in every iteration:
+  // 22.6 M instructions per solve against 27.8 M (probing oracle; with its
+  // default quality-function oracle and refinement 30.5 M against 28.3 M).
+  std::string mu_strategy = "monotone";
+  // Ipopt's min_refinement_steps (its default 1). 0: no iterative refinement
+  // unless the residual asks for it. Each refinement step is another MUMPS
+  // solve, whose fixed cost dominates on a system this small: 28.3 M -> 22.6 M
+  // instructions per solve.
+  int min_refinement_steps = 0;
+  // (18f) as explicit bounds eps >= 0. Off (ours): the bounds are implied --
+  // a negative slack only tightens (18c)-(18d) and costs q eps^2 > 0, so
+  // eps = 0 is better than any eps < 0 -- and stated explicitly they are
+  // degenerate whenever the soft bound is inactive (eps = 0 with a zero
+  // multiplier), where an interior-point method converges only linearly
+  // (the step halves every iteration). The recorded loop needed 9.1
+  // iterations per solve with them and 3.9 without (at the old settings
+  // otherwise), at the same solutions (u_0 within 1.3e-5 m/s^2). Kept
+  // selectable as the old formulation.
+  bool explicit_slack_bounds = false;
+  std::string linear_solver = "mumps";  // the only one Debian's Ipopt is built with
   // MUMPS workspace beyond its own estimate (%). Ipopt's default, 1000,
   // allocates (and page-faults in) 11x the estimate at every solve; 10 cut
   // the solve time by about a quarter on this problem. If MUMPS runs short,
@@ -110,6 +150,33 @@ struct NmpcSolverOptions {
   std::map<std::string, double> ipopt_numeric_options;
   std::map<std::string, int> ipopt_integer_options;
 };
+
+// How the real-time iteration runs.
+struct NmpcRtiOptions {
+  // SQP steps per Solve at most (fewer once a step falls below
+  // step_tolerance). 1 is the pure real-time iteration of ACADO. On the
+  // recorded ViL loop, whose references jump (a lane-change path laid or
+  // dropped, a replanned speed profile), one step leaves u_0 up to 0.47 m/s^2
+  // and 0.27 rad/s (p99) from the converged solution at those ticks, three
+  // steps 0.014 m/s^2 and 0.036 rad/s; three cost p99 0.6 ms CPU, well within
+  // the budget (see tools/README.md). Spending them all is
+  // NmpcStatus::kRealTimeIteration.
+  int max_sqp_iterations = 3;
+  // The SQP has converged when no control changed by more than this in the
+  // last step (units of u: m/s^2 and rad/s). Same criterion as the Ipopt
+  // tolerance above: 1e-4 rad/s is the tighter of the two.
+  double step_tolerance = 1e-4;
+  // The QP's interior-point iterations: it needs 10-20 (it starts cold every
+  // time); 60 is the budget before NmpcStatus::kIterationLimit.
+  int qp_max_iterations = 60;
+  // QP optimality tolerance, relative to the size of its data. Far tighter
+  // than the NMPC needs, and cheap at this size (each further iteration
+  // costs a 24 x 24 Cholesky factorisation).
+  double qp_tolerance = 1e-9;
+};
+
+enum class NmpcBackend { kRealTimeIteration, kIpopt };
+const char* to_string(NmpcBackend backend);
 
 struct NmpcOptions {
   // Step and horizon: 0.5 s and 11 steps, from the paper.
@@ -128,16 +195,42 @@ struct NmpcOptions {
   bool direction_at_midpoint = true;
   NmpcWeights weights;
   NmpcLimits limits;
-  NmpcSolverOptions solver;
+  // Default: the real-time iteration, the one that meets the car's real-time
+  // budget (bench_tracker, and the car emulator in the ViL loop); Ipopt is
+  // the reference.
+  NmpcBackend backend = NmpcBackend::kRealTimeIteration;
+  NmpcIpoptOptions ipopt;
+  NmpcRtiOptions rti;
 };
 
+enum class NmpcStatus {
+  kOptimal,            // Ipopt converged; or the SQP's last step was below step_tolerance
+  kAcceptable,         // Ipopt stopped at its "acceptable" tolerances
+  kRealTimeIteration,  // the real-time iteration spent its SQP steps before they fell
+                       // below step_tolerance: by design not iterated to convergence
+  kIterationLimit,     // the iteration budget was hit (Ipopt's, or the QP's in the real-
+                       // time iteration); the controls are the last iterate's
+  kTimeLimit,          // Ipopt's max_cpu_time was hit; the controls are the last iterate's
+  kInfeasible,         // Ipopt found the problem locally infeasible
+  kNumericalError,     // NaN or Inf in the data or the iterates, a failed factorisation,
+                       // or another solver failure: do not trust the controls
+};
+const char* to_string(NmpcStatus status);
+// The controls are the backend's answer as designed: converged, acceptable,
+// or the real-time iteration's step.
+bool has_solution(NmpcStatus status);
+
 struct NmpcSolution {
-  // Ipopt reported an optimal (or acceptable) point.
-  bool converged = false;
-  int ipopt_status = 0;  // Ipopt::ApplicationReturnStatus
+  NmpcStatus status = NmpcStatus::kNumericalError;
+  NmpcBackend backend = NmpcBackend::kRealTimeIteration;
+  // Ipopt iterations, or SQP steps.
   int iterations = 0;
-  double solve_time_s = 0.0;  // wall time of the Ipopt call
-  double cost = 0.0;
+  // Interior-point iterations of the QPs (real-time iteration only).
+  int qp_iterations = 0;
+  // The whole Solve call: warm start, linearisation, solver.
+  double solve_time_s = 0.0;  // wall clock
+  double cpu_time_s = 0.0;    // CPU time of the calling thread (load-independent)
+  double cost = 0.0;          // (18a) at the returned point
   std::vector<NmpcState> states;      // X_0 .. X_T (X_0 = the given state)
   std::vector<NmpcControl> controls;  // u_0 .. u_{T-1}
   double steering_slack = 0.0;
