@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -94,11 +95,88 @@ TEST_P(TrackerCarSideTrackerBackends, ChangesLaneAheadOfTheCommand) {
   for (std::size_t i = 80; i < run.lane.size(); ++i) ASSERT_NEAR(run.lane[i], 1.0, 0.02);
 }
 
+// After 2 s of steady driving at 14 m/s, plans that start 4.8 m/s below the
+// car's speed and brake at 5 m/s^2, harder than (18d) lets the car (3
+// m/s^2): what the ViL loop's planner sent once, after which the car left the
+// road. With the reference's speeds made reachable the car brakes at its
+// limit and stays in its lane; without, the NMPC sheds the distance it cannot
+// brake away by steering out of the lane.
+// Braking at `decel` from `speed` (m/s, m/s^2), in the right lane.
+LanePlan BrakingPlan(double s, double speed, double decel) {
+  LanePlan plan;
+  double v = speed;
+  for (int k = 0; k <= 12; ++k) {
+    plan.s_m.push_back(s);
+    plan.speed_mps.push_back(v);
+    plan.lane.push_back(0.0);
+    if (k < 12) plan.lane_command.push_back(0.0);
+    const double next = std::max(0.0, v - decel * 0.4);
+    s += 0.5 * (v + next) * 0.4;
+    v = next;
+  }
+  return plan;
+}
+
+struct StopLog {
+  double max_abs_lane = 0.0;
+  double speed_after_2s = 0.0;  // of braking
+  double stopped_after_s = 0.0;
+};
+
+StopLog HardStop(NmpcBackend backend, bool reachable) {
+  CarSideTrackerOptions options;
+  options.nmpc.backend = backend;
+  options.reachable_reference_speeds = reachable;
+  CarSideTracker car_side(options, kRoad);
+  const KinematicModelParameters model;
+  VehicleState car{0.0, 0.0, 14.0, 0.0, 0.0};
+  double steer = 0.0;
+  StopLog log;
+  for (int p = 0; p < 100; ++p) {
+    const double t = p * kPeriod;
+    const bool braking = p >= 20;
+    car_side.SetPlan(braking ? BrakingPlan(car.x, car.v - 4.8, 5.0) : BrakingPlan(car.x, 14.0, 0.0), t);
+    const CarCommand cmd = car_side.Update({car.x, car.y, car.theta, car.v, steer}, t);
+    for (int k = 0; k < 10; ++k) {
+      steer += cmd.steering_rate_radps * kPeriod / 10;
+      car = Rk4Step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
+      car.v = std::max(0.0, car.v);  // brakes do not reverse a car (as the emulator's plant)
+    }
+    log.max_abs_lane = std::max(log.max_abs_lane, std::abs(kRoad.ToRoad({car.x, car.y}).lane));
+    if (p == 39) log.speed_after_2s = car.v;
+    if (braking && car.v < 0.05 && log.stopped_after_s == 0.0) log.stopped_after_s = t + kPeriod - 2.0;
+  }
+  return log;
+}
+
+TEST_P(TrackerCarSideTrackerBackends, BrakesInLaneWhenThePlanBrakesHarderThanTheCar) {
+  const StopLog in_lane = HardStop(GetParam(), true);
+  // The car's centre stays in its lane (|l| < 0.5). The real-time iteration
+  // drives straight (measured 0.0000 lane); Ipopt's exact-Hessian iterations
+  // find local optima with a steering excursion (measured 0.24 lane).
+  EXPECT_LT(in_lane.max_abs_lane, GetParam() == NmpcBackend::kIpopt ? 0.5 : 0.02);
+  // It brakes at the 3 m/s^2 limit from 14 m/s through the SiL model's
+  // powertrain lag (tau 0.5 s): 14 - 3 (2 - tau (1 - e^(-2 / tau))) = 9.47
+  // m/s after 2 s (+-0.3), stopped within 5.5 s (14 / 3 + tau = 5.2 s).
+  EXPECT_NEAR(in_lane.speed_after_2s, 9.47, 0.3);
+  EXPECT_GT(in_lane.stopped_after_s, 0.0);
+  EXPECT_LT(in_lane.stopped_after_s, 5.5);
+  const StopLog unreachable = HardStop(GetParam(), false);
+  EXPECT_GT(unreachable.max_abs_lane, 1.0);  // the defect the option removes
+  std::printf("in lane: max |l| %.4f, %.2f m/s after 2 s, stopped after %.1f s; unreachable: max |l| %.2f\n",
+              in_lane.max_abs_lane, in_lane.speed_after_2s, in_lane.stopped_after_s,
+              unreachable.max_abs_lane);
+}
+
 TEST(TrackerCarSideTracker, RequiresAPlanAndConsistentOptions) {
   CarSideTracker car_side({}, kRoad);
   EXPECT_THROW(car_side.Update({}, 0.0), std::logic_error);
   CarSideTrackerOptions options;
   options.trajectory.sample_count = 5;
+  EXPECT_THROW(CarSideTracker(options, kRoad), std::invalid_argument);
+  options = {};
+  options.nmpc.limits.acceleration_min_mps2 = 0.5;  // no braking at all
+  options.nmpc.limits.acceleration_max_mps2 = 1.0;
   EXPECT_THROW(CarSideTracker(options, kRoad), std::invalid_argument);
 }
 

@@ -113,6 +113,36 @@ TEST(TrackerTrajectoryGenerator, SamplesAtTheNmpcStep) {
   }
 }
 
+// Reachable speeds: from the car's speed, at most the acceleration limits
+// per step, never negative; positions integrate the limited speeds.
+TEST(TrackerTrajectoryGenerator, ReachableSpeedsStartAtTheCarAndRespectTheLimits) {
+  const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
+  const LaneChangePath path({0.0, 0.0}, {1000.0, 0.0}, kLaneWidth, {});
+  const LanePlan plan = ConstantSpeedPlan(10.0);
+  // The car at 14 m/s, the plan at 10: down at 3 m/s^2 (1.5 m/s per 0.5 s)
+  // until the plan's speed is reached.
+  const std::vector<ReferencePose> down =
+      SampleReference({}, road, path, 0.0, plan, 0.0, ReachableSpeed{14.0, -3.0, 2.0});
+  EXPECT_DOUBLE_EQ(down[0].speed_mps, 14.0);
+  EXPECT_DOUBLE_EQ(down[1].speed_mps, 12.5);
+  EXPECT_DOUBLE_EQ(down[2].speed_mps, 11.0);
+  EXPECT_DOUBLE_EQ(down[3].speed_mps, 10.0);
+  EXPECT_DOUBLE_EQ(down[11].speed_mps, 10.0);
+  EXPECT_NEAR(down[2].x, 0.5 * (14.0 + 12.5) * 0.5 + 0.5 * (12.5 + 11.0) * 0.5, 1e-9);
+  // The car at 6 m/s: up at 2 m/s^2 (1 m/s per step).
+  const std::vector<ReferencePose> up =
+      SampleReference({}, road, path, 0.0, plan, 0.0, ReachableSpeed{6.0, -3.0, 2.0});
+  EXPECT_DOUBLE_EQ(up[1].speed_mps, 7.0);
+  EXPECT_DOUBLE_EQ(up[4].speed_mps, 10.0);
+  // Never below 0, even from a negative measured speed.
+  const std::vector<ReferencePose> stop =
+      SampleReference({}, road, path, 0.0, ConstantSpeedPlan(0.0), 0.0,
+                      ReachableSpeed{-0.2, -3.0, 2.0});
+  for (const ReferencePose& pose : stop) EXPECT_GE(pose.speed_mps, 0.0);
+  EXPECT_THROW(SampleReference({}, road, path, 0.0, plan, 0.0, ReachableSpeed{6.0, 1.0, 2.0}),
+               std::invalid_argument);
+}
+
 TEST(TrackerTrajectoryGenerator, SpeedFollowsThePlanAndPositionIntegratesIt) {
   LanePlan plan = ConstantSpeedPlan(10.0);
   for (std::size_t k = 0; k < plan.speed_mps.size(); ++k) plan.speed_mps[k] = 10.0 + 0.4 * k;

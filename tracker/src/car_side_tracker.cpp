@@ -17,6 +17,13 @@ CarSideTracker::CarSideTracker(const CarSideTrackerOptions& options, const Strai
   if (!(options.lane_tolerance > 0.0)) {
     throw std::invalid_argument("CarSideTrackerOptions.lane_tolerance: expected > 0");
   }
+  const NmpcLimits& limits = options.nmpc.limits;
+  if (options.reachable_reference_speeds &&
+      !(limits.acceleration_min_mps2 <= 0.0 && limits.acceleration_max_mps2 >= 0.0)) {
+    throw std::invalid_argument(
+        "CarSideTrackerOptions.nmpc.limits: expected acceleration_min_mps2 <= 0 <= "
+        "acceleration_max_mps2 (reachable_reference_speeds)");
+  }
   const int samples = options.nmpc.horizon_steps + 1;
   if (options.trajectory.sample_count != samples ||
       std::abs(options.trajectory.sample_step_s - options.nmpc.step_s) > 1e-12) {
@@ -59,8 +66,16 @@ CarCommand CarSideTracker::Update(const NmpcState& measured, double time_s) {
   if (!plan_) throw std::logic_error("CarSideTracker::Update: no plan yet (call SetPlan)");
   const RoadPoint here = road_.ToRoad({measured.x, measured.y});
   UpdatePath(here);
+  std::optional<ReachableSpeed> reachable;
+  // (A non-finite measurement reaches the NMPC as it is, which then fails
+  // visibly and the car coasts; see below.)
+  if (options_.reachable_reference_speeds && std::isfinite(measured.speed_mps)) {
+    const NmpcLimits& limits = options_.nmpc.limits;
+    reachable = ReachableSpeed{measured.speed_mps, limits.acceleration_min_mps2,
+                               limits.acceleration_max_mps2};
+  }
   reference_ = SampleReference(options_.trajectory, road_, *path_, path_->ArcLengthAt(here.s_m),
-                               *plan_, time_s - plan_time_s_);
+                               *plan_, time_s - plan_time_s_, reachable);
   const double elapsed_s = last_update_s_ ? time_s - *last_update_s_ : 0.0;
   last_update_s_ = time_s;
   const NmpcSolution& solution = nmpc_.Solve(measured, reference_, elapsed_s);

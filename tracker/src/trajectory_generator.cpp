@@ -97,16 +97,30 @@ double LaneChangePath::ArcLengthAt(double s_m) const {
 std::vector<ReferencePose> SampleReference(const TrajectoryGeneratorOptions& options,
                                            const StraightRoad& road, const LaneChangePath& path,
                                            double start_arc_m, const LanePlan& plan,
-                                           double plan_age_s) {
+                                           double plan_age_s,
+                                           const std::optional<ReachableSpeed>& reachable) {
   Validate(options);
   Validate(plan);
+  if (reachable && !(reachable->min_acceleration_mps2 <= 0.0 &&
+                     reachable->max_acceleration_mps2 >= 0.0 &&
+                     std::isfinite(reachable->start_speed_mps))) {
+    throw std::invalid_argument(
+        "SampleReference: reachable: expected min_acceleration_mps2 <= 0 <= "
+        "max_acceleration_mps2 and a finite start_speed_mps");
+  }
   std::vector<ReferencePose> samples;
   samples.reserve(options.sample_count);
   const double dt = options.sample_step_s;
   double arc_m = start_arc_m;
   double previous_speed = PlannedSpeedAt(plan, plan_age_s);
   for (int i = 0; i < options.sample_count; ++i) {
-    const double speed = PlannedSpeedAt(plan, plan_age_s + i * dt);
+    double speed = PlannedSpeedAt(plan, plan_age_s + i * dt);
+    if (reachable) {
+      speed = i == 0 ? reachable->start_speed_mps
+                     : std::clamp(speed, previous_speed + reachable->min_acceleration_mps2 * dt,
+                                  previous_speed + reachable->max_acceleration_mps2 * dt);
+      speed = std::max(0.0, speed);
+    }
     if (i > 0) arc_m += 0.5 * (previous_speed + speed) * dt;
     previous_speed = speed;
     const RoadPose pose = path.At(arc_m);

@@ -7,7 +7,7 @@
 // kept, in world coordinates, until the car has passed P_end; otherwise the
 // reference is the target lane's centre line. Every control period the NMPC
 // (18) tracks reference poses sampled along the current path at the plan's
-// speeds.
+// speeds, as far as the car can reach them (reachable_reference_speeds).
 #pragma once
 
 #include <optional>
@@ -31,6 +31,16 @@ struct CarSideTrackerOptions {
   // logic's window missed is still reached smoothly rather than by a lateral
   // step in the reference.
   double lane_tolerance = 0.25;
+  // The reference's speeds start at the car's measured speed and change by
+  // no more than the NMPC's acceleration limits (18d) allow (ReachableSpeed).
+  // On (our choice): a plan that brakes harder than the car can otherwise
+  // leaves the reference tens of metres behind the car, and the NMPC (either
+  // backend: it is the optimum of (18), whose position weights are the same
+  // along and across the road) sheds the distance by steering off the road.
+  // Seen in the ViL loop (the car left the road at s = 81 m when a plan
+  // started 4.8 m/s below the car's speed and braked at 5 m/s^2);
+  // test_car_side_tracker.cpp reproduces it.
+  bool reachable_reference_speeds = true;
 };
 
 enum class CarSideMode { kLaneKeeping, kChangingLane };

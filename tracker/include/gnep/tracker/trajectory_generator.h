@@ -12,6 +12,7 @@
 // S-curve of two arcs).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "gnep/tracker/lane_plan.h"
@@ -85,13 +86,24 @@ class LaneChangePath {
   double straight_m_ = 0.0;
 };
 
+// What makes a reference's speeds reachable by the car: they start at the
+// car's measured speed, change from one sample to the next by no more than
+// the acceleration limits allow over a sample step, and are never negative.
+struct ReachableSpeed {
+  double start_speed_mps = 0.0;
+  double min_acceleration_mps2 = 0.0;  // < 0: the hardest braking
+  double max_acceleration_mps2 = 0.0;
+};
+
 // Reference poses for the NMPC: sample i is at time i * sample_step_s, with
 // the plan's speed at plan_age_s + i * sample_step_s (plan_age_s: time since
-// the plan's k = 0) and spaced along the path by integrating that speed
-// (trapezoidal rule). Sampling starts at arc length start_arc_m.
+// the plan's k = 0) -- limited by `reachable` if given -- and spaced along
+// the path by integrating that speed (trapezoidal rule). Sampling starts at
+// arc length start_arc_m.
 std::vector<ReferencePose> SampleReference(const TrajectoryGeneratorOptions& options,
                                            const StraightRoad& road, const LaneChangePath& path,
                                            double start_arc_m, const LanePlan& plan,
-                                           double plan_age_s);
+                                           double plan_age_s,
+                                           const std::optional<ReachableSpeed>& reachable = {});
 
 }  // namespace gnep::tracker
