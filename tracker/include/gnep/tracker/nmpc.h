@@ -163,11 +163,13 @@ struct NmpcRtiOptions {
   // NmpcStatus::kRealTimeIteration.
   int max_sqp_iterations = 3;
   // The SQP has converged when no control changed by more than this in the
-  // last step (units of u: m/s^2 and rad/s). Same criterion as the Ipopt
-  // tolerance above: 1e-4 rad/s is the tighter of the two.
+  // last step (units of u: m/s^2 and rad/s). Below the criterion of the
+  // Ipopt tolerance (1e-3 m/s^2, 3e-4 rad/s): the Gauss-Newton iteration
+  // converges linearly, so the error left is of the order of the last step.
   double step_tolerance = 1e-4;
-  // The QP's interior-point iterations: it needs 10-20 (it starts cold every
-  // time); 60 is the budget before NmpcStatus::kIterationLimit.
+  // The QP's interior-point iterations: it needs 5-20 on the recorded loop
+  // (it starts cold every time); 60 is the budget before
+  // NmpcStatus::kIterationLimit.
   int qp_max_iterations = 60;
   // QP optimality tolerance, relative to the size of its data. Far tighter
   // than the NMPC needs, and cheap at this size (each further iteration
