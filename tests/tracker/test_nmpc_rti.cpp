@@ -118,7 +118,9 @@ TEST(TrackerNmpcRti, EachStepLowersTheCost) {
       EXPECT_LE(s.cost, previous * (1.0 + 1e-12)) << p.name << ", step " << steps;
       previous = s.cost;
       status = s.status;
-      if (steps == 0) EXPECT_EQ(status, NmpcStatus::kRealTimeIteration) << p.name;
+      if (steps == 0) {
+        EXPECT_EQ(status, NmpcStatus::kRealTimeIteration) << p.name;
+      }
     }
     EXPECT_EQ(status, NmpcStatus::kOptimal) << p.name;
     Nmpc ipopt(Ipopt());
