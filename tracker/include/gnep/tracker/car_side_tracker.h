@@ -37,8 +37,8 @@ struct CarSideTrackerOptions {
   // leaves the reference tens of metres behind the car, and the NMPC (either
   // backend: it is the optimum of (18), whose position weights are the same
   // along and across the road) sheds the distance by steering off the road.
-  // Seen in the ViL loop (the car left the road at s = 81 m when a plan
-  // started 4.8 m/s below the car's speed and braked at 5 m/s^2);
+  // Seen in the ViL loop (the car left the road after the planner sent plans
+  // starting 4.8 m/s below the car's speed and braking at 5 m/s^2);
   // test_car_side_tracker.cpp reproduces it.
   bool reachable_reference_speeds = true;
 };
