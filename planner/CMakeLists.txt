@@ -26,7 +26,7 @@ add_library(gnep_planner STATIC
 target_include_directories(gnep_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gnep_planner
-  PUBLIC Eigen3::Eigen
+  PUBLIC gnep_core Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json PkgConfig::BONMIN)
 # Bonmin's headers trip -Wpedantic/-Wextra; they are third-party.
 target_compile_options(gnep_planner PRIVATE -Wno-unused-parameter)
@@ -44,6 +44,11 @@ if(GUROBI_INCLUDE_DIR AND GUROBI_LIBRARY)
 else()
   message(STATUS "gnep_planner: Gurobi not found, Gurobi backend disabled")
 endif()
+
+# Planner tools: `gnep-cosim solve` (src/tools/solve_command.cpp), a command
+# on a recorded MIQP that needs no SUMO. The gnep-cosim program links it.
+add_library(gnep_planner_tools STATIC src/tools/solve_command.cpp)
+target_link_libraries(gnep_planner_tools PUBLIC gnep_planner gnep_core)
 
 # Benchmark driver (not a test): tools/bench_planner.cpp.
 add_executable(bench_planner ${CMAKE_SOURCE_DIR}/tools/bench_planner.cpp)

@@ -1,27 +1,36 @@
 include(GoogleTest)
 
-# One test executable per source folder, one test file per source file.
+# The tests mirror the sources: tests/<module>/[<room>/]test_<file>.cpp, one
+# test executable per module (or per kind of test within it).
 # gtest_discover_tests registers every TEST as its own CTest entry, so each runs
 # in its own process: libsumo allows one simulation per process.
 #
-# gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...])
+# gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...]
+#               [RUN_SERIAL])
+# RUN_SERIAL: the test runs with no other test of the suite beside it.
 function(gnep_add_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "RUN_SERIAL" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  # The module's test helpers (test_support.h, ...) sit in its test folder.
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${T_NAME} PRIVATE
     GNEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GNEP_BINARY_DIR="${CMAKE_BINARY_DIR}")
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  set(serial)
+  if(T_RUN_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${T_NAME}
     TEST_PREFIX "${T_NAME}."
     DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300)
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300 ${serial})
 endfunction()
 
-foreach(dir planner tracker cosim vil_bridge)
+foreach(dir core planner tracker cosim vil_bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND dir IN_LIST GNEP_FOLDERS)
     add_subdirectory(${dir})
   endif()
@@ -32,6 +41,17 @@ add_test(NAME project.ci_runs_the_readme_test_command
   COMMAND sh -c "cmd=$(grep -E '^bash tools/setup.sh && ctest ' README.md) && test -n \"$cmd\" && grep -qxF \"$cmd\" .ci/run"
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(project.ci_runs_the_readme_test_command PROPERTIES LABELS unit)
+
+# The module layering of DESIGN.md (tools/check_layering.py states the rules):
+# no target exports the repo root, planner/ and tracker/ include only their
+# own module, core, Eigen and Ipopt (Bonmin and nlohmann in planner/src), no
+# cosim library includes vil_bridge, only cosim's sumo room includes SUMO.
+# The second test plants a violation of each rule and expects it reported.
+add_test(NAME project.layering
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layering.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+add_test(NAME project.layering_check_detects_violations
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layering.py --self-test)
+set_tests_properties(project.layering project.layering_check_detects_violations PROPERTIES LABELS unit)
 
 # Regression on 2 cores: the four sub-scenarios for gnep and baseline, two
 # runs at a time, against tests/regression/golden.json (tools/regression.py

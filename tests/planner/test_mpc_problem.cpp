@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace gnep::planner {
 namespace {
@@ -43,11 +45,23 @@ TEST(planner_mpc_problem, AdmissibleLaneChangeNeedsASettledVehicle) {
   EXPECT_TRUE(lane_sequence_admissible(pb, {1, 1, 1, 1, 1, 1}));   // change now
   EXPECT_FALSE(lane_sequence_admissible(pb, {1, 0, 0, 0, 0, 0}));  // and back at once: (9b)
   EXPECT_FALSE(lane_sequence_admissible(pb, {0, 2, 0, 0, 0, 0}));  // no lane 2
-  pb.params.horizon_steps = 12;
-  // Back once settled within delta_l of lane 1 (about 7 steps with the defaults).
-  EXPECT_TRUE(lane_sequence_admissible(pb, {1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0}));
+  // Back once settled within delta_l of lane 1, and not one step earlier:
+  // the first step k with l_k >= 1 - delta_l under the model (the identified
+  // defaults take 10 steps; the step count is read off the model here).
+  pb.params.horizon_steps = 16;
+  const std::vector<State> x = simulate(pb, std::vector<double>(16, 0.0), std::vector<int>(16, 1));
+  int settled = 1;
+  while (settled < 15 && x[settled](kL) < 1.0 - pb.params.lane_tolerance) ++settled;
+  ASSERT_LT(settled, 15);
+  auto back_at = [](int k) {
+    std::vector<int> u(16, 1);
+    std::fill(u.begin() + k, u.end(), 0);
+    return u;
+  };
+  EXPECT_TRUE(lane_sequence_admissible(pb, back_at(settled)));
+  EXPECT_FALSE(lane_sequence_admissible(pb, back_at(settled - 1)));
   pb.x0(kL) = 0.5;  // mid-change towards lane 0: no new change yet
-  EXPECT_FALSE(lane_sequence_admissible(pb, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
+  EXPECT_FALSE(lane_sequence_admissible(pb, std::vector<int>(16, 1)));
 }
 
 TEST(planner_mpc_problem, LaneChangeBelowMinimumSpeedNeedsSlack) {
@@ -80,21 +94,25 @@ TEST(planner_mpc_problem, CollisionSlackIsTheSmallerIntrusion) {
   EXPECT_DOUBLE_EQ(ev.slacks[kSlackCollision], 0.0);
 }
 
-TEST(planner_mpc_problem, ExtraGapWidensTheCollisionReachOfItsStep) {
+TEST(planner_mpc_problem, ExtraGapWidensTheCollisionReachOfItsStepAndSide) {
   MpcProblem pb = cruising(2);
   NeighbourTrajectory nb;
   nb.id = "lead";
   nb.s_m = {10.0, 14.0, 18.0};  // 10 m ahead: L + d = 8 m is met with 2 m to spare
   nb.l_lane = {0.0, 0.0, 0.0};
-  nb.extra_gap_m = {0.0, 1.5, 2.5};  // (16): 10 m needs 9.5 m at k = 1 and 10.5 m at k = 2
+  nb.extra_gap_behind_m = {0.0, 1.5, 2.5};  // (16a): 10 m needs 9.5 m at k = 1 and 10.5 m at k = 2
   pb.neighbours.push_back(nb);
-  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 0), 8.0);
-  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 1), 9.5);
-  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 2), 10.5);
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 0, GapSide::kBehind), 8.0);
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 1, GapSide::kBehind), 9.5);
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 2, GapSide::kBehind), 10.5);
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 2, GapSide::kAhead), 8.0);  // the other side is untouched
   const auto ev = evaluate_fixed_controls(pb, {0.0, 0.0}, {0, 0});
   EXPECT_NEAR(ev.slacks[kSlackCollision], 0.5, 1e-12);
-  pb.neighbours[0].extra_gap_m.clear();  // none
-  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 2), 8.0);
+  // The same gap on the side the ego is not on changes nothing.
+  std::swap(pb.neighbours[0].extra_gap_behind_m, pb.neighbours[0].extra_gap_ahead_m);
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 2, GapSide::kBehind), 8.0);
+  EXPECT_DOUBLE_EQ(collision_reach(pb, 0, 2, GapSide::kAhead), 10.5);
+  EXPECT_DOUBLE_EQ(evaluate_fixed_controls(pb, {0.0, 0.0}, {0, 0}).slacks[kSlackCollision], 0.0);
 }
 
 TEST(planner_mpc_problem, ValidateChecksTheExtraGap) {
@@ -102,17 +120,18 @@ TEST(planner_mpc_problem, ValidateChecksTheExtraGap) {
   NeighbourTrajectory nb;
   nb.s_m = {10.0, 14.0, 18.0};
   nb.l_lane = {0.0, 0.0, 0.0};
-  nb.extra_gap_m = {0.0, 1.0};  // T+1 = 3 expected
+  nb.extra_gap_behind_m = {0.0, 1.0};  // T+1 = 3 expected
   pb.neighbours.push_back(nb);
   EXPECT_THROW(validate(pb), std::invalid_argument);
-  pb.neighbours[0].extra_gap_m = {0.0, -1.0, 0.0};  // would loosen (11b)-(11c)
+  pb.neighbours[0].extra_gap_behind_m = {0.0, 1.0, 2.0};
+  pb.neighbours[0].extra_gap_ahead_m = {0.0, -1.0, 0.0};  // would loosen (11c)
   try {
     validate(pb);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("neighbours[0].extra_gap_m"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("neighbours[0].extra_gap_ahead_m"), std::string::npos);
   }
-  pb.neighbours[0].extra_gap_m = {0.0, 1.0, 2.0};
+  pb.neighbours[0].extra_gap_ahead_m = {0.0, 1.0, 2.0};
   EXPECT_NO_THROW(validate(pb));
 }
 

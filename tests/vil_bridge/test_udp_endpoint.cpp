@@ -1,10 +1,10 @@
-#include "vil_bridge/udp_endpoint.hpp"
+#include "gnep/vil/udp_endpoint.h"
 
 #include <gtest/gtest.h>
 
-#include "cosim/input_error.hpp"
-#include "vil_bridge/pose_message.hpp"
-#include "vil_test_support.hpp"
+#include "gnep/core/input_error.h"
+#include "gnep/vil/pose_message.h"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {
@@ -12,7 +12,7 @@ namespace {
 std::string address_error(const std::string& text) {
   try {
     parse_udp_address(text, "scenario.yaml");
-  } catch (const cosim::InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "";

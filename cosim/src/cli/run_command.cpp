@@ -1,0 +1,165 @@
+#include "gnep/cosim/cli/run_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "gnep/core/command_line.h"
+#include "gnep/cosim/loop/controller.h"
+#include "gnep/cosim/loop/cosim_run.h"
+#include "gnep/core/input_error.h"
+#include "gnep/planner/gnep_planner.h"
+
+namespace gnep::cosim {
+namespace {
+
+std::string planner_list() {
+  std::string names;
+  for (const auto& n : controller_names()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+const std::vector<core::OptionSpec>& run_options() {
+  static const std::vector<core::OptionSpec> specs = {
+      {"--scenario", "FILE", "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml,\nthe paper's sub-scenario 1)"},
+      {"--planner", "NAME", "who drives the CAVs: " + planner_list() + " (default: sumo)"},
+      {"--seed", "N", "seed of every random draw in the run, SUMO's included (default: 1)"},
+      {"--out", "DIR", "output directory (default: runs/SCENARIO-PLANNER-seedN)"},
+      {"--solver", "NAME", "MIQP solver of gnep/baseline: bnb (ours, exact; default),\nbonmin (Bonmin B-BB, reference; slow), enumeration (tiny horizons)"},
+      {"--solver-time-limit", "S", "wall-clock limit per MIQP solve in s; the best incumbent and its\ngap are used at the limit (default: none)"},
+      {"--plant", "NAME", "what moves taken-over CAVs: tracker (the SiL tracker with noise,\npaper Appendix A; default) or ideal (the MPC's own model)"},
+      {"--gne-iterations", "K|auto", "at most K best-response rounds per planning step, stopping once\nevery CAV's Nikaido-Isoda gap is <= --gne-epsilon; auto: up to " +
+                                       std::to_string(planner::kAutoBestResponseRounds) + " (default: 1, Algorithm 1)"},
+      {"--gne-epsilon", "E", "epsilon of the equilibrium test, in units of the MPC cost\n(default: 1e-3)"},
+      {"--no-ni-gap", "", "do not measure the Nikaido-Isoda gap (a pure speed run; no\nbest-response rounds beyond the first)"},
+      {"--v2v-latency", "STEPS", "V2V latency of shared intentions in planning steps (default: 0)"},
+      {"--v2v-loss", "P", "probability that a shared intention is lost (default: 0)"},
+      {"--dump-miqp", "DIR", "write every MIQP solved to DIR (gnep-cosim solve reads them)"},
+      {"--intentions", "", "also write DIR/intentions.csv, every shared intention of every step"},
+      {"--predictions", "", "also write DIR/predictions.csv, every prediction of an immediate\npreceding or trailing vehicle (tools/identify_prediction_error.py)"},
+      {"--gui", "", "run in sumo-gui over TraCI, paced for watching"},
+      {"--traci", "HOST:PORT", "join a SUMO already running with --remote-port PORT\n(it must have loaded the scenario's net and vehicle types)"},
+      {"--traci-order", "N", "this client's order among the shared SUMO's clients (default: 1)"},
+      {"--video", "FILE", "also write a bird's-eye MP4 of the run to FILE"},
+      {"--quiet", "", "no progress lines"},
+      {"--help", "", "this text"},
+  };
+  return specs;
+}
+
+void print_result(const nlohmann::json& s, const std::filesystem::path& out) {
+  std::printf("%s, planner %s, seed %llu: %.1f s simulated in %.2f s wall\n",
+              s["scenario"]["name"].get<std::string>().c_str(), s["planner"].get<std::string>().c_str(),
+              s["seed"].get<unsigned long long>(), s["sim_time_s"].get<double>(), s["wall_time_s"].get<double>());
+  std::printf("  %-7s %9s %14s %14s %8s %10s\n", "vehicle", "energy_g", "energy_sumo_g", "travel_time_s", "reached",
+              "min_gap_m");
+  auto fmt = [](const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); };
+  for (const auto& [id, v] : s["vehicles"].items()) {
+    std::printf("  %-7s %9.2f %14.2f %14.2f %8s %10.2f%s\n", id.c_str(), v["energy_g"].get<double>(),
+                v["energy_sumo_g"].get<double>(), fmt(v["travel_time_s"]), v["reached_end"].get<bool>() ? "yes" : "NO",
+                fmt(v["min_gap_m"]), id == s["ego_id"] ? "   (ego)" : "");
+  }
+  const auto& g = s["group"];
+  std::printf("  %-7s %9.2f %14.2f %14.2f %8s\n", "group", g["energy_g"].get<double>(),
+              g["energy_sumo_g"].get<double>(), fmt(g["travel_time_s"]), g["all_reached_end"].get<bool>() ? "yes" : "NO");
+  std::printf("  collisions: sumo %d, geometric %d\n", s["collisions"]["sumo"].get<int>(),
+              s["collisions"]["geometric"].get<int>());
+  std::printf("  wrote %s and %s\n", (out / "summary.json").c_str(), (out / "trajectories.csv").c_str());
+}
+
+double parse_probability(const std::string& option, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double p = std::stod(text, &used);
+    if (used == text.size() && p >= 0.0 && p <= 1.0) return p;
+  } catch (const std::exception&) {
+  }
+  throw core::field_error("command line", option, "a probability in [0, 1]", "'" + text + "'");
+}
+
+double parse_seconds(const std::string& option, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double s = std::stod(text, &used);
+    if (used == text.size() && s > 0.0 && s <= 3600.0) return s;
+  } catch (const std::exception&) {
+  }
+  throw core::field_error("command line", option, "a time in (0, 3600] s", "'" + text + "'");
+}
+
+double parse_epsilon(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double e = std::stod(text, &used);
+    if (used == text.size() && e > 0.0 && e < 1e6) return e;
+  } catch (const std::exception&) {
+  }
+  throw core::field_error("command line", "--gne-epsilon", "a number in (0, 1e6)", "'" + text + "'");
+}
+
+PlannerConfig planner_config(const core::ParsedOptions& parsed) {
+  PlannerConfig config;
+  config.solver = parsed.get("--solver").value_or(config.solver);
+  config.plant = parsed.get("--plant").value_or(config.plant);
+  if (auto k = parsed.get("--gne-iterations"))
+    config.gne_rounds = *k == "auto" ? planner::kAutoBestResponseRounds
+                                     : static_cast<int>(core::parse_count("--gne-iterations", *k, 1, 100));
+  if (auto e = parsed.get("--gne-epsilon")) config.gne_epsilon = parse_epsilon(*e);
+  config.ni_gap = !parsed.has("--no-ni-gap");
+  if (!config.ni_gap && config.gne_rounds.value_or(1) > 1)
+    throw core::InputError("command line: --no-ni-gap leaves nothing to stop best-response rounds on; drop --gne-iterations");
+  if (auto l = parsed.get("--v2v-latency")) config.v2v_latency_steps = static_cast<int>(core::parse_count("--v2v-latency", *l, 0, 100));
+  if (auto p = parsed.get("--v2v-loss")) config.v2v_loss_probability = parse_probability("--v2v-loss", *p);
+  if (auto t = parsed.get("--solver-time-limit")) config.solver_time_limit_s = parse_seconds("--solver-time-limit", *t);
+  config.dump_miqp_dir = parsed.get("--dump-miqp").value_or("");
+  config.record_predictions = parsed.has("--predictions");
+  return config;
+}
+
+}  // namespace
+
+std::string run_command_help() {
+  return "usage: gnep-cosim run [options]\n\n"
+         "Runs one scenario headless (embedded libsumo) and writes DIR/summary.json\n"
+         "and DIR/trajectories.csv (the README documents both).\n\noptions:\n" +
+         core::format_options_help(run_options());
+}
+
+int run_command(const std::vector<std::string>& args) {
+  const core::ParsedOptions parsed = core::parse_options(run_options(), args, "run");
+  if (parsed.has("--help")) {
+    std::cout << run_command_help();
+    return 0;
+  }
+  RunOptions options;
+  options.planner = parsed.get("--planner").value_or("sumo");
+  options.planner_config = planner_config(parsed);
+  make_controller(options.planner, options.planner_config);  // rejects bad planner options before anything runs
+  options.write_intentions = parsed.has("--intentions");
+  options.seed = core::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
+  options.scenario = load_scenario(parsed.get("--scenario").value_or(default_scenario_file().string()));
+  if (parsed.has("--gui") && parsed.has("--traci")) {
+    throw core::InputError("command line: --gui and --traci exclude each other (choose one way to reach SUMO)");
+  }
+  if (parsed.has("--gui")) options.sumo.mode = SumoMode::kGui;
+  if (auto endpoint = parsed.get("--traci")) options.sumo = parse_traci_endpoint(*endpoint);
+  if (auto order = parsed.get("--traci-order")) {
+    if (!parsed.has("--traci")) throw core::InputError("command line: --traci-order needs --traci HOST:PORT");
+    options.sumo.order = static_cast<int>(core::parse_count("--traci-order", *order, 1, 1000));
+  }
+  options.out_dir = parsed.get("--out").value_or(
+      "runs/" + options.scenario.name + "-" + options.planner + "-seed" + std::to_string(options.seed));
+  if (parsed.has("--quiet")) options.progress_period_s = 0.0;
+  if (auto video = parsed.get("--video")) {
+    options.video_file = *video;
+    if (options.video_file.extension() != ".mp4") {
+      throw core::field_error("command line", "--video", "a file name ending in .mp4", "'" + *video + "'");
+    }
+  }
+
+  const nlohmann::json summary = run_cosim(options);
+  print_result(summary, options.out_dir);
+  return 0;
+}
+
+}  // namespace gnep::cosim

@@ -1,0 +1,149 @@
+// gnep-cosim as a user meets it: every kind of bad input gets one error line
+// naming the file or option and the field, exit status 2, and no summary.json.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace gnep::cosim {
+namespace {
+
+using testing::data_dir;
+using testing::fresh_temp_dir;
+using testing::ProcessResult;
+using testing::read_text;
+using testing::run_process;
+using testing::write_text;
+
+const std::string kBinary = GNEP_COSIM_BINARY;
+
+struct Cli {
+  std::filesystem::path dir;
+  ProcessResult run(const std::string& args) const { return run_process(kBinary + " " + args, dir); }
+  std::filesystem::path out() const { return dir / "out"; }
+};
+
+Cli cli(const std::string& name) { return {fresh_temp_dir("cli_" + name)}; }
+
+void expect_input_error(const Cli& c, const ProcessResult& r, const std::vector<std::string>& mentions) {
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  for (const auto& m : mentions) EXPECT_NE(r.err.find(m), std::string::npos) << "mentions " << m << ": " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(c.out() / "summary.json"));
+}
+
+std::string scenario_with(const std::string& extra) {
+  return "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n" +
+         "additional_files: [" + (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n" + extra;
+}
+
+TEST(Cli, HelpDocumentsEveryRunOption) {
+  const Cli c = cli("help");
+  const ProcessResult r = c.run("run --help");
+  EXPECT_EQ(r.exit_status, 0);
+  for (const char* option : {"--scenario FILE", "--planner NAME", "--seed N", "--out DIR", "--gui", "--traci HOST:PORT",
+                             "--traci-order N", "--quiet"}) {
+    EXPECT_NE(r.out.find(option), std::string::npos) << option;
+  }
+  EXPECT_EQ(c.run("--help").exit_status, 0);
+}
+
+TEST(Cli, MissingScenarioFile) {
+  const Cli c = cli("missing");
+  expect_input_error(c, c.run("run --scenario /nope/s.yaml --out " + c.out().string()), {"/nope/s.yaml", "not found"});
+}
+
+TEST(Cli, MalformedScenario) {
+  const Cli c = cli("malformed");
+  write_text(c.dir / "s.yaml", scenario_with("speed_preferences_mps: [17, 14\n"));
+  expect_input_error(c, c.run("run --scenario " + (c.dir / "s.yaml").string() + " --out " + c.out().string()),
+                     {"s.yaml", "not valid YAML"});
+}
+
+TEST(Cli, UnknownScenarioField) {
+  const Cli c = cli("unknown_field");
+  write_text(c.dir / "s.yaml", scenario_with("speed_prefs: [17]\n"));
+  expect_input_error(c, c.run("run --scenario " + (c.dir / "s.yaml").string() + " --out " + c.out().string()),
+                     {"s.yaml:3", "'speed_prefs'", "unknown field"});
+}
+
+TEST(Cli, ValueOutOfRange) {
+  const Cli c = cli("range");
+  write_text(c.dir / "s.yaml", scenario_with("impeding_vehicle:\n  max_speed_mps: 400\n"));
+  expect_input_error(c, c.run("run --scenario " + (c.dir / "s.yaml").string() + " --out " + c.out().string()),
+                     {"s.yaml:4", "'impeding_vehicle.max_speed_mps'", "[0.1, 40] m/s", "got '400'"});
+}
+
+TEST(Cli, PositionOffTheRoadIsFoundOnceTheNetIsLoaded) {
+  const Cli c = cli("offroad");
+  write_text(c.dir / "s.yaml", scenario_with("travel_distance_m: 5000\n"));
+  expect_input_error(c, c.run("run --scenario " + (c.dir / "s.yaml").string() + " --out " + c.out().string()),
+                     {"s.yaml", "'travel_distance_m'", "edge 'road'"});
+}
+
+TEST(Cli, UnknownPlanner) {
+  const Cli c = cli("planner");
+  expect_input_error(c, c.run("run --planner magic --out " + c.out().string()), {"--planner", "'magic'", "sumo"});
+}
+
+TEST(Cli, BadOptions) {
+  const Cli c = cli("options");
+  expect_input_error(c, c.run("run --seed -3 --out " + c.out().string()), {"--seed"});
+  expect_input_error(c, c.run("run --frobnicate"), {"--frobnicate"});
+  expect_input_error(c, c.run("run --traci nohost --out " + c.out().string()), {"--traci", "HOST:PORT"});
+  expect_input_error(c, c.run("fly"), {"'fly'"});
+}
+
+TEST(Cli, GuiRunsTheScenarioInSumoGuiOverTraci) {
+  // sumo-gui needs a display: Xvfb (tools/setup.sh installs it) provides one.
+  const Cli c = cli("gui");
+  write_text(c.dir / "s.yaml", scenario_with("max_time_s: 2\n"));
+  const ProcessResult gui = run_process("xvfb-run -a " + kBinary + " run --gui --quiet --scenario " +
+                                            (c.dir / "s.yaml").string() + " --out " + c.out().string(),
+                                        c.dir);
+  ASSERT_EQ(gui.exit_status, 0) << gui.err;
+  const auto s = nlohmann::json::parse(read_text(c.out() / "summary.json"));
+  EXPECT_EQ(s["sumo"]["backend"], "traci");
+  EXPECT_NEAR(s["sim_time_s"].get<double>(), 2.0, 1e-6);
+}
+
+TEST(Cli, SolveReadsARecordedInstance) {
+  const Cli c = cli("solve");
+  write_text(c.dir / "s.yaml", scenario_with("max_time_s: 1\n"));
+  const ProcessResult run = c.run("run --planner gnep --quiet --scenario " + (c.dir / "s.yaml").string() +
+                                  " --dump-miqp " + (c.dir / "miqp").string() + " --out " + c.out().string());
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  const auto instance = c.dir / "miqp" / "step000002_cav2.json";
+  ASSERT_TRUE(std::filesystem::exists(instance));
+  const ProcessResult ours = c.run("solve " + instance.string());
+  ASSERT_EQ(ours.exit_status, 0) << ours.err;
+  EXPECT_NE(ours.out.find("status     Optimal"), std::string::npos) << ours.out;
+  EXPECT_NE(ours.out.find("gap        0"), std::string::npos) << ours.out;
+  const Cli errors = cli("solve_errors");
+  expect_input_error(errors, errors.run("solve " + (c.dir / "none.json").string()), {"none.json"});
+  expect_input_error(errors, errors.run("solve " + instance.string() + " --solver simplex"), {"--solver", "'simplex'"});
+}
+
+nlohmann::json without_wall_time(nlohmann::json s) {
+  s.erase("wall_time_s");
+  s["scenario"].erase("file");
+  return s;
+}
+
+TEST(Cli, DefaultRunIsSubScenario1AndTheSeedReproducesIt) {
+  const Cli c = cli("seed");
+  const auto a = c.dir / "a", b = c.dir / "b", other = c.dir / "other";
+  ASSERT_EQ(c.run("run --planner sumo --quiet --seed 5 --out " + a.string()).exit_status, 0);
+  ASSERT_EQ(c.run("run --planner sumo --quiet --seed 5 --out " + b.string()).exit_status, 0);
+  ASSERT_EQ(c.run("run --planner sumo --quiet --seed 6 --out " + other.string()).exit_status, 0);
+  const auto sa = nlohmann::json::parse(read_text(a / "summary.json"));
+  EXPECT_EQ(sa["scenario"]["name"], "paper_1");
+  EXPECT_EQ(without_wall_time(sa), without_wall_time(nlohmann::json::parse(read_text(b / "summary.json"))));
+  EXPECT_EQ(read_text(a / "trajectories.csv"), read_text(b / "trajectories.csv"));
+  // SUMO's driver imperfection (sigma 0.5) draws from the seed.
+  EXPECT_NE(read_text(a / "trajectories.csv"), read_text(other / "trajectories.csv"));
+}
+
+}  // namespace
+}  // namespace gnep::cosim
