@@ -7,7 +7,7 @@
 // kept, in world coordinates, until the car has passed P_end; otherwise the
 // reference is the target lane's centre line. Every control period the NMPC
 // (18) tracks reference poses sampled along the current path at the plan's
-// speeds.
+// speeds, as far as the car can reach them (reachable_reference_speeds).
 #pragma once
 
 #include <optional>
@@ -31,6 +31,16 @@ struct CarSideTrackerOptions {
   // logic's window missed is still reached smoothly rather than by a lateral
   // step in the reference.
   double lane_tolerance = 0.25;
+  // The reference's speeds start at the car's measured speed and change by
+  // no more than the NMPC's acceleration limits (18d) allow (ReachableSpeed).
+  // On (our choice): a plan that brakes harder than the car can otherwise
+  // leaves the reference tens of metres behind the car, and the NMPC (either
+  // backend: it is the optimum of (18), whose position weights are the same
+  // along and across the road) sheds the distance by steering off the road.
+  // Seen in the ViL loop (the car left the road after the planner sent plans
+  // starting 4.8 m/s below the car's speed and braking at 5 m/s^2);
+  // test_car_side_tracker.cpp reproduces it.
+  bool reachable_reference_speeds = true;
 };
 
 enum class CarSideMode { kLaneKeeping, kChangingLane };
@@ -38,8 +48,11 @@ enum class CarSideMode { kLaneKeeping, kChangingLane };
 struct CarCommand {
   double acceleration_mps2 = 0.0;    // a_0 of the NMPC: to the pedal robot
   double steering_rate_radps = 0.0;  // delta_0 (rate) of the NMPC: to the steering robot
-  bool converged = false;            // the NMPC solve converged
-  double solve_time_s = 0.0;
+  // How the NMPC solve ended; the full result is nmpc().solution(). When the
+  // NMPC returned a non-finite control the command is to coast with the wheel
+  // held, and the status kNumericalError.
+  NmpcStatus status = NmpcStatus::kNumericalError;
+  double solve_time_s = 0.0;  // wall clock of the NMPC solve
 };
 
 class CarSideTracker {
