@@ -10,11 +10,15 @@ add_library(gnep_planner STATIC
   src/miqp_io.cpp
   src/dense_qp.cpp
   src/condensed_qp.cpp
+  src/longitudinal_qp.cpp
   src/lane_sequences.cpp
+  src/lane_tree.cpp
+  src/flip_bounds.cpp
   src/solver.cpp
   src/enumeration_oracle.cpp
   src/bonmin_backend.cpp
   src/branch_and_bound.cpp
+  src/branch_and_bound_classic.cpp
   src/intent_board.cpp
   src/neighbour_selection.cpp
   src/predictor.cpp

@@ -1,6 +1,7 @@
 // Benchmark of the planner's MIQP solvers (not a test).
 //
-//   bench_planner [closed-loop] [random] [small]      (default: all three)
+//   bench_planner [closed-loop] [random] [small] [--core bnb|bnb-classic]
+//                                                     (default: all three sets, both cores)
 //   bench_planner from-dumps OUT_DIR COUNT DUMP_DIR...  (the committed small set,
 //                                                      from `gnep-cosim run --dump-miqp`)
 //   bench_planner write-instances DIR [COUNT]         (a synthetic small set)
@@ -11,6 +12,12 @@
 //   optimal fraction, the Nikaido-Isoda gap.
 // random: random scenario-like instances, T = 20, 4 neighbours.
 // small: T <= 5 instances, our B&B vs Bonmin B-BB (time ratio, agreement).
+//
+// closed-loop and random run both B&B cores, the current one (bnb) and the
+// one before issue 11 (bnb-classic), interleaved in one process so that both
+// see the same machine; each line gives the wall-clock solve times and the
+// solving thread's CPU times (on a shared machine the wall clock also counts
+// the time the thread waited for a core, the CPU time does not).
 #include <algorithm>
 #include <filesystem>
 #include <chrono>
@@ -32,63 +39,93 @@ using namespace gnep::planner;
 namespace {
 
 struct Stats {
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   int optimal = 0;
   void add(const SolveInfo& info) {
     ms.push_back(info.solve_time_s * 1e3);
+    cpu_ms.push_back(info.cpu_time_s * 1e3);
     optimal += info.status == SolveStatus::Optimal;
   }
-  void print(const char* what) {
-    if (ms.empty()) return;
-    std::vector<double> s = ms;
+  static std::string percentiles(std::vector<double> s) {
     std::sort(s.begin(), s.end());
     auto pct = [&](double p) { return s[std::min(s.size() - 1, static_cast<size_t>(p * s.size()))]; };
-    std::printf("%-28s n=%zu  p50 %.3f ms  p99 %.3f ms  max %.3f ms  proven optimal %.4f\n", what,
-                s.size(), pct(0.5), pct(0.99), s.back(), optimal / static_cast<double>(s.size()));
+    char out[96];
+    std::snprintf(out, sizeof out, "p50 %7.3f  p99 %7.3f  max %8.3f", pct(0.5), pct(0.99), s.back());
+    return out;
+  }
+  void print(const char* what, const char* core) const {
+    if (ms.empty()) return;
+    std::printf("%-30s %-11s n=%-5zu wall ms: %s | cpu ms: %s | proven optimal %.4f\n", what, core,
+                ms.size(), percentiles(ms).c_str(), percentiles(cpu_ms).c_str(),
+                optimal / static_cast<double>(ms.size()));
   }
 };
 
-void closed_loop() {
-  const double subs[4][4] = {{17, 14, 11, 8}, {11, 14, 17, 8}, {14, 11, 17, 8}, {17, 14, 8, 11}};
-  Stats all;
-  double gap_max = 0, gap_sum = 0;
-  int gap_n = 0;
-  for (const auto& prefs : subs) {
-    PaperScenarioOptions o;
-    std::copy(prefs, prefs + 4, o.preferences_mps);
-    Stats one;
-    o.planner.on_solve = [&](const MpcProblem&, const MpcSolution& s) {
-      one.add(s.info);
-      all.add(s.info);
-    };
-    const PaperScenarioRun run = run_paper_scenario(o);
-    for (const auto& step : run.steps) {
-      gap_max = std::max(gap_max, step.nash_gap.max);
-      gap_sum += step.nash_gap.mean;
-      ++gap_n;
-    }
-    char name[96];
-    std::snprintf(name, sizeof name, "closed loop (%g,%g,%g,%g)", prefs[0], prefs[1], prefs[2], prefs[3]);
-    one.print(name);
-    std::printf("    ego at %.1f m after %.0f s, min gap %.2f m\n", run.ego_final_s_m, o.duration_s,
-                run.min_gap_m);
-  }
-  all.print("closed loop, all");
-  std::printf("    Nikaido-Isoda gap per step: max %.4g, mean of means %.4g\n", gap_max, gap_sum / gap_n);
+const SolverKind kCores[2] = {SolverKind::BranchAndBoundClassic, SolverKind::BranchAndBound};
+
+std::vector<SolverKind> selected_cores(const std::string& only) {
+  std::vector<SolverKind> out;
+  for (SolverKind k : kCores)
+    if (only.empty() || only == to_string(k)) out.push_back(k);
+  return out;
 }
 
-void random_instances(int count) {
+void closed_loop(const std::vector<SolverKind>& cores) {
+  const double subs[4][4] = {{17, 14, 11, 8}, {11, 14, 17, 8}, {14, 11, 17, 8}, {17, 14, 8, 11}};
+  std::vector<Stats> all(cores.size());
+  std::vector<double> gap_max(cores.size(), 0.0), gap_sum(cores.size(), 0.0);
+  std::vector<int> gap_n(cores.size(), 0);
+  for (const auto& prefs : subs) {
+    char name[96];
+    std::snprintf(name, sizeof name, "closed loop (%g,%g,%g,%g)", prefs[0], prefs[1], prefs[2], prefs[3]);
+    for (size_t c = 0; c < cores.size(); ++c) {
+      PaperScenarioOptions o;
+      std::copy(prefs, prefs + 4, o.preferences_mps);
+      o.planner.solver = cores[c];
+      Stats one;
+      o.planner.on_solve = [&](const MpcProblem&, const MpcSolution& s) {
+        one.add(s.info);
+        all[c].add(s.info);
+      };
+      const PaperScenarioRun run = run_paper_scenario(o);
+      for (const auto& step : run.steps) {
+        gap_max[c] = std::max(gap_max[c], step.nash_gap.max);
+        gap_sum[c] += step.nash_gap.mean;
+        ++gap_n[c];
+      }
+      one.print(name, to_string(cores[c]));
+      std::printf("    ego at %.1f m after %.0f s, min gap %.2f m\n", run.ego_final_s_m, o.duration_s,
+                  run.min_gap_m);
+    }
+  }
+  for (size_t c = 0; c < cores.size(); ++c) {
+    all[c].print("closed loop, all", to_string(cores[c]));
+    std::printf("    Nikaido-Isoda gap per step: max %.4g, mean of means %.4g\n", gap_max[c],
+                gap_sum[c] / gap_n[c]);
+  }
+}
+
+// Every instance is solved by each core in turn; the optima must agree.
+void random_instances(int count, const std::vector<SolverKind>& cores) {
   std::mt19937_64 rng(2024);
-  BranchAndBoundSolver bnb;
-  Stats st, no_slack;
+  std::vector<std::unique_ptr<MpcSolver>> solvers;
+  for (SolverKind k : cores) solvers.push_back(make_solver(k));
+  std::vector<Stats> st(cores.size()), no_slack(cores.size());
+  double worst = 0.0;
   for (int i = 0; i < count; ++i) {
     const MpcProblem pb = random_scenario_problem(rng, MpcParams{});
-    const MpcSolution s = bnb.solve(pb);
-    st.add(s.info);
-    if (s.slacks[kSlackCollision] < 1e-9) no_slack.add(s.info);
+    double first = 0.0;
+    for (size_t c = 0; c < cores.size(); ++c) {
+      const MpcSolution s = solvers[c]->solve(pb);
+      st[c].add(s.info);
+      if (s.slacks[kSlackCollision] < 1e-9) no_slack[c].add(s.info);
+      if (c == 0) first = s.info.objective;
+      worst = std::max(worst, std::abs(s.info.objective - first) / std::max(1.0, std::abs(first)));
+    }
   }
-  st.print("random T=20, 4 neighbours");
-  no_slack.print("  of which eps_3 = 0");
+  for (size_t c = 0; c < cores.size(); ++c) st[c].print("random T=20, 4 neighbours", to_string(cores[c]));
+  for (size_t c = 0; c < cores.size(); ++c) no_slack[c].print("  of which eps_3 = 0", to_string(cores[c]));
+  if (cores.size() > 1) std::printf("    worst relative objective difference between the cores %.2e\n", worst);
 }
 
 // Keeps the `count` neighbours nearest to the ego now.
@@ -144,8 +181,8 @@ void small_vs_bonmin(int count) {
     worst = std::max(worst, std::abs(a.info.objective - b.info.objective) /
                                 std::max(1.0, std::abs(b.info.objective)));
   }
-  ours.print("small T<=5: bnb");
-  bonmin.print("small T<=5: bonmin B-BB");
+  ours.print("small T<=5", "bnb");
+  bonmin.print("small T<=5", "bonmin B-BB");
   double sa = 0, sb = 0;
   for (double t : ours.ms) sa += t;
   for (double t : bonmin.ms) sb += t;
@@ -215,10 +252,22 @@ int main(int argc, char** argv) {
     }
     return write_instances(args[1], args.size() > 2 ? std::stoi(args[2]) : 60);
   }
+  std::string only_core;
+  for (size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--core") {
+      only_core = args[i + 1];
+      args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+      break;
+    }
+  const std::vector<SolverKind> cores = selected_cores(only_core);
+  if (cores.empty()) {
+    std::fprintf(stderr, "bench_planner: --core: expected bnb or bnb-classic, got '%s'\n", only_core.c_str());
+    return 2;
+  }
   const bool all = args.empty();
   auto want = [&](const char* m) { return all || std::find(args.begin(), args.end(), m) != args.end(); };
-  if (want("closed-loop")) closed_loop();
-  if (want("random")) random_instances(300);
+  if (want("closed-loop")) closed_loop(cores);
+  if (want("random")) random_instances(300, cores);
   if (want("small")) small_vs_bonmin(12);
   return 0;
 }

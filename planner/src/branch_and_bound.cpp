@@ -3,34 +3,72 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "condensed_qp.h"
-#include "lane_sequences.h"
+#include "flip_bounds.h"
+#include "lane_tree.h"
+#include "longitudinal_qp.h"
+#include "thread_clock.h"
 
 namespace gnep::planner {
 
-namespace {
+namespace detail {
 
-using Clock = std::chrono::steady_clock;
-using detail::CondensedLongitudinal;
-using detail::LaneSequence;
-
-// One (neighbour, step) of lateral overlap: the ego must be behind
-// (s_k - eps_3 <= behind_limit) or ahead (s_k + eps_3 >= ahead_limit).
+// One (neighbour, step) of lateral overlap on the current path: the ego must
+// be behind (s_k - eps_3 <= behind_limit) or ahead (s_k + eps_3 >= ahead_limit).
 struct Disjunction {
   int neighbour = 0;
   int k = 0;
   double behind_limit = 0.0;
   double ahead_limit = 0.0;
   Side hint = Side::None;
+  Side decided = Side::None;
 };
+
+// What a branch restores when it returns.
+struct Frame {
+  LongitudinalQp::Snapshot qp;
+  int disjunctions = 0;
+  int decisions = 0;
+};
+
+// Everything a solve needs besides the problem, kept by the solver so that
+// nothing on the search's path allocates once it has grown to the problem's
+// size. The shape part is rebuilt only when the parameters change.
+struct BnbWorkspace {
+  LongitudinalShape shape;
+  bool has_shape = false;
+  LongitudinalData data;
+  LongitudinalQp qp;
+  LaneTree tree;
+  FlipBounds flips;
+  std::vector<Frame> frames;
+  std::vector<Disjunction> disjunctions;  // on the current path, in step order
+  std::vector<int> decisions;             // undo log: disjunctions decided on the path
+  std::vector<int> slot;                  // [j (T+1) + k] -> disjunction index, -1
+  std::vector<Side> hints;                // [j (T+1) + k]
+  std::vector<double> half_band;          // per neighbour
+  Eigen::VectorXd best_y;
+  std::vector<Side> best_sides;  // [j (T+1) + k]
+};
+
+}  // namespace detail
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using detail::Disjunction;
+using detail::LaneTreeNode;
+using detail::QpRow;
+using detail::RowKind;
+
+Side opposite(Side s) { return s == Side::Behind ? Side::Ahead : Side::Behind; }
 
 class Search {
  public:
-  Search(const MpcProblem& pb, const SolverSettings& s, const WarmStart* warm)
-      : pb_(pb), settings_(s), warm_(warm), start_(Clock::now()) {}
+  Search(const MpcProblem& pb, const SolverSettings& s, const WarmStart* warm, detail::BnbWorkspace& ws)
+      : pb_(pb), settings_(s), warm_(warm), ws_(ws), qp_(ws.qp), start_(Clock::now()) {}
 
   MpcSolution run() {
     MpcSolution sol;
@@ -41,67 +79,90 @@ class Search {
       sol.info.message = e.what();
       return sol;
     }
-    cond_ = detail::condense(pb_);
-    sequences_ = detail::admissible_lane_sequences(pb_);
-    read_hints();
-    DenseQp root(cond_.H, cond_.g);
-    detail::add_base_constraints(cond_, pb_, root);
-    if (root.solve() != QpStatus::Optimal) {
+    prepare();
+    adopt_warm_incumbent();
+    if (!solve_root()) {
       numerical_error_ = true;
       sol.info.message = "the collision-free root QP failed";
       return finish(sol);
     }
-    ++qp_solves_;
-    const double root_value = root.objective() + cond_.constant;
-    for (int index : sequence_order()) {
-      const LaneSequence& seq = sequences_[index];
-      const double crude_bound = seq.lateral_cost + root_value;
-      if (stopped()) {
-        open_bound_ = std::min(open_bound_, crude_bound);
-        continue;
-      }
-      if (crude_bound >= prune_threshold()) {
-        pruned_bound_ = std::min(pruned_bound_, crude_bound);
-        continue;
-      }
-      search_sequence(index, root);
-    }
+    explore(0, -kInf);
     return finish(sol);
   }
 
  private:
-  // Hints from the warm start, by neighbour id.
+  int at(int j, int k) const { return j * (T_ + 1) + k; }
+
+  void prepare() {
+    const MpcParams& p = pb_.params;
+    T_ = p.horizon_steps;
+    J_ = static_cast<int>(pb_.neighbours.size());
+    if (!ws_.has_shape || !detail::shape_matches(ws_.shape, p)) {
+      detail::build_longitudinal_shape(p, &ws_.shape);
+      qp_.set_shape(ws_.shape);
+      ws_.has_shape = true;
+    }
+    detail::condense_data(ws_.shape, pb_, &ws_.data);
+    ws_.tree.build(pb_, ws_.shape.model, warm_ ? &warm_->u_l : nullptr);
+    ws_.flips.compute(pb_, ws_.shape, ws_.data);
+    ws_.slot.assign(static_cast<size_t>(J_ * (T_ + 1)), -1);
+    read_hints();
+    ws_.half_band.resize(static_cast<size_t>(J_));
+    for (int j = 0; j < J_; ++j) ws_.half_band[j] = obstacle_geometry(pb_, j).half_band_lane;
+    ws_.disjunctions.clear();
+    ws_.decisions.clear();
+  }
+
   void read_hints() {
-    const int T = pb_.params.horizon_steps;
-    hints_.assign(pb_.neighbours.size(), std::vector<Side>(T + 1, Side::None));
+    ws_.hints.assign(static_cast<size_t>(J_ * (T_ + 1)), Side::None);
     if (!warm_) return;
-    for (size_t j = 0; j < pb_.neighbours.size(); ++j)
+    for (int j = 0; j < J_; ++j)
       for (size_t w = 0; w < warm_->neighbour_ids.size() && w < warm_->sides.size(); ++w) {
-        if (warm_->neighbour_ids[w] != pb_.neighbours[j].id) continue;
-        for (int k = 0; k <= T && k < static_cast<int>(warm_->sides[w].size()); ++k)
-          hints_[j][k] = warm_->sides[w][k];
+        if (warm_->neighbour_ids[w] != pb_.neighbours[static_cast<size_t>(j)].id) continue;
+        for (int k = 0; k <= T_ && k < static_cast<int>(warm_->sides[w].size()); ++k)
+          ws_.hints[at(j, k)] = warm_->sides[w][k];
       }
   }
 
-  // Cheapest lateral cost first; the warm start's sequence before all.
-  std::vector<int> sequence_order() const {
-    std::vector<int> order(sequences_.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return sequences_[a].lateral_cost < sequences_[b].lateral_cost;
-    });
-    if (warm_) {
-      auto it = std::find_if(order.begin(), order.end(),
-                             [&](int i) { return sequences_[i].u_l == warm_->u_l; });
-      if (it != order.end()) std::rotate(order.begin(), it, it + 1);
+  // A warm start with controls is a feasible point of the MIQP: its cost is
+  // the first incumbent.
+  void adopt_warm_incumbent() {
+    if (!warm_ || static_cast<int>(warm_->u_a.size()) != T_) return;
+    warm_eval_ = evaluate_fixed_controls(pb_, ws_.shape.model, warm_->u_a, warm_->u_l);
+    if (!warm_eval_.admissible) return;
+    incumbent_ = warm_eval_.cost;
+    warm_incumbent_ = true;
+  }
+
+  bool solve_root() {
+    const MpcParams& p = pb_.params;
+    const detail::LongitudinalData& d = ws_.data;
+    qp_.start(d.g);
+    for (int k = 0; k < T_; ++k) {
+      qp_.add_row({RowKind::kCommand, k, 1.0, -1, p.u_a_min_mps2});
+      qp_.add_row({RowKind::kCommand, k, -1.0, -1, -p.u_a_max_mps2});
     }
-    return order;
+    for (int k = 1; k <= T_; ++k) {  // v_min - eps_2 <= v_k <= v_max + eps_2
+      qp_.add_row({RowKind::kSpeed, k, 1.0, kSlackSpeedBound, p.v_min_mps - d.v_free(k)});
+      qp_.add_row({RowKind::kSpeed, k, -1.0, kSlackSpeedBound, d.v_free(k) - p.v_max_mps});
+    }
+    for (int i = 0; i < kNumSlacks; ++i) qp_.add_row({RowKind::kSlackOnly, 0, 1.0, i, 0.0});
+    const double vlow = p.lane_change_min_speed_mps, gamma = p.lane_change_speed_tolerance;
+    for (int k = 0; k < T_; ++k)  // (10) with Delta u = 0: v_k + eps_1 >= -gamma v_low
+      qp_.add_row({RowKind::kSpeed, k, 1.0, kSlackLaneSpeed, -gamma * vlow - d.v_free(k)});
+    ++qp_solves_;
+    return qp_.solve() == QpStatus::Optimal;
   }
 
   double prune_threshold() const {
     if (std::isinf(incumbent_)) return kInf;
     return incumbent_ - std::max(settings_.absolute_gap, settings_.relative_gap * std::abs(incumbent_));
   }
+
+  // Constant of the condensed objective plus the cheapest lateral cost below t.
+  double offset(int t) const { return ws_.data.constant + ws_.tree.node(t).best_leaf_cost; }
+
+  void prune(double bound) { pruned_bound_ = std::min(pruned_bound_, bound); }
 
   bool stopped() {
     if (stop_reason_ != SolveStatus::Optimal) return true;
@@ -114,120 +175,294 @@ class Search {
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
-  void search_sequence(int index, const DenseQp& root) {
-    const LaneSequence& seq = sequences_[index];
-    const int T = pb_.params.horizon_steps;
-    std::vector<Disjunction> disj;
-    for (size_t j = 0; j < pb_.neighbours.size(); ++j) {
-      const NeighbourTrajectory& nb = pb_.neighbours[j];
-      const ObstacleGeometry g = obstacle_geometry(pb_, static_cast<int>(j));
-      for (int k = 1; k <= T; ++k) {
-        if (std::abs(seq.l[k] - nb.l_lane[k]) >= g.half_band_lane) continue;
-        const double reach = collision_reach(pb_, static_cast<int>(j), k);
-        disj.push_back({static_cast<int>(j), k, nb.s_m[k] - reach, nb.s_m[k] + reach,
-                        hints_[j][k]});
+  // Depth-first from tree node t with the QP of the current path. Steps with
+  // a single way on (one admissible command, one side left) continue in
+  // place; real branches save and restore the path.
+  void explore(int t, double parent_bound) {
+    for (;;) {
+      if (stopped()) {
+        open_bound_ = std::min(open_bound_, parent_bound);
+        return;
       }
+      const double off = offset(t);
+      if (dirty_) {
+        dirty_ = false;
+        ++nodes_;
+        ++qp_solves_;
+        const QpStatus st = qp_.solve(prune_threshold() - off);
+        if (st == QpStatus::Infeasible) return;
+        if (st == QpStatus::IterationLimit || st == QpStatus::NotConvex) {
+          numerical_error_ = true;
+          return;
+        }
+        if (st == QpStatus::Cutoff) {
+          prune(qp_.objective() + off);
+          return;
+        }
+      }
+      const double bound = qp_.objective() + off;
+      if (bound >= prune_threshold()) {
+        prune(bound);
+        return;
+      }
+      parent_bound = bound;
+      const int b = most_violated();
+      if (b >= 0) {
+        if (branch_on_side(t, b, bound)) continue;
+        return;
+      }
+      if (ws_.tree.node(t).depth == T_) {
+        record_incumbent(t, bound);
+        return;
+      }
+      t = branch_on_lane(t);
+      if (t < 0) return;
     }
-    DenseQp node = root;
-    for (int k = 0; k < T; ++k)
-      if (seq.change[k] != 0) detail::add_lane_change_speed_row(cond_, pb_, k, seq.change[k], node);
-    std::vector<Side> decided(disj.size(), Side::None);
-    Context ctx{index, seq.lateral_cost + cond_.constant, disj, decided};
-    explore(std::move(node), ctx, -kInf);
   }
 
-  struct Context {
-    int sequence;
-    double offset;  // lateral cost + constant of the condensed objective
-    const std::vector<Disjunction>& disj;
-    std::vector<Side>& decided;
-  };
+  void push_frame() {
+    if (static_cast<int>(ws_.frames.size()) == depth_) ws_.frames.emplace_back();
+    detail::Frame& f = ws_.frames[static_cast<size_t>(depth_++)];
+    qp_.save(&f.qp);
+    f.disjunctions = static_cast<int>(ws_.disjunctions.size());
+    f.decisions = static_cast<int>(ws_.decisions.size());
+  }
 
-  void explore(DenseQp qp, Context& ctx, double parent_bound) {
-    if (stopped()) {
-      open_bound_ = std::min(open_bound_, parent_bound);
-      return;
+  void pop_frame() {
+    const detail::Frame& f = ws_.frames[static_cast<size_t>(--depth_)];
+    qp_.restore(f.qp);
+    while (static_cast<int>(ws_.decisions.size()) > f.decisions) {
+      ws_.disjunctions[static_cast<size_t>(ws_.decisions.back())].decided = Side::None;
+      ws_.decisions.pop_back();
     }
-    ++nodes_;
-    ++qp_solves_;
-    const QpStatus st = qp.solve(prune_threshold() - ctx.offset);
-    if (st == QpStatus::Infeasible) return;
-    if (st == QpStatus::IterationLimit || st == QpStatus::NotConvex) {
-      numerical_error_ = true;
-      return;
+    while (static_cast<int>(ws_.disjunctions.size()) > f.disjunctions) {
+      const Disjunction& d = ws_.disjunctions.back();
+      ws_.slot[at(d.neighbour, d.k)] = -1;
+      ws_.disjunctions.pop_back();
     }
-    const double bound = qp.objective() + ctx.offset;
-    if (st == QpStatus::Cutoff || bound >= prune_threshold()) {
-      pruned_bound_ = std::min(pruned_bound_, bound);
-      return;
+    dirty_ = false;
+  }
+
+  // The next lane command: children pruned on their bound before any QP; a
+  // single survivor continues in place (returned), several are branched on.
+  int branch_on_lane(int t) {
+    const LaneTreeNode& n = ws_.tree.node(t);
+    int viable = 0, only = -1;
+    for (int i = 0; i < n.num_children; ++i) {
+      const int c = ws_.tree.child(n, i);
+      const double lb = qp_.objective() + offset(c);
+      if (lb >= prune_threshold()) {
+        prune(lb);
+      } else {
+        ++viable;
+        only = c;
+      }
     }
-    const Eigen::VectorXd& y = qp.x();
-    const double eps3 = y(cond_.slack(kSlackCollision));
+    if (viable == 0) return -1;
+    if (viable == 1) {
+      advance(only, qp_.objective() + offset(only));
+      return only;
+    }
+    for (int i = 0; i < n.num_children; ++i) {
+      const int c = ws_.tree.child(n, i);
+      const double lb = qp_.objective() + offset(c);
+      if (lb >= prune_threshold()) {
+        prune(lb);
+        continue;
+      }
+      push_frame();
+      advance(c, lb);
+      explore(c, lb);
+      pop_frame();
+    }
+    return -1;
+  }
+
+  // Moves the path to tree child c: the row of (10) if its command changes
+  // lane, and the disjunctions of its step. A disjunction whose flip from the
+  // previous step's decided side is bounded out inherits that side.
+  void advance(int c, double bound) {
+    const MpcParams& p = pb_.params;
+    const LaneTreeNode& n = ws_.tree.node(c);
+    const int k = n.depth;
+    if (n.change != 0) {  // (10) at step k-1: v + eps_1 >= v_low (|du| - gamma)
+      qp_.add_row({RowKind::kSpeed, k - 1, 1.0, kSlackLaneSpeed,
+                   p.lane_change_min_speed_mps * (n.change - p.lane_change_speed_tolerance) -
+                       ws_.data.v_free(k - 1)});
+      dirty_ = true;
+    }
+    for (int j = 0; j < J_; ++j) {
+      const NeighbourTrajectory& nb = pb_.neighbours[static_cast<size_t>(j)];
+      if (std::abs(n.l - nb.l_lane[static_cast<size_t>(k)]) >= ws_.half_band[j]) continue;
+      const double reach = collision_reach(pb_, j, k), centre = nb.s_m[static_cast<size_t>(k)];
+      const int index = static_cast<int>(ws_.disjunctions.size());
+      ws_.disjunctions.push_back({j, k, centre - reach, centre + reach, ws_.hints[at(j, k)], Side::None});
+      ws_.slot[at(j, k)] = index;
+      const int before = k > 1 ? ws_.slot[at(j, k - 1)] : -1;
+      if (before < 0) continue;
+      const Side side = ws_.disjunctions[static_cast<size_t>(before)].decided;
+      if (side == Side::None) continue;
+      const double flip = std::max(bound, ws_.flips.flip(j, k - 1, side));
+      if (flip < prune_threshold()) continue;
+      prune(flip);
+      decide(index, side);
+    }
+  }
+
+  void decide(int index, Side side) {
+    Disjunction& d = ws_.disjunctions[static_cast<size_t>(index)];
+    d.decided = side;
+    ws_.decisions.push_back(index);
+    const double s_free = ws_.data.s_free(d.k);
+    if (side == Side::Behind)  // -s_k + eps_3 >= -limit
+      qp_.add_row({RowKind::kPosition, d.k, -1.0, kSlackCollision, s_free - d.behind_limit});
+    else  // s_k + eps_3 >= limit
+      qp_.add_row({RowKind::kPosition, d.k, 1.0, kSlackCollision, d.ahead_limit - s_free});
+    dirty_ = true;
+  }
+
+  // Violations of the two sides at the QP's solution (both > 0: violated).
+  void violations(const Disjunction& d, double* behind, double* ahead) const {
+    const double s = ws_.data.s_free(d.k) + qp_.position_part(d.k);
+    const double eps3 = qp_.y()(T_ + kSlackCollision);
+    *behind = s - eps3 - d.behind_limit;
+    *ahead = d.ahead_limit - s - eps3;
+  }
+
+  int most_violated() const {
     int branch = -1;
     double worst = 0.0;
-    for (size_t i = 0; i < ctx.disj.size(); ++i) {
-      if (ctx.decided[i] != Side::None) continue;
-      const Disjunction& d = ctx.disj[i];
-      const double s = cond_.position(y, d.k);
-      const double v = std::min(s - eps3 - d.behind_limit, d.ahead_limit - s - eps3);
+    for (size_t i = 0; i < ws_.disjunctions.size(); ++i) {
+      const Disjunction& d = ws_.disjunctions[i];
+      if (d.decided != Side::None) continue;
+      double behind, ahead;
+      violations(d, &behind, &ahead);
+      const double v = std::min(behind, ahead);
       if (v > 1e-9 * (1.0 + std::abs(d.ahead_limit)) && v > worst) {
         worst = v;
         branch = static_cast<int>(i);
       }
     }
-    if (branch < 0) {
-      record_incumbent(bound, y, ctx);
-      return;
+    return branch;
+  }
+
+  // Lower bound of the subtree where disjunction b takes `side`: a flip
+  // against a decided neighbouring step costs at least its flip bound.
+  double flip_bound(int b, Side side) const {
+    const Disjunction& d = ws_.disjunctions[static_cast<size_t>(b)];
+    double lb = 0.0;
+    if (d.k > 1) {
+      const int before = ws_.slot[at(d.neighbour, d.k - 1)];
+      const Side s = before >= 0 ? ws_.disjunctions[static_cast<size_t>(before)].decided : Side::None;
+      if (s != Side::None && s != side) lb = std::max(lb, ws_.flips.flip(d.neighbour, d.k - 1, s));
     }
-    const Disjunction& d = ctx.disj[branch];
-    const double s = cond_.position(y, d.k);
-    Side first = d.hint;
-    if (first == Side::None)
-      first = (s - eps3 - d.behind_limit) < (d.ahead_limit - s - eps3) ? Side::Behind : Side::Ahead;
-    const Side second = first == Side::Behind ? Side::Ahead : Side::Behind;
-    for (Side side : {first, second}) {
-      if (bound >= prune_threshold()) {
-        pruned_bound_ = std::min(pruned_bound_, bound);
-        return;
+    if (d.k < T_) {
+      const int after = ws_.slot[at(d.neighbour, d.k + 1)];
+      const Side s = after >= 0 ? ws_.disjunctions[static_cast<size_t>(after)].decided : Side::None;
+      if (s != Side::None && s != side) lb = std::max(lb, ws_.flips.flip(d.neighbour, d.k, side));
+    }
+    return lb;
+  }
+
+  // Branches on disjunction b; true when only one side is left, decided in
+  // place so that the caller continues.
+  bool branch_on_side(int t, int b, double bound) {
+    double behind, ahead;
+    violations(ws_.disjunctions[static_cast<size_t>(b)], &behind, &ahead);
+    Side first = ws_.disjunctions[static_cast<size_t>(b)].hint;
+    if (first == Side::None) first = behind < ahead ? Side::Behind : Side::Ahead;
+    const Side sides[2] = {first, opposite(first)};
+    double lb[2];
+    int viable = 0, only = -1;
+    for (int i = 0; i < 2; ++i) {
+      lb[i] = std::max(bound, flip_bound(b, sides[i]));
+      if (lb[i] >= prune_threshold()) {
+        prune(lb[i]);
+      } else {
+        ++viable;
+        only = i;
       }
-      const bool behind = side == Side::Behind;
-      // The first child copies the node; the last one takes it over.
-      DenseQp child = side == first ? DenseQp(qp) : DenseQp(std::move(qp));
-      detail::add_side_row(cond_, d.k, behind, behind ? d.behind_limit : d.ahead_limit, child);
-      ctx.decided[branch] = side;
-      explore(std::move(child), ctx, bound);
-      ctx.decided[branch] = Side::None;
+    }
+    if (viable == 0) return false;
+    if (viable == 1) {
+      decide(b, sides[only]);
+      return true;
+    }
+    for (int i = 0; i < 2; ++i) {
+      if (lb[i] >= prune_threshold()) {
+        prune(lb[i]);
+        continue;
+      }
+      push_frame();
+      decide(b, sides[i]);
+      explore(t, lb[i]);
+      pop_frame();
+    }
+    return false;
+  }
+
+  void record_incumbent(int leaf, double value) {
+    if (value >= incumbent_) return;
+    incumbent_ = value;
+    best_leaf_ = leaf;
+    ws_.best_y = qp_.y();
+    ws_.best_sides.assign(static_cast<size_t>(J_ * (T_ + 1)), Side::None);
+    for (const Disjunction& d : ws_.disjunctions) {
+      Side side = d.decided;
+      if (side == Side::None) {
+        double behind, ahead;
+        violations(d, &behind, &ahead);
+        side = behind <= ahead ? Side::Behind : Side::Ahead;
+      }
+      ws_.best_sides[at(d.neighbour, d.k)] = side;
     }
   }
 
-  void record_incumbent(double value, const Eigen::VectorXd& y, const Context& ctx) {
-    if (value >= incumbent_) return;
-    incumbent_ = value;
-    best_y_ = y;
-    best_sequence_ = ctx.sequence;
-    const int T = pb_.params.horizon_steps;
-    best_sides_.assign(pb_.neighbours.size(), std::vector<Side>(T + 1, Side::None));
-    const double eps3 = y(cond_.slack(kSlackCollision));
-    for (size_t i = 0; i < ctx.disj.size(); ++i) {
-      const Disjunction& d = ctx.disj[i];
-      Side side = ctx.decided[i];
-      if (side == Side::None) {
-        const double s = cond_.position(y, d.k);
-        side = (s - eps3 - d.behind_limit) <= (d.ahead_limit - s - eps3) ? Side::Behind : Side::Ahead;
+  // The sides of a plan given by its states (the warm incumbent): for each
+  // overlap, the side it violates least.
+  std::vector<std::vector<Side>> sides_of(const std::vector<State>& x, double eps3) const {
+    std::vector<std::vector<Side>> out(static_cast<size_t>(J_), std::vector<Side>(T_ + 1, Side::None));
+    for (int j = 0; j < J_; ++j) {
+      const NeighbourTrajectory& nb = pb_.neighbours[static_cast<size_t>(j)];
+      for (int k = 1; k <= T_; ++k) {
+        if (std::abs(x[k](kL) - nb.l_lane[k]) >= ws_.half_band[j]) continue;
+        const double reach = collision_reach(pb_, j, k);
+        const double behind = x[k](kS) - eps3 - (nb.s_m[k] - reach);
+        const double ahead = (nb.s_m[k] + reach) - x[k](kS) - eps3;
+        out[j][k] = behind <= ahead ? Side::Behind : Side::Ahead;
       }
-      best_sides_[d.neighbour][d.k] = side;
     }
+    return out;
+  }
+
+  void fill_solution(MpcSolution& sol) const {
+    if (best_leaf_ >= 0) {
+      sol.u_a.assign(ws_.best_y.data(), ws_.best_y.data() + T_);
+      ws_.tree.commands(best_leaf_, &sol.u_l);
+      for (int i = 0; i < kNumSlacks; ++i) sol.slacks[i] = ws_.best_y(T_ + i);
+      sol.sides.assign(static_cast<size_t>(J_), std::vector<Side>(T_ + 1, Side::None));
+      for (int j = 0; j < J_; ++j)
+        for (int k = 0; k <= T_; ++k) sol.sides[j][k] = ws_.best_sides[at(j, k)];
+      sol.states = simulate(pb_, ws_.shape.model, sol.u_a, sol.u_l);
+      return;
+    }
+    sol.u_a = warm_->u_a;
+    sol.u_l = warm_->u_l;
+    for (int i = 0; i < kNumSlacks; ++i) sol.slacks[i] = warm_eval_.slacks[i];
+    sol.states = simulate(pb_, ws_.shape.model, sol.u_a, sol.u_l);
+    sol.sides = sides_of(sol.states, sol.slacks[kSlackCollision]);
   }
 
   MpcSolution finish(MpcSolution& sol) {
-    const bool found = best_sequence_ >= 0;
+    const bool found = best_leaf_ >= 0 || warm_incumbent_;
     if (numerical_error_) {
       sol.info.status = SolveStatus::NumericalError;
       if (sol.info.message.empty())
         sol.info.message = "a node QP failed; any incumbent is not proven optimal";
     } else if (stop_reason_ == SolveStatus::Optimal) {
       sol.info.status = found ? SolveStatus::Optimal : SolveStatus::Infeasible;
-      if (sequences_.empty()) sol.info.message = "no lane-command sequence satisfies (9)";
+      if (std::isinf(ws_.tree.node(0).best_leaf_cost))
+        sol.info.message = "no lane-command sequence satisfies (9)";
     } else if (stop_reason_ == SolveStatus::TimeLimitWithIncumbent) {
       sol.info.status = found ? SolveStatus::TimeLimitWithIncumbent : SolveStatus::TimeLimitNoIncumbent;
     } else {
@@ -236,15 +471,10 @@ class Search {
     sol.info.nodes = nodes_;
     sol.info.qp_solves = qp_solves_;
     if (found) {
-      const int T = pb_.params.horizon_steps;
       sol.info.objective = incumbent_;
       sol.info.bound = std::min({incumbent_, pruned_bound_, open_bound_});
       sol.info.gap = (incumbent_ - sol.info.bound) / std::max(1.0, std::abs(incumbent_));
-      sol.u_a.assign(best_y_.data(), best_y_.data() + T);
-      sol.u_l = sequences_[best_sequence_].u_l;
-      for (int i = 0; i < kNumSlacks; ++i) sol.slacks[i] = best_y_(cond_.slack(i));
-      sol.states = simulate(pb_, sol.u_a, sol.u_l);
-      sol.sides = best_sides_;
+      fill_solution(sol);
     }
     sol.info.solve_time_s = elapsed();
     return sol;
@@ -253,14 +483,16 @@ class Search {
   const MpcProblem& pb_;
   const SolverSettings settings_;
   const WarmStart* warm_;
+  detail::BnbWorkspace& ws_;
+  detail::LongitudinalQp& qp_;
   const Clock::time_point start_;
-  CondensedLongitudinal cond_;
-  std::vector<LaneSequence> sequences_;
-  std::vector<std::vector<Side>> hints_;
+  int T_ = 0, J_ = 0;
+  int depth_ = 0;      // frames in use
+  bool dirty_ = false;  // rows added since the last QP solve
   double incumbent_ = kInf;
-  Eigen::VectorXd best_y_;
-  int best_sequence_ = -1;
-  std::vector<std::vector<Side>> best_sides_;
+  int best_leaf_ = -1;  // tree leaf of the incumbent; -1: none or the warm start's
+  bool warm_incumbent_ = false;
+  FixedControlEvaluation warm_eval_;
   double pruned_bound_ = kInf;
   double open_bound_ = kInf;
   int64_t nodes_ = 0, qp_solves_ = 0;
@@ -270,8 +502,17 @@ class Search {
 
 }  // namespace
 
+BranchAndBoundSolver::BranchAndBoundSolver(SolverSettings settings)
+    : settings_(settings), workspace_(std::make_unique<detail::BnbWorkspace>()) {}
+BranchAndBoundSolver::~BranchAndBoundSolver() = default;
+BranchAndBoundSolver::BranchAndBoundSolver(BranchAndBoundSolver&&) noexcept = default;
+BranchAndBoundSolver& BranchAndBoundSolver::operator=(BranchAndBoundSolver&&) noexcept = default;
+
 MpcSolution BranchAndBoundSolver::solve(const MpcProblem& problem, const WarmStart* warm) {
-  return Search(problem, settings_, warm).run();
+  const double cpu = detail::thread_cpu_seconds();
+  MpcSolution sol = Search(problem, settings_, warm, *workspace_).run();
+  sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
+  return sol;
 }
 
 }  // namespace gnep::planner

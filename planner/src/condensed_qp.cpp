@@ -1,67 +1,122 @@
 #include "condensed_qp.h"
 
-#include "horizon_response.h"
-
 namespace gnep::planner::detail {
 
 namespace {
 
-// Adds w (a + r'y)^2 to the objective (r a row over y).
-void add_square(CondensedLongitudinal& c, double w, double a, const Eigen::VectorXd& r) {
-  if (w == 0.0) return;
-  c.H.noalias() += 2.0 * w * r * r.transpose();
-  c.g += 2.0 * w * a * r;
-  c.constant += w * a * a;
+// The objective terms w (a + r'y)^2 of (2a), in one fixed order; the shape
+// takes their Hessian, the data their linear and constant parts, so the two
+// together give exactly what one pass over the terms would.
+template <typename Term>
+void for_each_square(const LongitudinalShape& sh, Term&& term) {
+  const CostWeights& q = sh.params.weights;
+  const int T = sh.T;
+  for (int k = 0; k < T; ++k) {
+    term(q.speed, &sh.V, k, /*free: v*/ 1);
+    term(q.accel, &sh.A, k, /*free: a*/ 2);
+    term(q.accel, nullptr, k, /*u_a,k^2*/ -1);
+  }
+  term(q.terminal_position, &sh.S, T, 0);
+  term(q.terminal_speed, &sh.V, T, 1);
+  term(q.terminal_accel, &sh.A, T, 2);
+}
+
+Eigen::VectorXd padded_row(const LongitudinalShape& sh, const Eigen::MatrixXd* M, int k) {
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(sh.num_variables());
+  if (M) r.head(sh.T) = M->row(k).transpose();
+  else r(k) = 1.0;
+  return r;
 }
 
 }  // namespace
 
-CondensedLongitudinal condense(const MpcProblem& pb) {
-  const MpcParams& p = pb.params;
+void build_longitudinal_shape(const MpcParams& p, LongitudinalShape* sh) {
   const int T = p.horizon_steps, n = T + 3;
-  const HorizonResponse resp(pb);
-  CondensedLongitudinal c;
-  c.T = T;
-  c.H = Eigen::MatrixXd::Zero(n, n);
-  c.g = Eigen::VectorXd::Zero(n);
-  c.S = Eigen::MatrixXd::Zero(T + 1, T);
-  c.V = Eigen::MatrixXd::Zero(T + 1, T);
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(T + 1, T);
-  c.s_free.resize(T + 1);
-  c.v_free.resize(T + 1);
-  Eigen::VectorXd a_free(T + 1);
-  for (int k = 0; k <= T; ++k) {
-    c.s_free(k) = resp.free[k](kS);
-    c.v_free(k) = resp.free[k](kV);
-    a_free(k) = resp.free[k](kA);
+  sh->params = p;
+  sh->T = T;
+  sh->model = discretize_zoh(p.model, p.dt_s);
+  std::vector<InputMatrix> markov(static_cast<size_t>(T));
+  InputMatrix m = sh->model.B;
+  for (int i = 0; i < T; ++i) {
+    markov[i] = m;
+    m = sh->model.A * m;
+  }
+  sh->S = Eigen::MatrixXd::Zero(T + 1, T);
+  sh->V = Eigen::MatrixXd::Zero(T + 1, T);
+  sh->A = Eigen::MatrixXd::Zero(T + 1, T);
+  for (int k = 0; k <= T; ++k)
     for (int j = 0; j < k; ++j) {
-      c.S(k, j) = resp.gain(k, j, kS, kUa);
-      c.V(k, j) = resp.gain(k, j, kV, kUa);
-      A(k, j) = resp.gain(k, j, kA, kUa);
+      const InputMatrix& g = markov[static_cast<size_t>(k - 1 - j)];
+      sh->S(k, j) = g(kS, kUa);
+      sh->V(k, j) = g(kV, kUa);
+      sh->A(k, j) = g(kA, kUa);
     }
+  sh->H = Eigen::MatrixXd::Zero(n, n);
+  for_each_square(*sh, [&](double w, const Eigen::MatrixXd* M, int k, int) {
+    if (w == 0.0) return;
+    const Eigen::VectorXd r = padded_row(*sh, M, k);
+    sh->H.noalias() += 2.0 * w * r * r.transpose();
+  });
+  for (int i = 0; i < kNumSlacks; ++i)
+    sh->H(sh->slack(i), sh->slack(i)) += 2.0 * p.slack_weights.quadratic;
+}
+
+bool shape_matches(const LongitudinalShape& sh, const MpcParams& p) {
+  const MpcParams& o = sh.params;
+  const CostWeights &a = o.weights, &b = p.weights;
+  const SlackWeights &x = o.slack_weights, &y = p.slack_weights;
+  return o.horizon_steps == p.horizon_steps && o.dt_s == p.dt_s &&
+         o.model.tau_s == p.model.tau_s && o.model.lateral_gain == p.model.lateral_gain &&
+         o.model.omega_n_radps == p.model.omega_n_radps && o.model.zeta == p.model.zeta &&
+         a.speed == b.speed && a.accel == b.accel && a.lane == b.lane &&
+         a.terminal_position == b.terminal_position && a.terminal_speed == b.terminal_speed &&
+         a.terminal_accel == b.terminal_accel && a.terminal_lane == b.terminal_lane &&
+         x.lane_speed == y.lane_speed && x.speed_bound == y.speed_bound &&
+         x.collision == y.collision && x.quadratic == y.quadratic;
+}
+
+void condense_data(const LongitudinalShape& sh, const MpcProblem& pb, LongitudinalData* d) {
+  const int T = sh.T, n = sh.num_variables();
+  d->g.setZero(n);
+  d->constant = 0.0;
+  d->s_free.resize(T + 1);
+  d->v_free.resize(T + 1);
+  d->a_free.resize(T + 1);
+  State x = pb.x0;
+  for (int k = 0; k <= T; ++k) {
+    d->s_free(k) = x(kS);
+    d->v_free(k) = x(kV);
+    d->a_free(k) = x(kA);
+    if (k < T) x = sh.model.A * x;
   }
-  auto row = [&](const Eigen::MatrixXd& M, int k) {
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
-    r.head(T) = M.row(k).transpose();
-    return r;
-  };
-  const CostWeights& q = p.weights;
-  for (int k = 0; k < T; ++k) {
-    add_square(c, q.speed, c.v_free(k) - pb.v_ref_mps, row(c.V, k));
-    add_square(c, q.accel, a_free(k), row(A, k));
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
-    e(k) = 1.0;
-    add_square(c, q.accel, 0.0, e);  // u_a,k^2
-  }
-  add_square(c, q.terminal_position, c.s_free(T) - pb.s_ref_m, row(c.S, T));
-  add_square(c, q.terminal_speed, c.v_free(T) - pb.v_ref_mps, row(c.V, T));
-  add_square(c, q.terminal_accel, a_free(T), row(A, T));
-  const SlackWeights& w = p.slack_weights;
+  const Eigen::VectorXd* free_of[3] = {&d->s_free, &d->v_free, &d->a_free};
+  for_each_square(sh, [&](double w, const Eigen::MatrixXd* M, int k, int component) {
+    if (w == 0.0) return;
+    double a = component < 0 ? 0.0 : (*free_of[component])(k);
+    if (M == &sh.S) a -= pb.s_ref_m;
+    if (M == &sh.V) a -= pb.v_ref_mps;
+    if (M) d->g.head(T).noalias() += 2.0 * w * a * M->row(k).transpose();
+    d->constant += w * a * a;
+  });
+  const SlackWeights& w = sh.params.slack_weights;
   const double lin[kNumSlacks] = {w.lane_speed, w.speed_bound, w.collision};
-  for (int i = 0; i < kNumSlacks; ++i) {
-    c.g(c.slack(i)) += lin[i];
-    c.H(c.slack(i), c.slack(i)) += 2.0 * w.quadratic;
-  }
+  for (int i = 0; i < kNumSlacks; ++i) d->g(sh.slack(i)) += lin[i];
+}
+
+CondensedLongitudinal condense(const MpcProblem& pb) {
+  LongitudinalShape sh;
+  build_longitudinal_shape(pb.params, &sh);
+  LongitudinalData d;
+  condense_data(sh, pb, &d);
+  CondensedLongitudinal c;
+  c.T = sh.T;
+  c.H = sh.H;
+  c.g = d.g;
+  c.constant = d.constant;
+  c.S = sh.S;
+  c.V = sh.V;
+  c.s_free = d.s_free;
+  c.v_free = d.v_free;
   return c;
 }
 

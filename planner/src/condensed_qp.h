@@ -2,6 +2,10 @@
 // condensed onto y = [u_a,0 .. u_a,T-1, eps_1, eps_2, eps_3] (the states are
 // affine in u_a). Its objective is the longitudinal part of (2a) plus the
 // slack penalties; the lateral part is a constant per lane sequence.
+//
+// Two parts: the shape (gains and Hessian) depends only on the parameters, so
+// a solver keeps it across planning steps; the data (free response, linear
+// term) depends on the state now and is rebuilt every solve.
 #pragma once
 
 #include <Eigen/Dense>
@@ -11,6 +15,33 @@
 
 namespace gnep::planner::detail {
 
+struct LongitudinalShape {
+  MpcParams params;  // what it was built from
+  int T = 0;
+  LinearModel model;  // (8) discretised at dt_h
+  // d s_k / d u_j, d v_k / d u_j, d a_k / d u_j: rows k = 0..T, columns j < k.
+  Eigen::MatrixXd S, V, A;
+  Eigen::MatrixXd H;  // (T+3) x (T+3), positive definite for valid parameters
+
+  int num_variables() const { return T + 3; }
+  int slack(int i) const { return T + i; }
+};
+
+void build_longitudinal_shape(const MpcParams& params, LongitudinalShape* shape);
+// Whether `shape` was built from parameters that give the same gains and H.
+bool shape_matches(const LongitudinalShape& shape, const MpcParams& params);
+
+struct LongitudinalData {
+  Eigen::VectorXd g;
+  double constant = 0;                      // objective = 0.5 y'Hy + g'y + constant
+  Eigen::VectorXd s_free, v_free, a_free;   // zero-input response, k = 0..T
+};
+
+// Fills `data` for the problem's state; reuses its storage.
+void condense_data(const LongitudinalShape& shape, const MpcProblem& problem,
+                   LongitudinalData* data);
+
+// Shape and data in one (the classic search, bnb-classic).
 struct CondensedLongitudinal {
   int T = 0;
   Eigen::MatrixXd H;    // (T+3) x (T+3), positive definite

@@ -88,8 +88,14 @@ WarmStart GnepPlanner::warm_start(const Memory& m, double time_s) const {
   const int T = options_.mpc.horizon_steps;
   const int shift = std::max(0, static_cast<int>(std::lround((time_s - m.plan_time_s) / options_.mpc.dt_s)));
   WarmStart w;
-  for (int k = 0; k < T; ++k)
-    w.u_l.push_back(m.last.u_l[static_cast<size_t>(std::min(k + shift, T - 1))]);
+  // The previous plan shifted, its last command held: a feasible point of
+  // this step's MIQP whenever its lane commands still satisfy (9), hence the
+  // first incumbent; its sides steer the first dive.
+  for (int k = 0; k < T; ++k) {
+    const size_t from = static_cast<size_t>(std::min(k + shift, T - 1));
+    w.u_l.push_back(m.last.u_l[from]);
+    w.u_a.push_back(m.last.u_a[from]);
+  }
   w.neighbour_ids = m.neighbour_ids;
   for (const auto& sides : m.last.sides) {
     std::vector<Side> shifted(static_cast<size_t>(T) + 1, Side::None);
@@ -97,6 +103,13 @@ WarmStart GnepPlanner::warm_start(const Memory& m, double time_s) const {
     w.sides.push_back(shifted);
   }
   return w;
+}
+
+WarmStart GnepPlanner::posted_plan_warm_start(const std::string& cav_id, const std::vector<double>& u_a,
+                                              const std::vector<int>& u_l) const {
+  const auto it = memory_.find(cav_id);
+  if (it == memory_.end() || !it->second.has_plan) return plan_warm_start(u_a, u_l, {}, {});
+  return plan_warm_start(u_a, u_l, it->second.neighbour_ids, it->second.last.sides);
 }
 
 void GnepPlanner::dump(const MpcProblem& pb, const std::string& id) const {
@@ -169,13 +182,15 @@ NashGapReport GnepPlanner::measure_nash_gap(const std::vector<VehicleObservation
     const VehicleObservation& ego =
         *std::find_if(all.begin(), all.end(), [&](const auto& v) { return v.id == plan.id; });
     const MpcProblem pb = build_problem(ego, neighbours_of(ego, all, time_s, false, &final_intentions));
-    const MpcSolution best = solver_->solve(pb);
     std::vector<double> u_a;
     std::vector<int> u_l;
     for (const Control& u : plan.intention.controls) {
       u_a.push_back(u(kUa));
       u_l.push_back(static_cast<int>(std::lround(u(kUl))));
     }
+    // The posted plan is a feasible point of the re-solve: its first incumbent.
+    const WarmStart posted_plan = posted_plan_warm_start(plan.id, u_a, u_l);
+    const MpcSolution best = solver_->solve(pb, &posted_plan);
     const FixedControlEvaluation posted = evaluate_fixed_controls(pb, u_a, u_l);
     double gap = 0.0;
     if (has_solution(best.info.status) && posted.admissible)

@@ -71,7 +71,11 @@ double collision_reach(const MpcProblem& pb, int j, int k) {
 
 std::vector<State> simulate(const MpcProblem& pb, const std::vector<double>& u_a,
                             const std::vector<int>& u_l) {
-  const LinearModel d = discretize_zoh(pb.params.model, pb.params.dt_s);
+  return simulate(pb, discretize_zoh(pb.params.model, pb.params.dt_s), u_a, u_l);
+}
+
+std::vector<State> simulate(const MpcProblem& pb, const LinearModel& d,
+                            const std::vector<double>& u_a, const std::vector<int>& u_l) {
   std::vector<State> x(u_a.size() + 1);
   x[0] = pb.x0;
   for (size_t k = 0; k < u_a.size(); ++k)
@@ -79,10 +83,12 @@ std::vector<State> simulate(const MpcProblem& pb, const std::vector<double>& u_a
   return x;
 }
 
-bool lane_sequence_admissible(const MpcProblem& pb, const std::vector<int>& u_l) {
+namespace {
+
+bool admissible_with(const MpcProblem& pb, const LinearModel& d, const std::vector<int>& u_l) {
   const int T = pb.params.horizon_steps;
   if (static_cast<int>(u_l.size()) != T) return false;
-  const std::vector<State> x = simulate(pb, std::vector<double>(T, 0.0), u_l);
+  const std::vector<State> x = simulate(pb, d, std::vector<double>(T, 0.0), u_l);
   const double bound = 1.0 + pb.params.lane_tolerance;
   int prev = pb.previous_lane_command;
   for (int k = 0; k < T; ++k) {
@@ -94,6 +100,12 @@ bool lane_sequence_admissible(const MpcProblem& pb, const std::vector<int>& u_l)
     prev = u;
   }
   return true;
+}
+
+}  // namespace
+
+bool lane_sequence_admissible(const MpcProblem& pb, const std::vector<int>& u_l) {
+  return admissible_with(pb, discretize_zoh(pb.params.model, pb.params.dt_s), u_l);
 }
 
 double tracking_cost(const MpcProblem& pb, const std::vector<State>& x,
@@ -117,14 +129,20 @@ double tracking_cost(const MpcProblem& pb, const std::vector<State>& x,
 FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb,
                                                const std::vector<double>& u_a,
                                                const std::vector<int>& u_l) {
+  return evaluate_fixed_controls(pb, discretize_zoh(pb.params.model, pb.params.dt_s), u_a, u_l);
+}
+
+FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb, const LinearModel& d,
+                                               const std::vector<double>& u_a,
+                                               const std::vector<int>& u_l) {
   const MpcParams& p = pb.params;
   const int T = p.horizon_steps;
   FixedControlEvaluation ev;
-  if (static_cast<int>(u_a.size()) != T || !lane_sequence_admissible(pb, u_l)) return ev;
+  if (static_cast<int>(u_a.size()) != T || !admissible_with(pb, d, u_l)) return ev;
   for (double u : u_a)
     if (u < p.u_a_min_mps2 - 1e-9 || u > p.u_a_max_mps2 + 1e-9) return ev;
   ev.admissible = true;
-  const std::vector<State> x = simulate(pb, u_a, u_l);
+  const std::vector<State> x = simulate(pb, d, u_a, u_l);
   double* eps = ev.slacks;
   int prev = pb.previous_lane_command;
   for (int k = 0; k < T; ++k) {  // (10): v_k + eps_1 >= v_low (|du| - gamma)

@@ -8,6 +8,7 @@
 #include "gnep/planner/branch_and_bound.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/gurobi_backend.h"
+#include "thread_clock.h"
 
 namespace gnep::planner {
 
@@ -33,21 +34,34 @@ bool has_solution(SolveStatus s) {
 
 SolverKind parse_solver_kind(const std::string& name) {
   if (name == "bnb") return SolverKind::BranchAndBound;
+  if (name == "bnb-classic") return SolverKind::BranchAndBoundClassic;
   if (name == "bonmin") return SolverKind::Bonmin;
   if (name == "enumeration") return SolverKind::Enumeration;
   if (name == "gurobi") return SolverKind::Gurobi;
-  throw std::invalid_argument("solver: expected one of bnb, bonmin, enumeration, gurobi; got '" +
+  throw std::invalid_argument("solver: expected one of bnb, bnb-classic, bonmin, enumeration, gurobi; got '" +
                               name + "'");
 }
 
 const char* to_string(SolverKind k) {
   switch (k) {
     case SolverKind::BranchAndBound: return "bnb";
+    case SolverKind::BranchAndBoundClassic: return "bnb-classic";
     case SolverKind::Bonmin: return "bonmin";
     case SolverKind::Enumeration: return "enumeration";
     case SolverKind::Gurobi: return "gurobi";
   }
   return "?";
+}
+
+WarmStart plan_warm_start(const std::vector<double>& u_a, const std::vector<int>& u_l,
+                          const std::vector<std::string>& neighbour_ids,
+                          const std::vector<std::vector<Side>>& sides) {
+  WarmStart w;
+  w.u_a = u_a;
+  w.u_l = u_l;
+  w.neighbour_ids = neighbour_ids;
+  w.sides = sides;
+  return w;
 }
 
 MpcSolution extract_solution(const MpcProblem& pb, const BigMLayout& L,
@@ -89,6 +103,7 @@ class BigMSolver final : public MpcSolver {
   std::string name() const override { return name_; }
   MpcSolution solve(const MpcProblem& problem, const WarmStart*) override {
     const auto start = std::chrono::steady_clock::now();
+    const double cpu = detail::thread_cpu_seconds();
     BigMLayout layout;
     Miqp miqp;
     try {
@@ -102,6 +117,7 @@ class BigMSolver final : public MpcSolver {
     MpcSolution sol = extract_solution(problem, layout, backend_(miqp, settings_));
     sol.info.solve_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
     return sol;
   }
 
@@ -116,6 +132,8 @@ class BigMSolver final : public MpcSolver {
 std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverSettings& settings) {
   switch (kind) {
     case SolverKind::BranchAndBound: return std::make_unique<BranchAndBoundSolver>(settings);
+    case SolverKind::BranchAndBoundClassic:
+      return std::make_unique<ClassicBranchAndBoundSolver>(settings);
     case SolverKind::Bonmin:
       return std::make_unique<BigMSolver>("bonmin", &bonmin_default, settings);
     case SolverKind::Enumeration:

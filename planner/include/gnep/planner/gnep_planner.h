@@ -134,6 +134,11 @@ class GnepPlanner {
   NashGapReport measure_nash_gap(const std::vector<VehicleObservation>& all,
                                  const std::vector<CavPlan>& plans, double time_s);
   WarmStart warm_start(const Memory& memory, double time_s) const;
+  // The plan CAV cav_id posted this step (its controls u_a, u_l) as the first
+  // incumbent of a re-solve (the Nikaido-Isoda gap), with the sides of its
+  // planning solve as hints.
+  WarmStart posted_plan_warm_start(const std::string& cav_id, const std::vector<double>& u_a,
+                                   const std::vector<int>& u_l) const;
   void dump(const MpcProblem& problem, const std::string& id) const;
 
   GnepOptions options_;

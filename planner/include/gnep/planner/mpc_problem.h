@@ -162,6 +162,10 @@ double collision_reach(const MpcProblem& problem, int neighbour, int k);
 std::vector<State> simulate(const MpcProblem& problem,
                             const std::vector<double>& u_a,
                             const std::vector<int>& u_l);
+// The same with the discrete model of problem.params given (solvers keep it;
+// discretising takes a matrix exponential).
+std::vector<State> simulate(const MpcProblem& problem, const LinearModel& discrete,
+                            const std::vector<double>& u_a, const std::vector<int>& u_l);
 
 // Whether a lane command sequence satisfies (9) for all k (and the lane range).
 bool lane_sequence_admissible(const MpcProblem& problem,
@@ -182,6 +186,10 @@ struct FixedControlEvaluation {
 // dynamics, the binaries and slacks take their best values (each slack is the
 // smallest that makes its constraints hold). Used for the Nikaido-Isoda gap.
 FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& problem,
+                                               const std::vector<double>& u_a,
+                                               const std::vector<int>& u_l);
+FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& problem,
+                                               const LinearModel& discrete,
                                                const std::vector<double>& u_a,
                                                const std::vector<int>& u_l);
 

@@ -46,7 +46,11 @@ struct SolveInfo {
   double objective = std::numeric_limits<double>::infinity();  // incumbent
   double bound = -std::numeric_limits<double>::infinity();     // proven lower bound
   double gap = std::numeric_limits<double>::infinity();  // (objective-bound)/max(|objective|,1)
-  double solve_time_s = 0.0;
+  double solve_time_s = 0.0;  // wall clock
+  // CPU time of the solving thread (bnb, bnb-classic, and the Big-M backends
+  // through make_solver): unlike solve_time_s it leaves out the time the
+  // thread waited for a core, so it stays comparable on a shared machine.
+  double cpu_time_s = 0.0;
   int64_t nodes = 0;      // B&B nodes / enumerated leaves
   int64_t qp_solves = 0;  // QPs (or NLPs) solved
   std::string message;    // details for errors
@@ -70,13 +74,24 @@ struct MpcSolution {
   std::vector<std::vector<Side>> sides;  // [neighbour][k], k = 0..T (0 unused)
 };
 
-// A guess of the integer decisions (e.g. the previous plan shifted in time),
-// used as the first incumbent. Neighbours are matched by id.
+// What a solve may start from: a known plan (e.g. the previous plan shifted in
+// time, or for the Nikaido-Isoda re-solve the plan just posted). Its lane
+// commands and sides steer the first dive (neighbours matched by id); with
+// its controls too (u_a, T values) the bnb solver evaluates the plan on the
+// problem and, when it is admissible, starts from it as the first incumbent,
+// so nothing worse is ever searched. Only hints: the optimum does not change.
 struct WarmStart {
   std::vector<int> u_l;
+  std::vector<double> u_a;  // optional (empty: no incumbent, hints only)
   std::vector<std::string> neighbour_ids;
   std::vector<std::vector<Side>> sides;
 };
+
+// The warm start that makes a plan (its controls, and the sides of a solution
+// for it, [neighbour][k] as in MpcSolution::sides) the first incumbent.
+WarmStart plan_warm_start(const std::vector<double>& u_a, const std::vector<int>& u_l,
+                          const std::vector<std::string>& neighbour_ids,
+                          const std::vector<std::vector<Side>>& sides);
 
 class MpcSolver {
  public:
@@ -87,11 +102,13 @@ class MpcSolver {
 
 enum class SolverKind {
   BranchAndBound,  // default: our exact structured B&B (branch_and_bound.h)
+  BranchAndBoundClassic,  // the same B&B before issue 11, for comparison (bnb-classic)
   Bonmin,          // reference: Bonmin B-BB on the Big-M MIQP
   Enumeration,     // oracle for tiny instances
   Gurobi,          // only where CMake found Gurobi
 };
-// "bnb", "bonmin", "enumeration", "gurobi"; throws std::invalid_argument.
+// "bnb", "bnb-classic", "bonmin", "enumeration", "gurobi"; throws
+// std::invalid_argument.
 SolverKind parse_solver_kind(const std::string& name);
 const char* to_string(SolverKind kind);
 std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverSettings& settings = {});

@@ -1,0 +1,89 @@
+#include "flip_bounds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+
+namespace gnep::planner::detail {
+
+namespace {
+
+// min q3 e + q2 e2 over e, e2 >= 0 with 2 e >= need - min(hard, soft + slope e2):
+// convex and piecewise linear in e2, so the minimum is at e2 = 0 or at its
+// first breakpoint.
+double cheapest_slacks(double need, double hard, double soft, double slope, double q3, double q2) {
+  auto cost = [&](double e2) {
+    return 0.5 * q3 * std::max(0.0, need - std::min(hard, soft + slope * e2)) + q2 * e2;
+  };
+  double best = cost(0.0);
+  if (slope > 0.0 && soft < std::min(hard, need)) best = std::min(best, cost((std::min(hard, need) - soft) / slope));
+  return best;
+}
+
+bool weights_non_negative(const MpcParams& p) {
+  const CostWeights& q = p.weights;
+  const SlackWeights& w = p.slack_weights;
+  for (double v : {q.speed, q.accel, q.lane, q.terminal_position, q.terminal_speed, q.terminal_accel,
+                   q.terminal_lane, w.lane_speed, w.speed_bound, w.collision, w.quadratic})
+    if (!(v >= 0.0)) return false;
+  return true;
+}
+
+// Range of sum_j c_j u_j over the box.
+void box_range(const Eigen::Ref<const Eigen::RowVectorXd>& c, double lo, double hi, double* min, double* max) {
+  *min = *max = 0.0;
+  for (int j = 0; j < c.size(); ++j) {
+    *min += std::min(c(j) * lo, c(j) * hi);
+    *max += std::max(c(j) * lo, c(j) * hi);
+  }
+}
+
+}  // namespace
+
+void FlipBounds::compute(const MpcProblem& pb, const LongitudinalShape& sh, const LongitudinalData& d) {
+  const MpcParams& p = pb.params;
+  const int T = sh.T, J = static_cast<int>(pb.neighbours.size());
+  stride_ = T + 1;
+  behind_to_ahead_.assign(static_cast<size_t>(J * stride_), 0.0);
+  ahead_to_behind_.assign(static_cast<size_t>(J * stride_), 0.0);
+  if (!weights_non_negative(p)) return;
+  const double lo = p.u_a_min_mps2, hi = p.u_a_max_mps2;
+  // s_{k+1} - s_k = dt v_k + alpha a_k + beta u_k when the s row of the
+  // discrete model is [1, dt, alpha, 0, 0] and s takes no lane input.
+  const LinearModel& m = sh.model;
+  const double dt_v = m.A(kS, kV), alpha = m.A(kS, kA), beta = m.B(kS, kUa);
+  const bool decomposes = m.A(kS, kS) == 1.0 && m.A(kS, kL) == 0.0 && m.A(kS, kLdot) == 0.0 &&
+                          m.B(kS, kUl) == 0.0 && dt_v > 0.0;
+  max_step_.assign(static_cast<size_t>(T), 0.0);
+  min_step_.assign(static_cast<size_t>(T), 0.0);
+  max_soft_.assign(static_cast<size_t>(T), std::numeric_limits<double>::infinity());
+  min_soft_.assign(static_cast<size_t>(T), -std::numeric_limits<double>::infinity());
+  for (int k = 1; k < T; ++k) {
+    double a, b;
+    box_range(sh.S.row(k + 1) - sh.S.row(k), lo, hi, &a, &b);
+    const double free = d.s_free(k + 1) - d.s_free(k);
+    min_step_[k] = free + a;
+    max_step_[k] = free + b;
+    if (!decomposes) continue;
+    double a_min, a_max;
+    box_range(sh.A.row(k), lo, hi, &a_min, &a_max);
+    a_min += d.a_free(k);
+    a_max += d.a_free(k);
+    max_soft_[k] = dt_v * p.v_max_mps + std::max(alpha * a_min, alpha * a_max) + std::max(beta * lo, beta * hi);
+    min_soft_[k] = dt_v * p.v_min_mps + std::min(alpha * a_min, alpha * a_max) + std::min(beta * lo, beta * hi);
+  }
+  const double q3 = p.slack_weights.collision, q2 = p.slack_weights.speed_bound;
+  for (int j = 0; j < J; ++j) {
+    const NeighbourTrajectory& nb = pb.neighbours[static_cast<size_t>(j)];
+    for (int k = 1; k < T; ++k) {
+      const double r0 = collision_reach(pb, j, k), r1 = collision_reach(pb, j, k + 1);
+      const double moved = nb.s_m[static_cast<size_t>(k + 1)] - nb.s_m[static_cast<size_t>(k)];
+      const size_t i = static_cast<size_t>(j * stride_ + k);
+      behind_to_ahead_[i] = cheapest_slacks(moved + r0 + r1, max_step_[k], max_soft_[k], dt_v, q3, q2);
+      ahead_to_behind_[i] = cheapest_slacks(-moved + r0 + r1, -min_step_[k], -min_soft_[k], dt_v, q3, q2);
+    }
+  }
+}
+
+}  // namespace gnep::planner::detail

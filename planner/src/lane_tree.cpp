@@ -1,0 +1,104 @@
+#include "lane_tree.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace gnep::planner::detail {
+
+void LaneTree::build(const MpcProblem& pb, const LinearModel& model, const std::vector<int>* hint) {
+  // The same arithmetic as admissible_lane_sequences(), so both see the same
+  // lane positions to the last bit.
+  const Eigen::Matrix2d A = model.A.block<2, 2>(kL, kL);
+  const Eigen::Vector2d B = model.B.block<2, 1>(kL, kUl);
+  nodes_.clear();
+  LaneTreeNode root;
+  root.command = pb.previous_lane_command;
+  root.l = pb.x0(kL);
+  root.l_dot = pb.x0(kLdot);
+  nodes_.push_back(root);
+  stack_.assign(1, 0);
+  while (!stack_.empty()) {
+    const int i = stack_.back();
+    stack_.pop_back();
+    expand(i, pb, A, B);
+  }
+  finish(pb, hint);
+}
+
+// Creates the children of node i next to each other and queues them.
+void LaneTree::expand(int i, const MpcProblem& pb, const Eigen::Matrix2d& A, const Eigen::Vector2d& B) {
+  const MpcParams& p = pb.params;
+  const LaneTreeNode n = nodes_[static_cast<size_t>(i)];
+  const double lref = p.reference_lane;
+  if (n.depth == p.horizon_steps) {
+    nodes_[static_cast<size_t>(i)].prefix_cost += p.weights.terminal_lane * (n.l - lref) * (n.l - lref);
+    return;
+  }
+  const double bound = 1.0 + p.lane_tolerance;
+  const int first = static_cast<int>(nodes_.size());
+  for (int u = 0; u < p.num_lanes; ++u) {
+    const double du = u - n.command, l = n.l;
+    if (du + l - n.command > bound || n.command - du - l > bound) continue;  // (9a), (9b)
+    const Eigen::Vector2d next = A * Eigen::Vector2d(n.l, n.l_dot) + B * u;
+    LaneTreeNode c;
+    c.depth = n.depth + 1;
+    c.parent = i;
+    c.command = u;
+    c.change = std::abs(u - n.command);
+    c.l = next(0);
+    c.l_dot = next(1);
+    c.prefix_cost = n.prefix_cost + p.weights.lane * ((n.l - lref) * (n.l - lref) + (u - lref) * (u - lref));
+    nodes_.push_back(c);
+  }
+  LaneTreeNode& parent = nodes_[static_cast<size_t>(i)];
+  parent.first_child = first;
+  parent.num_children = static_cast<int>(nodes_.size()) - first;
+  for (int c = static_cast<int>(nodes_.size()) - 1; c >= first; --c) stack_.push_back(c);
+}
+
+void LaneTree::finish(const MpcProblem& pb, const std::vector<int>* hint) {
+  const int T = pb.params.horizon_steps;
+  // Children come after their parent: a reverse pass sees them first.
+  for (int i = num_nodes() - 1; i >= 0; --i) {
+    LaneTreeNode& n = nodes_[static_cast<size_t>(i)];
+    if (n.depth == T) {
+      n.best_leaf_cost = n.prefix_cost;
+      continue;
+    }
+    n.best_leaf_cost = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < n.num_children; ++c)
+      n.best_leaf_cost = std::min(n.best_leaf_cost, nodes_[static_cast<size_t>(n.first_child + c)].best_leaf_cost);
+  }
+  const bool use_hint = hint && static_cast<int>(hint->size()) == T;
+  int on = 0;
+  nodes_[0].on_hint = use_hint;
+  while (use_hint && nodes_[static_cast<size_t>(on)].depth < T) {
+    const LaneTreeNode& n = nodes_[static_cast<size_t>(on)];
+    const int want = (*hint)[static_cast<size_t>(n.depth)];
+    int next = -1;
+    for (int c = 0; c < n.num_children; ++c)
+      if (nodes_[static_cast<size_t>(n.first_child + c)].command == want) next = n.first_child + c;
+    if (next < 0) break;
+    nodes_[static_cast<size_t>(next)].on_hint = true;
+    on = next;
+  }
+  order_.resize(nodes_.size());
+  for (int i = 0; i < num_nodes(); ++i) order_[static_cast<size_t>(i)] = i;
+  for (const LaneTreeNode& n : nodes_) {
+    auto begin = order_.begin() + n.first_child, end = begin + n.num_children;
+    std::sort(begin, end, [&](int a, int b) {
+      const LaneTreeNode &x = nodes_[static_cast<size_t>(a)], &y = nodes_[static_cast<size_t>(b)];
+      if (x.on_hint != y.on_hint) return x.on_hint;
+      return x.best_leaf_cost < y.best_leaf_cost;
+    });
+  }
+}
+
+void LaneTree::commands(int leaf, std::vector<int>* u_l) const {
+  const int T = node(leaf).depth;
+  u_l->assign(static_cast<size_t>(T), 0);
+  for (int i = leaf; node(i).parent >= 0; i = node(i).parent)
+    (*u_l)[static_cast<size_t>(node(i).depth - 1)] = node(i).command;
+}
+
+}  // namespace gnep::planner::detail

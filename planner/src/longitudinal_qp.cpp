@@ -1,0 +1,289 @@
+#include "longitudinal_qp.h"
+
+#include <cmath>
+
+namespace gnep::planner::detail {
+
+void LongitudinalQp::set_shape(const LongitudinalShape& sh, DenseQpSettings settings) {
+  settings_ = settings;
+  T_ = sh.T;
+  n_ = sh.num_variables();
+  lon_A_ = sh.model.A.topLeftCorner<3, 3>();
+  lon_B_ = sh.model.B.col(kUa).head<3>();
+  S_ = sh.S;
+  V_ = sh.V;
+  s_norm2_.assign(static_cast<size_t>(T_) + 1, 0.0);
+  v_norm2_.assign(static_cast<size_t>(T_) + 1, 0.0);
+  for (int k = 0; k <= T_; ++k) {
+    s_norm2_[k] = sh.S.row(k).squaredNorm();
+    v_norm2_[k] = sh.V.row(k).squaredNorm();
+  }
+  H_ = sh.H;
+  Eigen::LLT<Eigen::MatrixXd> llt(H_);
+  convex_ = llt.info() == Eigen::Success;
+  J0_ = convex_ ? Eigen::MatrixXd(llt.matrixL().solve(Eigen::MatrixXd::Identity(n_, n_)).transpose())
+                : Eigen::MatrixXd::Identity(n_, n_);
+  J_.resize(n_, n_);
+  R_.setZero(n_, n_);
+  x_.resize(n_);
+  u_.setZero(n_);
+  active_.setZero(n_);
+  d_.resize(n_);
+  z_.resize(n_);
+  r_.resize(n_);
+  hx_.resize(n_);
+  g_.resize(n_);
+  traj_s_.assign(static_cast<size_t>(T_) + 1, 0.0);
+  traj_v_.assign(static_cast<size_t>(T_) + 1, 0.0);
+  rows_.clear();
+  is_active_.clear();
+  m_ = 0;
+}
+
+void LongitudinalQp::start(const Eigen::VectorXd& g) {
+  g_ = g;
+  J_ = J0_;
+  d_.noalias() = J0_.transpose() * g_;
+  x_.noalias() = -(J0_ * d_);
+  f_ = 0.5 * g_.dot(x_);
+  q_ = 0;
+  m_ = 0;
+  update_trajectory();
+}
+
+void LongitudinalQp::add_row(const QpRow& row) {
+  double norm2 = row.slack >= 0 ? 1.0 : 0.0;
+  if (row.kind == RowKind::kCommand) norm2 += 1.0;
+  if (row.kind == RowKind::kSpeed) norm2 += v_norm2_[static_cast<size_t>(row.k)];
+  if (row.kind == RowKind::kPosition) norm2 += s_norm2_[static_cast<size_t>(row.k)];
+  const double inv = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 1.0;  // 0 >= rhs: as is
+  StoredRow s{row.kind, row.k, row.slack, row.sign * inv, row.slack >= 0 ? inv : 0.0,
+              row.rhs * inv, 0.0};
+  s.tol = settings_.feasibility_tol * (1.0 + std::abs(s.rhs_n));
+  if (static_cast<int>(rows_.size()) == m_) {
+    rows_.push_back(s);
+    is_active_.push_back(0);
+  } else {
+    rows_[static_cast<size_t>(m_)] = s;
+    is_active_[static_cast<size_t>(m_)] = 0;
+  }
+  ++m_;
+}
+
+void LongitudinalQp::update_trajectory() {
+  Eigen::Vector3d z = Eigen::Vector3d::Zero();  // input-driven [s, v, a]
+  for (int k = 0; k <= T_; ++k) {
+    traj_s_[static_cast<size_t>(k)] = z(0);
+    traj_v_[static_cast<size_t>(k)] = z(1);
+    if (k < T_) z = lon_A_ * z + lon_B_ * x_(k);
+  }
+}
+
+double LongitudinalQp::value(const StoredRow& r) const {
+  double q = 0.0;
+  switch (r.kind) {
+    case RowKind::kSlackOnly: break;
+    case RowKind::kCommand: q = x_(r.k); break;
+    case RowKind::kSpeed: q = traj_v_[static_cast<size_t>(r.k)]; break;
+    case RowKind::kPosition: q = traj_s_[static_cast<size_t>(r.k)]; break;
+  }
+  double v = r.sign_n * q - r.rhs_n;
+  if (r.slack >= 0) v += r.slack_n * x_(T_ + r.slack);
+  return v;
+}
+
+double LongitudinalQp::dot(const StoredRow& r, const Eigen::VectorXd& v) const {
+  double q = 0.0;
+  switch (r.kind) {
+    case RowKind::kSlackOnly: break;
+    case RowKind::kCommand: q = v(r.k); break;
+    case RowKind::kSpeed: q = V_.row(r.k).head(r.k).dot(v.head(r.k)); break;
+    case RowKind::kPosition: q = S_.row(r.k).head(r.k).dot(v.head(r.k)); break;
+  }
+  double out = r.sign_n * q;
+  if (r.slack >= 0) out += r.slack_n * v(T_ + r.slack);
+  return out;
+}
+
+void LongitudinalQp::transposed_product(const StoredRow& r) {
+  const bool gains = (r.kind == RowKind::kSpeed || r.kind == RowKind::kPosition) && r.k > 0;
+  if (r.kind == RowKind::kCommand) {
+    d_ = r.sign_n * J_.row(r.k).transpose();
+  } else if (gains) {
+    const auto& G = r.kind == RowKind::kSpeed ? V_ : S_;
+    d_.noalias() = r.sign_n * (J_.topRows(r.k).transpose() * G.row(r.k).head(r.k).transpose());
+  } else {
+    d_.setZero();
+  }
+  if (r.slack >= 0) d_ += r.slack_n * J_.row(T_ + r.slack).transpose();
+}
+
+int LongitudinalQp::most_violated() {
+  int p = -1;
+  double worst = 0.0;
+  for (int i = 0; i < m_; ++i) {
+    if (is_active_[static_cast<size_t>(i)]) continue;
+    const StoredRow& r = rows_[static_cast<size_t>(i)];
+    const double s = value(r);
+    if (s < -r.tol && s < worst) {
+      worst = s;
+      p = i;
+    }
+  }
+  return p;
+}
+
+QpStatus LongitudinalQp::solve(double cutoff) {
+  if (!convex_) return QpStatus::NotConvex;
+  const int max_iterations =
+      settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n_ + m_) + 100;
+  int budget = max_iterations;
+  bool moved = false;
+  const double inf = std::numeric_limits<double>::infinity();
+  while (true) {
+    if (f_ >= cutoff) return QpStatus::Cutoff;
+    const int p = most_violated();
+    if (p < 0) {
+      if (moved) {  // the running objective accumulates rounding over the updates
+        hx_.noalias() = H_ * x_;
+        f_ = 0.5 * x_.dot(hx_) + g_.dot(x_);
+      }
+      return QpStatus::Optimal;
+    }
+    moved = true;
+    const StoredRow& np = rows_[static_cast<size_t>(p)];
+    double u_p = 0.0;
+    while (true) {
+      if (--budget < 0) return QpStatus::IterationLimit;
+      transposed_product(np);
+      const int free = n_ - q_;
+      z_.noalias() = J_.rightCols(free) * d_.tail(free);
+      for (int i = q_ - 1; i >= 0; --i) {  // r = R^-1 d(0:q), back substitution
+        double acc = d_(i);
+        for (int j = i + 1; j < q_; ++j) acc -= R_(i, j) * r_(j);
+        r_(i) = acc / R_(i, i);
+      }
+      // Partial step: the largest dual step keeping multipliers >= 0.
+      double t1 = inf;
+      int drop = -1;
+      for (int j = 0; j < q_; ++j)
+        if (r_(j) > 1e-12 && u_(j) / r_(j) < t1) {
+          t1 = u_(j) / r_(j);
+          drop = j;
+        }
+      // Full step: the primal step that makes row p hold.
+      const double zn = dot(np, z_);
+      const double sp = value(np);
+      const bool primal = zn > 1e-14 * d_.squaredNorm();
+      const double t2 = primal ? -sp / zn : inf;
+      if (!primal && drop < 0) return QpStatus::Infeasible;
+      if (!primal) {  // only the dual variables move; a row leaves
+        u_.head(q_) -= t1 * r_.head(q_);
+        u_p += t1;
+        drop_active(drop);
+        continue;
+      }
+      const double t = std::min(t1, t2);
+      x_ += t * z_;
+      update_trajectory();
+      f_ += t * zn * (0.5 * t + u_p);
+      u_.head(q_) -= t * r_.head(q_);
+      u_p += t;
+      if (t2 <= t1) {
+        u_(q_) = u_p;
+        if (!add_active(p)) return QpStatus::IterationLimit;
+        break;
+      }
+      drop_active(drop);
+      if (f_ >= cutoff) return QpStatus::Cutoff;
+    }
+  }
+}
+
+void LongitudinalQp::rotate_columns(int a, int b, double c, double s) {
+  double* ca = J_.col(a).data();
+  double* cb = J_.col(b).data();
+  for (int i = 0; i < n_; ++i) {
+    const double ma = ca[i], mb = cb[i];
+    ca[i] = c * ma + s * mb;
+    cb[i] = -s * ma + c * mb;
+  }
+}
+
+bool LongitudinalQp::add_active(int p) {
+  // d_ = J' n_p from this iteration: J has not changed since.
+  const double scale = d_.norm();
+  for (int j = n_ - 1; j > q_; --j) {  // rotate d(q+1:n) to zero
+    const double a = d_(j - 1), b = d_(j);
+    if (b == 0.0) continue;
+    const double h = std::sqrt(a * a + b * b);
+    const double c = a / h, s = b / h;
+    d_(j - 1) = h;
+    d_(j) = 0.0;
+    rotate_columns(j - 1, j, c, s);
+  }
+  if (std::abs(d_(q_)) <= 1e-13 * scale) return false;  // dependent normal
+  R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
+  R_.col(q_).tail(n_ - q_ - 1).setZero();
+  active_(q_) = p;
+  is_active_[static_cast<size_t>(p)] = 1;
+  ++q_;
+  return true;
+}
+
+void LongitudinalQp::drop_active(int l) {
+  is_active_[static_cast<size_t>(active_(l))] = 0;
+  for (int j = l; j < q_ - 1; ++j) {
+    active_(j) = active_(j + 1);
+    u_(j) = u_(j + 1);
+    R_.col(j).head(j + 2) = R_.col(j + 1).head(j + 2);
+  }
+  R_.col(q_ - 1).setZero();
+  --q_;
+  // Columns l..q-1 of R are now Hessenberg: rotate rows back to triangular,
+  // with the same rotation on the columns of J.
+  for (int j = l; j < q_; ++j) {
+    const double a = R_(j, j), b = R_(j + 1, j);
+    if (b == 0.0) continue;
+    const double h = std::sqrt(a * a + b * b);
+    const double c = a / h, s = b / h;
+    for (int k = j; k < q_; ++k) {
+      const double r1 = R_(j, k), r2 = R_(j + 1, k);
+      R_(j, k) = c * r1 + s * r2;
+      R_(j + 1, k) = -s * r1 + c * r2;
+    }
+    R_(j + 1, j) = 0.0;
+    rotate_columns(j, j + 1, c, s);
+  }
+}
+
+void LongitudinalQp::save(Snapshot* s) const {
+  s->J = J_;
+  if (s->R.rows() != n_) s->R.setZero(n_, n_);
+  s->R.leftCols(q_) = R_.leftCols(q_);
+  s->x = x_;
+  s->u = u_;
+  s->active = active_;
+  s->traj_s = traj_s_;
+  s->traj_v = traj_v_;
+  s->is_active.assign(is_active_.begin(), is_active_.begin() + m_);
+  s->q = q_;
+  s->m = m_;
+  s->f = f_;
+}
+
+void LongitudinalQp::restore(const Snapshot& s) {
+  J_ = s.J;
+  R_.leftCols(s.q) = s.R.leftCols(s.q);
+  x_ = s.x;
+  u_ = s.u;
+  active_ = s.active;
+  traj_s_ = s.traj_s;
+  traj_v_ = s.traj_v;
+  std::copy(s.is_active.begin(), s.is_active.end(), is_active_.begin());
+  q_ = s.q;
+  m_ = s.m;
+  f_ = s.f;
+}
+
+}  // namespace gnep::planner::detail
