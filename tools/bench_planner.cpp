@@ -82,6 +82,7 @@ void closed_loop(const std::vector<SolverKind>& cores) {
       PaperScenarioOptions o;
       std::copy(prefs, prefs + 4, o.preferences_mps);
       o.planner.solver = cores[c];
+      o.planner.solver_settings.measure_cpu_time = true;
       Stats one;
       o.planner.on_solve = [&](const MpcProblem&, const MpcSolution& s) {
         one.add(s.info);
@@ -109,7 +110,9 @@ void closed_loop(const std::vector<SolverKind>& cores) {
 void random_instances(int count, const std::vector<SolverKind>& cores) {
   std::mt19937_64 rng(2024);
   std::vector<std::unique_ptr<MpcSolver>> solvers;
-  for (SolverKind k : cores) solvers.push_back(make_solver(k));
+  SolverSettings settings;
+  settings.measure_cpu_time = true;
+  for (SolverKind k : cores) solvers.push_back(make_solver(k, settings));
   std::vector<Stats> st(cores.size()), no_slack(cores.size());
   double worst = 0.0;
   for (int i = 0; i < count; ++i) {
@@ -170,12 +173,15 @@ std::vector<MpcProblem> small_set(int count, uint64_t seed) {
 }
 
 void small_vs_bonmin(int count) {
-  BranchAndBoundSolver bnb;
+  SolverSettings settings;
+  settings.measure_cpu_time = true;
+  BranchAndBoundSolver bnb(settings);
+  const std::unique_ptr<MpcSolver> bonmin_solver = make_solver(SolverKind::Bonmin, settings);
   Stats ours, bonmin;
   double worst = 0;
   for (const MpcProblem& pb : small_set(count, 99)) {
     const MpcSolution a = bnb.solve(pb);
-    const MiqpResult b = solve_with_bonmin(build_big_m_miqp(pb));
+    const MpcSolution b = bonmin_solver->solve(pb);
     ours.add(a.info);
     bonmin.add(b.info);
     worst = std::max(worst, std::abs(a.info.objective - b.info.objective) /

@@ -49,6 +49,9 @@ struct BnbWorkspace {
   std::vector<int> slot;                  // [j (T+1) + k] -> disjunction index, -1
   std::vector<Side> hints;                // [j (T+1) + k]
   std::vector<double> half_band;          // per neighbour
+  // [node J + j]: the last step up to which every sequence below the node
+  // overlaps neighbour j at every step after the node's depth.
+  std::vector<int> certain_until;
   Eigen::VectorXd best_y;
   std::vector<Side> best_sides;  // [j (T+1) + k]
 };
@@ -86,6 +89,7 @@ class Search {
       sol.info.message = "the collision-free root QP failed";
       return finish(sol);
     }
+    add_certain_overlaps(0, -kInf);
     explore(0, -kInf);
     return finish(sol);
   }
@@ -109,8 +113,36 @@ class Search {
     read_hints();
     ws_.half_band.resize(static_cast<size_t>(J_));
     for (int j = 0; j < J_; ++j) ws_.half_band[j] = obstacle_geometry(pb_, j).half_band_lane;
+    find_certain_overlaps();
     ws_.disjunctions.clear();
     ws_.decisions.clear();
+  }
+
+  bool overlaps(const LaneTreeNode& n, int j) const {
+    return std::abs(n.l - pb_.neighbours[static_cast<size_t>(j)].l_lane[static_cast<size_t>(n.depth)]) <
+           ws_.half_band[j];
+  }
+
+  // Overlaps that every sequence below a node shares: their disjunctions can
+  // enter the path at the node already, so its bound sees them before the
+  // search reaches their step (a lane change needs several steps to clear a
+  // neighbour's band). Children come after their parent: a reverse pass.
+  void find_certain_overlaps() {
+    const detail::LaneTree& tree = ws_.tree;
+    ws_.certain_until.assign(static_cast<size_t>(tree.num_nodes() * J_), T_);
+    for (int t = tree.num_nodes() - 1; t >= 0; --t) {
+      const LaneTreeNode& n = tree.node(t);
+      for (int j = 0; j < J_; ++j) {
+        int until = T_;
+        for (int i = 0; i < n.num_children; ++i) {
+          const int c = n.first_child + i;
+          if (std::isinf(tree.node(c).best_leaf_cost)) continue;  // a dead end
+          until = std::min(until, overlaps(tree.node(c), j) ? ws_.certain_until[static_cast<size_t>(c * J_ + j)]
+                                                            : n.depth);
+        }
+        ws_.certain_until[static_cast<size_t>(t * J_ + j)] = until;
+      }
+    }
   }
 
   void read_hints() {
@@ -243,26 +275,12 @@ class Search {
     dirty_ = false;
   }
 
-  // The next lane command: children pruned on their bound before any QP; a
-  // single survivor continues in place (returned), several are branched on.
+  // The next lane command: children pruned on their bound before any QP.
+  // Every surviving child but the last is searched from a saved path; the
+  // last one takes the path over and is returned (-1: none).
   int branch_on_lane(int t) {
     const LaneTreeNode& n = ws_.tree.node(t);
-    int viable = 0, only = -1;
-    for (int i = 0; i < n.num_children; ++i) {
-      const int c = ws_.tree.child(n, i);
-      const double lb = qp_.objective() + offset(c);
-      if (lb >= prune_threshold()) {
-        prune(lb);
-      } else {
-        ++viable;
-        only = c;
-      }
-    }
-    if (viable == 0) return -1;
-    if (viable == 1) {
-      advance(only, qp_.objective() + offset(only));
-      return only;
-    }
+    int last = -1;
     for (int i = 0; i < n.num_children; ++i) {
       const int c = ws_.tree.child(n, i);
       const double lb = qp_.objective() + offset(c);
@@ -270,12 +288,29 @@ class Search {
         prune(lb);
         continue;
       }
-      push_frame();
-      advance(c, lb);
-      explore(c, lb);
-      pop_frame();
+      if (last >= 0) search_child(last);
+      last = c;
     }
-    return -1;
+    if (last < 0) return -1;
+    const double lb = qp_.objective() + offset(last);
+    if (lb >= prune_threshold()) {  // the incumbent improved meanwhile
+      prune(lb);
+      return -1;
+    }
+    advance(last, lb);
+    return last;
+  }
+
+  void search_child(int c) {
+    const double lb = qp_.objective() + offset(c);
+    if (lb >= prune_threshold()) {
+      prune(lb);
+      return;
+    }
+    push_frame();
+    advance(c, lb);
+    explore(c, lb);
+    pop_frame();
   }
 
   // Moves the path to tree child c: the row of (10) if its command changes
@@ -289,24 +324,37 @@ class Search {
       qp_.add_row({RowKind::kSpeed, k - 1, 1.0, kSlackLaneSpeed,
                    p.lane_change_min_speed_mps * (n.change - p.lane_change_speed_tolerance) -
                        ws_.data.v_free(k - 1)});
-      dirty_ = true;
+      note_row();
     }
+    for (int j = 0; j < J_; ++j)
+      if (overlaps(n, j)) add_disjunction(j, k, bound);
+    add_certain_overlaps(c, bound);
+  }
+
+  void add_certain_overlaps(int t, double bound) {
+    const int k = ws_.tree.node(t).depth;
     for (int j = 0; j < J_; ++j) {
-      const NeighbourTrajectory& nb = pb_.neighbours[static_cast<size_t>(j)];
-      if (std::abs(n.l - nb.l_lane[static_cast<size_t>(k)]) >= ws_.half_band[j]) continue;
-      const double reach = collision_reach(pb_, j, k), centre = nb.s_m[static_cast<size_t>(k)];
-      const int index = static_cast<int>(ws_.disjunctions.size());
-      ws_.disjunctions.push_back({j, k, centre - reach, centre + reach, ws_.hints[at(j, k)], Side::None});
-      ws_.slot[at(j, k)] = index;
-      const int before = k > 1 ? ws_.slot[at(j, k - 1)] : -1;
-      if (before < 0) continue;
-      const Side side = ws_.disjunctions[static_cast<size_t>(before)].decided;
-      if (side == Side::None) continue;
-      const double flip = std::max(bound, ws_.flips.flip(j, k - 1, side));
-      if (flip < prune_threshold()) continue;
-      prune(flip);
-      decide(index, side);
+      const int until = ws_.certain_until[static_cast<size_t>(t * J_ + j)];
+      for (int step = k + 1; step <= until; ++step) add_disjunction(j, step, bound);
     }
+  }
+
+  // Puts (j, k) on the path unless it is there already.
+  void add_disjunction(int j, int k, double bound) {
+    if (ws_.slot[at(j, k)] >= 0) return;
+    const NeighbourTrajectory& nb = pb_.neighbours[static_cast<size_t>(j)];
+    const double reach = collision_reach(pb_, j, k), centre = nb.s_m[static_cast<size_t>(k)];
+    const int index = static_cast<int>(ws_.disjunctions.size());
+    ws_.disjunctions.push_back({j, k, centre - reach, centre + reach, ws_.hints[at(j, k)], Side::None});
+    ws_.slot[at(j, k)] = index;
+    const int before = k > 1 ? ws_.slot[at(j, k - 1)] : -1;
+    if (before < 0) return;
+    const Side side = ws_.disjunctions[static_cast<size_t>(before)].decided;
+    if (side == Side::None) return;
+    const double flip = std::max(bound, ws_.flips.flip(j, k - 1, side));
+    if (flip < prune_threshold()) return;
+    prune(flip);
+    decide(index, side);
   }
 
   void decide(int index, Side side) {
@@ -318,7 +366,13 @@ class Search {
       qp_.add_row({RowKind::kPosition, d.k, -1.0, kSlackCollision, s_free - d.behind_limit});
     else  // s_k + eps_3 >= limit
       qp_.add_row({RowKind::kPosition, d.k, 1.0, kSlackCollision, d.ahead_limit - s_free});
-    dirty_ = true;
+    note_row();
+  }
+
+  // A row that holds at the current solution leaves it optimal: no QP solve
+  // (and no node) until a row that does not hold comes.
+  void note_row() {
+    if (!dirty_ && !qp_.last_row_holds()) dirty_ = true;
   }
 
   // Violations of the two sides at the QP's solution (both > 0: violated).
@@ -364,8 +418,9 @@ class Search {
     return lb;
   }
 
-  // Branches on disjunction b; true when only one side is left, decided in
-  // place so that the caller continues.
+  // Branches on disjunction b. The first side is searched from a saved path;
+  // the second takes the path over: true when it is decided in place and the
+  // caller continues.
   bool branch_on_side(int t, int b, double bound) {
     double behind, ahead;
     violations(ws_.disjunctions[static_cast<size_t>(b)], &behind, &ahead);
@@ -373,32 +428,26 @@ class Search {
     if (first == Side::None) first = behind < ahead ? Side::Behind : Side::Ahead;
     const Side sides[2] = {first, opposite(first)};
     double lb[2];
-    int viable = 0, only = -1;
+    bool take[2];
     for (int i = 0; i < 2; ++i) {
       lb[i] = std::max(bound, flip_bound(b, sides[i]));
-      if (lb[i] >= prune_threshold()) {
-        prune(lb[i]);
-      } else {
-        ++viable;
-        only = i;
-      }
+      take[i] = lb[i] < prune_threshold();
+      if (!take[i]) prune(lb[i]);
     }
-    if (viable == 0) return false;
-    if (viable == 1) {
-      decide(b, sides[only]);
-      return true;
-    }
-    for (int i = 0; i < 2; ++i) {
-      if (lb[i] >= prune_threshold()) {
-        prune(lb[i]);
-        continue;
-      }
+    int in_place = take[1] ? 1 : take[0] ? 0 : -1;
+    if (take[0] && take[1]) {
       push_frame();
-      decide(b, sides[i]);
-      explore(t, lb[i]);
+      decide(b, sides[0]);
+      explore(t, lb[0]);
       pop_frame();
     }
-    return false;
+    if (in_place < 0) return false;
+    if (lb[in_place] >= prune_threshold()) {  // the incumbent improved meanwhile
+      prune(lb[in_place]);
+      return false;
+    }
+    decide(b, sides[in_place]);
+    return true;
   }
 
   void record_incumbent(int leaf, double value) {
@@ -509,9 +558,9 @@ BranchAndBoundSolver::BranchAndBoundSolver(BranchAndBoundSolver&&) noexcept = de
 BranchAndBoundSolver& BranchAndBoundSolver::operator=(BranchAndBoundSolver&&) noexcept = default;
 
 MpcSolution BranchAndBoundSolver::solve(const MpcProblem& problem, const WarmStart* warm) {
-  const double cpu = detail::thread_cpu_seconds();
+  const double cpu = settings_.measure_cpu_time ? detail::thread_cpu_seconds() : 0.0;
   MpcSolution sol = Search(problem, settings_, warm, *workspace_).run();
-  sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
+  if (settings_.measure_cpu_time) sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
   return sol;
 }
 

@@ -277,9 +277,9 @@ class Search {
 }  // namespace
 
 MpcSolution ClassicBranchAndBoundSolver::solve(const MpcProblem& problem, const WarmStart* warm) {
-  const double cpu = detail::thread_cpu_seconds();
+  const double cpu = settings_.measure_cpu_time ? detail::thread_cpu_seconds() : 0.0;
   MpcSolution sol = Search(problem, settings_, warm).run();
-  sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
+  if (settings_.measure_cpu_time) sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
   return sol;
 }
 

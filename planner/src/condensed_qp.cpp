@@ -1,5 +1,7 @@
 #include "condensed_qp.h"
 
+#include <algorithm>
+
 namespace gnep::planner::detail {
 
 namespace {
@@ -26,6 +28,27 @@ Eigen::VectorXd padded_row(const LongitudinalShape& sh, const Eigen::MatrixXd* M
   if (M) r.head(sh.T) = M->row(k).transpose();
   else r(k) = 1.0;
   return r;
+}
+
+// Range of sum_j c_j u_j over lo <= u_j <= hi.
+template <typename Row>
+void box_range(const Row& c, double lo, double hi, double* min, double* max) {
+  *min = *max = 0.0;
+  for (int j = 0; j < c.size(); ++j) {
+    *min += std::min(c(j) * lo, c(j) * hi);
+    *max += std::max(c(j) * lo, c(j) * hi);
+  }
+}
+
+void box_ranges(const MpcParams& p, LongitudinalShape* sh) {
+  const int T = sh->T;
+  const double lo = p.u_a_min_mps2, hi = p.u_a_max_mps2;
+  for (auto* v : {&sh->step_min, &sh->step_max, &sh->accel_min, &sh->accel_max})
+    v->assign(static_cast<size_t>(T), 0.0);
+  for (int k = 0; k < T; ++k) {
+    box_range(sh->S.row(k + 1) - sh->S.row(k), lo, hi, &sh->step_min[k], &sh->step_max[k]);
+    box_range(sh->A.row(k), lo, hi, &sh->accel_min[k], &sh->accel_max[k]);
+  }
 }
 
 }  // namespace
@@ -59,6 +82,7 @@ void build_longitudinal_shape(const MpcParams& p, LongitudinalShape* sh) {
   });
   for (int i = 0; i < kNumSlacks; ++i)
     sh->H(sh->slack(i), sh->slack(i)) += 2.0 * p.slack_weights.quadratic;
+  box_ranges(p, sh);
 }
 
 bool shape_matches(const LongitudinalShape& sh, const MpcParams& p) {
@@ -66,6 +90,7 @@ bool shape_matches(const LongitudinalShape& sh, const MpcParams& p) {
   const CostWeights &a = o.weights, &b = p.weights;
   const SlackWeights &x = o.slack_weights, &y = p.slack_weights;
   return o.horizon_steps == p.horizon_steps && o.dt_s == p.dt_s &&
+         o.u_a_min_mps2 == p.u_a_min_mps2 && o.u_a_max_mps2 == p.u_a_max_mps2 &&
          o.model.tau_s == p.model.tau_s && o.model.lateral_gain == p.model.lateral_gain &&
          o.model.omega_n_radps == p.model.omega_n_radps && o.model.zeta == p.model.zeta &&
          a.speed == b.speed && a.accel == b.accel && a.lane == b.lane &&

@@ -22,13 +22,17 @@ struct LongitudinalShape {
   // d s_k / d u_j, d v_k / d u_j, d a_k / d u_j: rows k = 0..T, columns j < k.
   Eigen::MatrixXd S, V, A;
   Eigen::MatrixXd H;  // (T+3) x (T+3), positive definite for valid parameters
+  // Ranges of the input-driven parts of s_{k+1} - s_k and of a_k over the box
+  // on u_a (k = 0..T-1).
+  std::vector<double> step_min, step_max, accel_min, accel_max;
 
   int num_variables() const { return T + 3; }
   int slack(int i) const { return T + i; }
 };
 
 void build_longitudinal_shape(const MpcParams& params, LongitudinalShape* shape);
-// Whether `shape` was built from parameters that give the same gains and H.
+// Whether `shape` was built from parameters that give the same gains, H and
+// ranges.
 bool shape_matches(const LongitudinalShape& shape, const MpcParams& params);
 
 struct LongitudinalData {

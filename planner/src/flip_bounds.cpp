@@ -30,15 +30,6 @@ bool weights_non_negative(const MpcParams& p) {
   return true;
 }
 
-// Range of sum_j c_j u_j over the box.
-void box_range(const Eigen::Ref<const Eigen::RowVectorXd>& c, double lo, double hi, double* min, double* max) {
-  *min = *max = 0.0;
-  for (int j = 0; j < c.size(); ++j) {
-    *min += std::min(c(j) * lo, c(j) * hi);
-    *max += std::max(c(j) * lo, c(j) * hi);
-  }
-}
-
 }  // namespace
 
 void FlipBounds::compute(const MpcProblem& pb, const LongitudinalShape& sh, const LongitudinalData& d) {
@@ -60,16 +51,11 @@ void FlipBounds::compute(const MpcProblem& pb, const LongitudinalShape& sh, cons
   max_soft_.assign(static_cast<size_t>(T), std::numeric_limits<double>::infinity());
   min_soft_.assign(static_cast<size_t>(T), -std::numeric_limits<double>::infinity());
   for (int k = 1; k < T; ++k) {
-    double a, b;
-    box_range(sh.S.row(k + 1) - sh.S.row(k), lo, hi, &a, &b);
     const double free = d.s_free(k + 1) - d.s_free(k);
-    min_step_[k] = free + a;
-    max_step_[k] = free + b;
+    min_step_[k] = free + sh.step_min[k];
+    max_step_[k] = free + sh.step_max[k];
     if (!decomposes) continue;
-    double a_min, a_max;
-    box_range(sh.A.row(k), lo, hi, &a_min, &a_max);
-    a_min += d.a_free(k);
-    a_max += d.a_free(k);
+    const double a_min = d.a_free(k) + sh.accel_min[k], a_max = d.a_free(k) + sh.accel_max[k];
     max_soft_[k] = dt_v * p.v_max_mps + std::max(alpha * a_min, alpha * a_max) + std::max(beta * lo, beta * hi);
     min_soft_[k] = dt_v * p.v_min_mps + std::min(alpha * a_min, alpha * a_max) + std::min(beta * lo, beta * hi);
   }

@@ -16,44 +16,40 @@ void LaneTree::build(const MpcProblem& pb, const LinearModel& model, const std::
   root.l = pb.x0(kL);
   root.l_dot = pb.x0(kLdot);
   nodes_.push_back(root);
-  stack_.assign(1, 0);
-  while (!stack_.empty()) {
-    const int i = stack_.back();
-    stack_.pop_back();
-    expand(i, pb, A, B);
-  }
+  // Breadth first: a node's children are appended next to each other, after it.
+  for (int i = 0; i < num_nodes(); ++i) expand(i, pb, A, B);
   finish(pb, hint);
 }
 
-// Creates the children of node i next to each other and queues them.
+// Appends the children of node i.
 void LaneTree::expand(int i, const MpcProblem& pb, const Eigen::Matrix2d& A, const Eigen::Vector2d& B) {
   const MpcParams& p = pb.params;
-  const LaneTreeNode n = nodes_[static_cast<size_t>(i)];
   const double lref = p.reference_lane;
-  if (n.depth == p.horizon_steps) {
-    nodes_[static_cast<size_t>(i)].prefix_cost += p.weights.terminal_lane * (n.l - lref) * (n.l - lref);
+  const int depth = nodes_[static_cast<size_t>(i)].depth, command = nodes_[static_cast<size_t>(i)].command;
+  const double l = nodes_[static_cast<size_t>(i)].l, l_dot = nodes_[static_cast<size_t>(i)].l_dot;
+  const double cost = nodes_[static_cast<size_t>(i)].prefix_cost;
+  if (depth == p.horizon_steps) {
+    nodes_[static_cast<size_t>(i)].prefix_cost += p.weights.terminal_lane * (l - lref) * (l - lref);
     return;
   }
   const double bound = 1.0 + p.lane_tolerance;
-  const int first = static_cast<int>(nodes_.size());
+  const int first = num_nodes();
   for (int u = 0; u < p.num_lanes; ++u) {
-    const double du = u - n.command, l = n.l;
-    if (du + l - n.command > bound || n.command - du - l > bound) continue;  // (9a), (9b)
-    const Eigen::Vector2d next = A * Eigen::Vector2d(n.l, n.l_dot) + B * u;
-    LaneTreeNode c;
-    c.depth = n.depth + 1;
+    const double du = u - command;
+    if (du + l - command > bound || command - du - l > bound) continue;  // (9a), (9b)
+    const Eigen::Vector2d next = A * Eigen::Vector2d(l, l_dot) + B * u;
+    LaneTreeNode& c = nodes_.emplace_back();
+    c.depth = depth + 1;
     c.parent = i;
     c.command = u;
-    c.change = std::abs(u - n.command);
+    c.change = std::abs(u - command);
     c.l = next(0);
     c.l_dot = next(1);
-    c.prefix_cost = n.prefix_cost + p.weights.lane * ((n.l - lref) * (n.l - lref) + (u - lref) * (u - lref));
-    nodes_.push_back(c);
+    c.prefix_cost = cost + p.weights.lane * ((l - lref) * (l - lref) + (u - lref) * (u - lref));
   }
   LaneTreeNode& parent = nodes_[static_cast<size_t>(i)];
   parent.first_child = first;
-  parent.num_children = static_cast<int>(nodes_.size()) - first;
-  for (int c = static_cast<int>(nodes_.size()) - 1; c >= first; --c) stack_.push_back(c);
+  parent.num_children = num_nodes() - first;
 }
 
 void LaneTree::finish(const MpcProblem& pb, const std::vector<int>* hint) {
@@ -84,13 +80,15 @@ void LaneTree::finish(const MpcProblem& pb, const std::vector<int>* hint) {
   }
   order_.resize(nodes_.size());
   for (int i = 0; i < num_nodes(); ++i) order_[static_cast<size_t>(i)] = i;
-  for (const LaneTreeNode& n : nodes_) {
-    auto begin = order_.begin() + n.first_child, end = begin + n.num_children;
-    std::sort(begin, end, [&](int a, int b) {
-      const LaneTreeNode &x = nodes_[static_cast<size_t>(a)], &y = nodes_[static_cast<size_t>(b)];
-      if (x.on_hint != y.on_hint) return x.on_hint;
-      return x.best_leaf_cost < y.best_leaf_cost;
-    });
+  auto before = [&](int a, int b) {
+    const LaneTreeNode &x = nodes_[static_cast<size_t>(a)], &y = nodes_[static_cast<size_t>(b)];
+    if (x.on_hint != y.on_hint) return x.on_hint;
+    return x.best_leaf_cost < y.best_leaf_cost;
+  };
+  for (const LaneTreeNode& n : nodes_) {  // insertion sort: a node has at most num_lanes children
+    int* c = order_.data() + n.first_child;
+    for (int i = 1; i < n.num_children; ++i)
+      for (int j = i; j > 0 && before(c[j], c[j - 1]); --j) std::swap(c[j], c[j - 1]);
   }
 }
 

@@ -45,7 +45,6 @@ class LaneTree {
 
   std::vector<LaneTreeNode> nodes_;
   std::vector<int> order_;
-  std::vector<int> stack_;
 };
 
 }  // namespace gnep::planner::detail

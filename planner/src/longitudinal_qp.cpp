@@ -33,8 +33,10 @@ void LongitudinalQp::set_shape(const LongitudinalShape& sh, DenseQpSettings sett
   r_.resize(n_);
   hx_.resize(n_);
   g_.resize(n_);
-  traj_s_.assign(static_cast<size_t>(T_) + 1, 0.0);
-  traj_v_.assign(static_cast<size_t>(T_) + 1, 0.0);
+  v_at_ = n_;
+  s_at_ = v_at_ + T_ + 1;
+  zero_at_ = s_at_ + T_ + 1;
+  quantities_.assign(static_cast<size_t>(zero_at_) + 1, 0.0);
   rows_.clear();
   is_active_.clear();
   m_ = 0;
@@ -48,6 +50,7 @@ void LongitudinalQp::start(const Eigen::VectorXd& g) {
   f_ = 0.5 * g_.dot(x_);
   q_ = 0;
   m_ = 0;
+  held_ = 0;
   update_trajectory();
 }
 
@@ -57,8 +60,13 @@ void LongitudinalQp::add_row(const QpRow& row) {
   if (row.kind == RowKind::kSpeed) norm2 += v_norm2_[static_cast<size_t>(row.k)];
   if (row.kind == RowKind::kPosition) norm2 += s_norm2_[static_cast<size_t>(row.k)];
   const double inv = norm2 > 0.0 ? 1.0 / std::sqrt(norm2) : 1.0;  // 0 >= rhs: as is
-  StoredRow s{row.kind, row.k, row.slack, row.sign * inv, row.slack >= 0 ? inv : 0.0,
-              row.rhs * inv, 0.0};
+  int term = zero_at_;
+  if (row.kind == RowKind::kCommand) term = row.k;
+  if (row.kind == RowKind::kSpeed) term = v_at_ + row.k;
+  if (row.kind == RowKind::kPosition) term = s_at_ + row.k;
+  const int slack_term = row.slack >= 0 ? T_ + row.slack : zero_at_;
+  StoredRow s{row.kind, row.k, row.slack, term, slack_term, row.sign * inv,
+              row.slack >= 0 ? inv : 0.0, row.rhs * inv, 0.0};
   s.tol = settings_.feasibility_tol * (1.0 + std::abs(s.rhs_n));
   if (static_cast<int>(rows_.size()) == m_) {
     rows_.push_back(s);
@@ -70,26 +78,35 @@ void LongitudinalQp::add_row(const QpRow& row) {
   ++m_;
 }
 
+bool LongitudinalQp::last_row_holds() const {
+  const StoredRow& r = rows_[static_cast<size_t>(m_ - 1)];
+  return value(r) >= -r.tol;
+}
+
 void LongitudinalQp::update_trajectory() {
-  Eigen::Vector3d z = Eigen::Vector3d::Zero();  // input-driven [s, v, a]
-  for (int k = 0; k <= T_; ++k) {
-    traj_s_[static_cast<size_t>(k)] = z(0);
-    traj_v_[static_cast<size_t>(k)] = z(1);
-    if (k < T_) z = lon_A_ * z + lon_B_ * x_(k);
+  double* q = quantities_.data();
+  for (int i = 0; i < n_; ++i) q[i] = x_(i);
+  const double a00 = lon_A_(0, 0), a01 = lon_A_(0, 1), a02 = lon_A_(0, 2);
+  const double a10 = lon_A_(1, 0), a11 = lon_A_(1, 1), a12 = lon_A_(1, 2);
+  const double a20 = lon_A_(2, 0), a21 = lon_A_(2, 1), a22 = lon_A_(2, 2);
+  const double b0 = lon_B_(0), b1 = lon_B_(1), b2 = lon_B_(2);
+  double s = 0.0, v = 0.0, a = 0.0;  // input-driven part
+  for (int k = 0;; ++k) {
+    q[s_at_ + k] = s;
+    q[v_at_ + k] = v;
+    if (k == T_) break;
+    const double u = q[k];
+    const double s1 = a00 * s + a01 * v + a02 * a + b0 * u;
+    const double v1 = a10 * s + a11 * v + a12 * a + b1 * u;
+    a = a20 * s + a21 * v + a22 * a + b2 * u;
+    s = s1;
+    v = v1;
   }
 }
 
 double LongitudinalQp::value(const StoredRow& r) const {
-  double q = 0.0;
-  switch (r.kind) {
-    case RowKind::kSlackOnly: break;
-    case RowKind::kCommand: q = x_(r.k); break;
-    case RowKind::kSpeed: q = traj_v_[static_cast<size_t>(r.k)]; break;
-    case RowKind::kPosition: q = traj_s_[static_cast<size_t>(r.k)]; break;
-  }
-  double v = r.sign_n * q - r.rhs_n;
-  if (r.slack >= 0) v += r.slack_n * x_(T_ + r.slack);
-  return v;
+  const double* q = quantities_.data();
+  return r.sign_n * q[r.term] + r.slack_n * q[r.slack_term] - r.rhs_n;
 }
 
 double LongitudinalQp::dot(const StoredRow& r, const Eigen::VectorXd& v) const {
@@ -118,19 +135,33 @@ void LongitudinalQp::transposed_product(const StoredRow& r) {
   if (r.slack >= 0) d_ += r.slack_n * J_.row(T_ + r.slack).transpose();
 }
 
-int LongitudinalQp::most_violated() {
+int LongitudinalQp::most_violated_in(int begin, int end) const {
   int p = -1;
   double worst = 0.0;
-  for (int i = 0; i < m_; ++i) {
-    if (is_active_[static_cast<size_t>(i)]) continue;
-    const StoredRow& r = rows_[static_cast<size_t>(i)];
-    const double s = value(r);
-    if (s < -r.tol && s < worst) {
+  const double* q = quantities_.data();
+  const StoredRow* rows = rows_.data();
+  const char* active = is_active_.data();
+  for (int i = begin; i < end; ++i) {
+    const StoredRow& r = rows[i];
+    const double s = r.sign_n * q[r.term] + r.slack_n * q[r.slack_term] - r.rhs_n;
+    if (s < -r.tol && s < worst && !active[i]) {
       worst = s;
       p = i;
     }
   }
   return p;
+}
+
+int LongitudinalQp::most_violated() {
+  if (held_ > 0) {
+    const int p = most_violated_in(held_, m_);
+    if (p >= 0) return p;
+  } else {
+    const int p = most_violated_in(0, m_);
+    if (p >= 0) return p;
+  }
+  held_ = m_;
+  return -1;
 }
 
 QpStatus LongitudinalQp::solve(double cutoff) {
@@ -185,6 +216,7 @@ QpStatus LongitudinalQp::solve(double cutoff) {
       }
       const double t = std::min(t1, t2);
       x_ += t * z_;
+      held_ = 0;
       update_trajectory();
       f_ += t * zn * (0.5 * t + u_p);
       u_.head(q_) -= t * r_.head(q_);
@@ -201,28 +233,30 @@ QpStatus LongitudinalQp::solve(double cutoff) {
 }
 
 void LongitudinalQp::rotate_columns(int a, int b, double c, double s) {
-  double* ca = J_.col(a).data();
-  double* cb = J_.col(b).data();
-  for (int i = 0; i < n_; ++i) {
-    const double ma = ca[i], mb = cb[i];
-    ca[i] = c * ma + s * mb;
-    cb[i] = -s * ma + c * mb;
-  }
+  // (col a, col b) <- (c a + s b, -s a + c b), vectorised by Eigen.
+  J_.applyOnTheRight(a, b, Eigen::JacobiRotation<double>(c, -s));
 }
 
 bool LongitudinalQp::add_active(int p) {
-  // d_ = J' n_p from this iteration: J has not changed since.
+  // d_ = J' n_p from this iteration: J has not changed since. One Householder
+  // reflection of columns q..n-1 of J maps d(q:n) onto its first entry (one
+  // pass over those columns instead of n-q-1 plane rotations).
   const double scale = d_.norm();
-  for (int j = n_ - 1; j > q_; --j) {  // rotate d(q+1:n) to zero
-    const double a = d_(j - 1), b = d_(j);
-    if (b == 0.0) continue;
-    const double h = std::sqrt(a * a + b * b);
-    const double c = a / h, s = b / h;
-    d_(j - 1) = h;
-    d_(j) = 0.0;
-    rotate_columns(j - 1, j, c, s);
+  const int len = n_ - q_;
+  auto tail = d_.tail(len);
+  const double sigma = tail.norm();
+  if (sigma <= 1e-13 * scale) return false;  // dependent normal
+  const double alpha = tail(0) > 0.0 ? -sigma : sigma;
+  if (len > 1) {
+    auto v = z_.head(len);  // z_ is free until the next iteration
+    v = tail;
+    v(0) -= alpha;
+    const double tau = 2.0 / v.squaredNorm();
+    auto Jt = J_.rightCols(len);
+    r_.noalias() = Jt * v;  // r_ is free too
+    Jt.noalias() -= (tau * r_) * v.transpose();
   }
-  if (std::abs(d_(q_)) <= 1e-13 * scale) return false;  // dependent normal
+  d_(q_) = len > 1 ? alpha : tail(0);
   R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
   R_.col(q_).tail(n_ - q_ - 1).setZero();
   active_(q_) = p;
@@ -264,11 +298,11 @@ void LongitudinalQp::save(Snapshot* s) const {
   s->x = x_;
   s->u = u_;
   s->active = active_;
-  s->traj_s = traj_s_;
-  s->traj_v = traj_v_;
+  s->quantities = quantities_;
   s->is_active.assign(is_active_.begin(), is_active_.begin() + m_);
   s->q = q_;
   s->m = m_;
+  s->held = held_;
   s->f = f_;
 }
 
@@ -278,11 +312,11 @@ void LongitudinalQp::restore(const Snapshot& s) {
   x_ = s.x;
   u_ = s.u;
   active_ = s.active;
-  traj_s_ = s.traj_s;
-  traj_v_ = s.traj_v;
+  quantities_ = s.quantities;
   std::copy(s.is_active.begin(), s.is_active.end(), is_active_.begin());
   q_ = s.q;
   m_ = s.m;
+  held_ = s.held;
   f_ = s.f;
 }
 

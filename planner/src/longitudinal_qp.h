@@ -48,9 +48,9 @@ class LongitudinalQp {
     Eigen::MatrixXd J, R;
     Eigen::VectorXd x, u;
     Eigen::VectorXi active;
-    std::vector<double> traj_s, traj_v;
+    std::vector<double> quantities;
     std::vector<char> is_active;
-    int q = 0, m = 0;
+    int q = 0, m = 0, held = 0;
     double f = 0.0;
   };
 
@@ -63,6 +63,9 @@ class LongitudinalQp {
   // Appends a row (not yet enforced: the next solve() enforces it).
   void add_row(const QpRow& row);
   int num_rows() const { return m_; }
+  // Whether the last row added holds at the current iterate: then the
+  // iterate is still the optimum and solve() would return at once.
+  bool last_row_holds() const;
 
   // Resumes the iterations until every row holds or the objective reaches
   // `cutoff` (same statuses as DenseQp).
@@ -71,29 +74,37 @@ class LongitudinalQp {
   double objective() const { return f_; }
   const Eigen::VectorXd& y() const { return x_; }
   // S_k u and V_k u at the iterate (valid after solve() returned Optimal).
-  double position_part(int k) const { return traj_s_[static_cast<size_t>(k)]; }
-  double speed_part(int k) const { return traj_v_[static_cast<size_t>(k)]; }
+  double position_part(int k) const { return quantities_[static_cast<size_t>(s_at_ + k)]; }
+  double speed_part(int k) const { return quantities_[static_cast<size_t>(v_at_ + k)]; }
 
   void save(Snapshot* s) const;
   // Back to a saved iterate; rows added since are dropped.
   void restore(const Snapshot& s);
 
  private:
+  // A row as sign_n q[term] + slack_n q[slack_term] - rhs_n >= 0 over the
+  // quantities q (see quantities_), so that evaluating it needs no branch.
   struct StoredRow {
     RowKind kind;
     int k;
     int slack;
+    int term, slack_term;  // indices into quantities_
     double sign_n;   // sign / ||row||
-    double slack_n;  // 1 / ||row|| when there is a slack
+    double slack_n;  // 1 / ||row|| when there is a slack, else 0
     double rhs_n;    // rhs / ||row||
     double tol;      // violation tolerance
   };
 
+  // Refreshes quantities_ from x_: one pass of the [s, v, a] recursion.
   void update_trajectory();
   double value(const StoredRow& r) const;  // normalised row value minus rhs at x
   double dot(const StoredRow& r, const Eigen::VectorXd& v) const;
   void transposed_product(const StoredRow& r);  // d = J' n
+  // The most violated inactive row (-1: none). Rows below held_ are known to
+  // hold at x_ (x_ has not moved since they were checked), so only the rows
+  // added since need a look first.
   int most_violated();
+  int most_violated_in(int begin, int end) const;
   bool add_active(int p);
   void drop_active(int position);
   void rotate_columns(int a, int b, double c, double s);
@@ -111,10 +122,13 @@ class LongitudinalQp {
   std::vector<StoredRow> rows_;
   std::vector<char> is_active_;
   int m_ = 0;
+  int held_ = 0;
   Eigen::MatrixXd J_, R_;
   Eigen::VectorXd x_, u_;
   Eigen::VectorXi active_;
-  std::vector<double> traj_s_, traj_v_;
+  // [u_0..u_{T-1}, eps_1..eps_3 | V_0 u..V_T u | S_0 u..S_T u | 0] at x_.
+  std::vector<double> quantities_;
+  int v_at_ = 0, s_at_ = 0, zero_at_ = 0;
   int q_ = 0;
   double f_ = 0.0;
   Eigen::VectorXd d_, z_, r_, hx_;  // scratch

@@ -39,6 +39,8 @@ struct SolverSettings {
   int64_t node_limit = -1;
   // 0 = silent.
   int verbosity = 0;
+  // Fill SolveInfo::cpu_time_s (costs two system calls per solve).
+  bool measure_cpu_time = false;
 };
 
 struct SolveInfo {
@@ -47,9 +49,10 @@ struct SolveInfo {
   double bound = -std::numeric_limits<double>::infinity();     // proven lower bound
   double gap = std::numeric_limits<double>::infinity();  // (objective-bound)/max(|objective|,1)
   double solve_time_s = 0.0;  // wall clock
-  // CPU time of the solving thread (bnb, bnb-classic, and the Big-M backends
-  // through make_solver): unlike solve_time_s it leaves out the time the
-  // thread waited for a core, so it stays comparable on a shared machine.
+  // CPU time of the solving thread, when SolverSettings::measure_cpu_time is
+  // set (bnb, bnb-classic, and the Big-M backends through make_solver):
+  // unlike solve_time_s it leaves out the time the thread waited for a core,
+  // so it stays comparable on a shared machine.
   double cpu_time_s = 0.0;
   int64_t nodes = 0;      // B&B nodes / enumerated leaves
   int64_t qp_solves = 0;  // QPs (or NLPs) solved
