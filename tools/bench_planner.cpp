@@ -5,6 +5,9 @@
 //   bench_planner from-dumps OUT_DIR COUNT DUMP_DIR...  (the committed small set,
 //                                                      from `gnep-cosim run --dump-miqp`)
 //   bench_planner write-instances DIR [COUNT]         (a synthetic small set)
+//   bench_planner horizon-set OUT.jsonl COUNT DUMP_DIR...
+//                                                     (the committed T = 20 set with exactly
+//                                                      4 neighbours, as JSON lines)
 //
 // closed-loop: the paper's four sub-scenarios with the ideal plant, every
 //   solve of every CAV at every planning step (T = 20, the IV + 3 CAVs as
@@ -242,6 +245,44 @@ int write_instances_from_dumps(const std::vector<std::string>& dump_dirs, const 
   return 0;
 }
 
+// Recorded problems at the full horizon with exactly four neighbours, taken
+// in turn from each dump directory (each a run: a planner and a
+// sub-scenario), in a seeded random order within the run, skipping problems
+// whose lateral decisions sit on a boundary (see small_set()).
+int write_horizon_set(const std::vector<std::string>& dump_dirs, const std::string& out, int count) {
+  std::mt19937_64 rng(2011);
+  std::vector<std::vector<std::string>> files(dump_dirs.size());
+  for (size_t d = 0; d < dump_dirs.size(); ++d) {
+    for (const auto& entry : std::filesystem::directory_iterator(dump_dirs[d]))
+      files[d].push_back(entry.path().string());
+    std::sort(files[d].begin(), files[d].end());
+    std::shuffle(files[d].begin(), files[d].end(), rng);
+  }
+  std::vector<MiqpInstance> set;
+  std::vector<size_t> next(dump_dirs.size(), 0);
+  for (bool more = true; more && static_cast<int>(set.size()) < count;) {
+    more = false;
+    for (size_t d = 0; d < dump_dirs.size() && static_cast<int>(set.size()) < count; ++d) {
+      while (next[d] < files[d].size()) {
+        const MiqpInstance recorded = read_instance(files[d][next[d]++]);
+        const MpcProblem& pb = *recorded.mpc;
+        if (pb.neighbours.size() != 4 || pb.params.horizon_steps != MpcParams{}.horizon_steps ||
+            lateral_decision_margin(pb) < 1e-4)
+          continue;
+        MiqpInstance inst;
+        inst.mpc = pb;
+        set.push_back(std::move(inst));
+        more = true;
+        break;
+      }
+    }
+  }
+  write_instance_lines(out, set);
+  std::printf("wrote %zu instances (T = %d, 4 neighbours) recorded in real runs to %s\n", set.size(),
+              MpcParams{}.horizon_steps, out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -250,6 +291,9 @@ int main(int argc, char** argv) {
     // bench_planner from-dumps OUT_DIR COUNT DUMP_DIR...
     return write_instances_from_dumps(std::vector<std::string>(args.begin() + 3, args.end()), args[1],
                                       std::stoi(args[2]));
+  }
+  if (args.size() >= 4 && args[0] == "horizon-set") {
+    return write_horizon_set(std::vector<std::string>(args.begin() + 3, args.end()), args[1], std::stoi(args[2]));
   }
   if (!args.empty() && args[0] == "write-instances") {
     if (args.size() < 2) {

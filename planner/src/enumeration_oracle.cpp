@@ -129,8 +129,10 @@ class LeafQp {
     std::vector<bool> has_free(static_cast<size_t>(m.num_rows()), false);
     for (const Triplet& t : m.rows)
       if (!is_pinned[t.col] && t.value != 0.0) has_free[t.row] = true;
-    for (int r = 0; r < m.num_rows(); ++r)
+    for (int r = 0; r < m.num_rows(); ++r) {
       if (m.row_lower[r] == m.row_upper[r] && has_free[r]) eq_rows_.push_back(r);
+      if (!has_free[r]) pinned_rows_.push_back(r);
+    }
     const int me = static_cast<int>(eq_rows_.size() + pinned_.size());
     A_ = Eigen::MatrixXd::Zero(me, n_);
     Eigen::MatrixXd dense_rows = Eigen::MatrixXd::Zero(m.num_rows(), n_);
@@ -167,6 +169,18 @@ class LeafQp {
 
   const std::vector<int>& pinned() const { return pinned_; }
 
+  // Whether the rows over pinned variables alone hold at x (bound
+  // propagation checks them during the enumeration).
+  bool pinned_rows_hold(const std::vector<double>& x) const {
+    std::vector<double> activity(static_cast<size_t>(m_.num_rows()), 0.0);
+    for (const Triplet& t : m_.rows) activity[t.row] += t.value * x[t.col];
+    for (int r : pinned_rows_) {
+      const double tol = 1e-9 * (1.0 + std::abs(m_.row_lower[r]) + std::abs(m_.row_upper[r]));
+      if (activity[r] < m_.row_lower[r] - tol || activity[r] > m_.row_upper[r] + tol) return false;
+    }
+    return true;
+  }
+
   // Solves the leaf with the pinned variables at `values` (integers) or their
   // fixed bound. Returns false if infeasible; numerical trouble sets *error.
   bool solve(const std::vector<double>& x_pinned_full, std::vector<double>* x,
@@ -202,7 +216,7 @@ class LeafQp {
 
   const Miqp& m_;
   const int n_;
-  std::vector<int> eq_rows_, pinned_;
+  std::vector<int> eq_rows_, pinned_, pinned_rows_;
   Eigen::MatrixXd A_, Z_, P_, H_, Hr_;
   std::vector<Eigen::VectorXd> a_, G_;
   std::vector<double> h_;
@@ -294,6 +308,46 @@ class Enumerator {
 
 MiqpResult solve_by_enumeration(const Miqp& miqp, const SolverSettings& settings) {
   return Enumerator(miqp, settings).run();
+}
+
+struct FixedIntegerQp::Impl {
+  explicit Impl(const Miqp& m) : miqp(m), leaf(miqp) {}
+  Miqp miqp;  // the leaf keeps a reference: owned here
+  LeafQp leaf;
+};
+
+FixedIntegerQp::FixedIntegerQp(const Miqp& miqp) : impl_(std::make_unique<Impl>(miqp)) {}
+FixedIntegerQp::~FixedIntegerQp() = default;
+FixedIntegerQp::FixedIntegerQp(FixedIntegerQp&&) noexcept = default;
+FixedIntegerQp& FixedIntegerQp::operator=(FixedIntegerQp&&) noexcept = default;
+
+MiqpResult FixedIntegerQp::solve(const std::vector<double>& values) const {
+  const Miqp& m = impl_->miqp;
+  MiqpResult res;
+  if (static_cast<int>(values.size()) != m.num_variables()) {
+    res.info.status = SolveStatus::InvalidProblem;
+    res.info.message = "FixedIntegerQp::solve: one value per variable expected";
+    return res;
+  }
+  // Integers at the given values, fixed continuous variables at their bound.
+  std::vector<double> pinned = m.var_lower;
+  for (int i = 0; i < m.num_variables(); ++i)
+    if (m.variable_types[i] != VariableType::Continuous) pinned[i] = std::round(values[i]);
+  res.info.status = SolveStatus::Infeasible;
+  if (!impl_->leaf.pinned_rows_hold(pinned)) return res;
+  bool error = false;
+  double objective = kInf;
+  if (impl_->leaf.solve(pinned, &res.x, &objective, &error)) {
+    res.info.status = SolveStatus::Optimal;
+    res.info.objective = objective;
+    res.info.bound = objective;
+    res.info.gap = 0.0;
+  } else if (error) {
+    res.info.status = SolveStatus::NumericalError;
+    res.info.message = "the leaf QP failed";
+  }
+  res.info.qp_solves = 1;
+  return res;
 }
 
 }  // namespace gnep::planner

@@ -240,6 +240,27 @@ Miqp miqp_from_json(const json& j, const Reader& r) {
   return m;
 }
 
+json instance_json(const MiqpInstance& inst, bool with_miqp) {
+  json j = {{"format", "gnep-miqp"}, {"version", 1}};
+  if (inst.mpc) j["mpc"] = mpc_to_json(*inst.mpc);
+  if (with_miqp) j["miqp"] = miqp_to_json(inst.miqp);
+  if (inst.reference_objective)
+    j["reference"] = {{"objective", *inst.reference_objective}, {"solver", inst.reference_solver}};
+  return j;
+}
+
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(path + ": cannot open for writing");
+    out << text;
+    if (!out) throw std::runtime_error(path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error(path + ": cannot rename the temporary file into place");
+}
+
 }  // namespace
 
 MiqpInstance make_instance(const MpcProblem& problem) {
@@ -249,14 +270,7 @@ MiqpInstance make_instance(const MpcProblem& problem) {
   return inst;
 }
 
-std::string instance_to_json(const MiqpInstance& inst) {
-  json j = {{"format", "gnep-miqp"}, {"version", 1}};
-  if (inst.mpc) j["mpc"] = mpc_to_json(*inst.mpc);
-  j["miqp"] = miqp_to_json(inst.miqp);
-  if (inst.reference_objective)
-    j["reference"] = {{"objective", *inst.reference_objective}, {"solver", inst.reference_solver}};
-  return j.dump(1);
-}
+std::string instance_to_json(const MiqpInstance& inst) { return instance_json(inst, true).dump(1); }
 
 MiqpInstance instance_from_json(const std::string& text, const std::string& source) {
   const Reader r(source);
@@ -282,15 +296,7 @@ MiqpInstance instance_from_json(const std::string& text, const std::string& sour
 }
 
 void write_instance(const std::string& path, const MiqpInstance& inst) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot open for writing");
-    out << instance_to_json(inst) << "\n";
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(path + ": cannot rename the temporary file into place");
+  write_atomically(path, instance_to_json(inst) + "\n");
 }
 
 MiqpInstance read_instance(const std::string& path) {
@@ -299,6 +305,31 @@ MiqpInstance read_instance(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return instance_from_json(ss.str(), path);
+}
+
+void write_instance_lines(const std::string& path, const std::vector<MiqpInstance>& instances) {
+  std::string text;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    if (!instances[i].mpc)
+      throw std::invalid_argument(path + ": instance " + std::to_string(i) + " has no MPC problem");
+    text += instance_json(instances[i], false).dump() + "\n";
+  }
+  write_atomically(path, text);
+}
+
+std::vector<MiqpInstance> read_instance_lines(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<MiqpInstance> out;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string source = path + ":" + std::to_string(number);
+    MiqpInstance inst = instance_from_json(line, source);
+    if (!inst.mpc) throw std::runtime_error(source + ": field 'mpc': expected to be present");
+    out.push_back(std::move(inst));
+  }
+  return out;
 }
 
 }  // namespace gnep::planner

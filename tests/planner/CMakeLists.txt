@@ -6,3 +6,9 @@ foreach(name vehicle_model mpc_problem miqp miqp_io dense_qp enumeration_oracle
     gnep_add_test(NAME test_planner_${name} SOURCES test_${name}.cpp LIBS gnep_planner)
   endif()
 endforeach()
+
+# The T = 20 falsification test of the B&B against Ipopt and the enumeration
+# oracle's leaf QP (minutes): label slow.
+pkg_check_modules(IPOPT_TESTS REQUIRED IMPORTED_TARGET ipopt)
+gnep_add_test(NAME test_planner_branch_and_bound_slow SOURCES test_branch_and_bound_slow.cpp
+              LIBS gnep_planner PkgConfig::IPOPT_TESTS LABELS slow)

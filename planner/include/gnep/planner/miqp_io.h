@@ -16,10 +16,15 @@
 //           "coefficients" [[row, col, value]]; null stands for -inf/+inf.
 //   "reference" (optional) {"objective", "solver"}: a known optimum.
 // Numbers are written with 17 significant digits (exact round trip).
+//
+// Instance sets: JSON lines, one instance per line, each the object above
+// without its "miqp" (rebuilt from "mpc" when read), so that a few hundred
+// recorded problems fit in one compact file.
 #pragma once
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gnep/planner/miqp.h"
 #include "gnep/planner/mpc_problem.h"
@@ -43,5 +48,10 @@ MiqpInstance instance_from_json(const std::string& text, const std::string& sour
 // Written atomically (temporary file, then rename).
 void write_instance(const std::string& path, const MiqpInstance& instance);
 MiqpInstance read_instance(const std::string& path);
+
+// Instance sets (every instance must carry its "mpc"). Errors name the file
+// and the line.
+void write_instance_lines(const std::string& path, const std::vector<MiqpInstance>& instances);
+std::vector<MiqpInstance> read_instance_lines(const std::string& path);
 
 }  // namespace gnep::planner
