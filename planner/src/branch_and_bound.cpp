@@ -1,7 +1,6 @@
 #include "gnep/planner/branch_and_bound.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -9,6 +8,7 @@
 #include "flip_bounds.h"
 #include "lane_tree.h"
 #include "longitudinal_qp.h"
+#include "search_limits.h"
 #include "thread_clock.h"
 
 namespace gnep::planner {
@@ -60,7 +60,6 @@ struct BnbWorkspace {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using detail::Disjunction;
 using detail::LaneTreeNode;
 using detail::QpRow;
@@ -71,7 +70,7 @@ Side opposite(Side s) { return s == Side::Behind ? Side::Ahead : Side::Behind; }
 class Search {
  public:
   Search(const MpcProblem& pb, const SolverSettings& s, const WarmStart* warm, detail::BnbWorkspace& ws)
-      : pb_(pb), settings_(s), warm_(warm), ws_(ws), qp_(ws.qp), start_(Clock::now()) {}
+      : pb_(pb), limits_(s), warm_(warm), ws_(ws), qp_(ws.qp) {}
 
   MpcSolution run() {
     MpcSolution sol;
@@ -186,26 +185,14 @@ class Search {
     return qp_.solve() == QpStatus::Optimal;
   }
 
-  double prune_threshold() const {
-    if (std::isinf(incumbent_)) return kInf;
-    return incumbent_ - std::max(settings_.absolute_gap, settings_.relative_gap * std::abs(incumbent_));
-  }
+  double prune_threshold() const { return limits_.prune_threshold(incumbent_); }
 
   // Constant of the condensed objective plus the cheapest lateral cost below t.
   double offset(int t) const { return ws_.data.constant + ws_.tree.node(t).best_leaf_cost; }
 
   void prune(double bound) { pruned_bound_ = std::min(pruned_bound_, bound); }
 
-  bool stopped() {
-    if (stop_reason_ != SolveStatus::Optimal) return true;
-    if (settings_.node_limit >= 0 && nodes_ >= settings_.node_limit)
-      stop_reason_ = SolveStatus::NodeLimitWithIncumbent;
-    else if (elapsed() > settings_.time_limit_s)
-      stop_reason_ = SolveStatus::TimeLimitWithIncumbent;
-    return stop_reason_ != SolveStatus::Optimal;
-  }
-
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  bool stopped() { return limits_.stopped(nodes_); }
 
   // Depth-first from tree node t with the QP of the current path. Steps with
   // a single way on (one admissible command, one side left) continue in
@@ -504,19 +491,11 @@ class Search {
 
   MpcSolution finish(MpcSolution& sol) {
     const bool found = best_leaf_ >= 0 || warm_incumbent_;
-    if (numerical_error_) {
-      sol.info.status = SolveStatus::NumericalError;
-      if (sol.info.message.empty())
-        sol.info.message = "a node QP failed; any incumbent is not proven optimal";
-    } else if (stop_reason_ == SolveStatus::Optimal) {
-      sol.info.status = found ? SolveStatus::Optimal : SolveStatus::Infeasible;
-      if (std::isinf(ws_.tree.node(0).best_leaf_cost))
-        sol.info.message = "no lane-command sequence satisfies (9)";
-    } else if (stop_reason_ == SolveStatus::TimeLimitWithIncumbent) {
-      sol.info.status = found ? SolveStatus::TimeLimitWithIncumbent : SolveStatus::TimeLimitNoIncumbent;
-    } else {
-      sol.info.status = found ? SolveStatus::NodeLimitWithIncumbent : SolveStatus::NodeLimitNoIncumbent;
-    }
+    sol.info.status = limits_.status(found, numerical_error_);
+    if (numerical_error_ && sol.info.message.empty())
+      sol.info.message = "a node QP failed; any incumbent is not proven optimal";
+    if (sol.info.status == SolveStatus::Infeasible && std::isinf(ws_.tree.node(0).best_leaf_cost))
+      sol.info.message = "no lane-command sequence satisfies (9)";
     sol.info.nodes = nodes_;
     sol.info.qp_solves = qp_solves_;
     if (found) {
@@ -525,16 +504,15 @@ class Search {
       sol.info.gap = (incumbent_ - sol.info.bound) / std::max(1.0, std::abs(incumbent_));
       fill_solution(sol);
     }
-    sol.info.solve_time_s = elapsed();
+    sol.info.solve_time_s = limits_.elapsed();
     return sol;
   }
 
   const MpcProblem& pb_;
-  const SolverSettings settings_;
+  detail::SearchLimits limits_;
   const WarmStart* warm_;
   detail::BnbWorkspace& ws_;
   detail::LongitudinalQp& qp_;
-  const Clock::time_point start_;
   int T_ = 0, J_ = 0;
   int depth_ = 0;      // frames in use
   bool dirty_ = false;  // rows added since the last QP solve
@@ -546,7 +524,6 @@ class Search {
   double open_bound_ = kInf;
   int64_t nodes_ = 0, qp_solves_ = 0;
   bool numerical_error_ = false;
-  SolveStatus stop_reason_ = SolveStatus::Optimal;  // Optimal = not stopped
 };
 
 }  // namespace

@@ -6,20 +6,19 @@
 #include "gnep/planner/branch_and_bound.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
 #include "condensed_qp.h"
 #include "lane_sequences.h"
+#include "search_limits.h"
 #include "thread_clock.h"
 
 namespace gnep::planner {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using detail::CondensedLongitudinal;
 using detail::LaneSequence;
 
@@ -36,7 +35,7 @@ struct Disjunction {
 class Search {
  public:
   Search(const MpcProblem& pb, const SolverSettings& s, const WarmStart* warm)
-      : pb_(pb), settings_(s), warm_(warm), start_(Clock::now()) {}
+      : pb_(pb), limits_(s), warm_(warm) {}
 
   MpcSolution run() {
     MpcSolution sol;
@@ -104,21 +103,9 @@ class Search {
     return order;
   }
 
-  double prune_threshold() const {
-    if (std::isinf(incumbent_)) return kInf;
-    return incumbent_ - std::max(settings_.absolute_gap, settings_.relative_gap * std::abs(incumbent_));
-  }
+  double prune_threshold() const { return limits_.prune_threshold(incumbent_); }
 
-  bool stopped() {
-    if (stop_reason_ != SolveStatus::Optimal) return true;
-    if (settings_.node_limit >= 0 && nodes_ >= settings_.node_limit)
-      stop_reason_ = SolveStatus::NodeLimitWithIncumbent;
-    else if (elapsed() > settings_.time_limit_s)
-      stop_reason_ = SolveStatus::TimeLimitWithIncumbent;
-    return stop_reason_ != SolveStatus::Optimal;
-  }
-
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  bool stopped() { return limits_.stopped(nodes_); }
 
   void search_sequence(int index, const DenseQp& root) {
     const LaneSequence& seq = sequences_[index];
@@ -227,18 +214,11 @@ class Search {
 
   MpcSolution finish(MpcSolution& sol) {
     const bool found = best_sequence_ >= 0;
-    if (numerical_error_) {
-      sol.info.status = SolveStatus::NumericalError;
-      if (sol.info.message.empty())
-        sol.info.message = "a node QP failed; any incumbent is not proven optimal";
-    } else if (stop_reason_ == SolveStatus::Optimal) {
-      sol.info.status = found ? SolveStatus::Optimal : SolveStatus::Infeasible;
-      if (sequences_.empty()) sol.info.message = "no lane-command sequence satisfies (9)";
-    } else if (stop_reason_ == SolveStatus::TimeLimitWithIncumbent) {
-      sol.info.status = found ? SolveStatus::TimeLimitWithIncumbent : SolveStatus::TimeLimitNoIncumbent;
-    } else {
-      sol.info.status = found ? SolveStatus::NodeLimitWithIncumbent : SolveStatus::NodeLimitNoIncumbent;
-    }
+    sol.info.status = limits_.status(found, numerical_error_);
+    if (numerical_error_ && sol.info.message.empty())
+      sol.info.message = "a node QP failed; any incumbent is not proven optimal";
+    if (sol.info.status == SolveStatus::Infeasible && sequences_.empty())
+      sol.info.message = "no lane-command sequence satisfies (9)";
     sol.info.nodes = nodes_;
     sol.info.qp_solves = qp_solves_;
     if (found) {
@@ -252,14 +232,13 @@ class Search {
       sol.states = simulate(pb_, sol.u_a, sol.u_l);
       sol.sides = best_sides_;
     }
-    sol.info.solve_time_s = elapsed();
+    sol.info.solve_time_s = limits_.elapsed();
     return sol;
   }
 
   const MpcProblem& pb_;
-  const SolverSettings settings_;
+  detail::SearchLimits limits_;
   const WarmStart* warm_;
-  const Clock::time_point start_;
   CondensedLongitudinal cond_;
   std::vector<LaneSequence> sequences_;
   std::vector<std::vector<Side>> hints_;
@@ -271,7 +250,6 @@ class Search {
   double open_bound_ = kInf;
   int64_t nodes_ = 0, qp_solves_ = 0;
   bool numerical_error_ = false;
-  SolveStatus stop_reason_ = SolveStatus::Optimal;  // Optimal = not stopped
 };
 
 }  // namespace

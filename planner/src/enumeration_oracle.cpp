@@ -175,7 +175,7 @@ class LeafQp {
     std::vector<double> activity(static_cast<size_t>(m_.num_rows()), 0.0);
     for (const Triplet& t : m_.rows) activity[t.row] += t.value * x[t.col];
     for (int r : pinned_rows_) {
-      const double tol = 1e-9 * (1.0 + std::abs(m_.row_lower[r]) + std::abs(m_.row_upper[r]));
+      const double tol = 1e-9 * (1.0 + std::abs(activity[r]));
       if (activity[r] < m_.row_lower[r] - tol || activity[r] > m_.row_upper[r] + tol) return false;
     }
     return true;

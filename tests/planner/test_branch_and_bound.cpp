@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -150,6 +151,72 @@ TEST(planner_branch_and_bound, ReportedObjectiveIsTheCostOfTheReturnedControls) 
     ASSERT_TRUE(ev.admissible);
     EXPECT_NEAR(ev.cost, s.info.objective, 1e-7 * std::max(1.0, s.info.objective));
   }
+}
+
+}  // namespace
+}  // namespace gnep::planner
+
+namespace gnep::planner {
+namespace {
+
+TEST(planner_branch_and_bound, AgreesWithTheClassicSearchAtTheFullHorizon) {
+  std::mt19937_64 rng(11);
+  BranchAndBoundSolver bnb;
+  ClassicBranchAndBoundSolver classic;
+  for (int i = 0; i < 30; ++i) {
+    const MpcProblem pb = random_scenario_problem(rng, MpcParams{});
+    const MpcSolution a = bnb.solve(pb), b = classic.solve(pb);
+    ASSERT_EQ(a.info.status, SolveStatus::Optimal) << "instance " << i;
+    ASSERT_EQ(b.info.status, SolveStatus::Optimal) << "instance " << i;
+    EXPECT_LT(relative_difference(a.info.objective, b.info.objective), 1e-9) << "instance " << i;
+  }
+}
+
+TEST(planner_branch_and_bound, OneSolverServesProblemsOfDifferentShapes) {
+  // The workspace is kept across solves and rebuilt when the shape changes.
+  std::mt19937_64 rng(12);
+  BranchAndBoundSolver kept;
+  for (int i = 0; i < 12; ++i) {
+    MpcParams p;
+    p.horizon_steps = i % 3 == 0 ? 20 : 4 + i;
+    if (i % 4 == 1) p.weights.accel = 3.0;
+    const MpcProblem pb = random_scenario_problem(rng, p);
+    const MpcSolution a = kept.solve(pb), b = BranchAndBoundSolver().solve(pb);
+    ASSERT_EQ(a.info.status, SolveStatus::Optimal);
+    EXPECT_EQ(a.info.objective, b.info.objective) << "solve " << i;
+    EXPECT_EQ(a.u_a, b.u_a) << "solve " << i;
+  }
+}
+
+TEST(planner_branch_and_bound, AWarmPlanWithControlsIsTheFirstIncumbent) {
+  const MpcProblem pb = busy_problem();
+  const MpcSolution cold = BranchAndBoundSolver().solve(pb);
+  ASSERT_EQ(cold.info.status, SolveStatus::Optimal);
+  std::vector<std::string> ids;
+  for (const auto& nb : pb.neighbours) ids.push_back(nb.id);
+  // A worse plan than the optimum: its commands a little off.
+  std::vector<double> u_a = cold.u_a;
+  for (double& u : u_a) u = std::clamp(u + 0.3, pb.params.u_a_min_mps2, pb.params.u_a_max_mps2);
+  const WarmStart plan = plan_warm_start(u_a, cold.u_l, ids, cold.sides);
+  const double plan_cost = evaluate_fixed_controls(pb, u_a, cold.u_l).cost;
+  ASSERT_GT(plan_cost, cold.info.objective);
+  SolverSettings none;
+  none.node_limit = 0;  // no QP beyond the root: only the warm plan is known
+  const MpcSolution stopped = BranchAndBoundSolver(none).solve(pb, &plan);
+  ASSERT_EQ(stopped.info.status, SolveStatus::NodeLimitWithIncumbent);
+  EXPECT_NEAR(stopped.info.objective, plan_cost, 1e-9 * plan_cost);
+  EXPECT_EQ(stopped.u_a, u_a);
+  const MpcSolution full = BranchAndBoundSolver().solve(pb, &plan);
+  ASSERT_EQ(full.info.status, SolveStatus::Optimal);
+  EXPECT_NEAR(full.info.objective, cold.info.objective, 1e-9 * std::max(1.0, cold.info.objective));
+  // A plan whose lane commands break (9) is no incumbent, only hints.
+  std::vector<int> bad = cold.u_l;
+  for (size_t k = 0; k < bad.size(); ++k) bad[k] = static_cast<int>(k % 2);
+  ASSERT_FALSE(lane_sequence_admissible(pb, bad));
+  const WarmStart broken = plan_warm_start(u_a, bad, ids, cold.sides);
+  EXPECT_EQ(BranchAndBoundSolver(none).solve(pb, &broken).info.status, SolveStatus::NodeLimitNoIncumbent);
+  EXPECT_NEAR(BranchAndBoundSolver().solve(pb, &broken).info.objective, cold.info.objective,
+              1e-9 * std::max(1.0, cold.info.objective));
 }
 
 }  // namespace

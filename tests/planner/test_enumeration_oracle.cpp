@@ -37,5 +37,30 @@ TEST(planner_enumeration_oracle, ReportsTheLeafLimit) {
   EXPECT_EQ(r.info.nodes, 3);
 }
 
+TEST(planner_enumeration_oracle, OneLeafOnItsOwnGivesThatLeafsOptimum) {
+  const Miqp m = hand_miqp();
+  const FixedIntegerQp leaf(m);
+  // y = 3, z = 0: x <= 0 binds: (0 - 0.3)^2 + (3 - 2.6)^2 = 0.25.
+  MiqpResult r = leaf.solve({99.0, 3.0, 0.0});  // the continuous entry is ignored
+  ASSERT_EQ(r.info.status, SolveStatus::Optimal);
+  EXPECT_NEAR(r.info.objective, 0.25, 1e-12);
+  EXPECT_NEAR(r.x[0], 0.0, 1e-9);
+  // y = 2, z = 1: x = 0.3 is free: 0.36 + 1.
+  r = leaf.solve({0.0, 2.0, 1.0});
+  ASSERT_EQ(r.info.status, SolveStatus::Optimal);
+  EXPECT_NEAR(r.info.objective, 1.36, 1e-12);
+  EXPECT_EQ(leaf.solve({0.0, 2.0}).info.status, SolveStatus::InvalidProblem);
+}
+
+TEST(planner_enumeration_oracle, ALeafThatBreaksARowOfIntegersAloneIsInfeasible) {
+  Miqp m = hand_miqp();
+  const int r = m.add_row("y_plus_z", -kInf, 3.0);  // y + z <= 3: no continuous term
+  m.rows.push_back({r, 1, 1.0});
+  m.rows.push_back({r, 2, 1.0});
+  const FixedIntegerQp leaf(m);
+  EXPECT_EQ(leaf.solve({0.0, 3.0, 1.0}).info.status, SolveStatus::Infeasible);
+  EXPECT_EQ(leaf.solve({0.0, 3.0, 0.0}).info.status, SolveStatus::Optimal);
+}
+
 }  // namespace
 }  // namespace gnep::planner

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 
@@ -91,6 +92,51 @@ TEST(planner_miqp_io, ErrorsNameTheSourceAndTheField) {
   EXPECT_THROW(instance_from_json("{not json", "x.json"), std::runtime_error);
   EXPECT_THROW(instance_from_json(R"({"format": "other"})", "x.json"), std::runtime_error);
   EXPECT_THROW(read_instance("/nonexistent/file.json"), std::runtime_error);
+}
+
+TEST(planner_miqp_io, InstanceSetsAreJsonLinesWithoutTheMiqp) {
+  std::mt19937_64 rng(3);
+  std::vector<MiqpInstance> set;
+  for (int i = 0; i < 3; ++i) set.push_back(make_instance(random_scenario_problem(rng, MpcParams{})));
+  set[1].reference_objective = 12.5;
+  set[1].reference_solver = "bnb";
+  const std::string path = std::string(GNEP_BINARY_DIR) + "/planner_io_set.jsonl";
+  write_instance_lines(path, set);
+  const std::vector<MiqpInstance> back = read_instance_lines(path);
+  ASSERT_EQ(back.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    ASSERT_TRUE(back[i].mpc.has_value());
+    EXPECT_EQ(back[i].mpc->neighbours[0].s_m, set[i].mpc->neighbours[0].s_m);
+    EXPECT_EQ(back[i].miqp.rows.size(), set[i].miqp.rows.size());  // rebuilt from the MPC
+  }
+  EXPECT_EQ(back[1].reference_objective, 12.5);
+  // One line per instance, no MIQP in them.
+  std::ifstream in(path);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    EXPECT_EQ(line.find("\"miqp\""), std::string::npos);
+  }
+  EXPECT_EQ(lines, 3);
+  std::remove(path.c_str());
+}
+
+TEST(planner_miqp_io, ABadLineInASetNamesItsLineNumber) {
+  std::mt19937_64 rng(4);
+  const std::string path = std::string(GNEP_BINARY_DIR) + "/planner_io_bad_set.jsonl";
+  write_instance_lines(path, {make_instance(random_scenario_problem(rng, MpcParams{}))});
+  {
+    std::ofstream out(path, std::ios::app);
+    out << "{\"format\": \"gnep-miqp\", \"version\": 1}\n";
+  }
+  try {
+    read_instance_lines(path);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":2"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
 }
 
 }  // namespace

@@ -24,6 +24,8 @@ MpcProblem small_problem(uint64_t seed) {
 
 TEST(planner_solver, ParsesSolverNames) {
   EXPECT_EQ(parse_solver_kind("bnb"), SolverKind::BranchAndBound);
+  EXPECT_EQ(parse_solver_kind("bnb-classic"), SolverKind::BranchAndBoundClassic);
+  EXPECT_EQ(make_solver(SolverKind::BranchAndBoundClassic)->name(), "bnb-classic");
   EXPECT_EQ(parse_solver_kind("bonmin"), SolverKind::Bonmin);
   EXPECT_EQ(parse_solver_kind("enumeration"), SolverKind::Enumeration);
   EXPECT_EQ(parse_solver_kind("gurobi"), SolverKind::Gurobi);
@@ -36,16 +38,31 @@ TEST(planner_solver, EveryBackendGivesTheSameOptimumThroughTheInterface) {
   const MpcSolution a = make_solver(SolverKind::BranchAndBound)->solve(pb);
   const MpcSolution b = make_solver(SolverKind::Bonmin)->solve(pb);
   const MpcSolution e = make_solver(SolverKind::Enumeration)->solve(pb);
+  const MpcSolution c = make_solver(SolverKind::BranchAndBoundClassic)->solve(pb);
+  ASSERT_EQ(c.info.status, SolveStatus::Optimal);
   ASSERT_EQ(a.info.status, SolveStatus::Optimal);
   ASSERT_EQ(b.info.status, SolveStatus::Optimal);
   ASSERT_EQ(e.info.status, SolveStatus::Optimal);
   const double tol = 1e-6 * std::max(1.0, a.info.objective);
   EXPECT_NEAR(a.info.objective, b.info.objective, tol);
   EXPECT_NEAR(a.info.objective, e.info.objective, tol);
+  EXPECT_NEAR(a.info.objective, c.info.objective, tol);
   // Extracted controls reproduce the objective.
   for (const MpcSolution* s : {&a, &b, &e}) {
     ASSERT_EQ(s->u_a.size(), 3u);
     EXPECT_NEAR(evaluate_fixed_controls(pb, s->u_a, s->u_l).cost, s->info.objective, 1e-5 * std::max(1.0, s->info.objective));
+  }
+}
+
+TEST(planner_solver, CpuTimeIsMeasuredOnlyWhenAsked) {
+  const MpcProblem pb = small_problem(3);
+  SolverSettings s;
+  EXPECT_EQ(make_solver(SolverKind::BranchAndBound, s)->solve(pb).info.cpu_time_s, 0.0);
+  s.measure_cpu_time = true;
+  for (SolverKind k : {SolverKind::BranchAndBound, SolverKind::BranchAndBoundClassic, SolverKind::Enumeration}) {
+    const SolveInfo info = make_solver(k, s)->solve(pb).info;
+    EXPECT_GT(info.cpu_time_s, 0.0) << to_string(k);
+    EXPECT_LE(info.cpu_time_s, info.solve_time_s + 1e-3) << to_string(k);  // a thread's CPU time never runs ahead
   }
 }
 
