@@ -26,11 +26,21 @@ struct Disjunction {
   Side decided = Side::None;
 };
 
-// What a branch restores when it returns.
+// What a branch restores when it returns. The QP's iterate is saved only
+// when the QP is about to change while the frame is open (version: which
+// state of the QP the frame started from), and one copy serves every frame
+// opened on the same state, so a branch whose subtree is pruned without a QP
+// solve costs no copy at all.
 struct Frame {
-  LongitudinalQp::Snapshot qp;
+  int version = 0;
+  int rows = 0;
   int disjunctions = 0;
   int decisions = 0;
+};
+
+struct SavedQp {
+  LongitudinalQp::Snapshot qp;
+  int version = 0;
 };
 
 // Everything a solve needs besides the problem, kept by the solver so that
@@ -44,6 +54,7 @@ struct BnbWorkspace {
   LaneTree tree;
   FlipBounds flips;
   std::vector<Frame> frames;
+  std::vector<SavedQp> saved;  // versions still open in a frame, oldest first
   std::vector<Disjunction> disjunctions;  // on the current path, in step order
   std::vector<int> decisions;             // undo log: disjunctions decided on the path
   std::vector<int> slot;                  // [j (T+1) + k] -> disjunction index, -1
@@ -182,7 +193,7 @@ class Search {
     for (int k = 0; k < T_; ++k)  // (10) with Delta u = 0: v_k + eps_1 >= -gamma v_low
       qp_.add_row({RowKind::kSpeed, k, 1.0, kSlackLaneSpeed, -gamma * vlow - d.v_free(k)});
     ++qp_solves_;
-    return qp_.solve() == QpStatus::Optimal;
+    return solve_qp(kInf) == QpStatus::Optimal;
   }
 
   double prune_threshold() const { return limits_.prune_threshold(incumbent_); }
@@ -208,7 +219,7 @@ class Search {
         dirty_ = false;
         ++nodes_;
         ++qp_solves_;
-        const QpStatus st = qp_.solve(prune_threshold() - off);
+        const QpStatus st = solve_qp(prune_threshold() - off);
         if (st == QpStatus::Infeasible) return;
         if (st == QpStatus::IterationLimit || st == QpStatus::NotConvex) {
           numerical_error_ = true;
@@ -239,17 +250,40 @@ class Search {
     }
   }
 
+  // Every QP solve goes through here: it saves the iterate first when an
+  // open frame still needs it, and gives the new state a new version.
+  QpStatus solve_qp(double cutoff) {
+    const bool needed = depth_ > 0 && ws_.frames[static_cast<size_t>(depth_ - 1)].version == version_;
+    if (needed && (saved_ == 0 || ws_.saved[static_cast<size_t>(saved_ - 1)].version != version_)) {
+      if (static_cast<int>(ws_.saved.size()) == saved_) ws_.saved.emplace_back();
+      detail::SavedQp& copy = ws_.saved[static_cast<size_t>(saved_++)];
+      qp_.save(&copy.qp);
+      copy.version = version_;
+    }
+    version_ = next_version_++;
+    return qp_.solve(cutoff);
+  }
+
   void push_frame() {
     if (static_cast<int>(ws_.frames.size()) == depth_) ws_.frames.emplace_back();
     detail::Frame& f = ws_.frames[static_cast<size_t>(depth_++)];
-    qp_.save(&f.qp);
+    f.version = version_;
+    f.rows = qp_.num_rows();
     f.disjunctions = static_cast<int>(ws_.disjunctions.size());
     f.decisions = static_cast<int>(ws_.decisions.size());
   }
 
   void pop_frame() {
     const detail::Frame& f = ws_.frames[static_cast<size_t>(--depth_)];
-    qp_.restore(f.qp);
+    // The copy was taken at the first solve after the frame opened, perhaps
+    // with rows added since (inactive in it): those go in either case.
+    if (version_ != f.version) {
+      qp_.restore(ws_.saved[static_cast<size_t>(saved_ - 1)].qp);
+      version_ = f.version;
+    }
+    qp_.drop_rows_after(f.rows);
+    const int open = depth_ > 0 ? ws_.frames[static_cast<size_t>(depth_ - 1)].version : -1;
+    while (saved_ > 0 && ws_.saved[static_cast<size_t>(saved_ - 1)].version > open) --saved_;
     while (static_cast<int>(ws_.decisions.size()) > f.decisions) {
       ws_.disjunctions[static_cast<size_t>(ws_.decisions.back())].decided = Side::None;
       ws_.decisions.pop_back();
@@ -515,6 +549,8 @@ class Search {
   detail::LongitudinalQp& qp_;
   int T_ = 0, J_ = 0;
   int depth_ = 0;      // frames in use
+  int saved_ = 0;      // saved iterates in use
+  int version_ = 0, next_version_ = 1;  // of the QP's current state
   bool dirty_ = false;  // rows added since the last QP solve
   double incumbent_ = kInf;
   int best_leaf_ = -1;  // tree leaf of the incumbent; -1: none or the warm start's

@@ -34,10 +34,11 @@ void LaneTree::expand(int i, const MpcProblem& pb, const Eigen::Matrix2d& A, con
   }
   const double bound = 1.0 + p.lane_tolerance;
   const int first = num_nodes();
+  const Eigen::Vector2d drift = A * Eigen::Vector2d(l, l_dot);
   for (int u = 0; u < p.num_lanes; ++u) {
     const double du = u - command;
     if (du + l - command > bound || command - du - l > bound) continue;  // (9a), (9b)
-    const Eigen::Vector2d next = A * Eigen::Vector2d(l, l_dot) + B * u;
+    const Eigen::Vector2d next = drift + B * u;
     LaneTreeNode& c = nodes_.emplace_back();
     c.depth = depth + 1;
     c.parent = i;
@@ -54,6 +55,13 @@ void LaneTree::expand(int i, const MpcProblem& pb, const Eigen::Matrix2d& A, con
 
 void LaneTree::finish(const MpcProblem& pb, const std::vector<int>* hint) {
   const int T = pb.params.horizon_steps;
+  mark_hint(T, hint);
+  order_.resize(nodes_.size());
+  auto before = [&](int a, int b) {
+    const LaneTreeNode &x = nodes_[static_cast<size_t>(a)], &y = nodes_[static_cast<size_t>(b)];
+    if (x.on_hint != y.on_hint) return x.on_hint;
+    return x.best_leaf_cost < y.best_leaf_cost;
+  };
   // Children come after their parent: a reverse pass sees them first.
   for (int i = num_nodes() - 1; i >= 0; --i) {
     LaneTreeNode& n = nodes_[static_cast<size_t>(i)];
@@ -62,33 +70,28 @@ void LaneTree::finish(const MpcProblem& pb, const std::vector<int>* hint) {
       continue;
     }
     n.best_leaf_cost = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < n.num_children; ++c)
-      n.best_leaf_cost = std::min(n.best_leaf_cost, nodes_[static_cast<size_t>(n.first_child + c)].best_leaf_cost);
+    int* c = order_.data() + n.first_child;
+    for (int j = 0; j < n.num_children; ++j) {
+      c[j] = n.first_child + j;
+      n.best_leaf_cost = std::min(n.best_leaf_cost, nodes_[static_cast<size_t>(c[j])].best_leaf_cost);
+      for (int m = j; m > 0 && before(c[m], c[m - 1]); --m) std::swap(c[m], c[m - 1]);  // at most num_lanes
+    }
   }
-  const bool use_hint = hint && static_cast<int>(hint->size()) == T;
-  int on = 0;
-  nodes_[0].on_hint = use_hint;
-  while (use_hint && nodes_[static_cast<size_t>(on)].depth < T) {
+}
+
+// Marks the nodes on the hinted sequence's path (as far as it is admissible).
+void LaneTree::mark_hint(int T, const std::vector<int>* hint) {
+  if (!hint || static_cast<int>(hint->size()) != T) return;
+  nodes_[0].on_hint = true;
+  for (int on = 0; nodes_[static_cast<size_t>(on)].depth < T;) {
     const LaneTreeNode& n = nodes_[static_cast<size_t>(on)];
     const int want = (*hint)[static_cast<size_t>(n.depth)];
     int next = -1;
     for (int c = 0; c < n.num_children; ++c)
       if (nodes_[static_cast<size_t>(n.first_child + c)].command == want) next = n.first_child + c;
-    if (next < 0) break;
+    if (next < 0) return;
     nodes_[static_cast<size_t>(next)].on_hint = true;
     on = next;
-  }
-  order_.resize(nodes_.size());
-  for (int i = 0; i < num_nodes(); ++i) order_[static_cast<size_t>(i)] = i;
-  auto before = [&](int a, int b) {
-    const LaneTreeNode &x = nodes_[static_cast<size_t>(a)], &y = nodes_[static_cast<size_t>(b)];
-    if (x.on_hint != y.on_hint) return x.on_hint;
-    return x.best_leaf_cost < y.best_leaf_cost;
-  };
-  for (const LaneTreeNode& n : nodes_) {  // insertion sort: a node has at most num_lanes children
-    int* c = order_.data() + n.first_child;
-    for (int i = 1; i < n.num_children; ++i)
-      for (int j = i; j > 0 && before(c[j], c[j - 1]); --j) std::swap(c[j], c[j - 1]);
   }
 }
 

@@ -42,6 +42,7 @@ class LaneTree {
  private:
   void expand(int index, const MpcProblem& problem, const Eigen::Matrix2d& A, const Eigen::Vector2d& B);
   void finish(const MpcProblem& problem, const std::vector<int>* hint);
+  void mark_hint(int T, const std::vector<int>* hint);
 
   std::vector<LaneTreeNode> nodes_;
   std::vector<int> order_;

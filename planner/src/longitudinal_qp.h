@@ -80,6 +80,9 @@ class LongitudinalQp {
   void save(Snapshot* s) const;
   // Back to a saved iterate; rows added since are dropped.
   void restore(const Snapshot& s);
+  // Drops the rows after the first m when no solve has run since they were
+  // added (none of them is active): the iterate stays as it is.
+  void drop_rows_after(int m) { m_ = m; }
 
  private:
   // A row as sign_n q[term] + slack_n q[slack_term] - rhs_n >= 0 over the
