@@ -55,7 +55,7 @@ struct BnbWorkspace {
   FlipBounds flips;
   std::vector<Frame> frames;
   std::vector<SavedQp> saved;  // versions still open in a frame, oldest first
-  std::vector<Disjunction> disjunctions;  // on the current path, in step order
+  std::vector<Disjunction> disjunctions;  // on the current path, in the order they came
   std::vector<int> decisions;             // undo log: disjunctions decided on the path
   std::vector<int> slot;                  // [j (T+1) + k] -> disjunction index, -1
   std::vector<Side> hints;                // [j (T+1) + k]
