@@ -363,10 +363,11 @@ class Search {
   // Puts (j, k) on the path unless it is there already.
   void add_disjunction(int j, int k, double bound) {
     if (ws_.slot[at(j, k)] >= 0) return;
-    const NeighbourTrajectory& nb = pb_.neighbours[static_cast<size_t>(j)];
-    const double reach = collision_reach(pb_, j, k), centre = nb.s_m[static_cast<size_t>(k)];
+    const double centre = pb_.neighbours[static_cast<size_t>(j)].s_m[static_cast<size_t>(k)];
     const int index = static_cast<int>(ws_.disjunctions.size());
-    ws_.disjunctions.push_back({j, k, centre - reach, centre + reach, ws_.hints[at(j, k)], Side::None});
+    ws_.disjunctions.push_back({j, k, centre - collision_reach(pb_, j, k, GapSide::kBehind),
+                                centre + collision_reach(pb_, j, k, GapSide::kAhead), ws_.hints[at(j, k)],
+                                Side::None});
     ws_.slot[at(j, k)] = index;
     const int before = k > 1 ? ws_.slot[at(j, k - 1)] : -1;
     if (before < 0) return;
@@ -496,9 +497,8 @@ class Search {
       const NeighbourTrajectory& nb = pb_.neighbours[static_cast<size_t>(j)];
       for (int k = 1; k <= T_; ++k) {
         if (std::abs(x[k](kL) - nb.l_lane[k]) >= ws_.half_band[j]) continue;
-        const double reach = collision_reach(pb_, j, k);
-        const double behind = x[k](kS) - eps3 - (nb.s_m[k] - reach);
-        const double ahead = (nb.s_m[k] + reach) - x[k](kS) - eps3;
+        const double behind = x[k](kS) - eps3 - (nb.s_m[k] - collision_reach(pb_, j, k, GapSide::kBehind));
+        const double ahead = (nb.s_m[k] + collision_reach(pb_, j, k, GapSide::kAhead)) - x[k](kS) - eps3;
         out[j][k] = behind <= ahead ? Side::Behind : Side::Ahead;
       }
     }

@@ -63,11 +63,13 @@ void FlipBounds::compute(const MpcProblem& pb, const LongitudinalShape& sh, cons
   for (int j = 0; j < J; ++j) {
     const NeighbourTrajectory& nb = pb.neighbours[static_cast<size_t>(j)];
     for (int k = 1; k < T; ++k) {
-      const double r0 = collision_reach(pb, j, k), r1 = collision_reach(pb, j, k + 1);
       const double moved = nb.s_m[static_cast<size_t>(k + 1)] - nb.s_m[static_cast<size_t>(k)];
       const size_t i = static_cast<size_t>(j * stride_ + k);
-      behind_to_ahead_[i] = cheapest_slacks(moved + r0 + r1, max_step_[k], max_soft_[k], dt_v, q3, q2);
-      ahead_to_behind_[i] = cheapest_slacks(-moved + r0 + r1, -min_step_[k], -min_soft_[k], dt_v, q3, q2);
+      // Behind at k, ahead at k+1; ahead at k, behind at k+1: each side's own reach.
+      const double behind_ahead = collision_reach(pb, j, k, GapSide::kBehind) + collision_reach(pb, j, k + 1, GapSide::kAhead);
+      const double ahead_behind = collision_reach(pb, j, k, GapSide::kAhead) + collision_reach(pb, j, k + 1, GapSide::kBehind);
+      behind_to_ahead_[i] = cheapest_slacks(moved + behind_ahead, max_step_[k], max_soft_[k], dt_v, q3, q2);
+      ahead_to_behind_[i] = cheapest_slacks(-moved + ahead_behind, -min_step_[k], -min_soft_[k], dt_v, q3, q2);
     }
   }
 }

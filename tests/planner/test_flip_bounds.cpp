@@ -16,10 +16,13 @@ double flip_optimum(const MpcProblem& pb, const CondensedLongitudinal& c, int j,
   DenseQp qp(c.H, c.g);
   add_base_constraints(c, pb, qp);
   const NeighbourTrajectory& nb = pb.neighbours[static_cast<size_t>(j)];
-  const double r0 = collision_reach(pb, j, k), r1 = collision_reach(pb, j, k + 1);
+  auto limit = [&](int step, bool behind) {
+    return behind ? nb.s_m[step] - collision_reach(pb, j, step, GapSide::kBehind)
+                  : nb.s_m[step] + collision_reach(pb, j, step, GapSide::kAhead);
+  };
   const bool behind = from == Side::Behind;
-  add_side_row(c, k, behind, behind ? nb.s_m[k] - r0 : nb.s_m[k] + r0, qp);
-  add_side_row(c, k + 1, !behind, behind ? nb.s_m[k + 1] + r1 : nb.s_m[k + 1] - r1, qp);
+  add_side_row(c, k, behind, limit(k, behind), qp);
+  add_side_row(c, k + 1, !behind, limit(k + 1, !behind), qp);
   EXPECT_EQ(qp.solve(), QpStatus::Optimal);
   return qp.objective() + c.constant;
 }
