@@ -12,6 +12,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# compile_commands.json: tools/check_layering.py (a unit test) reads every
+# target's include directories from it.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -30,26 +33,37 @@ find_program(SUMO_BINARY sumo REQUIRED)
 
 enable_testing()
 
+# Only cosim's sumo room (target gnep_cosim_sumo) may include SUMO's client
+# headers. Debian installs them in /usr/include, which no include path can
+# hide, so every other target searches a fence first: one stub per SUMO
+# header that stops the compile with the rule. gnep_cosim_sumo drops the
+# fence (cosim/CMakeLists.txt).
+set(GNEP_SUMO_FENCE ${CMAKE_BINARY_DIR}/sumo_fence)
+file(GLOB gnep_sumo_headers RELATIVE ${LIBSUMO_INCLUDE_DIR}
+  ${LIBSUMO_INCLUDE_DIR}/libsumo/* ${LIBSUMO_INCLUDE_DIR}/libtraci/*)
+foreach(header ${gnep_sumo_headers})
+  file(CONFIGURE OUTPUT ${GNEP_SUMO_FENCE}/${header} CONTENT
+    "#error \"<${header}> is SUMO's: only cosim's sumo room (cosim/src/sumo/, target gnep_cosim_sumo) includes SUMO headers\"\n")
+endforeach()
+include_directories(BEFORE ${GNEP_SUMO_FENCE})
+
 # Libraries in dependency order; folders that have no code yet are skipped so
 # that main builds at every step of the project. GNEP_FOLDERS narrows a build
 # to some folders (a developer's partial build); the default is all of them.
-set(GNEP_FOLDERS "planner;tracker;cosim;vil_bridge" CACHE STRING "source folders to build")
-foreach(dir planner tracker cosim vil_bridge)
+# core/ is the base every other folder links.
+set(GNEP_FOLDERS "core;planner;tracker;cosim;vil_bridge" CACHE STRING "source folders to build")
+if(NOT "core" IN_LIST GNEP_FOLDERS)
+  message(FATAL_ERROR "GNEP_FOLDERS must contain core (every other folder links gnep_core)")
+endif()
+foreach(dir core planner tracker cosim vil_bridge)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt AND dir IN_LIST GNEP_FOLDERS)
     add_subdirectory(${dir})
   endif()
 endforeach()
-# The program: cosim's commands, and vil_bridge's when it is built.
+# The program, on top of every library: cosim's commands, planner's solve,
+# and vil_bridge's vil when it is built.
 if(TARGET gnep_cosim)
-add_executable(gnep-cosim cosim/main.cpp)
-target_compile_definitions(gnep-cosim PRIVATE GNEP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gnep-cosim PRIVATE gnep_cosim)
-if(TARGET gnep_vil_bridge)
-  target_link_libraries(gnep-cosim PRIVATE gnep_vil_bridge)
-  target_compile_definitions(gnep-cosim PRIVATE GNEP_HAVE_VIL=1)
-endif()
-# It lives at build/gnep-cosim, where the README's commands call it.
-set_target_properties(gnep-cosim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  add_subdirectory(cosim/src/cli)
 endif()
 
 add_subdirectory(tests)

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "cosim/percentile.hpp"
+#include "gnep/core/percentile.h"
 
 namespace gnep::identify {
 namespace {
@@ -230,9 +230,9 @@ ErrorStats summarise(const std::vector<double>& errors) {
   std::vector<double> magnitude(errors.size());
   std::transform(errors.begin(), errors.end(), magnitude.begin(), [](double e) { return std::abs(e); });
   s.rms = std::sqrt(mean_square(errors));
-  s.p50 = cosim::percentile(magnitude, 50);
-  s.p99 = cosim::percentile(magnitude, 99);
-  s.max = cosim::percentile(magnitude, 100);
+  s.p50 = core::percentile(magnitude, 50);
+  s.p99 = core::percentile(magnitude, 99);
+  s.max = core::percentile(magnitude, 100);
   return s;
 }
 

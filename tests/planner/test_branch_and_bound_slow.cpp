@@ -5,7 +5,7 @@
 // tests/planner/data/horizon_t20.jsonl (written by `bench_planner horizon-set`).
 //
 //  (a) The QP at the B&B's binaries, solved independently by Ipopt on the
-//      Big-M MIQP (fixed_qp_ipopt.hpp), has the B&B's objective within 1e-6
+//      Big-M MIQP (fixed_qp_ipopt.h), has the B&B's objective within 1e-6
 //      relative.
 //  (b) Of >= 1000 random admissible assignments per instance (lane sequences
 //      satisfying (9), and orderings), none has a QP optimum below the B&B's.
@@ -27,7 +27,7 @@
 #include <random>
 #include <vector>
 
-#include "fixed_qp_ipopt.hpp"
+#include "fixed_qp_ipopt.h"
 #include "gnep/planner/branch_and_bound.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/miqp_io.h"

@@ -1,7 +1,7 @@
 // The gpsd source against a real gpsd: gpsfake (gpsd-clients) starts gpsd on
 // a loopback port and feeds it an NMEA log this test writes: a vehicle
 // driving due east at a known speed, one GGA + RMC pair per second.
-#include "vil_bridge/gpsd_source.hpp"
+#include "gnep/vil/gpsd_source.h"
 
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -19,10 +19,10 @@
 #include <map>
 #include <thread>
 
-#include "cosim/input_error.hpp"
-#include "vil_bridge/vil_clock.hpp"
-#include "gpsfake_support.hpp"
-#include "vil_test_support.hpp"
+#include "gnep/core/input_error.h"
+#include "gnep/vil/vil_clock.h"
+#include "gpsfake_support.h"
+#include "vil_test_support.h"
 
 namespace gnep::vil {
 namespace {
@@ -80,7 +80,7 @@ TEST(GpsdSource, ParsesAddresses) {
     try {
       parse_gpsd_address(bad, "vil.yaml");
       ADD_FAILURE() << "accepted " << bad;
-    } catch (const cosim::InputError& e) {
+    } catch (const core::InputError& e) {
       EXPECT_TRUE(testing::contains(e.what(), "vil.yaml")) << e.what();
       EXPECT_TRUE(testing::contains(e.what(), "gpsd://HOST[:PORT]")) << e.what();
       EXPECT_TRUE(testing::contains(e.what(), "'" + bad + "'")) << e.what();

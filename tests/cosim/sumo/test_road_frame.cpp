@@ -1,0 +1,72 @@
+// Road-frame conversions through a real SUMO (embedded libsumo). Each TEST
+// runs in its own process (gtest_discover_tests), one simulation each.
+#include "gnep/cosim/sumo/road_frame.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gnep/cosim/loop/scenario.h"
+#include "gnep/cosim/loop/sumo_launch.h"
+#include "test_support.h"
+
+namespace gnep::cosim {
+namespace {
+
+class RoadFrameTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const Scenario scenario = load_scenario(default_scenario_file());
+    const auto dir = testing::fresh_temp_dir("road_frame");
+    sumo = start_embedded_sumo(sumo_args(scenario, 1, dir / "sumo.log"));
+    road = std::make_unique<RoadFrame>(*sumo, "road", 20.0);
+  }
+  std::unique_ptr<SumoConnection> sumo;
+  std::unique_ptr<RoadFrame> road;
+};
+
+TEST_F(RoadFrameTest, LaneCentresSitWhereTheNetPutsThem) {
+  // two_lane.net.xml: lane 0 (right) centre at y = -4.8, lane 1 at y = -1.6,
+  // the edge starting at x = 0; road s = 0 is 20 m along it.
+  const PointXY right = road->to_xy({100.0, 0.0});
+  EXPECT_NEAR(right.x_m, 120.0, 1e-9);
+  EXPECT_NEAR(right.y_m, -4.8, 1e-9);
+  const PointXY left = road->to_xy({100.0, 1.0});
+  EXPECT_NEAR(left.y_m, -1.6, 1e-9);
+  EXPECT_NEAR(road->heading_rad(300.0), 0.0, 1e-12);
+}
+
+TEST_F(RoadFrameTest, RoundTripThroughSumo) {
+  for (double s : {0.0, 17.3, 250.0, 600.0, 1200.0}) {
+    for (double l : {0.0, 0.25, 0.5, 1.0}) {
+      const RoadPose back = road->to_road(road->to_xy({s, l}));
+      EXPECT_NEAR(back.s_m, s, 1e-6) << "s " << s << " l " << l;
+      EXPECT_NEAR(back.l_lanes, l, 1e-6) << "s " << s << " l " << l;
+    }
+  }
+}
+
+TEST_F(RoadFrameTest, GeoRoundTripThroughTheNetProjection) {
+  const PointXY p = road->to_xy({300.0, 0.0});
+  const auto [lon, lat] = sumo->xy_to_geo(p);
+  // The net is geo-referenced near Greenville, SC (UTM zone 17N).
+  EXPECT_NEAR(lon, -82.31, 0.02);
+  EXPECT_NEAR(lat, 34.79, 0.02);
+  const PointXY q = sumo->geo_to_xy(lon, lat);
+  EXPECT_NEAR(q.x_m, p.x_m, 1e-3);
+  EXPECT_NEAR(q.y_m, p.y_m, 1e-3);
+}
+
+TEST_F(RoadFrameTest, PointOffTheRoadIsAnError) {
+  EXPECT_THROW(road->to_road({5000.0, 300.0}), std::runtime_error);
+}
+
+TEST(SumoAngle, ConvertsBetweenNavigationalAndMathematicalConventions) {
+  EXPECT_NEAR(heading_rad_to_sumo_angle(0.0), 90.0, 1e-12);            // east
+  EXPECT_NEAR(heading_rad_to_sumo_angle(M_PI / 2), 0.0, 1e-12);        // north
+  EXPECT_NEAR(sumo_angle_to_heading_rad(180.0), -M_PI / 2, 1e-12);     // south
+  EXPECT_NEAR(sumo_angle_to_heading_rad(heading_rad_to_sumo_angle(0.3)), 0.3, 1e-12);
+}
+
+}  // namespace
+}  // namespace gnep::cosim
