@@ -181,6 +181,11 @@ class GnepPlanner {
                      const std::vector<VehicleObservation>& all, double time_s,
                      const std::unordered_map<std::string, Intention>& final_plans);
   WarmStart warm_start(const Memory& memory, double time_s) const;
+  // The plan CAV cav_id posted this step (its controls u_a, u_l) as the first
+  // incumbent of a re-solve (the Nikaido-Isoda gap), with the sides of its
+  // planning solve as hints.
+  WarmStart posted_plan_warm_start(const std::string& cav_id, const std::vector<double>& u_a,
+                                   const std::vector<int>& u_l) const;
   void dump(const MpcProblem& problem, const std::string& id) const;
 
   GnepOptions options_;
