@@ -158,13 +158,15 @@ def plot(args, results, scenarios):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", type=Path, required=True)
-    parser.add_argument("--trials", type=int, default=5)
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
-    parser.add_argument("--binary", type=Path, default=ROOT / "build" / "gnep-cosim")
+    parser.add_argument("--out", type=Path, required=True,
+                        help="study directory; running again in it finishes an interrupted study")
+    parser.add_argument("--trials", type=int, default=5, help="trials (seeds 1..N) per sub-scenario (default: 5)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2, help="runs at a time (default: the cores)")
+    parser.add_argument("--binary", type=Path, default=ROOT / "build" / "gnep-cosim",
+                        help="the gnep-cosim program (default: build/gnep-cosim)")
     parser.add_argument("--only", type=lambda s: s.split(","), default=None,
                         help="comma-separated parameters of the grid to vary (default: all)")
-    parser.add_argument("--no-plot", action="store_true")
+    parser.add_argument("--no-plot", action="store_true", help="skip sensitivity.png (needs matplotlib)")
     args = parser.parse_args()
     if not args.binary.is_file():
         sys.exit(f"sensitivity: {args.binary}: not found (build first, or give --binary)")
