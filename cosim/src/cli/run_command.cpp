@@ -25,7 +25,7 @@ const std::vector<core::OptionSpec>& run_options() {
       {"--planner", "NAME", "who drives the CAVs: " + planner_list() + " (default: sumo)"},
       {"--seed", "N", "seed of every random draw in the run, SUMO's included (default: 1)"},
       {"--out", "DIR", "output directory (default: runs/SCENARIO-PLANNER-seedN)"},
-      {"--solver", "NAME", "MIQP solver of gnep/baseline: bnb (ours, exact; default),\nbonmin (Bonmin B-BB, reference; slow), enumeration (tiny horizons)"},
+      {"--solver", "NAME", "MIQP solver of gnep/baseline: bnb (ours, exact; default),\nbnb-classic (the same search before issue 11, for before/after figures),\nbonmin (Bonmin B-BB, reference; slow), enumeration (tiny horizons)"},
       {"--solver-time-limit", "S", "wall-clock limit per MIQP solve in s; the best incumbent and its\ngap are used at the limit (default: none)"},
       {"--plant", "NAME", "what moves taken-over CAVs: tracker (the SiL tracker with noise,\npaper Appendix A; default) or ideal (the MPC's own model)"},
       {"--gne-iterations", "K|auto", "at most K best-response rounds per planning step, stopping once\nevery CAV's Nikaido-Isoda gap is <= --gne-epsilon; auto: up to " +
