@@ -30,7 +30,7 @@ struct ModelParams {
   // for the first-order lag of passenger-car acceleration tracking (0.3-0.6 s).
   double tau_s = 0.5;
   // omega_n, zeta and K_l of (7) are identified from our own plant, the SiL
-  // tracker (tracker/steering_law.h), by tools/identify_lateral: lane-command
+  // tracker (gnep/tracker/steering_law.h), by tools/identify_lateral: lane-command
   // steps 0 <-> 1 (also reversals of changes still under way, as (9) allows)
   // at 5, 8, 11, 14, 17 m/s, noise seeds 1-4, 120 s each; (7) re-initialised
   // at every observed (l, l_dot) as the planner does, minimising the mean
@@ -66,8 +66,9 @@ LinearModel continuous_model(const ModelParams& params);
 LinearModel discretize_zoh(const ModelParams& params, double dt_s);
 
 // "Ideal plant": propagates a state over dt_s under commands held constant,
-// with the continuous model (8) (exact, no integration error). Stands in for
-// the tracker in the closed loop until the tracker exists.
+// with the continuous model (8) (exact, no integration error). The plant of
+// `run --plant ideal`: the closed loop without the tracker's error, which
+// isolates the planner's own behaviour from plan following.
 State propagate_ideal(const ModelParams& params, const State& x, double u_a,
                       double u_l, double dt_s);
 
