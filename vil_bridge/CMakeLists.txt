@@ -48,8 +48,9 @@ target_link_libraries(gnep_vil
 # car emulator (which needs only the messages above) stays free of cosim and
 # SUMO. The gnep-cosim program links it (cosim/src/cli/).
 if(TARGET gnep_cosim)
-  add_library(gnep_vil_bridge STATIC src/bridge/bridge_session.cpp src/bridge/vil_command.cpp)
-  target_link_libraries(gnep_vil_bridge PUBLIC gnep_vil gnep_cosim gnep_planner gnep_core)
+  add_library(gnep_vil_bridge STATIC src/bridge/bridge_session.cpp src/bridge/obd_channel.cpp
+                                     src/bridge/vil_command.cpp)
+  target_link_libraries(gnep_vil_bridge PUBLIC gnep_vil gnep_vil_obd gnep_cosim gnep_planner gnep_core)
 endif()
 
 add_subdirectory(src/car_sim)

@@ -37,6 +37,13 @@ gnep_add_test(NAME test_vil_bridge
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_bridge gnep-cosim)
 
+# The bridge's OBD-II channel against the emulated ELM327 on a pty (issue 16):
+# the live figure against obd-fuel on its log, a vanished and a silent device.
+gnep_add_test(NAME test_vil_obd_channel
+  SOURCES bridge/test_obd_channel.cpp
+  LIBS gnep_vil_bridge gnep_vil_obd_sim
+  LABELS unit)
+
 # The car emulator (vil_bridge/src/car_sim): its pieces without the network, and
 # the gnep-car-sim binary end to end on loopback (the test plays the bridge).
 if(TARGET gnep-car-sim)

@@ -6,7 +6,10 @@
 #include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/cosim_run.h"
 #include "gnep/cosim/loop/mpc_controller.h"
+#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/vil/bridge/bridge_session.h"
+#include "gnep/vil/bridge/obd_channel.h"
+#include "gnep/vil/vil_clock.h"
 
 namespace gnep::vil {
 namespace {
@@ -18,6 +21,9 @@ const std::vector<core::OptionSpec>& vil_options() {
       {"--source", "URL", "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT (TPV reports)"},
       {"--key-file", "FILE", "shared HMAC-SHA256 key (hex) of the UDP poses and the commands"},
       {"--command-to", "URL", "udp://ADDR:PORT where the car takes its commands (default: none)"},
+      {"--obd", "DEV[:BAUD]", "the car's ELM327 OBD-II adapter, a tty (default 38400 baud): its measured\n"
+                              "fuel over the stretch of (17) goes into summary.json vil.obd (vil_bridge/OBD.md)"},
+      {"--obd-log", "FILE", "with --obd: the readings as CSV (time_s,pid,value), for gnep-cosim obd-fuel"},
       {"--planner", "NAME", "gnep (default)"},
       {"--seed", "N", "seed of the ghost vehicles' noise and SUMO (default: 1)"},
       {"--max-time", "S", "stop after S simulated (= wall) seconds (default: the scenario's)"},
@@ -38,6 +44,36 @@ BridgeOptions bridge_options(const core::ParsedOptions& parsed) {
   return options;
 }
 
+std::optional<ObdChannelOptions> obd_options(const core::ParsedOptions& parsed) {
+  const auto device = parsed.get("--obd");
+  const auto log = parsed.get("--obd-log");
+  if (!device) {
+    if (log) throw core::InputError("command line: field '--obd-log': needs --obd DEV[:BAUD] (the adapter to log)");
+    return std::nullopt;
+  }
+  std::string error;
+  const auto spec = obd::parse_device_spec(*device, &error);
+  if (!spec) throw core::InputError("command line: field '--obd': " + error + ", got '" + *device + "'");
+  ObdChannelOptions options;
+  options.device = *spec;
+  options.log_file = log.value_or("");
+  return options;
+}
+
+// The stretch of (17) for the ego, on the OBD readings' clock: from the
+// run's first snapshot until the ego covered its distance (the run's end if
+// it never did), simulation time moved to the bridge's wall clock by the
+// session's pacing offset and from there to the monotonic clock.
+ObdStretch obd_stretch(const nlohmann::json& summary, const std::string& ego, double sim_start_s,
+                       double wall_minus_sim_s, double monotonic_minus_wall_s) {
+  const auto& v = summary["vehicles"][ego];
+  const bool reached = v["reached_end"].get<bool>();
+  const double length_s = reached ? v["travel_time_s"].get<double>() : summary["sim_time_s"].get<double>();
+  const double offset_s = wall_minus_sim_s + monotonic_minus_wall_s;
+  return {sim_start_s + offset_s, sim_start_s + length_s + offset_s,
+          reached ? "the ego reached its end" : "the run ended before the ego reached its end"};
+}
+
 }  // namespace
 
 std::string vil_command_help() {
@@ -46,7 +82,8 @@ std::string vil_command_help() {
          "the live pose stream of a real car (Kalman-filtered, latency compensated) and\n"
          "its plan sent back to the car; the other CAVs and the impeding vehicle are\n"
          "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
-         "stale episodes, commands sent, pose-to-injection latency p50/p99/max.\n\noptions:\n" +
+         "stale episodes, commands sent, pose-to-injection latency p50/p99/max; with --obd,\n"
+         "\"vil.obd\": the car's fuel measured over OBD-II beside the model's (17).\n\noptions:\n" +
          core::format_options_help(vil_options());
 }
 
@@ -78,21 +115,39 @@ int vil_command(const std::vector<std::string>& args) {
                              "'" + ego + "'");
   }
 
+  std::optional<ObdChannelOptions> obd_opts = obd_options(parsed);
   BridgeSession session(bridge_options(parsed));
+  // Started before SUMO, so that the adapter is initialised by the first step.
+  std::unique_ptr<ObdChannel> obd;
+  if (obd_opts) obd = std::make_unique<ObdChannel>(std::move(*obd_opts));
+  const double monotonic_minus_wall_s = ObdChannel::clock_s() - wall_clock_s();
+  double sim_start_s = 0.0;
   cosim::PlannerConfig config;
   config.mpc = run.scenario.planner;
   cosim::MpcControllerOptions options = cosim::mpc_controller_options(run.planner, config);
   options.plant_for = [&](const cosim::CavSpec& cav, const cosim::PlantState& spawn, const cosim::ControlSetup& setup,
                           double time_s) -> std::unique_ptr<cosim::CavPlant> {
     if (cav.id != ego) return nullptr;
+    sim_start_s = time_s;
     return std::make_unique<LiveCarPlant>(session, *setup.road, *setup.sumo, spawn, time_s);
   };
   options.on_plan = [&](const planner::CavPlan& plan, double time_s) {
     if (plan.id == ego) session.send_plan(&plan, time_s);
+    if (obd) obd->drain();
   };
   options.extra_summary = [&] { return session.summary(); };
-  const nlohmann::json summary =
+  nlohmann::json summary =
       cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
+  if (obd) {
+    obd->stop();
+    const ObdStretch stretch = obd_stretch(summary, ego, sim_start_s, session.wall_minus_sim_s().value_or(0.0),
+                                           monotonic_minus_wall_s);
+    summary["vil"]["obd"] = obd->summary(stretch, summary["vehicles"][ego]["energy_g"].get<double>());
+    cosim::write_file_atomically(run.out_dir / "summary.json", summary.dump(2) + "\n");
+    const auto& o = summary["vil"]["obd"];
+    std::cout << "vil: obd fuel " << o["fuel_g"] << " g (" << o["status"].get<std::string>() << ", model (17) "
+              << o["model_fuel_g"] << " g), readings " << o["readings"] << ", drops " << o["drops"].dump() << "\n";
+  }
   const auto& v = summary["vehicles"][ego];
   std::cout << "vil: " << ego << (v["reached_end"].get<bool>() ? " reached its end" : " did NOT reach its end")
             << ", energy " << v["energy_g"] << " g; poses accepted " << summary["vil"]["poses_accepted"]

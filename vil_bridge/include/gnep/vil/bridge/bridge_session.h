@@ -65,6 +65,9 @@ class BridgeSession {
   // Sends the car its plan (or, when it is stale, the news that it is).
   void send_plan(const planner::CavPlan* plan, double sim_time_s);
   nlohmann::json summary() const;
+  // wall clock - simulation time, fixed at the first poll (the pacing
+  // offset); other clocks of the run (the OBD readings') map through it.
+  std::optional<double> wall_minus_sim_s() const { return wall_minus_sim_s_; }
 
  private:
   double wall_at(double sim_time_s) const;

@@ -1,0 +1,143 @@
+// The bridge's OBD-II channel against the emulated ELM327 on a pty, in real
+// time: the live fuel figure equals `obd-fuel` on the log the channel wrote
+// (the offline path scores the same readings the same way), and a device
+// that vanishes or falls silent is counted, leaves a gap, and is read again
+// once it is back.
+#include "gnep/vil/bridge/obd_channel.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "../obd/obd_test_support.h"
+#include "gnep/core/input_error.h"
+
+namespace gnep::vil {
+namespace {
+
+using Steady = std::chrono::steady_clock;
+
+// Fuelled (1 g/s of fuel) and overrun (cut off by (19)) in turns of 0.3 s,
+// so the stretch has cut-off boundaries inside it.
+obd_sim::EngineState alternating(double t_s) {
+  obd_sim::EngineState e;
+  e.speed_kmh = 50.0;
+  e.rpm = 1800.0;
+  const bool overrun = std::fmod(t_s, 0.6) >= 0.3;
+  e.load_pct = overrun ? 8.0 : 40.0;
+  e.maf_g_per_s = overrun ? 2.78 : 14.64;
+  return e;
+}
+
+void run_for(ObdChannel& channel, double seconds) {
+  const auto until = Steady::now() + std::chrono::duration<double>(seconds);
+  while (Steady::now() < until) {
+    channel.drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+ObdChannelOptions channel_options(const std::string& device, const std::string& log) {
+  ObdChannelOptions o;
+  o.device = obd::DeviceSpec{device, obd::kDefaultBaud};
+  o.log_file = log;
+  o.reader = obd::test::fast_reader_options();
+  return o;
+}
+
+std::string seconds_text(double t) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9f", t);
+  return buf;
+}
+
+TEST(ObdChannel, LiveFigureEqualsObdFuelOnItsLog) {
+  obd::test::TempDir dir;
+  obd_sim::Elm327Emulator emulator(obd_sim::full_profile(), alternating);
+  obd_sim::PtyAdapter adapter(emulator, obd_sim::PtyAdapterOptions{dir.path() + "/ttyOBD", nullptr, 0.004});
+  std::string error;
+  ASSERT_TRUE(adapter.plug(&error)) << error;
+  const std::string log = dir.path() + "/obd.csv";
+  ObdChannel channel(channel_options(adapter.link_path(), log));
+  run_for(channel, 2.5);
+  channel.stop();
+  ASSERT_GT(channel.readings().size(), 50u);
+  const ObdStretch stretch{channel.readings().front().t_s + 0.5, channel.readings().back().t_s - 0.2, "test"};
+  const obd::ObdFuelSummary live = channel.fuel(stretch);
+  EXPECT_EQ(live.status, obd::ObdFuelStatus::kOk);
+  EXPECT_GT(live.cutoff_s, 0.2);
+  // Half the time at 1 g/s: the figure is plausible, not only consistent.
+  const double window = stretch.stop_s - stretch.start_s;
+  EXPECT_NEAR(live.fuel_g, 0.5 * window, 0.15 * window);
+
+  std::ostringstream out, err;
+  ASSERT_EQ(obd::run_obd_fuel_command({log, "--start", seconds_text(stretch.start_s), "--stop",
+                                       seconds_text(stretch.stop_s)},
+                                      out, err),
+            0)
+      << err.str();
+  const auto offline = nlohmann::json::parse(out.str());
+  // The log keeps times to 1 us and values to 9 digits: the same figure to
+  // well within 1e-6 of it.
+  EXPECT_NEAR(offline["fuel_g"].get<double>(), live.fuel_g, 1e-6 * live.fuel_g);
+  EXPECT_EQ(offline["samples"].get<std::uint64_t>(), live.samples);
+  EXPECT_EQ(offline["bad_rows"].get<int>(), 0);
+
+  const nlohmann::json s = channel.summary(stretch, 1.23);
+  EXPECT_DOUBLE_EQ(s["fuel_g"].get<double>(), live.fuel_g);
+  EXPECT_DOUBLE_EQ(s["model_fuel_g"].get<double>(), 1.23);
+  EXPECT_EQ(s["readings"].get<std::size_t>(), channel.readings().size());
+  ASSERT_EQ(s["pids"].size(), 5u) << s["pids"];
+  EXPECT_EQ(s["pids"][0]["pid"], "0x10");
+  EXPECT_EQ(s["lambda_source"], "commanded (0x44)");
+  EXPECT_TRUE(s["drops"].empty()) << s["drops"];
+}
+
+TEST(ObdChannel, VanishedOrSilentDeviceIsCountedAndReadAgain) {
+  obd::test::TempDir dir;
+  obd_sim::Elm327Emulator emulator(obd_sim::full_profile(), alternating);
+  obd_sim::PtyAdapter adapter(emulator, obd_sim::PtyAdapterOptions{dir.path() + "/ttyOBD", nullptr, 0.004});
+  std::string error;
+  ASSERT_TRUE(adapter.plug(&error)) << error;
+  ObdChannel channel(channel_options(adapter.link_path(), ""));
+  run_for(channel, 0.8);
+  adapter.unplug();
+  const double gone_s = ObdChannel::clock_s();
+  // Longer than the meter interpolates across (max_gap_s, 2 s).
+  run_for(channel, 2.5);
+  ASSERT_TRUE(adapter.plug(&error)) << error;
+  run_for(channel, 0.8);
+  emulator.inject(obd_sim::Fault::kSilence);
+  run_for(channel, 1.0);
+  channel.stop();
+  const double end_s = channel.readings().back().t_s;
+  // Stopping short of the last reading, so every input reaches the stop.
+  const nlohmann::json s = channel.summary({channel.readings().front().t_s, end_s - 0.3, "test"}, std::nullopt);
+  EXPECT_GE(s["drops"].value("DeviceLost", 0), 1) << s["drops"];
+  EXPECT_GE(s["drops"].value("Timeout", 0), 1) << s["drops"];
+  EXPECT_GE(s["events"].value("Opened", 0), 2) << s["events"];
+  // Readings came back after the replug, and the time without the device
+  // is a gap, not fuel.
+  EXPECT_GT(end_s, gone_s + 2.5);
+  EXPECT_EQ(s["status"], "Gaps");
+  EXPECT_GE(s["gaps"].get<int>(), 1);
+  EXPECT_GT(s["gap_s"].get<double>(), 2.0);
+  EXPECT_TRUE(s["model_fuel_g"].is_null());
+}
+
+TEST(ObdChannel, AnUnwritableLogIsAnInputError) {
+  try {
+    ObdChannel channel(channel_options("/nonexistent/ttyOBD", "/nonexistent/dir/obd.csv"));
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/dir/obd.csv: field '--obd-log': cannot write it", 0), 0u)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gnep::vil
