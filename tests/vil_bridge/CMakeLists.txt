@@ -49,12 +49,13 @@ gnep_add_test(NAME test_vil_obd_channel
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_car_sim
     SOURCES
+      car_sim/test_car_drive_record.cpp
       car_sim/test_car_plant.cpp
       car_sim/test_car_sim_cli.cpp
       car_sim/test_car_sim_core.cpp
       car_sim/test_car_sim_loopback.cpp
       car_sim/test_command_to_plan.cpp
-    LIBS gnep_car_sim
+    LIBS gnep_car_sim gnep_vil_obd
     LABELS unit)
   target_compile_definitions(test_car_sim PRIVATE GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
   add_dependencies(test_car_sim gnep-car-sim)

@@ -50,8 +50,11 @@ TEST(CarSimCli, ReadsEveryOption) {
   const CarSimConfig c =
       parse_car_sim_command_line(with({"--sender-id", "7", "--seed", "18446744073709551615", "--pose-rate-hz", "50",
                                        "--road-origin", "-1.5,2e3", "--road-heading-deg", "90", "--lane-width",
-                                       "3.5", "--idle-timeout", "0.5", "--max-time", "12"}))
+                                       "3.5", "--idle-timeout", "0.5", "--max-time", "12", "--obd-pty",
+                                       "/tmp/ttyOBD", "--fuel-log", "fuel.csv"}))
           .config;
+  EXPECT_EQ(c.obd_pty, "/tmp/ttyOBD");
+  EXPECT_EQ(c.fuel_log, "fuel.csv");
   EXPECT_EQ(c.sender_id, 7u);
   EXPECT_EQ(c.seed, 18446744073709551615ull);
   EXPECT_DOUBLE_EQ(c.pose_rate_hz, 50.0);
@@ -66,6 +69,7 @@ TEST(CarSimCli, ReadsEveryOption) {
 }
 
 TEST(CarSimCli, BadOptionsNameTheOptionAndWhatWasExpected) {
+  EXPECT_EQ(error_of(with({"--obd-pty", ""})), "command line: field '--obd-pty': expected a file name, got ''");
   EXPECT_EQ(error_of(with({"--pose-rate-hz", "fast"})),
             "command line: field '--pose-rate-hz': expected a number in (0, 100], got 'fast'");
   EXPECT_EQ(error_of(with({"--pose-rate-hz", "0"})),

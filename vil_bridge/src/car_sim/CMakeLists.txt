@@ -10,6 +10,8 @@ endif()
 
 # The pieces, as a library the tests link.
 add_library(gnep_car_sim STATIC
+  car_drive_record.cpp
+  car_obd_adapter.cpp
   car_plant.cpp
   car_sim_cli.cpp
   car_sim_core.cpp
@@ -18,7 +20,8 @@ add_library(gnep_car_sim STATIC
 )
 # gnep_vil is the protocol and filter blocks only (the bridge loop, which
 # needs cosim and SUMO, is gnep_vil_bridge).
-target_link_libraries(gnep_car_sim PUBLIC gnep_vil gnep_tracker gnep_core)
+# gnep_vil_obd_sim: the emulated OBD-II adapter (--obd-pty).
+target_link_libraries(gnep_car_sim PUBLIC gnep_vil gnep_vil_obd_sim gnep_tracker gnep_core)
 
 add_executable(gnep-car-sim car_sim_main.cpp)
 target_link_libraries(gnep-car-sim PRIVATE gnep_car_sim)

@@ -37,6 +37,10 @@ const std::vector<Option>& options() {
       {"--lane-width", "M", "lane width in metres (default 3.2)"},
       {"--idle-timeout", "S", "stop after S seconds without a valid command once started (default 5)"},
       {"--max-time", "S", "stop after S seconds in all (default 600)"},
+      {"--obd-pty", "PATH", "emulate the car's ELM327 OBD-II adapter on a pty linked at PATH (MAF, lambda,\n"
+                            "load, speed, rpm from the car's (17) fuel; gnep-cosim vil --obd PATH reads it)"},
+      {"--fuel-log", "FILE", "the car's own drive and (17) fuel, CSV on the monotonic clock\n"
+                             "(time_s,speed_mps,accel_mps2,fuel_rate_g_per_s,fuel_g)"},
       {"--help", nullptr, "this text"},
   };
   return list;
@@ -108,7 +112,11 @@ std::string car_sim_usage() {
     std::string left = std::string("  ") + o.name + (o.value_name ? std::string(" ") + o.value_name : "");
     if (left.size() < 34) left.resize(34, ' ');
     else left += "\n" + std::string(34, ' ');
-    out += left + o.help + "\n";
+    std::string help = o.help;
+    for (std::size_t at = help.find('\n'); at != std::string::npos; at = help.find('\n', at + 1)) {
+      help.insert(at + 1, std::string(34, ' '));
+    }
+    out += left + help + "\n";
   }
   return out;
 }
@@ -164,6 +172,11 @@ CarSimCommandLine parse_car_sim_command_line(const std::vector<std::string>& arg
   if (has("--lane-width")) c.road.lane_width_m = number("--lane-width", given["--lane-width"], 0.0, 10.0, true);
   if (has("--idle-timeout")) c.idle_timeout_s = number("--idle-timeout", given["--idle-timeout"], 0.0, 86400.0, true);
   if (has("--max-time")) c.max_time_s = number("--max-time", given["--max-time"], 0.0, 1e6, true);
+  for (auto [option, target] : {std::pair{"--obd-pty", &c.obd_pty}, std::pair{"--fuel-log", &c.fuel_log}}) {
+    if (!has(option)) continue;
+    *target = given[option];
+    if (target->empty()) throw core::field_error(kWhere, option, "a file name", "''");
+  }
   return out;
 }
 

@@ -130,6 +130,7 @@ void CarSimCore::advance_to(double now_s) {
     plant_->Step(acceleration_command_, steering_rate_);
     ++step_index_;
     ++stats_.plant_steps;
+    if (options_.on_plant_step) options_.on_plant_step(plant_time_s(), plant_->state());
   }
 }
 

@@ -4,12 +4,15 @@
 #include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "gnep/core/percentile.h"
+#include "gnep/vil/car_sim/car_drive_record.h"
+#include "gnep/vil/car_sim/car_obd_adapter.h"
 #include "gnep/vil/command_message.h"
 #include "gnep/vil/pose_message.h"
 #include "gnep/vil/vil_clock.h"
@@ -58,9 +61,21 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
   const AuthKey key = load_auth_key(config.key_file);
   if (!(config.pose_rate_hz > 0.0)) throw std::invalid_argument("CarSimConfig.pose_rate_hz: expected > 0");
 
+  // The model (17) with its defaults (core::FuelModelParams), as the
+  // bridge's default scenario uses it.
+  const core::FuelModelParams fuel_model;
+  CarDriveRecord drive(fuel_model, config.fuel_log);
+  std::unique_ptr<CarObdAdapter> obd;
+  if (!config.obd_pty.empty()) {
+    obd = std::make_unique<CarObdAdapter>(config.obd_pty, drive, fuel_model);
+    log << "gnep-car-sim: OBD-II adapter (emulated ELM327) on " << obd->link_path() << " -> " << obd->pty_path()
+        << "\n";
+  }
+
   CarSimCoreOptions core_options;
   core_options.road = config.road;
   core_options.seed = config.seed;
+  core_options.on_plant_step = [&drive](double t, const tracker::VehicleState& s) { drive.record(t, s.v, s.a); };
   CarSimCore core(core_options);
 
   UdpReceiver receiver(config.commands_on);
@@ -77,6 +92,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
 
   const double pose_period_s = 1.0 / config.pose_rate_hz;
   const double t0 = monotonic_clock_s();
+  drive.record(t0, 0.0, 0.0);
   double last_valid_s = t0;
   double next_pose_s = t0;
   bool bridge_sees_stale = false;
@@ -98,7 +114,8 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
       report.reason = StopReason::IdleTimeout;
       break;
     }
-    core.advance_to(now);
+    if (core.started()) core.advance_to(now);
+    else drive.record(now, 0.0, 0.0);  // idling at standstill
 
     datagrams.clear();
     receiver.receive_pending(datagrams);
@@ -179,6 +196,11 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
   report.command_counters = decoder.counters();
   report.core = core.stats();
   report.nmpc_backend = core.car_side().nmpc().options().backend;
+  report.fuel_g = drive.fuel_g();
+  if (obd) {
+    report.obd_pty = obd->link_path();
+    report.obd_commands = obd->commands();
+  }
   return report;
 }
 
@@ -206,6 +228,8 @@ std::string format_summary(const CarSimReport& r) {
       << "; statuses";
   for (const auto& [status, count] : r.core.nmpc_statuses) out << " " << status << " " << count;
   if (r.core.skipped_plant_steps > 0) out << "; plant steps skipped (loop stalled) " << r.core.skipped_plant_steps;
+  out << "; fuel (17) " << fixed(r.fuel_g, 3) << " g";
+  if (!r.obd_pty.empty()) out << "; OBD adapter " << r.obd_pty << ": " << r.obd_commands << " commands answered";
   return out.str();
 }
 

@@ -28,6 +28,7 @@
 //    Update runs on the plant's state first, and its acceleration and
 //    steering rate are held until the next update.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -67,6 +68,9 @@ struct CarSimCoreOptions {
   // choice: 0.5 s, five control periods).
   double max_catch_up_s = 0.5;
   std::uint64_t seed = 1;  // of the plant's noise
+  // Called after every plant step with the time its state is at (car clock)
+  // and the state: the car's drive record (its (17) fuel, the OBD stream).
+  std::function<void(double time_s, const tracker::VehicleState& state)> on_plant_step;
 };
 
 enum class CommandOutcome {

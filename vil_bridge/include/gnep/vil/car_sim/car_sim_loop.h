@@ -12,6 +12,10 @@
 //    wall clock (vil::wall_clock_s()) of the plant state they describe.
 //  - Commands: CommandDecoder (tag, values, freshness against
 //    vil::wall_clock_s(), replay) with the shared key.
+//  - With obd_pty, an emulated ELM327 on a pty answers from the car's drive
+//    (car_obd_adapter.h); with fuel_log, the drive and its (17) fuel are
+//    logged (car_drive_record.h). Both start at the call, with the car
+//    idling at standstill until the first command.
 //  - Stops, returning a report, after idle_timeout_s without a valid command
 //    (decoded Ok and not rejected) once started, after max_time_s from the
 //    call, or when *stop_requested becomes non-zero (signal handler).
@@ -42,6 +46,10 @@ struct CarSimConfig {
   RoadOptions road;
   double idle_timeout_s = 5.0;
   double max_time_s = 600.0;
+  // The emulated OBD-II adapter's device name (car_obd_adapter.h); empty: none.
+  std::string obd_pty;
+  // The car's drive and (17) fuel as CSV (car_drive_record.h); empty: none.
+  std::string fuel_log;
 };
 
 enum class StopReason { IdleTimeout, MaxTime, Signal };
@@ -59,6 +67,11 @@ struct CarSimReport {
   tracker::NmpcBackend nmpc_backend = tracker::NmpcBackend::kRealTimeIteration;
   double idle_timeout_s = 0.0;
   double max_time_s = 0.0;
+  // The car's own (17) fuel over the whole run (idling before the start
+  // included), and what its emulated OBD-II adapter answered.
+  double fuel_g = 0.0;
+  std::string obd_pty;  // empty: no adapter
+  std::size_t obd_commands = 0;
 };
 
 // Throws core::InputError for a bad key file, std::runtime_error when a

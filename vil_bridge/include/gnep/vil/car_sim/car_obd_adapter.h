@@ -1,0 +1,46 @@
+#pragma once
+// The emulated car's OBD-II port: the ELM327 emulator of gnep_vil_obd_sim
+// on a pseudo-terminal behind a device name of the user's choosing
+// (--obd-pty), answering from the car's drive: its (17) fuel expressed as
+// MAF and lambda, with load, speed and rpm consistent with the cut-off rule
+// (19) (obd_sim::engine_state_from_drive). A bridge started with
+// `gnep-cosim vil --obd NAME` reads it as it would a real adapter.
+#include <memory>
+#include <string>
+
+#include "gnep/core/fuel_model.h"
+#include "gnep/vil/car_sim/car_drive_record.h"
+#include "gnep/vil/obd_sim/drive_to_obd.h"
+#include "gnep/vil/obd_sim/elm327_emulator.h"
+#include "gnep/vil/obd_sim/pty_adapter.h"
+
+namespace gnep::vil::car_sim {
+
+// The time the emulated adapter takes per reply. 50 ms (20 requests/s):
+// the top of the ELM329 data sheet's scan-rate example (9 to 20 requests/s
+// depending on AT ST), a CAN car with a good adapter; with five PIDs each
+// is refreshed every 0.25 s, well inside the meter's 2 s gap limit.
+inline constexpr double kObdReplyTimeS = 0.05;
+
+// (17)'s parameters field by field, for the OBD stream.
+obd_sim::FuelModelInputs fuel_model_inputs(const core::FuelModelParams& model);
+
+class CarObdAdapter {
+ public:
+  // Plugs the adapter in at link_path (a symlink to the pty, replaced if it
+  // exists). Throws core::InputError naming --obd-pty when it cannot.
+  CarObdAdapter(const std::string& link_path, const CarDriveRecord& drive, const core::FuelModelParams& model);
+  ~CarObdAdapter();  // unplugs: the pty closes and the name goes away
+
+  const std::string& link_path() const { return adapter_->link_path(); }
+  // The pty the name points at ("/dev/pts/3").
+  std::string pty_path() const;
+  // Service 01 and AT commands the adapter answered.
+  std::size_t commands() const { return emulator_.commands().size(); }
+
+ private:
+  obd_sim::Elm327Emulator emulator_;
+  std::unique_ptr<obd_sim::PtyAdapter> adapter_;
+};
+
+}  // namespace gnep::vil::car_sim
