@@ -63,7 +63,12 @@ TEST(ObdChannel, LiveFigureEqualsObdFuelOnItsLog) {
   ASSERT_TRUE(adapter.plug(&error)) << error;
   const std::string log = dir.path() + "/obd.csv";
   ObdChannel channel(channel_options(adapter.link_path(), log));
+  ASSERT_TRUE(channel.wait_for_every_pid(5.0));
+  EXPECT_GE(channel.readings().size(), 5u);
   run_for(channel, 2.5);
+  const double now_s = ObdChannel::clock_s();
+  ASSERT_TRUE(channel.wait_for_every_pid(2.0, now_s));
+  EXPECT_GT(channel.readings().back().t_s, now_s);
   channel.stop();
   ASSERT_GT(channel.readings().size(), 50u);
   const ObdStretch stretch{channel.readings().front().t_s + 0.5, channel.readings().back().t_s - 0.2, "test"};
@@ -127,6 +132,18 @@ TEST(ObdChannel, VanishedOrSilentDeviceIsCountedAndReadAgain) {
   EXPECT_GE(s["gaps"].get<int>(), 1);
   EXPECT_GT(s["gap_s"].get<double>(), 2.0);
   EXPECT_TRUE(s["model_fuel_g"].is_null());
+}
+
+TEST(ObdChannel, WaitingForAnAbsentDeviceEndsAtTheBound) {
+  obd::test::TempDir dir;
+  ObdChannel channel(channel_options(dir.path() + "/absent", ""));
+  const auto t0 = Steady::now();
+  EXPECT_FALSE(channel.wait_for_every_pid(0.3));
+  const double waited = std::chrono::duration<double>(Steady::now() - t0).count();
+  EXPECT_GE(waited, 0.3);
+  EXPECT_LT(waited, 1.0);
+  channel.stop();
+  EXPECT_GE(channel.summary({0.0, 1.0, "test"}, std::nullopt)["events"].value("OpenFailed", 0), 1);
 }
 
 TEST(ObdChannel, AnUnwritableLogIsAnInputError) {

@@ -1,7 +1,11 @@
 #include "gnep/vil/bridge/obd_channel.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
+#include <set>
+#include <thread>
 
 #include "gnep/core/input_error.h"
 #include "gnep/vil/obd/pid.h"
@@ -54,6 +58,23 @@ void ObdChannel::drain() {
 void ObdChannel::stop() {
   poller_.stop();
   drain();
+}
+
+bool ObdChannel::wait_for_every_pid(double max_wait_s, std::optional<double> after_s) {
+  const double give_up_s = clock_s() + max_wait_s;
+  for (;;) {
+    drain();
+    const std::vector<std::uint8_t> polled = poller_.stats().polled;
+    std::set<std::uint8_t> seen;
+    for (auto it = readings_.rbegin(); it != readings_.rend() && (!after_s || it->t_s > *after_s); ++it) {
+      seen.insert(it->pid);
+    }
+    const bool all = !polled.empty() && std::all_of(polled.begin(), polled.end(),
+                                                    [&](std::uint8_t p) { return seen.count(p) > 0; });
+    if (all) return true;
+    if (clock_s() >= give_up_s) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 obd::ObdFuelSummary ObdChannel::fuel(const ObdStretch& stretch) const {

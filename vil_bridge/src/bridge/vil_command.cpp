@@ -64,6 +64,12 @@ std::optional<ObdChannelOptions> obd_options(const core::ParsedOptions& parsed) 
 // run's first snapshot until the ego covered its distance (the run's end if
 // it never did), simulation time moved to the bridge's wall clock by the
 // session's pacing offset and from there to the monotonic clock.
+// How long the run waits, before it starts, for the adapter's first full
+// round of readings: ATZ's own timeout (Elm327ReaderOptions::reset_timeout_s),
+// enough for a present adapter on CAN (about ten exchanges) and short enough
+// that an absent one delays the run only a little (it is read once it shows).
+constexpr double kObdStartWaitS = 5.0;
+
 ObdStretch obd_stretch(const nlohmann::json& summary, const std::string& ego, double sim_start_s,
                        double wall_minus_sim_s, double monotonic_minus_wall_s) {
   const auto& v = summary["vehicles"][ego];
@@ -119,7 +125,13 @@ int vil_command(const std::vector<std::string>& args) {
   BridgeSession session(bridge_options(parsed));
   // Started before SUMO, so that the adapter is initialised by the first step.
   std::unique_ptr<ObdChannel> obd;
-  if (obd_opts) obd = std::make_unique<ObdChannel>(std::move(*obd_opts));
+  if (obd_opts) {
+    obd = std::make_unique<ObdChannel>(std::move(*obd_opts));
+    if (!obd->wait_for_every_pid(kObdStartWaitS)) {
+      std::cerr << "vil: the OBD-II adapter gave no full round of readings within " << kObdStartWaitS
+                << " s; running without waiting longer (it is read when it answers)\n";
+    }
+  }
   const double monotonic_minus_wall_s = ObdChannel::clock_s() - wall_clock_s();
   double sim_start_s = 0.0;
   cosim::PlannerConfig config;
@@ -139,9 +151,12 @@ int vil_command(const std::vector<std::string>& args) {
   nlohmann::json summary =
       cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
   if (obd) {
-    obd->stop();
     const ObdStretch stretch = obd_stretch(summary, ego, sim_start_s, session.wall_minus_sim_s().value_or(0.0),
                                            monotonic_minus_wall_s);
+    // One more round past the stop, so that every input reaches it; at most
+    // the meter's max gap (beyond it the tail is a gap anyway).
+    obd->wait_for_every_pid(obd::ObdFuelOptions{}.max_gap_s, stretch.stop_s);
+    obd->stop();
     summary["vil"]["obd"] = obd->summary(stretch, summary["vehicles"][ego]["energy_g"].get<double>());
     cosim::write_file_atomically(run.out_dir / "summary.json", summary.dump(2) + "\n");
     const auto& o = summary["vil"]["obd"];

@@ -56,6 +56,13 @@ class ObdChannel {
   // Stops the reader (within ~50 ms) and drains what is left.
   void stop();
 
+  // Outside the step loop only: they wait. Drain until every polled PID has
+  // a reading (after `after_s` on the readings' clock, when given), or
+  // max_wait_s passed; whether it got there. Before the run, so that its
+  // stretch starts with readings; after it, so that every input reaches
+  // the stretch's stop (else the meter reports the tail as Incomplete).
+  bool wait_for_every_pid(double max_wait_s, std::optional<double> after_s = std::nullopt);
+
   // The fuel over `stretch` from every reading so far, by the same code as
   // `gnep-cosim obd-fuel` (obd::fuel_from_readings).
   obd::ObdFuelSummary fuel(const ObdStretch& stretch) const;
