@@ -13,6 +13,7 @@
 #include "gnep/planner/tools/solve_command.h"
 #ifdef GNEP_HAVE_VIL
 #include "gnep/vil/bridge/vil_command.h"
+#include "gnep/vil/obd/obd_fuel_command.h"
 #endif
 
 namespace {
@@ -30,7 +31,8 @@ const char* kUsage =
     "  sweep-task     one task of a sweep submitted to Slurm (its job script runs it)\n"
     "  solve    solve one recorded MIQP instance (gnep-cosim solve --help)\n"
     "  vil      vehicle-in-the-loop: one CAV driven by a real car's live poses\n"
-    "           (gnep-cosim vil --help)\n\n"
+    "           (gnep-cosim vil --help)\n"
+    "  obd-fuel the measured fuel of a recorded OBD-II log (gnep-cosim obd-fuel --help)\n\n"
     "  gnep-cosim --help      this text\n"
     "  gnep-cosim --version   the version\n";
 
@@ -52,9 +54,10 @@ int dispatch(const std::vector<std::string>& args) {
   if (args[0] == "solve") return gnep::planner::solve_command(rest);
 #ifdef GNEP_HAVE_VIL
   if (args[0] == "vil") return gnep::vil::vil_command(rest);
+  if (args[0] == "obd-fuel") return gnep::vil::obd::run_obd_fuel_command(rest, std::cout, std::cerr);
 #endif
   throw gnep::core::InputError("command line: unknown command '" + args[0] +
-                               "' (expected run, sweep, sweep-status, sweep-collect, sweep-task, solve or vil; "
+                               "' (expected run, sweep, sweep-status, sweep-collect, sweep-task, solve, vil or obd-fuel; "
                                "see gnep-cosim --help)");
 }
 

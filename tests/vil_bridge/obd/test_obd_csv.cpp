@@ -32,9 +32,8 @@ TEST(ObdCsv, ReadsReadingsSkippingCommentsAndBlankLines) {
   EXPECT_EQ(r.readings[3].pid, 0x05);
 }
 
-TEST(ObdCsv, BadInputNamesFileLineAndField) {
+TEST(ObdCsv, BadRowsAreSkippedCountedAndTheFirstNamed) {
   const std::pair<std::string, std::string> cases[] = {
-      {"time,pid,value\n", "drive.csv:1: field 'header': expected 'time_s,pid,value', got 'time,pid,value'"},
       {"time_s,pid,value\n1.0,0x10\n", "drive.csv:2: field 'row': expected 3 fields (time_s,pid,value), got 2"},
       {"time_s,pid,value\n1.0,0x10,5\nabc,0x10,5\n", "drive.csv:3: field 'time_s': expected a number of seconds, got 'abc'"},
       {"time_s,pid,value\n2.0,0x10,5\n1.0,0x10,5\n", "drive.csv:3: field 'time_s': time goes backwards (1.0 after 2)"},
@@ -44,12 +43,35 @@ TEST(ObdCsv, BadInputNamesFileLineAndField) {
       {"time_s,pid,value\n1.0,0x10,nan\n", "drive.csv:2: field 'value': expected a number, got 'nan'"},
       {"time_s,pid,value\n1.0,0x10,-1\n",
        "drive.csv:2: field 'value': maf -1 is outside what PID 0x10 can carry [0, 655.35]"},
+  };
+  for (const auto& [text, message] : cases) {
+    const auto r = parse(text);
+    ASSERT_FALSE(r.error) << text;
+    EXPECT_EQ(r.bad_rows, 1u) << text;
+    ASSERT_TRUE(r.first_bad_row) << text;
+    EXPECT_EQ(r.first_bad_row->to_string(), message);
+  }
+  // The good rows around bad ones are kept; a half-written last line (a
+  // killed run) is one more bad row; a row going back in time is judged
+  // against the last good row.
+  const auto r = parse("time_s,pid,value\n1.0,0x10,5\n1.5,0x10\n2.0,0x10,6\n0.5,0x10,7\n3.0,0x10,7\n3.5,0x");
+  ASSERT_FALSE(r.error);
+  EXPECT_EQ(r.bad_rows, 3u);
+  ASSERT_EQ(r.readings.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.readings[2].t_s, 3.0);
+  EXPECT_EQ(r.first_bad_row->line, 3u);
+}
+
+TEST(ObdCsv, ABadFileIsAnError) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"time,pid,value\n1.0,0x10,5\n", "drive.csv:1: field 'header': expected 'time_s,pid,value', got 'time,pid,value'"},
       {"# only a comment\n", "drive.csv:2: field 'header': no header line 'time_s,pid,value' (empty file?)"},
   };
   for (const auto& [text, message] : cases) {
     const auto r = parse(text);
     ASSERT_TRUE(r.error) << text;
     EXPECT_EQ(r.error->to_string(), message);
+    EXPECT_TRUE(r.readings.empty());
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "gnep/vil/obd/obd_csv.h"
@@ -84,10 +85,31 @@ TEST(ObdFuelCommand, BadInputIsOneLineAndExitCode2) {
     EXPECT_TRUE(out.str().empty());
   }
   const std::string bad = dir.path() + "/bad.csv";
-  std::ofstream(bad) << "time_s,pid,value\n0.1,0x10,5\n0.2,0x10,\n";
+  std::ofstream(bad) << "time,pid,value\n0.1,0x10,5\n";
   std::ostringstream out, err;
   EXPECT_EQ(run_obd_fuel_command({bad}, out, err), 2);
-  EXPECT_EQ(err.str(), "obd-fuel: " + bad + ":3: field 'value': expected a number, got ''\n");
+  EXPECT_EQ(err.str(), "obd-fuel: " + bad + ":1: field 'header': expected 'time_s,pid,value', got 'time,pid,value'\n");
+  EXPECT_TRUE(out.str().empty());
+}
+
+TEST(ObdFuelCommand, BadRowsAreSkippedAndCounted) {
+  test::TempDir dir;
+  const std::string log = write_drive(dir);
+  std::ostringstream clean_out, clean_err;
+  ASSERT_EQ(run_obd_fuel_command({log, "--start", "1", "--stop", "9"}, clean_out, clean_err), 0);
+  EXPECT_EQ(json_field(clean_out.str(), "bad_rows"), 0.0);
+  EXPECT_TRUE(clean_err.str().empty());
+  // The same drive with a corrupted line in it and half a line at its end.
+  std::ifstream in(log);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string dirty = dir.path() + "/dirty.csv";
+  const auto second_row = text.find('\n', text.find('\n') + 1) + 1;
+  std::ofstream(dirty) << text.substr(0, second_row) << "0.55,0x10,fi\xffve\n" << text.substr(second_row) << "99.0,0x1";
+  std::ostringstream out, err;
+  ASSERT_EQ(run_obd_fuel_command({dirty, "--start", "1", "--stop", "9"}, out, err), 0) << err.str();
+  EXPECT_EQ(json_field(out.str(), "bad_rows"), 2.0);
+  EXPECT_DOUBLE_EQ(json_field(out.str(), "fuel_g"), json_field(clean_out.str(), "fuel_g"));
+  EXPECT_EQ(err.str().rfind("obd-fuel: skipped 2 bad rows, the first " + dirty + ":", 0), 0u) << err.str();
 }
 
 TEST(ObdFuelCommand, HelpIsUsageAndExitCode0) {

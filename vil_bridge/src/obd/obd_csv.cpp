@@ -69,6 +69,36 @@ std::string CsvError::to_string() const {
   return out + ": field '" + field + "': " + message;
 }
 
+namespace {
+
+// One data row, or why it is bad (field, message).
+struct RowParse {
+  std::optional<ObdReading> reading;
+  std::string field, message;
+};
+
+RowParse parse_row(const std::string& t, double last_t) {
+  const auto bad = [](const std::string& field, const std::string& message) { return RowParse{std::nullopt, field, message}; };
+  const auto f = split_fields(t);
+  if (f.size() != 3) {
+    return bad("row", "expected 3 fields (" + std::string(kObdCsvHeader) + "), got " + std::to_string(f.size()));
+  }
+  const auto time = parse_number(f[0]);
+  if (!time) return bad("time_s", "expected a number of seconds, got '" + f[0] + "'");
+  if (*time < last_t) return bad("time_s", "time goes backwards (" + f[0] + " after " + number_text(last_t) + ")");
+  const auto p = parse_pid(f[1]);
+  if (!p) return bad("pid", "expected a PID in hex (0x10 or 10), got '" + f[1] + "'");
+  const auto value = parse_number(f[2]);
+  if (!value) return bad("value", "expected a number, got '" + f[2] + "'");
+  if (const auto range = value_range(*p); range && (*value < range->first || *value > range->second)) {
+    return bad("value", pid_label(*p) + " " + f[2] + " is outside what PID " + pid_hex(*p) + " can carry [" +
+                            number_text(range->first) + ", " + number_text(range->second) + "]");
+  }
+  return RowParse{ObdReading{*time, *p, *value}, {}, {}};
+}
+
+}  // namespace
+
 CsvReadResult parse_obd_csv(std::istream& in, const std::string& name) {
   CsvReadResult result;
   std::string line;
@@ -76,6 +106,7 @@ CsvReadResult parse_obd_csv(std::istream& in, const std::string& name) {
   bool header_seen = false;
   double last_t = -INFINITY;
   const auto fail = [&](const std::string& field, const std::string& message) {
+    result.readings.clear();
     result.error = CsvError{name, number, field, message};
     return result;
   };
@@ -89,25 +120,13 @@ CsvReadResult parse_obd_csv(std::istream& in, const std::string& name) {
       header_seen = true;
       continue;
     }
-    const auto f = split_fields(t);
-    if (f.size() != 3) {
-      return fail("row", "expected 3 fields (" + std::string(kObdCsvHeader) + "), got " + std::to_string(f.size()));
+    RowParse row = parse_row(t, last_t);
+    if (!row.reading) {
+      if (result.bad_rows++ == 0) result.first_bad_row = CsvError{name, number, row.field, row.message};
+      continue;
     }
-    const auto time = parse_number(f[0]);
-    if (!time) return fail("time_s", "expected a number of seconds, got '" + f[0] + "'");
-    if (*time < last_t) {
-      return fail("time_s", "time goes backwards (" + f[0] + " after " + number_text(last_t) + ")");
-    }
-    const auto p = parse_pid(f[1]);
-    if (!p) return fail("pid", "expected a PID in hex (0x10 or 10), got '" + f[1] + "'");
-    const auto value = parse_number(f[2]);
-    if (!value) return fail("value", "expected a number, got '" + f[2] + "'");
-    if (const auto range = value_range(*p); range && (*value < range->first || *value > range->second)) {
-      return fail("value", pid_label(*p) + " " + f[2] + " is outside what PID " + pid_hex(*p) + " can carry [" +
-                               number_text(range->first) + ", " + number_text(range->second) + "]");
-    }
-    last_t = *time;
-    result.readings.push_back(ObdReading{*time, *p, *value});
+    last_t = row.reading->t_s;
+    result.readings.push_back(*row.reading);
   }
   if (!header_seen) {
     ++number;

@@ -17,6 +17,24 @@ std::string json_number(double v) {
   return buf;
 }
 
+// A JSON string literal: quotes, backslashes and control characters escaped.
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::optional<double> parse_seconds(const std::string& text) {
   char* end = nullptr;
   errno = 0;
@@ -97,7 +115,8 @@ const char* obd_fuel_usage() {
   return "usage: gnep-cosim obd-fuel LOG [--start S] [--stop S] [--dfco-load-pct P (15)] [--max-gap S (2)]\n"
          "                          [--lambda commanded|wideband (commanded)]\n"
          "  The measured fuel (g) of a recorded drive from OBD-II readings: MAF / (14.64 lambda),\n"
-         "  zero under the cut-off rule (19). LOG is CSV: time_s,pid,value (vil_bridge/OBD.md).\n";
+         "  zero under the cut-off rule (19). LOG is CSV: time_s,pid,value (vil_bridge/OBD.md);\n"
+         "  bad rows are skipped and counted (bad_rows), a bad file is an error (exit code 2).\n";
 }
 
 LambdaSource lambda_source_of_log(const std::vector<ObdReading>& readings, LambdaPreference preference) {
@@ -143,7 +162,16 @@ int run_obd_fuel_command(const std::vector<std::string>& args, std::ostream& out
     err << "obd-fuel: " << log.error->to_string() << "\n";
     return 2;
   }
-  out << to_json(fuel_from_readings(log.readings, parsed->request)) << "\n";
+  std::string json = to_json(fuel_from_readings(log.readings, parsed->request));
+  // The log's own figures after the meter's: rows skipped, and the first.
+  json.pop_back();
+  json += ", \"bad_rows\": " + std::to_string(log.bad_rows) + ", \"first_bad_row\": " +
+          (log.first_bad_row ? json_string(log.first_bad_row->to_string()) : std::string("null")) + "}";
+  out << json << "\n";
+  if (log.first_bad_row) {
+    err << "obd-fuel: skipped " << log.bad_rows << " bad row" << (log.bad_rows == 1 ? "" : "s") << ", the first "
+        << log.first_bad_row->to_string() << "\n";
+  }
   return 0;
 }
 

@@ -10,6 +10,12 @@
 // % load, rpm, km/h, g/s MAF, lambda). Lines starting with '#' and empty
 // lines are skipped; the first other line must be the header exactly. PIDs
 // this module does not decode are kept (the meter ignores them).
+//
+// A bad row (wrong field count, a field that does not parse, a value the
+// PID cannot carry, time going backwards) is skipped and counted: a log cut
+// off by a killed run ends in half a line, and one bad line must not cost a
+// drive its score. A bad file (cannot be read, no or a wrong header) is an
+// error.
 #include <cstddef>
 #include <istream>
 #include <optional>
@@ -33,8 +39,10 @@ struct CsvError {
 };
 
 struct CsvReadResult {
-  std::vector<ObdReading> readings;
-  std::optional<CsvError> error;  // the first bad line; readings then holds those before it
+  std::vector<ObdReading> readings;  // the good rows
+  std::optional<CsvError> error;     // the file is unusable (readings empty)
+  std::size_t bad_rows = 0;          // rows skipped
+  std::optional<CsvError> first_bad_row;
 };
 
 CsvReadResult read_obd_csv(const std::string& path);

@@ -30,8 +30,10 @@ ObdFuelSummary fuel_from_readings(const std::vector<ObdReading>& readings, const
 // lambda_source, missing).
 std::string to_json(const ObdFuelSummary& summary);
 
-// `args`: what follows "obd-fuel". Prints the JSON on `out`; bad input is
-// one line on `err` and exit code 2; --help prints the usage, exit code 0.
+// `args`: what follows "obd-fuel". Prints the JSON on `out`, with the log's
+// bad_rows and first_bad_row after the meter's fields (and, when rows were
+// skipped, one line saying so on `err`); bad options or a bad file are one
+// line on `err` and exit code 2; --help prints the usage, exit code 0.
 int run_obd_fuel_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 const char* obd_fuel_usage();
