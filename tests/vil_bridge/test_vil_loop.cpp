@@ -2,14 +2,23 @@
 // bridge, with SUMO and the ghost vehicles) and `gnep-car-sim` (the car:
 // lane-change logic, NMPC, noisy plant) as separate processes, through
 // sub-scenario 1 in real time (about 90 s), then the same scenario in SiL for
-// comparison.
+// comparison. The car emulator also plays the car's OBD-II adapter (an
+// emulated ELM327 on a pty, its MAF and lambda made from the car's own (17)
+// fuel), and the bridge reads it (issue 16): the fuel it measures must match
+// the car's (17) fuel over the same stretch, and `obd-fuel` on the bridge's
+// log must give the bridge's figure.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "gnep/vil/udp_endpoint.h"
 #include "vil_test_support.h"
@@ -22,6 +31,44 @@ namespace {
 // reach SUMO a step late. 25 % is our stated band (a manual run of this
 // build: ViL 45.7 g, SiL 48.6-48.8 g over seeds 1-3).
 constexpr double kEnergyBand = 0.25;
+// The measured fuel against the car's (17) fuel for the same drive: the
+// issue's 2 %. What separates them: sampling (each PID every ~0.25 s against
+// the car's 100 Hz plant), linear interpolation across the cut-off
+// boundaries, PID quantisation (MAF 0.01 g/s, load 0.4 %), and the reply
+// time between the car's state and the reading's timestamp.
+constexpr double kObdFuelBand = 0.02;
+
+// The car's (17) fuel between two instants of its monotonic clock, from its
+// fuel log (time_s,speed_mps,accel_mps2,fuel_rate_g_per_s,fuel_g; fuel_g
+// cumulative), linearly interpolated.
+double car_fuel_between(const std::filesystem::path& log, double start_s, double stop_s) {
+  std::ifstream in(log);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::pair<double, double>> cumulative;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string field[5];
+    for (auto& f : field) std::getline(row, f, ',');
+    if (field[4].empty()) continue;  // the last line of a killed run
+    cumulative.emplace_back(std::stod(field[0]), std::stod(field[4]));
+  }
+  const auto at = [&](double t) -> double {
+    if (cumulative.empty() || t < cumulative.front().first || t > cumulative.back().first) return NAN;
+    auto hi = std::lower_bound(cumulative.begin(), cumulative.end(), t,
+                               [](const std::pair<double, double>& e, double x) { return e.first < x; });
+    if (hi == cumulative.begin()) return hi->second;
+    const auto lo = hi - 1;
+    return lo->second + (hi->second - lo->second) * (t - lo->first) / (hi->first - lo->first);
+  };
+  return at(stop_s) - at(start_s);
+}
+
+std::string number_text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9f", v);
+  return buf;
+}
 
 std::uint16_t free_udp_port() {
   UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
@@ -37,13 +84,15 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   int car_status = -1;
   std::thread car([&] {
     car_status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " +
-                              commands + " --key-file " + key + " --idle-timeout 3 --max-time 400 >" +
+                              commands + " --key-file " + key + " --idle-timeout 3 --max-time 400 --obd-pty " +
+                              (dir / "ttyOBD").string() + " --fuel-log " + (dir / "car_fuel.csv").string() + " >" +
                               (dir / "car.log").string() + " 2>&1")
                                  .c_str());
   });
   const int bridge_status =
       std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --source " + poses + " --command-to " + commands +
-                   " --key-file " + key + " --out " + (dir / "vil").string() + " >" + (dir / "bridge.log").string() +
+                   " --key-file " + key + " --obd " + (dir / "ttyOBD").string() + " --obd-log " +
+                   (dir / "obd.csv").string() + " --out " + (dir / "vil").string() + " >" + (dir / "bridge.log").string() +
                    " 2>&1")
                       .c_str());
   car.join();
@@ -56,6 +105,33 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   EXPECT_EQ(vil["collisions"]["geometric"], 0);
   EXPECT_GT(vil["vil"]["poses_accepted"].get<int>(), 500) << vil["vil"];
   EXPECT_GT(vil["vil"]["commands_sent"].get<int>(), 300) << vil["vil"];
+
+  // The measured fuel against the car's own (17) fuel over the same stretch.
+  const auto& obd = vil["vil"]["obd"];
+  ASSERT_TRUE(obd.is_object()) << vil["vil"];
+  EXPECT_EQ(obd["status"], "Ok") << obd;
+  EXPECT_EQ(obd["lambda_source"], "commanded (0x44)") << obd;
+  const double start_s = obd["stretch"]["start_s"].get<double>(), stop_s = obd["stretch"]["stop_s"].get<double>();
+  const double measured = obd["fuel_g"].get<double>();
+  const double car_g = car_fuel_between(dir / "car_fuel.csv", start_s, stop_s);
+  std::printf("ViL OBD fuel %.3f g, car (17) %.3f g over the same %.2f s (%+.2f %%); bridge's (17) of the ego %.3f g;"
+              " cut-off %.2f s, readings %d, drops %s\n",
+              measured, car_g, stop_s - start_s, 100.0 * (measured - car_g) / car_g, obd["model_fuel_g"].get<double>(),
+              obd["cutoff_s"].get<double>(), obd["readings"].get<int>(), obd["drops"].dump().c_str());
+  EXPECT_LE(std::abs(measured - car_g) / car_g, kObdFuelBand)
+      << "OBD " << measured << " g, car (17) " << car_g << " g; " << obd;
+
+  // The offline path on the bridge's log of the same readings: the same figure
+  // (the log keeps times to 1 us and values to 9 digits).
+  const std::string offline_out = (dir / "obd_fuel.json").string();
+  ASSERT_EQ(std::system((std::string(GNEP_COSIM_BINARY) + " obd-fuel " + (dir / "obd.csv").string() + " --start " +
+                         number_text(start_s) + " --stop " + number_text(stop_s) + " >" + offline_out + " 2>&1")
+                            .c_str()),
+            0)
+      << testing::read_text(offline_out);
+  const auto offline = nlohmann::json::parse(testing::read_text(offline_out));
+  EXPECT_NEAR(offline["fuel_g"].get<double>(), measured, 1e-6 * measured) << offline;
+  EXPECT_EQ(offline["bad_rows"].get<int>(), 0) << offline;
 
   ASSERT_EQ(std::system((std::string(GNEP_COSIM_BINARY) + " run --planner gnep --quiet --out " +
                          (dir / "sil").string() + " >" + (dir / "sil.log").string() + " 2>&1")
