@@ -55,10 +55,19 @@ std::string seconds_text(double t) {
   return buf;
 }
 
+// The car's adapter on a pty (answering in 4 ms), not yet plugged in.
+struct EmulatedAdapter {
+  explicit EmulatedAdapter(const obd::test::TempDir& dir)
+      : emulator(obd_sim::full_profile(), alternating),
+        adapter(emulator, obd_sim::PtyAdapterOptions{dir.path() + "/ttyOBD", nullptr, 0.004}) {}
+  obd_sim::Elm327Emulator emulator;
+  obd_sim::PtyAdapter adapter;
+};
+
 TEST(ObdChannel, LiveFigureEqualsObdFuelOnItsLog) {
   obd::test::TempDir dir;
-  obd_sim::Elm327Emulator emulator(obd_sim::full_profile(), alternating);
-  obd_sim::PtyAdapter adapter(emulator, obd_sim::PtyAdapterOptions{dir.path() + "/ttyOBD", nullptr, 0.004});
+  EmulatedAdapter car(dir);
+  auto& [emulator, adapter] = car;
   std::string error;
   ASSERT_TRUE(adapter.plug(&error)) << error;
   const std::string log = dir.path() + "/obd.csv";
@@ -104,8 +113,8 @@ TEST(ObdChannel, LiveFigureEqualsObdFuelOnItsLog) {
 
 TEST(ObdChannel, VanishedOrSilentDeviceIsCountedAndReadAgain) {
   obd::test::TempDir dir;
-  obd_sim::Elm327Emulator emulator(obd_sim::full_profile(), alternating);
-  obd_sim::PtyAdapter adapter(emulator, obd_sim::PtyAdapterOptions{dir.path() + "/ttyOBD", nullptr, 0.004});
+  EmulatedAdapter car(dir);
+  auto& [emulator, adapter] = car;
   std::string error;
   ASSERT_TRUE(adapter.plug(&error)) << error;
   ObdChannel channel(channel_options(adapter.link_path(), ""));
