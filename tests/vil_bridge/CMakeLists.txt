@@ -31,7 +31,7 @@ target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINAR
 
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
 gnep_add_test(NAME test_vil_bridge
-  SOURCES bridge/test_bridge_session.cpp
+  SOURCES bridge/test_bridge_session.cpp bridge/test_vil_obd_bridge.cpp
   LIBS gnep_vil_bridge
   LABELS sumo)
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")

@@ -8,7 +8,9 @@
 #include <thread>
 
 #include "gnep/core/input_error.h"
+#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/vil/obd/pid.h"
+#include "gnep/vil/vil_clock.h"
 
 namespace gnep::vil {
 namespace {
@@ -34,7 +36,9 @@ nlohmann::json pids_json(const std::vector<std::uint8_t>& pids) {
 double ObdChannel::clock_s() { return obd::monotonic_now_s(); }
 
 ObdChannel::ObdChannel(ObdChannelOptions options)
-    : options_(std::move(options)), poller_(options_.device, options_.reader, clock_s) {
+    : options_(std::move(options)),
+      clock_minus_wall_s_(clock_s() - wall_clock_s()),
+      poller_(options_.device, options_.reader, clock_s) {
   if (!options_.log_file.empty()) {
     log_stream_.open(options_.log_file, std::ios::out | std::ios::trunc);
     if (!log_stream_) {
@@ -112,6 +116,51 @@ nlohmann::json ObdChannel::summary(const ObdStretch& stretch, std::optional<doub
   out["reader_state_at_end"] = obd::to_string(poller_.state());
   if (!stats.last_open_error.empty()) out["last_open_error"] = stats.last_open_error;
   return out;
+}
+
+std::optional<ObdChannelOptions> obd_channel_options(const std::optional<std::string>& device,
+                                                     const std::optional<std::string>& log_file) {
+  if (!device) {
+    if (log_file) throw core::InputError("command line: field '--obd-log': needs --obd DEV[:BAUD] (the adapter to log)");
+    return std::nullopt;
+  }
+  std::string error;
+  const auto spec = obd::parse_device_spec(*device, &error);
+  if (!spec) throw core::InputError("command line: field '--obd': " + error + ", got '" + *device + "'");
+  ObdChannelOptions options;
+  options.device = *spec;
+  options.log_file = log_file.value_or("");
+  return options;
+}
+
+std::unique_ptr<ObdChannel> start_obd_channel(ObdChannelOptions options, std::ostream& log) {
+  auto channel = std::make_unique<ObdChannel>(std::move(options));
+  if (!channel->wait_for_every_pid(kObdStartWaitS)) {
+    log << "vil: the OBD-II adapter gave no full round of readings within " << kObdStartWaitS
+        << " s; running without waiting longer (it is read when it answers)\n";
+  }
+  return channel;
+}
+
+ObdStretch ego_stretch(const nlohmann::json& summary, const std::string& ego, double sim_start_s,
+                       double wall_minus_sim_s, double clock_minus_wall_s) {
+  const auto& v = summary["vehicles"][ego];
+  const bool reached = v["reached_end"].get<bool>();
+  const double length_s = reached ? v["travel_time_s"].get<double>() : summary["sim_time_s"].get<double>();
+  const double offset_s = wall_minus_sim_s + clock_minus_wall_s;
+  return {sim_start_s + offset_s, sim_start_s + length_s + offset_s,
+          reached ? "the ego reached its end" : "the run ended before the ego reached its end"};
+}
+
+void finish_obd_channel(ObdChannel& channel, const ObdStretch& stretch, const std::string& ego,
+                        nlohmann::json& summary, const std::filesystem::path& summary_file, std::ostream& out) {
+  channel.wait_for_every_pid(obd::ObdFuelOptions{}.max_gap_s, stretch.stop_s);
+  channel.stop();
+  summary["vil"]["obd"] = channel.summary(stretch, summary["vehicles"][ego]["energy_g"].get<double>());
+  cosim::write_file_atomically(summary_file, summary.dump(2) + "\n");
+  const auto& o = summary["vil"]["obd"];
+  out << "vil: obd fuel " << o["fuel_g"] << " g (" << o["status"].get<std::string>() << ", model (17) "
+      << o["model_fuel_g"] << " g), readings " << o["readings"] << ", drops " << o["drops"].dump() << "\n";
 }
 
 }  // namespace gnep::vil

@@ -6,10 +6,8 @@
 #include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/cosim_run.h"
 #include "gnep/cosim/loop/mpc_controller.h"
-#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/vil/bridge/bridge_session.h"
 #include "gnep/vil/bridge/obd_channel.h"
-#include "gnep/vil/vil_clock.h"
 
 namespace gnep::vil {
 namespace {
@@ -21,12 +19,12 @@ const std::vector<core::OptionSpec>& vil_options() {
       {"--source", "URL", "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT (TPV reports)"},
       {"--key-file", "FILE", "shared HMAC-SHA256 key (hex) of the UDP poses and the commands"},
       {"--command-to", "URL", "udp://ADDR:PORT where the car takes its commands (default: none)"},
-      {"--obd", "DEV[:BAUD]", "the car's ELM327 OBD-II adapter, a tty (default 38400 baud): its measured\n"
-                              "fuel over the stretch of (17) goes into summary.json vil.obd (vil_bridge/OBD.md)"},
-      {"--obd-log", "FILE", "with --obd: the readings as CSV (time_s,pid,value), for gnep-cosim obd-fuel"},
       {"--planner", "NAME", "gnep (default)"},
       {"--seed", "N", "seed of the ghost vehicles' noise and SUMO (default: 1)"},
       {"--max-time", "S", "stop after S simulated (= wall) seconds (default: the scenario's)"},
+      {"--obd", "DEV[:BAUD]", "the car's ELM327 OBD-II adapter, a tty (default 38400 baud): its measured\n"
+                              "fuel over the stretch of (17) goes into summary.json vil.obd (vil_bridge/OBD.md)"},
+      {"--obd-log", "FILE", "with --obd: the readings as CSV (time_s,pid,value), for gnep-cosim obd-fuel"},
       {"--out", "DIR", "output directory (required)"},
       {"--quiet", "", "no progress lines"},
       {"--help", "", "this text"},
@@ -44,42 +42,6 @@ BridgeOptions bridge_options(const core::ParsedOptions& parsed) {
   return options;
 }
 
-std::optional<ObdChannelOptions> obd_options(const core::ParsedOptions& parsed) {
-  const auto device = parsed.get("--obd");
-  const auto log = parsed.get("--obd-log");
-  if (!device) {
-    if (log) throw core::InputError("command line: field '--obd-log': needs --obd DEV[:BAUD] (the adapter to log)");
-    return std::nullopt;
-  }
-  std::string error;
-  const auto spec = obd::parse_device_spec(*device, &error);
-  if (!spec) throw core::InputError("command line: field '--obd': " + error + ", got '" + *device + "'");
-  ObdChannelOptions options;
-  options.device = *spec;
-  options.log_file = log.value_or("");
-  return options;
-}
-
-// The stretch of (17) for the ego, on the OBD readings' clock: from the
-// run's first snapshot until the ego covered its distance (the run's end if
-// it never did), simulation time moved to the bridge's wall clock by the
-// session's pacing offset and from there to the monotonic clock.
-// How long the run waits, before it starts, for the adapter's first full
-// round of readings: ATZ's own timeout (Elm327ReaderOptions::reset_timeout_s),
-// enough for a present adapter on CAN (about ten exchanges) and short enough
-// that an absent one delays the run only a little (it is read once it shows).
-constexpr double kObdStartWaitS = 5.0;
-
-ObdStretch obd_stretch(const nlohmann::json& summary, const std::string& ego, double sim_start_s,
-                       double wall_minus_sim_s, double monotonic_minus_wall_s) {
-  const auto& v = summary["vehicles"][ego];
-  const bool reached = v["reached_end"].get<bool>();
-  const double length_s = reached ? v["travel_time_s"].get<double>() : summary["sim_time_s"].get<double>();
-  const double offset_s = wall_minus_sim_s + monotonic_minus_wall_s;
-  return {sim_start_s + offset_s, sim_start_s + length_s + offset_s,
-          reached ? "the ego reached its end" : "the run ended before the ego reached its end"};
-}
-
 }  // namespace
 
 std::string vil_command_help() {
@@ -88,8 +50,7 @@ std::string vil_command_help() {
          "the live pose stream of a real car (Kalman-filtered, latency compensated) and\n"
          "its plan sent back to the car; the other CAVs and the impeding vehicle are\n"
          "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
-         "stale episodes, commands sent, pose-to-injection latency p50/p99/max; with --obd,\n"
-         "\"vil.obd\": the car's fuel measured over OBD-II beside the model's (17).\n\noptions:\n" +
+         "stale episodes, commands sent, pose-to-injection latency p50/p99/max.\n\noptions:\n" +
          core::format_options_help(vil_options());
 }
 
@@ -121,18 +82,10 @@ int vil_command(const std::vector<std::string>& args) {
                              "'" + ego + "'");
   }
 
-  std::optional<ObdChannelOptions> obd_opts = obd_options(parsed);
+  std::optional<ObdChannelOptions> obd_opts = obd_channel_options(parsed.get("--obd"), parsed.get("--obd-log"));
   BridgeSession session(bridge_options(parsed));
   // Started before SUMO, so that the adapter is initialised by the first step.
-  std::unique_ptr<ObdChannel> obd;
-  if (obd_opts) {
-    obd = std::make_unique<ObdChannel>(std::move(*obd_opts));
-    if (!obd->wait_for_every_pid(kObdStartWaitS)) {
-      std::cerr << "vil: the OBD-II adapter gave no full round of readings within " << kObdStartWaitS
-                << " s; running without waiting longer (it is read when it answers)\n";
-    }
-  }
-  const double monotonic_minus_wall_s = ObdChannel::clock_s() - wall_clock_s();
+  std::unique_ptr<ObdChannel> obd = obd_opts ? start_obd_channel(std::move(*obd_opts), std::cerr) : nullptr;
   double sim_start_s = 0.0;
   cosim::PlannerConfig config;
   config.mpc = run.scenario.planner;
@@ -151,17 +104,9 @@ int vil_command(const std::vector<std::string>& args) {
   nlohmann::json summary =
       cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
   if (obd) {
-    const ObdStretch stretch = obd_stretch(summary, ego, sim_start_s, session.wall_minus_sim_s().value_or(0.0),
-                                           monotonic_minus_wall_s);
-    // One more round past the stop, so that every input reaches it; at most
-    // the meter's max gap (beyond it the tail is a gap anyway).
-    obd->wait_for_every_pid(obd::ObdFuelOptions{}.max_gap_s, stretch.stop_s);
-    obd->stop();
-    summary["vil"]["obd"] = obd->summary(stretch, summary["vehicles"][ego]["energy_g"].get<double>());
-    cosim::write_file_atomically(run.out_dir / "summary.json", summary.dump(2) + "\n");
-    const auto& o = summary["vil"]["obd"];
-    std::cout << "vil: obd fuel " << o["fuel_g"] << " g (" << o["status"].get<std::string>() << ", model (17) "
-              << o["model_fuel_g"] << " g), readings " << o["readings"] << ", drops " << o["drops"].dump() << "\n";
+    const ObdStretch stretch = ego_stretch(summary, ego, sim_start_s, session.wall_minus_sim_s().value_or(0.0),
+                                           obd->clock_minus_wall_s());
+    finish_obd_channel(*obd, stretch, ego, summary, run.out_dir / "summary.json", std::cout);
   }
   const auto& v = summary["vehicles"][ego];
   std::cout << "vil: " << ego << (v["reached_end"].get<bool>() ? " reached its end" : " did NOT reach its end")

@@ -10,9 +10,11 @@
 // counted by the reader (drops by reason, re-initialisations, reopens) and
 // leaves its stretch of the drive without readings, which the fuel figure
 // reports as gaps (fuel is never invented).
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -49,6 +51,9 @@ class ObdChannel {
 
   // The readings' clock: CLOCK_MONOTONIC, seconds (the reader's default).
   static double clock_s();
+  // This clock minus the wall clock, measured when the channel started: the
+  // bridge maps simulation time to the wall clock, and from there to this.
+  double clock_minus_wall_s() const { return clock_minus_wall_s_; }
 
   // Takes the readings that arrived since the last call and logs them. A
   // mutex and a few buffered writes: cheap enough for every step.
@@ -74,10 +79,44 @@ class ObdChannel {
 
  private:
   ObdChannelOptions options_;
+  double clock_minus_wall_s_;
   std::ofstream log_stream_;
   std::unique_ptr<obd::ObdCsvWriter> log_;
   obd::ObdPoller poller_;
   std::vector<obd::ObdReading> readings_;
 };
+
+// The `vil` command's use of the channel.
+
+// From --obd DEV[:BAUD] and --obd-log FILE as given: nullopt without --obd;
+// core::InputError (one line naming the option and what to fix) on a bad
+// device name, or --obd-log without --obd.
+std::optional<ObdChannelOptions> obd_channel_options(const std::optional<std::string>& device,
+                                                     const std::optional<std::string>& log_file);
+
+// How long a run waits, before it starts, for the adapter's first full
+// round of readings: ATZ's own timeout (Elm327ReaderOptions::reset_timeout_s),
+// enough for a present adapter on CAN (about ten exchanges) and short enough
+// that an absent one delays the run only a little (it is read once it shows).
+inline constexpr double kObdStartWaitS = 5.0;
+
+// Starts the channel and waits up to kObdStartWaitS for its first round (a
+// line on `log` when it does not come).
+std::unique_ptr<ObdChannel> start_obd_channel(ObdChannelOptions options, std::ostream& log);
+
+// The stretch of (17) for the ego, on the channel's clock: from the run's
+// first snapshot (sim_start_s) until the ego covered its distance (the end
+// of the run if it never did), simulation time moved to the wall clock by
+// the session's pacing offset (wall_minus_sim_s) and from there to the
+// channel's clock.
+ObdStretch ego_stretch(const nlohmann::json& summary, const std::string& ego, double sim_start_s,
+                       double wall_minus_sim_s, double clock_minus_wall_s);
+
+// After the run: reads one more round past the stretch's stop (at most the
+// meter's max gap, so that every input reaches it), stops the reader, adds
+// summary["vil"]["obd"] (with the ego's (17) fuel beside the measured one),
+// rewrites summary_file atomically and prints one line on `out`.
+void finish_obd_channel(ObdChannel& channel, const ObdStretch& stretch, const std::string& ego,
+                        nlohmann::json& summary, const std::filesystem::path& summary_file, std::ostream& out);
 
 }  // namespace gnep::vil
