@@ -155,6 +155,32 @@ TEST(ObdChannel, WaitingForAnAbsentDeviceEndsAtTheBound) {
   EXPECT_GE(channel.summary({0.0, 1.0, "test"}, std::nullopt)["events"].value("OpenFailed", 0), 1);
 }
 
+// The stretch of (17) on the channel's clock: sim start + offsets, to the
+// ego's end or, when it never got there, the end of the run.
+TEST(ObdChannel, EgoStretchIsTheStretchOf17OnTheChannelsClock) {
+  nlohmann::json summary = {{"sim_time_s", 120.0},
+                            {"vehicles", {{"cav1", {{"reached_end", true}, {"travel_time_s", 85.5}}}}}};
+  const ObdStretch reached = ego_stretch(summary, "cav1", 2.0, 1000.0, -400.0);
+  EXPECT_DOUBLE_EQ(reached.start_s, 602.0);
+  EXPECT_DOUBLE_EQ(reached.stop_s, 687.5);
+  EXPECT_EQ(reached.ends, "the ego reached its end");
+  summary["vehicles"]["cav1"] = {{"reached_end", false}, {"travel_time_s", nullptr}};
+  const ObdStretch cut = ego_stretch(summary, "cav1", 2.0, 1000.0, -400.0);
+  EXPECT_DOUBLE_EQ(cut.stop_s, 722.0);
+  EXPECT_EQ(cut.ends, "the run ended before the ego reached its end");
+}
+
+TEST(ObdChannel, OptionsNeedADeviceAndAGoodBaud) {
+  EXPECT_FALSE(obd_channel_options(std::nullopt, std::nullopt));
+  const auto o = obd_channel_options(std::string("/dev/rfcomm0:115200"), std::string("obd.csv"));
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->device.path, "/dev/rfcomm0");
+  EXPECT_EQ(o->device.baud, 115200);
+  EXPECT_EQ(o->log_file, "obd.csv");
+  EXPECT_THROW(obd_channel_options(std::nullopt, std::string("obd.csv")), core::InputError);
+  EXPECT_THROW(obd_channel_options(std::string("/dev/ttyUSB0:1234"), std::nullopt), core::InputError);
+}
+
 TEST(ObdChannel, AnUnwritableLogIsAnInputError) {
   try {
     ObdChannel channel(channel_options("/nonexistent/ttyOBD", "/nonexistent/dir/obd.csv"));
