@@ -35,8 +35,8 @@ constexpr double kEnergyBand = 0.25;
 // issue's 2 %. What separates them: sampling (each PID every ~0.25 s against
 // the car's 100 Hz plant), linear interpolation across the cut-off
 // boundaries, PID quantisation (MAF 0.01 g/s, load 0.4 %), and the reply
-// time between the car's state and the reading's timestamp. Four runs
-// measured -0.11, -0.18, -1.31 and -0.53 %, the worst one where (17)
+// time between the car's state and the reading's timestamp. Five runs
+// measured -0.11, -0.18, -1.31, -0.53 and -0.44 %, the worst one where (17)
 // flickered between burning and cut-off 90 times (vil_bridge/OBD.md,
 // "Measured"; tools/obd_fuel_breakdown.py on the test's directory).
 constexpr double kObdFuelBand = 0.02;
