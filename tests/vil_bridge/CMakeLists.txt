@@ -31,23 +31,31 @@ target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINAR
 
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
 gnep_add_test(NAME test_vil_bridge
-  SOURCES bridge/test_bridge_session.cpp
+  SOURCES bridge/test_bridge_session.cpp bridge/test_vil_obd_bridge.cpp
   LIBS gnep_vil_bridge
   LABELS sumo)
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_bridge gnep-cosim)
+
+# The bridge's OBD-II channel against the emulated ELM327 on a pty (issue 16):
+# the live figure against obd-fuel on its log, a vanished and a silent device.
+gnep_add_test(NAME test_vil_obd_channel
+  SOURCES bridge/test_obd_channel.cpp
+  LIBS gnep_vil_bridge gnep_vil_obd_sim
+  LABELS unit)
 
 # The car emulator (vil_bridge/src/car_sim): its pieces without the network, and
 # the gnep-car-sim binary end to end on loopback (the test plays the bridge).
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_car_sim
     SOURCES
+      car_sim/test_car_drive_record.cpp
       car_sim/test_car_plant.cpp
       car_sim/test_car_sim_cli.cpp
       car_sim/test_car_sim_core.cpp
       car_sim/test_car_sim_loopback.cpp
       car_sim/test_command_to_plan.cpp
-    LIBS gnep_car_sim
+    LIBS gnep_car_sim gnep_vil_obd
     LABELS unit)
   target_compile_definitions(test_car_sim PRIVATE GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
   add_dependencies(test_car_sim gnep-car-sim)

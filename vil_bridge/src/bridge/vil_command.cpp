@@ -7,6 +7,7 @@
 #include "gnep/cosim/loop/cosim_run.h"
 #include "gnep/cosim/loop/mpc_controller.h"
 #include "gnep/vil/bridge/bridge_session.h"
+#include "gnep/vil/bridge/obd_channel.h"
 
 namespace gnep::vil {
 namespace {
@@ -21,6 +22,9 @@ const std::vector<core::OptionSpec>& vil_options() {
       {"--planner", "NAME", "gnep (default)"},
       {"--seed", "N", "seed of the ghost vehicles' noise and SUMO (default: 1)"},
       {"--max-time", "S", "stop after S simulated (= wall) seconds (default: the scenario's)"},
+      {"--obd", "DEV[:BAUD]", "the car's ELM327 OBD-II adapter, a tty (default 38400 baud): its measured\n"
+                              "fuel over the stretch of (17) goes into summary.json vil.obd (vil_bridge/OBD.md)"},
+      {"--obd-log", "FILE", "with --obd: the readings as CSV (time_s,pid,value), for gnep-cosim obd-fuel"},
       {"--out", "DIR", "output directory (required)"},
       {"--quiet", "", "no progress lines"},
       {"--help", "", "this text"},
@@ -78,21 +82,32 @@ int vil_command(const std::vector<std::string>& args) {
                              "'" + ego + "'");
   }
 
+  std::optional<ObdChannelOptions> obd_opts = obd_channel_options(parsed.get("--obd"), parsed.get("--obd-log"));
   BridgeSession session(bridge_options(parsed));
+  // Started before SUMO, so that the adapter is initialised by the first step.
+  std::unique_ptr<ObdChannel> obd = obd_opts ? start_obd_channel(std::move(*obd_opts), std::cerr) : nullptr;
+  double sim_start_s = 0.0;
   cosim::PlannerConfig config;
   config.mpc = run.scenario.planner;
   cosim::MpcControllerOptions options = cosim::mpc_controller_options(run.planner, config);
   options.plant_for = [&](const cosim::CavSpec& cav, const cosim::PlantState& spawn, const cosim::ControlSetup& setup,
                           double time_s) -> std::unique_ptr<cosim::CavPlant> {
     if (cav.id != ego) return nullptr;
+    sim_start_s = time_s;
     return std::make_unique<LiveCarPlant>(session, *setup.road, *setup.sumo, spawn, time_s);
   };
   options.on_plan = [&](const planner::CavPlan& plan, double time_s) {
     if (plan.id == ego) session.send_plan(&plan, time_s);
+    if (obd) obd->drain();
   };
   options.extra_summary = [&] { return session.summary(); };
-  const nlohmann::json summary =
+  nlohmann::json summary =
       cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
+  if (obd) {
+    const ObdStretch stretch = ego_stretch(summary, ego, sim_start_s, session.wall_minus_sim_s().value_or(0.0),
+                                           obd->clock_minus_wall_s());
+    finish_obd_channel(*obd, stretch, ego, summary, run.out_dir / "summary.json", std::cout);
+  }
   const auto& v = summary["vehicles"][ego];
   std::cout << "vil: " << ego << (v["reached_end"].get<bool>() ? " reached its end" : " did NOT reach its end")
             << ", energy " << v["energy_g"] << " g; poses accepted " << summary["vil"]["poses_accepted"]
