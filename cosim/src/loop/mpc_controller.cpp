@@ -13,6 +13,9 @@
 namespace gnep::cosim {
 namespace {
 
+// cav_seed's stream index of the V2V channel, beyond any CAV's index.
+constexpr std::size_t kV2vChannelStream = std::size_t{1} << 20;
+
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -73,6 +76,9 @@ void MpcController::start(const ControlSetup& setup) {
                      << nb.l_lane[k] << "\n";
     };
   }
+  // The V2V channel's losses are a random stream of the run like the
+  // trackers' noise: the same seed gives the same losses, another trial other ones.
+  options_.planner.channel.seed = cav_seed(setup.seed, kV2vChannelStream);
   planner_ = std::make_unique<planner::GnepPlanner>(options_.planner);
   if (options_.predictor) planner_->set_predictor(options_.predictor);
 }

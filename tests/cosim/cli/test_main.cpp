@@ -145,5 +145,28 @@ TEST(Cli, DefaultRunIsSubScenario1AndTheSeedReproducesIt) {
   EXPECT_NE(read_text(a / "trajectories.csv"), read_text(other / "trajectories.csv"));
 }
 
+// The V2V channel's losses are a random stream of the run: the seed decides
+// them. With the ideal plant the CAVs carry no noise, so without losses two
+// seeds give the same trajectories (the control), and with losses the same
+// seed gives the same run and another seed another one.
+TEST(Cli, V2vLossesFollowTheRunSeed) {
+  const Cli c = cli("v2v_seed");
+  write_text(c.dir / "short.yaml", scenario_with("max_time_s: 20\n"));
+  const auto run = [&](const std::string& name, const std::string& args) {
+    const auto out = c.dir / name;
+    const ProcessResult r = c.run("run --planner gnep --plant ideal --no-ni-gap --quiet --scenario " +
+                                  (c.dir / "short.yaml").string() + " " + args + " --out " + out.string());
+    EXPECT_EQ(r.exit_status, 0) << r.err;
+    return read_text(out / "trajectories.csv");
+  };
+  const std::string lossless1 = run("lossless1", "--seed 1"), lossless2 = run("lossless2", "--seed 2");
+  ASSERT_FALSE(lossless1.empty());
+  ASSERT_EQ(lossless1, lossless2) << "without losses the seed must not matter here";
+  const std::string lossy1 = run("lossy1", "--seed 1 --v2v-loss 0.5");
+  EXPECT_EQ(lossy1, run("lossy1_again", "--seed 1 --v2v-loss 0.5"));
+  EXPECT_NE(lossy1, run("lossy2", "--seed 2 --v2v-loss 0.5"));
+  EXPECT_NE(lossy1, lossless1);
+}
+
 }  // namespace
 }  // namespace gnep::cosim
