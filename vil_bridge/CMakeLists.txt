@@ -24,6 +24,7 @@ add_library(gnep_vil STATIC
   src/byte_order.cpp
   src/command_message.cpp
   src/decode_status.cpp
+  src/fix_clock.cpp
   src/geo_to_net.cpp
   src/gpsd_source.cpp
   src/message_frame.cpp

@@ -5,6 +5,7 @@ gnep_add_test(NAME test_vil_unit
     test_byte_order.cpp
     test_command_message.cpp
     test_decode_status.cpp
+    test_fix_clock.cpp
     test_geo_to_net.cpp
     test_message_frame.cpp
     test_pose_filter.cpp

@@ -82,6 +82,13 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
   // bridge injects at the next 0.1 s step), so only its presence is checked.
   EXPECT_GT(vil["latency_ms_p50"].get<double>(), 0.0) << vil;
   EXPECT_GE(vil["latency_ms_p99"].get<double>(), vil["latency_ms_p50"].get<double>()) << vil;
+  // --clock auto (the default) on a stream stamped by this host's clock: the
+  // offset it estimates is the loopback's smallest delay, well under a step,
+  // and it never stepped.
+  EXPECT_EQ(vil["clock"]["policy"], "auto") << vil;
+  EXPECT_GE(vil["clock"]["offset_s"].get<double>(), 0.0) << vil;
+  EXPECT_LT(vil["clock"]["offset_s"].get<double>(), 0.05) << vil;
+  EXPECT_EQ(vil["clock"]["offset_changes"], 1) << vil;
   // The stream ended before the run: the watchdog saw it go stale.
   EXPECT_GE(vil["stale_episodes"].get<int>(), 1) << vil;
   // The ego went where the stream put it: forward along the right lane.

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
 
 #include "gnep/core/angle.h"
 #include "gnep/core/input_error.h"
@@ -39,7 +42,7 @@ std::optional<PlanPosition> lane_change_end(const planner::Intention& intention)
 }  // namespace
 
 BridgeSession::BridgeSession(BridgeOptions options)
-    : options_(std::move(options)), filter_(options_.filter), watchdog_(options_.watchdog) {
+    : options_(std::move(options)), clock_(options_.clock), filter_(options_.filter), watchdog_(options_.watchdog) {
   if (options_.source.rfind("udp://", 0) == 0) {
     if (!options_.key) throw core::InputError("command line: a udp:// source needs --key-file (the stream is authenticated)");
     udp_ = std::make_unique<UdpReceiver>(parse_udp_address(options_.source, "--source"));
@@ -61,8 +64,24 @@ BridgeSession::~BridgeSession() = default;
 
 double BridgeSession::wall_at(double sim_time_s) const { return sim_time_s + wall_minus_sim_s_.value_or(0.0); }
 
-void BridgeSession::accept(const PoseMeasurement& measured, cosim::SumoConnection& sumo) {
+// Puts the pose on the host clock; a step of the fix clock restarts the
+// filter, which must not mix fixes from both sides of it.
+void BridgeSession::align_clock(PoseMeasurement& pose, double receive_time_s) {
+  const std::uint64_t changes_before = clock_.change_count();
+  pose.time_s = clock_.to_host(pose.time_s, receive_time_s);
+  if (clock_.take_jump()) filter_.reset();
+  if (clock_.change_count() == changes_before || clock_.change_count() > clock_.options().max_recorded_changes) return;
+  const OffsetChange& c = clock_.changes().back();
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(3) << "vil: clock " << to_string(clock_.options().policy) << ": ";
+  if (c.from_s) line << "fix clock stepped, offset (host - fix) " << *c.from_s << " s -> " << c.to_s << " s\n";
+  else line << "offset (host - fix) " << c.to_s << " s, estimated from the stream\n";
+  std::cerr << line.str();
+}
+
+void BridgeSession::accept(const PoseMeasurement& measured, double receive_time_s, cosim::SumoConnection& sumo) {
   PoseMeasurement pose = measured;
+  align_clock(pose, receive_time_s);
   if (pose.frame == PositionFrame::Geodetic) {
     SumoGeoToNet geo(sumo);
     pose = to_net_frame(pose, geo);
@@ -83,17 +102,19 @@ void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo) {
   if (udp_) {
     std::vector<Datagram> datagrams;
     udp_->receive_pending(datagrams);
+    const double received_s = wall_clock_s();
     for (const auto& d : datagrams) {
       PoseMessage message;
-      if (decoder_->decode(d.bytes, wall_clock_s(), message) != DecodeStatus::Ok) continue;  // counted by the decoder
+      if (decoder_->decode(d.bytes, received_s, message) != DecodeStatus::Ok) continue;  // counted by the decoder
       last_pose_sequence_ = message.sequence;
-      accept(message.pose, sumo);
+      accept(message.pose, received_s, sumo);
     }
   }
   if (gpsd_) {
     std::vector<GnssFix> fixes;
     gpsd_->poll(fixes, 0.0);
-    for (const auto& fix : fixes) accept(to_pose_measurement(fix), sumo);
+    const double received_s = wall_clock_s();
+    for (const auto& fix : fixes) accept(to_pose_measurement(fix), received_s, sumo);
   }
   // A filter that coasted through a silence would start from a stale state.
   if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::BecameStale) filter_.reset();
@@ -145,8 +166,20 @@ nlohmann::json BridgeSession::summary() const {
       if (s != DecodeStatus::Ok && decoder_->counters().count(s) > 0) drops[to_string(s)] = decoder_->counters().count(s);
     }
   }
+  nlohmann::json changes = nlohmann::json::array();
+  for (const OffsetChange& c : clock_.changes()) {
+    changes.push_back({{"host_time_s", c.host_time_s},
+                       {"from_s", c.from_s ? nlohmann::json(*c.from_s) : nlohmann::json()},
+                       {"to_s", c.to_s}});
+  }
+  const std::optional<double> offset = clock_.offset_s();
+  const nlohmann::json clock = {{"policy", to_string(clock_.options().policy)},
+                                {"offset_s", offset ? nlohmann::json(*offset) : nlohmann::json()},
+                                {"offset_changes", clock_.change_count()},
+                                {"changes", changes}};
   return {{"vil",
            {{"source", options_.source},
+            {"clock", clock},
             {"poses_accepted", poses_accepted_},
             {"pose_drops", drops},
             {"filter_rejects", filter_rejects_},

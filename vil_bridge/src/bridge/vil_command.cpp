@@ -18,6 +18,7 @@ const std::vector<core::OptionSpec>& vil_options() {
       {"--source", "URL", "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT (TPV reports)"},
       {"--key-file", "FILE", "shared HMAC-SHA256 key (hex) of the UDP poses and the commands"},
       {"--command-to", "URL", "udp://ADDR:PORT where the car takes its commands (default: none)"},
+      {"--clock", "POLICY", "the fixes' times: auto (default; estimate the source clock's offset\nfrom the stream), fix (trust them), receive (stamp on arrival)"},
       {"--planner", "NAME", "gnep (default)"},
       {"--seed", "N", "seed of the ghost vehicles' noise and SUMO (default: 1)"},
       {"--max-time", "S", "stop after S simulated (= wall) seconds (default: the scenario's)"},
@@ -35,6 +36,7 @@ BridgeOptions bridge_options(const core::ParsedOptions& parsed) {
   options.source = *source;
   if (auto key = parsed.get("--key-file")) options.key = load_auth_key(*key);
   if (auto to = parsed.get("--command-to")) options.command_to = parse_udp_address(*to, "--command-to");
+  if (auto clock = parsed.get("--clock")) options.clock.policy = parse_clock_policy(*clock, "--clock");
   return options;
 }
 
@@ -46,7 +48,9 @@ std::string vil_command_help() {
          "the live pose stream of a real car (Kalman-filtered, latency compensated) and\n"
          "its plan sent back to the car; the other CAVs and the impeding vehicle are\n"
          "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
-         "stale episodes, commands sent, pose-to-injection latency p50/p99/max.\n\noptions:\n" +
+         "stale episodes, commands sent, the clock offset of the source (host - fix)\n"
+         "and its steps, pose-to-injection latency p50/p99/max (from the aligned fix\n"
+         "times).\n\noptions:\n" +
          core::format_options_help(vil_options());
 }
 

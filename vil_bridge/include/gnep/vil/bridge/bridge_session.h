@@ -20,6 +20,7 @@
 #include "gnep/planner/gnep_planner.h"
 #include "gnep/vil/auth_key.h"
 #include "gnep/vil/command_message.h"
+#include "gnep/vil/fix_clock.h"
 #include "gnep/vil/geo_to_net.h"
 #include "gnep/vil/gpsd_source.h"
 #include "gnep/vil/pose_filter.h"
@@ -33,6 +34,7 @@ struct BridgeOptions {
   std::string source;  // "udp://ADDR:PORT" (listen) or "gpsd://HOST:PORT"
   std::optional<AuthKey> key;  // required for udp sources and for commands
   std::optional<UdpAddress> command_to;  // where the plans go; none: not sent
+  FixClockOptions clock;  // which clock the fixes are on (--clock)
   PoseFilterOptions filter;
   StreamWatchdogOptions watchdog;
   std::uint32_t sender_id = 100;  // the bridge's id in its command messages
@@ -68,7 +70,8 @@ class BridgeSession {
 
  private:
   double wall_at(double sim_time_s) const;
-  void accept(const PoseMeasurement& pose, cosim::SumoConnection& sumo);
+  void accept(const PoseMeasurement& pose, double receive_time_s, cosim::SumoConnection& sumo);
+  void align_clock(PoseMeasurement& pose, double receive_time_s);
 
   BridgeOptions options_;
   std::unique_ptr<UdpReceiver> udp_;
@@ -76,6 +79,7 @@ class BridgeSession {
   std::unique_ptr<GpsdSource> gpsd_;
   std::unique_ptr<UdpSender> command_sender_;
   std::unique_ptr<CommandEncoder> command_encoder_;
+  FixClock clock_;
   PoseFilter filter_;
   StreamWatchdog watchdog_;
   bool started_ = false;
