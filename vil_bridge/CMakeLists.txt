@@ -28,6 +28,7 @@ add_library(gnep_vil STATIC
   src/geo_to_net.cpp
   src/gpsd_source.cpp
   src/message_frame.cpp
+  src/pose_gate.cpp
   src/pose_filter.cpp
   src/pose_measurement.cpp
   src/pose_message.cpp

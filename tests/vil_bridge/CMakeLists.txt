@@ -9,6 +9,7 @@ gnep_add_test(NAME test_vil_unit
     test_geo_to_net.cpp
     test_message_frame.cpp
     test_pose_filter.cpp
+    test_pose_gate.cpp
     test_pose_measurement.cpp
     test_pose_message.cpp
     test_replay_guard.cpp

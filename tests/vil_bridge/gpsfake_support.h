@@ -60,6 +60,19 @@ inline std::uint16_t free_tcp_port() {
   return ntohs(a.sin_port);
 }
 
+// Whether something listens on a loopback TCP port (gpsd, once it is up).
+inline bool tcp_port_open(std::uint16_t port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(port);
+  const bool open = ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(fd);
+  return open;
+}
+
 // gpsfake in its own process group, so that gpsd (its child) goes with it.
 // The destructor always ends both: SIGTERM to the group, SIGKILL after 3 s,
 // and reaps them. This process is made a child subreaper, so that gpsd, should

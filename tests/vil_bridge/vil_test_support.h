@@ -41,4 +41,25 @@ inline std::string read_text(const std::filesystem::path& file) {
 
 inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+// One vehicle's rows of a run's trajectories.csv (time_s, vehicle, role,
+// s_m, l_lanes, x_m, y_m, speed_mps, ...).
+struct TrajectoryRow {
+  double time_s = 0, s_m = 0, l_lanes = 0, x_m = 0, y_m = 0, speed_mps = 0;
+};
+
+inline std::vector<TrajectoryRow> trajectory_rows(const std::string& csv_text, const std::string& vehicle) {
+  std::vector<TrajectoryRow> rows;
+  std::istringstream csv(csv_text);
+  std::string line;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    if (f.size() < 8 || f[1] != vehicle) continue;
+    rows.push_back({std::stod(f[0]), std::stod(f[3]), std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7])});
+  }
+  return rows;
+}
+
 }  // namespace gnep::vil::testing

@@ -131,8 +131,12 @@ GpsdPollStatus GpsdSource::poll(std::vector<GnssFix>& out, double wait_s, std::s
     if (std::strstr(g.message, "\"class\":\"TPV\"") == nullptr) continue;
     ++counters_.tpv_reports;
     const gps_fix_t& f = g.data.fix;
-    if (f.mode < MODE_2D || !std::isfinite(f.latitude) || !std::isfinite(f.longitude)) {
+    if (f.mode < MODE_2D) {
       ++counters_.without_fix;
+      continue;
+    }
+    if (!std::isfinite(f.latitude) || !std::isfinite(f.longitude)) {
+      ++counters_.non_finite_position;
       continue;
     }
     if (f.time.tv_sec == 0 && f.time.tv_nsec == 0) {

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -103,6 +105,96 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
   EXPECT_NEAR(l, 0.0, 0.1);
   EXPECT_EQ(s["collisions"]["sumo"], 0);
   EXPECT_EQ(s["collisions"]["geometric"], 0);
+}
+
+// The "implausible input never ends a run" test on the authenticated UDP
+// stream: a car on the right lane at 3 m/s, 20 poses a second, and from its
+// second second on, every 0.5 s one of: a pose 60 m beside the road
+// (off_road), an authentic frame carrying NaN (the decoder's InvalidValue),
+// a pose 60 m further along the lane (implausible_jump). The run completes,
+// every bad pose is counted exactly once under its reason, and the ego in
+// SUMO never jumps. (A report without a fix exists on gpsd only; the gpsd
+// bridge test mixes those in.)
+TEST(BridgeSession, ImplausiblePosesAreDroppedByReasonAndTheEgoNeverJumps) {
+  const auto dir = testing::fresh_temp_dir("bridge_implausible");
+  std::ofstream(dir / "vil.key") << kKeyHex << "\n";
+  std::uint16_t port = 0;
+  {
+    UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
+    port = probe.port();
+  }
+  const std::string address = "udp://127.0.0.1:" + std::to_string(port);
+  const std::string command = std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 8 --source " + address +
+                              " --key-file " + (dir / "vil.key").string() + " --out " + (dir / "out").string() +
+                              " >" + (dir / "vil.log").string() + " 2>&1";
+  std::atomic<bool> done{false};
+  int status = -1;
+  std::thread bridge([&] {
+    status = std::system(command.c_str());
+    done = true;
+  });
+  const AuthKey key = parse_auth_key_hex(kKeyHex, "test key");
+  PoseEncoder car(key, 7);
+  SequenceCounter nan_sequence(first_sequence_from_clock());
+  UdpSender sender(parse_udp_address(address, "test"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // SUMO starts
+  const double t0 = wall_clock_s();
+  int off_road = 0, nan = 0, teleported = 0, slot = 0;
+  while (!done && wall_clock_s() - t0 < 6.0) {
+    PoseMeasurement pose;
+    pose.time_s = wall_clock_s();
+    pose.frame = PositionFrame::Net;
+    pose.net = {20.0 + 3.0 * (pose.time_s - t0), -4.8};
+    pose.heading_rad = 0.0;
+    pose.speed_mps = 3.0;
+    pose.accel_mps2 = 0.0;
+    sender.send(car.encode(pose));
+    if (slot >= 20 && slot % 10 == 0) {
+      PoseMeasurement bad = pose;
+      switch ((slot / 10) % 3) {
+        case 0:
+          bad.net.y_m += 60.0;
+          sender.send(car.encode(bad));
+          ++off_road;
+          break;
+        case 1: {
+          bad.net.x_m = std::numeric_limits<double>::quiet_NaN();
+          const FrameHeader header{MessageType::Pose, 9, nan_sequence.next(), bad.time_s};
+          sender.send(seal_frame(key, header, encode_pose_payload(bad)));
+          ++nan;
+          break;
+        }
+        default:
+          bad.net.x_m += 60.0;
+          sender.send(car.encode(bad));
+          ++teleported;
+      }
+    }
+    ++slot;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  bridge.join();
+  ASSERT_EQ(status, 0) << testing::read_text(dir / "vil.log");
+  const auto s = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
+  const auto& drops = s["vil"]["pose_drops"];
+  ASSERT_GE(off_road + nan + teleported, 9);
+  EXPECT_EQ(drops.value("off_road", -1), off_road) << drops;
+  EXPECT_EQ(drops.value("InvalidValue", -1), nan) << drops;
+  EXPECT_EQ(drops.value("implausible_jump", -1), teleported) << drops;
+  EXPECT_EQ(drops.value("invalid_value", -1), 0) << drops;
+  EXPECT_EQ(drops.value("no_fix", -1), 0) << drops;
+  EXPECT_GT(s["vil"]["poses_accepted"].get<int>(), 80) << s["vil"];
+  // The ego never jumps: from step to step it moves at most what 17 m/s
+  // allows, and it stays on the right lane's centre.
+  const auto rows = testing::trajectory_rows(testing::read_text(dir / "out/trajectories.csv"), "cav1");
+  ASSERT_GT(rows.size(), 50u);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double dt = rows[i].time_s - rows[i - 1].time_s;
+    EXPECT_LE(std::abs(rows[i].s_m - rows[i - 1].s_m), 17.0 * dt + 1e-6) << "t " << rows[i].time_s;
+    EXPECT_NEAR(rows[i].l_lanes, 0.0, 0.1) << "t " << rows[i].time_s;
+  }
+  EXPECT_GT(rows.back().s_m, 10.0);
+  EXPECT_EQ(s["collisions"]["sumo"], 0);
 }
 
 }  // namespace

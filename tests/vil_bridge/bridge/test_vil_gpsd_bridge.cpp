@@ -1,14 +1,13 @@
-// The bridge with a real gpsd: an NMEA log of a car driving the right lane's
-// centre at 3 m/s (lat/lon from the net's own projection, through SUMO) is
-// replayed in real time by gpsfake into gpsd; `gnep-cosim vil --source
-// gpsd://...` injects the fixes into SUMO. The ego's SUMO position must follow
-// the log: on the lane centre and at the log's speed.
+// The bridge with a real gpsd: NMEA logs of a car driving the right lane
+// (lat/lon from the net's own projection, through SUMO) replayed in real time
+// by gpsfake into gpsd; `gnep-cosim vil --source gpsd://...` injects the
+// fixes into SUMO.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <ctime>
-#include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <vector>
 
 #include "gnep/cosim/loop/scenario.h"
@@ -20,84 +19,178 @@
 namespace gnep::vil {
 namespace {
 
-constexpr double kSpeed_mps = 3.0;
+constexpr double kPi = 3.14159265358979323846;
 constexpr double kEpoch_s = 0.1;  // a 10 Hz receiver
-constexpr int kEpochs = 140;      // 14 s of driving
-// Tolerances of "follows the log": the lane position within 0.1 lane (0.32 m;
-// the filter starts from the first fix and RTK positions are exact here) and
-// the speed within 0.3 m/s once the filter settled.
-constexpr double kLaneTolerance = 0.1;
-constexpr double kSpeedTolerance_mps = 0.3;
 
-// GGA + RMC per epoch along the right-lane centre from road s = 0, with UTC
-// times from `start_unix_s` (so that fix times are about the wall clock).
-std::string nmea_log(double start_unix_s) {
+// What one epoch of a log reports.
+enum class Epoch { kGood, kOffRoad, kTeleport, kNoFix, kNanPosition };
+
+struct LogSpec {
+  double start_unix_s = 0.0;  // UTC time of the first epoch
+  double speed_mps = 3.0;
+  int epochs = 140;
+  std::function<Epoch(int)> kind = [](int) { return Epoch::kGood; };
+};
+
+struct Log {
+  std::string nmea;
+  std::vector<core::RoadPose> path;  // where the good epochs put the car
+};
+
+std::string nmea_time(double t, std::string* date) {
+  const std::time_t whole = static_cast<std::time_t>(t);
+  std::tm utc{};
+  gmtime_r(&whole, &utc);
+  char hms[32], dmy[16];
+  std::snprintf(hms, sizeof hms, "%02d%02d%05.2f", utc.tm_hour % 100, utc.tm_min % 100,
+                std::fmod(utc.tm_sec + (t - whole), 100.0));
+  std::snprintf(dmy, sizeof dmy, "%02d%02d%02d", utc.tm_mday % 100, (utc.tm_mon + 1) % 100, utc.tm_year % 100);
+  *date = dmy;
+  return hms;
+}
+
+// GGA + RMC per epoch along the right-lane centre from road s = 0; the
+// course over ground is the road's own (true north, from the projection).
+Log nmea_log(const LogSpec& spec) {
   const cosim::Scenario scenario = cosim::load_scenario(cosim::default_scenario_file());
   const auto dir = testing::fresh_temp_dir("gpsd_bridge_sumo");
   auto sumo = cosim::start_embedded_sumo(cosim::sumo_args(scenario, 1, dir / "sumo.log"));
   const cosim::RoadFrame road(*sumo, scenario.road_edge, scenario.road_origin_m);
-  std::string log;
-  for (int k = 0; k < kEpochs; ++k) {
-    const auto [lon, lat] = sumo->xy_to_geo(road.to_xy({kSpeed_mps * kEpoch_s * k, 0.0}));
-    const double t = start_unix_s + kEpoch_s * k;
-    const std::time_t whole = static_cast<std::time_t>(t);
-    std::tm utc{};
-    gmtime_r(&whole, &utc);
-    char hms[32], date[16], knots[16];
-    std::snprintf(hms, sizeof hms, "%02d%02d%05.2f", utc.tm_hour, utc.tm_min, utc.tm_sec + (t - whole));
-    std::snprintf(date, sizeof date, "%02d%02d%02d", utc.tm_mday, utc.tm_mon + 1, utc.tm_year % 100);
-    std::snprintf(knots, sizeof knots, "%.3f", kSpeed_mps / 0.514444);
-    const std::string la = testing::nmea_angle(lat, true), lo = testing::nmea_angle(lon, false);
-    log += testing::with_checksum("GPGGA," + std::string(hms) + "," + la + "," + lo + ",4,12,0.8,250.0,M,-30.0,M,1.0,0001");
-    log += testing::with_checksum("GPRMC," + std::string(hms) + ",A," + la + "," + lo + "," + knots + ",90.0," + date + ",,,D");
+  Log log;
+  char knots[16];
+  std::snprintf(knots, sizeof knots, "%.3f", spec.speed_mps / 0.514444);
+  for (int k = 0; k < spec.epochs; ++k) {
+    core::RoadPose at{spec.speed_mps * kEpoch_s * k, 0.0};
+    const Epoch kind = spec.kind(k);
+    if (kind == Epoch::kGood) log.path.push_back(at);
+    if (kind == Epoch::kTeleport) at.s_m += 60.0;
+    core::PointXY xy = road.to_xy(at);
+    if (kind == Epoch::kOffRoad) xy.y_m += 60.0;
+    const auto [lon, lat] = sumo->xy_to_geo(xy);
+    const auto [lon2, lat2] = sumo->xy_to_geo(road.to_xy({at.s_m + 1.0, 0.0}));
+    const double course = std::atan2((lon2 - lon) * std::cos(lat * kPi / 180.0), lat2 - lat) * 180.0 / kPi;
+    char track[16];
+    std::snprintf(track, sizeof track, "%.2f", course < 0 ? course + 360.0 : course);
+    std::string date;
+    const std::string hms = nmea_time(spec.start_unix_s + kEpoch_s * k, &date);
+    if (kind == Epoch::kNoFix) {
+      log.nmea += testing::with_checksum("GPGGA," + hms + ",,,,,0,00,99.9,,M,,M,,");
+      log.nmea += testing::with_checksum("GPRMC," + hms + ",V,,,,,,," + date + ",,,N");
+      continue;
+    }
+    std::string la = testing::nmea_angle(lat, true), lo = testing::nmea_angle(lon, false);
+    if (kind == Epoch::kNanPosition) la = "nan,N", lo = "nan,W";
+    log.nmea += testing::with_checksum("GPGGA," + hms + "," + la + "," + lo + ",4,12,0.8,250.0,M,-30.0,M,1.0,0001");
+    log.nmea += testing::with_checksum("GPRMC," + hms + ",A," + la + "," + lo + "," + knots + "," + track + "," + date +
+                                       ",,,D");
   }
   sumo->close();
   return log;
 }
 
-TEST(VilGpsdBridge, EgoFollowsAnNmeaLogReplayedThroughGpsd) {
-  const auto dir = testing::fresh_temp_dir("gpsd_bridge");
-  // gpsd takes a few sentences to recognise NMEA; the log starts 1 s ahead.
-  const double start = std::time(nullptr) + 1.0;
-  testing::write_text(dir / "drive.nmea", nmea_log(start));
+struct VilRun {
+  int status = -1;
+  std::string output;
+  nlohmann::json summary;
+  std::vector<testing::TrajectoryRow> ego;
+};
+
+// gpsfake plays the log into a gpsd of its own; gnep-cosim vil reads it.
+VilRun run_vil_on(const std::string& name, const Log& log, double max_time_s) {
+  const auto dir = testing::fresh_temp_dir(name);
+  testing::write_text(dir / "drive.nmea", log.nmea);
   const std::uint16_t port = testing::free_tcp_port();
-  // Two sentences per epoch: 0.05 s apart plays the log in real time.
+  // Two sentences per epoch: 0.05 s apart plays the log at its own pace.
   testing::Gpsfake gpsfake(port, dir / "drive.nmea", dir / "gpsfake.out", kEpoch_s / 2);
-  ASSERT_TRUE(gpsfake.started());
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const int status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 12 --source gpsd://127.0.0.1:" +
-                                  std::to_string(port) + " --out " + (dir / "out").string() + " >" +
-                                  (dir / "vil.log").string() + " 2>&1")
-                                     .c_str());
+  VilRun run;
+  if (!gpsfake.started()) return run;
+  // gpsd binds its port shortly after gpsfake starts; on a loaded machine
+  // that took over 0.5 s, so wait for it.
+  for (int i = 0; i < 50 && !testing::tcp_port_open(port); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  run.status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time " +
+                            std::to_string(static_cast<int>(max_time_s)) + " --source gpsd://127.0.0.1:" +
+                            std::to_string(port) + " --out " + (dir / "out").string() + " >" +
+                            (dir / "vil.log").string() + " 2>&1")
+                               .c_str());
   gpsfake.stop();
-  ASSERT_EQ(status, 0) << testing::read_text(dir / "vil.log");
-  const auto s = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
-  EXPECT_GT(s["vil"]["poses_accepted"].get<int>(), 30) << s["vil"];
-  // The ego's rows while it moved with the fixes (after the filter's first
-  // second): on the lane centre, at the log's speed.
-  std::istringstream csv(testing::read_text(dir / "out/trajectories.csv"));
-  std::string line;
-  std::getline(csv, line);
+  run.output = testing::read_text(dir / "vil.log");
+  if (run.status != 0) return run;
+  run.summary = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
+  run.ego = testing::trajectory_rows(testing::read_text(dir / "out/trajectories.csv"), "cav1");
+  return run;
+}
+
+// A drive stamped with the current time: the ego's SUMO position follows
+// the log, on the lane centre and at the log's speed.
+TEST(VilGpsdBridge, EgoFollowsAnNmeaLogReplayedThroughGpsd) {
+  LogSpec spec;
+  spec.start_unix_s = std::time(nullptr) + 1.0;
+  const VilRun run = run_vil_on("gpsd_bridge", nmea_log(spec), 12);
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_GT(run.summary["vil"]["poses_accepted"].get<int>(), 30) << run.summary["vil"];
+  // The rows while the ego moved with the fixes (after the filter's first
+  // second): within 0.1 lane of the centre, at the log's speed within 0.3 m/s.
   int moving = 0;
   double first_t = -1, s_first = 0, last_t = 0, s_last = 0;
-  while (std::getline(csv, line)) {
-    if (line.find(",cav1,cav,") == std::string::npos) continue;
-    std::vector<std::string> f;
-    std::stringstream fields(line);
-    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
-    const double t = std::stod(f[0]), s_m = std::stod(f[3]), l = std::stod(f[4]), v = std::stod(f[7]);
-    if (s_m < 0.5) continue;  // still at its spawn, before the first fix
-    if (first_t < 0) first_t = t, s_first = s_m;
-    EXPECT_NEAR(l, 0.0, kLaneTolerance) << "t " << t;
-    if (t - first_t > 1.0 && v > 0.5) {
-      EXPECT_NEAR(v, kSpeed_mps, kSpeedTolerance_mps) << "t " << t;
+  for (const auto& r : run.ego) {
+    if (r.s_m < 0.5) continue;  // still at its spawn, before the first fix
+    if (first_t < 0) first_t = r.time_s, s_first = r.s_m;
+    EXPECT_NEAR(r.l_lanes, 0.0, 0.1) << "t " << r.time_s;
+    if (r.time_s - first_t > 1.0 && r.speed_mps > 0.5) {
+      EXPECT_NEAR(r.speed_mps, spec.speed_mps, 0.3) << "t " << r.time_s;
       ++moving;
-      last_t = t, s_last = s_m;
+      last_t = r.time_s, s_last = r.s_m;
     }
   }
   EXPECT_GT(moving, 30);
-  // Position advanced at the log's speed over the stretch it was followed.
-  EXPECT_NEAR((s_last - s_first) / (last_t - first_t), kSpeed_mps, 0.5);
+  EXPECT_NEAR((s_last - s_first) / (last_t - first_t), spec.speed_mps, 0.5);
+}
+
+// Fixes without a fix or with NaN positions, fixes 60 m beside the road and
+// 60 m ahead on it, mixed into a drive stamped with the current time: the run
+// completes, each is counted under its reason, the ego never jumps.
+TEST(VilGpsdBridge, ImplausibleFixesAreDroppedByReasonAndTheEgoNeverJumps) {
+  LogSpec spec;
+  // gpsd takes a few sentences to recognise NMEA; the log starts 1 s ahead.
+  spec.start_unix_s = std::time(nullptr) + 1.0;
+  // 10 s of log in a 12 s run: gpsfake starts the log when the bridge
+  // connects, so every epoch reaches it.
+  spec.epochs = 100;
+  int bad[5] = {0, 0, 0, 0, 0};
+  // From the third second on, one bad epoch a second, the kinds in turn.
+  spec.kind = [&](int k) {
+    if (k < 30 || k % 10 != 5) return Epoch::kGood;
+    const Epoch e = static_cast<Epoch>(1 + (k / 10) % 4);
+    ++bad[static_cast<int>(e)];
+    return e;
+  };
+  const Log log = nmea_log(spec);
+  const VilRun run = run_vil_on("gpsd_implausible", log, 12);
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto& drops = run.summary["vil"]["pose_drops"];
+  const int off_road = bad[static_cast<int>(Epoch::kOffRoad)], teleported = bad[static_cast<int>(Epoch::kTeleport)];
+  const int no_fix = bad[static_cast<int>(Epoch::kNoFix)], nan = bad[static_cast<int>(Epoch::kNanPosition)];
+  ASSERT_GE(off_road, 2);
+  ASSERT_GE(teleported, 2);
+  // gpsd may report an epoch twice (after GGA, then with RMC's speed), and
+  // it reports a NaN position as a TPV without a fix.
+  EXPECT_GE(drops.value("off_road", -1), off_road) << drops;
+  EXPECT_LE(drops.value("off_road", -1), 2 * off_road) << drops;
+  EXPECT_GE(drops.value("implausible_jump", -1), teleported) << drops;
+  EXPECT_LE(drops.value("implausible_jump", -1), 2 * teleported) << drops;
+  EXPECT_GE(drops.value("no_fix", -1) + drops.value("invalid_value", -1), no_fix + nan) << drops;
+  EXPECT_GT(run.summary["vil"]["poses_accepted"].get<int>(), 40) << run.summary["vil"];
+  ASSERT_GT(run.ego.size(), 50u);
+  // From the first fix on (which takes the ego from its spawn to wherever
+  // gpsd's first reported fix put the car).
+  std::size_t first = 1;
+  while (first < run.ego.size() && run.ego[first].s_m == run.ego[0].s_m) ++first;
+  for (std::size_t i = first + 1; i < run.ego.size(); ++i) {
+    const auto &a = run.ego[i - 1], &b = run.ego[i];
+    EXPECT_LE(std::abs(b.s_m - a.s_m), 17.0 * (b.time_s - a.time_s) + 1e-6) << "t " << b.time_s;
+    EXPECT_NEAR(b.l_lanes, 0.0, 0.1) << "t " << b.time_s;
+  }
+  EXPECT_GT(run.ego.back().s_m, 10.0);
 }
 
 }  // namespace

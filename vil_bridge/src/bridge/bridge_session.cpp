@@ -42,7 +42,11 @@ std::optional<PlanPosition> lane_change_end(const planner::Intention& intention)
 }  // namespace
 
 BridgeSession::BridgeSession(BridgeOptions options)
-    : options_(std::move(options)), clock_(options_.clock), filter_(options_.filter), watchdog_(options_.watchdog) {
+    : options_(std::move(options)),
+      clock_(options_.clock),
+      gate_(options_.gate),
+      filter_(options_.filter),
+      watchdog_(options_.watchdog) {
   if (options_.source.rfind("udp://", 0) == 0) {
     if (!options_.key) throw core::InputError("command line: a udp:// source needs --key-file (the stream is authenticated)");
     udp_ = std::make_unique<UdpReceiver>(parse_udp_address(options_.source, "--source"));
@@ -69,7 +73,7 @@ double BridgeSession::wall_at(double sim_time_s) const { return sim_time_s + wal
 void BridgeSession::align_clock(PoseMeasurement& pose, double receive_time_s) {
   const std::uint64_t changes_before = clock_.change_count();
   pose.time_s = clock_.to_host(pose.time_s, receive_time_s);
-  if (clock_.take_jump()) filter_.reset();
+  if (clock_.take_jump()) restart_tracking();
   if (clock_.change_count() == changes_before || clock_.change_count() > clock_.options().max_recorded_changes) return;
   const OffsetChange& c = clock_.changes().back();
   std::ostringstream line;
@@ -79,25 +83,53 @@ void BridgeSession::align_clock(PoseMeasurement& pose, double receive_time_s) {
   std::cerr << line.str();
 }
 
-void BridgeSession::accept(const PoseMeasurement& measured, double receive_time_s, cosim::SumoConnection& sumo) {
+void BridgeSession::restart_tracking() {
+  filter_.reset();
+  gate_.reset();
+}
+
+// The pose in the net frame, checked against the road: SUMO throws for a
+// point it cannot map, and a point it maps is still off the road when it lies
+// beside it or past its ends (RoadFrame::to_road).
+std::optional<PoseDropReason> BridgeSession::to_road_net(PoseMeasurement& pose, cosim::SumoConnection& sumo,
+                                                         const cosim::RoadFrame& road) const {
+  try {
+    if (pose.frame == PositionFrame::Geodetic) {
+      SumoGeoToNet geo(sumo);
+      pose = to_net_frame(pose, geo);
+    }
+    road.to_road(pose.net);
+  } catch (const std::runtime_error&) {
+    return PoseDropReason::kOffRoad;
+  }
+  return std::nullopt;
+}
+
+void BridgeSession::accept(const PoseMeasurement& measured, double receive_time_s, cosim::SumoConnection& sumo,
+                           const cosim::RoadFrame& road) {
   PoseMeasurement pose = measured;
   align_clock(pose, receive_time_s);
-  if (pose.frame == PositionFrame::Geodetic) {
-    SumoGeoToNet geo(sumo);
-    pose = to_net_frame(pose, geo);
+  std::optional<PoseDropReason> drop;
+  if (!pose_problem(pose).empty()) drop = PoseDropReason::kInvalidValue;
+  if (!drop) drop = to_road_net(pose, sumo, road);
+  if (!drop) drop = gate_.check(pose);
+  if (drop) {
+    drops_.record(*drop);
+    return;
   }
   const FilterUpdateStatus fused = filter_.update(pose);
   if (fused != FilterUpdateStatus::Initialised && fused != FilterUpdateStatus::Updated) {
     ++filter_rejects_;
     return;
   }
+  gate_.accept(pose);
   watchdog_.on_pose(monotonic_clock_s());
   started_ = true;
   ++poses_accepted_;
   pending_pose_times_s_.push_back(pose.time_s);
 }
 
-void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo) {
+void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo, const cosim::RoadFrame& road) {
   if (!wall_minus_sim_s_) wall_minus_sim_s_ = wall_clock_s() - sim_time_s;
   if (udp_) {
     std::vector<Datagram> datagrams;
@@ -107,29 +139,37 @@ void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo) {
       PoseMessage message;
       if (decoder_->decode(d.bytes, received_s, message) != DecodeStatus::Ok) continue;  // counted by the decoder
       last_pose_sequence_ = message.sequence;
-      accept(message.pose, received_s, sumo);
+      accept(message.pose, received_s, sumo, road);
     }
   }
   if (gpsd_) {
     std::vector<GnssFix> fixes;
     gpsd_->poll(fixes, 0.0);
     const double received_s = wall_clock_s();
-    for (const auto& fix : fixes) accept(to_pose_measurement(fix), received_s, sumo);
+    for (const auto& fix : fixes) accept(to_pose_measurement(fix), received_s, sumo, road);
   }
   // A filter that coasted through a silence would start from a stale state.
-  if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::BecameStale) filter_.reset();
+  // Nor may a jump be measured from a pose before the silence.
+  if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::BecameStale) restart_tracking();
 }
 
 std::optional<cosim::PlantState> BridgeSession::car_state(double sim_time_s, const cosim::RoadFrame& road) {
   if (!started_ || stale()) return std::nullopt;
   const std::optional<StateEstimate> estimate = filter_.estimate_at(wall_at(sim_time_s));
   if (!estimate) return std::nullopt;
+  cosim::PlantState s;
+  try {
+    s.pose = road.to_road(estimate->position);
+  } catch (const std::runtime_error&) {
+    // Every fused pose was on the road, but the prediction past the last one
+    // may not be (near the road's ends, or a clock that trusts stale fixes).
+    ++estimate_off_road_steps_;
+    return std::nullopt;
+  }
   // Each pose fused since the last injection reaches SUMO now.
   const double now = wall_clock_s();
   for (double stamped : pending_pose_times_s_) latencies_ms_.push_back((now - stamped) * 1e3);
   pending_pose_times_s_.clear();
-  cosim::PlantState s;
-  s.pose = road.to_road(estimate->position);
   s.speed_mps = estimate->speed_mps;
   s.accel_mps2 = estimate->accel_mps2;
   s.heading_rel_road_rad = core::wrap_rad_closed(estimate->heading_rad - road.heading_rad(s.pose.s_m));
@@ -166,6 +206,17 @@ nlohmann::json BridgeSession::summary() const {
       if (s != DecodeStatus::Ok && decoder_->counters().count(s) > 0) drops[to_string(s)] = decoder_->counters().count(s);
     }
   }
+  // The bridge's own checks, every reason listed (zeros too); gpsd's reports
+  // without a fix, or with one but no finite position, count as theirs.
+  PoseDropCounts all = drops_;
+  if (gpsd_) {
+    all.record(PoseDropReason::kNoFix, gpsd_->counters().without_fix);
+    all.record(PoseDropReason::kInvalidValue, gpsd_->counters().non_finite_position);
+  }
+  for (std::size_t r = 0; r < kPoseDropReasonCount; ++r) {
+    const auto reason = static_cast<PoseDropReason>(r);
+    drops[to_string(reason)] = all.count(reason);
+  }
   nlohmann::json changes = nlohmann::json::array();
   for (const OffsetChange& c : clock_.changes()) {
     changes.push_back({{"host_time_s", c.host_time_s},
@@ -183,6 +234,7 @@ nlohmann::json BridgeSession::summary() const {
             {"poses_accepted", poses_accepted_},
             {"pose_drops", drops},
             {"filter_rejects", filter_rejects_},
+            {"estimate_off_road_steps", estimate_off_road_steps_},
             {"stale_episodes", watchdog_.stale_episodes()},
             {"commands_sent", commands_sent_},
             {"command_send_failures", command_send_failures_},
@@ -198,7 +250,7 @@ LiveCarPlant::LiveCarPlant(BridgeSession& session, const cosim::RoadFrame& road,
 
 void LiveCarPlant::step(double, double, double dt_s) {
   time_s_ += dt_s;
-  session_.poll(time_s_, sumo_);
+  session_.poll(time_s_, sumo_, road_);
   if (auto s = session_.car_state(time_s_, road_)) state_ = *s;
   // While the car is stale it gets no plan (the others predict it); it is
   // told so every step.

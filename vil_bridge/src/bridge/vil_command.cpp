@@ -6,6 +6,7 @@
 #include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/cosim_run.h"
 #include "gnep/cosim/loop/mpc_controller.h"
+#include "gnep/planner/mpc_problem.h"
 #include "gnep/vil/bridge/bridge_session.h"
 
 namespace gnep::vil {
@@ -37,6 +38,7 @@ BridgeOptions bridge_options(const core::ParsedOptions& parsed) {
   if (auto key = parsed.get("--key-file")) options.key = load_auth_key(*key);
   if (auto to = parsed.get("--command-to")) options.command_to = parse_udp_address(*to, "--command-to");
   if (auto clock = parsed.get("--clock")) options.clock.policy = parse_clock_policy(*clock, "--clock");
+  options.gate.speed_limit_mps = planner::MpcParams{}.v_max_mps;
   return options;
 }
 

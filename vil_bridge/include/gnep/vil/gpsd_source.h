@@ -44,7 +44,8 @@ struct GpsdCounters {
   std::uint64_t reports = 0;     // every JSON report read
   std::uint64_t tpv_reports = 0;  // TPV (time-position-velocity) reports
   std::uint64_t fixes = 0;        // TPV reports turned into a GnssFix
-  std::uint64_t without_fix = 0;  // TPV with mode < 2 (no fix) or no finite lat/lon
+  std::uint64_t without_fix = 0;  // TPV with mode < 2 (no fix)
+  std::uint64_t non_finite_position = 0;  // TPV with a fix mode but no finite lat/lon
   std::uint64_t without_time = 0;  // TPV with a fix but no time (gpsd sends some while it syncs)
   // TPV of an epoch already passed on that adds nothing to it (no speed or
   // track the earlier one lacked), or older than it: not passed on

@@ -24,6 +24,7 @@
 #include "gnep/vil/geo_to_net.h"
 #include "gnep/vil/gpsd_source.h"
 #include "gnep/vil/pose_filter.h"
+#include "gnep/vil/pose_gate.h"
 #include "gnep/vil/pose_message.h"
 #include "gnep/vil/stream_watchdog.h"
 #include "gnep/vil/udp_endpoint.h"
@@ -35,6 +36,7 @@ struct BridgeOptions {
   std::optional<AuthKey> key;  // required for udp sources and for commands
   std::optional<UdpAddress> command_to;  // where the plans go; none: not sent
   FixClockOptions clock;  // which clock the fixes are on (--clock)
+  PoseGateOptions gate;  // which poses are implausible
   PoseFilterOptions filter;
   StreamWatchdogOptions watchdog;
   std::uint32_t sender_id = 100;  // the bridge's id in its command messages
@@ -57,9 +59,13 @@ class BridgeSession {
   explicit BridgeSession(BridgeOptions options);
   ~BridgeSession();
 
-  // Reads every pose that arrived; `sumo` converts geodetic poses.
-  void poll(double sim_time_s, cosim::SumoConnection& sumo);
+  // Reads every pose that arrived; `sumo` converts geodetic poses, `road`
+  // tells which are on the road. Implausible poses are dropped and counted
+  // (PoseDropReason); nothing a source sends makes it throw.
+  void poll(double sim_time_s, cosim::SumoConnection& sumo, const cosim::RoadFrame& road);
   // The car's state at sim_time_s in the road frame, once poses arrived.
+  // Empty also when the estimate, predicted to sim_time_s, is off the road
+  // (counted as estimate_off_road_steps; the ego then keeps its last state).
   std::optional<cosim::PlantState> car_state(double sim_time_s, const cosim::RoadFrame& road);
   // Fresh once poses arrive; stale when they stop (the watchdog).
   bool started() const { return started_; }
@@ -70,7 +76,11 @@ class BridgeSession {
 
  private:
   double wall_at(double sim_time_s) const;
-  void accept(const PoseMeasurement& pose, double receive_time_s, cosim::SumoConnection& sumo);
+  void accept(const PoseMeasurement& pose, double receive_time_s, cosim::SumoConnection& sumo,
+              const cosim::RoadFrame& road);
+  std::optional<PoseDropReason> to_road_net(PoseMeasurement& pose, cosim::SumoConnection& sumo,
+                                            const cosim::RoadFrame& road) const;
+  void restart_tracking();
   void align_clock(PoseMeasurement& pose, double receive_time_s);
 
   BridgeOptions options_;
@@ -80,12 +90,15 @@ class BridgeSession {
   std::unique_ptr<UdpSender> command_sender_;
   std::unique_ptr<CommandEncoder> command_encoder_;
   FixClock clock_;
+  PoseGate gate_;
+  PoseDropCounts drops_;
   PoseFilter filter_;
   StreamWatchdog watchdog_;
   bool started_ = false;
   std::optional<double> wall_minus_sim_s_;
   std::uint64_t last_pose_sequence_ = 0;
   std::uint64_t poses_accepted_ = 0, filter_rejects_ = 0, commands_sent_ = 0, command_send_failures_ = 0;
+  std::uint64_t estimate_off_road_steps_ = 0;
   std::vector<double> pending_pose_times_s_;  // stamped, not yet injected
   std::vector<double> latencies_ms_;
 };
