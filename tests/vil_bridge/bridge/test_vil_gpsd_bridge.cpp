@@ -4,8 +4,10 @@
 // fixes into SUMO.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <iostream>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -29,12 +31,16 @@ struct LogSpec {
   double start_unix_s = 0.0;  // UTC time of the first epoch
   double speed_mps = 3.0;
   int epochs = 140;
+  int standing_epochs = 0;  // first, the car stands at s = 0 for these
+  double lane = 0.0;        // lane position driven (lane units, 0 = right lane's centre)
   std::function<Epoch(int)> kind = [](int) { return Epoch::kGood; };
 };
 
 struct Log {
   std::string nmea;
   std::vector<core::RoadPose> path;  // where the good epochs put the car
+  std::vector<core::PointXY> path_xy;  // the same in the net
+  double lane_width_m = 0.0;
 };
 
 std::string nmea_time(double t, std::string* date) {
@@ -57,17 +63,20 @@ Log nmea_log(const LogSpec& spec) {
   auto sumo = cosim::start_embedded_sumo(cosim::sumo_args(scenario, 1, dir / "sumo.log"));
   const cosim::RoadFrame road(*sumo, scenario.road_edge, scenario.road_origin_m);
   Log log;
-  char knots[16];
-  std::snprintf(knots, sizeof knots, "%.3f", spec.speed_mps / 0.514444);
+  const core::PointXY right = road.to_xy({0.0, 0.0}), left = road.to_xy({0.0, 1.0});
+  log.lane_width_m = std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
   for (int k = 0; k < spec.epochs; ++k) {
-    core::RoadPose at{spec.speed_mps * kEpoch_s * k, 0.0};
+    const bool standing = k < spec.standing_epochs;
+    core::RoadPose at{standing ? 0.0 : spec.speed_mps * kEpoch_s * (k - spec.standing_epochs), spec.lane};
     const Epoch kind = spec.kind(k);
-    if (kind == Epoch::kGood) log.path.push_back(at);
+    if (kind == Epoch::kGood) log.path.push_back(at), log.path_xy.push_back(road.to_xy(at));
     if (kind == Epoch::kTeleport) at.s_m += 60.0;
     core::PointXY xy = road.to_xy(at);
     if (kind == Epoch::kOffRoad) xy.y_m += 60.0;
     const auto [lon, lat] = sumo->xy_to_geo(xy);
-    const auto [lon2, lat2] = sumo->xy_to_geo(road.to_xy({at.s_m + 1.0, 0.0}));
+    const auto [lon2, lat2] = sumo->xy_to_geo(road.to_xy({at.s_m + 1.0, spec.lane}));
+    char knots[16];
+    std::snprintf(knots, sizeof knots, "%.3f", standing ? 0.0 : spec.speed_mps / 0.514444);
     const double course = std::atan2((lon2 - lon) * std::cos(lat * kPi / 180.0), lat2 - lat) * 180.0 / kPi;
     char track[16];
     std::snprintf(track, sizeof track, "%.2f", course < 0 ? course + 360.0 : course);
@@ -144,6 +153,97 @@ TEST(VilGpsdBridge, EgoFollowsAnNmeaLogReplayedThroughGpsd) {
   }
   EXPECT_GT(moving, 30);
   EXPECT_NEAR((s_last - s_first) / (last_t - first_t), spec.speed_mps, 0.5);
+}
+
+// Distance from a point to the polyline through `path`.
+double distance_to_path(const std::vector<core::PointXY>& path, core::PointXY p) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const double dx = path[i + 1].x_m - path[i].x_m, dy = path[i + 1].y_m - path[i].y_m;
+    const double len2 = dx * dx + dy * dy;
+    const double u = len2 > 0 ? std::clamp(((p.x_m - path[i].x_m) * dx + (p.y_m - path[i].y_m) * dy) / len2, 0.0, 1.0)
+                              : 0.0;
+    best = std::min(best, std::hypot(path[i].x_m + u * dx - p.x_m, path[i].y_m + u * dy - p.y_m));
+  }
+  return best;
+}
+
+// How closely the ego followed a log, over the rows alongside the logged
+// path (from the first where the ego left its spawn, which the standing
+// fixes keep it at, to the path's end): the largest distance to the path,
+// the p99 of the lateral error against the lane position driven, the share
+// of the path covered, and the largest speed error once it had moved for a
+// second. Past the path's end the bridge dead-reckons until the watchdog
+// calls the stream stale (0.5 s), as it must for a live car in a dropout; a
+// log has nothing to compare that with, so it is reported (overshoot_m) but
+// not part of the path's figures.
+struct Following {
+  double max_distance_m = 0, lateral_p99_m = 0, coverage = 0, speed_error_mps = 0, overshoot_m = 0;
+  std::size_t rows = 0;
+};
+
+Following following(const VilRun& run, const Log& log, double lane, double speed_mps) {
+  Following f;
+  std::vector<double> lateral;
+  const double s_begin = log.path.front().s_m, s_end = log.path.back().s_m;
+  double s_max = s_begin, moved_at = -1;
+  for (const auto& r : run.ego) {
+    if (moved_at < 0 && r.s_m > s_begin + 0.5) moved_at = r.time_s;
+    if (moved_at < 0) continue;
+    f.overshoot_m = std::max(f.overshoot_m, r.s_m - s_end);
+    if (r.s_m > s_end) continue;
+    f.max_distance_m = std::max(f.max_distance_m, distance_to_path(log.path_xy, {r.x_m, r.y_m}));
+    lateral.push_back(std::abs(r.l_lanes - lane) * log.lane_width_m);
+    s_max = std::max(s_max, r.s_m);
+    if (r.time_s > moved_at + 1.0) f.speed_error_mps = std::max(f.speed_error_mps, std::abs(r.speed_mps - speed_mps));
+  }
+  f.rows = lateral.size();
+  if (lateral.empty()) return f;
+  std::sort(lateral.begin(), lateral.end());
+  f.lateral_p99_m = lateral[std::min(lateral.size() - 1, static_cast<std::size_t>(0.99 * lateral.size()))];
+  f.coverage = (s_max - s_begin) / (s_end - s_begin);
+  return f;
+}
+
+// A test-track engineer's rehearsal: a drive recorded three days ago,
+// replayed by gpsfake at its own pace. With --clock auto (the default) the
+// bridge estimates the receiver clock's offset (about three days) from the
+// stream, and the run goes as a live one: the ego follows the logged path
+// within 1 m, within 0.3 m laterally (p99), over at least 90 % of it, at
+// the log's speed.
+TEST(VilGpsdBridge, ADriveRecordedDaysAgoReplaysLikeALiveOne) {
+  constexpr double kDaysAgo_s = 3 * 86400.0;
+  LogSpec spec;
+  spec.start_unix_s = std::time(nullptr) - kDaysAgo_s;
+  spec.speed_mps = 5.0;
+  spec.standing_epochs = 20;  // 2 s at rest, as a drive starts
+  spec.epochs = 220;          // then 20 s, 100 m
+  const Log log = nmea_log(spec);
+  const VilRun run = run_vil_on("gpsd_days_ago", log, 26);
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto& vil = run.summary["vil"];
+  EXPECT_EQ(vil["clock"]["policy"], "auto") << vil;
+  // host - fix: three days, plus the time from the log's first epoch to its
+  // replay (gpsfake starts when the bridge connects) and gpsd's delay.
+  const double offset = vil["clock"]["offset_s"].get<double>();
+  EXPECT_GT(offset, kDaysAgo_s) << vil["clock"];
+  EXPECT_LT(offset, kDaysAgo_s + 15.0) << vil["clock"];
+  EXPECT_EQ(vil["clock"]["offset_changes"], 1) << vil["clock"];
+  EXPECT_TRUE(testing::contains(run.output, "vil: clock auto: offset (host - fix) ")) << run.output;
+  EXPECT_EQ(vil["estimate_off_road_steps"], 0) << vil;
+  const Following f = following(run, log, spec.lane, spec.speed_mps);
+  std::cout << "days-ago replay: offset " << offset - kDaysAgo_s << " s beyond 3 days; ego rows " << f.rows
+            << ", max distance to the logged path " << f.max_distance_m << " m, lateral p99 " << f.lateral_p99_m
+            << " m, coverage " << 100 * f.coverage << " %, speed error max " << f.speed_error_mps
+            << " m/s, overshoot past the end " << f.overshoot_m << " m\n";
+  EXPECT_GT(f.rows, 150u);
+  EXPECT_LE(f.max_distance_m, 1.0);
+  EXPECT_LE(f.lateral_p99_m, 0.3);
+  EXPECT_GE(f.coverage, 0.9);
+  // The replay's pace is followed: a clock that trusted the days-old fix
+  // times, or one that ignored gpsd's delay drift, would not give the log's
+  // speed.
+  EXPECT_LE(f.speed_error_mps, 0.3);
 }
 
 // Fixes without a fix or with NaN positions, fixes 60 m beside the road and
