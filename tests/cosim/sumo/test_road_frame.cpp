@@ -57,6 +57,25 @@ TEST_F(RoadFrameTest, GeoRoundTripThroughTheNetProjection) {
   EXPECT_NEAR(q.y_m, p.y_m, 1e-3);
 }
 
+// The road runs grid east, not true east (issue 13: a log driven "due east"
+// from a lane centre sat 0.35 m right of it). Its true bearing is 90 degrees
+// minus the meridian convergence, and a point due east (same latitude) 27 m
+// from the right lane's centre maps 0.11 lane (0.35 m) right of it.
+TEST_F(RoadFrameTest, TheRoadsTrueBearingIsGridEastMinusTheMeridianConvergence) {
+  constexpr double kPi = 3.14159265358979323846;
+  const auto [lon0, lat0] = sumo->xy_to_geo(road->to_xy({0.0, 0.0}));
+  const auto [lon1, lat1] = sumo->xy_to_geo(road->to_xy({100.0, 0.0}));
+  const double bearing_deg =
+      std::atan2((lon1 - lon0) * std::cos(lat0 * kPi / 180.0), lat1 - lat0) * 180.0 / kPi;
+  // UTM convergence: (lon - lon_0) sin(lat), lon_0 = -81 for zone 17.
+  const double convergence_deg = (lon0 + 81.0) * std::sin(lat0 * kPi / 180.0);
+  EXPECT_NEAR(convergence_deg, -0.75, 0.01);
+  EXPECT_NEAR(bearing_deg, 90.0 + convergence_deg, 0.01);
+  const double lon27 = sumo->xy_to_geo(road->to_xy({27.0, 0.0})).first;
+  const RoadPose due_east = road->to_road(sumo->geo_to_xy(lon27, lat0));
+  EXPECT_NEAR(due_east.l_lanes * 3.2, -0.35, 0.01);
+}
+
 TEST_F(RoadFrameTest, PointOffTheRoadIsAnError) {
   EXPECT_THROW(road->to_road({5000.0, 300.0}), std::runtime_error);
 }

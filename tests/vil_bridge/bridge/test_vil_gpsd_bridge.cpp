@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
-#include <iostream>
+#include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -232,10 +232,10 @@ TEST(VilGpsdBridge, ADriveRecordedDaysAgoReplaysLikeALiveOne) {
   EXPECT_TRUE(testing::contains(run.output, "vil: clock auto: offset (host - fix) ")) << run.output;
   EXPECT_EQ(vil["estimate_off_road_steps"], 0) << vil;
   const Following f = following(run, log, spec.lane, spec.speed_mps);
-  std::cout << "days-ago replay: offset " << offset - kDaysAgo_s << " s beyond 3 days; ego rows " << f.rows
-            << ", max distance to the logged path " << f.max_distance_m << " m, lateral p99 " << f.lateral_p99_m
-            << " m, coverage " << 100 * f.coverage << " %, speed error max " << f.speed_error_mps
-            << " m/s, overshoot past the end " << f.overshoot_m << " m\n";
+  std::printf("days-ago replay: offset %.3f s beyond 3 days; ego rows %zu, max distance to the logged path %.4f m, "
+              "lateral p99 %.4f m, coverage %.1f %%, speed error max %.3f m/s, overshoot past the end %.2f m\n",
+              offset - kDaysAgo_s, f.rows, f.max_distance_m, f.lateral_p99_m, 100 * f.coverage, f.speed_error_mps,
+              f.overshoot_m);
   EXPECT_GT(f.rows, 150u);
   EXPECT_LE(f.max_distance_m, 1.0);
   EXPECT_LE(f.lateral_p99_m, 0.3);
@@ -244,6 +244,41 @@ TEST(VilGpsdBridge, ADriveRecordedDaysAgoReplaysLikeALiveOne) {
   // times, or one that ignored gpsd's delay drift, would not give the log's
   // speed.
   EXPECT_LE(f.speed_error_mps, 0.3);
+}
+
+// Lateral accuracy: logs whose lat/lon come from the net's own projection
+// at known offsets from a lane centre (0.3 lane, 0.96 m, to either side of
+// the left lane's centre, clear of the CAVs that start on the right lane),
+// at 10 m/s along the straight road. The pose injected into SUMO keeps the
+// logged lane position within 0.3 m (p99) and, on average, within 5 cm: no
+// bias from the projection, the lane reference or the filter.
+TEST(VilGpsdBridge, InjectedPoseKeepsTheLoggedLaneOffset) {
+  for (const double lane : {0.7, 1.3}) {
+    LogSpec spec;
+    spec.start_unix_s = std::time(nullptr) + 1.0;
+    spec.speed_mps = 10.0;
+    spec.lane = lane;
+    spec.standing_epochs = 20;
+    spec.epochs = 140;  // 2 s standing, 12 s driving, 120 m
+    const Log log = nmea_log(spec);
+    const VilRun run = run_vil_on("gpsd_lane_offset", log, 17);
+    ASSERT_EQ(run.status, 0) << run.output;
+    const Following f = following(run, log, lane, spec.speed_mps);
+    double bias = 0;
+    std::size_t n = 0;
+    bool moved = false;
+    for (const auto& r : run.ego) {
+      moved |= r.s_m > 0.5;
+      if (moved && r.s_m <= log.path.back().s_m) bias += (r.l_lanes - lane) * log.lane_width_m, ++n;
+    }
+    bias /= std::max<std::size_t>(n, 1);
+    std::printf("lane %.2f: ego rows %zu, lateral p99 %.4f m, mean %+.4f m (+ left), max distance to the path %.4f m\n",
+                lane, f.rows, f.lateral_p99_m, bias, f.max_distance_m);
+    EXPECT_GT(f.rows, 80u) << "lane " << lane;
+    EXPECT_LE(f.lateral_p99_m, 0.3) << "lane " << lane;
+    EXPECT_LT(std::abs(bias), 0.05) << "lane " << lane;
+    EXPECT_GE(f.coverage, 0.9) << "lane " << lane;
+  }
 }
 
 // Fixes without a fix or with NaN positions, fixes 60 m beside the road and
