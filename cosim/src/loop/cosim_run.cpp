@@ -1,5 +1,6 @@
 #include "gnep/cosim/loop/cosim_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -61,6 +62,14 @@ void print_progress(const TrafficSnapshot& snapshot, const std::string& ego_id, 
                snapshot.time_s - start_s, ego->pose.s_m, ego->speed_mps, ego->pose.l_lanes);
 }
 
+void record_deadline(RealTimeStats& stats, std::chrono::steady_clock::time_point deadline) {
+  const double late_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - deadline).count();
+  ++stats.steps;
+  if (late_s <= 0.0) return;
+  ++stats.overruns;
+  stats.worst_overrun_s = std::max(stats.worst_overrun_s, late_s);
+}
+
 struct LoopResult {
   long steps = 0;
   double sim_time_s = 0.0;
@@ -99,7 +108,10 @@ struct Loop {
       const std::vector<CavPoseCommand> poses = controller.advance(snapshot, dt);
       write_poses(sumo, road, snapshot, poses);
       if (options.real_time) {
-        std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(snapshot.time_s + dt - start_s));
+        const auto deadline = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                               std::chrono::duration<double>(snapshot.time_s + dt - start_s));
+        if (options.real_time_stats) record_deadline(*options.real_time_stats, deadline);
+        std::this_thread::sleep_until(deadline);
       }
       sumo.step();
       ++result.steps;

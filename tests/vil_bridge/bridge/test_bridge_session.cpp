@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -184,6 +185,15 @@ TEST(BridgeSession, ImplausiblePosesAreDroppedByReasonAndTheEgoNeverJumps) {
   EXPECT_EQ(drops.value("invalid_value", -1), 0) << drops;
   EXPECT_EQ(drops.value("no_fix", -1), 0) << drops;
   EXPECT_GT(s["vil"]["poses_accepted"].get<int>(), 80) << s["vil"];
+  // Every step's deadline was checked; how many overran depends on the
+  // machine's load, but the count and the worst agree with each other.
+  const auto& vil = s["vil"];
+  EXPECT_EQ(vil["paced_steps"], s["steps"]) << vil;
+  EXPECT_LE(vil["step_overruns"].get<long>(), vil["paced_steps"].get<long>()) << vil;
+  EXPECT_EQ(vil["step_overruns"].get<long>() == 0, vil["worst_overrun_ms"].get<double>() == 0.0) << vil;
+  EXPECT_GE(vil["worst_overrun_ms"].get<double>(), 0.0) << vil;
+  std::printf("implausible-input run: %ld of %ld steps overran, worst %.2f ms\n", vil["step_overruns"].get<long>(),
+              vil["paced_steps"].get<long>(), vil["worst_overrun_ms"].get<double>());
   // The ego never jumps: from step to step it moves at most what 17 m/s
   // allows, and it stays on the right lane's centre.
   const auto rows = testing::trajectory_rows(testing::read_text(dir / "out/trajectories.csv"), "cav1");

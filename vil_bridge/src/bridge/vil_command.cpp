@@ -52,7 +52,7 @@ std::string vil_command_help() {
          "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
          "stale episodes, commands sent, the clock offset of the source (host - fix)\n"
          "and its steps, pose-to-injection latency p50/p99/max (from the aligned fix\n"
-         "times).\n\noptions:\n" +
+         "times), steps that finished after their wall-clock deadline and the worst.\n\noptions:\n" +
          core::format_options_help(vil_options());
 }
 
@@ -96,14 +96,23 @@ int vil_command(const std::vector<std::string>& args) {
   options.on_plan = [&](const planner::CavPlan& plan, double time_s) {
     if (plan.id == ego) session.send_plan(&plan, time_s);
   };
-  options.extra_summary = [&] { return session.summary(); };
+  cosim::RealTimeStats pacing;
+  run.real_time_stats = &pacing;
+  options.extra_summary = [&] {
+    nlohmann::json s = session.summary();
+    s["vil"]["step_overruns"] = pacing.overruns;
+    s["vil"]["worst_overrun_ms"] = pacing.worst_overrun_s * 1e3;
+    s["vil"]["paced_steps"] = pacing.steps;
+    return s;
+  };
   const nlohmann::json summary =
       cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
   const auto& v = summary["vehicles"][ego];
   std::cout << "vil: " << ego << (v["reached_end"].get<bool>() ? " reached its end" : " did NOT reach its end")
             << ", energy " << v["energy_g"] << " g; poses accepted " << summary["vil"]["poses_accepted"]
             << ", latency p50 " << summary["vil"]["latency_ms_p50"] << " ms, p99 " << summary["vil"]["latency_ms_p99"]
-            << " ms; collisions sumo " << summary["collisions"]["sumo"] << ", geometric "
+            << " ms; steps overrun " << summary["vil"]["step_overruns"] << " (worst " << summary["vil"]["worst_overrun_ms"]
+            << " ms); collisions sumo " << summary["collisions"]["sumo"] << ", geometric "
             << summary["collisions"]["geometric"] << "\nvil: wrote " << (run.out_dir / "summary.json").string() << "\n";
   return 0;
 }

@@ -14,6 +14,17 @@
 
 namespace gnep::cosim {
 
+// How a real-time run kept to the wall clock. A step's deadline is the wall
+// time at which SUMO should advance past it (start + its end time); it
+// overruns when its work (controller, pose writes) finished after that.
+// The loop does not drop steps to catch up: later deadlines stay where they
+// were, so one long step shows as a run of overruns.
+struct RealTimeStats {
+  long steps = 0;
+  long overruns = 0;
+  double worst_overrun_s = 0.0;  // 0 when none overran
+};
+
 struct RunOptions {
   Scenario scenario;
   std::string planner = "sumo";
@@ -28,6 +39,9 @@ struct RunOptions {
   // Pace the steps to the wall clock (one SUMO step per step length of real
   // time), as vehicle-in-the-loop needs; off: as fast as it goes.
   bool real_time = false;
+  // When set (and real_time), kept up to date by the step loop, so that a
+  // controller's summary (vil) can report it.
+  RealTimeStats* real_time_stats = nullptr;
   // Progress lines on stderr every progress_period_s of simulated time; 0 = none.
   double progress_period_s = 10.0;
 };
