@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 // Times are Unix seconds as doubles (0.24 us resolution near 1.8e9 s), so
@@ -101,6 +103,16 @@ TEST(FixClock, OneLateBurstDoesNotMoveTheOffset) {
   for (int k = 0; k < 3; ++k) clock.to_host(host + 0.1 * k, host + 1.0);
   for (int k = 0; k < 30; ++k, host += 0.1) clock.to_host(host, host + 0.02);
   EXPECT_NEAR(*clock.offset_s(), 0.02, 1e-6);
+  EXPECT_EQ(clock.change_count(), 1u);
+}
+
+TEST(FixClock, ANonFiniteFixTimeLeavesTheEstimateAlone) {
+  FixClock clock;
+  EXPECT_TRUE(std::isnan(clock.to_host(std::nan(""), 1.8e9)));
+  EXPECT_FALSE(clock.offset_s());
+  clock.to_host(1.8e9 - 50.0, 1.8e9);
+  clock.to_host(std::numeric_limits<double>::infinity(), 1.8e9 + 0.1);
+  EXPECT_NEAR(*clock.offset_s(), 50.0, 1e-6);
   EXPECT_EQ(clock.change_count(), 1u);
 }
 

@@ -74,6 +74,8 @@ void FixClock::add_sample(Sample sample) {
 double FixClock::to_host(double fix_time_s, double receive_time_s) {
   if (options_.policy == ClockPolicy::kFix) return fix_time_s;
   if (options_.policy == ClockPolicy::kReceive) return receive_time_s;
+  // A time that is no time says nothing about the offset.
+  if (!std::isfinite(fix_time_s) || !std::isfinite(receive_time_s)) return fix_time_s + estimate_s_.value_or(0.0);
   const Sample sample{receive_time_s, receive_time_s - fix_time_s};
   if (!estimate_s_) {
     add_sample(sample);

@@ -105,7 +105,7 @@ struct VilRun {
 };
 
 // gpsfake plays the log into a gpsd of its own; gnep-cosim vil reads it.
-VilRun run_vil_on(const std::string& name, const Log& log, double max_time_s) {
+VilRun run_vil_on(const std::string& name, const Log& log, double max_time_s, const std::string& extra_args = "") {
   const auto dir = testing::fresh_temp_dir(name);
   testing::write_text(dir / "drive.nmea", log.nmea);
   const std::uint16_t port = testing::free_tcp_port();
@@ -116,7 +116,7 @@ VilRun run_vil_on(const std::string& name, const Log& log, double max_time_s) {
   // gpsd binds its port shortly after gpsfake starts; on a loaded machine
   // that took over 0.5 s, so wait for it.
   for (int i = 0; i < 50 && !testing::tcp_port_open(port); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  run.status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time " +
+  run.status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet " + extra_args + " --max-time " +
                             std::to_string(static_cast<int>(max_time_s)) + " --source gpsd://127.0.0.1:" +
                             std::to_string(port) + " --out " + (dir / "out").string() + " >" +
                             (dir / "vil.log").string() + " 2>&1")
@@ -244,6 +244,27 @@ TEST(VilGpsdBridge, ADriveRecordedDaysAgoReplaysLikeALiveOne) {
   // times, or one that ignored gpsd's delay drift, would not give the log's
   // speed.
   EXPECT_LE(f.speed_error_mps, 0.3);
+}
+
+// The symptom, now survived: the same kind of log with --clock fix
+// (the fix times trusted, as before --clock existed). The filter's estimate
+// at the host's time is days of dead reckoning ahead, off the road; the run
+// no longer dies in convertRoad but completes, counting those steps, and the
+// ego stays where it was spawned.
+TEST(VilGpsdBridge, ADaysOldLogWithTheFixClockTrustedCompletesButCannotBeFollowed) {
+  LogSpec spec;
+  spec.start_unix_s = std::time(nullptr) - 3 * 86400.0;
+  spec.speed_mps = 5.0;
+  spec.epochs = 60;
+  const VilRun run = run_vil_on("gpsd_days_ago_fix", nmea_log(spec), 8, "--clock fix");
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto& vil = run.summary["vil"];
+  EXPECT_EQ(vil["clock"]["policy"], "fix") << vil;
+  EXPECT_EQ(vil["clock"]["offset_s"], 0.0) << vil;
+  EXPECT_GT(vil["poses_accepted"].get<int>(), 20) << vil;
+  EXPECT_GT(vil["estimate_off_road_steps"].get<int>(), 20) << vil;
+  ASSERT_FALSE(run.ego.empty());
+  EXPECT_EQ(run.ego.back().s_m, run.ego.front().s_m);
 }
 
 // Lateral accuracy: logs whose lat/lon come from the net's own projection

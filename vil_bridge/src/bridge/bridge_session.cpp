@@ -39,6 +39,22 @@ std::optional<PlanPosition> lane_change_end(const planner::Intention& intention)
   return std::nullopt;
 }
 
+nlohmann::json optional_json(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json();
+}
+
+// summary.json vil.clock: the policy, the offset in use, and its changes.
+nlohmann::json clock_json(const FixClock& clock) {
+  nlohmann::json changes = nlohmann::json::array();
+  for (const OffsetChange& c : clock.changes()) {
+    changes.push_back({{"host_time_s", c.host_time_s}, {"from_s", optional_json(c.from_s)}, {"to_s", c.to_s}});
+  }
+  return {{"policy", to_string(clock.options().policy)},
+          {"offset_s", optional_json(clock.offset_s())},
+          {"offset_changes", clock.change_count()},
+          {"changes", changes}};
+}
+
 }  // namespace
 
 BridgeSession::BridgeSession(BridgeOptions options)
@@ -107,11 +123,14 @@ std::optional<PoseDropReason> BridgeSession::to_road_net(PoseMeasurement& pose, 
 
 void BridgeSession::accept(const PoseMeasurement& measured, double receive_time_s, cosim::SumoConnection& sumo,
                            const cosim::RoadFrame& road) {
+  // Values first: a NaN fix time must not reach the clock's estimate.
+  if (!pose_problem(measured).empty()) {
+    drops_.record(PoseDropReason::kInvalidValue);
+    return;
+  }
   PoseMeasurement pose = measured;
   align_clock(pose, receive_time_s);
-  std::optional<PoseDropReason> drop;
-  if (!pose_problem(pose).empty()) drop = PoseDropReason::kInvalidValue;
-  if (!drop) drop = to_road_net(pose, sumo, road);
+  std::optional<PoseDropReason> drop = to_road_net(pose, sumo, road);
   if (!drop) drop = gate_.check(pose);
   if (drop) {
     drops_.record(*drop);
@@ -217,20 +236,9 @@ nlohmann::json BridgeSession::summary() const {
     const auto reason = static_cast<PoseDropReason>(r);
     drops[to_string(reason)] = all.count(reason);
   }
-  nlohmann::json changes = nlohmann::json::array();
-  for (const OffsetChange& c : clock_.changes()) {
-    changes.push_back({{"host_time_s", c.host_time_s},
-                       {"from_s", c.from_s ? nlohmann::json(*c.from_s) : nlohmann::json()},
-                       {"to_s", c.to_s}});
-  }
-  const std::optional<double> offset = clock_.offset_s();
-  const nlohmann::json clock = {{"policy", to_string(clock_.options().policy)},
-                                {"offset_s", offset ? nlohmann::json(*offset) : nlohmann::json()},
-                                {"offset_changes", clock_.change_count()},
-                                {"changes", changes}};
   return {{"vil",
            {{"source", options_.source},
-            {"clock", clock},
+            {"clock", clock_json(clock_)},
             {"poses_accepted", poses_accepted_},
             {"pose_drops", drops},
             {"filter_rejects", filter_rejects_},
