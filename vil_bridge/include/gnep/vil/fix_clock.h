@@ -37,9 +37,10 @@ struct FixClockOptions {
   // Length of the minimum's window, on the host clock. The minimum lags a
   // delay that grows (a source clock slower than the host's) by window_s
   // times the rate: a replay through gpsfake, whose pacing sleeps between
-  // sentences, ran 2.5 % slow here (the gpsd bridge test), so 2 s keeps that
-  // lag at 50 ms, half a step; and 2 s still holds 20 fixes of a 10 Hz
-  // receiver, enough for one to have come through without queueing.
+  // sentences, ran 1.7 % slow here (the gpsd bridge test: the offset grew
+  // from 0.457 s to 0.658 s over its 12 s), so 2 s keeps that lag at 35 ms,
+  // a third of a step; and 2 s still holds 20 fixes of a 10 Hz receiver,
+  // enough for one to have come through without queueing.
   double window_s = 2.0;
   // A delay further than this from the estimate is a clock step, not
   // latency jitter. 0.5 s is the watchdog's silence limit
