@@ -24,25 +24,42 @@ namespace {
 
 constexpr const char* kKeyHex = "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff";
 
-TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
-  const auto dir = testing::fresh_temp_dir("bridge_udp");
-  std::ofstream(dir / "vil.key") << kKeyHex << "\n";
-  // A free port for the bridge: bind, read it, release.
-  std::uint16_t port = 0;
-  {
-    UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
-    port = probe.port();
+// `gnep-cosim vil` on a free UDP port (bind, read it, release), run for 8 s
+// on a thread of its own, with its output in DIR/vil.log and DIR/out.
+struct BridgeRun {
+  explicit BridgeRun(const std::string& name) : dir(testing::fresh_temp_dir(name)) {
+    std::ofstream(dir / "vil.key") << kKeyHex << "\n";
+    std::uint16_t port = 0;
+    {
+      UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
+      port = probe.port();
+    }
+    address = "udp://127.0.0.1:" + std::to_string(port);
+    const std::string command = std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 8 --source " + address +
+                                " --key-file " + (dir / "vil.key").string() + " --out " + (dir / "out").string() +
+                                " >" + (dir / "vil.log").string() + " 2>&1";
+    thread = std::thread([this, command] {
+      status = std::system(command.c_str());
+      done = true;
+    });
   }
-  const std::string address = "udp://127.0.0.1:" + std::to_string(port);
-  const std::string command = std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 8 --source " + address +
-                              " --key-file " + (dir / "vil.key").string() + " --out " + (dir / "out").string() +
-                              " >" + (dir / "vil.log").string() + " 2>&1";
+  ~BridgeRun() { join(); }
+  void join() {
+    if (thread.joinable()) thread.join();
+  }
+
+  std::filesystem::path dir;
+  std::string address;
   std::atomic<bool> done{false};
   int status = -1;
-  std::thread bridge([&] {
-    status = std::system(command.c_str());
-    done = true;
-  });
+  std::thread thread;
+};
+
+TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
+  BridgeRun bridge("bridge_udp");
+  const auto& dir = bridge.dir;
+  const std::string& address = bridge.address;
+  std::atomic<bool>& done = bridge.done;
   // The car: right-lane centre (y = -4.8 m in the net), from road s = 0
   // (x = 20 m) at 3 m/s, 20 poses a second.
   const AuthKey key = parse_auth_key_hex(kKeyHex, "test key");
@@ -71,7 +88,7 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   bridge.join();
-  ASSERT_EQ(status, 0) << testing::read_text(dir / "vil.log");
+  ASSERT_EQ(bridge.status, 0) << testing::read_text(dir / "vil.log");
   const auto s = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
   const auto& vil = s["vil"];
   EXPECT_GT(vil["poses_accepted"].get<int>(), 80) << vil;
@@ -117,23 +134,10 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
 // SUMO never jumps. (A report without a fix exists on gpsd only; the gpsd
 // bridge test mixes those in.)
 TEST(BridgeSession, ImplausiblePosesAreDroppedByReasonAndTheEgoNeverJumps) {
-  const auto dir = testing::fresh_temp_dir("bridge_implausible");
-  std::ofstream(dir / "vil.key") << kKeyHex << "\n";
-  std::uint16_t port = 0;
-  {
-    UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
-    port = probe.port();
-  }
-  const std::string address = "udp://127.0.0.1:" + std::to_string(port);
-  const std::string command = std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 8 --source " + address +
-                              " --key-file " + (dir / "vil.key").string() + " --out " + (dir / "out").string() +
-                              " >" + (dir / "vil.log").string() + " 2>&1";
-  std::atomic<bool> done{false};
-  int status = -1;
-  std::thread bridge([&] {
-    status = std::system(command.c_str());
-    done = true;
-  });
+  BridgeRun bridge("bridge_implausible");
+  const auto& dir = bridge.dir;
+  const std::string& address = bridge.address;
+  std::atomic<bool>& done = bridge.done;
   const AuthKey key = parse_auth_key_hex(kKeyHex, "test key");
   PoseEncoder car(key, 7);
   SequenceCounter nan_sequence(first_sequence_from_clock());
@@ -175,7 +179,7 @@ TEST(BridgeSession, ImplausiblePosesAreDroppedByReasonAndTheEgoNeverJumps) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   bridge.join();
-  ASSERT_EQ(status, 0) << testing::read_text(dir / "vil.log");
+  ASSERT_EQ(bridge.status, 0) << testing::read_text(dir / "vil.log");
   const auto s = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
   const auto& drops = s["vil"]["pose_drops"];
   ASSERT_GE(off_road + nan + teleported, 9);
