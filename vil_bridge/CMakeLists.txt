@@ -24,9 +24,11 @@ add_library(gnep_vil STATIC
   src/byte_order.cpp
   src/command_message.cpp
   src/decode_status.cpp
+  src/fix_clock.cpp
   src/geo_to_net.cpp
   src/gpsd_source.cpp
   src/message_frame.cpp
+  src/pose_gate.cpp
   src/pose_filter.cpp
   src/pose_measurement.cpp
   src/pose_message.cpp

@@ -5,9 +5,11 @@ gnep_add_test(NAME test_vil_unit
     test_byte_order.cpp
     test_command_message.cpp
     test_decode_status.cpp
+    test_fix_clock.cpp
     test_geo_to_net.cpp
     test_message_frame.cpp
     test_pose_filter.cpp
+    test_pose_gate.cpp
     test_pose_measurement.cpp
     test_pose_message.cpp
     test_replay_guard.cpp

@@ -6,6 +6,7 @@
 #include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/cosim_run.h"
 #include "gnep/cosim/loop/mpc_controller.h"
+#include "gnep/planner/mpc_problem.h"
 #include "gnep/vil/bridge/bridge_session.h"
 #include "gnep/vil/bridge/obd_channel.h"
 
@@ -19,6 +20,7 @@ const std::vector<core::OptionSpec>& vil_options() {
       {"--source", "URL", "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT (TPV reports)"},
       {"--key-file", "FILE", "shared HMAC-SHA256 key (hex) of the UDP poses and the commands"},
       {"--command-to", "URL", "udp://ADDR:PORT where the car takes its commands (default: none)"},
+      {"--clock", "POLICY", "the fixes' times: auto (default; estimate the source clock's offset\nfrom the stream), fix (trust them), receive (stamp on arrival)"},
       {"--planner", "NAME", "gnep (default)"},
       {"--seed", "N", "seed of the ghost vehicles' noise and SUMO (default: 1)"},
       {"--max-time", "S", "stop after S simulated (= wall) seconds (default: the scenario's)"},
@@ -39,6 +41,8 @@ BridgeOptions bridge_options(const core::ParsedOptions& parsed) {
   options.source = *source;
   if (auto key = parsed.get("--key-file")) options.key = load_auth_key(*key);
   if (auto to = parsed.get("--command-to")) options.command_to = parse_udp_address(*to, "--command-to");
+  if (auto clock = parsed.get("--clock")) options.clock.policy = parse_clock_policy(*clock, "--clock");
+  options.gate.speed_limit_mps = planner::MpcParams{}.v_max_mps;
   return options;
 }
 
@@ -50,7 +54,9 @@ std::string vil_command_help() {
          "the live pose stream of a real car (Kalman-filtered, latency compensated) and\n"
          "its plan sent back to the car; the other CAVs and the impeding vehicle are\n"
          "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
-         "stale episodes, commands sent, pose-to-injection latency p50/p99/max.\n\noptions:\n" +
+         "stale episodes, commands sent, the clock offset of the source (host - fix)\n"
+         "and its steps, pose-to-injection latency p50/p99/max (from the aligned fix\n"
+         "times), steps that finished after their wall-clock deadline and the worst.\n\noptions:\n" +
          core::format_options_help(vil_options());
 }
 
@@ -100,7 +106,15 @@ int vil_command(const std::vector<std::string>& args) {
     if (plan.id == ego) session.send_plan(&plan, time_s);
     if (obd) obd->drain();
   };
-  options.extra_summary = [&] { return session.summary(); };
+  cosim::RealTimeStats pacing;
+  run.real_time_stats = &pacing;
+  options.extra_summary = [&] {
+    nlohmann::json s = session.summary();
+    s["vil"]["step_overruns"] = pacing.overruns;
+    s["vil"]["worst_overrun_ms"] = pacing.worst_overrun_s * 1e3;
+    s["vil"]["paced_steps"] = pacing.steps;
+    return s;
+  };
   nlohmann::json summary =
       cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
   if (obd) {
@@ -112,7 +126,8 @@ int vil_command(const std::vector<std::string>& args) {
   std::cout << "vil: " << ego << (v["reached_end"].get<bool>() ? " reached its end" : " did NOT reach its end")
             << ", energy " << v["energy_g"] << " g; poses accepted " << summary["vil"]["poses_accepted"]
             << ", latency p50 " << summary["vil"]["latency_ms_p50"] << " ms, p99 " << summary["vil"]["latency_ms_p99"]
-            << " ms; collisions sumo " << summary["collisions"]["sumo"] << ", geometric "
+            << " ms; steps overrun " << summary["vil"]["step_overruns"] << " (worst " << summary["vil"]["worst_overrun_ms"]
+            << " ms); collisions sumo " << summary["collisions"]["sumo"] << ", geometric "
             << summary["collisions"]["geometric"] << "\nvil: wrote " << (run.out_dir / "summary.json").string() << "\n";
   return 0;
 }
