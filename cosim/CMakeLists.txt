@@ -28,7 +28,9 @@ add_library(gnep_cosim STATIC
   src/loop/mpc_controller.cpp
   src/loop/scenario.cpp
   src/loop/scenario_spawn.cpp
+  src/loop/scenario_traffic.cpp
   src/loop/sumo_launch.cpp
+  src/loop/traffic_insertion.cpp
   src/metrics/fuel_model.cpp
   src/metrics/geometric_collision.cpp
   src/metrics/run_metrics.cpp

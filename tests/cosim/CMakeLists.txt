@@ -1,6 +1,6 @@
 gnep_add_test(NAME test_cosim_unit
   SOURCES metrics/test_fuel_model.cpp metrics/test_geometric_collision.cpp metrics/test_run_metrics.cpp
-          output/test_atomic_file.cpp loop/test_scenario.cpp loop/test_sumo_launch.cpp
+          output/test_atomic_file.cpp loop/test_scenario.cpp loop/test_scenario_traffic.cpp loop/test_sumo_launch.cpp
           sweep/test_sweep_plan.cpp sweep/test_sweep_table.cpp
           sweep/test_sweep_runs.cpp sweep/test_slurm_client.cpp sweep/test_slurm_scripts.cpp
           sweep/test_slurm_submission.cpp
@@ -10,7 +10,7 @@ target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE
 # Tests that start a real SUMO (embedded libsumo, or sumo over TraCI).
 gnep_add_test(NAME test_cosim_sumo
   SOURCES sumo/test_road_frame.cpp sumo/test_traci_join.cpp loop/test_cosim_run.cpp
-          loop/test_cav_plant.cpp loop/test_mpc_controller.cpp output/test_birdseye_video.cpp
+          loop/test_cav_plant.cpp loop/test_mpc_controller.cpp loop/test_traffic_run.cpp output/test_birdseye_video.cpp
   LIBS gnep_cosim
   LABELS sumo)
 target_compile_definitions(test_cosim_sumo PRIVATE

@@ -103,6 +103,7 @@ struct Loop {
       }
       sumo.step();
       ++result.steps;
+      reader.track_departed();
       snapshot = reader.read();
       use_plant_states(snapshot, poses);
       metrics.record_step(snapshot, dt, sumo.collisions_this_step());
@@ -129,7 +130,14 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   const auto wall_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(options.out_dir);
 
-  const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log");
+  std::filesystem::path routes;
+  if (const Scenario& sc = options.scenario; sc.traffic.enabled()) {
+    // The flows outlast the run: warm-up, the longest run, and one step.
+    routes = options.out_dir / "traffic.rou.xml";
+    write_file_atomically(routes, traffic_routes_xml(sc.traffic, sc.road_edge,
+                                                     sc.traffic.warmup_s + sc.max_time_s + sc.step_length_s));
+  }
+  const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log", routes);
   std::unique_ptr<SumoConnection> sumo = connect_sumo(options.sumo, args);
   const RoadFrame road(*sumo, options.scenario.road_edge, options.scenario.road_origin_m);
   check_fits_road(options.scenario, road, sumo->type_length_m(options.scenario.cav_type_id));

@@ -10,6 +10,7 @@
 
 #include "gnep/core/input_error.h"
 #include "gnep/planner/gnep_planner.h"
+#include "scenario_fields.h"
 
 #ifndef GNEP_DATA_DIR
 #error "GNEP_DATA_DIR must name the sumo_nets folder"
@@ -18,96 +19,10 @@
 namespace gnep::cosim {
 namespace {
 
-std::string format_number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-// Reads the fields of one YAML file, with every error naming file, line and field.
-class FieldReader {
- public:
-  explicit FieldReader(std::filesystem::path file) : file_(std::move(file)) {}
-
-  std::string where(const YAML::Node& node) const {
-    const YAML::Mark mark = node.Mark();
-    return mark.line >= 0 ? file_.string() + ":" + std::to_string(mark.line + 1) : file_.string();
-  }
-
-  core::InputError error(const YAML::Node& node, const std::string& field, const std::string& expected) const {
-    std::string got;
-    if (node.IsScalar()) got = "'" + node.Scalar() + "'";
-    else if (node.IsSequence()) got = "a list";
-    else if (node.IsMap()) got = "a mapping";
-    return core::field_error(where(node), field, expected, got);
-  }
-
-  double number(const YAML::Node& node, const std::string& field, double lo, double hi,
-                const std::string& unit) const {
-    const std::string expected = "a number in [" + format_number(lo) + ", " + format_number(hi) + "]" +
-                                 (unit.empty() ? "" : " " + unit);
-    if (!node.IsScalar()) throw error(node, field, expected);
-    double value = 0.0;
-    try {
-      std::size_t used = 0;
-      value = std::stod(node.Scalar(), &used);
-      if (used != node.Scalar().size()) throw std::invalid_argument("trailing text");
-    } catch (const std::exception&) {
-      throw error(node, field, expected);
-    }
-    if (!std::isfinite(value) || value < lo || value > hi) throw error(node, field, expected);
-    return value;
-  }
-
-  int integer(const YAML::Node& node, const std::string& field, int lo, int hi) const {
-    const double value = number(node, field, lo, hi, "");
-    if (value != std::floor(value)) {
-      throw error(node, field, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    }
-    return static_cast<int>(value);
-  }
-
-  std::string text(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar() || node.Scalar().empty()) throw error(node, field, "a non-empty string");
-    return node.Scalar();
-  }
-
-  std::filesystem::path existing_file(const YAML::Node& node, const std::string& field) const {
-    std::filesystem::path path = text(node, field);
-    if (path.is_relative()) path = file_.parent_path() / path;
-    path = path.lexically_normal();
-    if (!std::filesystem::is_regular_file(path)) {
-      throw core::field_error(where(node), field, "an existing file", "'" + path.string() + "' (not found)");
-    }
-    return path;
-  }
-
-  // Calls handlers[key] for each key of the mapping; an unknown key is an error.
-  using Handler = std::function<void(const YAML::Node&, const std::string& field)>;
-  void each_field(const YAML::Node& map, const std::string& prefix,
-                  const std::map<std::string, Handler>& handlers) const {
-    if (!map.IsMap()) throw error(map, prefix.empty() ? "(top level)" : prefix, "a mapping of fields");
-    for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
-      const std::string field = prefix.empty() ? key : prefix + "." + key;
-      auto handler = handlers.find(key);
-      if (handler == handlers.end()) {
-        std::string known;
-        for (const auto& [name, unused] : handlers) known += (known.empty() ? "" : ", ") + name;
-        throw core::field_error(where(entry.first), field, "one of the known fields (" + known + ")",
-                          "an unknown field");
-      }
-      handler->second(entry.second, field);
-    }
-  }
-
- private:
-  std::filesystem::path file_;
-};
-
 void read_impeding(const FieldReader& r, const YAML::Node& node, const std::string& prefix,
                    ImpedingVehicleSpec& iv) {
   r.each_field(node, prefix, {
+      {"enabled", [&](auto& n, auto& f) { iv.enabled = r.boolean(n, f); }},
       {"start_m", [&](auto& n, auto& f) { iv.start_m = r.number(n, f, -1000.0, 10000.0, "m"); }},
       {"max_speed_mps", [&](auto& n, auto& f) { iv.max_speed_mps = r.number(n, f, 0.1, 40.0, "m/s"); }},
       {"start_speed_mps", [&](auto& n, auto& f) { iv.start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
@@ -185,6 +100,7 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
       {"cav_type", [&](auto& n, auto& f) { s.cav_type_id = r.text(n, f); }},
       {"travel_distance_m", [&](auto& n, auto& f) { s.travel_distance_m = r.number(n, f, 1.0, 10000.0, "m"); }},
       {"impeding_vehicle", [&](auto& n, auto& f) { read_impeding(r, n, f, s.impeding); }},
+      {"traffic", [&](auto& n, auto& f) { read_traffic(r, n, f, s.traffic); }},
       {"step_length_s", [&](auto& n, auto& f) { read_step_length(r, n, f, s.step_length_s); }},
       {"max_time_s", [&](auto& n, auto& f) { s.max_time_s = r.number(n, f, 1.0, 36000.0, "s"); }},
       {"fuel_model", [&](auto& n, auto& f) { read_fuel(r, n, f, s.fuel); }},
@@ -236,11 +152,13 @@ std::string scenario_to_yaml(const Scenario& s) {
     << "cav_type: " << s.cav_type_id << "\n"
     << "travel_distance_m: " << s.travel_distance_m << "\n"
     << "impeding_vehicle:\n"
+    << "  enabled: " << (s.impeding.enabled ? "true" : "false") << "\n"
     << "  start_m: " << s.impeding.start_m << "\n"
     << "  max_speed_mps: " << s.impeding.max_speed_mps << "\n"
     << "  start_speed_mps: " << s.impeding.start_speed_mps << "\n"
     << "  lane: " << s.impeding.lane << "\n"
     << "  type: " << s.impeding.type_id << "\n"
+    << traffic_to_yaml(s.traffic)
     << "step_length_s: " << s.step_length_s << "\n"
     << "max_time_s: " << s.max_time_s << "\n"
     << "fuel_model:\n"

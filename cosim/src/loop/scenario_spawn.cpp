@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "gnep/core/input_error.h"
+#include "gnep/cosim/loop/traffic_insertion.h"
 
 namespace gnep::cosim {
 namespace {
@@ -33,6 +34,18 @@ void check_on_road(const Scenario& scenario, const RoadFrame& road, const std::s
   }
 }
 
+// What the flows' vehicles must leave free for the scenario's own: from the
+// road's start to the foremost inserted vehicle's front plus the gap SUMO's
+// Krauss follower keeps at that speed (minGap 2.5 m + tau 1 s x speed, SUMO's
+// defaults), so no flow vehicle sits on or just ahead of an inserted one.
+RoadStretch insertion_stretch(const Scenario& scenario, double cav_length_m, double iv_length_m) {
+  const std::size_t n = scenario.speed_preferences_mps.size();
+  double front = cav_start_s(scenario, n - 1) + cav_length_m / 2;
+  if (scenario.impeding.enabled) front = std::max(front, scenario.impeding.start_m + iv_length_m / 2);
+  const double speed = std::max(scenario.cav_start_speed_mps, scenario.impeding.start_speed_mps);
+  return {-scenario.road_origin_m, front + 2.5 + 1.0 * speed};
+}
+
 }  // namespace
 
 void check_fits_road(const Scenario& scenario, const RoadFrame& road, double cav_length_m) {
@@ -40,7 +53,9 @@ void check_fits_road(const Scenario& scenario, const RoadFrame& road, double cav
   check_on_road(scenario, road, "cav_spacing_m", cav_start_s(scenario, n - 1), cav_length_m / 2);
   check_on_road(scenario, road, "travel_distance_m",
                 cav_start_s(scenario, n - 1) + scenario.travel_distance_m, cav_length_m / 2);
-  check_on_road(scenario, road, "impeding_vehicle.start_m", scenario.impeding.start_m, cav_length_m / 2);
+  if (scenario.impeding.enabled) {
+    check_on_road(scenario, road, "impeding_vehicle.start_m", scenario.impeding.start_m, cav_length_m / 2);
+  }
 }
 
 ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const Scenario& scenario,
@@ -48,6 +63,10 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
   sumo.add_route(kRouteId, {road.edge_id()});
   const double cav_length = sumo.type_length_m(scenario.cav_type_id);
   const double iv_length = sumo.type_length_m(scenario.impeding.type_id);
+  if (scenario.traffic.enabled()) {
+    warm_up_traffic(sumo, scenario);
+    clear_stretch(sumo, scenario.road_origin_m, insertion_stretch(scenario, cav_length, iv_length));
+  }
   ControlSetup setup;
   setup.road = &road;
   setup.sumo = &sumo;
@@ -62,9 +81,11 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
     setup.cavs.push_back({id, scenario.speed_preferences_mps[i], s + scenario.travel_distance_m});
   }
   setup.ego_id = setup.cavs.front().id;
-  sumo.add_vehicle(kImpedingVehicleId, kRouteId, scenario.impeding.type_id, scenario.impeding.lane,
-                   scenario.impeding.start_m + scenario.road_origin_m + iv_length / 2,
-                   scenario.impeding.start_speed_mps);
+  if (scenario.impeding.enabled) {
+    sumo.add_vehicle(kImpedingVehicleId, kRouteId, scenario.impeding.type_id, scenario.impeding.lane,
+                     scenario.impeding.start_m + scenario.road_origin_m + iv_length / 2,
+                     scenario.impeding.start_speed_mps);
+  }
   sumo.step();
 
   const std::vector<std::string> present = sumo.vehicle_ids();
@@ -78,11 +99,14 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
       sumo.set_max_speed(cav.id, cav.speed_preference_mps);
     }
   }
-  if (!departed.count(kImpedingVehicleId)) throw std::runtime_error("SUMO did not insert the impeding vehicle");
-  reader.track(kImpedingVehicleId, VehicleRole::kImpeding);
-  sumo.set_max_speed(kImpedingVehicleId, scenario.impeding.max_speed_mps);
-  // The paper's impeding vehicle keeps to its lane.
-  sumo.set_lane_change_mode(kImpedingVehicleId, 0);
+  if (scenario.impeding.enabled) {
+    if (!departed.count(kImpedingVehicleId)) throw std::runtime_error("SUMO did not insert the impeding vehicle");
+    reader.track(kImpedingVehicleId, VehicleRole::kImpeding);
+    sumo.set_max_speed(kImpedingVehicleId, scenario.impeding.max_speed_mps);
+    // The paper's impeding vehicle keeps to its lane.
+    sumo.set_lane_change_mode(kImpedingVehicleId, 0);
+  }
+  track_present_traffic(sumo, reader);
   return setup;
 }
 

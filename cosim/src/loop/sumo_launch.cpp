@@ -22,8 +22,10 @@ SumoEndpoint parse_traci_endpoint(const std::string& text) {
   return endpoint;
 }
 
-SumoArgs sumo_args(const Scenario& scenario, std::uint64_t seed, const std::filesystem::path& log_file) {
+SumoArgs sumo_args(const Scenario& scenario, std::uint64_t seed, const std::filesystem::path& log_file,
+                   const std::filesystem::path& route_file) {
   SumoArgs args = {"--net-file", scenario.net_file.string()};
+  if (!route_file.empty()) args.insert(args.end(), {"--route-files", route_file.string()});
   if (!scenario.additional_files.empty()) {
     std::string files;
     for (const auto& f : scenario.additional_files) files += (files.empty() ? "" : ",") + f.string();

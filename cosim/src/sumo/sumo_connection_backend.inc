@@ -100,6 +100,12 @@ class BACKEND_CLASS final : public SumoConnection {
   std::vector<std::string> vehicle_ids() override {
     return guarded("Vehicle::getIDList", [] { return api::Vehicle::getIDList(); });
   }
+  std::vector<std::string> departed_ids() override {
+    return guarded("Simulation::getDepartedIDList", [] { return api::Simulation::getDepartedIDList(); });
+  }
+  double lane_position_m(const std::string& id) override {
+    return guarded("Vehicle::getLanePosition", [&] { return api::Vehicle::getLanePosition(id); });
+  }
   void subscribe_vehicle(const std::string& vehicle_id) override {
     guarded("Vehicle::subscribe",
             [&] { api::Vehicle::subscribe(vehicle_id, subscribed_variables()); });

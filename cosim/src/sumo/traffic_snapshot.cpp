@@ -28,6 +28,16 @@ void TrafficReader::track(const std::string& id, VehicleRole role) {
   tracked_[id] = {role, sumo_.vehicle_length_m(id), sumo_.vehicle_width_m(id)};
 }
 
+int TrafficReader::track_departed() {
+  int added = 0;
+  for (const std::string& id : sumo_.departed_ids()) {
+    if (tracked_.count(id)) continue;
+    track(id, VehicleRole::kTraffic);
+    ++added;
+  }
+  return added;
+}
+
 double TrafficReader::lane_width_m(double s_m) const {
   const PointXY right = road_.to_xy({s_m, 0.0});
   const PointXY left = road_.to_xy({s_m, 1.0});
@@ -61,9 +71,15 @@ TrafficSnapshot TrafficReader::read() {
   snapshot.time_s = sumo_.time_s();
   const std::vector<std::string> present = sumo_.vehicle_ids();
   const std::set<std::string> in_net(present.begin(), present.end());
-  for (const auto& [id, tracked] : tracked_) {
-    if (in_net.count(id) == 0) continue;
-    snapshot.vehicles.push_back(to_state(id, tracked, sumo_.read_vehicle(id)));
+  for (auto it = tracked_.begin(); it != tracked_.end();) {
+    if (in_net.count(it->first) == 0) {
+      // Gone for good (arrived or removed): with traffic, the tracked set
+      // would otherwise grow with every vehicle the run ever saw.
+      it = tracked_.erase(it);
+      continue;
+    }
+    snapshot.vehicles.push_back(to_state(it->first, it->second, sumo_.read_vehicle(it->first)));
+    ++it;
   }
   return snapshot;
 }

@@ -75,6 +75,13 @@ TEST(Cli, ValueOutOfRange) {
                      {"s.yaml:4", "'impeding_vehicle.max_speed_mps'", "[0.1, 40] m/s", "got '400'"});
 }
 
+TEST(Cli, BadTrafficValueNamesTheField) {
+  const Cli c = cli("traffic_range");
+  write_text(c.dir / "s.yaml", scenario_with("traffic:\n  flows:\n    - {lane: 1, car_following: wiedemann}\n"));
+  expect_input_error(c, c.run("run --scenario " + (c.dir / "s.yaml").string() + " --out " + c.out().string()),
+                     {"s.yaml:5", "'traffic.flows[0].car_following'", "krauss or idm", "got 'wiedemann'"});
+}
+
 TEST(Cli, PositionOffTheRoadIsFoundOnceTheNetIsLoaded) {
   const Cli c = cli("offroad");
   write_text(c.dir / "s.yaml", scenario_with("travel_distance_m: 5000\n"));

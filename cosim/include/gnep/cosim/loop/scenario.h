@@ -8,11 +8,14 @@
 #include <vector>
 
 #include "gnep/cosim/loop/mpc_overrides.h"
+#include "gnep/cosim/loop/scenario_traffic.h"
 #include "gnep/cosim/metrics/fuel_model.h"
 
 namespace gnep::cosim {
 
 struct ImpedingVehicleSpec {
+  // false: no impeding vehicle (traffic scenarios, where flows impede).
+  bool enabled = true;
   // Paper, section III-C: spawned at 200 m on the right lane, max 5 m/s, IDM.
   double start_m = 200.0;
   double max_speed_mps = 5.0;
@@ -47,6 +50,7 @@ struct Scenario {
   double travel_distance_m = 600.0;
 
   ImpedingVehicleSpec impeding;
+  TrafficSpec traffic;  // background human flows (none by default)
 
   double step_length_s = 0.1;  // DESIGN.md: SUMO's default step, 10 Hz planning
   // Hard stop of a run. Behind the impeding vehicle at 5 m/s the ego needs

@@ -23,8 +23,10 @@ struct SumoEndpoint {
 // Parses "HOST:PORT"; throws core::InputError naming the option.
 SumoEndpoint parse_traci_endpoint(const std::string& text);
 
-// SUMO's options for a scenario. log_file receives SUMO's warnings and errors.
-SumoArgs sumo_args(const Scenario& scenario, std::uint64_t seed, const std::filesystem::path& log_file);
+// SUMO's options for a scenario. log_file receives SUMO's warnings and errors;
+// route_file (empty: none) holds the background traffic's flows.
+SumoArgs sumo_args(const Scenario& scenario, std::uint64_t seed, const std::filesystem::path& log_file,
+                   const std::filesystem::path& route_file = {});
 
 std::unique_ptr<SumoConnection> connect_sumo(const SumoEndpoint& endpoint, const SumoArgs& args);
 

@@ -57,6 +57,10 @@ class SumoConnection {
                            const std::string& type_id, int lane_index, double front_pos_m,
                            double speed_mps) = 0;
   virtual std::vector<std::string> vehicle_ids() = 0;
+  // The vehicles that entered the net during the last step (SUMO's own
+  // insertions, flows included).
+  virtual std::vector<std::string> departed_ids() = 0;
+  virtual double lane_position_m(const std::string& vehicle_id) = 0;  // of the front bumper
   // Subscribes to what read_vehicle returns; call once after the vehicle departed.
   virtual void subscribe_vehicle(const std::string& vehicle_id) = 0;
   virtual SumoVehicleReading read_vehicle(const std::string& vehicle_id) = 0;

@@ -35,13 +35,18 @@ struct TrafficSnapshot {
   const VehicleState* find(const std::string& id) const;
 };
 
-// Reads the subscribed vehicles. Vehicles that have left the net are skipped.
+// Reads the subscribed vehicles. Vehicles that have left the net are skipped
+// and forgotten.
 class TrafficReader {
  public:
   TrafficReader(SumoConnection& sumo, const RoadFrame& road) : sumo_(sumo), road_(road) {}
 
   // Subscribes to a departed vehicle and remembers its role and size.
   void track(const std::string& id, VehicleRole role);
+  // Tracks every vehicle SUMO inserted in the last step that nobody tracks
+  // yet, as background traffic. Returns how many.
+  int track_departed();
+  bool is_tracked(const std::string& id) const { return tracked_.count(id) > 0; }
   TrafficSnapshot read();
   double lane_width_m(double s_m) const;
 

@@ -1,0 +1,69 @@
+#pragma once
+// Background traffic of a scenario (issue 15): human-driven flows that SUMO
+// inserts and drives with its own models (Krauss or IDM car following, LC2013
+// lane changing), running for a warm-up time before the CAVs enter, so that
+// the CAVs meet traffic in steady state. The planners share nothing with these
+// vehicles and predict them (baseline predict()), as the impeding vehicle.
+// SUMO draws each vehicle's desired speed from its --seed (the run's seed), so
+// the same seed gives the same traffic. The `traffic:` section of a scenario
+// file, documented in sumo_nets/scenarios/README.md.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace YAML {
+class Node;
+}
+
+namespace gnep::cosim {
+
+class FieldReader;
+
+enum class CarFollowingModel { kKrauss, kIdm };
+const char* to_string(CarFollowingModel model);  // SUMO's name: "Krauss", "IDM"
+
+// One human flow, inserted on one lane at the start of the road.
+struct TrafficFlowSpec {
+  int lane = 0;
+  // Vehicles per hour; the scenario gives this or period_s (3600 / rate).
+  double vehicles_per_hour = 600.0;
+  // SUMO's speedFactor (mean of desired speed / lane speed limit) and
+  // speedDev (its standard deviation): 1.0 and 0.1 are SUMO's defaults for
+  // passenger cars (SUMO docs, "Vehicle Type Parameter Defaults").
+  double speed_factor = 1.0;
+  double speed_dev = 0.1;
+  // SUMO's departSpeed: "desired" (each vehicle enters at its own desired
+  // speed, as in free flow: our choice), "max", "avg", "random", or m/s.
+  std::string depart_speed = "desired";
+  CarFollowingModel car_following = CarFollowingModel::kKrauss;
+};
+
+struct TrafficSpec {
+  std::vector<TrafficFlowSpec> flows;  // empty: no background traffic
+  // Simulated time the flows run before the CAVs (and the impeding vehicle)
+  // enter. 150 s: longer than a vehicle at 0.8 x the 17 m/s limit (two
+  // standard deviations below the default speed factor) needs for the 1.5 km
+  // road (110 s), so the whole road holds traffic that entered under the flow.
+  double warmup_s = 150.0;
+
+  bool enabled() const { return !flows.empty(); }
+};
+
+// Reads the `traffic:` section (private FieldReader of the loop room).
+void read_traffic(const FieldReader& reader, const YAML::Node& node, const std::string& field,
+                  TrafficSpec& traffic);
+// The section as YAML, every field written (empty when there is no traffic).
+std::string traffic_to_yaml(const TrafficSpec& traffic);
+
+// The section for summary.json ("configuration used"); null without traffic.
+nlohmann::json traffic_to_json(const TrafficSpec& traffic);
+
+// The SUMO route file of the flows on `edge`: a vehicle type per flow and the
+// flows from time 0 to end_time_s. Vehicle ids are "flow<i>.<n>".
+std::string traffic_routes_xml(const TrafficSpec& traffic, const std::string& edge, double end_time_s);
+
+// The vehicle type of flow i, which the insertion pattern also uses for its humans.
+std::string traffic_type_id(std::size_t flow_index);
+
+}  // namespace gnep::cosim

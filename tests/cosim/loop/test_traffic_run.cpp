@@ -1,0 +1,150 @@
+// Runs with background traffic through libsumo (issue 15): the flows' vehicles
+// are on the road when the CAVs enter, are tracked as traffic, drive at the
+// desired speeds their speed factor gives, and the same seed gives the same
+// traffic.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "gnep/cosim/loop/cosim_run.h"
+#include "test_support.h"
+
+namespace gnep::cosim {
+namespace {
+
+using testing::fresh_temp_dir;
+using testing::read_text;
+
+struct Row {
+  double time_s;
+  std::string id, role;
+  double s_m, speed_mps;
+};
+
+std::vector<Row> rows_of(const std::filesystem::path& csv) {
+  std::istringstream in(read_text(csv));
+  std::string line;
+  std::getline(in, line);  // header: time_s,id,role,s_m,l_lanes,x_m,y_m,speed_mps,...
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
+    rows.push_back({std::stod(f[0]), f[1], f[2], std::stod(f[3]), std::stod(f[7])});
+  }
+  return rows;
+}
+
+// Paper sub-scenario 1 without the impeding vehicle, 20 s after a 60 s warm-up.
+RunOptions traffic_run(const std::string& name, std::uint64_t seed, std::vector<TrafficFlowSpec> flows) {
+  RunOptions options;
+  options.scenario = load_scenario(default_scenario_file());
+  options.scenario.impeding.enabled = false;
+  options.scenario.traffic.warmup_s = 60.0;
+  options.scenario.traffic.flows = std::move(flows);
+  options.scenario.max_time_s = 20.0;
+  options.seed = seed;
+  options.out_dir = fresh_temp_dir(name);
+  options.progress_period_s = 0.0;
+  return options;
+}
+
+TrafficFlowSpec flow(int lane, double vehicles_per_hour, double speed_factor, double speed_dev) {
+  TrafficFlowSpec f;
+  f.lane = lane;
+  f.vehicles_per_hour = vehicles_per_hour;
+  f.speed_factor = speed_factor;
+  f.speed_dev = speed_dev;
+  return f;
+}
+
+TEST(TrafficRun, FlowsFillTheRoadDuringTheWarmUpAndAreTrackedAsTraffic) {
+  const RunOptions options = traffic_run("traffic_fill", 1, {flow(0, 600, 1.0, 0.1), flow(1, 600, 1.0, 0.1)});
+  const nlohmann::json s = run_cosim(options);
+  EXPECT_EQ(s["collisions"]["sumo"], 0);
+  EXPECT_EQ(s["collisions"]["geometric"], 0);
+  EXPECT_FALSE(s["scenario"]["traffic"].is_null());
+  const std::vector<Row> rows = rows_of(options.out_dir / "trajectories.csv");
+  std::set<std::string> traffic_at_start, traffic_ever;
+  double first_time = rows.front().time_s;
+  for (const Row& r : rows) {
+    if (r.role != "traffic") continue;
+    traffic_ever.insert(r.id);
+    if (r.time_s == first_time) traffic_at_start.insert(r.id);
+    EXPECT_EQ(r.id.rfind("flow", 0), 0u) << r.id;
+  }
+  // The CAVs enter after the warm-up (SUMO's clock is past it).
+  EXPECT_GE(first_time, 60.0);
+  // 1200 veh/h for 60 s is 20 vehicles, minus those cleared from the CAVs'
+  // start; at 17 m/s none has reached the end of the 1.5 km road yet.
+  EXPECT_GE(traffic_at_start.size(), 12u);
+  EXPECT_LE(traffic_at_start.size(), 22u);
+  // Vehicles that enter during the run are tracked too (20 s at 1200 veh/h: ~6).
+  EXPECT_GE(traffic_ever.size(), traffic_at_start.size() + 3);
+}
+
+TEST(TrafficRun, SpeedFactorSetsTheDesiredSpeed) {
+  // Lane 0 drives at 0.8 x the 17 m/s limit, lane 1 at 1.2 x, no spread.
+  const RunOptions options = traffic_run("traffic_speed", 1, {flow(0, 400, 0.8, 0.0), flow(1, 400, 1.2, 0.0)});
+  run_cosim(options);
+  std::map<std::string, double> max_speed;  // per flow: flow0, flow1
+  for (const Row& r : rows_of(options.out_dir / "trajectories.csv")) {
+    if (r.role != "traffic") continue;
+    const std::string flow_id = r.id.substr(0, r.id.find('.'));
+    max_speed[flow_id] = std::max(max_speed[flow_id], r.speed_mps);
+  }
+  ASSERT_EQ(max_speed.size(), 2u);
+  EXPECT_LE(max_speed["flow0"], 0.8 * 17.0 + 1e-6);
+  EXPECT_GT(max_speed["flow0"], 0.8 * 17.0 - 1.0);
+  EXPECT_GT(max_speed["flow1"], 17.0 + 1.0);  // above the limit: speedFactor 1.2
+  EXPECT_LE(max_speed["flow1"], 1.2 * 17.0 + 1e-6);
+}
+
+TEST(TrafficRun, SameSeedSameTrafficOtherSeedOtherTraffic) {
+  const std::vector<TrafficFlowSpec> flows = {flow(0, 600, 1.0, 0.1), flow(1, 600, 1.0, 0.1)};
+  const RunOptions a = traffic_run("traffic_seed_a", 7, flows);
+  const RunOptions b = traffic_run("traffic_seed_b", 7, flows);
+  const RunOptions c = traffic_run("traffic_seed_c", 8, flows);
+  run_cosim(a);
+  run_cosim(b);
+  run_cosim(c);
+  const std::string ta = read_text(a.out_dir / "trajectories.csv");
+  EXPECT_EQ(ta, read_text(b.out_dir / "trajectories.csv"));
+  EXPECT_NE(ta, read_text(c.out_dir / "trajectories.csv"));
+}
+
+// Under gnep the flows' vehicles share nothing: the planner predicts them
+// (predictions.csv holds a prediction of a flow vehicle as the immediate
+// trailing vehicle of a CAV: the CAVs start at rest at the road's start and
+// the flow arrives from behind on their lane at about 17 m/s). A flow on the
+// left lane too is left out: there a CAV's first lane change can cut in
+// front of a human closing at 15 m/s, and the trailing-vehicle model (14)
+// expects it to brake more than Krauss does (issue 15's report).
+TEST(TrafficRun, GnepPredictsTheFlowVehicles) {
+  RunOptions options = traffic_run("traffic_gnep", 1, {flow(0, 600, 1.0, 0.1)});
+  options.scenario.max_time_s = 10.0;
+  options.planner = "gnep";
+  options.planner_config.record_predictions = true;
+  const nlohmann::json s = run_cosim(options);
+  EXPECT_EQ(s["collisions"]["sumo"], 0);
+  EXPECT_EQ(s["collisions"]["geometric"], 0);
+  EXPECT_EQ(s["solver"]["fallbacks"], 0);
+  std::istringstream in(read_text(options.out_dir / "predictions.csv"));
+  std::string line;
+  std::getline(in, line);  // plan_time_s,ego,vehicle,role,...
+  std::set<std::string> predicted_flow_vehicles;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
+    if (f[2].rfind("flow", 0) == 0) predicted_flow_vehicles.insert(f[2] + "/" + f[3]);
+  }
+  bool trailing = false;
+  for (const std::string& p : predicted_flow_vehicles) trailing = trailing || p.find("/trailing") != std::string::npos;
+  EXPECT_TRUE(trailing) << predicted_flow_vehicles.size() << " flow vehicles predicted";
+}
+
+}  // namespace
+}  // namespace gnep::cosim
