@@ -24,6 +24,7 @@ target_link_libraries(gnep_cosim_sumo
 add_library(gnep_cosim STATIC
   src/loop/cav_plant.cpp
   src/loop/controller_registry.cpp
+  src/loop/insertion_pattern.cpp
   src/loop/cosim_run.cpp
   src/loop/mpc_controller.cpp
   src/loop/scenario.cpp

@@ -1,6 +1,7 @@
 gnep_add_test(NAME test_cosim_unit
   SOURCES metrics/test_fuel_model.cpp metrics/test_geometric_collision.cpp metrics/test_run_metrics.cpp
-          output/test_atomic_file.cpp loop/test_scenario.cpp loop/test_scenario_traffic.cpp loop/test_sumo_launch.cpp
+          output/test_atomic_file.cpp loop/test_scenario.cpp loop/test_scenario_traffic.cpp loop/test_insertion_pattern.cpp
+          loop/test_sumo_launch.cpp
           sweep/test_sweep_plan.cpp sweep/test_sweep_table.cpp
           sweep/test_sweep_runs.cpp sweep/test_slurm_client.cpp sweep/test_slurm_scripts.cpp
           sweep/test_slurm_submission.cpp

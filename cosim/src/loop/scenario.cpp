@@ -57,8 +57,8 @@ void read_planner(const FieldReader& r, const YAML::Node& node, const std::strin
 }
 
 std::vector<double> read_speed_preferences(const FieldReader& r, const YAML::Node& node, const std::string& field) {
-  if (!node.IsSequence() || node.size() < 1 || node.size() > 8) {
-    throw r.error(node, field, "a list of 1 to 8 speeds in m/s, CAV 1 (the ego) first");
+  if (!node.IsSequence() || node.size() < 1 || node.size() > static_cast<std::size_t>(kMaxCavs)) {
+    throw r.error(node, field, "a list of 1 to " + std::to_string(kMaxCavs) + " speeds in m/s, CAV 1 (the ego) first");
   }
   std::vector<double> speeds;
   for (std::size_t i = 0; i < node.size(); ++i) {

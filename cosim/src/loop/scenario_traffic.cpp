@@ -58,6 +58,29 @@ TrafficFlowSpec read_flow(const FieldReader& r, const YAML::Node& node, const st
   return flow;
 }
 
+void read_cav_speed(const FieldReader& r, const YAML::Node& node, const std::string& prefix,
+                    CavSpeedDistribution& d) {
+  r.each_field(node, prefix, {
+      {"mean_mps", [&](auto& n, auto& f) { d.mean_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
+      {"dev_mps", [&](auto& n, auto& f) { d.dev_mps = r.number(n, f, 0.0, 20.0, "m/s"); }},
+      {"min_mps", [&](auto& n, auto& f) { d.min_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
+      {"max_mps", [&](auto& n, auto& f) { d.max_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
+  });
+  if (d.min_mps > d.max_mps) throw r.error(node, prefix, "min_mps <= max_mps");
+}
+
+void read_mixed(const FieldReader& r, const YAML::Node& node, const std::string& prefix, MixedInsertionSpec& m) {
+  r.each_field(node, prefix, {
+      {"cavs", [&](auto& n, auto& f) { m.cavs = r.integer(n, f, 1, kMaxCavs); }},
+      {"cav_penetration", [&](auto& n, auto& f) { m.cav_penetration = r.number(n, f, 0.01, 1.0, ""); }},
+      // Below a vehicle length per lane (2 x spacing) the slots would overlap.
+      {"spacing_m", [&](auto& n, auto& f) { m.spacing_m = r.number(n, f, 3.0, 500.0, "m"); }},
+      {"speed_mps", [&](auto& n, auto& f) { m.speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
+      {"cav_speed", [&](auto& n, auto& f) { read_cav_speed(r, n, f, m.cav_speed); }},
+  });
+  if (!m.enabled()) throw r.error(node, prefix + ".cavs", "the number of CAVs (field missing)");
+}
+
 }  // namespace
 
 const char* to_string(CarFollowingModel model) {
@@ -66,6 +89,7 @@ const char* to_string(CarFollowingModel model) {
 
 void read_traffic(const FieldReader& r, const YAML::Node& node, const std::string& prefix, TrafficSpec& traffic) {
   r.each_field(node, prefix, {
+      {"mixed_insertion", [&](auto& n, auto& f) { read_mixed(r, n, f, traffic.mixed_insertion); }},
       {"warmup_s", [&](auto& n, auto& f) { traffic.warmup_s = r.number(n, f, 0.0, 3600.0, "s"); }},
       {"flows", [&](auto& n, auto& f) {
          if (!n.IsSequence() || n.size() < 1 || n.size() > kMaxFlows) {
@@ -81,6 +105,10 @@ void read_traffic(const FieldReader& r, const YAML::Node& node, const std::strin
          }
        }},
   });
+  // The pattern's humans are of the flows' vehicle types.
+  if (traffic.mixed_insertion.enabled() && !traffic.enabled()) {
+    throw r.error(node, prefix + ".flows", "flows for the humans of mixed_insertion (field missing)");
+  }
 }
 
 std::string traffic_to_yaml(const TrafficSpec& traffic) {
@@ -95,6 +123,15 @@ std::string traffic_to_yaml(const TrafficSpec& traffic) {
       << "      speed_dev: " << f.speed_dev << "\n"
       << "      depart_speed: " << f.depart_speed << "\n"
       << "      car_following: " << (f.car_following == CarFollowingModel::kIdm ? "idm" : "krauss") << "\n";
+  }
+  if (const MixedInsertionSpec& m = traffic.mixed_insertion; m.enabled()) {
+    y << "  mixed_insertion:\n"
+      << "    cavs: " << m.cavs << "\n"
+      << "    cav_penetration: " << m.cav_penetration << "\n"
+      << "    spacing_m: " << m.spacing_m << "\n"
+      << "    speed_mps: " << m.speed_mps << "\n"
+      << "    cav_speed: {mean_mps: " << m.cav_speed.mean_mps << ", dev_mps: " << m.cav_speed.dev_mps
+      << ", min_mps: " << m.cav_speed.min_mps << ", max_mps: " << m.cav_speed.max_mps << "}\n";
   }
   return y.str();
 }
@@ -111,10 +148,29 @@ nlohmann::json traffic_to_json(const TrafficSpec& traffic) {
                      {"car_following", to_string(f.car_following)},
                      {"lane_change", "LC2013"}});
   }
-  return {{"warmup_s", traffic.warmup_s}, {"flows", flows}};
+  nlohmann::json mixed = nullptr;
+  if (const MixedInsertionSpec& m = traffic.mixed_insertion; m.enabled()) {
+    mixed = {{"cavs", m.cavs},
+             {"cav_penetration", m.cav_penetration},
+             {"spacing_m", m.spacing_m},
+             {"speed_mps", m.speed_mps},
+             {"cav_speed",
+              {{"mean_mps", m.cav_speed.mean_mps},
+               {"dev_mps", m.cav_speed.dev_mps},
+               {"min_mps", m.cav_speed.min_mps},
+               {"max_mps", m.cav_speed.max_mps}}}};
+  }
+  return {{"warmup_s", traffic.warmup_s}, {"flows", flows}, {"mixed_insertion", mixed}};
 }
 
 std::string traffic_type_id(std::size_t flow_index) { return "human" + std::to_string(flow_index); }
+
+std::string human_type_for_lane(const TrafficSpec& traffic, int lane) {
+  for (std::size_t i = 0; i < traffic.flows.size(); ++i) {
+    if (traffic.flows[i].lane == lane) return traffic_type_id(i);
+  }
+  return traffic_type_id(0);
+}
 
 std::string traffic_routes_xml(const TrafficSpec& traffic, const std::string& edge, double end_time_s) {
   std::ostringstream x;

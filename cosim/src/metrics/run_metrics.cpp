@@ -15,7 +15,10 @@ Footprint footprint(const VehicleState& v, double lane_width_m) {
 
 RunMetrics::RunMetrics(const std::vector<CavSpec>& cavs, FuelModelParams fuel, double lane_width_m)
     : fuel_(fuel), lane_width_m_(lane_width_m) {
-  for (const auto& cav : cavs) cavs_[cav.id].end_s_m = cav.end_s_m;
+  for (const auto& cav : cavs) {
+    cavs_[cav.id].end_s_m = cav.end_s_m;
+    cavs_[cav.id].speed_preference_mps = cav.speed_preference_mps;
+  }
 }
 
 void RunMetrics::start(const TrafficSnapshot& initial) {

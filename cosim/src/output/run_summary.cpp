@@ -30,7 +30,8 @@ nlohmann::json planner_to_json(const MpcOverrides& m) {
 nlohmann::json vehicles_to_json(const RunMetrics& metrics) {
   nlohmann::json vehicles = nlohmann::json::object();
   for (const auto& [id, m] : metrics.cavs()) {
-    vehicles[id] = {{"energy_g", m.energy_g},
+    vehicles[id] = {{"speed_preference_mps", m.speed_preference_mps},
+                    {"energy_g", m.energy_g},
                     {"energy_sumo_g", m.energy_sumo_g},
                     {"travel_time_s", number_or_null(m.travel_time_s)},
                     {"reached_end", m.reached_end},

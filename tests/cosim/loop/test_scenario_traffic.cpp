@@ -103,6 +103,64 @@ TEST(ScenarioTraffic, BadValuesNameTheField) {
   }
 }
 
+const std::string kMixed =
+    "traffic:\n"
+    "  flows: [{lane: 0}, {lane: 1}]\n"
+    "  mixed_insertion:\n"
+    "    cavs: 32\n"
+    "    cav_penetration: 0.8\n"
+    "    spacing_m: 12\n"
+    "    speed_mps: 10\n"
+    "    cav_speed: {mean_mps: 13, dev_mps: 1.5, min_mps: 10, max_mps: 16}\n";
+
+TEST(ScenarioTraffic, ReadsTheMixedInsertionAndKeepsItInTheRoundTrip) {
+  const Scenario s = load(with_traffic(kMixed), "mixed");
+  const MixedInsertionSpec& m = s.traffic.mixed_insertion;
+  EXPECT_TRUE(m.enabled());
+  EXPECT_EQ(m.cavs, 32);
+  EXPECT_DOUBLE_EQ(m.cav_penetration, 0.8);
+  EXPECT_DOUBLE_EQ(m.spacing_m, 12.0);
+  EXPECT_DOUBLE_EQ(m.speed_mps, 10.0);
+  EXPECT_DOUBLE_EQ(m.cav_speed.mean_mps, 13.0);
+  EXPECT_DOUBLE_EQ(m.cav_speed.dev_mps, 1.5);
+  EXPECT_DOUBLE_EQ(m.cav_speed.min_mps, 10.0);
+  EXPECT_DOUBLE_EQ(m.cav_speed.max_mps, 16.0);
+  const Scenario back = load(scenario_to_yaml(s), "mixed_back");
+  EXPECT_EQ(scenario_to_yaml(back), scenario_to_yaml(s));
+  EXPECT_EQ(back.traffic.mixed_insertion.cavs, 32);
+}
+
+TEST(ScenarioTraffic, MixedInsertionBadValuesNameTheField) {
+  const std::string flows = "traffic:\n  flows: [{lane: 0}]\n  mixed_insertion: ";
+  struct Case {
+    std::string traffic;
+    std::string field;
+  };
+  const std::vector<Case> cases = {
+      {flows + "{cavs: 33}\n", "traffic.mixed_insertion.cavs"},
+      {flows + "{cavs: 0}\n", "traffic.mixed_insertion.cavs"},
+      {flows + "{cav_penetration: 0.5}\n", "traffic.mixed_insertion.cavs"},
+      {flows + "{cavs: 4, cav_penetration: 0}\n", "traffic.mixed_insertion.cav_penetration"},
+      {flows + "{cavs: 4, cav_penetration: 1.5}\n", "traffic.mixed_insertion.cav_penetration"},
+      {flows + "{cavs: 4, spacing_m: 1}\n", "traffic.mixed_insertion.spacing_m"},
+      {flows + "{cavs: 4, cav_speed: {min_mps: 15, max_mps: 10}}\n", "traffic.mixed_insertion.cav_speed"},
+      {flows + "{cavs: 4, cav_speed: {mean_mps: 0}}\n", "traffic.mixed_insertion.cav_speed.mean_mps"},
+      {"traffic:\n  mixed_insertion: {cavs: 4}\n", "traffic.flows"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = error_of(with_traffic(c.traffic), "bad_mixed");
+    EXPECT_NE(message.find(c.field), std::string::npos) << c.traffic << " -> " << message;
+  }
+}
+
+TEST(ScenarioTraffic, UpTo32SpeedPreferences) {
+  std::string list = "speed_preferences_mps: [";
+  for (int i = 0; i < 32; ++i) list += (i ? ", " : "") + std::to_string(8 + i % 9);
+  EXPECT_EQ(load(with_traffic(list + "]\n"), "prefs32").speed_preferences_mps.size(), 32u);
+  const std::string message = error_of(with_traffic(list + ", 10]\n"), "prefs33");
+  EXPECT_NE(message.find("1 to 32 speeds"), std::string::npos) << message;
+}
+
 TEST(ScenarioTraffic, RouteFileHasATypeAndAFlowPerLane) {
   const Scenario s = load(with_traffic(kTwoFlows), "routes");
   const std::string xml = traffic_routes_xml(s.traffic, "road", 400.0);

@@ -146,5 +146,46 @@ TEST(TrafficRun, GnepPredictsTheFlowVehicles) {
   EXPECT_TRUE(trailing) << predicted_flow_vehicles.size() << " flow vehicles predicted";
 }
 
+// The mixed pattern with SUMO's models driving the CAVs: every slot is filled
+// (16 CAVs and 16 humans, alternating lanes), the humans are traffic, and the
+// CAVs' desired speeds are the seed's and within their bounds.
+TEST(TrafficRun, MixedPatternInsertsEverySlot) {
+  auto mixed = [](const std::string& name, std::uint64_t seed) {
+    RunOptions options = traffic_run(name, seed, {flow(0, 600, 1.0, 0.1), flow(1, 600, 1.0, 0.1)});
+    options.scenario.traffic.mixed_insertion.cavs = 16;
+    options.scenario.traffic.mixed_insertion.cav_penetration = 0.5;
+    options.scenario.max_time_s = 5.0;
+    return options;
+  };
+  const RunOptions a = mixed("traffic_mixed_a", 3);
+  const nlohmann::json s = run_cosim(a);
+  ASSERT_EQ(s["vehicles"].size(), 16u);
+  std::set<double> preferences;
+  for (const auto& [id, v] : s["vehicles"].items()) {
+    const double p = v["speed_preference_mps"].get<double>();
+    EXPECT_GE(p, 8.0) << id;
+    EXPECT_LE(p, 17.0) << id;
+    preferences.insert(p);
+  }
+  EXPECT_GE(preferences.size(), 10u);  // drawn, not one value
+  std::map<std::string, Row> first;  // each vehicle's first row
+  for (const Row& r : rows_of(a.out_dir / "trajectories.csv")) first.emplace(r.id, r);
+  int humans = 0;
+  for (const auto& [id, r] : first) {
+    if (id.rfind("hv", 0) != 0) continue;
+    ++humans;
+    EXPECT_EQ(r.role, "traffic");
+  }
+  EXPECT_EQ(humans, 16);
+  // The ego, CAV 1, is the rearmost CAV.
+  for (const auto& [id, v] : s["vehicles"].items()) {
+    EXPECT_GE(v["start_s_m"].get<double>(), s["vehicles"]["cav1"]["start_s_m"].get<double>() - 1.0) << id;
+  }
+  EXPECT_EQ(s["collisions"]["sumo"], 0);
+  // Another seed draws other desired speeds.
+  const nlohmann::json other = run_cosim(mixed("traffic_mixed_b", 4));
+  EXPECT_NE(other["vehicles"]["cav1"]["speed_preference_mps"], s["vehicles"]["cav1"]["speed_preference_mps"]);
+}
+
 }  // namespace
 }  // namespace gnep::cosim

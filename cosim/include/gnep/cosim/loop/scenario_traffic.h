@@ -39,8 +39,36 @@ struct TrafficFlowSpec {
   CarFollowingModel car_following = CarFollowingModel::kKrauss;
 };
 
+// The desired speed (speed preference, v_ref of (2a)) of each CAV of the
+// mixed pattern: normal, clamped to [min, max]. The defaults are the paper's
+// four speed preferences (17, 14, 11, 8) m/s as a distribution: their mean,
+// their standard deviation (sample, n - 1) and their range.
+struct CavSpeedDistribution {
+  double mean_mps = 12.5;
+  double dev_mps = 3.873;
+  double min_mps = 8.0;
+  double max_mps = 17.0;
+};
+
+// The mixed CAV/human insertion pattern (insertion_pattern.h). cavs = 0: the
+// paper's column of CAVs (speed_preferences_mps, cav_spacing_m) instead.
+struct MixedInsertionSpec {
+  int cavs = 0;
+  // Share of the pattern's vehicles that are CAVs, the rest humans of the flows.
+  double cav_penetration = 0.5;
+  // Along the road between consecutive slots, which alternate lanes: 15 m is
+  // the paper's spacing of the CAV column (so 30 m on each lane).
+  double spacing_m = 15.0;
+  // Start speed of every vehicle of the pattern: at rest, as the paper's CAVs.
+  double speed_mps = 0.0;
+  CavSpeedDistribution cav_speed;
+
+  bool enabled() const { return cavs > 0; }
+};
+
 struct TrafficSpec {
   std::vector<TrafficFlowSpec> flows;  // empty: no background traffic
+  MixedInsertionSpec mixed_insertion;
   // Simulated time the flows run before the CAVs (and the impeding vehicle)
   // enter. 150 s: longer than a vehicle at 0.8 x the 17 m/s limit (two
   // standard deviations below the default speed factor) needs for the 1.5 km
@@ -63,7 +91,12 @@ nlohmann::json traffic_to_json(const TrafficSpec& traffic);
 // flows from time 0 to end_time_s. Vehicle ids are "flow<i>.<n>".
 std::string traffic_routes_xml(const TrafficSpec& traffic, const std::string& edge, double end_time_s);
 
-// The vehicle type of flow i, which the insertion pattern also uses for its humans.
+// The vehicle type of flow i.
 std::string traffic_type_id(std::size_t flow_index);
+// The type of the pattern's humans on `lane`: its flow's, else the first flow's.
+std::string human_type_for_lane(const TrafficSpec& traffic, int lane);
+
+// At most this many CAVs in a scenario (issue 15).
+inline constexpr int kMaxCavs = 32;
 
 }  // namespace gnep::cosim

@@ -18,6 +18,7 @@
 namespace gnep::cosim {
 
 struct CavMetrics {
+  double speed_preference_mps = 0.0;  // drawn from the seed in a mixed pattern
   double start_s_m = 0.0;
   double end_s_m = 0.0;
   double energy_g = 0.0;
