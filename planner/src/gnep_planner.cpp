@@ -79,7 +79,7 @@ std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
   const EgoContext& context = contexts_.at(ego.id);
   const double horizon_s = p.horizon_steps * p.dt_s;
   std::vector<NeighbourTrajectory> out;
-  for (const SelectedNeighbour& n : select_neighbours(ego, all, options_.neighbours, p.num_lanes)) {
+  for (const SelectedNeighbour& n : index_->select(ego, options_.neighbours)) {
     const VehicleObservation& v = all[n.index];
     std::optional<Intention> intent;
     if (v.is_cav && final_plans) {
@@ -243,6 +243,8 @@ PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObs
       throw std::invalid_argument("GnepPlanner::plan: CAV '" + v.id +
                                   "': speed_preference_mps must be > 0");
   }
+  // One index of this step's vehicles serves every CAV's selection.
+  index_ = std::make_unique<NeighbourIndex>(vehicles, options_.mpc.num_lanes);
   contexts_.clear();  // every CAV's context before anyone plans this step
   for (const auto& v : vehicles)
     if (v.is_cav) contexts_[v.id] = ego_context(v, time_s);
@@ -268,6 +270,7 @@ PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObs
     if (result.nash_gap.equilibrium) break;
   }
   for (const CavPlan& p : result.plans) memory_[p.id].lane_command = p.u_l;  // now applied
+  index_.reset();  // it refers to `vehicles`
   ++step_;
   return result;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -105,6 +106,53 @@ TEST(planner_neighbour_selection, LaneOfRoundsAndClamps) {
   EXPECT_EQ(lane_of(-0.7, 2), 0);
   EXPECT_EQ(lane_of(2.2, 2), 1);
   EXPECT_EQ(lane_of(2.2, 3), 2);
+}
+
+// The index selects what the scan selects, in the same order with the same
+// roles, on random traffic: many vehicles, positions on a coarse grid (so
+// that ties in s and in distance occur), lane positions between lanes and
+// beyond the road's lanes, the ego inside and outside the list, ranges and
+// counts that cut the selection at different places.
+TEST(planner_neighbour_selection, IndexSelectsWhatTheScanSelects) {
+  std::mt19937_64 rng(15);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  int compared = 0, nonempty = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int num_lanes = 1 + static_cast<int>(rng() % 3);
+    const int n = 1 + static_cast<int>(rng() % 80);
+    std::vector<VehicleObservation> all;
+    for (int i = 0; i < n; ++i)
+      all.push_back(at("v" + std::to_string(i), 2.5 * std::floor(uniform(0, 400)), uniform(-0.7, num_lanes - 0.3)));
+    NeighbourSelectionOptions o;
+    o.range_m = trial % 4 == 0 ? 30.0 : 250.0;
+    o.preceding_per_lane = static_cast<int>(rng() % 4);
+    o.trailing_per_lane = static_cast<int>(rng() % 4);
+    const NeighbourIndex index(all, num_lanes);
+    for (int e = 0; e < 6; ++e) {
+      // An ego from the list (skipped by id), or one at a free position.
+      const VehicleObservation ego =
+          e < 4 ? all[rng() % all.size()] : at("ego", 2.5 * std::floor(uniform(0, 400)), uniform(0, num_lanes - 1));
+      const std::vector<SelectedNeighbour> scan = select_neighbours(ego, all, o, num_lanes);
+      const std::vector<SelectedNeighbour> indexed = index.select(ego, o);
+      ASSERT_EQ(indexed.size(), scan.size()) << "trial " << trial;
+      for (size_t k = 0; k < scan.size(); ++k) {
+        EXPECT_EQ(indexed[k].index, scan[k].index) << "trial " << trial << " k " << k;
+        EXPECT_EQ(indexed[k].role, scan[k].role) << "trial " << trial << " k " << k;
+      }
+      ++compared;
+      nonempty += !scan.empty();
+    }
+  }
+  EXPECT_EQ(compared, 2400);
+  EXPECT_GT(nonempty, 1500);  // the comparison is mostly of real selections
+}
+
+TEST(planner_neighbour_selection, IndexChecksItsInput) {
+  const std::vector<VehicleObservation> all = {at("a", 0, 0)};
+  EXPECT_THROW(NeighbourIndex(all, 0), std::invalid_argument);
+  NeighbourSelectionOptions o;
+  o.range_m = -1;
+  EXPECT_THROW(NeighbourIndex(all, 2).select(at("ego", 0, 0), o), std::invalid_argument);
 }
 
 }  // namespace

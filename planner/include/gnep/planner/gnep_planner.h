@@ -3,7 +3,8 @@
 //
 // Each step the CAVs plan in turn (input order). CAV v considers the
 // vehicles select_neighbours() picks (neighbour_selection.h: up to two ahead
-// and two behind per lane, its own and the adjacent ones, within 250 m).
+// and two behind per lane, its own and the adjacent ones, within 250 m),
+// through a NeighbourIndex of the step's vehicles built once per step.
 //
 // gnep (share_intentions = true): v takes the other CAVs' latest intentions
 // from the intent board, shifted to the current time; every vehicle that
@@ -194,6 +195,7 @@ class GnepPlanner {
   IntentBoard board_;
   std::unordered_map<std::string, Memory> memory_;
   std::unordered_map<std::string, EgoContext> contexts_;  // this planning step's
+  std::unique_ptr<NeighbourIndex> index_;                 // this planning step's vehicles
   // (16) tightening per step k = 0..T: (16a) behind the preceding vehicle,
   // (16b) ahead of the trailing one.
   std::vector<double> chance_gaps_preceding_, chance_gaps_trailing_;

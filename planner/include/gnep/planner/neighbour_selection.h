@@ -46,4 +46,26 @@ std::vector<SelectedNeighbour> select_neighbours(const VehicleObservation& ego,
                                                  const NeighbourSelectionOptions& options,
                                                  int num_lanes);
 
+// The same selection through an index by lane and position, built once per
+// planning step: each CAV's selection then costs O(log n + k) instead of a
+// scan and sort of every vehicle (issue 15: dozens of CAVs in traffic). It
+// returns exactly what select_neighbours returns, in the same order.
+class NeighbourIndex {
+ public:
+  // `all` must outlive the index and stay unchanged. Throws
+  // std::invalid_argument for num_lanes < 1.
+  NeighbourIndex(const std::vector<VehicleObservation>& all, int num_lanes);
+
+  std::vector<SelectedNeighbour> select(const VehicleObservation& ego, const NeighbourSelectionOptions& options) const;
+
+ private:
+  struct Entry {
+    double s_m;
+    size_t index;
+  };
+  const std::vector<VehicleObservation>& all_;
+  int num_lanes_;
+  std::vector<std::vector<Entry>> lanes_;  // per lane, sorted by (s, index)
+};
+
 }  // namespace gnep::planner
