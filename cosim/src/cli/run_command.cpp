@@ -62,6 +62,15 @@ void print_result(const nlohmann::json& s, const std::filesystem::path& out) {
   const auto& g = s["group"];
   std::printf("  %-7s %9.2f %14.2f %14.2f %8s\n", "group", g["energy_g"].get<double>(),
               g["energy_sumo_g"].get<double>(), fmt(g["travel_time_s"]), g["all_reached_end"].get<bool>() ? "yes" : "NO");
+  if (!s["scenario"]["traffic"].is_null()) {
+    // Flow-weighted means over the vehicles that covered the travel distance.
+    for (const char* which : {"all", "cavs", "humans"}) {
+      const auto& t = s["traffic"]["groups"][which];
+      std::printf("  %-7s %d of %d arrived, travel time %.2f s, SUMO energy %.2f g (%.1f g/km) per vehicle\n", which,
+                  t["arrived"].get<int>(), t["vehicles"].get<int>(), fmt(t["travel_time_s_mean"]),
+                  fmt(t["energy_sumo_g_mean"]), fmt(t["energy_sumo_g_per_km"]));
+    }
+  }
   std::printf("  collisions: sumo %d, geometric %d\n", s["collisions"]["sumo"].get<int>(),
               s["collisions"]["geometric"].get<int>());
   std::printf("  wrote %s and %s\n", (out / "summary.json").c_str(), (out / "trajectories.csv").c_str());

@@ -147,6 +147,11 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   controller->start(setup);
 
   RunMetrics metrics(setup.cavs, options.scenario.fuel, setup.lane_width_m);
+  if (options.scenario.traffic.enabled()) {
+    // A 5 m car's centre can go up to half a length before the road's end.
+    metrics.measure_traffic(options.scenario.travel_distance_m,
+                            road.length_m() - 0.5 * sumo->type_length_m(options.scenario.cav_type_id));
+  }
   TrajectoryLog log;
   std::unique_ptr<BirdseyeVideo> video;
   if (!options.video_file.empty()) {

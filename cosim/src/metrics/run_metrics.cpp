@@ -11,6 +11,31 @@ Footprint footprint(const VehicleState& v, double lane_width_m) {
   return {v.pose.s_m, v.pose.l_lanes * lane_width_m, v.length_m, v.width_m, v.heading_rel_road_rad};
 }
 
+// The fraction of a step from previous_s to s that lies before end_s (1 when
+// the end is not crossed).
+double fraction_before_end(double previous_s, double s, double end_s) {
+  if (s < end_s) return 1.0;
+  const double travelled = s - previous_s;
+  return travelled > 0.0 ? std::clamp((end_s - previous_s) / travelled, 0.0, 1.0) : 1.0;
+}
+
+struct GroupSums {
+  int vehicles = 0, arrived = 0;
+  double travel_s = 0.0, energy_sumo_g = 0.0, energy_g = 0.0, distance_m = 0.0;
+};
+
+GroupFigures figures(const GroupSums& sums, bool with_fuel_model) {
+  GroupFigures g;
+  g.vehicles = sums.vehicles;
+  g.arrived = sums.arrived;
+  if (sums.arrived == 0) return g;
+  g.travel_time_s_mean = sums.travel_s / sums.arrived;
+  g.energy_sumo_g_mean = sums.energy_sumo_g / sums.arrived;
+  g.energy_sumo_g_per_km = sums.energy_sumo_g / (sums.distance_m * 1e-3);
+  if (with_fuel_model) g.energy_g_mean = sums.energy_g / sums.arrived;
+  return g;
+}
+
 }  // namespace
 
 RunMetrics::RunMetrics(const std::vector<CavSpec>& cavs, FuelModelParams fuel, double lane_width_m)
@@ -21,8 +46,17 @@ RunMetrics::RunMetrics(const std::vector<CavSpec>& cavs, FuelModelParams fuel, d
   }
 }
 
+void RunMetrics::measure_traffic(double travel_distance_m, double last_end_s_m) {
+  measure_traffic_ = true;
+  travel_distance_m_ = travel_distance_m;
+  last_end_s_m_ = last_end_s_m;
+}
+
 void RunMetrics::start(const TrafficSnapshot& initial) {
   start_time_s_ = initial.time_s;
+  for (const auto& v : initial.vehicles) {
+    if (v.role == VehicleRole::kTraffic) record_human(v, initial.time_s, 0.0);
+  }
   for (auto& [id, metrics] : cavs_) {
     if (const VehicleState* v = initial.find(id)) {
       metrics.start_s_m = v->pose.s_m;
@@ -31,16 +65,69 @@ void RunMetrics::start(const TrafficSnapshot& initial) {
   }
 }
 
+void RunMetrics::record_human(const VehicleState& human, double time_s, double dt_s) {
+  if (!measure_traffic_ || not_measurable_.count(human.id)) return;
+  auto it = humans_.find(human.id);
+  if (it == humans_.end()) {
+    // First seen: its measurement starts here, if the road is long enough.
+    if (human.pose.s_m + travel_distance_m_ > last_end_s_m_) {
+      not_measurable_.insert(human.id);
+      return;
+    }
+    HumanMetrics m;
+    m.start_time_s = time_s;
+    m.start_s_m = human.pose.s_m;
+    m.end_s_m = human.pose.s_m + travel_distance_m_;
+    humans_.emplace(human.id, m);
+    last_s_m_[human.id] = human.pose.s_m;
+    return;
+  }
+  HumanMetrics& m = it->second;
+  if (m.reached_end) return;
+  const double previous_s = last_s_m_[human.id];
+  last_s_m_[human.id] = human.pose.s_m;
+  const double fraction = fraction_before_end(previous_s, human.pose.s_m, m.end_s_m);
+  if (human.pose.s_m >= m.end_s_m) {
+    m.reached_end = true;
+    m.travel_time_s = time_s - dt_s * (1.0 - fraction) - m.start_time_s;
+  }
+  m.energy_sumo_g += fraction * human.sumo_fuel_mg_per_s * 1e-3 * dt_s;
+}
+
+GroupFigures RunMetrics::group(const std::string& which) const {
+  GroupSums sums;
+  if (which == "all" || which == "cavs") {
+    for (const auto& [id, m] : cavs_) {
+      ++sums.vehicles;
+      if (!m.reached_end) continue;
+      ++sums.arrived;
+      sums.travel_s += m.travel_time_s;
+      sums.energy_sumo_g += m.energy_sumo_g;
+      sums.energy_g += m.energy_g;
+      sums.distance_m += m.end_s_m - m.start_s_m;
+    }
+  }
+  if (which == "all" || which == "humans") {
+    for (const auto& [id, m] : humans_) {
+      ++sums.vehicles;
+      if (!m.reached_end) continue;
+      ++sums.arrived;
+      sums.travel_s += m.travel_time_s;
+      sums.energy_sumo_g += m.energy_sumo_g;
+      sums.distance_m += m.end_s_m - m.start_s_m;
+    }
+  }
+  return figures(sums, which == "cavs");
+}
+
 void RunMetrics::record_cav(const VehicleState& cav, const TrafficSnapshot& snapshot, double dt_s) {
   CavMetrics& m = cavs_.at(cav.id);
   if (m.reached_end) return;
   const double previous_s = last_s_m_.count(cav.id) ? last_s_m_[cav.id] : cav.pose.s_m;
   last_s_m_[cav.id] = cav.pose.s_m;
   // The fraction of this step before the CAV crossed its end position.
-  double fraction = 1.0;
+  const double fraction = fraction_before_end(previous_s, cav.pose.s_m, m.end_s_m);
   if (cav.pose.s_m >= m.end_s_m) {
-    const double travelled = cav.pose.s_m - previous_s;
-    fraction = travelled > 0.0 ? std::clamp((m.end_s_m - previous_s) / travelled, 0.0, 1.0) : 1.0;
     m.reached_end = true;
     m.travel_time_s = snapshot.time_s - dt_s * (1.0 - fraction) - start_time_s_;
   }
@@ -85,6 +172,7 @@ void RunMetrics::record_sumo_collisions(double time_s, const std::vector<SumoCol
 void RunMetrics::record_step(const TrafficSnapshot& snapshot, double dt_s, const std::vector<SumoCollision>& sumo) {
   for (const auto& v : snapshot.vehicles) {
     if (cavs_.count(v.id)) record_cav(v, snapshot, dt_s);
+    if (v.role == VehicleRole::kTraffic) record_human(v, snapshot.time_s, dt_s);
   }
   record_geometric_collisions(snapshot);
   record_sumo_collisions(snapshot.time_s, sumo);

@@ -55,6 +55,34 @@ nlohmann::json group_to_json(const RunMetrics& metrics) {
           {"all_reached_end", metrics.all_reached_end()}};
 }
 
+nlohmann::json group_figures_to_json(const GroupFigures& g) {
+  return {{"vehicles", g.vehicles},
+          {"arrived", g.arrived},
+          {"travel_time_s_mean", number_or_null(g.travel_time_s_mean)},
+          {"energy_sumo_g_mean", number_or_null(g.energy_sumo_g_mean)},
+          {"energy_sumo_g_per_km", number_or_null(g.energy_sumo_g_per_km)},
+          {"energy_g_mean", number_or_null(g.energy_g_mean)}};
+}
+
+// Every measured human, and the flow-weighted figures of all vehicles, the
+// CAVs and the humans (RunMetrics::group).
+nlohmann::json traffic_metrics_to_json(const RunMetrics& metrics) {
+  nlohmann::json humans = nlohmann::json::object();
+  for (const auto& [id, m] : metrics.humans()) {
+    humans[id] = {{"energy_sumo_g", m.energy_sumo_g},
+                  {"travel_time_s", number_or_null(m.travel_time_s)},
+                  {"reached_end", m.reached_end},
+                  {"start_s_m", m.start_s_m},
+                  {"start_time_s", m.start_time_s}};
+  }
+  return {{"humans", humans},
+          {"humans_not_measurable", metrics.humans_not_measurable()},
+          {"groups",
+           {{"all", group_figures_to_json(metrics.group("all"))},
+            {"cavs", group_figures_to_json(metrics.group("cavs"))},
+            {"humans", group_figures_to_json(metrics.group("humans"))}}}};
+}
+
 nlohmann::json collisions_to_json(const RunMetrics& metrics) {
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : metrics.collisions()) {
@@ -101,6 +129,7 @@ nlohmann::json make_summary(const RunOptions& options, const RunMetrics& metrics
       {"ego_id", facts.ego_id},
       {"vehicles", vehicles_to_json(metrics)},
       {"group", group_to_json(metrics)},
+      {"traffic", traffic_metrics_to_json(metrics)},
       {"collisions", collisions_to_json(metrics)},
       {"wall_time_s", facts.wall_time_s},
       {"sim_time_s", facts.sim_time_s},

@@ -182,6 +182,18 @@ TEST(TrafficRun, MixedPatternInsertsEverySlot) {
     EXPECT_GE(v["start_s_m"].get<double>(), s["vehicles"]["cav1"]["start_s_m"].get<double>() - 1.0) << id;
   }
   EXPECT_EQ(s["collisions"]["sumo"], 0);
+  // Every human is measured by SUMO's emission model, the pattern's 16 among
+  // them (their 600 m end lies on the road); the groups add up.
+  const auto& groups = s["traffic"]["groups"];
+  EXPECT_EQ(groups["cavs"]["vehicles"], 16);
+  EXPECT_GE(groups["humans"]["vehicles"].get<int>(), 16);
+  EXPECT_EQ(groups["all"]["vehicles"].get<int>(),
+            groups["cavs"]["vehicles"].get<int>() + groups["humans"]["vehicles"].get<int>());
+  for (int i = 1; i <= 16; ++i) {
+    const auto& h = s["traffic"]["humans"]["hv" + std::to_string(i)];
+    EXPECT_GT(h["energy_sumo_g"].get<double>(), 0.5) << i;  // 5 s of driving at ~1 g/s or more
+    EXPECT_FALSE(h["reached_end"].get<bool>()) << i;
+  }
   // Another seed draws other desired speeds.
   const nlohmann::json other = run_cosim(mixed("traffic_mixed_b", 4));
   EXPECT_NE(other["vehicles"]["cav1"]["speed_preference_mps"], s["vehicles"]["cav1"]["speed_preference_mps"]);
