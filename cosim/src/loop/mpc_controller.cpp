@@ -5,8 +5,10 @@
 #include "gnep/cosim/output/run_summary.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <sstream>
 
@@ -17,6 +19,14 @@ std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
+}
+
+// This thread's CPU time: unlike the wall clock it leaves out the time the
+// thread waits for a core, so figures from a shared machine stay comparable.
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 PlantState initial_state(const VehicleState& v) {
@@ -172,7 +182,11 @@ nlohmann::json MpcController::plan_following_summary() const {
 void MpcController::plan(const TrafficSnapshot& now) {
   const std::vector<planner::VehicleObservation> observed = observe(now);
   record_plan_following(observed, now.time_s);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_s();
   const planner::PlanningStepResult result = planner_->plan(now.time_s, observed);
+  step_wall_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count());
+  step_cpu_ms_.push_back((thread_cpu_s() - cpu_start) * 1e3);
   intentions_.clear();
   for (const auto& p : result.plans) {
     auto& recent = recent_plans_[p.id];
@@ -283,6 +297,16 @@ nlohmann::json MpcController::mpc_summary() const {
             {"time_ms_max", number_or_null(core::percentile(solve_times_ms_, 100))},
             {"proven_optimal_fraction", number_or_null(solves > 0 ? proven_optimal_ / solves : NAN)},
             {"fallbacks", fallbacks_}}},
+          // One planning step: every CAV's solves (all rounds) and the NI-gap
+          // re-solves, wall and thread CPU time (the scaling figure of issue 15).
+          {"planning_step",
+           {{"steps", step_wall_ms_.size()},
+            {"wall_ms_p50", number_or_null(core::percentile(step_wall_ms_, 50))},
+            {"wall_ms_p99", number_or_null(core::percentile(step_wall_ms_, 99))},
+            {"wall_ms_max", number_or_null(core::percentile(step_wall_ms_, 100))},
+            {"cpu_ms_p50", number_or_null(core::percentile(step_cpu_ms_, 50))},
+            {"cpu_ms_p99", number_or_null(core::percentile(step_cpu_ms_, 99))},
+            {"cpu_ms_max", number_or_null(core::percentile(step_cpu_ms_, 100))}}},
           {"ni_gap_max", number_or_null(gap_max)},
           {"ni_gap_mean", number_or_null(nash_gaps_.empty() ? NAN : gap_sum / nash_gaps_.size())},
           {"gne", gne_summary()},

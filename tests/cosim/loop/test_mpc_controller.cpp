@@ -54,6 +54,15 @@ TEST(MpcController, GnepShortRunReportsSolverAndGapFigures) {
   EXPECT_EQ(s["solver"]["proven_optimal_fraction"].get<double>(), 1.0);
   EXPECT_LE(s["solver"]["time_ms_p50"].get<double>(), s["solver"]["time_ms_p99"].get<double>());
   EXPECT_LE(s["solver"]["time_ms_p99"].get<double>(), s["solver"]["time_ms_max"].get<double>());
+  // The planning step's cost: one entry per step, and a step holds its four
+  // solves and their four NI-gap re-solves, so its median is above a solve's.
+  const nlohmann::json& step = s["planning_step"];
+  EXPECT_EQ(step["steps"].get<int>(), 150);
+  EXPECT_LE(step["wall_ms_p50"].get<double>(), step["wall_ms_p99"].get<double>());
+  EXPECT_LE(step["wall_ms_p99"].get<double>(), step["wall_ms_max"].get<double>());
+  EXPECT_LE(step["cpu_ms_p50"].get<double>(), step["cpu_ms_p99"].get<double>());
+  EXPECT_GT(step["cpu_ms_p50"].get<double>(), 0.0);
+  EXPECT_GT(step["wall_ms_p50"].get<double>(), s["solver"]["time_ms_p50"].get<double>());
   EXPECT_EQ(s["collisions"]["sumo"], 0);
   EXPECT_EQ(s["collisions"]["geometric"], 0);
   // One pass of Algorithm 1: one round everywhere, every gap measured.

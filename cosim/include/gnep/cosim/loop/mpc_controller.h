@@ -74,6 +74,7 @@ class MpcController final : public CavController {
   std::vector<SharedIntention> intentions_;
   std::vector<CostSample> costs_;
   std::vector<double> solve_times_ms_;
+  std::vector<double> step_wall_ms_, step_cpu_ms_;  // per planning step
   long proven_optimal_ = 0;
   long fallbacks_ = 0;
   std::vector<double> nash_gaps_;  // measured gaps (NaN-free), every CAV and step
