@@ -169,6 +169,7 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   facts.sumo_version = sumo->sumo_version();
   facts.sumo_backend = sumo->backend_name();
   facts.steps = loop.steps;
+  facts.traffic_cleared = setup.traffic_cleared;
   facts.sim_time_s = loop.sim_time_s;
   sumo->close();
   facts.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

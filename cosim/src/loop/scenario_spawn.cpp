@@ -88,16 +88,17 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
   sumo.add_route(kRouteId, {road.edge_id()});
   const double cav_length = sumo.type_length_m(scenario.cav_type_id);
   const double iv_length = sumo.type_length_m(scenario.impeding.type_id);
-  if (scenario.traffic.enabled()) {
-    warm_up_traffic(sumo, scenario);
-    clear_stretch(sumo, scenario.road_origin_m, insertion_stretch(scenario, cav_length, iv_length));
-  }
   ControlSetup setup;
   setup.road = &road;
   setup.sumo = &sumo;
   setup.step_length_s = scenario.step_length_s;
   setup.seed = seed;
   setup.lane_width_m = reader.lane_width_m(0.0);
+  if (scenario.traffic.enabled()) {
+    warm_up_traffic(sumo, scenario);
+    setup.traffic_cleared =
+        clear_stretch(sumo, scenario.road_origin_m, insertion_stretch(scenario, cav_length, iv_length));
+  }
   const std::vector<PatternVehicle> vehicles = scenario_vehicles(scenario, seed);
   for (const PatternVehicle& v : vehicles) {
     const std::string type =

@@ -66,7 +66,7 @@ nlohmann::json group_figures_to_json(const GroupFigures& g) {
 
 // Every measured human, and the flow-weighted figures of all vehicles, the
 // CAVs and the humans (RunMetrics::group).
-nlohmann::json traffic_metrics_to_json(const RunMetrics& metrics) {
+nlohmann::json traffic_metrics_to_json(const RunMetrics& metrics, int cleared) {
   nlohmann::json humans = nlohmann::json::object();
   for (const auto& [id, m] : metrics.humans()) {
     humans[id] = {{"energy_sumo_g", m.energy_sumo_g},
@@ -77,6 +77,7 @@ nlohmann::json traffic_metrics_to_json(const RunMetrics& metrics) {
   }
   return {{"humans", humans},
           {"humans_not_measurable", metrics.humans_not_measurable()},
+          {"cleared_at_insertion", cleared},
           {"groups",
            {{"all", group_figures_to_json(metrics.group("all"))},
             {"cavs", group_figures_to_json(metrics.group("cavs"))},
@@ -129,7 +130,7 @@ nlohmann::json make_summary(const RunOptions& options, const RunMetrics& metrics
       {"ego_id", facts.ego_id},
       {"vehicles", vehicles_to_json(metrics)},
       {"group", group_to_json(metrics)},
-      {"traffic", traffic_metrics_to_json(metrics)},
+      {"traffic", traffic_metrics_to_json(metrics, facts.traffic_cleared)},
       {"collisions", collisions_to_json(metrics)},
       {"wall_time_s", facts.wall_time_s},
       {"sim_time_s", facts.sim_time_s},

@@ -187,6 +187,9 @@ TEST(TrafficRun, MixedPatternInsertsEverySlot) {
   const auto& groups = s["traffic"]["groups"];
   EXPECT_EQ(groups["cavs"]["vehicles"], 16);
   EXPECT_GE(groups["humans"]["vehicles"].get<int>(), 16);
+  // The pattern's 465 m were cleared of the flows' vehicles (60 s at
+  // 1200 veh/h fill ~1 km; about a dozen sat on the first 470 m).
+  EXPECT_GE(s["traffic"]["cleared_at_insertion"].get<int>(), 5);
   EXPECT_EQ(groups["all"]["vehicles"].get<int>(),
             groups["cavs"]["vehicles"].get<int>() + groups["humans"]["vehicles"].get<int>());
   for (int i = 1; i <= 16; ++i) {

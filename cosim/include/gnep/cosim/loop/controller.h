@@ -33,6 +33,9 @@ struct ControlSetup {
   double step_length_s = 0.1;
   double lane_width_m = core::kDefaultLaneWidth_m;
   unsigned long long seed = 1;
+  // Flow vehicles removed from the insertion stretch before the scenario's
+  // vehicles entered (traffic_insertion.h): a counted drop, in summary.json.
+  int traffic_cleared = 0;
 };
 
 struct CavPoseCommand {

@@ -18,6 +18,7 @@ struct RunFacts {
   double wall_time_s = 0.0;
   double sim_time_s = 0.0;
   long steps = 0;
+  int traffic_cleared = 0;  // ControlSetup::traffic_cleared
 };
 
 nlohmann::json make_summary(const RunOptions& options, const RunMetrics& metrics, const RunFacts& facts,
