@@ -24,11 +24,14 @@ target_link_libraries(gnep_cosim_sumo
 add_library(gnep_cosim STATIC
   src/loop/cav_plant.cpp
   src/loop/controller_registry.cpp
+  src/loop/insertion_pattern.cpp
   src/loop/cosim_run.cpp
   src/loop/mpc_controller.cpp
   src/loop/scenario.cpp
   src/loop/scenario_spawn.cpp
+  src/loop/scenario_traffic.cpp
   src/loop/sumo_launch.cpp
+  src/loop/traffic_insertion.cpp
   src/metrics/fuel_model.cpp
   src/metrics/geometric_collision.cpp
   src/metrics/run_metrics.cpp

@@ -30,7 +30,8 @@ nlohmann::json planner_to_json(const MpcOverrides& m) {
 nlohmann::json vehicles_to_json(const RunMetrics& metrics) {
   nlohmann::json vehicles = nlohmann::json::object();
   for (const auto& [id, m] : metrics.cavs()) {
-    vehicles[id] = {{"energy_g", m.energy_g},
+    vehicles[id] = {{"speed_preference_mps", m.speed_preference_mps},
+                    {"energy_g", m.energy_g},
                     {"energy_sumo_g", m.energy_sumo_g},
                     {"travel_time_s", number_or_null(m.travel_time_s)},
                     {"reached_end", m.reached_end},
@@ -52,6 +53,35 @@ nlohmann::json group_to_json(const RunMetrics& metrics) {
           {"energy_sumo_g", energy_sumo},
           {"travel_time_s", number_or_null(travel)},
           {"all_reached_end", metrics.all_reached_end()}};
+}
+
+nlohmann::json group_figures_to_json(const GroupFigures& g) {
+  return {{"vehicles", g.vehicles},
+          {"arrived", g.arrived},
+          {"travel_time_s_mean", number_or_null(g.travel_time_s_mean)},
+          {"energy_sumo_g_mean", number_or_null(g.energy_sumo_g_mean)},
+          {"energy_sumo_g_per_km", number_or_null(g.energy_sumo_g_per_km)},
+          {"energy_g_mean", number_or_null(g.energy_g_mean)}};
+}
+
+// Every measured human, and the flow-weighted figures of all vehicles, the
+// CAVs and the humans (RunMetrics::group).
+nlohmann::json traffic_metrics_to_json(const RunMetrics& metrics, int cleared) {
+  nlohmann::json humans = nlohmann::json::object();
+  for (const auto& [id, m] : metrics.humans()) {
+    humans[id] = {{"energy_sumo_g", m.energy_sumo_g},
+                  {"travel_time_s", number_or_null(m.travel_time_s)},
+                  {"reached_end", m.reached_end},
+                  {"start_s_m", m.start_s_m},
+                  {"start_time_s", m.start_time_s}};
+  }
+  return {{"humans", humans},
+          {"humans_not_measurable", metrics.humans_not_measurable()},
+          {"cleared_at_insertion", cleared},
+          {"groups",
+           {{"all", group_figures_to_json(metrics.group("all"))},
+            {"cavs", group_figures_to_json(metrics.group("cavs"))},
+            {"humans", group_figures_to_json(metrics.group("humans"))}}}};
 }
 
 nlohmann::json collisions_to_json(const RunMetrics& metrics) {
@@ -78,10 +108,12 @@ nlohmann::json scenario_to_json(const Scenario& s) {
           {"cav_start_lane", s.cav_start_lane},
           {"travel_distance_m", s.travel_distance_m},
           {"impeding_vehicle",
-           {{"start_m", s.impeding.start_m},
+           {{"enabled", s.impeding.enabled},
+            {"start_m", s.impeding.start_m},
             {"max_speed_mps", s.impeding.max_speed_mps},
             {"start_speed_mps", s.impeding.start_speed_mps},
             {"lane", s.impeding.lane}}},
+          {"traffic", traffic_to_json(s.traffic)},
           {"step_length_s", s.step_length_s},
           {"max_time_s", s.max_time_s},
           {"fuel_model", fuel_to_json(s.fuel)},
@@ -98,6 +130,7 @@ nlohmann::json make_summary(const RunOptions& options, const RunMetrics& metrics
       {"ego_id", facts.ego_id},
       {"vehicles", vehicles_to_json(metrics)},
       {"group", group_to_json(metrics)},
+      {"traffic", traffic_metrics_to_json(metrics, facts.traffic_cleared)},
       {"collisions", collisions_to_json(metrics)},
       {"wall_time_s", facts.wall_time_s},
       {"sim_time_s", facts.sim_time_s},
