@@ -317,6 +317,7 @@ MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverSettings& settings,
                    std::max(1.0, std::abs(res.info.objective));
   res.info.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  reject_non_finite(res.info);
   return res;
 }
 

@@ -539,6 +539,7 @@ class Search {
       fill_solution(sol);
     }
     sol.info.solve_time_s = limits_.elapsed();
+    reject_non_finite(sol.info);
     return sol;
   }
 

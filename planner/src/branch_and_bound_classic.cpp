@@ -233,6 +233,7 @@ class Search {
       sol.sides = best_sides_;
     }
     sol.info.solve_time_s = limits_.elapsed();
+    reject_non_finite(sol.info);
     return sol;
   }
 

@@ -45,6 +45,9 @@ DenseQp::DenseQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
     x_ = Eigen::VectorXd::Zero(n);
   }
   f_ = 0.5 * g.dot(x_);
+  // No rows yet, but n columns: solve() multiplies C_.topRows(m) by x_ even
+  // when m = 0, and Eigen (in a Debug build) asserts that the sizes match.
+  C_ = Eigen::MatrixXd(0, n);
   R_ = Eigen::MatrixXd::Zero(n, n);
   u_ = Eigen::VectorXd::Zero(n);
   active_ = Eigen::VectorXi::Zero(n);

@@ -258,6 +258,7 @@ class Enumerator {
         res.info.gap = 0.0;
       }
     }
+    reject_non_finite(res.info);
     return res;
   }
 

@@ -1,7 +1,9 @@
 #include "gnep/planner/miqp_io.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -33,9 +35,23 @@ class Reader {
     if (!v.is_number()) fail(field, "a number or null");
     return v.get<double>();
   }
+  // An int, range-checked before the conversion: JSON's 4294967299 must not
+  // wrap to 3.
   int integer(const json& v, const std::string& field) const {
     if (!v.is_number_integer()) fail(field, "an integer");
+    const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                                             : v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                                   v.get<std::int64_t>() <= std::numeric_limits<int>::max();
+    if (!fits) fail(field, "an integer in the range of int, got " + v.dump());
     return v.get<int>();
+  }
+  const json& object(const json& v, const std::string& field) const {
+    if (!v.is_object()) fail(field, "an object");
+    return v;
+  }
+  std::string string(const json& v, const std::string& field) const {
+    if (!v.is_string()) fail(field, "a string");
+    return v.get<std::string>();
   }
   void optional_real(const json& j, const char* key, const std::string& path, double* out) const {
     if (j.contains(key)) *out = real(j.at(key), path + key, *out);
@@ -88,6 +104,9 @@ json params_to_json(const MpcParams& p) {
 
 MpcParams params_from_json(const json& j, const Reader& r, const std::string& path) {
   MpcParams p;
+  r.object(j, "mpc.params");
+  for (const char* section : {"model", "weights", "slack_weights"})
+    if (j.contains(section)) r.object(j[section], path + section);
   if (j.contains("horizon_steps")) p.horizon_steps = r.integer(j["horizon_steps"], path + "horizon_steps");
   if (j.contains("num_lanes")) p.num_lanes = r.integer(j["num_lanes"], path + "num_lanes");
   r.optional_real(j, "dt_s", path, &p.dt_s);
@@ -153,6 +172,7 @@ json mpc_to_json(const MpcProblem& pb) {
 
 MpcProblem mpc_from_json(const json& j, const Reader& r) {
   MpcProblem pb;
+  r.object(j, "mpc");
   pb.params = params_from_json(r.at(j, "params", "mpc."), r, "mpc.params.");
   const std::vector<double> x0 = r.reals(r.at(j, "x0", "mpc."), "mpc.x0");
   if (x0.size() != kStateDim) r.fail("mpc.x0", "5 numbers [s, v, a, l, l_dot]");
@@ -167,9 +187,8 @@ MpcProblem mpc_from_json(const json& j, const Reader& r) {
   for (size_t i = 0; i < nbs.size(); ++i) {
     const std::string f = "mpc.neighbours[" + std::to_string(i) + "].";
     NeighbourTrajectory nb;
-    const json& id = r.at(nbs[i], "id", f);
-    if (!id.is_string()) r.fail(f + "id", "a string");
-    nb.id = id.get<std::string>();
+    r.object(nbs[i], "mpc.neighbours[" + std::to_string(i) + "]");
+    nb.id = r.string(r.at(nbs[i], "id", f), f + "id");
     r.optional_real(nbs[i], "length_m", f, &nb.length_m);
     r.optional_real(nbs[i], "width_m", f, &nb.width_m);
     nb.s_m = r.reals(r.at(nbs[i], "s_m", f), f + "s_m");
@@ -186,8 +205,8 @@ MpcProblem mpc_from_json(const json& j, const Reader& r) {
   }
   try {
     validate(pb);
-  } catch (const std::invalid_argument& e) {
-    r.fail("mpc", std::string("a valid problem (") + e.what() + ")");
+  } catch (const ProblemError& e) {
+    r.fail("mpc." + e.field(), e.expected());
   }
   return pb;
 }
@@ -211,6 +230,7 @@ json miqp_to_json(const Miqp& m) {
 
 Miqp miqp_from_json(const json& j, const Reader& r) {
   Miqp m;
+  r.object(j, "miqp");
   const json& vars = r.at(j, "variables", "miqp.");
   if (!vars.is_array()) r.fail("miqp.variables", "an array");
   for (size_t i = 0; i < vars.size(); ++i) {
@@ -279,27 +299,95 @@ MiqpInstance make_instance(const MpcProblem& problem) {
 
 std::string instance_to_json(const MiqpInstance& inst) { return instance_json(inst, true).dump(1); }
 
-MiqpInstance instance_from_json(const std::string& text, const std::string& source) {
-  const Reader r(source);
-  json j;
+namespace {
+
+// Where the parser is, as a field path ("mpc.params.dt_s", "miqp.linear[3]"),
+// so that a number the parser rejects (1e400 overflows a double) is named.
+class FieldTracker {
+ public:
+  bool on_event(json::parse_event_t event, const json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        count_element();
+        frames_.push_back({event == json::parse_event_t::array_start, "", -1});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!frames_.empty() && parsed.is_string()) frames_.back().key = parsed.get<std::string>();
+        break;
+      case json::parse_event_t::value: count_element(); break;
+    }
+    return true;
+  }
+  // The field whose value was being read when the parser stopped.
+  std::string current() const {
+    std::string path;
+    for (const Frame& f : frames_) {
+      if (f.array) path += "[" + std::to_string(f.index + 1) + "]";  // the next element
+      else if (!f.key.empty()) path += (path.empty() ? "" : ".") + f.key;
+    }
+    return path;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::string key;
+    int index;
+  };
+  void count_element() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::vector<Frame> frames_;
+};
+
+json parse_tracking_fields(const std::string& text, const Reader& r, const std::string& source) {
+  FieldTracker tracker;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
+    return json::parse(text, [&](int, json::parse_event_t e, json& parsed) { return tracker.on_event(e, parsed); });
+  } catch (const json::out_of_range& e) {  // 406: a number outside double's range
+    const std::string field = tracker.current();
+    r.fail(field.empty() ? "<top level>" : field, std::string("a finite number (") + e.what() + ")");
+  } catch (const json::exception& e) {
     throw std::runtime_error(source + ": not valid JSON: " + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != "gnep-miqp") r.fail("format", "\"gnep-miqp\"");
-  if (j.value("version", 0) != 1) r.fail("version", "1");
+}
+
+MiqpInstance instance_from_object(const json& j, const Reader& r) {
+  if (!j.is_object()) r.fail("<top level>", "an object");
+  if (!j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != "gnep-miqp")
+    r.fail("format", "\"gnep-miqp\"" + (j.contains("format") ? ", got " + j["format"].dump() : std::string()));
+  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"] != 1)
+    r.fail("version", "the integer 1" + (j.contains("version") ? ", got " + j["version"].dump() : std::string()));
   MiqpInstance inst;
   if (j.contains("mpc")) inst.mpc = mpc_from_json(j["mpc"], r);
   if (j.contains("miqp")) inst.miqp = miqp_from_json(j["miqp"], r);
   else if (inst.mpc) inst.miqp = build_big_m_miqp(*inst.mpc);
   else r.fail("miqp", "\"miqp\" or \"mpc\" to be present");
   if (j.contains("reference")) {
-    inst.reference_objective = r.real(r.at(j["reference"], "objective", "reference."),
-                                      "reference.objective", 0.0);
-    inst.reference_solver = j["reference"].value("solver", "");
+    const json& ref = r.object(j["reference"], "reference");
+    const json& objective = r.at(ref, "objective", "reference.");
+    if (!objective.is_number()) r.fail("reference.objective", "a number");
+    inst.reference_objective = objective.get<double>();
+    if (ref.contains("solver")) inst.reference_solver = r.string(ref["solver"], "reference.solver");
   }
   return inst;
+}
+
+}  // namespace
+
+MiqpInstance instance_from_json(const std::string& text, const std::string& source) {
+  const Reader r(source);
+  const json j = parse_tracking_fields(text, r, source);
+  try {
+    return instance_from_object(j, r);
+  } catch (const json::exception& e) {  // a type the checks above missed: still named by file
+    throw std::runtime_error(source + ": unexpected JSON content: " + e.what());
+  }
 }
 
 void write_instance(const std::string& path, const MiqpInstance& inst) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace gnep::planner {
@@ -9,10 +10,121 @@ namespace gnep::planner {
 namespace {
 
 void require(bool ok, const std::string& field, const std::string& expected) {
-  if (!ok) throw std::invalid_argument("MpcProblem." + field + ": expected " + expected);
+  if (!ok) throw ProblemError(field, expected);
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// lo <= v <= hi; NaN fails (every comparison with NaN is false).
+void require_in(double v, double lo, double hi, const std::string& field, const std::string& unit = "") {
+  if (v >= lo && v <= hi) return;
+  throw ProblemError(field, "a value in [" + number_text(lo) + ", " + number_text(hi) + "]" + unit + ", got " +
+                                number_text(v));
+}
+
+// 0 < v <= hi.
+void require_positive_up_to(double v, double hi, const std::string& field, const std::string& unit = "") {
+  if (v > 0.0 && v <= hi) return;
+  throw ProblemError(field, "a value in (0, " + number_text(hi) + "]" + unit + ", got " + number_text(v));
+}
+
+void require_integer_in(long long v, long long lo, long long hi, const std::string& field) {
+  if (v >= lo && v <= hi) return;
+  throw ProblemError(field, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                                std::to_string(v));
 }
 
 double square(double x) { return x * x; }
+
+void validate_model(const ModelParams& m) {
+  using namespace limits;
+  require_in(m.tau_s, kMinModelTime_s, kMaxModelTime_s, "params.model.tau_s", " s");
+  require_in(m.omega_n_radps, 1.0 / kMaxModelTime_s, 1.0 / kMinModelTime_s, "params.model.omega_n_radps", " rad/s");
+  require_in(m.zeta, kMinDamping, kMaxDamping, "params.model.zeta");
+  require_in(m.lateral_gain, kMinLateralGain, kMaxLateralGain, "params.model.lateral_gain");
+}
+
+void validate_weights(const MpcParams& p) {
+  using limits::kMaxWeight;
+  const CostWeights& w = p.weights;
+  for (const auto& [v, name] : {std::pair{w.speed, "speed"}, std::pair{w.lane, "lane"},
+                                std::pair{w.terminal_position, "terminal_position"},
+                                std::pair{w.terminal_speed, "terminal_speed"},
+                                std::pair{w.terminal_accel, "terminal_accel"},
+                                std::pair{w.terminal_lane, "terminal_lane"}})
+    require_in(v, 0.0, kMaxWeight, std::string("params.weights.") + name);
+  require_in(w.accel, limits::kMinConvexWeight, kMaxWeight, "params.weights.accel",
+             " (> 0 for strict convexity)");
+  const SlackWeights& s = p.slack_weights;
+  for (const auto& [v, name] : {std::pair{s.lane_speed, "lane_speed"}, std::pair{s.speed_bound, "speed_bound"},
+                                std::pair{s.collision, "collision"}})
+    require_in(v, 0.0, kMaxWeight, std::string("params.slack_weights.") + name);
+  require_in(s.quadratic, limits::kMinConvexWeight, kMaxWeight, "params.slack_weights.quadratic",
+             " (> 0 for strict convexity)");
+}
+
+void validate_params(const MpcParams& p) {
+  using namespace limits;
+  require_integer_in(p.horizon_steps, 1, kMaxHorizonSteps, "params.horizon_steps");
+  require_in(p.dt_s, kMinStep_s, kMaxStep_s, "params.dt_s", " s");
+  require_integer_in(p.num_lanes, 1, kMaxLanes, "params.num_lanes");
+  require_in(p.lane_width_m, kMinLaneWidth_m, kMaxLaneWidth_m, "params.lane_width_m", " m");
+  validate_model(p.model);
+  validate_weights(p);
+  require_in(p.v_min_mps, -kMaxSpeed_mps, kMaxSpeed_mps, "params.v_min_mps", " m/s");
+  require_in(p.v_max_mps, p.v_min_mps, kMaxSpeed_mps, "params.v_max_mps", " m/s (>= v_min_mps)");
+  require_in(p.u_a_min_mps2, -kMaxAccel_mps2, kMaxAccel_mps2, "params.u_a_min_mps2", " m/s^2");
+  require_in(p.u_a_max_mps2, p.u_a_min_mps2, kMaxAccel_mps2, "params.u_a_max_mps2", " m/s^2 (>= u_a_min_mps2)");
+  require_in(p.lane_tolerance, 0.0, 1.0, "params.lane_tolerance", " lane");
+  require_positive_up_to(p.lane_change_min_speed_mps, kMaxSpeed_mps, "params.lane_change_min_speed_mps", " m/s");
+  require_in(p.lane_change_speed_tolerance, 0.0, 1.0, "params.lane_change_speed_tolerance");
+  require_in(p.gap_margin_m, 0.0, kMaxPosition_m, "params.gap_margin_m", " m");
+  require_in(p.lateral_margin_lane, 0.0, kLaneMargin_lane, "params.lateral_margin_lane", " lane");
+  require_in(p.reference_lane, 0.0, p.num_lanes - 1.0, "params.reference_lane", " (a lane of the road)");
+}
+
+void require_lane_position(double l, const MpcParams& p, const std::string& field) {
+  require_in(l, -limits::kLaneMargin_lane, p.num_lanes - 1 + limits::kLaneMargin_lane, field, " lane");
+}
+
+void validate_state(const MpcProblem& pb) {
+  using namespace limits;
+  const State& x = pb.x0;
+  require_in(x(kS), -kMaxPosition_m, kMaxPosition_m, "x0[0] (s)", " m");
+  require_in(x(kV), -kMaxSpeed_mps, kMaxSpeed_mps, "x0[1] (v)", " m/s");
+  require_in(x(kA), -kMaxAccel_mps2, kMaxAccel_mps2, "x0[2] (a)", " m/s^2");
+  require_lane_position(x(kL), pb.params, "x0[3] (l)");
+  require_in(x(kLdot), -kMaxLaneRate_lane_ps, kMaxLaneRate_lane_ps, "x0[4] (l_dot)", " lane/s");
+  require_in(pb.v_ref_mps, -kMaxSpeed_mps, kMaxSpeed_mps, "v_ref_mps", " m/s");
+  require_in(pb.s_ref_m, -kMaxPosition_m, kMaxPosition_m, "s_ref_m", " m");
+  require_positive_up_to(pb.ego_length_m, kMaxVehicleLength_m, "ego_length_m", " m");
+  require_positive_up_to(pb.ego_width_m, kMaxVehicleWidth_m, "ego_width_m", " m");
+}
+
+void validate_neighbour(const NeighbourTrajectory& nb, const MpcParams& p, const std::string& f) {
+  using namespace limits;
+  const size_t n = static_cast<size_t>(p.horizon_steps) + 1;
+  require(nb.s_m.size() == n, f + ".s_m", "horizon_steps+1 values");
+  require(nb.l_lane.size() == n, f + ".l_lane", "horizon_steps+1 values");
+  require_positive_up_to(nb.length_m, kMaxVehicleLength_m, f + ".length_m", " m");
+  require_positive_up_to(nb.width_m, kMaxVehicleWidth_m, f + ".width_m", " m");
+  for (size_t k = 0; k < n; ++k) {
+    const std::string at = "[" + std::to_string(k) + "]";
+    require_in(nb.s_m[k], -kMaxPosition_m, kMaxPosition_m, f + ".s_m" + at, " m");
+    require_lane_position(nb.l_lane[k], p, f + ".l_lane" + at);
+  }
+  for (const auto& [gaps, name] : {std::pair{&nb.extra_gap_behind_m, ".extra_gap_behind_m"},
+                                   std::pair{&nb.extra_gap_ahead_m, ".extra_gap_ahead_m"}}) {
+    require(gaps->empty() || gaps->size() == n, f + name, "empty or horizon_steps+1 values");
+    for (double gap : *gaps)
+      require(gap >= 0.0 && gap <= kMaxPosition_m, f + name,
+              "finite values >= 0 (up to " + number_text(kMaxPosition_m) + " m)");
+  }
+}
 
 }  // namespace
 
@@ -23,34 +135,12 @@ double default_terminal_reference(const State& x0, double v_ref_mps,
 
 void validate(const MpcProblem& pb) {
   const MpcParams& p = pb.params;
-  require(p.horizon_steps >= 1, "params.horizon_steps", ">= 1");
-  require(p.dt_s > 0.0, "params.dt_s", "> 0");
-  require(p.model.tau_s > 0.0, "params.model.tau_s", "> 0");
-  require(p.model.omega_n_radps > 0.0, "params.model.omega_n_radps", "> 0");
-  require(p.v_min_mps <= p.v_max_mps, "params.v_min_mps", "<= v_max_mps");
-  require(p.u_a_min_mps2 <= p.u_a_max_mps2, "params.u_a_min_mps2", "<= u_a_max_mps2");
-  require(p.lane_change_min_speed_mps > 0.0, "params.lane_change_min_speed_mps", "> 0");
-  require(p.lane_width_m > 0.0, "params.lane_width_m", "> 0");
-  require(p.num_lanes >= 1, "params.num_lanes", ">= 1");
-  require(p.weights.accel > 0.0, "params.weights.accel", "> 0 (strict convexity)");
-  require(p.slack_weights.quadratic > 0.0, "params.slack_weights.quadratic",
-          "> 0 (strict convexity)");
+  validate_params(p);
   require(pb.previous_lane_command >= 0 && pb.previous_lane_command < p.num_lanes,
           "previous_lane_command", "a lane in [0, num_lanes)");
-  require(pb.x0.allFinite(), "x0", "finite values");
-  const size_t n = static_cast<size_t>(p.horizon_steps) + 1;
-  for (size_t j = 0; j < pb.neighbours.size(); ++j) {
-    const auto& nb = pb.neighbours[j];
-    const std::string f = "neighbours[" + std::to_string(j) + "]";
-    require(nb.s_m.size() == n, f + ".s_m", "horizon_steps+1 values");
-    require(nb.l_lane.size() == n, f + ".l_lane", "horizon_steps+1 values");
-    require(nb.length_m > 0.0 && nb.width_m > 0.0, f + ".length_m/width_m", "> 0");
-    for (const auto& [gaps, name] : {std::pair{&nb.extra_gap_behind_m, ".extra_gap_behind_m"},
-                                     std::pair{&nb.extra_gap_ahead_m, ".extra_gap_ahead_m"}}) {
-      require(gaps->empty() || gaps->size() == n, f + name, "empty or horizon_steps+1 values");
-      for (double gap : *gaps) require(std::isfinite(gap) && gap >= 0.0, f + name, "finite values >= 0");
-    }
-  }
+  validate_state(pb);
+  for (size_t j = 0; j < pb.neighbours.size(); ++j)
+    validate_neighbour(pb.neighbours[j], p, "neighbours[" + std::to_string(j) + "]");
 }
 
 ObstacleGeometry obstacle_geometry(const MpcProblem& pb, int j) {

@@ -32,6 +32,16 @@ bool has_solution(SolveStatus s) {
          s == SolveStatus::NodeLimitWithIncumbent;
 }
 
+void reject_non_finite(SolveInfo& info) {
+  if (!has_solution(info.status)) return;
+  const bool bound_ok = !std::isnan(info.bound) && info.bound < std::numeric_limits<double>::infinity();
+  if (std::isfinite(info.objective) && bound_ok) return;
+  info.message = std::string("the solver reported ") + to_string(info.status) + " with objective " +
+                 std::to_string(info.objective) + " and bound " + std::to_string(info.bound) +
+                 ": not finite, so no solution (the problem's numbers overflow double arithmetic)";
+  info.status = SolveStatus::NumericalError;
+}
+
 SolverKind parse_solver_kind(const std::string& name) {
   if (name == "bnb") return SolverKind::BranchAndBound;
   if (name == "bnb-classic") return SolverKind::BranchAndBoundClassic;

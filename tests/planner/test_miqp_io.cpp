@@ -149,5 +149,84 @@ TEST(planner_miqp_io, ABadLineInASetNamesItsLineNumber) {
   std::remove(path.c_str());
 }
 
+// The reproducers of issue 17 (tests/planner/data/bad_input/README.md): each
+// file is a recorded instance with one field mutated, and reading it must fail
+// with one line naming the file and that field -- never a wrapped integer, a
+// NaN objective later, or an exception without the file.
+struct BadInstance {
+  const char* file;
+  const char* field;
+  const char* expected;
+};
+
+class planner_miqp_io_bad : public ::testing::TestWithParam<BadInstance> {};
+
+TEST_P(planner_miqp_io_bad, IsRejectedNamingFileAndField) {
+  const std::string path = std::string(GNEP_SOURCE_DIR) + "/tests/planner/data/bad_input/" + GetParam().file;
+  try {
+    read_instance(path);
+    ADD_FAILURE() << "accepted " << path;
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find(std::string("field '") + GetParam().field + "'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(GetParam().expected), std::string::npos) << msg;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Reproducers, planner_miqp_io_bad,
+    ::testing::Values(BadInstance{"v_ref_huge.json", "mpc.v_ref_mps", "[-100, 100] m/s"},
+                      BadInstance{"speed_weight_huge.json", "mpc.params.weights.speed", "[0, 1e+08]"},
+                      BadInstance{"dt_huge.json", "mpc.params.dt_s", "[0.001, 2] s"},
+                      BadInstance{"lane_width_tiny.json", "mpc.params.lane_width_m", "[2, 6] m, got 1e-300"},
+                      BadInstance{"num_lanes_huge.json", "mpc.params.num_lanes", "[1, 8], got 2147483647"},
+                      BadInstance{"horizon_wraps.json", "mpc.params.horizon_steps", "got 4294967299"},
+                      BadInstance{"number_overflow.json", "mpc.s_ref_m", "a finite number"},
+                      BadInstance{"format_not_a_string.json", "format", "got 5"},
+                      BadInstance{"version_a_string.json", "version", "got \"1\""},
+                      BadInstance{"reference_solver_a_number.json", "reference.solver", "a string"}),
+    [](const ::testing::TestParamInfo<BadInstance>& info) {
+      std::string name = info.param.file;
+      return name.substr(0, name.find('.'));
+    });
+
+TEST(planner_miqp_io, NumberOverflowInsideAnArrayNamesTheElement) {
+  const std::string text = R"({"format": "gnep-miqp", "version": 1, "mpc": {
+    "params": {"horizon_steps": 2}, "x0": [0, 5, 1e999, 0, 0]}})";
+  try {
+    instance_from_json(text, "x.json");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.json: field 'mpc.x0[2]'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(planner_miqp_io, SectionsOfTheWrongTypeAreNamedNotIgnored) {
+  const std::string text = R"({"format": "gnep-miqp", "version": 1, "mpc": {
+    "params": {"weights": [1, 2]}, "x0": [0, 5, 0, 0, 0], "previous_lane_command": 0,
+    "v_ref_mps": 5, "s_ref_m": 4, "neighbours": []}})";
+  try {
+    instance_from_json(text, "x.json");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'mpc.params.weights': expected an object"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(planner_miqp_io, EveryCommittedInstanceIsInsideTheRanges) {
+  // The ranges must reject only corrupt input: every MIQP recorded in real
+  // runs still reads.
+  const std::string dir = std::string(GNEP_SOURCE_DIR) + "/tests/planner/data/";
+  for (int i = 0; i < 60; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "run_%03d.json", i);
+    EXPECT_NO_THROW(read_instance(dir + name)) << name;
+  }
+  EXPECT_EQ(read_instance_lines(dir + "horizon_t20.jsonl").size(), 240u);
+}
+
 }  // namespace
 }  // namespace gnep::planner

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -146,6 +148,47 @@ TEST(planner_mpc_problem, ValidateNamesTheField) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("neighbours[0].s_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(planner_mpc_problem, ValidateRejectsValuesOutsideThePhysicalRanges) {
+  const double huge = 1e308, nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    const char* field;
+    std::function<void(MpcProblem&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"params.dt_s", [&](MpcProblem& pb) { pb.params.dt_s = huge; }},
+      {"params.lane_width_m", [&](MpcProblem& pb) { pb.params.lane_width_m = 1e-300; }},
+      {"params.num_lanes", [&](MpcProblem& pb) { pb.params.num_lanes = 2147483647; }},
+      {"params.horizon_steps", [&](MpcProblem& pb) { pb.params.horizon_steps = limits::kMaxHorizonSteps + 1; }},
+      {"params.weights.speed", [&](MpcProblem& pb) { pb.params.weights.speed = huge; }},
+      {"params.weights.terminal_position", [&](MpcProblem& pb) { pb.params.weights.terminal_position = nan; }},
+      {"params.slack_weights.collision", [&](MpcProblem& pb) { pb.params.slack_weights.collision = -1.0; }},
+      {"params.model.tau_s", [&](MpcProblem& pb) { pb.params.model.tau_s = huge; }},
+      {"params.v_max_mps", [&](MpcProblem& pb) { pb.params.v_max_mps = huge; }},
+      {"params.u_a_min_mps2", [&](MpcProblem& pb) { pb.params.u_a_min_mps2 = -huge; }},
+      {"params.gap_margin_m", [&](MpcProblem& pb) { pb.params.gap_margin_m = nan; }},
+      {"params.reference_lane", [&](MpcProblem& pb) { pb.params.reference_lane = 5.0; }},
+      {"v_ref_mps", [&](MpcProblem& pb) { pb.v_ref_mps = huge; }},
+      {"s_ref_m", [&](MpcProblem& pb) { pb.s_ref_m = -huge; }},
+      {"x0[1] (v)", [&](MpcProblem& pb) { pb.x0(kV) = huge; }},
+      {"ego_width_m", [&](MpcProblem& pb) { pb.ego_width_m = huge; }},
+      {"neighbours[0].s_m[1]", [&](MpcProblem& pb) { pb.neighbours[0].s_m[1] = huge; }},
+      {"neighbours[0].l_lane[2]", [&](MpcProblem& pb) { pb.neighbours[0].l_lane[2] = nan; }},
+      {"neighbours[0].length_m", [&](MpcProblem& pb) { pb.neighbours[0].length_m = huge; }},
+  };
+  for (const Case& c : cases) {
+    MpcProblem pb = cruising(2);
+    pb.neighbours.push_back({"nb", 5.0, 1.8, {10.0, 14.0, 18.0}, {0.0, 0.0, 0.0}, {}, {}});
+    ASSERT_NO_THROW(validate(pb));
+    c.spoil(pb);
+    try {
+      validate(pb);
+      ADD_FAILURE() << c.field << " accepted";
+    } catch (const ProblemError& e) {
+      EXPECT_EQ(e.field(), c.field) << e.what();
+    }
   }
 }
 

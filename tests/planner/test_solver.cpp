@@ -2,10 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
+#include "gnep/planner/bonmin_backend.h"
+#include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/gurobi_backend.h"
+#include "gnep/planner/miqp_io.h"
 #include "gnep/planner/instance_generator.h"
 
 namespace gnep::planner {
@@ -80,6 +85,61 @@ TEST(planner_solver, MalformedProblemIsInvalidNotACrash) {
     const MpcSolution s = make_solver(k)->solve(pb);
     EXPECT_EQ(s.info.status, SolveStatus::InvalidProblem) << to_string(k);
     EXPECT_NE(s.info.message.find("neighbours[0].s_m"), std::string::npos) << s.info.message;
+  }
+}
+
+TEST(planner_solver, ANonFiniteObjectiveIsNeverASolution) {
+  SolveInfo info;
+  info.status = SolveStatus::Optimal;
+  info.objective = std::numeric_limits<double>::quiet_NaN();
+  info.bound = info.objective;
+  reject_non_finite(info);
+  EXPECT_EQ(info.status, SolveStatus::NumericalError);
+  EXPECT_NE(info.message.find("not finite"), std::string::npos) << info.message;
+  info.status = SolveStatus::TimeLimitWithIncumbent;
+  info.objective = 1.0;
+  info.bound = -std::numeric_limits<double>::infinity();  // no bound proven yet: still a solution
+  reject_non_finite(info);
+  EXPECT_EQ(info.status, SolveStatus::TimeLimitWithIncumbent);
+  info.objective = std::numeric_limits<double>::infinity();
+  reject_non_finite(info);
+  EXPECT_EQ(info.status, SolveStatus::NumericalError);
+}
+
+TEST(planner_solver, AnOverflowingMiqpIsANumericalErrorForEveryBigMBackend) {
+  // tests/planner/data/bad_input/miqp_objective_overflows.json: finite
+  // coefficients whose objective is beyond double range at every feasible
+  // point. No backend may call that Optimal.
+  const MiqpInstance inst =
+      read_instance(std::string(GNEP_SOURCE_DIR) + "/tests/planner/data/bad_input/miqp_objective_overflows.json");
+  for (const MiqpResult& r : {solve_by_enumeration(inst.miqp, {}), solve_with_bonmin(inst.miqp, {})}) {
+    EXPECT_FALSE(has_solution(r.info.status)) << to_string(r.info.status) << " objective " << r.info.objective;
+    EXPECT_FALSE(r.info.status == SolveStatus::Optimal && !std::isfinite(r.info.objective));
+  }
+}
+
+TEST(planner_solver, BackendsAgreeAtTheEdgesOfTheLaneWidthRange) {
+  // Inside the validated range the Big-M constants stay moderate, so the
+  // exact B&B and the Big-M backends agree on feasibility and optimum; at
+  // 1e-300 m (rejected now) B&B said Optimal and the others Infeasible.
+  for (double width : {limits::kMinLaneWidth_m, limits::kMaxLaneWidth_m}) {
+    MpcProblem pb = small_problem(5);
+    pb.params.lane_width_m = width;
+    const MpcSolution a = make_solver(SolverKind::BranchAndBound)->solve(pb);
+    const MpcSolution b = make_solver(SolverKind::Bonmin)->solve(pb);
+    const MpcSolution e = make_solver(SolverKind::Enumeration)->solve(pb);
+    ASSERT_EQ(a.info.status, SolveStatus::Optimal) << width;
+    ASSERT_EQ(b.info.status, SolveStatus::Optimal) << width;
+    ASSERT_EQ(e.info.status, SolveStatus::Optimal) << width;
+    const double tol = 1e-6 * std::max(1.0, a.info.objective);
+    EXPECT_NEAR(a.info.objective, b.info.objective, tol) << width;
+    EXPECT_NEAR(a.info.objective, e.info.objective, tol) << width;
+    pb.params.lane_width_m = 1e-300;
+    for (SolverKind k : {SolverKind::BranchAndBound, SolverKind::Bonmin, SolverKind::Enumeration}) {
+      const MpcSolution s = make_solver(k)->solve(pb);
+      EXPECT_EQ(s.info.status, SolveStatus::InvalidProblem) << to_string(k);
+      EXPECT_NE(s.info.message.find("params.lane_width_m"), std::string::npos) << s.info.message;
+    }
   }
 }
 

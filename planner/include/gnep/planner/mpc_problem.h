@@ -8,6 +8,7 @@
 // specification every solver must meet.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -151,8 +152,82 @@ struct MpcProblem {
 double default_terminal_reference(const State& x0, double v_ref_mps,
                                   const MpcParams& params);
 
-// Throws std::invalid_argument naming the field when the problem is malformed
-// (horizon < 1, neighbour trajectories of the wrong length, bad bounds...).
+// The ranges validate() enforces. They are not modelling choices: every value
+// inside them is a road vehicle on a road, and every value outside is a
+// corrupt or hostile input that would otherwise reach the solvers as
+// overflowing products (1e308^2 = inf, inf - inf = NaN in the objective) or
+// as Big-M constants so large that the backends disagree on feasibility. The
+// criterion for each bound is that it lies well beyond anything physical while
+// its square times the largest weight stays far inside double range.
+namespace limits {
+// T: 100 steps of the default 0.4 s is 40 s of look-ahead, five times the
+// default; the scenario file's `planner.horizon_steps` has the same bound.
+inline constexpr int kMaxHorizonSteps = 100;
+// dt_h: from 1 ms (ten times finer than SUMO's finest customary step, 10 ms)
+// to 2 s (five times the paper's 0.4 s; longer steps outlast every transient
+// of the vehicle model, whose slowest pole is 1.65 s).
+inline constexpr double kMinStep_s = 1e-3;
+inline constexpr double kMaxStep_s = 2.0;
+// Lanes: eight, more than the widest carriageways have per direction; the
+// candidate lane sequences grow with the lane count, so an unbounded count
+// costs seconds before anything is solved.
+inline constexpr int kMaxLanes = 8;
+// Lane width: 2 m is narrower than any standard traffic lane (the narrowest
+// urban lanes are about 2.5 m) yet wider than a passenger car (SUMO's 1.8 m);
+// 6 m is well over the widest standard lane (3.75 m). With 1e-300 the vehicle
+// widths in lane units overflow the Big-M constants.
+inline constexpr double kMinLaneWidth_m = 2.0;
+inline constexpr double kMaxLaneWidth_m = 6.0;
+// |speed|: 100 m/s (360 km/h) is above any road vehicle.
+inline constexpr double kMaxSpeed_mps = 100.0;
+// |acceleration|: 5 g, beyond any road vehicle's braking (about 1 g).
+inline constexpr double kMaxAccel_mps2 = 50.0;
+// |position along the road|: 10 000 km, longer than any road; at 1e7 m a
+// double still resolves 2e-9 m.
+inline constexpr double kMaxPosition_m = 1e7;
+// Lane positions: up to two lanes off either edge of the road (a vehicle
+// further off is not on it); lane rates up to 10 lanes/s (32 m/s sideways).
+inline constexpr double kLaneMargin_lane = 2.0;
+inline constexpr double kMaxLaneRate_lane_ps = 10.0;
+// Vehicle length and width: 50 m and 5 m cover every road vehicle (the
+// longest road trains are about 53 m long and rarely run with CAVs; the EU's
+// widest is 2.55 m); lengths above 50 m are not road vehicles we model.
+inline constexpr double kMaxVehicleLength_m = 50.0;
+inline constexpr double kMaxVehicleWidth_m = 5.0;
+// Weights: up to 1e8, three orders above the largest default (the collision
+// slack, 1e5), so any re-weighting study fits; the weights that make the QPs
+// strictly convex (q_2, the slacks' quadratic term) at least 1e-6, below
+// which the Hessian is singular to the solvers' 1e-9 tolerances.
+inline constexpr double kMaxWeight = 1e8;
+inline constexpr double kMinConvexWeight = 1e-6;
+// Model time constants (tau, 1/omega_n) from 10 ms to 100 s, damping from
+// 0.01 to 100, K_l from 0.1 to 10: every physical powertrain and lateral
+// response, a factor of ten or more around the identified ones.
+inline constexpr double kMinModelTime_s = 1e-2;
+inline constexpr double kMaxModelTime_s = 100.0;
+inline constexpr double kMinDamping = 1e-2;
+inline constexpr double kMaxDamping = 100.0;
+inline constexpr double kMinLateralGain = 0.1;
+inline constexpr double kMaxLateralGain = 10.0;
+}  // namespace limits
+
+// What validate() throws: the field (as in the instance file, "params.dt_s",
+// "neighbours[0].s_m") and what was expected, so that a reader can name both.
+class ProblemError : public std::invalid_argument {
+ public:
+  ProblemError(std::string field, std::string expected)
+      : std::invalid_argument("MpcProblem." + field + ": expected " + expected),
+        field_(std::move(field)), expected_(std::move(expected)) {}
+  const std::string& field() const { return field_; }
+  const std::string& expected() const { return expected_; }
+
+ private:
+  std::string field_, expected_;
+};
+
+// Throws ProblemError naming the field when the problem is malformed (horizon
+// < 1, neighbour trajectories of the wrong length, bad bounds, a value outside
+// the ranges of `limits` or not finite).
 void validate(const MpcProblem& problem);
 
 // Half-lengths and lateral half-widths of the obstacle set O of (11) for

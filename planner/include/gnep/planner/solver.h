@@ -59,6 +59,11 @@ struct SolveInfo {
   std::string message;    // details for errors
 };
 
+// Every backend's last step: a solution whose objective (or bound) is not
+// finite is no solution -- a NaN is never Optimal -- so its status becomes
+// NumericalError with a message saying why.
+void reject_non_finite(SolveInfo& info);
+
 // A generic MIQP result (backends that work on the Big-M MIQP directly).
 struct MiqpResult {
   SolveInfo info;
