@@ -41,8 +41,13 @@ std::string solve_command_help() {
   return "usage: gnep-cosim solve FILE [--solver NAME] [--time-limit S]\n\n"
          "Solves one recorded MIQP (written by 'gnep-cosim run --dump-miqp DIR') and prints\n"
          "status, objective, proven bound and gap, nodes and solve time; with the instance's\n"
-         "reference optimum, also the difference to it. Exit status: 0 when a solution was\n"
-         "found, 1 when none was, 2 for bad input.\n\noptions:\n" +
+         "reference optimum, also the difference to it.\n\n"
+         "exit status:\n"
+         "  0  a solution was found (Optimal, or a limit reached with an incumbent)\n"
+         "  2  bad input: the file or an option, named on one line on stderr; nothing solved\n"
+         "  3  the instance was read but the solver found no solution (Infeasible, a limit\n"
+         "     without an incumbent, NumericalError); its status is printed\n"
+         "  1  the program itself failed\n\noptions:\n" +
          core::format_options_help(solve_options());
 }
 
@@ -86,6 +91,7 @@ int solve_command(const std::vector<std::string>& args) {
     throw core::InputError(e.what());
   }
   const planner::SolveInfo info = solve(instance, kind, settings, file);
+  if (info.status == planner::SolveStatus::InvalidProblem) throw core::InputError(file + ": " + info.message);
   std::printf("instance   %s\nsolver     %s\nstatus     %s\nobjective  %.12g\nbound      %.12g\ngap        %.3g\n"
               "nodes      %lld\ntime_ms    %.3f\n",
               file.c_str(), solver_name.c_str(), planner::to_string(info.status), info.objective, info.bound, info.gap,
@@ -96,7 +102,7 @@ int solve_command(const std::vector<std::string>& args) {
                 std::abs(info.objective - ref) / std::max(1.0, std::abs(ref)));
   }
   if (!info.message.empty()) std::printf("message    %s\n", info.message.c_str());
-  return planner::has_solution(info.status) ? 0 : 1;
+  return planner::has_solution(info.status) ? 0 : kExitNoSolution;
 }
 
 }  // namespace gnep::planner
