@@ -125,6 +125,34 @@ TEST(Cli, SolveReadsARecordedInstance) {
   expect_input_error(errors, errors.run("solve " + instance.string() + " --solver simplex"), {"--solver", "'simplex'"});
 }
 
+TEST(Cli, SolveExitStatusTellsBadInputFromNoSolution) {
+  // The reproducers of issue 17 (tests/planner/data/bad_input/README.md).
+  const Cli c = cli("solve_exit");
+  const std::filesystem::path bad = std::filesystem::path(GNEP_SOURCE_DIR) / "tests/planner/data/bad_input";
+  for (const auto& [file, field] : std::vector<std::pair<std::string, std::string>>{
+           {"v_ref_huge.json", "'mpc.v_ref_mps'"},
+           {"speed_weight_huge.json", "'mpc.params.weights.speed'"},
+           {"dt_huge.json", "'mpc.params.dt_s'"},
+           {"lane_width_tiny.json", "'mpc.params.lane_width_m'"},
+           {"num_lanes_huge.json", "'mpc.params.num_lanes'"},
+           {"horizon_wraps.json", "'mpc.params.horizon_steps'"},
+           {"number_overflow.json", "'mpc.s_ref_m'"},
+           {"format_not_a_string.json", "'format'"},
+           {"version_a_string.json", "'version'"},
+           {"reference_solver_a_number.json", "'reference.solver'"}}) {
+    for (const char* solver : {"bnb", "bonmin"})
+      expect_input_error(c, c.run("solve " + (bad / file).string() + " --solver " + solver), {file, field});
+  }
+  // Read, but no solution: exit 3 with the status printed, never Optimal nan.
+  const ProcessResult none = c.run("solve " + (bad / "miqp_objective_overflows.json").string() + " --solver enumeration");
+  EXPECT_EQ(none.exit_status, 3) << none.out << none.err;
+  EXPECT_NE(none.out.find("status     NumericalError"), std::string::npos) << none.out;
+  const ProcessResult help = c.run("solve --help");
+  EXPECT_EQ(help.exit_status, 0);
+  for (const char* line : {"  0  a solution was found", "  2  bad input", "  3  the instance was read but"})
+    EXPECT_NE(help.out.find(line), std::string::npos) << line;
+}
+
 nlohmann::json without_wall_time(nlohmann::json s) {
   s.erase("wall_time_s");
   s["scenario"].erase("file");
