@@ -128,6 +128,10 @@ nlohmann::json run_cosim(const RunOptions& options) {
 nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavController> controller) {
   const auto wall_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(options.out_dir);
+  // An earlier finished run's summary would claim completion for this run
+  // until it ends: removed before anything runs, so that this run killed
+  // early leaves a directory that is visibly incomplete.
+  std::filesystem::remove(options.out_dir / "summary.json");
 
   const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log");
   std::unique_ptr<SumoConnection> sumo = connect_sumo(options.sumo, args);

@@ -1,6 +1,8 @@
 #include "gnep/cosim/sweep/sweep_plan.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <optional>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -34,7 +36,44 @@ std::string permutation_name(const std::vector<double>& speeds) {
 nlohmann::json SweepJob::spec() const {
   return {{"scenario", scenario_name}, {"speed_preferences_mps", speed_preferences_mps},
           {"planner", planner},        {"trial", trial},
-          {"seed", seed}};
+          {"seed", seed},              {"scenario_hash", scenario_hash}};
+}
+
+namespace {
+
+void fnv1a(std::uint64_t& h, const std::string& bytes) {
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  h ^= 0xff;  // a separator, so that ("ab", "c") and ("a", "bc") differ
+  h *= 0x100000001b3ULL;
+}
+
+std::string file_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream all;
+  all << in.rdbuf();
+  return in ? all.str() : "<unreadable>";
+}
+
+}  // namespace
+
+std::string configuration_hash(const Scenario& scenario) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  fnv1a(h, scenario_to_yaml(scenario));
+  fnv1a(h, file_bytes(scenario.net_file));
+  for (const auto& f : scenario.additional_files) fnv1a(h, file_bytes(f));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+Scenario sweep_scenario(const Scenario& base, const std::string& name, const std::vector<double>& speeds_mps) {
+  Scenario scenario = base;
+  scenario.name = name;
+  scenario.speed_preferences_mps = speeds_mps;
+  return scenario;
 }
 
 std::vector<std::pair<std::string, std::vector<double>>> sweep_scenarios(const std::string& set) {
@@ -57,7 +96,10 @@ std::vector<std::pair<std::string, std::vector<double>>> sweep_scenarios(const s
 
 std::vector<SweepJob> make_sweep_plan(const SweepOptions& options) {
   std::vector<SweepJob> jobs;
+  std::optional<Scenario> base;
+  if (!options.base_scenario.empty()) base = load_scenario(options.base_scenario);
   for (const auto& [name, prefs] : sweep_scenarios(options.set)) {
+    const std::string hash = base ? configuration_hash(sweep_scenario(*base, name, prefs)) : "";
     for (int trial = 0; trial < options.trials; ++trial) {
       for (const auto& planner : options.planners) {
         SweepJob job;
@@ -68,6 +110,7 @@ std::vector<SweepJob> make_sweep_plan(const SweepOptions& options) {
         job.seed = options.base_seed + static_cast<std::uint64_t>(trial);
         job.scenario_file = options.out_dir / "scenarios" / (name + ".yaml");
         job.run_dir = options.out_dir / "runs" / name / planner / ("trial" + std::to_string(trial));
+        job.scenario_hash = hash;
         jobs.push_back(job);
       }
     }
@@ -83,9 +126,7 @@ void write_sweep_scenarios(const SweepOptions& options, const std::vector<SweepJ
   std::map<std::string, std::vector<double>> by_name;
   for (const auto& job : jobs) by_name[job.scenario_name] = job.speed_preferences_mps;
   for (const auto& [name, prefs] : by_name) {
-    Scenario scenario = base;
-    scenario.name = name;
-    scenario.speed_preferences_mps = prefs;
+    const Scenario scenario = sweep_scenario(base, name, prefs);
     write_file_atomically(options.out_dir / "scenarios" / (name + ".yaml"),
                           "# Written by gnep-cosim sweep from " + std::filesystem::absolute(options.base_scenario).string() +
                               "\n" + scenario_to_yaml(scenario));

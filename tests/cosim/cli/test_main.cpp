@@ -82,6 +82,20 @@ TEST(Cli, PositionOffTheRoadIsFoundOnceTheNetIsLoaded) {
                      {"s.yaml", "'travel_distance_m'", "edge 'road'"});
 }
 
+TEST(Cli, ARunRemovesAnEarlierRunsSummaryBeforeItStarts) {
+  // Issue 17: a run into a folder of a finished run left the old
+  // summary.json in place, so the folder of a run killed early still claimed
+  // completion with the old seed's results. This run fails once SUMO has
+  // loaded the net (like a kill, after it started): no summary.json remains.
+  const Cli c = cli("old_summary");
+  std::filesystem::create_directories(c.out());
+  write_text(c.out() / "summary.json", "{\"seed\": 99}\n");
+  write_text(c.dir / "s.yaml", scenario_with("travel_distance_m: 5000\n"));
+  const ProcessResult r = c.run("run --scenario " + (c.dir / "s.yaml").string() + " --out " + c.out().string());
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(c.out() / "summary.json"));
+}
+
 TEST(Cli, UnknownPlanner) {
   const Cli c = cli("planner");
   expect_input_error(c, c.run("run --planner magic --out " + c.out().string()), {"--planner", "'magic'", "sumo"});

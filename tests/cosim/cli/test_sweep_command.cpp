@@ -8,6 +8,8 @@
 #include <chrono>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "test_support.h"
 
 namespace gnep::cosim {
@@ -93,6 +95,29 @@ TEST(SweepCommand, BadOptionsAreInputErrors) {
   EXPECT_EQ(run_process(kBinary + " sweep --planners warp --out " + (dir / "s").string(), dir).exit_status, 2);
   EXPECT_EQ(run_process(sweep(dir / "s", "--jobs 0"), dir).exit_status, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "s"));
+}
+
+TEST(SweepCommand, AResumeWithAnotherScenarioRedoesEveryRun) {
+  // Issue 17: the resumed sweep skipped every run of the old --scenario and
+  // reported their table as the new one's.
+  const auto dir = fresh_temp_dir("sweep_other_base");
+  const std::string common = "net_file: " + (testing::data_dir() / "two_lane/two_lane.net.xml").string() +
+                             "\nadditional_files: [" + (testing::data_dir() / "two_lane/vtypes.add.xml").string() +
+                             "]\nmax_time_s: 5\n";
+  write_text(dir / "a.yaml", common);
+  write_text(dir / "b.yaml", common + "cav_spacing_m: 20\n");
+  const std::string planned = "--trials 1 --jobs 1 --scenario ";
+  ASSERT_EQ(run_process(sweep(dir / "s", planned + (dir / "a.yaml").string()), dir).exit_status, 0);
+  const std::string old_job = read_text(dir / "s/runs/paper_2/sumo/trial0/job.json");
+  const auto again = run_process(sweep(dir / "s", planned + (dir / "b.yaml").string()), dir);
+  ASSERT_EQ(again.exit_status, 0) << again.err;
+  EXPECT_EQ(again.err.find("already complete"), std::string::npos) << again.err;
+  EXPECT_NE(read_text(dir / "s/runs/paper_2/sumo/trial0/job.json"), old_job);
+  const auto summary = nlohmann::json::parse(read_text(dir / "s/runs/paper_2/sumo/trial0/summary.json"));
+  EXPECT_EQ(summary["scenario"]["cav_spacing_m"], 20.0);
+  // And the same scenario again is a plain resume.
+  const auto resumed = run_process(sweep(dir / "s", planned + (dir / "b.yaml").string()), dir);
+  EXPECT_NE(resumed.err.find("4 of 4 runs already complete"), std::string::npos) << resumed.err;
 }
 
 }  // namespace

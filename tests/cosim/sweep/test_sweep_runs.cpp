@@ -102,5 +102,39 @@ TEST(SweepRuns, TheFirstSubScenariosMpcRunsRecordTheirIntentions) {
   EXPECT_EQ(run_label(plan[1]), "paper_1/baseline/trial0");
 }
 
+TEST(SweepRuns, ARunOfAnotherBaseScenarioIsNotReused) {
+  // Issue 17: job.json recorded only speeds, seed and planner, so a sweep
+  // rerun with another --scenario reused every run of the old one.
+  const auto dir = fresh_temp_dir("sweep_changed_base");
+  const auto plan = make_sweep_plan(two_planner_sweep(dir));
+  ASSERT_FALSE(plan[0].scenario_hash.empty());
+  for (const auto& job : plan) complete(job);
+  ASSERT_TRUE(incomplete_runs(read_sweep_records(plan)).empty());
+  // The same content under another file name is the same configuration.
+  SweepOptions copy = two_planner_sweep(dir);
+  copy.base_scenario = dir / "copy.yaml";
+  const Scenario paper_1 = load_scenario(testing::data_dir() / "scenarios/paper_1.yaml");
+  write_text(copy.base_scenario, scenario_to_yaml(paper_1));
+  EXPECT_TRUE(incomplete_runs(read_sweep_records(make_sweep_plan(copy))).empty());
+  // One field changed: every run is redone.
+  SweepOptions changed = copy;
+  changed.base_scenario = dir / "changed.yaml";
+  Scenario spaced = paper_1;
+  spaced.cav_spacing_m = 20.0;
+  write_text(changed.base_scenario, scenario_to_yaml(spaced));
+  const auto changed_plan = make_sweep_plan(changed);
+  EXPECT_NE(changed_plan[0].scenario_hash, plan[0].scenario_hash);
+  EXPECT_EQ(incomplete_runs(read_sweep_records(changed_plan)).size(), plan.size());
+  EXPECT_EQ(run_state(changed_plan[0]), RunState::kPending);
+  // So does a change inside a SUMO file the scenario loads.
+  const Scenario base = load_scenario(copy.base_scenario);
+  Scenario moved = base;
+  moved.additional_files = {dir / "vtypes.add.xml"};
+  write_text(moved.additional_files[0], testing::read_text(base.additional_files[0]));
+  const std::string before = configuration_hash(moved);
+  write_text(moved.additional_files[0], testing::read_text(base.additional_files[0]) + "<!-- edited -->\n");
+  EXPECT_NE(configuration_hash(moved), before);
+}
+
 }  // namespace
 }  // namespace gnep::cosim

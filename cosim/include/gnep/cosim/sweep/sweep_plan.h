@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gnep/cosim/loop/scenario.h"
+
 namespace gnep::cosim {
 
 struct SweepOptions {
@@ -29,15 +31,30 @@ struct SweepJob {
   std::uint64_t seed = 0;
   std::filesystem::path scenario_file;  // written by the sweep under DIR/scenarios/
   std::filesystem::path run_dir;        // DIR/runs/SCENARIO/PLANNER/trialK
+  // configuration_hash() of the scenario the job runs (empty when the plan
+  // was made without a base scenario): a resumed sweep reuses a run only if
+  // the whole resolved scenario, not just its speeds and seed, is the same.
+  std::string scenario_hash;
 
   // What the run's directory records, so that a restarted sweep can tell a
   // complete result of the same configuration from a stale one.
   nlohmann::json spec() const;
 };
 
+// A fingerprint of everything a scenario makes a run do: its complete YAML
+// (scenario_to_yaml, every field resolved) and the contents of the SUMO files
+// it loads, hashed with 64-bit FNV-1a (identity, not security), 16 hex digits.
+std::string configuration_hash(const Scenario& scenario);
+
+// The scenario one job of the sweep runs: the base with the job's name and
+// speed preferences.
+Scenario sweep_scenario(const Scenario& base, const std::string& name, const std::vector<double>& speeds_mps);
+
 // The paper's sub-scenarios in Table I order, and all 24 permutations.
 std::vector<std::pair<std::string, std::vector<double>>> sweep_scenarios(const std::string& set);
 
+// With a base scenario, each job carries its scenario's configuration_hash
+// (loading the base; a bad one throws core::InputError naming it).
 std::vector<SweepJob> make_sweep_plan(const SweepOptions& options);
 
 // Writes each scenario's YAML file (same content gives the same file).
