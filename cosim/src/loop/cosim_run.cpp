@@ -135,6 +135,7 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
 
   const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log");
   std::unique_ptr<SumoConnection> sumo = connect_sumo(options.sumo, args);
+  check_against_net(options.scenario, *sumo);
   const RoadFrame road(*sumo, options.scenario.road_edge, options.scenario.road_origin_m);
   check_fits_road(options.scenario, road, sumo->type_length_m(options.scenario.cav_type_id));
   TrafficReader reader(*sumo, road);

@@ -2,7 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <set>
+#include <system_error>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -24,6 +28,73 @@ std::string format_number(double value) {
   return out.str();
 }
 
+// Length of the UTF-8 sequence starting at text[i], or 0 when it is not one
+// (overlong forms, surrogates and code points above U+10FFFF included).
+std::size_t utf8_sequence_length(const std::string& text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char b = byte(i);
+  if (b < 0x80) return 1;
+  std::size_t n = b >= 0xf0 ? 4 : b >= 0xe0 ? 3 : b >= 0xc0 ? 2 : 0;
+  if (n == 0 || b > 0xf4 || i + n > text.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((byte(i + k) & 0xc0) != 0x80) return 0;
+  if (n == 2 && b < 0xc2) return 0;                                   // overlong
+  if (n == 3 && b == 0xe0 && byte(i + 1) < 0xa0) return 0;            // overlong
+  if (n == 3 && b == 0xed && byte(i + 1) >= 0xa0) return 0;           // surrogate
+  if (n == 4 && b == 0xf0 && byte(i + 1) < 0x90) return 0;            // overlong
+  if (n == 4 && b == 0xf4 && byte(i + 1) >= 0x90) return 0;           // > U+10FFFF
+  return n;
+}
+
+bool valid_utf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_sequence_length(text, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+bool has_control_character(const std::string& text) {
+  return std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+}
+
+// Text from the file as an error message may quote it: one line, valid
+// UTF-8 (control characters and invalid bytes as \n, \xNN), at most
+// kMaxQuoted bytes, so that a hostile value cannot split or garble the line.
+std::string printable(const std::string& text) {
+  constexpr std::size_t kMaxQuoted = 200;
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && out.size() < kMaxQuoted;) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const std::size_t n = utf8_sequence_length(text, i);
+    if (c == '\n') out += "\\n";
+    else if (c == '\t') out += "\\t";
+    else if (c == '\r') out += "\\r";
+    else if (n == 0 || c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out.append(text, i, n);
+      i += n;
+      continue;
+    }
+    ++i;
+  }
+  if (out.size() >= kMaxQuoted) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
+
+// is_regular_file without the exception a name longer than the OS allows
+// (ENAMETOOLONG) throws: that is bad input, reported by the caller.
+bool is_file(const std::filesystem::path& path, std::string* why) {
+  std::error_code ec;
+  const bool ok = std::filesystem::is_regular_file(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) *why = ec.message();
+  return ok;
+}
+
 // Reads the fields of one YAML file, with every error naming file, line and field.
 class FieldReader {
  public:
@@ -36,7 +107,7 @@ class FieldReader {
 
   core::InputError error(const YAML::Node& node, const std::string& field, const std::string& expected) const {
     std::string got;
-    if (node.IsScalar()) got = "'" + node.Scalar() + "'";
+    if (node.IsScalar()) got = "'" + printable(node.Scalar()) + "'";
     else if (node.IsSequence()) got = "a list";
     else if (node.IsMap()) got = "a mapping";
     return core::field_error(where(node), field, expected, got);
@@ -67,8 +138,18 @@ class FieldReader {
     return static_cast<int>(value);
   }
 
+  // A name, an id or a path: one line of valid UTF-8 (the run writes it into
+  // summary.json, file names and SUMO's XML).
   std::string text(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar() || node.Scalar().empty()) throw error(node, field, "a non-empty string");
+    const std::string expected = "a non-empty string of printable UTF-8 on one line";
+    if (!node.IsScalar() || node.Scalar().empty()) throw error(node, field, expected);
+    if (!valid_utf8(node.Scalar()) || has_control_character(node.Scalar())) throw error(node, field, expected);
+    return node.Scalar();
+  }
+
+  // Free text (a description): any valid UTF-8, line breaks allowed.
+  std::string prose(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar() || !valid_utf8(node.Scalar())) throw error(node, field, "a string of valid UTF-8");
     return node.Scalar();
   }
 
@@ -76,8 +157,9 @@ class FieldReader {
     std::filesystem::path path = text(node, field);
     if (path.is_relative()) path = file_.parent_path() / path;
     path = path.lexically_normal();
-    if (!std::filesystem::is_regular_file(path)) {
-      throw core::field_error(where(node), field, "an existing file", "'" + path.string() + "' (not found)");
+    std::string why = "not found";
+    if (!is_file(path, &why)) {
+      throw core::field_error(where(node), field, "an existing file", "'" + printable(path.string()) + "' (" + why + ")");
     }
     return path;
   }
@@ -87,9 +169,16 @@ class FieldReader {
   void each_field(const YAML::Node& map, const std::string& prefix,
                   const std::map<std::string, Handler>& handlers) const {
     if (!map.IsMap()) throw error(map, prefix.empty() ? "(top level)" : prefix, "a mapping of fields");
+    std::set<std::string> seen;
     for (const auto& entry : map) {
-      const std::string key = entry.first.as<std::string>();
-      const std::string field = prefix.empty() ? key : prefix + "." + key;
+      const std::string in = prefix.empty() ? "(top level)" : prefix;
+      if (!entry.first.IsScalar()) throw error(entry.first, in, "a field name as a key, not a list or mapping");
+      const std::string key = entry.first.Scalar();
+      const std::string field = prefix.empty() ? printable(key) : prefix + "." + printable(key);
+      // YAML makes keys unique; yaml-cpp would let the last one win silently.
+      if (!seen.insert(key).second) {
+        throw core::field_error(where(entry.first), field, "each field once", "a second '" + printable(key) + "'");
+      }
       auto handler = handlers.find(key);
       if (handler == handlers.end()) {
         std::string known;
@@ -168,10 +257,14 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
   bool has_net = false;
   r.each_field(root, "", {
       {"name", [&](auto& n, auto& f) { s.name = r.text(n, f); }},
-      {"description", [&](auto& n, auto& f) { r.text(n, f); }},
+      {"description", [&](auto& n, auto& f) { r.prose(n, f); }},
       {"net_file", [&](auto& n, auto& f) { s.net_file = r.existing_file(n, f); has_net = true; }},
       {"additional_files", [&](auto& n, auto& f) {
-         if (!n.IsSequence()) throw r.error(n, f, "a list of file names");
+         // The vehicle types cav_type and impeding_vehicle.type name come from
+         // these files: a run without any cannot spawn its vehicles.
+         const std::string expected = "a list of one or more file names (the vehicle types)";
+         if (!n.IsSequence()) throw r.error(n, f, expected);
+         if (n.size() == 0) throw core::field_error(r.where(n), f, expected, "an empty list");
          for (std::size_t i = 0; i < n.size(); ++i) {
            s.additional_files.push_back(r.existing_file(n[i], f + "[" + std::to_string(i) + "]"));
          }
@@ -197,16 +290,20 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) {
-    throw core::InputError(file.string() + ": scenario file not found");
+  std::string why = "not found";
+  if (!is_file(file, &why)) {
+    throw core::InputError(printable(file.string()) + ": scenario file " +
+                           (why == "not found" ? why : "cannot be opened (" + why + ")"));
   }
+  // The run records the file's name in summary.json, which must be UTF-8.
+  if (!valid_utf8(file.string())) throw core::InputError(printable(file.string()) + ": scenario file name is not valid UTF-8");
   FieldReader reader(file);
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::Exception& e) {
     throw core::InputError(file.string() + ":" + std::to_string(e.mark.line + 1) +
-                     ": not valid YAML: " + e.msg);
+                     ": not valid YAML: " + printable(e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) throw core::InputError(file.string() + ": scenario file is empty");
   return parse(reader, root, file);

@@ -5,7 +5,9 @@
 // by sumo_connection_libsumo.cpp and once by sumo_connection_traci.cpp; each
 // defines BACKEND_CLASS and BACKEND_NAME first. Types shared by both libraries
 // (TraCIPosition, TraCIException, the constants) live in namespace libsumo.
+#include <algorithm>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -127,6 +129,18 @@ class BACKEND_CLASS final : public SumoConnection {
   }
   double type_length_m(const std::string& type_id) override {
     return guarded("VehicleType::getLength", [&] { return api::VehicleType::getLength(type_id); });
+  }
+  std::optional<VehicleTypeFacts> vehicle_type(const std::string& type_id) override {
+    return guarded("VehicleType", [&]() -> std::optional<VehicleTypeFacts> {
+      const std::vector<std::string> ids = api::VehicleType::getIDList();
+      if (std::find(ids.begin(), ids.end(), type_id) == ids.end()) return std::nullopt;
+      return VehicleTypeFacts{api::VehicleType::getLength(type_id), api::VehicleType::getMinGap(type_id),
+                              api::VehicleType::getMaxSpeed(type_id), api::VehicleType::getTau(type_id)};
+    });
+  }
+  double lane_max_speed_mps(const std::string& edge_id, int lane_index) override {
+    return guarded("Lane::getMaxSpeed",
+                   [&] { return api::Lane::getMaxSpeed(edge_id + "_" + std::to_string(lane_index)); });
   }
 
   void set_max_speed(const std::string& id, double speed_mps) override {

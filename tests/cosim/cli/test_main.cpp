@@ -96,6 +96,40 @@ TEST(Cli, ARunRemovesAnEarlierRunsSummaryBeforeItStarts) {
   EXPECT_FALSE(std::filesystem::exists(c.out() / "summary.json"));
 }
 
+TEST(Cli, WhatTheScenarioNamesIsCheckedAgainstTheLoadedFilesBeforeSpawning) {
+  // Issue 17: these failed inside SUMO (exit 1, the field not named), some
+  // with values inside the documented ranges (tests/cosim/data/bad_scenarios).
+  const Cli c = cli("sumo_checks");
+  const auto bad = std::filesystem::path(GNEP_SOURCE_DIR) / "tests/cosim/data/bad_scenarios";
+  for (const auto& [file, mentions] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"unknown_cav_type.yaml", {"'cav_type'", "vehicle type", "'lorry'"}},
+           {"unknown_impeding_type.yaml", {"'impeding_vehicle.type'", "'tractor'"}},
+           {"unknown_road_edge.yaml", {"'road_edge'", "'motorway'"}},
+           {"cav_spacing_7.yaml", {"'cav_spacing_m'", "at least 7.5 m", "got 7 m"}},
+           {"cav_start_speed_20.yaml", {"'cav_start_speed_mps'", "at most 17 m/s", "got 20 m/s"}},
+           {"impeding_start_speed_6.yaml", {"'impeding_vehicle.start_speed_mps'", "at most 5 m/s", "'impeding'"}},
+           {"name_invalid_utf8.yaml", {"'name'", "UTF-8"}},
+           {"additional_files_empty.yaml", {"'additional_files'"}}}) {
+    std::vector<std::string> all = mentions;
+    all.push_back((bad / file).string());
+    expect_input_error(c, c.run("run --quiet --scenario " + (bad / file).string() + " --out " + c.out().string()), all);
+    EXPECT_FALSE(std::filesystem::exists(c.out() / "trajectories.csv")) << file << ": nothing ran";
+  }
+  // At the limits the checks state, SUMO inserts every vehicle and the run works.
+  write_text(c.dir / "edge.yaml", scenario_with("max_time_s: 1\ncav_spacing_m: 7.5\n"
+                                                "impeding_vehicle:\n  start_speed_mps: 5\n"));
+  const ProcessResult ok = c.run("run --quiet --scenario " + (c.dir / "edge.yaml").string() + " --out " + c.out().string());
+  EXPECT_EQ(ok.exit_status, 0) << ok.err;
+  // A moving column: 7.5 m + tau v = 17.5 m at 10 m/s is refused by SUMO
+  // ("did not insert cav2" before), so the check asks for the margin on top.
+  write_text(c.dir / "moving.yaml", scenario_with("max_time_s: 1\ncav_start_speed_mps: 10\ncav_spacing_m: 17.5\n"));
+  expect_input_error(c, c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string()),
+                     {"moving.yaml", "'cav_spacing_m'", "at least 17.55 m"});
+  write_text(c.dir / "moving.yaml", scenario_with("max_time_s: 1\ncav_start_speed_mps: 10\ncav_spacing_m: 17.55\n"));
+  const ProcessResult moving = c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string());
+  EXPECT_EQ(moving.exit_status, 0) << moving.err;
+}
+
 TEST(Cli, UnknownPlanner) {
   const Cli c = cli("planner");
   expect_input_error(c, c.run("run --planner magic --out " + c.out().string()), {"--planner", "'magic'", "sumo"});

@@ -183,5 +183,71 @@ TEST(Scenario, EmptyFileAndNonMappingTopLevel) {
   EXPECT_NE(load_error("- a\n- b\n").find("mapping"), std::string::npos);
 }
 
+// The parse-level reproducers of issue 17 (tests/cosim/data/bad_scenarios/
+// README.md): each fails at load, on one line naming the file and the field,
+// before any simulation starts.
+std::string committed_error(const std::string& name) {
+  const auto file = std::filesystem::path(GNEP_SOURCE_DIR) / "tests/cosim/data/bad_scenarios" / name;
+  try {
+    load_scenario(file);
+  } catch (const core::InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file.string()), std::string::npos) << "names the file: " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+    return message;
+  }
+  ADD_FAILURE() << "no error for " << file;
+  return "";
+}
+
+TEST(Scenario, ANonScalarKeyIsNamedNotABadConversion) {
+  const std::string m = committed_error("key_not_a_scalar.yaml");
+  EXPECT_NE(m.find("key_not_a_scalar.yaml:4: field '(top level)': expected a field name as a key"), std::string::npos) << m;
+}
+
+TEST(Scenario, ADuplicateKeyIsRejected) {
+  const std::string m = committed_error("duplicate_key.yaml");
+  EXPECT_NE(m.find("duplicate_key.yaml:5: field 'cav_spacing_m': expected each field once"), std::string::npos) << m;
+  EXPECT_NE(load_error(valid_yaml() + "impeding_vehicle:\n  lane: 0\n  lane: 1\n", "dup_nested")
+                .find("field 'impeding_vehicle.lane': expected each field once"),
+            std::string::npos);
+}
+
+TEST(Scenario, NewlinesInKeysAndValuesAreEscapedInTheOneLine) {
+  EXPECT_NE(committed_error("newline_in_key.yaml").find("field 'cav\\nspacing_m'"), std::string::npos);
+  EXPECT_NE(committed_error("newline_in_value.yaml").find("field 'cav_spacing_m'"), std::string::npos);
+  EXPECT_NE(committed_error("newline_in_value.yaml").find("got '15\\nGOT YOU'"), std::string::npos);
+}
+
+TEST(Scenario, InvalidUtf8InTheNameFailsAtLoad) {
+  const std::string m = committed_error("name_invalid_utf8.yaml");
+  EXPECT_NE(m.find("field 'name': expected a non-empty string of printable UTF-8"), std::string::npos) << m;
+  EXPECT_NE(m.find("got 'caf\\xe9 \\xff'"), std::string::npos) << m;
+  // Valid UTF-8 is fine, in the name and in a multi-line description.
+  const auto dir = fresh_temp_dir("scenario_utf8");
+  write_text(dir / "s.yaml", valid_yaml() + "description: \"Stra\u00dfe\\nzweite Zeile\"\n");
+  EXPECT_NO_THROW(load_scenario(dir / "s.yaml"));
+  EXPECT_NE(load_error("name: \"a\\tb\"\n" + valid_yaml().substr(8), "tab_name").find("field 'name'"), std::string::npos);
+}
+
+TEST(Scenario, APathLongerThanTheSystemAllowsIsNamed) {
+  const std::string m = committed_error("net_file_too_long.yaml");
+  EXPECT_NE(m.find("field 'net_file': expected an existing file"), std::string::npos) << m;
+  EXPECT_NE(m.find("File name too long"), std::string::npos) << m;
+  const std::filesystem::path long_scenario = std::string(5000, 's') + ".yaml";
+  try {
+    load_scenario(long_scenario);
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("scenario file cannot be opened (File name too long)"), std::string::npos) << e.what();
+    EXPECT_LT(std::string(e.what()).size(), 400u) << "the path is shortened";
+  }
+}
+
+TEST(Scenario, AnEmptyListOfAdditionalFilesIsNamed) {
+  const std::string m = committed_error("additional_files_empty.yaml");
+  EXPECT_NE(m.find("field 'additional_files': expected a list of one or more file names"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace gnep::cosim

@@ -10,6 +10,13 @@
 
 namespace gnep::cosim {
 
+// Checks what the scenario names against the loaded files before anything
+// is spawned: road_edge an edge of the net, cav_type and impeding_vehicle.type
+// vehicle types, start speeds within the types' maxSpeed and the lanes' speed
+// limits, cav_spacing_m at least the gap SUMO needs to insert the column.
+// Throws core::InputError naming the scenario file and the field.
+void check_against_net(const Scenario& scenario, SumoConnection& sumo);
+
 // Checks the scenario against the loaded net; throws core::InputError naming the
 // scenario file and field when a vehicle would start or end off the road.
 void check_fits_road(const Scenario& scenario, const RoadFrame& road, double cav_length_m);

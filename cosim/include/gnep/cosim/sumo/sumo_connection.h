@@ -4,6 +4,7 @@
 // libsumo (SUMO embedded in this process, the default) and libtraci (SUMO in
 // another process over TraCI: sumo-gui, or a SUMO shared with other clients).
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,6 +41,14 @@ struct SumoCollision {
   std::string type;
 };
 
+// What a scenario's spawn depends on in a vehicle type of the loaded files.
+struct VehicleTypeFacts {
+  double length_m = 0.0;
+  double min_gap_m = 0.0;      // SUMO's minGap: the standstill gap it keeps
+  double max_speed_mps = 0.0;  // no vehicle of the type departs faster
+  double tau_s = 0.0;          // the car-following headway time
+};
+
 class SumoConnection {
  public:
   virtual ~SumoConnection() = default;
@@ -63,6 +72,9 @@ class SumoConnection {
   virtual double vehicle_length_m(const std::string& vehicle_id) = 0;
   virtual double vehicle_width_m(const std::string& vehicle_id) = 0;
   virtual double type_length_m(const std::string& type_id) = 0;
+  // Empty when the loaded files define no such type.
+  virtual std::optional<VehicleTypeFacts> vehicle_type(const std::string& type_id) = 0;
+  virtual double lane_max_speed_mps(const std::string& edge_id, int lane_index) = 0;
 
   virtual void set_max_speed(const std::string& vehicle_id, double speed_mps) = 0;
   // Turns SUMO's car following and lane changing off (speed mode 0, lane change

@@ -1,0 +1,5 @@
+net_file: ../../../../sumo_nets/two_lane/two_lane.net.xml
+additional_files: [../../../../sumo_nets/two_lane/vtypes.add.xml]
+max_time_s: 2
+cav_spacing_m: 15
+cav_spacing_m: 20
