@@ -17,7 +17,10 @@
 //           "constant" c0, "rows" [[name, lower, upper]],
 //           "coefficients" [[row, col, value]]; null stands for -inf/+inf.
 //   "reference" (optional) {"objective", "solver"}: a known optimum.
-// Numbers are written with 17 significant digits (exact round trip).
+// Numbers are written with 17 significant digits (exact round trip). Reading
+// checks every type and integer range (no silent wrap), rejects numbers beyond
+// double range, and validates the MPC against mpc_problem.h's `limits`; every
+// error is one line naming the file and the field.
 //
 // Instance sets: JSON lines, one instance per line, each the object above
 // without its "miqp" (rebuilt from "mpc" when read), so that a few hundred
