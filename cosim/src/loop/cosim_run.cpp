@@ -141,6 +141,10 @@ nlohmann::json run_cosim(const RunOptions& options) {
 nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavController> controller) {
   const auto wall_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(options.out_dir);
+  // An earlier finished run's summary would claim completion for this run
+  // until it ends: removed before anything runs, so that this run killed
+  // early leaves a directory that is visibly incomplete.
+  std::filesystem::remove(options.out_dir / "summary.json");
 
   std::filesystem::path routes;
   if (const Scenario& sc = options.scenario; sc.traffic.enabled()) {
@@ -151,6 +155,7 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   }
   const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log", routes);
   std::unique_ptr<SumoConnection> sumo = connect_sumo(options.sumo, args);
+  check_against_net(options.scenario, *sumo);
   const RoadFrame road(*sumo, options.scenario.road_edge, options.scenario.road_origin_m);
   check_fits_road(options.scenario, road, sumo->type_length_m(options.scenario.cav_type_id));
   TrafficReader reader(*sumo, road);

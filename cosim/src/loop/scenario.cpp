@@ -2,7 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <set>
+#include <system_error>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -83,10 +87,14 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
   bool has_net = false;
   r.each_field(root, "", {
       {"name", [&](auto& n, auto& f) { s.name = r.text(n, f); }},
-      {"description", [&](auto& n, auto& f) { r.text(n, f); }},
+      {"description", [&](auto& n, auto& f) { r.prose(n, f); }},
       {"net_file", [&](auto& n, auto& f) { s.net_file = r.existing_file(n, f); has_net = true; }},
       {"additional_files", [&](auto& n, auto& f) {
-         if (!n.IsSequence()) throw r.error(n, f, "a list of file names");
+         // The vehicle types cav_type and impeding_vehicle.type name come from
+         // these files: a run without any cannot spawn its vehicles.
+         const std::string expected = "a list of one or more file names (the vehicle types)";
+         if (!n.IsSequence()) throw r.error(n, f, expected);
+         if (n.size() == 0) throw core::field_error(r.where(n), f, expected, "an empty list");
          for (std::size_t i = 0; i < n.size(); ++i) {
            s.additional_files.push_back(r.existing_file(n[i], f + "[" + std::to_string(i) + "]"));
          }
@@ -113,16 +121,20 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  if (!std::filesystem::is_regular_file(file)) {
-    throw core::InputError(file.string() + ": scenario file not found");
+  std::string why = "not found";
+  if (!is_file(file, &why)) {
+    throw core::InputError(printable(file.string()) + ": scenario file " +
+                           (why == "not found" ? why : "cannot be opened (" + why + ")"));
   }
+  // The run records the file's name in summary.json, which must be UTF-8.
+  if (!valid_utf8(file.string())) throw core::InputError(printable(file.string()) + ": scenario file name is not valid UTF-8");
   FieldReader reader(file);
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::Exception& e) {
     throw core::InputError(file.string() + ":" + std::to_string(e.mark.line + 1) +
-                     ": not valid YAML: " + e.msg);
+                     ": not valid YAML: " + printable(e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) throw core::InputError(file.string() + ": scenario file is empty");
   return parse(reader, root, file);

@@ -89,6 +89,54 @@ TEST(Cli, PositionOffTheRoadIsFoundOnceTheNetIsLoaded) {
                      {"s.yaml", "'travel_distance_m'", "edge 'road'"});
 }
 
+TEST(Cli, ARunRemovesAnEarlierRunsSummaryBeforeItStarts) {
+  // Issue 17: a run into a folder of a finished run left the old
+  // summary.json in place, so the folder of a run killed early still claimed
+  // completion with the old seed's results. This run fails once SUMO has
+  // loaded the net (like a kill, after it started): no summary.json remains.
+  const Cli c = cli("old_summary");
+  std::filesystem::create_directories(c.out());
+  write_text(c.out() / "summary.json", "{\"seed\": 99}\n");
+  write_text(c.dir / "s.yaml", scenario_with("travel_distance_m: 5000\n"));
+  const ProcessResult r = c.run("run --scenario " + (c.dir / "s.yaml").string() + " --out " + c.out().string());
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(c.out() / "summary.json"));
+}
+
+TEST(Cli, WhatTheScenarioNamesIsCheckedAgainstTheLoadedFilesBeforeSpawning) {
+  // Issue 17: these failed inside SUMO (exit 1, the field not named), some
+  // with values inside the documented ranges (tests/cosim/data/bad_scenarios).
+  const Cli c = cli("sumo_checks");
+  const auto bad = std::filesystem::path(GNEP_SOURCE_DIR) / "tests/cosim/data/bad_scenarios";
+  for (const auto& [file, mentions] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"unknown_cav_type.yaml", {"'cav_type'", "vehicle type", "'lorry'"}},
+           {"unknown_impeding_type.yaml", {"'impeding_vehicle.type'", "'tractor'"}},
+           {"unknown_road_edge.yaml", {"'road_edge'", "'motorway'"}},
+           {"cav_spacing_7.yaml", {"'cav_spacing_m'", "at least 7.5 m", "got 7 m"}},
+           {"cav_start_speed_20.yaml", {"'cav_start_speed_mps'", "at most 17 m/s", "got 20 m/s"}},
+           {"impeding_start_speed_6.yaml", {"'impeding_vehicle.start_speed_mps'", "at most 5 m/s", "'impeding'"}},
+           {"name_invalid_utf8.yaml", {"'name'", "UTF-8"}},
+           {"additional_files_empty.yaml", {"'additional_files'"}}}) {
+    std::vector<std::string> all = mentions;
+    all.push_back((bad / file).string());
+    expect_input_error(c, c.run("run --quiet --scenario " + (bad / file).string() + " --out " + c.out().string()), all);
+    EXPECT_FALSE(std::filesystem::exists(c.out() / "trajectories.csv")) << file << ": nothing ran";
+  }
+  // At the limits the checks state, SUMO inserts every vehicle and the run works.
+  write_text(c.dir / "edge.yaml", scenario_with("max_time_s: 1\ncav_spacing_m: 7.5\n"
+                                                "impeding_vehicle:\n  start_speed_mps: 5\n"));
+  const ProcessResult ok = c.run("run --quiet --scenario " + (c.dir / "edge.yaml").string() + " --out " + c.out().string());
+  EXPECT_EQ(ok.exit_status, 0) << ok.err;
+  // A moving column: 7.5 m + tau v = 17.5 m at 10 m/s is refused by SUMO
+  // ("did not insert cav2" before), so the check asks for the margin on top.
+  write_text(c.dir / "moving.yaml", scenario_with("max_time_s: 1\ncav_start_speed_mps: 10\ncav_spacing_m: 17.5\n"));
+  expect_input_error(c, c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string()),
+                     {"moving.yaml", "'cav_spacing_m'", "at least 17.55 m"});
+  write_text(c.dir / "moving.yaml", scenario_with("max_time_s: 1\ncav_start_speed_mps: 10\ncav_spacing_m: 17.55\n"));
+  const ProcessResult moving = c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string());
+  EXPECT_EQ(moving.exit_status, 0) << moving.err;
+}
+
 TEST(Cli, UnknownPlanner) {
   const Cli c = cli("planner");
   expect_input_error(c, c.run("run --planner magic --out " + c.out().string()), {"--planner", "'magic'", "sumo"});
@@ -130,6 +178,34 @@ TEST(Cli, SolveReadsARecordedInstance) {
   const Cli errors = cli("solve_errors");
   expect_input_error(errors, errors.run("solve " + (c.dir / "none.json").string()), {"none.json"});
   expect_input_error(errors, errors.run("solve " + instance.string() + " --solver simplex"), {"--solver", "'simplex'"});
+}
+
+TEST(Cli, SolveExitStatusTellsBadInputFromNoSolution) {
+  // The reproducers of issue 17 (tests/planner/data/bad_input/README.md).
+  const Cli c = cli("solve_exit");
+  const std::filesystem::path bad = std::filesystem::path(GNEP_SOURCE_DIR) / "tests/planner/data/bad_input";
+  for (const auto& [file, field] : std::vector<std::pair<std::string, std::string>>{
+           {"v_ref_huge.json", "'mpc.v_ref_mps'"},
+           {"speed_weight_huge.json", "'mpc.params.weights.speed'"},
+           {"dt_huge.json", "'mpc.params.dt_s'"},
+           {"lane_width_tiny.json", "'mpc.params.lane_width_m'"},
+           {"num_lanes_huge.json", "'mpc.params.num_lanes'"},
+           {"horizon_wraps.json", "'mpc.params.horizon_steps'"},
+           {"number_overflow.json", "'mpc.s_ref_m'"},
+           {"format_not_a_string.json", "'format'"},
+           {"version_a_string.json", "'version'"},
+           {"reference_solver_a_number.json", "'reference.solver'"}}) {
+    for (const char* solver : {"bnb", "bonmin"})
+      expect_input_error(c, c.run("solve " + (bad / file).string() + " --solver " + solver), {file, field});
+  }
+  // Read, but no solution: exit 3 with the status printed, never Optimal nan.
+  const ProcessResult none = c.run("solve " + (bad / "miqp_objective_overflows.json").string() + " --solver enumeration");
+  EXPECT_EQ(none.exit_status, 3) << none.out << none.err;
+  EXPECT_NE(none.out.find("status     NumericalError"), std::string::npos) << none.out;
+  const ProcessResult help = c.run("solve --help");
+  EXPECT_EQ(help.exit_status, 0);
+  for (const char* line : {"  0  a solution was found", "  2  bad input", "  3  the instance was read but"})
+    EXPECT_NE(help.out.find(line), std::string::npos) << line;
 }
 
 nlohmann::json without_wall_time(nlohmann::json s) {
