@@ -9,6 +9,7 @@
 #include "gnep/planner/mpc_problem.h"
 #include "gnep/vil/bridge/bridge_session.h"
 #include "gnep/vil/bridge/obd_channel.h"
+#include "gnep/vil/vil_clock.h"
 
 namespace gnep::vil {
 namespace {
@@ -92,7 +93,9 @@ int vil_command(const std::vector<std::string>& args) {
   BridgeSession session(bridge_options(parsed));
   // Started before SUMO, so that the adapter is initialised by the first step.
   std::unique_ptr<ObdChannel> obd = obd_opts ? start_obd_channel(std::move(*obd_opts), std::cerr) : nullptr;
-  double sim_start_s = 0.0;
+  // The ego's stretch on the wall clock, taken when its plant is made: the
+  // session's pacing offset (its first poll) can lie steps later in sim time.
+  double sim_start_s = 0.0, wall_start_s = 0.0;
   cosim::PlannerConfig config;
   config.mpc = run.scenario.planner;
   cosim::MpcControllerOptions options = cosim::mpc_controller_options(run.planner, config);
@@ -100,6 +103,7 @@ int vil_command(const std::vector<std::string>& args) {
                           double time_s) -> std::unique_ptr<cosim::CavPlant> {
     if (cav.id != ego) return nullptr;
     sim_start_s = time_s;
+    wall_start_s = wall_clock_s();
     return std::make_unique<LiveCarPlant>(session, *setup.road, *setup.sumo, spawn, time_s);
   };
   options.on_plan = [&](const planner::CavPlan& plan, double time_s) {
@@ -118,8 +122,8 @@ int vil_command(const std::vector<std::string>& args) {
   nlohmann::json summary =
       cosim::run_cosim(run, std::make_unique<cosim::MpcController>(run.planner, std::move(options)));
   if (obd) {
-    const ObdStretch stretch = ego_stretch(summary, ego, sim_start_s, session.wall_minus_sim_s().value_or(0.0),
-                                           obd->clock_minus_wall_s());
+    const ObdStretch stretch =
+        ego_stretch(summary, ego, sim_start_s, wall_start_s - sim_start_s, obd->clock_minus_wall_s());
     finish_obd_channel(*obd, stretch, ego, summary, run.out_dir / "summary.json", std::cout);
   }
   const auto& v = summary["vehicles"][ego];
