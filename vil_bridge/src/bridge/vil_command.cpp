@@ -93,8 +93,9 @@ int vil_command(const std::vector<std::string>& args) {
   BridgeSession session(bridge_options(parsed));
   // Started before SUMO, so that the adapter is initialised by the first step.
   std::unique_ptr<ObdChannel> obd = obd_opts ? start_obd_channel(std::move(*obd_opts), std::cerr) : nullptr;
-  // The ego's stretch on the wall clock, taken when its plant is made: the
-  // session's pacing offset (its first poll) can lie steps later in sim time.
+  // The ego's stretch on the wall clock, taken when its plant is made:
+  // mapped through the session's pacing offset (set at its first poll) it
+  // began before the run did, ahead of the adapter's first readings.
   double sim_start_s = 0.0, wall_start_s = 0.0;
   cosim::PlannerConfig config;
   config.mpc = run.scenario.planner;
