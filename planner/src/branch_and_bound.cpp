@@ -9,7 +9,7 @@
 #include "lane_tree.h"
 #include "longitudinal_qp.h"
 #include "search_limits.h"
-#include "thread_clock.h"
+#include "gnep/core/thread_clock.h"
 
 namespace gnep::planner {
 
@@ -572,9 +572,9 @@ BranchAndBoundSolver::BranchAndBoundSolver(BranchAndBoundSolver&&) noexcept = de
 BranchAndBoundSolver& BranchAndBoundSolver::operator=(BranchAndBoundSolver&&) noexcept = default;
 
 MpcSolution BranchAndBoundSolver::solve(const MpcProblem& problem, const WarmStart* warm) {
-  const double cpu = settings_.measure_cpu_time ? detail::thread_cpu_seconds() : 0.0;
+  const double cpu = settings_.measure_cpu_time ? core::thread_cpu_seconds() : 0.0;
   MpcSolution sol = Search(problem, settings_, warm, *workspace_).run();
-  if (settings_.measure_cpu_time) sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
+  if (settings_.measure_cpu_time) sol.info.cpu_time_s = core::thread_cpu_seconds() - cpu;
   return sol;
 }
 

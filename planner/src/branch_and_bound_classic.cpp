@@ -13,7 +13,7 @@
 #include "condensed_qp.h"
 #include "lane_sequences.h"
 #include "search_limits.h"
-#include "thread_clock.h"
+#include "gnep/core/thread_clock.h"
 
 namespace gnep::planner {
 
@@ -256,9 +256,9 @@ class Search {
 }  // namespace
 
 MpcSolution ClassicBranchAndBoundSolver::solve(const MpcProblem& problem, const WarmStart* warm) {
-  const double cpu = settings_.measure_cpu_time ? detail::thread_cpu_seconds() : 0.0;
+  const double cpu = settings_.measure_cpu_time ? core::thread_cpu_seconds() : 0.0;
   MpcSolution sol = Search(problem, settings_, warm).run();
-  if (settings_.measure_cpu_time) sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
+  if (settings_.measure_cpu_time) sol.info.cpu_time_s = core::thread_cpu_seconds() - cpu;
   return sol;
 }
 

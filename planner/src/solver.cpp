@@ -8,7 +8,7 @@
 #include "gnep/planner/branch_and_bound.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/gurobi_backend.h"
-#include "thread_clock.h"
+#include "gnep/core/thread_clock.h"
 
 namespace gnep::planner {
 
@@ -113,7 +113,7 @@ class BigMSolver final : public MpcSolver {
   std::string name() const override { return name_; }
   MpcSolution solve(const MpcProblem& problem, const WarmStart*) override {
     const auto start = std::chrono::steady_clock::now();
-    const double cpu = settings_.measure_cpu_time ? detail::thread_cpu_seconds() : 0.0;
+    const double cpu = settings_.measure_cpu_time ? core::thread_cpu_seconds() : 0.0;
     BigMLayout layout;
     Miqp miqp;
     try {
@@ -127,7 +127,7 @@ class BigMSolver final : public MpcSolver {
     MpcSolution sol = extract_solution(problem, layout, backend_(miqp, settings_));
     sol.info.solve_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (settings_.measure_cpu_time) sol.info.cpu_time_s = detail::thread_cpu_seconds() - cpu;
+    if (settings_.measure_cpu_time) sol.info.cpu_time_s = core::thread_cpu_seconds() - cpu;
     return sol;
   }
 

@@ -1,26 +1,16 @@
 #include "gnep/tracker/nmpc.h"
 
 #include <chrono>
-#include <ctime>
 #include <stdexcept>
 #include <string>
 
+#include "gnep/core/thread_clock.h"
 #include "gnep/tracker/road_frame.h"
 #include "nmpc_backend.h"
 
 namespace gnep::tracker {
 
 using nmpc_detail::StateVector;
-
-namespace {
-
-double ThreadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-}  // namespace
 
 const char* to_string(NmpcBackend backend) {
   switch (backend) {
@@ -107,7 +97,7 @@ const NmpcSolution& Nmpc::Solve(const NmpcState& state, const std::vector<Refere
         " poses, got " + std::to_string(reference.size()));
   }
   const auto wall_start = std::chrono::steady_clock::now();
-  const double cpu_start = ThreadCpuSeconds();
+  const double cpu_start = core::thread_cpu_seconds();
   const StateVector x0 =
       (StateVector() << state.x, state.y, state.heading_rad, state.speed_mps, state.steering_rad)
           .finished();
@@ -121,7 +111,7 @@ const NmpcSolution& Nmpc::Solve(const NmpcState& state, const std::vector<Refere
         (StateVector() << pose.x, pose.y, heading, pose.speed_mps, 0.0).finished());
   }
   m.backend->Solve(x0, m.targets, elapsed_s, m.solution);
-  m.solution.cpu_time_s = ThreadCpuSeconds() - cpu_start;
+  m.solution.cpu_time_s = core::thread_cpu_seconds() - cpu_start;
   m.solution.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return m.solution;

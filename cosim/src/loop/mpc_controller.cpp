@@ -1,6 +1,7 @@
 #include "gnep/cosim/loop/mpc_controller.h"
 
 #include "gnep/core/percentile.h"
+#include "gnep/core/thread_clock.h"
 #include "gnep/cosim/output/atomic_file.h"
 #include "gnep/cosim/output/run_summary.h"
 
@@ -8,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <sstream>
 
@@ -26,12 +26,6 @@ std::string format_number(double v) {
 
 // This thread's CPU time: unlike the wall clock it leaves out the time the
 // thread waits for a core, so figures from a shared machine stay comparable.
-double thread_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 PlantState initial_state(const VehicleState& v) {
   return {v.pose, v.speed_mps, v.accel_mps2, v.lateral_rate_lanes_per_s, v.heading_rel_road_rad};
 }
@@ -189,10 +183,10 @@ void MpcController::plan(const TrafficSnapshot& now) {
   const std::vector<planner::VehicleObservation> observed = observe(now);
   record_plan_following(observed, now.time_s);
   const auto wall_start = std::chrono::steady_clock::now();
-  const double cpu_start = thread_cpu_s();
+  const double cpu_start = core::thread_cpu_seconds();
   const planner::PlanningStepResult result = planner_->plan(now.time_s, observed);
   step_wall_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count());
-  step_cpu_ms_.push_back((thread_cpu_s() - cpu_start) * 1e3);
+  step_cpu_ms_.push_back((core::thread_cpu_seconds() - cpu_start) * 1e3);
   intentions_.clear();
   for (const auto& p : result.plans) {
     auto& recent = recent_plans_[p.id];

@@ -21,10 +21,8 @@ std::string valid_yaml() {
          "speed_preferences_mps: [17, 14]\n";
 }
 
-std::string load_error(const std::string& yaml, const std::string& name = "bad") {
-  const auto dir = fresh_temp_dir("scenario_" + name);
-  const auto file = dir / (name + ".yaml");
-  write_text(file, yaml);
+// The error of loading a file that must fail: one line naming the file.
+std::string file_error(const std::filesystem::path& file) {
   try {
     load_scenario(file);
   } catch (const core::InputError& e) {
@@ -33,8 +31,14 @@ std::string load_error(const std::string& yaml, const std::string& name = "bad")
     EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
     return message;
   }
-  ADD_FAILURE() << "no error for:\n" << yaml;
+  ADD_FAILURE() << "no error for " << file;
   return "";
+}
+
+std::string load_error(const std::string& yaml, const std::string& name = "bad") {
+  const auto file = fresh_temp_dir("scenario_" + name) / (name + ".yaml");
+  write_text(file, yaml);
+  return file_error(file);
 }
 
 TEST(Scenario, PaperSubScenariosLoad) {
@@ -187,17 +191,7 @@ TEST(Scenario, EmptyFileAndNonMappingTopLevel) {
 // README.md): each fails at load, on one line naming the file and the field,
 // before any simulation starts.
 std::string committed_error(const std::string& name) {
-  const auto file = std::filesystem::path(GNEP_SOURCE_DIR) / "tests/cosim/data/bad_scenarios" / name;
-  try {
-    load_scenario(file);
-  } catch (const core::InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(file.string()), std::string::npos) << "names the file: " << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
-    return message;
-  }
-  ADD_FAILURE() << "no error for " << file;
-  return "";
+  return file_error(std::filesystem::path(GNEP_SOURCE_DIR) / "tests/cosim/data/bad_scenarios" / name);
 }
 
 TEST(Scenario, ANonScalarKeyIsNamedNotABadConversion) {
