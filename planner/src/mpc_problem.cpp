@@ -9,8 +9,18 @@ namespace gnep::planner {
 
 namespace {
 
-void require(bool ok, const std::string& field, const std::string& expected) {
-  if (!ok) throw ProblemError(field, expected);
+// validate() runs on every solve, which allocates nothing else: a field's
+// name (and the message) is made only when the check fails. A name is a
+// string literal or a callable that builds it (indexed fields).
+std::string field_name(const char* name) { return name; }
+template <class MakeName>
+std::string field_name(const MakeName& make) {
+  return make();
+}
+
+template <class Name>
+void require(bool ok, const Name& field, const char* expected) {
+  if (!ok) throw ProblemError(field_name(field), expected);
 }
 
 std::string number_text(double v) {
@@ -20,19 +30,21 @@ std::string number_text(double v) {
 }
 
 // lo <= v <= hi; NaN fails (every comparison with NaN is false).
-void require_in(double v, double lo, double hi, const std::string& field, const std::string& unit = "") {
+template <class Name>
+void require_in(double v, double lo, double hi, const Name& field, const char* unit = "") {
   if (v >= lo && v <= hi) return;
-  throw ProblemError(field, "a value in [" + number_text(lo) + ", " + number_text(hi) + "]" + unit + ", got " +
-                                number_text(v));
+  throw ProblemError(field_name(field), "a value in [" + number_text(lo) + ", " + number_text(hi) + "]" + unit +
+                                            ", got " + number_text(v));
 }
 
 // 0 < v <= hi.
-void require_positive_up_to(double v, double hi, const std::string& field, const std::string& unit = "") {
+template <class Name>
+void require_positive_up_to(double v, double hi, const Name& field, const char* unit = "") {
   if (v > 0.0 && v <= hi) return;
-  throw ProblemError(field, "a value in (0, " + number_text(hi) + "]" + unit + ", got " + number_text(v));
+  throw ProblemError(field_name(field), "a value in (0, " + number_text(hi) + "]" + unit + ", got " + number_text(v));
 }
 
-void require_integer_in(long long v, long long lo, long long hi, const std::string& field) {
+void require_integer_in(long long v, long long lo, long long hi, const char* field) {
   if (v >= lo && v <= hi) return;
   throw ProblemError(field, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
                                 std::to_string(v));
@@ -56,13 +68,13 @@ void validate_weights(const MpcParams& p) {
                                 std::pair{w.terminal_speed, "terminal_speed"},
                                 std::pair{w.terminal_accel, "terminal_accel"},
                                 std::pair{w.terminal_lane, "terminal_lane"}})
-    require_in(v, 0.0, kMaxWeight, std::string("params.weights.") + name);
+    require_in(v, 0.0, kMaxWeight, [n = name] { return std::string("params.weights.") + n; });
   require_in(w.accel, limits::kMinConvexWeight, kMaxWeight, "params.weights.accel",
              " (> 0 for strict convexity)");
   const SlackWeights& s = p.slack_weights;
   for (const auto& [v, name] : {std::pair{s.lane_speed, "lane_speed"}, std::pair{s.speed_bound, "speed_bound"},
                                 std::pair{s.collision, "collision"}})
-    require_in(v, 0.0, kMaxWeight, std::string("params.slack_weights.") + name);
+    require_in(v, 0.0, kMaxWeight, [n = name] { return std::string("params.slack_weights.") + n; });
   require_in(s.quadratic, limits::kMinConvexWeight, kMaxWeight, "params.slack_weights.quadratic",
              " (> 0 for strict convexity)");
 }
@@ -87,7 +99,8 @@ void validate_params(const MpcParams& p) {
   require_in(p.reference_lane, 0.0, p.num_lanes - 1.0, "params.reference_lane", " (a lane of the road)");
 }
 
-void require_lane_position(double l, const MpcParams& p, const std::string& field) {
+template <class Name>
+void require_lane_position(double l, const MpcParams& p, const Name& field) {
   require_in(l, -limits::kLaneMargin_lane, p.num_lanes - 1 + limits::kLaneMargin_lane, field, " lane");
 }
 
@@ -105,24 +118,29 @@ void validate_state(const MpcProblem& pb) {
   require_positive_up_to(pb.ego_width_m, kMaxVehicleWidth_m, "ego_width_m", " m");
 }
 
-void validate_neighbour(const NeighbourTrajectory& nb, const MpcParams& p, const std::string& f) {
+void validate_neighbour(const NeighbourTrajectory& nb, const MpcParams& p, size_t j) {
   using namespace limits;
+  const auto field = [j](const char* name, long k = -1) {
+    return [j, name, k] {
+      return "neighbours[" + std::to_string(j) + "]." + name + (k < 0 ? "" : "[" + std::to_string(k) + "]");
+    };
+  };
   const size_t n = static_cast<size_t>(p.horizon_steps) + 1;
-  require(nb.s_m.size() == n, f + ".s_m", "horizon_steps+1 values");
-  require(nb.l_lane.size() == n, f + ".l_lane", "horizon_steps+1 values");
-  require_positive_up_to(nb.length_m, kMaxVehicleLength_m, f + ".length_m", " m");
-  require_positive_up_to(nb.width_m, kMaxVehicleWidth_m, f + ".width_m", " m");
+  require(nb.s_m.size() == n, field("s_m"), "horizon_steps+1 values");
+  require(nb.l_lane.size() == n, field("l_lane"), "horizon_steps+1 values");
+  require_positive_up_to(nb.length_m, kMaxVehicleLength_m, field("length_m"), " m");
+  require_positive_up_to(nb.width_m, kMaxVehicleWidth_m, field("width_m"), " m");
   for (size_t k = 0; k < n; ++k) {
-    const std::string at = "[" + std::to_string(k) + "]";
-    require_in(nb.s_m[k], -kMaxPosition_m, kMaxPosition_m, f + ".s_m" + at, " m");
-    require_lane_position(nb.l_lane[k], p, f + ".l_lane" + at);
+    require_in(nb.s_m[k], -kMaxPosition_m, kMaxPosition_m, field("s_m", static_cast<long>(k)), " m");
+    require_lane_position(nb.l_lane[k], p, field("l_lane", static_cast<long>(k)));
   }
-  for (const auto& [gaps, name] : {std::pair{&nb.extra_gap_behind_m, ".extra_gap_behind_m"},
-                                   std::pair{&nb.extra_gap_ahead_m, ".extra_gap_ahead_m"}}) {
-    require(gaps->empty() || gaps->size() == n, f + name, "empty or horizon_steps+1 values");
-    for (double gap : *gaps)
-      require(gap >= 0.0 && gap <= kMaxPosition_m, f + name,
-              "finite values >= 0 (up to " + number_text(kMaxPosition_m) + " m)");
+  for (const auto& [gaps, name] : {std::pair{&nb.extra_gap_behind_m, "extra_gap_behind_m"},
+                                   std::pair{&nb.extra_gap_ahead_m, "extra_gap_ahead_m"}}) {
+    require(gaps->empty() || gaps->size() == n, field(name), "empty or horizon_steps+1 values");
+    for (double gap : *gaps) {
+      if (gap >= 0.0 && gap <= kMaxPosition_m) continue;
+      throw ProblemError(field_name(field(name)), "finite values >= 0 (up to " + number_text(kMaxPosition_m) + " m)");
+    }
   }
 }
 
@@ -140,7 +158,7 @@ void validate(const MpcProblem& pb) {
           "previous_lane_command", "a lane in [0, num_lanes)");
   validate_state(pb);
   for (size_t j = 0; j < pb.neighbours.size(); ++j)
-    validate_neighbour(pb.neighbours[j], p, "neighbours[" + std::to_string(j) + "]");
+    validate_neighbour(pb.neighbours[j], p, j);
 }
 
 ObstacleGeometry obstacle_geometry(const MpcProblem& pb, int j) {
