@@ -1,5 +1,6 @@
 #include "gnep/planner/bonmin_backend.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -195,6 +196,14 @@ void set_options(Bonmin::BonminSetup& setup, const SolverSettings& s, const Bonm
   opt->SetStringValue("jac_d_constant", "yes");
 }
 
+// Bonmin 1.8.9's Bab::bestBound() returns the incumbent's objective whenever
+// the search ends FeasibleOptimal, so the "proven bound" it reports can never
+// differ from the objective. The bound CBC's tree actually proved is kept in
+// the protected bestBound_; this subclass only reads it.
+class BoundReportingBab : public Bonmin::Bab {
+ public:
+  double proven_bound() const { return bestBound_; }
+};
 
 // One Bonmin run on `miqp` (integer equalities split, see above).
 MiqpResult run_bonmin(const Miqp& miqp, const SolverSettings& settings,
@@ -210,7 +219,7 @@ MiqpResult run_bonmin(const Miqp& miqp, const SolverSettings& settings,
     set_options(setup, settings, options);
     setup.options()->SetNumericValue("bound_relax_factor", bound_relax_factor);
     setup.initialize(Ipopt::GetRawPtr(tminlp));
-    Bonmin::Bab bab;
+    BoundReportingBab bab;
     bab(setup);
     res.info.nodes = bab.numNodes();
     res.info.qp_solves = bab.iterationCount();
@@ -218,7 +227,7 @@ MiqpResult run_bonmin(const Miqp& miqp, const SolverSettings& settings,
       res.x.assign(bab.bestSolution(), bab.bestSolution() + miqp.num_variables());
       res.info.objective = miqp.objective(res.x);
     }
-    res.info.bound = bab.bestBound();
+    res.info.bound = bab.proven_bound();
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const bool out_of_time = elapsed >= settings.time_limit_s;
@@ -311,7 +320,10 @@ MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverSettings& settings,
       res.info.message = "polishing failed; unpolished B-BB point reported";
     }
   }
-  if (res.info.status == SolveStatus::Optimal) res.info.bound = res.info.objective;
+  // B-BB's own bound, capped at the reported point: a bound above a feasible
+  // point's objective is only B-BB's tolerance (the polished QP can land a
+  // hair below the unpolished incumbent).
+  if (has_solution(res.info.status)) res.info.bound = std::min(res.info.bound, res.info.objective);
   if (has_solution(res.info.status))
     res.info.gap = std::max(0.0, res.info.objective - res.info.bound) /
                    std::max(1.0, std::abs(res.info.objective));

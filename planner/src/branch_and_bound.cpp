@@ -220,7 +220,11 @@ class Search {
         ++nodes_;
         ++qp_solves_;
         const QpStatus st = solve_qp(prune_threshold() - off);
-        if (st == QpStatus::Infeasible) return;
+        if (st == QpStatus::Infeasible) {  // numerical: see SolveInfo::infeasible_nodes
+          ++infeasible_nodes_;
+          numerical_error_ = true;
+          return;
+        }
         if (st == QpStatus::IterationLimit || st == QpStatus::NotConvex) {
           numerical_error_ = true;
           return;
@@ -526,12 +530,17 @@ class Search {
   MpcSolution finish(MpcSolution& sol) {
     const bool found = best_leaf_ >= 0 || warm_incumbent_;
     sol.info.status = limits_.status(found, numerical_error_);
+    if (infeasible_nodes_ > 0 && sol.info.message.empty())
+      sol.info.message = std::to_string(infeasible_nodes_) +
+                         " node QP(s) reported infeasible although the slacks make every node feasible "
+                         "(numerical); any incumbent is not proven optimal";
     if (numerical_error_ && sol.info.message.empty())
       sol.info.message = "a node QP failed; any incumbent is not proven optimal";
     if (sol.info.status == SolveStatus::Infeasible && std::isinf(ws_.tree.node(0).best_leaf_cost))
       sol.info.message = "no lane-command sequence satisfies (9)";
     sol.info.nodes = nodes_;
     sol.info.qp_solves = qp_solves_;
+    sol.info.infeasible_nodes = infeasible_nodes_;
     if (found) {
       sol.info.objective = incumbent_;
       sol.info.bound = std::min({incumbent_, pruned_bound_, open_bound_});
@@ -561,6 +570,7 @@ class Search {
   double open_bound_ = kInf;
   int64_t nodes_ = 0, qp_solves_ = 0;
   bool numerical_error_ = false;
+  int64_t infeasible_nodes_ = 0;
 };
 
 }  // namespace

@@ -144,7 +144,11 @@ class Search {
     ++nodes_;
     ++qp_solves_;
     const QpStatus st = qp.solve(prune_threshold() - ctx.offset);
-    if (st == QpStatus::Infeasible) return;
+    if (st == QpStatus::Infeasible) {  // numerical: see SolveInfo::infeasible_nodes
+      ++infeasible_nodes_;
+      numerical_error_ = true;
+      return;
+    }
     if (st == QpStatus::IterationLimit || st == QpStatus::NotConvex) {
       numerical_error_ = true;
       return;
@@ -215,12 +219,17 @@ class Search {
   MpcSolution finish(MpcSolution& sol) {
     const bool found = best_sequence_ >= 0;
     sol.info.status = limits_.status(found, numerical_error_);
+    if (infeasible_nodes_ > 0 && sol.info.message.empty())
+      sol.info.message = std::to_string(infeasible_nodes_) +
+                         " node QP(s) reported infeasible although the slacks make every node feasible "
+                         "(numerical); any incumbent is not proven optimal";
     if (numerical_error_ && sol.info.message.empty())
       sol.info.message = "a node QP failed; any incumbent is not proven optimal";
     if (sol.info.status == SolveStatus::Infeasible && sequences_.empty())
       sol.info.message = "no lane-command sequence satisfies (9)";
     sol.info.nodes = nodes_;
     sol.info.qp_solves = qp_solves_;
+    sol.info.infeasible_nodes = infeasible_nodes_;
     if (found) {
       const int T = pb_.params.horizon_steps;
       sol.info.objective = incumbent_;
@@ -251,6 +260,7 @@ class Search {
   double open_bound_ = kInf;
   int64_t nodes_ = 0, qp_solves_ = 0;
   bool numerical_error_ = false;
+  int64_t infeasible_nodes_ = 0;
 };
 
 }  // namespace

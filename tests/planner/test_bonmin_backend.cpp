@@ -7,6 +7,7 @@
 #include "gnep/planner/branch_and_bound.h"
 #include "gnep/planner/chance_constraints.h"
 #include "gnep/planner/instance_generator.h"
+#include "gnep/planner/miqp_io.h"
 #include "hand_miqp.h"
 
 namespace gnep::planner {
@@ -59,6 +60,23 @@ TEST(planner_bonmin_backend, AgreesWithBranchAndBoundWithAnExtraGap) {
   ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
   ASSERT_EQ(a.info.status, SolveStatus::Optimal);
   EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * std::max(1.0, a.info.objective));
+}
+
+TEST(planner_bonmin_backend, ReportsTheBoundItProvedNotItsObjective) {
+  // A recorded instance (sub-scenario run, root relaxation integral): Bonmin
+  // 1.8.9's Bab::bestBound() hands back the objective when the search ends
+  // optimal. The bound its tree proved comes from relaxations solved with
+  // bound_relax_factor 1e-8, so it lies strictly below the polished optimum,
+  // and it must be a valid lower bound on the enumerated reference.
+  const MiqpInstance inst = read_instance(GNEP_SOURCE_DIR "/tests/planner/data/run_003.json");
+  ASSERT_TRUE(inst.reference_objective.has_value());
+  const MiqpResult b = solve_with_bonmin(inst.miqp);
+  ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+  const double ref = *inst.reference_objective;
+  EXPECT_NEAR(b.info.objective, ref, 1e-6 * std::max(1.0, ref));
+  EXPECT_LT(b.info.bound, b.info.objective);
+  EXPECT_LE(b.info.bound, ref + 1e-9 * std::max(1.0, ref));
+  EXPECT_NEAR(b.info.gap, (b.info.objective - b.info.bound) / std::max(1.0, b.info.objective), 1e-12);
 }
 
 TEST(planner_bonmin_backend, ReportsInfeasibility) {

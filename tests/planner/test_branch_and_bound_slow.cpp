@@ -7,8 +7,9 @@
 //  (a) The QP at the B&B's binaries, solved independently by Ipopt on the
 //      Big-M MIQP (fixed_qp_ipopt.h), has the B&B's objective within 1e-6
 //      relative.
-//  (b) Of >= 1000 random admissible assignments per instance (lane sequences
-//      satisfying (9), and orderings), none has a QP optimum below the B&B's.
+//  (b) Of >= 250 random admissible assignments per instance (lane sequences
+//      satisfying (9), and orderings; GNEP_RANDOM_ASSIGNMENTS sets the
+//      count), none has a QP optimum below the B&B's.
 //      Those QPs are solved by the enumeration oracle's leaf QP
 //      (FixedIntegerQp: the Big-M MIQP with the dynamics eliminated, the dense
 //      QP on the rest), which shares neither the B&B's condensing nor its QP
@@ -24,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -35,7 +37,23 @@
 namespace gnep::planner {
 namespace {
 
-constexpr int kAssignmentsPerInstance = 1000;
+// Random assignments per instance. The default keeps the label's share of a
+// 2-core CI run near a minute per part; the full falsification study
+// (1000 per instance, ~4x as long) is GNEP_RANDOM_ASSIGNMENTS=1000
+// ctest -L slow -R branch_and_bound_slow.
+constexpr int kDefaultAssignmentsPerInstance = 250;
+
+int assignments_per_instance() {
+  const char* env = std::getenv("GNEP_RANDOM_ASSIGNMENTS");
+  if (env == nullptr || *env == '\0') return kDefaultAssignmentsPerInstance;
+  char* end = nullptr;
+  const long n = std::strtol(env, &end, 10);
+  if (*end != '\0' || n < 1 || n > 1000000) {
+    ADD_FAILURE() << "GNEP_RANDOM_ASSIGNMENTS must be an integer in [1, 1000000], got '" << env << "'";
+    return kDefaultAssignmentsPerInstance;
+  }
+  return static_cast<int>(n);
+}
 constexpr int kChunks = 4;  // (b) in parts, so that two cores share it
 constexpr double kTolerance = 1e-6;  // relative, as for the T <= 5 comparisons
 // Leaf-QP optima closer to the B&B's than this (relative) go to Ipopt: a
@@ -168,6 +186,7 @@ TEST(planner_branch_and_bound_slow, IpoptAtTheBinariesOfTheOptimumGivesItsObject
     ASSERT_EQ(pb.neighbours.size(), 4u);
     const MpcSolution sol = bnb.solve(pb);
     ASSERT_EQ(sol.info.status, SolveStatus::Optimal);
+    EXPECT_EQ(sol.info.infeasible_nodes, 0);  // the slacks make every node feasible
     BigMLayout L;
     const Miqp miqp = build_big_m_miqp(pb, &L);
     const double ipopt = testing::ipopt_fixed_integer_optimum(miqp, big_m_values(pb, L, assignment_of(pb, sol)));
@@ -184,6 +203,7 @@ void no_random_assignment_beats_the_optimum(int chunk) {
   const auto start = std::chrono::steady_clock::now();
   ASSERT_GE(instances().size(), 200u);
   BranchAndBoundSolver bnb;
+  const int per_instance = assignments_per_instance();
   std::mt19937_64 rng(1100 + static_cast<uint64_t>(chunk));
   double smallest_margin = kInf;
   int tested = 0, checked = 0, by_ipopt = 0, ties = 0;
@@ -202,7 +222,7 @@ void no_random_assignment_beats_the_optimum(int chunk) {
     ASSERT_EQ(own.info.status, SolveStatus::Optimal);
     EXPECT_LT(relative_difference(own.info.objective, optimum), kLeafAccuracy);
     std::vector<std::vector<double>> decided;  // near-ties Ipopt has solved
-    for (int n = 0; n < kAssignmentsPerInstance; ++n) {
+    for (int n = 0; n < per_instance; ++n) {
       const Assignment a = random_assignment(pb, model, sol, rng);
       ASSERT_TRUE(lane_sequence_admissible(pb, a.u_l));
       const std::vector<double> values = big_m_values(pb, L, a);
@@ -226,7 +246,7 @@ void no_random_assignment_beats_the_optimum(int chunk) {
     }
     ++checked;
   }
-  EXPECT_GE(tested, kAssignmentsPerInstance * checked);
+  EXPECT_GE(tested, per_instance * checked);
   std::printf("(b) part %d: %d instances, %d assignments, %d distinct within %.0e of the optimum decided by "
               "Ipopt (%d of them ties within %.0e), smallest relative margin over the optimum %.2e (%.0f s)\n",
               chunk, checked, tested, by_ipopt, kScreen, ties, kTolerance, smallest_margin, elapsed_s(start));

@@ -53,6 +53,10 @@ void check_chunk(int chunk) {
     ASSERT_TRUE(inst.reference_objective.has_value());
     EXPECT_LT(relative_difference(ours.info.objective, *inst.reference_objective), 1e-6);
     EXPECT_LT(inst.miqp.max_violation(bonmin.x), 1e-6);
+    // The slacks make every node QP feasible: an infeasible node is numerical.
+    EXPECT_EQ(ours.info.infeasible_nodes, 0);
+    // Bonmin's proven bound is a lower bound on the common optimum.
+    EXPECT_LE(bonmin.info.bound, ours.info.objective + 1e-6 * std::max(1.0, std::abs(ours.info.objective)));
   }
 }
 

@@ -93,9 +93,10 @@ int solve_command(const std::vector<std::string>& args) {
   const planner::SolveInfo info = solve(instance, kind, settings, file);
   if (info.status == planner::SolveStatus::InvalidProblem) throw core::InputError(file + ": " + info.message);
   std::printf("instance   %s\nsolver     %s\nstatus     %s\nobjective  %.12g\nbound      %.12g\ngap        %.3g\n"
-              "nodes      %lld\ntime_ms    %.3f\n",
+              "nodes      %lld\ninfeasible %lld node QPs (numerical)\ntime_ms    %.3f\n",
               file.c_str(), solver_name.c_str(), planner::to_string(info.status), info.objective, info.bound, info.gap,
-              static_cast<long long>(info.nodes), info.solve_time_s * 1e3);
+              static_cast<long long>(info.nodes), static_cast<long long>(info.infeasible_nodes),
+              info.solve_time_s * 1e3);
   if (instance.reference_objective) {
     const double ref = *instance.reference_objective;
     std::printf("reference  %.12g (%s), relative difference %.3g\n", ref, instance.reference_solver.c_str(),

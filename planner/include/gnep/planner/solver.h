@@ -56,6 +56,11 @@ struct SolveInfo {
   double cpu_time_s = 0.0;
   int64_t nodes = 0;      // B&B nodes / enumerated leaves
   int64_t qp_solves = 0;  // QPs (or NLPs) solved
+  // Node QPs (bnb, bnb-classic) that reported Infeasible. The slacks of (5a),
+  // (10) and the speed bounds make every node QP feasible, so each one is a
+  // numerical failure: the search counts it and reports NumericalError
+  // rather than dropping the subtree as if it were proven empty.
+  int64_t infeasible_nodes = 0;
   std::string message;    // details for errors
 };
 
