@@ -1,5 +1,7 @@
 #include "gnep/planner/dense_qp.h"
 
+#include "goldfarb_idnani_step.h"
+
 #include <cmath>
 
 namespace gnep::planner {
@@ -105,37 +107,23 @@ QpStatus DenseQp::solve(double cutoff) {
       dvec.noalias() = J_.transpose() * np;
       z.noalias() = J_.rightCols(n - q_) * dvec.tail(n - q_);
       r.head(q_) = R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solve(dvec.head(q_));
-      // Partial step: the largest dual step keeping multipliers >= 0.
-      double t1 = std::numeric_limits<double>::infinity();
-      int drop = -1;
-      for (int j = 0; j < q_; ++j)
-        if (r(j) > 1e-12 && u_(j) / r(j) < t1) {
-          t1 = u_(j) / r(j);
-          drop = j;
-        }
-      // Full step: the primal step that makes constraint p hold.
       const double zn = z.dot(np);
-      const double sp = np.dot(x_) - d_(p);
-      const bool primal = zn > 1e-14 * dvec.squaredNorm();
-      const double t2 = primal ? -sp / zn : std::numeric_limits<double>::infinity();
-      if (!primal && drop < 0) return QpStatus::Infeasible;
-      if (!primal) {  // only the dual variables move; a constraint leaves
-        u_.head(q_) -= t1 * r.head(q_);
-        u_p += t1;
-        drop_active(drop);
-        continue;
+      const detail::GiStep step = detail::choose_step(u_, r, q_, zn, np.dot(x_) - d_(p), dvec.squaredNorm());
+      if (step.infeasible) return QpStatus::Infeasible;
+      const double t = step.length;
+      if (step.primal) {
+        x_ += t * z;
+        f_ += t * zn * (0.5 * t + u_p);
       }
-      const double t = std::min(t1, t2);
-      x_ += t * z;
-      f_ += t * zn * (0.5 * t + u_p);
       u_.head(q_) -= t * r.head(q_);
       u_p += t;
-      if (t2 <= t1) {
+      if (step.enters) {
         u_(q_) = u_p;
         if (!add_active(p)) return QpStatus::IterationLimit;
         break;
       }
-      drop_active(drop);
+      drop_active(step.drop);  // a constraint leaves; with no primal step only the duals moved
+      if (!step.primal) continue;
       if (f_ >= cutoff) return QpStatus::Cutoff;
     }
   }

@@ -1,5 +1,7 @@
 #include "longitudinal_qp.h"
 
+#include "goldfarb_idnani_step.h"
+
 #include <cmath>
 
 namespace gnep::planner::detail {
@@ -170,7 +172,6 @@ QpStatus LongitudinalQp::solve(double cutoff) {
       settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n_ + m_) + 100;
   int budget = max_iterations;
   bool moved = false;
-  const double inf = std::numeric_limits<double>::infinity();
   while (true) {
     if (f_ >= cutoff) return QpStatus::Cutoff;
     const int p = most_violated();
@@ -194,39 +195,25 @@ QpStatus LongitudinalQp::solve(double cutoff) {
         for (int j = i + 1; j < q_; ++j) acc -= R_(i, j) * r_(j);
         r_(i) = acc / R_(i, i);
       }
-      // Partial step: the largest dual step keeping multipliers >= 0.
-      double t1 = inf;
-      int drop = -1;
-      for (int j = 0; j < q_; ++j)
-        if (r_(j) > 1e-12 && u_(j) / r_(j) < t1) {
-          t1 = u_(j) / r_(j);
-          drop = j;
-        }
-      // Full step: the primal step that makes row p hold.
       const double zn = dot(np, z_);
-      const double sp = value(np);
-      const bool primal = zn > 1e-14 * d_.squaredNorm();
-      const double t2 = primal ? -sp / zn : inf;
-      if (!primal && drop < 0) return QpStatus::Infeasible;
-      if (!primal) {  // only the dual variables move; a row leaves
-        u_.head(q_) -= t1 * r_.head(q_);
-        u_p += t1;
-        drop_active(drop);
-        continue;
+      const detail::GiStep step = detail::choose_step(u_, r_, q_, zn, value(np), d_.squaredNorm());
+      if (step.infeasible) return QpStatus::Infeasible;
+      const double t = step.length;
+      if (step.primal) {
+        x_ += t * z_;
+        held_ = 0;
+        update_trajectory();
+        f_ += t * zn * (0.5 * t + u_p);
       }
-      const double t = std::min(t1, t2);
-      x_ += t * z_;
-      held_ = 0;
-      update_trajectory();
-      f_ += t * zn * (0.5 * t + u_p);
       u_.head(q_) -= t * r_.head(q_);
       u_p += t;
-      if (t2 <= t1) {
+      if (step.enters) {
         u_(q_) = u_p;
         if (!add_active(p)) return QpStatus::IterationLimit;
         break;
       }
-      drop_active(drop);
+      drop_active(step.drop);  // a row leaves; with no primal step only the duals moved
+      if (!step.primal) continue;
       if (f_ >= cutoff) return QpStatus::Cutoff;
     }
   }
