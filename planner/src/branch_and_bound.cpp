@@ -85,13 +85,7 @@ class Search {
 
   MpcSolution run() {
     MpcSolution sol;
-    try {
-      validate(pb_);
-    } catch (const std::invalid_argument& e) {
-      sol.info.status = SolveStatus::InvalidProblem;
-      sol.info.message = e.what();
-      return sol;
-    }
+    if (reject_invalid(pb_, sol.info)) return sol;
     prepare();
     adopt_warm_incumbent();
     if (!solve_root()) {
@@ -528,25 +522,17 @@ class Search {
   }
 
   MpcSolution finish(MpcSolution& sol) {
-    const bool found = best_leaf_ >= 0 || warm_incumbent_;
-    sol.info.status = limits_.status(found, numerical_error_);
-    if (infeasible_nodes_ > 0 && sol.info.message.empty())
-      sol.info.message = std::to_string(infeasible_nodes_) +
-                         " node QP(s) reported infeasible although the slacks make every node feasible "
-                         "(numerical); any incumbent is not proven optimal";
-    if (numerical_error_ && sol.info.message.empty())
-      sol.info.message = "a node QP failed; any incumbent is not proven optimal";
-    if (sol.info.status == SolveStatus::Infeasible && std::isinf(ws_.tree.node(0).best_leaf_cost))
-      sol.info.message = "no lane-command sequence satisfies (9)";
-    sol.info.nodes = nodes_;
-    sol.info.qp_solves = qp_solves_;
-    sol.info.infeasible_nodes = infeasible_nodes_;
-    if (found) {
-      sol.info.objective = incumbent_;
-      sol.info.bound = std::min({incumbent_, pruned_bound_, open_bound_});
-      sol.info.gap = (incumbent_ - sol.info.bound) / std::max(1.0, std::abs(incumbent_));
-      fill_solution(sol);
-    }
+    detail::SearchLimits::Outcome o;
+    o.found = best_leaf_ >= 0 || warm_incumbent_;
+    o.numerical_error = numerical_error_;
+    o.no_lane_sequence = std::isinf(ws_.tree.node(0).best_leaf_cost);
+    o.nodes = nodes_;
+    o.qp_solves = qp_solves_;
+    o.infeasible_nodes = infeasible_nodes_;
+    o.incumbent = incumbent_;
+    o.least_other_bound = std::min(pruned_bound_, open_bound_);
+    limits_.report(o, &sol.info);
+    if (o.found) fill_solution(sol);
     sol.info.solve_time_s = limits_.elapsed();
     reject_non_finite(sol.info);
     return sol;

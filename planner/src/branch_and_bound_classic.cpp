@@ -39,13 +39,7 @@ class Search {
 
   MpcSolution run() {
     MpcSolution sol;
-    try {
-      validate(pb_);
-    } catch (const std::invalid_argument& e) {
-      sol.info.status = SolveStatus::InvalidProblem;
-      sol.info.message = e.what();
-      return sol;
-    }
+    if (reject_invalid(pb_, sol.info)) return sol;
     cond_ = detail::condense(pb_);
     sequences_ = detail::admissible_lane_sequences(pb_);
     read_hints();
@@ -217,24 +211,18 @@ class Search {
   }
 
   MpcSolution finish(MpcSolution& sol) {
-    const bool found = best_sequence_ >= 0;
-    sol.info.status = limits_.status(found, numerical_error_);
-    if (infeasible_nodes_ > 0 && sol.info.message.empty())
-      sol.info.message = std::to_string(infeasible_nodes_) +
-                         " node QP(s) reported infeasible although the slacks make every node feasible "
-                         "(numerical); any incumbent is not proven optimal";
-    if (numerical_error_ && sol.info.message.empty())
-      sol.info.message = "a node QP failed; any incumbent is not proven optimal";
-    if (sol.info.status == SolveStatus::Infeasible && sequences_.empty())
-      sol.info.message = "no lane-command sequence satisfies (9)";
-    sol.info.nodes = nodes_;
-    sol.info.qp_solves = qp_solves_;
-    sol.info.infeasible_nodes = infeasible_nodes_;
-    if (found) {
+    detail::SearchLimits::Outcome o;
+    o.found = best_sequence_ >= 0;
+    o.numerical_error = numerical_error_;
+    o.no_lane_sequence = sequences_.empty();
+    o.nodes = nodes_;
+    o.qp_solves = qp_solves_;
+    o.infeasible_nodes = infeasible_nodes_;
+    o.incumbent = incumbent_;
+    o.least_other_bound = std::min(pruned_bound_, open_bound_);
+    limits_.report(o, &sol.info);
+    if (o.found) {
       const int T = pb_.params.horizon_steps;
-      sol.info.objective = incumbent_;
-      sol.info.bound = std::min({incumbent_, pruned_bound_, open_bound_});
-      sol.info.gap = (incumbent_ - sol.info.bound) / std::max(1.0, std::abs(incumbent_));
       sol.u_a.assign(best_y_.data(), best_y_.data() + T);
       sol.u_l = sequences_[best_sequence_].u_l;
       for (int i = 0; i < kNumSlacks; ++i) sol.slacks[i] = best_y_(cond_.slack(i));

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <string>
 
 #include "gnep/planner/solver.h"
 
@@ -38,6 +40,38 @@ class SearchLimits {
 
   double elapsed() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+  // What a finished search knows, for report().
+  struct Outcome {
+    bool found = false;               // an incumbent exists
+    bool numerical_error = false;     // a node QP failed (see infeasible_nodes too)
+    bool no_lane_sequence = false;    // (9) admits no lane-command sequence
+    int64_t nodes = 0, qp_solves = 0, infeasible_nodes = 0;
+    double incumbent = std::numeric_limits<double>::infinity();
+    double least_other_bound = std::numeric_limits<double>::infinity();  // pruned or left open
+  };
+
+  // The SolveInfo both searches end with: status, the message saying why it
+  // is not Optimal, the counts, and with an incumbent its proven bound and gap.
+  void report(const Outcome& o, SolveInfo* info) const {
+    info->status = status(o.found, o.numerical_error);
+    if (o.infeasible_nodes > 0 && info->message.empty())
+      info->message = std::to_string(o.infeasible_nodes) +
+                      " node QP(s) reported infeasible although the slacks make every node feasible "
+                      "(numerical); any incumbent is not proven optimal";
+    if (o.numerical_error && info->message.empty())
+      info->message = "a node QP failed; any incumbent is not proven optimal";
+    if (info->status == SolveStatus::Infeasible && o.no_lane_sequence)
+      info->message = "no lane-command sequence satisfies (9)";
+    info->nodes = o.nodes;
+    info->qp_solves = o.qp_solves;
+    info->infeasible_nodes = o.infeasible_nodes;
+    if (o.found) {
+      info->objective = o.incumbent;
+      info->bound = std::min(o.incumbent, o.least_other_bound);
+      info->gap = (o.incumbent - info->bound) / std::max(1.0, std::abs(o.incumbent));
+    }
   }
 
   SolveStatus status(bool found, bool numerical_error) const {

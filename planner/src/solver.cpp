@@ -42,6 +42,17 @@ void reject_non_finite(SolveInfo& info) {
   info.status = SolveStatus::NumericalError;
 }
 
+bool reject_invalid(const MpcProblem& problem, SolveInfo& info) {
+  try {
+    validate(problem);
+  } catch (const std::invalid_argument& e) {
+    info.status = SolveStatus::InvalidProblem;
+    info.message = e.what();
+    return true;
+  }
+  return false;
+}
+
 SolverKind parse_solver_kind(const std::string& name) {
   if (name == "bnb") return SolverKind::BranchAndBound;
   if (name == "bnb-classic") return SolverKind::BranchAndBoundClassic;

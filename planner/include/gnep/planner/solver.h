@@ -69,6 +69,10 @@ struct SolveInfo {
 // NumericalError with a message saying why.
 void reject_non_finite(SolveInfo& info);
 
+// The searches' first step: a problem validate() refuses is InvalidProblem,
+// with validate()'s message naming the field. True if refused.
+bool reject_invalid(const MpcProblem& problem, SolveInfo& info);
+
 // A generic MIQP result (backends that work on the Big-M MIQP directly).
 struct MiqpResult {
   SolveInfo info;
