@@ -89,7 +89,7 @@ class Search {
     prepare();
     adopt_warm_incumbent();
     if (!solve_root()) {
-      numerical_error_ = true;
+      limits_.root_failed();
       sol.info.message = "the collision-free root QP failed";
       return finish(sol);
     }
@@ -214,15 +214,7 @@ class Search {
         ++nodes_;
         ++qp_solves_;
         const QpStatus st = solve_qp(prune_threshold() - off);
-        if (st == QpStatus::Infeasible) {  // numerical: see SolveInfo::infeasible_nodes
-          ++infeasible_nodes_;
-          numerical_error_ = true;
-          return;
-        }
-        if (st == QpStatus::IterationLimit || st == QpStatus::NotConvex) {
-          numerical_error_ = true;
-          return;
-        }
+        if (limits_.node_failed(st)) return;
         if (st == QpStatus::Cutoff) {
           prune(qp_.objective() + off);
           return;
@@ -524,11 +516,9 @@ class Search {
   MpcSolution finish(MpcSolution& sol) {
     detail::SearchLimits::Outcome o;
     o.found = best_leaf_ >= 0 || warm_incumbent_;
-    o.numerical_error = numerical_error_;
     o.no_lane_sequence = std::isinf(ws_.tree.node(0).best_leaf_cost);
     o.nodes = nodes_;
     o.qp_solves = qp_solves_;
-    o.infeasible_nodes = infeasible_nodes_;
     o.incumbent = incumbent_;
     o.least_other_bound = std::min(pruned_bound_, open_bound_);
     limits_.report(o, &sol.info);
@@ -555,8 +545,6 @@ class Search {
   double pruned_bound_ = kInf;
   double open_bound_ = kInf;
   int64_t nodes_ = 0, qp_solves_ = 0;
-  bool numerical_error_ = false;
-  int64_t infeasible_nodes_ = 0;
 };
 
 }  // namespace

@@ -46,7 +46,7 @@ class Search {
     DenseQp root(cond_.H, cond_.g);
     detail::add_base_constraints(cond_, pb_, root);
     if (root.solve() != QpStatus::Optimal) {
-      numerical_error_ = true;
+      limits_.root_failed();
       sol.info.message = "the collision-free root QP failed";
       return finish(sol);
     }
@@ -138,15 +138,7 @@ class Search {
     ++nodes_;
     ++qp_solves_;
     const QpStatus st = qp.solve(prune_threshold() - ctx.offset);
-    if (st == QpStatus::Infeasible) {  // numerical: see SolveInfo::infeasible_nodes
-      ++infeasible_nodes_;
-      numerical_error_ = true;
-      return;
-    }
-    if (st == QpStatus::IterationLimit || st == QpStatus::NotConvex) {
-      numerical_error_ = true;
-      return;
-    }
+    if (limits_.node_failed(st)) return;
     const double bound = qp.objective() + ctx.offset;
     if (st == QpStatus::Cutoff || bound >= prune_threshold()) {
       pruned_bound_ = std::min(pruned_bound_, bound);
@@ -213,11 +205,9 @@ class Search {
   MpcSolution finish(MpcSolution& sol) {
     detail::SearchLimits::Outcome o;
     o.found = best_sequence_ >= 0;
-    o.numerical_error = numerical_error_;
     o.no_lane_sequence = sequences_.empty();
     o.nodes = nodes_;
     o.qp_solves = qp_solves_;
-    o.infeasible_nodes = infeasible_nodes_;
     o.incumbent = incumbent_;
     o.least_other_bound = std::min(pruned_bound_, open_bound_);
     limits_.report(o, &sol.info);
@@ -247,8 +237,6 @@ class Search {
   double pruned_bound_ = kInf;
   double open_bound_ = kInf;
   int64_t nodes_ = 0, qp_solves_ = 0;
-  bool numerical_error_ = false;
-  int64_t infeasible_nodes_ = 0;
 };
 
 }  // namespace

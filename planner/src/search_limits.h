@@ -1,6 +1,7 @@
 // Internal: what both branch-and-bound searches (bnb, bnb-classic) share:
 // the pruning threshold that the gap tolerances of SolverSettings give, the
-// node and time limits, and the status a finished search reports.
+// node and time limits, what counts as a failed node QP, and the status a
+// finished search reports.
 #pragma once
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <string>
 
+#include "gnep/planner/dense_qp.h"
 #include "gnep/planner/solver.h"
 
 namespace gnep::planner::detail {
@@ -42,12 +44,23 @@ class SearchLimits {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
 
-  // What a finished search knows, for report().
+  // True if a node QP's status is a failure, which is recorded for report():
+  // Infeasible (numerical, see SolveInfo::infeasible_nodes), an iteration
+  // limit, or a Hessian found not positive definite.
+  bool node_failed(QpStatus st) {
+    if (st == QpStatus::Infeasible) ++infeasible_nodes_;
+    const bool failed =
+        st == QpStatus::Infeasible || st == QpStatus::IterationLimit || st == QpStatus::NotConvex;
+    numerical_error_ = numerical_error_ || failed;
+    return failed;
+  }
+  void root_failed() { numerical_error_ = true; }
+
+  // What a finished search knows besides the failures, for report().
   struct Outcome {
-    bool found = false;               // an incumbent exists
-    bool numerical_error = false;     // a node QP failed (see infeasible_nodes too)
-    bool no_lane_sequence = false;    // (9) admits no lane-command sequence
-    int64_t nodes = 0, qp_solves = 0, infeasible_nodes = 0;
+    bool found = false;             // an incumbent exists
+    bool no_lane_sequence = false;  // (9) admits no lane-command sequence
+    int64_t nodes = 0, qp_solves = 0;
     double incumbent = std::numeric_limits<double>::infinity();
     double least_other_bound = std::numeric_limits<double>::infinity();  // pruned or left open
   };
@@ -55,18 +68,18 @@ class SearchLimits {
   // The SolveInfo both searches end with: status, the message saying why it
   // is not Optimal, the counts, and with an incumbent its proven bound and gap.
   void report(const Outcome& o, SolveInfo* info) const {
-    info->status = status(o.found, o.numerical_error);
-    if (o.infeasible_nodes > 0 && info->message.empty())
-      info->message = std::to_string(o.infeasible_nodes) +
+    info->status = status(o.found, numerical_error_);
+    if (infeasible_nodes_ > 0 && info->message.empty())
+      info->message = std::to_string(infeasible_nodes_) +
                       " node QP(s) reported infeasible although the slacks make every node feasible "
                       "(numerical); any incumbent is not proven optimal";
-    if (o.numerical_error && info->message.empty())
+    if (numerical_error_ && info->message.empty())
       info->message = "a node QP failed; any incumbent is not proven optimal";
     if (info->status == SolveStatus::Infeasible && o.no_lane_sequence)
       info->message = "no lane-command sequence satisfies (9)";
     info->nodes = o.nodes;
     info->qp_solves = o.qp_solves;
-    info->infeasible_nodes = o.infeasible_nodes;
+    info->infeasible_nodes = infeasible_nodes_;
     if (o.found) {
       info->objective = o.incumbent;
       info->bound = std::min(o.incumbent, o.least_other_bound);
@@ -86,6 +99,8 @@ class SearchLimits {
   const SolverSettings settings_;
   const std::chrono::steady_clock::time_point start_;
   SolveStatus reason_ = SolveStatus::Optimal;  // Optimal = no limit reached
+  bool numerical_error_ = false;
+  int64_t infeasible_nodes_ = 0;
 };
 
 }  // namespace gnep::planner::detail
