@@ -106,10 +106,18 @@ double parse_epsilon(const std::string& text) {
   throw core::field_error("command line", "--gne-epsilon", "a number in (0, 1e6)", "'" + text + "'");
 }
 
+planner::SolverKind solver_kind(const std::string& name) {
+  try {
+    return planner::parse_solver_kind(name);
+  } catch (const std::invalid_argument&) {
+    throw core::field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + name + "'");
+  }
+}
+
 PlannerConfig planner_config(const core::ParsedOptions& parsed) {
   PlannerConfig config;
-  config.solver = parsed.get("--solver").value_or(config.solver);
-  config.plant = parsed.get("--plant").value_or(config.plant);
+  if (auto s = parsed.get("--solver")) config.solver = solver_kind(*s);
+  if (auto p = parsed.get("--plant")) config.plant = parse_plant_kind(*p);
   if (auto k = parsed.get("--gne-iterations"))
     config.gne_rounds = *k == "auto" ? planner::kAutoBestResponseRounds
                                      : static_cast<int>(core::parse_count("--gne-iterations", *k, 1, 100));

@@ -1,10 +1,20 @@
 #include "gnep/cosim/loop/cav_plant.h"
 
+#include "gnep/core/input_error.h"
+
 #include <cmath>
 
 #include "gnep/core/angle.h"
 
 namespace gnep::cosim {
+
+const char* to_string(PlantKind kind) { return kind == PlantKind::kIdeal ? "ideal" : "tracker"; }
+
+PlantKind parse_plant_kind(const std::string& name) {
+  if (name == "tracker") return PlantKind::kTracker;
+  if (name == "ideal") return PlantKind::kIdeal;
+  throw core::field_error("command line", "--plant", "tracker or ideal", "'" + name + "'");
+}
 namespace {
 
 tracker::VehicleState cartesian(const RoadFrame& road, const PlantState& s) {

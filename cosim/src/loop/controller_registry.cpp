@@ -4,25 +4,11 @@
 #include "sumo_controller.h"
 
 namespace gnep::cosim {
-namespace {
-
-planner::SolverKind solver_kind(const std::string& name) {
-  try {
-    return planner::parse_solver_kind(name);
-  } catch (const std::invalid_argument&) {
-    throw core::field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + name + "'");
-  }
-}
-
-}  // namespace
 
 MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config) {
-  if (config.plant != "tracker" && config.plant != "ideal") {
-    throw core::field_error("command line", "--plant", "tracker or ideal", "'" + config.plant + "'");
-  }
   MpcControllerOptions options;
   options.plant = config.plant;
-  options.planner.solver = solver_kind(config.solver);
+  options.planner.solver = config.solver;
   if (config.solver_time_limit_s > 0) options.planner.solver_settings.time_limit_s = config.solver_time_limit_s;
   options.planner.best_response_rounds = config.gne_rounds.value_or(config.mpc.gne_rounds.value_or(1));
   options.planner.gne_epsilon = config.gne_epsilon;

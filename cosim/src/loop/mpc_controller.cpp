@@ -97,7 +97,7 @@ void MpcController::create_plants(const TrafficSnapshot& now) {
         continue;
       }
     }
-    if (options_.plant == "ideal") {
+    if (options_.plant == PlantKind::kIdeal) {
       plants_[v->id] = std::make_unique<IdealPlant>(initial_state(*v), options_.planner.mpc.model, setup_.lane_width_m);
     } else {
       plants_[v->id] = std::make_unique<SilTrackerPlant>(*setup_.road, initial_state(*v), options_.tracker,
@@ -313,7 +313,7 @@ nlohmann::json MpcController::mpc_summary() const {
           {"ni_gap_mean", number_or_null(nash_gaps_.empty() ? NAN : gap_sum / nash_gaps_.size())},
           {"gne", gne_summary()},
           {"plan_following", plan_following_summary()},
-          {"plant", options_.plant},
+          {"plant", to_string(options_.plant)},
           {"horizon_steps", options_.planner.mpc.horizon_steps},
           {"lane_weight", options_.planner.mpc.weights.lane},
           {"chance_constraints",

@@ -148,6 +148,8 @@ TEST(Cli, BadOptions) {
   expect_input_error(c, c.run("run --frobnicate"), {"--frobnicate"});
   expect_input_error(c, c.run("run --traci nohost --out " + c.out().string()), {"--traci", "HOST:PORT"});
   expect_input_error(c, c.run("fly"), {"'fly'"});
+  expect_input_error(c, c.run("run --planner gnep --plant magic --out " + c.out().string()), {"--plant", "'magic'"});
+  expect_input_error(c, c.run("run --planner gnep --solver simplex --out " + c.out().string()), {"--solver", "'simplex'"});
 }
 
 TEST(Cli, GuiRunsTheScenarioInSumoGuiOverTraci) {

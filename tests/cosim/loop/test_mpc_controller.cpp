@@ -23,7 +23,7 @@ RunOptions gnep_run(const std::string& name, double max_time_s, const std::strin
   options.scenario = load_scenario(default_scenario_file());
   options.scenario.max_time_s = max_time_s;
   options.planner = "gnep";
-  options.planner_config.plant = plant;
+  options.planner_config.plant = parse_plant_kind(plant);
   options.out_dir = fresh_temp_dir(name);
   options.progress_period_s = 0.0;
   options.write_intentions = true;

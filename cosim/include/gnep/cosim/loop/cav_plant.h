@@ -6,11 +6,21 @@
 // noise; SilTrackerPlant is that. Plants read and write the road frame.
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "gnep/cosim/sumo/road_frame.h"
 #include "gnep/tracker/sil_tracker.h"
 
 namespace gnep::cosim {
+
+// The plant of every CAV the caller does not give one of its own (`--plant`).
+enum class PlantKind {
+  kTracker,  // the SiL tracker of Appendix A (SilTrackerPlant), the default
+  kIdeal,    // the MPC's own model (8) (IdealPlant): no model mismatch, no noise
+};
+const char* to_string(PlantKind kind);
+// Throws core::InputError naming --plant for a name other than tracker or ideal.
+PlantKind parse_plant_kind(const std::string& name);
 
 struct PlantState {
   RoadPose pose;  // centre

@@ -13,9 +13,11 @@
 #include <nlohmann/json.hpp>
 
 #include "gnep/core/lane_width.h"
+#include "gnep/cosim/loop/cav_plant.h"
 #include "gnep/cosim/loop/mpc_overrides.h"
 #include "gnep/cosim/sumo/road_frame.h"
 #include "gnep/cosim/sumo/traffic_snapshot.h"
+#include "gnep/planner/solver.h"
 
 namespace gnep::cosim {
 
@@ -85,8 +87,8 @@ class CavController {
 
 // How the MPC planners run, from the command line.
 struct PlannerConfig {
-  std::string solver = "bnb";         // bnb (ours, exact), bonmin (B-BB), enumeration
-  std::string plant = "tracker";      // tracker (SiL tracker, Appendix A) or ideal (the MPC's model)
+  planner::SolverKind solver = planner::SolverKind::BranchAndBound;  // --solver
+  PlantKind plant = PlantKind::kTracker;                              // --plant
   // Cap on best-response rounds per planning step (--gne-iterations; auto is
   // planner::kAutoBestResponseRounds). Unset: the scenario's, else 1.
   std::optional<int> gne_rounds;

@@ -21,7 +21,7 @@ namespace gnep::cosim {
 struct MpcControllerOptions {
   planner::GnepOptions planner;
   std::shared_ptr<const planner::Predictor> predictor;  // null: the planner's default
-  std::string plant = "tracker";
+  PlantKind plant = PlantKind::kTracker;
   tracker::SilTrackerOptions tracker;
   // Paper: the planner runs at 10 Hz.
   double planning_period_s = 0.1;
