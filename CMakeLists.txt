@@ -12,6 +12,34 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+
+# The sanitizer build of CI (tools/sanitizer_build.sh): AddressSanitizer and
+# UndefinedBehaviorSanitizer on every target, undefined behaviour fatal so
+# that a test cannot pass through it. With clang and its libFuzzer runtime
+# the same build also instruments every target for coverage
+# (fuzzer-no-link) and builds the fuzz harnesses of tests/fuzz/, so that one
+# extra build serves both (GNEP_FUZZ).
+option(GNEP_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(GNEP_SANITIZE)
+  set(gnep_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(${gnep_sanitizers} -fno-omit-frame-pointer)
+  add_link_options(${gnep_sanitizers})
+endif()
+set(GNEP_FUZZ OFF)
+if(GNEP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=fuzzer)
+  check_cxx_source_compiles([[
+    #include <cstddef>
+    #include <cstdint>
+    extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }
+  ]] GNEP_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(GNEP_HAVE_LIBFUZZER)
+    set(GNEP_FUZZ ON)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+endif()
 # compile_commands.json: tools/check_layering.py (a unit test) reads every
 # target's include directories from it.
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)

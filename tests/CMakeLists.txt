@@ -1,5 +1,14 @@
 include(GoogleTest)
 
+# The fuzz build's coverage instrumentation (top CMakeLists.txt) is for the
+# code under test; test code needs none, and compiles and runs faster
+# without it. tests/fuzz/ adds it back for the harnesses.
+if(GNEP_FUZZ)
+  get_directory_property(gnep_test_options COMPILE_OPTIONS)
+  list(REMOVE_ITEM gnep_test_options -fsanitize=fuzzer-no-link)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${gnep_test_options}")
+endif()
+
 # The tests mirror the sources: tests/<module>/[<room>/]test_<file>.cpp, one
 # test executable per module (or per kind of test within it).
 # gtest_discover_tests registers every TEST as its own CTest entry, so each runs
@@ -20,6 +29,9 @@ function(gnep_add_test)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  if("unit" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY GNEP_UNIT_TEST_TARGETS ${T_NAME})
+  endif()
   set(serial)
   if(T_RUN_SERIAL)
     set(serial RUN_SERIAL TRUE)
@@ -35,6 +47,16 @@ foreach(dir core planner tracker cosim vil_bridge)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The fuzz harnesses (tests/fuzz/README.md): label fuzz.
+add_subdirectory(fuzz)
+
+# `unit_tests`: every executable of the unit label and what it runs, so that
+# a build for the unit tests alone (the sanitizer build of
+# tools/sanitizer_build.sh) need not build the benchmarks and tools.
+get_property(gnep_unit_targets GLOBAL PROPERTY GNEP_UNIT_TEST_TARGETS)
+add_custom_target(unit_tests)
+add_dependencies(unit_tests ${gnep_unit_targets})
 
 # CI runs .ci/run, which must run the README's test command.
 add_test(NAME project.ci_runs_the_readme_test_command

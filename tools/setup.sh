@@ -6,6 +6,7 @@
 #      the size of the machines this project targets).
 # Safe to run again: both steps are idempotent.
 set -euo pipefail
+start_s=$SECONDS
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
@@ -22,6 +23,7 @@ packages=(
   libgps-dev gpsd gpsd-clients         # ViL pose source; gpsfake for its test
   libssl-dev                           # HMAC-SHA256 of the ViL messages (libcrypto)
   python3-matplotlib                   # figures (run under /usr/bin/python3)
+  clang-14 libclang-rt-14-dev          # the sanitizer build and libFuzzer harnesses of CI (tools/sanitizer_build.sh)
   xvfb xauth                           # a display for the sumo-gui test
   munge slurmctld slurmd slurm-client  # sweep --engine slurm; its tests' private cluster
 )
@@ -44,4 +46,6 @@ echo "setup: configuring and building in build/"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" >/dev/null
 cmake --build build -j 2
-echo "setup: done; the program is build/gnep-cosim"
+echo "setup: done in $((SECONDS - start_s)) s; the program is build/gnep-cosim"
+# .ci/run asks for the wall time, to report it apart from the test suite's.
+if [ -n "${GNEP_SETUP_SECONDS_FILE:-}" ]; then echo $((SECONDS - start_s)) > "$GNEP_SETUP_SECONDS_FILE"; fi

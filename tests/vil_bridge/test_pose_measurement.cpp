@@ -63,5 +63,20 @@ TEST(PoseMeasurement, CourseAndHeadingConventions) {
   EXPECT_NEAR(core::wrap_rad_excl_minus_pi(-kPi / 2 - 4 * kPi), -kPi / 2, 1e-12);
 }
 
+// The reproducer of tests/fuzz/regressions/gpsd_fix/huge_track: a finite
+// course whose value in radians overflows. It is a direction like any other
+// (6.589976120427573e307 mod 360 = 344 degrees), so the heading is finite
+// and points the same way.
+TEST(PoseMeasurement, HugeFiniteCourseGivesTheHeadingOfItsDirection) {
+  const double course_deg = 6.589976120427573e+307;
+  const double turn_deg = std::fmod(course_deg, 360.0);
+  const double h = heading_from_course_deg(course_deg);
+  ASSERT_TRUE(std::isfinite(h));
+  EXPECT_GT(h, -kPi);
+  EXPECT_LE(h, kPi);
+  EXPECT_NEAR(course_deg_from_heading(h), turn_deg, 1e-9);
+  EXPECT_NEAR(heading_from_course_deg(-course_deg), heading_from_course_deg(-turn_deg), 1e-12);
+}
+
 }  // namespace
 }  // namespace gnep::vil

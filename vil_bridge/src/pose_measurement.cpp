@@ -56,7 +56,13 @@ std::string pose_problem(const PoseMeasurement& pose) {
   return {};
 }
 
-double heading_from_course_deg(double course_deg) { return core::wrap_rad_excl_minus_pi(kPi / 2.0 - course_deg * kPi / 180.0); }
+double heading_from_course_deg(double course_deg) {
+  // Reduced to one turn in degrees first: fmod is exact, whereas converting
+  // a huge course to radians first overflowed (course 6.6e307 gave a NaN
+  // heading, found by tests/fuzz/fuzz_gpsd_fix.cpp) or lost every digit.
+  const double turn_deg = std::fmod(course_deg, 360.0);
+  return core::wrap_rad_excl_minus_pi(kPi / 2.0 - turn_deg * kPi / 180.0);
+}
 
 double course_deg_from_heading(double heading_rad) {
   double c = std::fmod((kPi / 2.0 - heading_rad) * 180.0 / kPi, 360.0);

@@ -118,6 +118,30 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
   return s;
 }
 
+// A YAML double-quoted scalar: names, types and paths are free text
+// (a name "a: b", a path with '#' or a leading '['), which written plain
+// reads back as something else or not at all (found by
+// tests/fuzz/fuzz_scenario.cpp). Control characters cannot occur in what
+// load_scenario accepted, but are escaped anyway so that the file stays
+// one field per line.
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto b = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (b < 0x20 || b == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", b);
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& file) {
@@ -148,20 +172,20 @@ std::string scenario_to_yaml(const Scenario& s) {
     for (std::size_t i = 0; i < items.size(); ++i) y << (i ? ", " : "") << items[i];
     y << "]\n";
   };
-  y << "name: " << s.name << "\n";
-  y << "net_file: " << std::filesystem::absolute(s.net_file).string() << "\n";
+  y << "name: " << quoted(s.name) << "\n";
+  y << "net_file: " << quoted(std::filesystem::absolute(s.net_file).string()) << "\n";
   std::vector<std::string> additional;
-  for (const auto& f : s.additional_files) additional.push_back(std::filesystem::absolute(f).string());
+  for (const auto& f : s.additional_files) additional.push_back(quoted(std::filesystem::absolute(f).string()));
   y << "additional_files: ";
   list(additional);
-  y << "road_edge: " << s.road_edge << "\n"
+  y << "road_edge: " << quoted(s.road_edge) << "\n"
     << "road_origin_m: " << s.road_origin_m << "\n"
     << "speed_preferences_mps: ";
   list(s.speed_preferences_mps);
   y << "cav_spacing_m: " << s.cav_spacing_m << "\n"
     << "cav_start_speed_mps: " << s.cav_start_speed_mps << "\n"
     << "cav_start_lane: " << s.cav_start_lane << "\n"
-    << "cav_type: " << s.cav_type_id << "\n"
+    << "cav_type: " << quoted(s.cav_type_id) << "\n"
     << "travel_distance_m: " << s.travel_distance_m << "\n"
     << "impeding_vehicle:\n"
     << "  enabled: " << (s.impeding.enabled ? "true" : "false") << "\n"
@@ -169,7 +193,7 @@ std::string scenario_to_yaml(const Scenario& s) {
     << "  max_speed_mps: " << s.impeding.max_speed_mps << "\n"
     << "  start_speed_mps: " << s.impeding.start_speed_mps << "\n"
     << "  lane: " << s.impeding.lane << "\n"
-    << "  type: " << s.impeding.type_id << "\n"
+    << "  type: " << quoted(s.impeding.type_id) << "\n"
     << traffic_to_yaml(s.traffic)
     << "step_length_s: " << s.step_length_s << "\n"
     << "max_time_s: " << s.max_time_s << "\n"

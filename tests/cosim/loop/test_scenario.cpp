@@ -85,6 +85,33 @@ TEST(Scenario, YamlRoundTripKeepsEveryField) {
   EXPECT_EQ(back.name, "paper_3");
 }
 
+// The reproducer of tests/fuzz/regressions/scenario/: free-text fields that
+// YAML reads as something else when written plain (a name with ": " and
+// "#", a type in brackets, a quote and a backslash, a type "~" that plain
+// YAML reads as null).
+TEST(Scenario, YamlRoundTripKeepsFreeTextFields) {
+  const auto dir = fresh_temp_dir("scenario_free_text");
+  write_text(dir / "f.yaml",
+             "name: \"a: b # c\"\n"
+             "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n"
+             "additional_files: [" + (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n"
+             "cav_type: \"[cav]\"\n"
+             "road_edge: \"r\\\\\\\"oad\"\n"
+             "impeding_vehicle: {type: \"~\"}\n");
+  const Scenario s = load_scenario(dir / "f.yaml");
+  EXPECT_EQ(s.name, "a: b # c");
+  EXPECT_EQ(s.cav_type_id, "[cav]");
+  EXPECT_EQ(s.road_edge, "r\\\"oad");
+  EXPECT_EQ(s.impeding.type_id, "~");
+  write_text(dir / "back.yaml", scenario_to_yaml(s));
+  const Scenario back = load_scenario(dir / "back.yaml");
+  EXPECT_EQ(scenario_to_yaml(back), scenario_to_yaml(s));
+  EXPECT_EQ(back.name, s.name);
+  EXPECT_EQ(back.cav_type_id, s.cav_type_id);
+  EXPECT_EQ(back.road_edge, s.road_edge);
+  EXPECT_EQ(back.impeding.type_id, s.impeding.type_id);
+}
+
 TEST(Scenario, PlannerSectionSetsOnlyWhatItNames) {
   const auto dir = fresh_temp_dir("scenario_planner");
   write_text(dir / "p.yaml", valid_yaml() + "planner:\n  horizon_steps: 12\n  lane_weight: 3\n"

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs the sanitizer tests of CI in build-sanitize/ (tools/sanitizer_build.sh
+# made it): the unit label and a few short SUMO tests under AddressSanitizer
+# (with LeakSanitizer) and UndefinedBehaviorSanitizer.
+#   tools/sanitizer_tests.sh [extra ctest arguments]
+# Left out: the real-time tests (labels vil and gpsd: their loops keep to the
+# wall clock, which the sanitizers' slow-down would break), the long ones
+# (slow, regression, slurm) and the fuzz label (.ci/run runs it on its own).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+
+# Leaks inside SUMO's own libraries only; the file says which and why.
+export LSAN_OPTIONS="suppressions=$root/tests/lsan_suppressions.txt:print_suppressions=0"
+# Every report ends the test with a stack trace (-fno-sanitize-recover makes
+# undefined behaviour fatal already; this adds the trace).
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1"
+
+# The SUMO tests: one of each kind that drives our code under SUMO and
+# finishes in seconds: the road frame against the net, the CAV plant, the
+# gnep planner in a short closed loop and the ideal plant, a TraCI join,
+# background traffic predicted by gnep, and the command line's solve.
+sumo_tests='^test_cosim_sumo\.(RoadFrameTest\.RoundTripThroughSumo|CavPlantTest\.ChangesLaneOnTheLaneCommand|MpcController\.(GnepShortRunReportsSolverAndGapFigures|IdealPlantFollowsItsPlansExactly)|TraciJoin\.RunsTheScenarioInASharedSumo|TrafficRun\.GnepPredictsTheFlowVehicles|CosimRun\.SumoPlannerShortRunWritesCompleteOutputs)$|^test_cosim_cli\.Cli\.(SolveReadsARecordedInstance|MalformedScenario)$'
+
+ctest --test-dir build-sanitize -j 2 --output-on-failure --no-tests=error -L '^unit$' "$@"
+ctest --test-dir build-sanitize -j 2 --output-on-failure --no-tests=error -L '^sumo$' -R "$sumo_tests" "$@"
