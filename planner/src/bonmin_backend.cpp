@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <utility>
 
 #include <BonBonminSetup.hpp>
 #include <BonCbc.hpp>
 #include <BonTMINLP.hpp>
+#include <BonTNLPSolver.hpp>
 
 namespace gnep::planner {
 
@@ -244,6 +246,13 @@ MiqpResult run_bonmin(const Miqp& miqp, const SolverSettings& settings,
   } catch (const std::exception& e) {
     res.info.status = SolveStatus::NumericalError;
     res.info.message = std::string("Bonmin: ") + e.what();
+  } catch (Bonmin::TNLPSolver::UnsolvedError* e) {
+    // Bonmin throws this one by pointer and the catcher owns it; caught by
+    // `...` it leaked, with the NLP it holds (LeakSanitizer in the sanitizer
+    // build, planner_solver.AnOverflowingMiqpIsANumericalErrorForEveryBigMBackend).
+    const std::unique_ptr<Bonmin::TNLPSolver::UnsolvedError> error(e);
+    res.info.status = SolveStatus::NumericalError;
+    res.info.message = "Bonmin: " + error->solverName() + " could not solve a node's NLP (" + error->errorName() + ")";
   } catch (...) {
     res.info.status = SolveStatus::NumericalError;
     res.info.message = "Bonmin threw an exception";

@@ -112,10 +112,15 @@ TEST(planner_solver, AnOverflowingMiqpIsANumericalErrorForEveryBigMBackend) {
   // point. No backend may call that Optimal.
   const MiqpInstance inst =
       read_instance(std::string(GNEP_SOURCE_DIR) + "/tests/planner/data/bad_input/miqp_objective_overflows.json");
-  for (const MiqpResult& r : {solve_by_enumeration(inst.miqp, {}), solve_with_bonmin(inst.miqp, {})}) {
+  const MiqpResult bonmin = solve_with_bonmin(inst.miqp, {});
+  for (const MiqpResult& r : {solve_by_enumeration(inst.miqp, {}), bonmin}) {
     EXPECT_FALSE(has_solution(r.info.status)) << to_string(r.info.status) << " objective " << r.info.objective;
     EXPECT_FALSE(r.info.status == SolveStatus::Optimal && !std::isfinite(r.info.objective));
   }
+  // Bonmin gives up by throwing its UnsolvedError (by pointer): the message
+  // is the error's own, and in the sanitizer build LeakSanitizer fails this
+  // test if the error object is not freed.
+  EXPECT_NE(bonmin.info.message.find("could not solve a node's NLP"), std::string::npos) << bonmin.info.message;
 }
 
 TEST(planner_solver, BackendsAgreeAtTheEdgesOfTheLaneWidthRange) {
