@@ -17,10 +17,11 @@ export LSAN_OPTIONS="suppressions=$root/tests/lsan_suppressions.txt:print_suppre
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1"
 
-# The SUMO tests: one of each kind that drives our code under SUMO and
-# finishes in seconds: the road frame against the net, the CAV plant, the
-# gnep planner in a short closed loop and the ideal plant, a TraCI join,
-# background traffic predicted by gnep, and the command line's solve.
+# The SUMO tests: one of each kind that drives our code under SUMO, each
+# under 4 s in the normal build (24 to 131 s here on a loaded machine): the
+# road frame against the net, the CAV plant, the gnep planner in a short
+# closed loop and the ideal plant, a TraCI join, background traffic
+# predicted by gnep, and the command line's solve and a malformed scenario.
 sumo_tests='^test_cosim_sumo\.(RoadFrameTest\.RoundTripThroughSumo|CavPlantTest\.ChangesLaneOnTheLaneCommand|MpcController\.(GnepShortRunReportsSolverAndGapFigures|IdealPlantFollowsItsPlansExactly)|TraciJoin\.RunsTheScenarioInASharedSumo|TrafficRun\.GnepPredictsTheFlowVehicles|CosimRun\.SumoPlannerShortRunWritesCompleteOutputs)$|^test_cosim_cli\.Cli\.(SolveReadsARecordedInstance|MalformedScenario)$'
 
 ctest --test-dir build-sanitize -j 2 --output-on-failure --no-tests=error -L '^unit$' "$@"
