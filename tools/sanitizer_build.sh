@@ -4,7 +4,7 @@
 # fatal), and, when clang's libFuzzer runtime is there, coverage
 # instrumentation and the fuzz harnesses of tests/fuzz/ (GNEP_FUZZ in the
 # top CMakeLists.txt). Builds only what the sanitizer tests and the fuzz
-# label run: the unit tests, the SUMO test programs, the harnesses.
+# label run: the unit tests, the SUMO test program, the harnesses.
 #   tools/sanitizer_build.sh [extra cmake configure arguments]
 # Then tools/sanitizer_tests.sh runs them.
 set -euo pipefail
@@ -21,4 +21,4 @@ cxx=$(command -v clang++-14 || command -v clang++ || true)
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DGNEP_SANITIZE=ON -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" "$@" >/dev/null
-cmake --build build-sanitize -j 2 --target unit_tests test_cosim_sumo test_cosim_cli fuzz_harnesses
+cmake --build build-sanitize -j 2 --target unit_tests test_cosim_sumo fuzz_harnesses

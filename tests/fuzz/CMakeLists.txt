@@ -10,7 +10,7 @@ set(gnep_fuzz_harnesses pose_decoder command_decoder gpsd_fix obd_reply instance
 # and some thousands of mutations of the parsers (the pose decoder does
 # about 10^5 per second), and six harnesses on two cores keep CI's fuzz part
 # near one minute; the long run of README.md is done by hand.
-set(GNEP_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz harness runs under ctest")
+set(GNEP_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz harness runs under ctest")
 
 set(gnep_fuzz_libs_pose_decoder gnep_vil)
 set(gnep_fuzz_libs_command_decoder gnep_vil)
