@@ -2,14 +2,18 @@
 foreach(name vehicle_model mpc_problem miqp miqp_io dense_qp enumeration_oracle
              bonmin_backend branch_and_bound solver intent_board neighbour_selection
              predictor baseline_predictor chance_constraints gnep_planner instance_set
-             longitudinal_qp lane_tree flip_bounds)
+             longitudinal_qp lane_tree flip_bounds horizon_response lane_sequences
+             condensed_qp instance_generator branch_and_bound_classic)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.cpp)
     gnep_add_test(NAME test_planner_${name} SOURCES test_${name}.cpp LIBS gnep_planner)
   endif()
 endforeach()
 # These check the B&B's internal parts: they include the library's private headers.
-foreach(name longitudinal_qp lane_tree flip_bounds)
-  target_include_directories(test_planner_${name} PRIVATE ${CMAKE_SOURCE_DIR}/planner/src)
+foreach(name longitudinal_qp lane_tree flip_bounds horizon_response lane_sequences condensed_qp
+             branch_and_bound_classic)
+  if(TARGET test_planner_${name})
+    target_include_directories(test_planner_${name} PRIVATE ${CMAKE_SOURCE_DIR}/planner/src)
+  endif()
 endforeach()
 
 # The T = 20 falsification test of the B&B against Ipopt and the enumeration
