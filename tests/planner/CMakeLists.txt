@@ -9,11 +9,8 @@ foreach(name vehicle_model mpc_problem miqp miqp_io dense_qp enumeration_oracle
   endif()
 endforeach()
 # These check the B&B's internal parts: they include the library's private headers.
-foreach(name longitudinal_qp lane_tree flip_bounds horizon_response lane_sequences condensed_qp
-             branch_and_bound_classic)
-  if(TARGET test_planner_${name})
-    target_include_directories(test_planner_${name} PRIVATE ${CMAKE_SOURCE_DIR}/planner/src)
-  endif()
+foreach(name longitudinal_qp lane_tree flip_bounds horizon_response lane_sequences condensed_qp)
+  target_include_directories(test_planner_${name} PRIVATE ${CMAKE_SOURCE_DIR}/planner/src)
 endforeach()
 
 # The T = 20 falsification test of the B&B against Ipopt and the enumeration
