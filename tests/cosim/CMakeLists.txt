@@ -1,10 +1,12 @@
 gnep_add_test(NAME test_cosim_unit
   SOURCES metrics/test_fuel_model.cpp metrics/test_geometric_collision.cpp metrics/test_run_metrics.cpp
-          output/test_atomic_file.cpp loop/test_scenario.cpp loop/test_scenario_traffic.cpp loop/test_insertion_pattern.cpp
+          output/test_atomic_file.cpp output/test_trajectory_log.cpp output/test_run_summary.cpp
+          output/test_plan_log.cpp loop/test_scenario.cpp loop/test_scenario_traffic.cpp loop/test_insertion_pattern.cpp
           loop/test_sumo_launch.cpp
           sweep/test_sweep_plan.cpp sweep/test_sweep_table.cpp
           sweep/test_sweep_runs.cpp sweep/test_slurm_client.cpp sweep/test_slurm_scripts.cpp
-          sweep/test_slurm_submission.cpp
+          sweep/test_slurm_submission.cpp sweep/test_process_pool.cpp sweep/test_stop_signals.cpp
+          sweep/test_captured_command.cpp
   LIBS gnep_cosim)
 target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
 
