@@ -15,6 +15,7 @@ target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE
 gnep_add_test(NAME test_cosim_sumo
   SOURCES sumo/test_road_frame.cpp sumo/test_traci_join.cpp loop/test_cosim_run.cpp
           loop/test_cav_plant.cpp loop/test_mpc_controller.cpp loop/test_traffic_run.cpp output/test_birdseye_video.cpp
+          loop/test_traffic_insertion.cpp loop/test_scenario_spawn.cpp
   LIBS gnep_cosim
   LABELS sumo)
 target_compile_definitions(test_cosim_sumo PRIVATE
