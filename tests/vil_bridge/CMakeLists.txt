@@ -52,6 +52,7 @@ if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_car_sim
     SOURCES
       car_sim/test_car_drive_record.cpp
+      car_sim/test_car_obd_adapter.cpp
       car_sim/test_car_plant.cpp
       car_sim/test_car_sim_cli.cpp
       car_sim/test_car_sim_core.cpp

@@ -1,19 +1,13 @@
-// The car emulator's drive record ((17) along the plant's states) and its
-// OBD-II adapter on a pty, read by the real ELM327 reader.
+// The car emulator's drive record: (17) along the plant's states.
 #include "gnep/vil/car_sim/car_drive_record.h"
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "gnep/core/input_error.h"
-#include "gnep/vil/car_sim/car_obd_adapter.h"
-#include "gnep/vil/obd/elm327_reader.h"
-#include "gnep/vil/obd/pid.h"
 #include "vil_test_support.h"
 
 namespace gnep::vil::car_sim {
@@ -50,32 +44,6 @@ TEST(CarDriveRecord, LogsCumulativeFuelAndRefusesAnUnwritableLog) {
   EXPECT_EQ(first, "1.000000,0.000000,0.000000,0.371000,0.000000000");
   EXPECT_EQ(second, "3.000000,0.000000,0.000000,0.371000,0.742000000");
   EXPECT_THROW(CarDriveRecord(core::FuelModelParams{}, "/nonexistent/dir/fuel.csv"), core::InputError);
-}
-
-// The adapter answers from the drive: a car cruising at 20 m/s burns (17)'s
-// rate, which the reader gets back as MAF / 14.64 at lambda 1.
-TEST(CarObdAdapter, AnswersTheReaderFromTheDrive) {
-  const auto dir = testing::fresh_temp_dir("car_obd");
-  const core::FuelModelParams model;
-  CarDriveRecord drive(model, "");
-  drive.record(0.0, 20.0, 0.0);
-  CarObdAdapter adapter((dir / "ttyOBD").string(), drive, model);
-  EXPECT_EQ(adapter.pty_path().rfind("/dev/pts/", 0), 0u) << adapter.pty_path();
-  obd::Elm327Reader reader(obd::DeviceSpec{adapter.link_path(), obd::kDefaultBaud});
-  double maf = -1.0, lambda = -1.0, speed = -1.0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while ((maf < 0 || lambda < 0 || speed < 0) && std::chrono::steady_clock::now() < deadline) {
-    const obd::PollResult r = reader.poll_once();
-    if (!r.reading) continue;
-    if (r.reading->pid == obd::pid::kMafRate) maf = r.reading->value;
-    if (r.reading->pid == obd::pid::kCommandedEquivalenceRatio) lambda = r.reading->value;
-    if (r.reading->pid == obd::pid::kVehicleSpeed) speed = r.reading->value;
-  }
-  ASSERT_GE(maf, 0.0) << reader.stats().drops.summary();
-  EXPECT_NEAR(maf / 14.64, core::fuel_rate_g_per_s(model, 20.0, 0.0), 0.01 / 14.64);
-  EXPECT_DOUBLE_EQ(lambda, 1.0);
-  EXPECT_DOUBLE_EQ(speed, 72.0);
-  EXPECT_GT(adapter.commands(), 5u);
 }
 
 }  // namespace

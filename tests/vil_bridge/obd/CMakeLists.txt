@@ -11,6 +11,7 @@ gnep_add_test(NAME test_vil_obd
     test_pid.cpp
     test_reply_assembler.cpp
     test_reply_parser.cpp
+    test_reply_status.cpp
     test_serial_port.cpp
   LIBS gnep_vil_obd gnep_vil_obd_sim
   LABELS unit)
