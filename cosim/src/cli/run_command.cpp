@@ -110,7 +110,7 @@ planner::SolverKind solver_kind(const std::string& name) {
   try {
     return planner::parse_solver_kind(name);
   } catch (const std::invalid_argument&) {
-    throw core::field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + name + "'");
+    throw core::field_error("command line", "--solver", "bnb, bnb-classic, bonmin, enumeration or gurobi", "'" + name + "'");
   }
 }
 

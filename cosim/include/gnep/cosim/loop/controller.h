@@ -87,7 +87,7 @@ class CavController {
 
 // How the MPC planners run, from the command line.
 struct PlannerConfig {
-  planner::SolverKind solver = planner::SolverKind::BranchAndBound;  // --solver
+  planner::SolverKind solver = planner::SolverKind::BranchAndBound;  // --solver (planner::parse_solver_kind)
   PlantKind plant = PlantKind::kTracker;                              // --plant
   // Cap on best-response rounds per planning step (--gne-iterations; auto is
   // planner::kAutoBestResponseRounds). Unset: the scenario's, else 1.
