@@ -1,6 +1,11 @@
 #include "gnep/core/command_line.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "gnep/core/input_error.h"
 
@@ -18,13 +23,14 @@ std::vector<std::string> ParsedOptions::get_all(const std::string& name) const {
 }
 
 ParsedOptions parse_options(const std::vector<OptionSpec>& specs, const std::vector<std::string>& args,
-                            const std::string& command) {
+                            const std::string& command, const std::string& program) {
+  const std::string help = program + (command.empty() ? "" : " " + command) + " --help";
   ParsedOptions parsed;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     auto spec = std::find_if(specs.begin(), specs.end(), [&](const OptionSpec& s) { return s.name == arg; });
     if (spec == specs.end()) {
-      throw InputError("command line: unknown option '" + arg + "' (see 'gnep-cosim " + command + " --help')");
+      throw InputError("command line: unknown option '" + arg + "' (see '" + help + "')");
     }
     if (spec->value_name.empty()) {
       parsed.set(arg, "");
@@ -36,6 +42,12 @@ ParsedOptions parse_options(const std::vector<OptionSpec>& specs, const std::vec
     parsed.set(arg, args[++i]);
   }
   return parsed;
+}
+
+void reject_repeated_options(const std::vector<OptionSpec>& specs, const ParsedOptions& parsed) {
+  for (const auto& spec : specs) {
+    if (parsed.get_all(spec.name).size() > 1) throw field_error("command line", spec.name, "the option once", "it twice");
+  }
 }
 
 std::string format_options_help(const std::vector<OptionSpec>& specs) {
@@ -67,6 +79,30 @@ unsigned long long parse_count(const std::string& option, const std::string& tex
     throw field_error("command line", option, expected, "'" + text + "'");
   }
   if (value < lo || value > hi) throw field_error("command line", option, expected, "'" + text + "'");
+  return value;
+}
+
+namespace {
+
+// "0.5", "100", "-1e+06": the shortest text that reads back as the bound.
+std::string bound_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", v);
+  return text;
+}
+
+}  // namespace
+
+double parse_real(const std::string& option, const std::string& text, double lo, double hi, bool lo_open) {
+  const std::string expected =
+      "a number in " + std::string(lo_open ? "(" : "[") + bound_text(lo) + ", " + bound_text(hi) + "]";
+  const auto refuse = [&] { return field_error("command line", option, expected, "'" + text + "'"); };
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) throw refuse();
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value)) throw refuse();
+  if ((lo_open ? value <= lo : value < lo) || value > hi) throw refuse();
   return value;
 }
 

@@ -1,12 +1,17 @@
-// The gnep-car-sim command line.
+// The gnep-car-sim command line (gnep_core's option parser): the parsed
+// config, the one-line errors, and the binary's exit-2 contract.
 #include "gnep/vil/car_sim/car_sim_cli.h"
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "gnep/core/input_error.h"
+#include "vil_test_support.h"
 
 namespace gnep::vil::car_sim {
 namespace {
@@ -44,6 +49,8 @@ TEST(CarSimCli, DefaultsMatchTheTwoLaneNet) {
   EXPECT_DOUBLE_EQ(c.road.lane_width_m, 3.2);
   EXPECT_DOUBLE_EQ(c.idle_timeout_s, 5.0);
   EXPECT_DOUBLE_EQ(c.max_time_s, 600.0);
+  EXPECT_TRUE(c.truth_log.empty());
+  EXPECT_FALSE(c.pose_gap.has_value());
 }
 
 TEST(CarSimCli, ReadsEveryOption) {
@@ -51,8 +58,13 @@ TEST(CarSimCli, ReadsEveryOption) {
       parse_car_sim_command_line(with({"--sender-id", "7", "--seed", "18446744073709551615", "--pose-rate-hz", "50",
                                        "--road-origin", "-1.5,2e3", "--road-heading-deg", "90", "--lane-width",
                                        "3.5", "--idle-timeout", "0.5", "--max-time", "12", "--obd-pty",
-                                       "/tmp/ttyOBD", "--fuel-log", "fuel.csv"}))
+                                       "/tmp/ttyOBD", "--fuel-log", "fuel.csv", "--truth-log", "truth.csv",
+                                       "--pose-gap", "30,2.5"}))
           .config;
+  EXPECT_EQ(c.truth_log, "truth.csv");
+  ASSERT_TRUE(c.pose_gap.has_value());
+  EXPECT_DOUBLE_EQ(c.pose_gap->start_s, 30.0);
+  EXPECT_DOUBLE_EQ(c.pose_gap->length_s, 2.5);
   EXPECT_EQ(c.obd_pty, "/tmp/ttyOBD");
   EXPECT_EQ(c.fuel_log, "fuel.csv");
   EXPECT_EQ(c.sender_id, 7u);
@@ -83,15 +95,52 @@ TEST(CarSimCli, BadOptionsNameTheOptionAndWhatWasExpected) {
   EXPECT_NE(error_of(with({"--lane-width", "-3"})).find("'--lane-width'"), std::string::npos);
   EXPECT_NE(error_of(with({"--idle-timeout", "0"})).find("'--idle-timeout'"), std::string::npos);
   EXPECT_NE(error_of(with({"--max-time", "inf"})).find("'--max-time'"), std::string::npos);
-  EXPECT_NE(error_of(with({"--seed"})).find("field '--seed': expected a value N"), std::string::npos);
-  EXPECT_NE(error_of(with({"--seed", "1", "--seed", "2"})).find("'--seed'"), std::string::npos);
-  EXPECT_EQ(error_of(with({"--bogus"})), "command line: unknown option '--bogus' (see gnep-car-sim --help)");
+  EXPECT_EQ(error_of(with({"--seed"})), "command line: option '--seed' expects a value N");
+  EXPECT_EQ(error_of(with({"--seed", "1", "--seed", "2"})),
+            "command line: field '--seed': expected the option once, got it twice");
+  EXPECT_EQ(error_of(with({"--bogus"})), "command line: unknown option '--bogus' (see 'gnep-car-sim --help')");
+  EXPECT_EQ(error_of(with({"--truth-log", ""})), "command line: field '--truth-log': expected a file name, got ''");
+  for (const char* gap : {"30", "30,0", "-1,2", "30,x", "30,2,1"}) {
+    EXPECT_NE(error_of(with({"--pose-gap", gap})).find("field '--pose-gap': expected START,LENGTH"),
+              std::string::npos)
+        << gap;
+  }
   EXPECT_NE(error_of({"--poses-to", "udp://127.0.0.1:1", "--key-file", "k"}).find("field '--commands-on'"),
             std::string::npos);
   const std::string address = error_of({"--poses-to", "127.0.0.1:50710", "--commands-on", "udp://127.0.0.1:1",
                                         "--key-file", "k"});
   EXPECT_NE(address.find("--poses-to"), std::string::npos) << address;
   EXPECT_NE(address.find("expected udp://ADDR:PORT"), std::string::npos) << address;
+}
+
+// The binary: --help on stdout, exit 0; a bad option one line on stderr
+// naming it, exit 2, before anything is opened.
+TEST(CarSimCli, BinaryExitsTwoWithOneLineNamingTheOption) {
+  const auto dir = testing::fresh_temp_dir("car_sim_cli");
+  const auto run = [&](const std::string& args) {
+    const int status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " " + args + " >" + (dir / "out").string() +
+                                    " 2>" + (dir / "err").string())
+                                       .c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  EXPECT_EQ(run("--help"), 0);
+  const std::string help = testing::read_text(dir / "out");
+  for (const char* option : {"--poses-to", "--key-file", "--truth-log", "--pose-gap", "--help"}) {
+    EXPECT_NE(help.find(option), std::string::npos) << option << "\n" << help;
+  }
+  EXPECT_TRUE(testing::read_text(dir / "err").empty());
+
+  EXPECT_EQ(run("--poses-to udp://127.0.0.1:1 --commands-on udp://127.0.0.1:2 --key-file k --pose-rate-hz fast"), 2);
+  EXPECT_EQ(testing::read_text(dir / "err"),
+            "gnep-car-sim: command line: field '--pose-rate-hz': expected a number in (0, 100], got 'fast'\n");
+  EXPECT_EQ(run("--frobnicate"), 2);
+  EXPECT_EQ(testing::read_text(dir / "err"),
+            "gnep-car-sim: command line: unknown option '--frobnicate' (see 'gnep-car-sim --help')\n");
+  EXPECT_EQ(run("--poses-to udp://127.0.0.1:1"), 2);
+  const std::string missing = testing::read_text(dir / "err");
+  EXPECT_NE(missing.find("field '--commands-on'"), std::string::npos) << missing;
+  EXPECT_EQ(missing.find('\n'), missing.size() - 1) << missing;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ add_library(gnep_car_sim STATIC
   car_sim_cli.cpp
   car_sim_core.cpp
   car_sim_loop.cpp
+  car_truth_log.cpp
   command_to_plan.cpp
 )
 # gnep_vil is the protocol and filter blocks only (the bridge loop, which

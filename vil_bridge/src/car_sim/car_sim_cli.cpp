@@ -1,15 +1,14 @@
 #include "gnep/vil/car_sim/car_sim_cli.h"
 
-#include <algorithm>
-#include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
-#include <map>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "gnep/core/command_line.h"
 #include "gnep/core/input_error.h"
 #include "gnep/vil/pose_measurement.h"
 
@@ -17,15 +16,14 @@ namespace gnep::vil::car_sim {
 namespace {
 
 constexpr const char* kWhere = "command line";
+constexpr const char* kProgram = "gnep-car-sim";
 
-struct Option {
-  const char* name;
-  const char* value_name;  // nullptr: a flag
-  const char* help;
-};
+// The longest pose gap (--pose-gap) and the latest start: a day, far beyond
+// any drive the emulator stands in for; the bound only keeps the sums finite.
+constexpr double kMaxGapTime_s = 86400.0;
 
-const std::vector<Option>& options() {
-  static const std::vector<Option> list = {
+const std::vector<core::OptionSpec>& options() {
+  static const std::vector<core::OptionSpec> list = {
       {"--poses-to", "udp://ADDR:PORT", "where the bridge listens for poses (required)"},
       {"--commands-on", "udp://ADDR:PORT", "where the car listens for the bridge's commands (required)"},
       {"--key-file", "FILE", "the shared key, hexadecimal, >= 32 bytes (required; see PROTOCOL.md)"},
@@ -41,142 +39,106 @@ const std::vector<Option>& options() {
                             "load, speed, rpm from the car's (17) fuel; gnep-cosim vil --obd PATH reads it)"},
       {"--fuel-log", "FILE", "the car's own drive and (17) fuel, CSV on the monotonic clock\n"
                              "(time_s,speed_mps,accel_mps2,fuel_rate_g_per_s,fuel_g)"},
-      {"--help", nullptr, "this text"},
+      {"--truth-log", "FILE", "the car's true pose after every plant step, CSV on the wall clock\n"
+                              "(CLOCK_REALTIME): wall_time_s,x_m,y_m,heading_rad,speed_mps,s_m,l_lanes"},
+      {"--pose-gap", "START,LENGTH", "send no pose from START s after the start (the first command) for\n"
+                                     "LENGTH s, while driving on: a localisation outage, for tests"},
+      {"--help", "", "this text"},
   };
   return list;
 }
 
 std::string quoted(const std::string& text) { return "'" + text + "'"; }
 
-std::optional<double> to_double(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(value)) return std::nullopt;
-  return value;
-}
-
-// A number in (lo, hi] (lo_open) or [lo, hi].
-double number(const std::string& option, const std::string& text, double lo, double hi, bool lo_open) {
-  auto fmt = [](double v) {
-    std::string s = std::to_string(v);
-    s.erase(s.find_last_not_of('0') + 1);
-    if (!s.empty() && s.back() == '.') s.pop_back();
-    return s;
-  };
-  const std::string expected =
-      "a number in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "]";
-  const std::optional<double> value = to_double(text);
-  if (!value || (lo_open ? *value <= lo : *value < lo) || *value > hi) {
-    throw core::field_error(kWhere, option, expected, quoted(text));
-  }
-  return *value;
-}
-
-unsigned long long whole_number(const std::string& option, const std::string& text, unsigned long long hi) {
-  const std::string expected = "a whole number in [0, " + std::to_string(hi) + "]";
-  if (text.empty() || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    throw core::field_error(kWhere, option, expected, quoted(text));
-  }
-  errno = 0;
-  const unsigned long long value = std::strtoull(text.c_str(), nullptr, 10);
-  if (errno == ERANGE || value > hi) throw core::field_error(kWhere, option, expected, quoted(text));
-  return value;
+// Two comma-separated parts of an option's value; empty when there is no comma.
+std::optional<std::pair<std::string, std::string>> split_pair(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos) return std::nullopt;
+  return std::pair{text.substr(0, comma), text.substr(comma + 1)};
 }
 
 tracker::CartesianPoint point(const std::string& option, const std::string& text) {
   const std::string expected = "X,Y: two numbers (net x and y in metres, each within +-1e7) separated by a comma";
-  const std::size_t comma = text.find(',');
-  if (comma == std::string::npos) throw core::field_error(kWhere, option, expected, quoted(text));
-  const std::optional<double> x = to_double(text.substr(0, comma));
-  const std::optional<double> y = to_double(text.substr(comma + 1));
-  if (!x || !y || std::abs(*x) > kMaxAbsNetCoordinate_m || std::abs(*y) > kMaxAbsNetCoordinate_m) {
+  const auto parts = split_pair(text);
+  if (!parts) throw core::field_error(kWhere, option, expected, quoted(text));
+  try {
+    return {core::parse_real(option, parts->first, -kMaxAbsNetCoordinate_m, kMaxAbsNetCoordinate_m),
+            core::parse_real(option, parts->second, -kMaxAbsNetCoordinate_m, kMaxAbsNetCoordinate_m)};
+  } catch (const core::InputError&) {
     throw core::field_error(kWhere, option, expected, quoted(text));
   }
-  return {*x, *y};
+}
+
+PoseGap pose_gap(const std::string& option, const std::string& text) {
+  const std::string expected = "START,LENGTH: two numbers of seconds, START in [0, 86400], LENGTH in (0, 86400]";
+  const auto parts = split_pair(text);
+  if (!parts) throw core::field_error(kWhere, option, expected, quoted(text));
+  try {
+    return {core::parse_real(option, parts->first, 0.0, kMaxGapTime_s),
+            core::parse_real(option, parts->second, 0.0, kMaxGapTime_s, true)};
+  } catch (const core::InputError&) {
+    throw core::field_error(kWhere, option, expected, quoted(text));
+  }
+}
+
+// A file name option: given, it must name something.
+void file_name(const core::ParsedOptions& parsed, const char* option, std::string& target) {
+  const auto value = parsed.get(option);
+  if (!value) return;
+  if (value->empty()) throw core::field_error(kWhere, option, "a file name", "''");
+  target = *value;
+}
+
+void require(const core::ParsedOptions& parsed, const char* option) {
+  if (parsed.has(option)) return;
+  for (const auto& spec : options()) {
+    if (spec.name == option) throw core::field_error(kWhere, option, spec.value_name + ", " + spec.help, "nothing");
+  }
 }
 
 }  // namespace
 
 std::string car_sim_usage() {
-  std::string out =
-      "usage: gnep-car-sim --poses-to udp://ADDR:PORT --commands-on udp://ADDR:PORT --key-file FILE [options]\n\n"
-      "The car emulator of the vehicle-in-the-loop bridge: a simulated car (kinematic model (20), noise)\n"
-      "driven by the car-side lane-change logic and NMPC, sending its pose to the bridge over UDP and\n"
-      "taking the bridge's commands (vil_bridge/PROTOCOL.md). It sends nothing until the first command;\n"
-      "it stops by itself once commands stop coming (--idle-timeout), after --max-time, or on\n"
-      "SIGINT/SIGTERM, and prints a one-line summary. Exit status 0; 2 for bad options or files.\n\n"
-      "options:\n";
-  for (const Option& o : options()) {
-    std::string left = std::string("  ") + o.name + (o.value_name ? std::string(" ") + o.value_name : "");
-    if (left.size() < 34) left.resize(34, ' ');
-    else left += "\n" + std::string(34, ' ');
-    std::string help = o.help;
-    for (std::size_t at = help.find('\n'); at != std::string::npos; at = help.find('\n', at + 1)) {
-      help.insert(at + 1, std::string(34, ' '));
-    }
-    out += left + help + "\n";
-  }
-  return out;
+  return "usage: gnep-car-sim --poses-to udp://ADDR:PORT --commands-on udp://ADDR:PORT --key-file FILE [options]\n\n"
+         "The car emulator of the vehicle-in-the-loop bridge: a simulated car (kinematic model (20), noise)\n"
+         "driven by the car-side lane-change logic and NMPC, sending its pose to the bridge over UDP and\n"
+         "taking the bridge's commands (vil_bridge/PROTOCOL.md). It sends nothing until the first command;\n"
+         "it stops by itself once commands stop coming (--idle-timeout), after --max-time, or on\n"
+         "SIGINT/SIGTERM, and prints a one-line summary. Exit status 0; 2 for a bad option or file (one\n"
+         "line naming it); 1 when a socket cannot be opened.\n\n"
+         "options:\n" +
+         core::format_options_help(options());
 }
 
 CarSimCommandLine parse_car_sim_command_line(const std::vector<std::string>& args) {
-  std::map<std::string, std::string> given;
+  const core::ParsedOptions parsed = core::parse_options(options(), args, "", kProgram);
   CarSimCommandLine out;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    auto spec = std::find_if(options().begin(), options().end(), [&](const Option& o) { return arg == o.name; });
-    if (spec == options().end()) {
-      throw core::InputError(std::string(kWhere) + ": unknown option " + quoted(arg) + " (see gnep-car-sim --help)");
-    }
-    if (spec->value_name == nullptr) {
-      out.help = true;
-      continue;
-    }
-    if (i + 1 >= args.size()) {
-      throw core::field_error(kWhere, arg, std::string("a value ") + spec->value_name, "nothing");
-    }
-    if (!given.emplace(arg, args[i + 1]).second) {
-      throw core::field_error(kWhere, arg, "the option once", "it twice");
-    }
-    ++i;
+  if (parsed.has("--help")) {
+    out.help = true;
+    return out;
   }
-  if (out.help) return out;
+  core::reject_repeated_options(options(), parsed);
+  for (const char* required : {"--poses-to", "--commands-on", "--key-file"}) require(parsed, required);
 
   CarSimConfig& c = out.config;
-  for (const char* required : {"--poses-to", "--commands-on", "--key-file"}) {
-    if (!given.count(required)) {
-      const auto& spec = *std::find_if(options().begin(), options().end(),
-                                       [&](const Option& o) { return std::string(required) == o.name; });
-      throw core::field_error(kWhere, required, std::string(spec.value_name) + ", " + spec.help, "nothing");
-    }
-  }
-  c.poses_to = parse_udp_address(given["--poses-to"], "command line (--poses-to)");
-  c.commands_on = parse_udp_address(given["--commands-on"], "command line (--commands-on)");
-  c.key_file = given["--key-file"];
-  if (c.key_file.empty()) throw core::field_error(kWhere, "--key-file", "a file name", "''");
-  auto has = [&](const char* name) { return given.count(name) > 0; };
-  if (has("--sender-id")) {
+  c.poses_to = parse_udp_address(*parsed.get("--poses-to"), "command line (--poses-to)");
+  c.commands_on = parse_udp_address(*parsed.get("--commands-on"), "command line (--commands-on)");
+  file_name(parsed, "--key-file", c.key_file);
+  if (auto v = parsed.get("--sender-id")) {
     c.sender_id = static_cast<std::uint32_t>(
-        whole_number("--sender-id", given["--sender-id"], std::numeric_limits<std::uint32_t>::max()));
+        core::parse_count("--sender-id", *v, 0, std::numeric_limits<std::uint32_t>::max()));
   }
-  if (has("--seed")) {
-    c.seed = whole_number("--seed", given["--seed"], std::numeric_limits<std::uint64_t>::max());
-  }
-  if (has("--pose-rate-hz")) c.pose_rate_hz = number("--pose-rate-hz", given["--pose-rate-hz"], 0.0, 100.0, true);
-  if (has("--road-origin")) c.road.origin = point("--road-origin", given["--road-origin"]);
-  if (has("--road-heading-deg")) {
-    c.road.heading_deg = number("--road-heading-deg", given["--road-heading-deg"], -360.0, 360.0, false);
-  }
-  if (has("--lane-width")) c.road.lane_width_m = number("--lane-width", given["--lane-width"], 0.0, 10.0, true);
-  if (has("--idle-timeout")) c.idle_timeout_s = number("--idle-timeout", given["--idle-timeout"], 0.0, 86400.0, true);
-  if (has("--max-time")) c.max_time_s = number("--max-time", given["--max-time"], 0.0, 1e6, true);
-  for (auto [option, target] : {std::pair{"--obd-pty", &c.obd_pty}, std::pair{"--fuel-log", &c.fuel_log}}) {
-    if (!has(option)) continue;
-    *target = given[option];
-    if (target->empty()) throw core::field_error(kWhere, option, "a file name", "''");
-  }
+  if (auto v = parsed.get("--seed")) c.seed = core::parse_count("--seed", *v, 0, std::numeric_limits<std::uint64_t>::max());
+  if (auto v = parsed.get("--pose-rate-hz")) c.pose_rate_hz = core::parse_real("--pose-rate-hz", *v, 0.0, 100.0, true);
+  if (auto v = parsed.get("--road-origin")) c.road.origin = point("--road-origin", *v);
+  if (auto v = parsed.get("--road-heading-deg")) c.road.heading_deg = core::parse_real("--road-heading-deg", *v, -360.0, 360.0);
+  if (auto v = parsed.get("--lane-width")) c.road.lane_width_m = core::parse_real("--lane-width", *v, 0.0, 10.0, true);
+  if (auto v = parsed.get("--idle-timeout")) c.idle_timeout_s = core::parse_real("--idle-timeout", *v, 0.0, 86400.0, true);
+  if (auto v = parsed.get("--max-time")) c.max_time_s = core::parse_real("--max-time", *v, 0.0, 1e6, true);
+  if (auto v = parsed.get("--pose-gap")) c.pose_gap = pose_gap("--pose-gap", *v);
+  file_name(parsed, "--obd-pty", c.obd_pty);
+  file_name(parsed, "--fuel-log", c.fuel_log);
+  file_name(parsed, "--truth-log", c.truth_log);
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "gnep/core/percentile.h"
 #include "gnep/vil/car_sim/car_drive_record.h"
 #include "gnep/vil/car_sim/car_obd_adapter.h"
+#include "gnep/vil/car_sim/car_truth_log.h"
 #include "gnep/vil/command_message.h"
 #include "gnep/vil/pose_message.h"
 #include "gnep/vil/vil_clock.h"
@@ -72,10 +73,18 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
         << "\n";
   }
 
+  const tracker::StraightRoad road = make_road(config.road);
+  std::unique_ptr<CarTruthLog> truth;
+  if (!config.truth_log.empty()) truth = std::make_unique<CarTruthLog>(config.truth_log, road);
+
   CarSimCoreOptions core_options;
   core_options.road = config.road;
   core_options.seed = config.seed;
-  core_options.on_plant_step = [&drive](double t, const tracker::VehicleState& s) { drive.record(t, s.v, s.a); };
+  core_options.on_plant_step = [&drive, &truth](double t, const tracker::VehicleState& s) {
+    drive.record(t, s.v, s.a);
+    // The plant's time is monotonic; the truth is logged on the poses' clock.
+    if (truth) truth->record(t + wall_clock_s() - monotonic_clock_s(), s);
+  };
   CarSimCore core(core_options);
 
   UdpReceiver receiver(config.commands_on);
@@ -95,6 +104,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
   drive.record(t0, 0.0, 0.0);
   double last_valid_s = t0;
   double next_pose_s = t0;
+  double started_s = t0;  // monotonic time of the first command
   bool bridge_sees_stale = false;
   int logged_problems = 0;
   std::set<SendStatus> logged_send_failures;
@@ -151,6 +161,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
             << (command.pose_stream_stale ? "; the bridge sees the pose stream as stale (no pose yet)" : "")
             << "\n";
         next_pose_s = core.plant_time_s();
+        started_s = core.plant_time_s();
         bridge_sees_stale = command.pose_stream_stale;
       } else if (command.pose_stream_stale != bridge_sees_stale) {
         bridge_sees_stale = command.pose_stream_stale;
@@ -162,7 +173,13 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
     if (core.started()) {
       now = monotonic_clock_s();
       core.advance_to(now);
-      if (now >= next_pose_s) {
+      const bool in_gap = config.pose_gap && now - started_s >= config.pose_gap->start_s &&
+                          now - started_s < config.pose_gap->start_s + config.pose_gap->length_s;
+      if (now >= next_pose_s && in_gap) {
+        ++report.poses_withheld;
+        next_pose_s += pose_period_s;
+        if (next_pose_s <= now) next_pose_s = now + pose_period_s;
+      } else if (now >= next_pose_s) {
         PoseMeasurement pose = core.pose();
         // Car clock (monotonic) -> wall clock, at this instant.
         pose.time_s += wall_clock_s() - monotonic_clock_s();
@@ -211,6 +228,7 @@ std::string format_summary(const CarSimReport& r) {
   if (r.reason == StopReason::MaxTime) out << ": " << r.max_time_s << " s";
   out << ") after " << fixed(r.run_time_s, 1) << " s" << (r.started ? "" : ", never started (no usable command)")
       << "; poses sent " << r.poses_sent << " (not sent " << r.poses_not_sent << ")"
+      << (r.poses_withheld > 0 ? "; poses withheld (--pose-gap) " + std::to_string(r.poses_withheld) : "")
       << "; commands received " << r.commands_received << " (used " << r.core.commands_used << ", stale "
       << r.core.commands_stale << ", rejected " << r.core.commands_rejected << ")"
       << "; command decoder: " << r.command_counters.summary() << "; NMPC solves " << r.core.solve_times_s.size() << " ("

@@ -4,11 +4,14 @@
 //   gnep-car-sim --poses-to udp://127.0.0.1:PORT --commands-on udp://127.0.0.1:PORT
 //                --key-file FILE [--sender-id N] [--seed N] [--pose-rate-hz R]
 //                [--road-origin X,Y] [--road-heading-deg D] [--lane-width M]
-//                [--idle-timeout S] [--max-time S] [--help]
+//                [--idle-timeout S] [--max-time S] [--obd-pty PATH] [--fuel-log FILE]
+//                [--truth-log FILE] [--pose-gap START,LENGTH] [--help]
 //
-// Bad options throw core::InputError, one line naming the option and what was
-// expected: "command line: field '--pose-rate-hz': expected a number in
-// (0, 100], got 'fast'".
+// Parsed by gnep_core's option parser (core/command_line.h), the one the
+// gnep-cosim commands use. Bad options throw core::InputError, one line
+// naming the option and what was expected: "command line: field
+// '--pose-rate-hz': expected a number in (0, 100], got 'fast'"; an option
+// given twice is refused (each takes one value).
 #include <string>
 #include <vector>
 

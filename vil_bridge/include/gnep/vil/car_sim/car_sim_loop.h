@@ -24,6 +24,7 @@
 #include <csignal>
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 #include "gnep/vil/auth_key.h"
@@ -32,6 +33,13 @@
 #include "gnep/vil/udp_endpoint.h"
 
 namespace gnep::vil::car_sim {
+
+// A localisation outage (--pose-gap): no pose is sent from start_s after the
+// car started (its first command) for length_s, while the car drives on.
+struct PoseGap {
+  double start_s = 0.0;
+  double length_s = 0.0;
+};
 
 struct CarSimConfig {
   UdpAddress poses_to;     // the bridge's pose address (--poses-to)
@@ -50,6 +58,10 @@ struct CarSimConfig {
   std::string obd_pty;
   // The car's drive and (17) fuel as CSV (car_drive_record.h); empty: none.
   std::string fuel_log;
+  // The car's true pose after every plant step as CSV (car_truth_log.h);
+  // empty: none.
+  std::string truth_log;
+  std::optional<PoseGap> pose_gap;  // none: poses all the time
 };
 
 enum class StopReason { IdleTimeout, MaxTime, Signal };
@@ -61,6 +73,7 @@ struct CarSimReport {
   double run_time_s = 0.0;
   std::uint64_t poses_sent = 0;
   std::uint64_t poses_not_sent = 0;  // the socket refused or failed them
+  std::uint64_t poses_withheld = 0;  // due inside the --pose-gap outage
   std::uint64_t commands_received = 0;  // decoded Ok
   DropCounters command_counters;         // the decoder's counters
   CarSimStats core;
