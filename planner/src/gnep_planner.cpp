@@ -11,6 +11,14 @@
 
 namespace gnep::planner {
 
+const char* to_string(NeighbourSource source) {
+  switch (source) {
+    case NeighbourSource::kSharedIntention: return "intention";
+    case NeighbourSource::kPrediction: return "prediction";
+  }
+  return "?";
+}
+
 GnepPlanner::GnepPlanner(GnepOptions options)
     : options_(std::move(options)),
       solver_(make_solver(options_.solver, options_.solver_settings)),
@@ -87,13 +95,19 @@ std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
       if (it != final_plans->end()) intent = it->second;
     } else if (v.is_cav && options_.share_intentions) {
       intent = board_.latest(ego.id, v.id, step_);
+      const auto withdrawn = withdrawn_until_s_.find(v.id);
+      if (intent && withdrawn != withdrawn_until_s_.end() && intent->plan_time_s <= withdrawn->second) intent.reset();
     }
     if (intent && time_s - intent->plan_time_s < horizon_s) {
       out.push_back(shift_intention(*intent, p.model, time_s, p.dt_s, p.horizon_steps));
+      if (!final_plans && options_.on_neighbour)
+        options_.on_neighbour(time_s, ego.id, v.id, NeighbourSource::kSharedIntention, intent->plan_time_s);
       continue;
     }
     out.push_back(modelled_neighbour(v, n.role, context));
     if (!final_plans && options_.on_prediction) options_.on_prediction(time_s, ego.id, n.role, out.back());
+    if (!final_plans && options_.on_neighbour)
+      options_.on_neighbour(time_s, ego.id, v.id, NeighbourSource::kPrediction, std::nan(""));
   }
   return out;
 }
@@ -246,8 +260,10 @@ PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObs
   // One index of this step's vehicles serves every CAV's selection.
   index_ = std::make_unique<NeighbourIndex>(vehicles, options_.mpc.num_lanes);
   contexts_.clear();  // every CAV's context before anyone plans this step
-  for (const auto& v : vehicles)
+  for (const auto& v : vehicles) {
     if (v.is_cav) contexts_[v.id] = ego_context(v, time_s);
+    else if (memory_.count(v.id) > 0) withdrawn_until_s_[v.id] = time_s;
+  }
   PlanningStepResult result;
   result.time_s = time_s;
   // Without shared intentions a second round would answer the same

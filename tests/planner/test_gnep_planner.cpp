@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -244,6 +245,65 @@ TEST(planner_gnep_planner, BaselinePredictsCavsInsteadOfTakingTheirIntentions) {
   EXPECT_TRUE(neighbour(predicted, "cav4").extra_gap_ahead_m.empty());
   for (const auto& nb : shared.neighbours)
     EXPECT_TRUE(nb.extra_gap_behind_m.empty() && nb.extra_gap_ahead_m.empty()) << nb.id;
+}
+
+// A CAV that stops sharing (a vehicle-in-the-loop car whose stream went
+// stale) is predicted by the others at once, and when it shares again a CAV
+// that plans before it in that step predicts it too rather than use the plan
+// it posted before its silence; after its first new post, everyone uses
+// that. Read from the on_neighbour records.
+TEST(planner_gnep_planner, SilentCavIsPredictedAndItsOldPlanIsWithdrawn) {
+  GnepOptions options;
+  options.compute_nash_gap = false;
+  struct Record {
+    double time_s;
+    std::string ego;
+    NeighbourSource source;
+    double intention_time_s;
+  };
+  std::vector<Record> of_cav3;  // how the others saw cav3
+  options.on_neighbour = [&](double t, const std::string& ego, const std::string& vehicle, NeighbourSource source,
+                             double intention_time_s) {
+    if (vehicle == "cav3") of_cav3.push_back({t, ego, source, intention_time_s});
+  };
+  GnepPlanner planner(options);
+  std::vector<VehicleObservation> v = paper_start();
+  const auto step = [&](double t, bool cav3_shares) {
+    v[2].is_cav = cav3_shares;
+    of_cav3.clear();
+    return planner.plan(t, v);
+  };
+  step(0.0, true);
+  step(0.1, true);
+  for (const Record& r : of_cav3) {
+    // cav1 and cav2 plan before cav3 and see its plan of 0.0; cav4 its new one.
+    EXPECT_EQ(r.source, NeighbourSource::kSharedIntention) << r.ego;
+    EXPECT_DOUBLE_EQ(r.intention_time_s, r.ego == "cav4" ? 0.1 : 0.0) << r.ego;
+  }
+  const PlanningStepResult silent = step(0.2, false);
+  EXPECT_EQ(silent.plans.size(), 3u);  // cav3 is not planned
+  ASSERT_FALSE(of_cav3.empty());
+  for (const Record& r : of_cav3) {
+    EXPECT_EQ(r.source, NeighbourSource::kPrediction) << r.ego;
+    EXPECT_TRUE(std::isnan(r.intention_time_s));
+  }
+  step(0.3, true);
+  ASSERT_FALSE(of_cav3.empty());
+  for (const Record& r : of_cav3) {
+    if (r.ego == "cav4") {
+      EXPECT_EQ(r.source, NeighbourSource::kSharedIntention);  // posted at 0.3, before cav4 planned
+      EXPECT_DOUBLE_EQ(r.intention_time_s, 0.3);
+    } else {
+      EXPECT_EQ(r.source, NeighbourSource::kPrediction) << r.ego << ": its plan of 0.1 is withdrawn";
+    }
+  }
+  step(0.4, true);
+  for (const Record& r : of_cav3) {
+    EXPECT_EQ(r.source, NeighbourSource::kSharedIntention) << r.ego;
+    EXPECT_GE(r.intention_time_s, 0.3 - 1e-9) << r.ego;
+  }
+  EXPECT_STREQ(to_string(NeighbourSource::kSharedIntention), "intention");
+  EXPECT_STREQ(to_string(NeighbourSource::kPrediction), "prediction");
 }
 
 TEST(planner_gnep_planner, DefaultPredictorIsTheBaselineModel) {

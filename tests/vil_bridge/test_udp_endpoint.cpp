@@ -1,9 +1,13 @@
 #include "gnep/vil/udp_endpoint.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
 
 #include "gnep/core/input_error.h"
 #include "gnep/vil/pose_message.h"
+#include "gnep/vil/vil_clock.h"
 #include "vil_test_support.h"
 
 namespace gnep::vil {
@@ -94,6 +98,23 @@ TEST(UdpEndpoint, LoopbackSendAndReceiveIpv4) {
     ASSERT_EQ(decoder.decode(got[i].bytes, 1.7e9 + 0.1 * i, m), DecodeStatus::Ok);
     EXPECT_EQ(m.pose.net.x_m, double(i));
   }
+}
+
+// The kernel stamps each datagram on arrival (SO_TIMESTAMPNS): between the
+// send and the read, on the wall clock, well before a read that comes later.
+TEST(UdpEndpoint, DatagramsCarryTheKernelsReceiveTime) {
+  UdpReceiver receiver(parse_udp_address("udp://127.0.0.1:0", "test", true));
+  UdpSender sender(UdpAddress{"127.0.0.1", receiver.port()});
+  const double sent_s = wall_clock_s();
+  ASSERT_EQ(sender.send(std::vector<std::uint8_t>(16, 0x5a)).status, SendStatus::Sent);
+  ASSERT_TRUE(receiver.wait_readable(2.0));
+  ::usleep(50000);  // the datagram waits in the socket
+  std::vector<Datagram> got;
+  ASSERT_EQ(receiver.receive_pending(got), 1u);
+  const double read_s = wall_clock_s();
+  ASSERT_FALSE(std::isnan(got[0].kernel_time_s));
+  EXPECT_GE(got[0].kernel_time_s, sent_s - 1e-6);
+  EXPECT_LE(got[0].kernel_time_s, read_s - 0.04);
 }
 
 TEST(UdpEndpoint, MaxDatagramsBoundsOnePoll) {

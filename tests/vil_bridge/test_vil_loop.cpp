@@ -20,6 +20,9 @@
 #include <utility>
 #include <vector>
 
+#include "gnep/core/percentile.h"
+#include "gnep/tracker/road_frame.h"
+#include "gnep/vil/car_sim/car_sim_core.h"
 #include "gnep/vil/udp_endpoint.h"
 #include "vil_test_support.h"
 
@@ -40,6 +43,74 @@ constexpr double kEnergyBand = 0.25;
 // flickered between burning and cut-off 90 times (vil_bridge/OBD.md,
 // "Measured"; tools/obd_fuel_breakdown.py on the test's directory).
 constexpr double kObdFuelBand = 0.02;
+// The pose error at injection, the issue's targets (issue 13): the pose the
+// bridge injects at a step against the car's true pose at the instant SUMO
+// shows that step, p99 <= 0.3 m lateral and <= 1 m along the road at up to
+// 17 m/s (the scenario's top speed).
+constexpr double kLateralErrorP99Max_m = 0.3;
+constexpr double kAlongErrorP99Max_m = 1.0;
+
+// One row of a CSV of numbers, split at the commas; empty when the row is
+// short (the last line of a killed process).
+std::vector<double> numbers(const std::string& line, std::size_t fields) {
+  std::vector<double> out;
+  std::stringstream row(line);
+  for (std::string f; std::getline(row, f, ',');) out.push_back(f.empty() ? NAN : std::stod(f));
+  if (out.size() < fields) out.clear();
+  return out;
+}
+
+std::vector<std::vector<double>> csv_rows(const std::filesystem::path& file, std::size_t fields) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    auto row = numbers(line, fields);
+    if (!row.empty()) rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+struct PoseErrors {
+  std::vector<double> along_m, lateral_m;  // absolute
+  double max_speed_mps = 0.0;
+};
+
+// Every injected pose (injections.csv: wall_time_s,sim_time_s,x_m,y_m,...)
+// against the car's truth log (wall_time_s,x_m,y_m,heading_rad,speed_mps,
+// s_m,l_lanes; every 10 ms) linearly interpolated at the injection instant:
+// both files are on CLOCK_REALTIME of this host. Along-road and lateral in
+// the car's own road frame (the default two_lane road), where the truth's s
+// and l are.
+PoseErrors pose_errors_at_injection(const std::filesystem::path& injections, const std::filesystem::path& truth) {
+  const auto injected = csv_rows(injections, 9);
+  const auto real = csv_rows(truth, 7);
+  const tracker::StraightRoad road = car_sim::make_road({});
+  PoseErrors e;
+  for (const auto& inj : injected) {
+    const double t = inj[0];
+    auto hi = std::lower_bound(real.begin(), real.end(), t,
+                               [](const std::vector<double>& r, double x) { return r[0] < x; });
+    if (hi == real.begin() || hi == real.end()) continue;  // outside the car's drive
+    const auto& b = *hi;
+    const auto& a = *(hi - 1);
+    const double w = (t - a[0]) / (b[0] - a[0]);
+    const auto lerp = [&](int i) { return a[i] + w * (b[i] - a[i]); };
+    const tracker::RoadPoint at = road.ToRoad({inj[2], inj[3]});
+    e.along_m.push_back(std::abs(at.s_m - lerp(5)));
+    e.lateral_m.push_back(std::abs(at.lane - lerp(6)) * road.lane_width_m());
+    e.max_speed_mps = std::max(e.max_speed_mps, lerp(4));
+  }
+  return e;
+}
+
+std::string spread_text(const nlohmann::json& block) {
+  char text[96];
+  std::snprintf(text, sizeof text, "p50 %.2f / p99 %.2f / max %.2f ms", block["p50"].get<double>(),
+                block["p99"].get<double>(), block["max"].get<double>());
+  return text;
+}
 
 // The car's (17) fuel between two instants of its monotonic clock, from its
 // fuel log (time_s,speed_mps,accel_mps2,fuel_rate_g_per_s,fuel_g; fuel_g
@@ -88,7 +159,8 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   std::thread car([&] {
     car_status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " +
                               commands + " --key-file " + key + " --idle-timeout 3 --max-time 400 --obd-pty " +
-                              (dir / "ttyOBD").string() + " --fuel-log " + (dir / "car_fuel.csv").string() + " >" +
+                              (dir / "ttyOBD").string() + " --fuel-log " + (dir / "car_fuel.csv").string() +
+                              " --truth-log " + (dir / "car_truth.csv").string() + " >" +
                               (dir / "car.log").string() + " 2>&1")
                                  .c_str());
   });
@@ -108,6 +180,34 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   EXPECT_EQ(vil["collisions"]["geometric"], 0);
   EXPECT_GT(vil["vil"]["poses_accepted"].get<int>(), 500) << vil["vil"];
   EXPECT_GT(vil["vil"]["commands_sent"].get<int>(), 300) << vil["vil"];
+
+  // The pose error at injection: what SUMO got against where the car was.
+  const PoseErrors errors = pose_errors_at_injection(dir / "vil/injections.csv", dir / "car_truth.csv");
+  ASSERT_GT(errors.along_m.size(), 500u) << "injections scored against the truth log";
+  const double along_p99 = core::percentile(errors.along_m, 99), lateral_p99 = core::percentile(errors.lateral_m, 99);
+  const auto& split = vil["vil"]["latency_split"];
+  std::printf("ViL pose error at injection (%zu steps, car up to %.1f m/s): along-road p50 %.3f / p99 %.3f / max %.3f m,"
+              " lateral p50 %.3f / p99 %.3f / max %.3f m\n",
+              errors.along_m.size(), errors.max_speed_mps, core::percentile(errors.along_m, 50), along_p99,
+              core::percentile(errors.along_m, 100), core::percentile(errors.lateral_m, 50), lateral_p99,
+              core::percentile(errors.lateral_m, 100));
+  std::printf("ViL latency fix -> injection instant p50 %.2f / p99 %.2f ms: network + decode %s (network %s, in the"
+              " socket until the step's poll + decode %s), filter %s, wait for the step %s; steps overrun %ld of %ld"
+              " (worst %.2f ms)\n",
+              vil["vil"]["latency_ms_p50"].get<double>(), vil["vil"]["latency_ms_p99"].get<double>(),
+              spread_text(split["network_decode_ms"]).c_str(), spread_text(split["network_ms"]).c_str(),
+              spread_text(split["queued_decode_ms"]).c_str(), spread_text(split["filter_ms"]).c_str(),
+              spread_text(split["step_wait_ms"]).c_str(), vil["vil"]["step_overruns"].get<long>(),
+              vil["vil"]["paced_steps"].get<long>(), vil["vil"]["worst_overrun_ms"].get<double>());
+  EXPECT_LE(lateral_p99, kLateralErrorP99Max_m);
+  EXPECT_LE(along_p99, kAlongErrorP99Max_m);
+  // The parts add up to the whole, pose by pose, so their medians cannot
+  // exceed the total's p99.
+  for (const char* part : {"network_decode_ms", "filter_ms", "step_wait_ms"}) {
+    EXPECT_EQ(split[part]["samples"], vil["vil"]["latency_samples"]) << part;
+    EXPECT_LE(split[part]["p50"].get<double>(), vil["vil"]["latency_ms_p99"].get<double>()) << part;
+  }
+  EXPECT_EQ(split["network_ms"]["samples"], vil["vil"]["latency_samples"]) << "kernel receive times";
 
   // The measured fuel against the car's own (17) fuel over the same stretch.
   const auto& obd = vil["vil"]["obd"];

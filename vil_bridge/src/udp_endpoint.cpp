@@ -4,11 +4,13 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
 
 #include "gnep/core/input_error.h"
@@ -125,6 +127,11 @@ UdpReceiver::UdpReceiver(const UdpAddress& address) : buffer_(kMaxDatagramBytes)
   sockaddr_storage s{};
   const socklen_t length = to_sockaddr(address, s);
   fd_ = open_socket(address);
+  // The kernel's receive time of every datagram: the pose's latency splits
+  // into the network and the wait in the socket until the bridge reads it.
+  // Best effort: a kernel without it leaves Datagram::kernel_time_s NaN.
+  const int on = 1;
+  ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&s), length) != 0) {
     const int error = errno;
     ::close(fd_);
@@ -157,9 +164,16 @@ std::size_t UdpReceiver::receive_pending(std::vector<Datagram>& out, std::size_t
   std::size_t received = 0;
   while (received < max_datagrams) {
     sockaddr_storage from{};
-    socklen_t from_length = sizeof from;
-    const ssize_t n = ::recvfrom(fd_, buffer_.data(), buffer_.size(), MSG_DONTWAIT,
-                                 reinterpret_cast<sockaddr*>(&from), &from_length);
+    iovec data{buffer_.data(), buffer_.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    msghdr message{};
+    message.msg_name = &from;
+    message.msg_namelen = sizeof from;
+    message.msg_iov = &data;
+    message.msg_iovlen = 1;
+    message.msg_control = control;
+    message.msg_controllen = sizeof control;
+    const ssize_t n = ::recvmsg(fd_, &message, MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EINTR) continue;
       if (errno == EAGAIN || errno == EWOULDBLOCK) break;
@@ -170,6 +184,12 @@ std::size_t UdpReceiver::receive_pending(std::vector<Datagram>& out, std::size_t
     Datagram d;
     d.bytes.assign(buffer_.begin(), buffer_.begin() + n);
     d.source = endpoint_text(from_sockaddr(from));
+    for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
+      if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+      timespec at{};
+      std::memcpy(&at, CMSG_DATA(c), sizeof at);
+      d.kernel_time_s = static_cast<double>(at.tv_sec) + 1e-9 * static_cast<double>(at.tv_nsec);
+    }
     out.push_back(std::move(d));
     ++received;
   }

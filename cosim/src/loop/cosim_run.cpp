@@ -103,6 +103,16 @@ struct Loop {
     double next_progress_s = start_s + options.progress_period_s;
     LoopResult result;
     const auto wall_start = std::chrono::steady_clock::now();
+    if (options.real_time && options.real_time_stats) {
+      // Deadlines are on the steady clock; their wall-clock equivalents, for
+      // a controller whose inputs are stamped with the wall clock, are
+      // offset by what the two clocks read now (the wall clock may be slewed
+      // by NTP over a run: at its 500 ppm limit, 0.05 s in 100 s; usually
+      // far less).
+      const double wall_now_s =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+      options.real_time_stats->wall_minus_sim_s = wall_now_s - start_s;
+    }
     // The small margin keeps round-off in SUMO's clock from adding one step.
     while (!metrics.all_reached_end() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
       const std::vector<CavPoseCommand> poses = controller.advance(snapshot, dt);

@@ -80,6 +80,16 @@ void MpcController::start(const ControlSetup& setup) {
                      << nb.l_lane[k] << "\n";
     };
   }
+  if (options_.record_neighbours) {
+    neighbours_ << "plan_time_s,ego,vehicle,source,intention_time_s\n";
+    neighbours_.precision(10);
+    options_.planner.on_neighbour = [this](double time_s, const std::string& ego, const std::string& vehicle,
+                                           planner::NeighbourSource source, double intention_time_s) {
+      neighbours_ << time_s << "," << ego << "," << vehicle << "," << planner::to_string(source) << ",";
+      if (!std::isnan(intention_time_s)) neighbours_ << intention_time_s;
+      neighbours_ << "\n";
+    };
+  }
   // The V2V channel's losses are a random stream of the run like the
   // trackers' noise: the same seed gives the same losses, another trial other ones.
   options_.planner.channel.seed = cav_seed(setup.seed, kV2vChannelStream);
@@ -267,6 +277,7 @@ nlohmann::json MpcController::gne_summary() const {
 
 void MpcController::write_outputs(const std::filesystem::path& out_dir) const {
   if (options_.record_predictions) write_file_atomically(out_dir / "predictions.csv", predictions_.str());
+  if (options_.record_neighbours) write_file_atomically(out_dir / "neighbours.csv", neighbours_.str());
   if (gap_steps_.empty()) return;
   std::ostringstream csv;
   csv << "time_s,vehicle,ni_gap,rounds,round_max\n";

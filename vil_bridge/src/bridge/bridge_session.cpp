@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <cstdio>
 #include <sstream>
 
 #include "gnep/core/angle.h"
@@ -78,6 +79,11 @@ BridgeSession::BridgeSession(BridgeOptions options)
     command_sender_ = std::make_unique<UdpSender>(*options_.command_to);
     command_encoder_ = std::make_unique<CommandEncoder>(*options_.key, options_.sender_id);
   }
+  if (!options_.injection_log.empty()) {
+    injection_log_.open(options_.injection_log, std::ios::out | std::ios::trunc);
+    if (!injection_log_) throw std::runtime_error(options_.injection_log.string() + ": cannot write it");
+    injection_log_ << "wall_time_s,sim_time_s,x_m,y_m,s_m,l_lanes,heading_rad,speed_mps,age_ms\n";
+  }
 }
 
 BridgeSession::~BridgeSession() = default;
@@ -121,8 +127,9 @@ std::optional<PoseDropReason> BridgeSession::to_road_net(PoseMeasurement& pose, 
   return std::nullopt;
 }
 
-void BridgeSession::accept(const PoseMeasurement& measured, double receive_time_s, cosim::SumoConnection& sumo,
+void BridgeSession::accept(const PoseMeasurement& measured, Arrival arrival, cosim::SumoConnection& sumo,
                            const cosim::RoadFrame& road) {
+  const double receive_time_s = std::isnan(arrival.kernel_s) ? arrival.decoded_s : arrival.kernel_s;
   // Values first: a NaN fix time must not reach the clock's estimate.
   if (!pose_problem(measured).empty()) {
     drops_.record(PoseDropReason::kInvalidValue);
@@ -142,14 +149,20 @@ void BridgeSession::accept(const PoseMeasurement& measured, double receive_time_
     return;
   }
   gate_.accept(pose);
-  watchdog_.on_pose(monotonic_clock_s());
+  if (watchdog_.on_pose(monotonic_clock_s()) == WatchdogTransition::BecameFresh) {
+    stream_transitions_.emplace_back(poll_sim_time_s_, false);
+  }
   started_ = true;
   ++poses_accepted_;
-  pending_pose_times_s_.push_back(pose.time_s);
+  pending_poses_.push_back({pose.time_s, arrival, wall_clock_s()});
 }
 
 void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo, const cosim::RoadFrame& road) {
-  if (!wall_minus_sim_s_) wall_minus_sim_s_ = wall_clock_s() - sim_time_s;
+  poll_sim_time_s_ = sim_time_s;
+  if (!wall_minus_sim_s_) {
+    const bool paced = pacing_ != nullptr && std::isfinite(pacing_->wall_minus_sim_s);
+    wall_minus_sim_s_ = paced ? pacing_->wall_minus_sim_s : wall_clock_s() - sim_time_s;
+  }
   if (udp_) {
     std::vector<Datagram> datagrams;
     udp_->receive_pending(datagrams);
@@ -158,23 +171,27 @@ void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo, const c
       PoseMessage message;
       if (decoder_->decode(d.bytes, received_s, message) != DecodeStatus::Ok) continue;  // counted by the decoder
       last_pose_sequence_ = message.sequence;
-      accept(message.pose, received_s, sumo, road);
+      accept(message.pose, {d.kernel_time_s, wall_clock_s()}, sumo, road);
     }
   }
   if (gpsd_) {
     std::vector<GnssFix> fixes;
     gpsd_->poll(fixes, 0.0);
     const double received_s = wall_clock_s();
-    for (const auto& fix : fixes) accept(to_pose_measurement(fix), received_s, sumo, road);
+    for (const auto& fix : fixes) accept(to_pose_measurement(fix), {NAN, received_s}, sumo, road);
   }
   // A filter that coasted through a silence would start from a stale state.
   // Nor may a jump be measured from a pose before the silence.
-  if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::BecameStale) restart_tracking();
+  if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::BecameStale) {
+    restart_tracking();
+    stream_transitions_.emplace_back(sim_time_s, true);
+  }
 }
 
 std::optional<cosim::PlantState> BridgeSession::car_state(double sim_time_s, const cosim::RoadFrame& road) {
   if (!started_ || stale()) return std::nullopt;
-  const std::optional<StateEstimate> estimate = filter_.estimate_at(wall_at(sim_time_s));
+  const double instant_s = wall_at(sim_time_s);
+  const std::optional<StateEstimate> estimate = filter_.estimate_at(instant_s);
   if (!estimate) return std::nullopt;
   cosim::PlantState s;
   try {
@@ -185,15 +202,38 @@ std::optional<cosim::PlantState> BridgeSession::car_state(double sim_time_s, con
     ++estimate_off_road_steps_;
     return std::nullopt;
   }
-  // Each pose fused since the last injection reaches SUMO now.
-  const double now = wall_clock_s();
-  for (double stamped : pending_pose_times_s_) latencies_ms_.push_back((now - stamped) * 1e3);
-  pending_pose_times_s_.clear();
+  // Each pose fused since the last injection is in SUMO from this instant.
+  for (const PendingPose& p : pending_poses_) {
+    latencies_ms_.push_back((instant_s - p.fix_s) * 1e3);
+    if (!std::isnan(p.arrival.kernel_s)) {
+      network_ms_.push_back((p.arrival.kernel_s - p.fix_s) * 1e3);
+      queued_decode_ms_.push_back((p.arrival.decoded_s - p.arrival.kernel_s) * 1e3);
+    }
+    network_decode_ms_.push_back((p.arrival.decoded_s - p.fix_s) * 1e3);
+    filter_ms_.push_back((p.fused_s - p.arrival.decoded_s) * 1e3);
+    step_wait_ms_.push_back((instant_s - p.fused_s) * 1e3);
+  }
+  pending_poses_.clear();
   s.speed_mps = estimate->speed_mps;
   s.accel_mps2 = estimate->accel_mps2;
   s.heading_rel_road_rad = core::wrap_rad_closed(estimate->heading_rad - road.heading_rad(s.pose.s_m));
   s.lateral_rate_lanes_per_s = s.speed_mps * std::sin(s.heading_rel_road_rad) / lane_width_at(road, s.pose.s_m);
+  record_injection(instant_s, sim_time_s, s, road, estimate->age_s);
   return s;
+}
+
+void BridgeSession::record_injection(double instant_s, double sim_time_s, const cosim::PlantState& state,
+                                     const cosim::RoadFrame& road, double age_s) {
+  if (!injection_log_.is_open()) return;
+  // The centre as write_poses puts it into SUMO (before the move to the
+  // front bumper), so the log is what SUMO got, round trip included.
+  const core::PointXY centre = road.to_xy(state.pose);
+  const double heading = road.heading_rad(state.pose.s_m) + state.heading_rel_road_rad;
+  char line[256];
+  std::snprintf(line, sizeof line, "%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f\n", instant_s, sim_time_s,
+                centre.x_m, centre.y_m, state.pose.s_m, state.pose.l_lanes, core::wrap_rad_excl_minus_pi(heading),
+                state.speed_mps, age_s * 1e3);
+  injection_log_ << line;
 }
 
 void BridgeSession::send_plan(const planner::CavPlan* plan, double sim_time_s) {
@@ -217,6 +257,20 @@ void BridgeSession::send_plan(const planner::CavPlan* plan, double sim_time_s) {
   else ++command_send_failures_;
 }
 
+nlohmann::json BridgeSession::latency_split_json() const {
+  const auto spread = [](const std::vector<double>& ms) {
+    return nlohmann::json{{"samples", ms.size()},
+                          {"p50", cosim::number_or_null(core::percentile(ms, 50))},
+                          {"p99", cosim::number_or_null(core::percentile(ms, 99))},
+                          {"max", cosim::number_or_null(core::percentile(ms, 100))}};
+  };
+  return {{"network_decode_ms", spread(network_decode_ms_)},
+          {"network_ms", spread(network_ms_)},
+          {"queued_decode_ms", spread(queued_decode_ms_)},
+          {"filter_ms", spread(filter_ms_)},
+          {"step_wait_ms", spread(step_wait_ms_)}};
+}
+
 nlohmann::json BridgeSession::summary() const {
   nlohmann::json drops = nlohmann::json::object();
   if (decoder_) {
@@ -236,6 +290,11 @@ nlohmann::json BridgeSession::summary() const {
     const auto reason = static_cast<PoseDropReason>(r);
     drops[to_string(reason)] = all.count(reason);
   }
+  // The first fresh is the stream's start; each stale one is an episode.
+  nlohmann::json transitions = nlohmann::json::array();
+  for (const auto& [sim_time_s, stale] : stream_transitions_) {
+    transitions.push_back({{"sim_time_s", sim_time_s}, {"to", stale ? "stale" : "fresh"}});
+  }
   return {{"vil",
            {{"source", options_.source},
             {"clock", clock_json(clock_)},
@@ -244,12 +303,14 @@ nlohmann::json BridgeSession::summary() const {
             {"filter_rejects", filter_rejects_},
             {"estimate_off_road_steps", estimate_off_road_steps_},
             {"stale_episodes", watchdog_.stale_episodes()},
+            {"stream_transitions", transitions},
             {"commands_sent", commands_sent_},
             {"command_send_failures", command_send_failures_},
             {"latency_samples", latencies_ms_.size()},
             {"latency_ms_p50", cosim::number_or_null(core::percentile(latencies_ms_, 50))},
             {"latency_ms_p99", cosim::number_or_null(core::percentile(latencies_ms_, 99))},
-            {"latency_ms_max", cosim::number_or_null(core::percentile(latencies_ms_, 100))}}}};
+            {"latency_ms_max", cosim::number_or_null(core::percentile(latencies_ms_, 100))},
+            {"latency_split", latency_split_json()}}}};
 }
 
 LiveCarPlant::LiveCarPlant(BridgeSession& session, const cosim::RoadFrame& road, cosim::SumoConnection& sumo,
@@ -259,7 +320,19 @@ LiveCarPlant::LiveCarPlant(BridgeSession& session, const cosim::RoadFrame& road,
 void LiveCarPlant::step(double, double, double dt_s) {
   time_s_ += dt_s;
   session_.poll(time_s_, sumo_, road_);
-  if (auto s = session_.car_state(time_s_, road_)) state_ = *s;
+  if (auto s = session_.car_state(time_s_, road_)) {
+    state_ = *s;
+  } else if (session_.started() && session_.stale()) {
+    // No trusted pose: the car drives on, unseen. Its ghost carries on as the
+    // planner predicts a vehicle that shares nothing from its last state
+    // (constant speed in its lane), so that the other CAVs' predictions,
+    // made from the ghost each planning step, advance with the real car
+    // instead of starting every step from where the stream stopped.
+    state_.pose.s_m += state_.speed_mps * dt_s;
+    state_.accel_mps2 = 0.0;
+    state_.lateral_rate_lanes_per_s = 0.0;
+    state_.heading_rel_road_rad = 0.0;
+  }
   // While the car is stale it gets no plan (the others predict it); it is
   // told so every step.
   if (session_.started() && session_.stale()) session_.send_plan(nullptr, time_s_);

@@ -28,6 +28,8 @@ const std::vector<core::OptionSpec>& vil_options() {
       {"--obd", "DEV[:BAUD]", "the car's ELM327 OBD-II adapter, a tty (default 38400 baud): its measured\n"
                               "fuel over the stretch of (17) goes into summary.json vil.obd (vil_bridge/OBD.md)"},
       {"--obd-log", "FILE", "with --obd: the readings as CSV (time_s,pid,value), for gnep-cosim obd-fuel"},
+      {"--neighbours", "", "also write DIR/neighbours.csv: per planning solve, each CAV's neighbours and\n"
+                           "whether it planned against their shared intention or their prediction"},
       {"--out", "DIR", "output directory (required)"},
       {"--quiet", "", "no progress lines"},
       {"--help", "", "this text"},
@@ -90,7 +92,13 @@ int vil_command(const std::vector<std::string>& args) {
   }
 
   std::optional<ObdChannelOptions> obd_opts = obd_channel_options(parsed.get("--obd"), parsed.get("--obd-log"));
-  BridgeSession session(bridge_options(parsed));
+  BridgeOptions bridge = bridge_options(parsed);
+  std::filesystem::create_directories(run.out_dir);
+  bridge.injection_log = run.out_dir / "injections.csv";
+  BridgeSession session(std::move(bridge));
+  cosim::RealTimeStats pacing;
+  run.real_time_stats = &pacing;
+  session.use_pacing(&pacing);
   // Started before SUMO, so that the adapter is initialised by the first step.
   std::unique_ptr<ObdChannel> obd = obd_opts ? start_obd_channel(std::move(*obd_opts), std::cerr) : nullptr;
   // The ego's stretch on the wall clock, taken when its plant is made:
@@ -100,6 +108,7 @@ int vil_command(const std::vector<std::string>& args) {
   cosim::PlannerConfig config;
   config.mpc = run.scenario.planner;
   cosim::MpcControllerOptions options = cosim::mpc_controller_options(run.planner, config);
+  options.record_neighbours = parsed.has("--neighbours");
   options.plant_for = [&](const cosim::CavSpec& cav, const cosim::PlantState& spawn, const cosim::ControlSetup& setup,
                           double time_s) -> std::unique_ptr<cosim::CavPlant> {
     if (cav.id != ego) return nullptr;
@@ -111,8 +120,6 @@ int vil_command(const std::vector<std::string>& args) {
     if (plan.id == ego) session.send_plan(&plan, time_s);
     if (obd) obd->drain();
   };
-  cosim::RealTimeStats pacing;
-  run.real_time_stats = &pacing;
   options.extra_summary = [&] {
     nlohmann::json s = session.summary();
     s["vil"]["step_overruns"] = pacing.overruns;

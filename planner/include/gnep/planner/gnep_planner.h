@@ -54,6 +54,14 @@
 
 namespace gnep::planner {
 
+// Where a neighbour's trajectory in a CAV's MIQP came from.
+enum class NeighbourSource {
+  kSharedIntention,  // its intention from the board, shifted to now
+  kPrediction,       // the Predictor: it shares nothing, or its intention is missing, too old or withdrawn
+};
+
+const char* to_string(NeighbourSource source);
+
 struct GnepOptions {
   MpcParams mpc;
   SolverKind solver = SolverKind::BranchAndBound;
@@ -94,6 +102,13 @@ struct GnepOptions {
   std::function<void(double time_s, const std::string& ego_id, NeighbourRole role,
                      const NeighbourTrajectory& predicted)>
       on_prediction;
+  // Called for every neighbour of a planning solve (not the NI-gap
+  // re-solves) with where its trajectory came from and, for a shared
+  // intention, that intention's plan time (NaN for a prediction): which
+  // version of a neighbour a CAV planned against.
+  std::function<void(double time_s, const std::string& ego_id, const std::string& neighbour_id,
+                     NeighbourSource source, double intention_time_s)>
+      on_neighbour;
 };
 
 // The round cap of `--gne-iterations auto`. Our choice: 10; in the paper's
@@ -194,6 +209,12 @@ class GnepPlanner {
   std::shared_ptr<const Predictor> predictor_;
   IntentBoard board_;
   std::unordered_map<std::string, Memory> memory_;
+  // The last planning step at which a CAV that had planned before was
+  // observed sharing nothing (is_cav false: a vehicle-in-the-loop car whose
+  // stream went stale). Its intentions posted until then are withdrawn: when
+  // it shares again, a CAV planning before it in the same step predicts it
+  // rather than use the plan it made before it went silent.
+  std::unordered_map<std::string, double> withdrawn_until_s_;
   std::unordered_map<std::string, EgoContext> contexts_;  // this planning step's
   std::unique_ptr<NeighbourIndex> index_;                 // this planning step's vehicles
   // (16) tightening per step k = 0..T: (16a) behind the preceding vehicle,

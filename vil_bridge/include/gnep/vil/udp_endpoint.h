@@ -9,6 +9,7 @@
 // told otherwise: the defaults below.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ UdpAddress parse_udp_address(const std::string& text, const std::string& where, 
 struct Datagram {
   std::vector<std::uint8_t> bytes;
   std::string source;  // "127.0.0.1:40000", "[::1]:40000"
+  // When the kernel received it (SO_TIMESTAMPNS: CLOCK_REALTIME, Unix
+  // seconds); NaN when the kernel gave no time.
+  double kernel_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 class UdpReceiver {

@@ -4,6 +4,7 @@
 // summary is written last, so its presence marks a complete run).
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +24,12 @@ struct RealTimeStats {
   long steps = 0;
   long overruns = 0;
   double worst_overrun_s = 0.0;  // 0 when none overran
+  // The pacing itself, set before the first step: the wall clock
+  // (CLOCK_REALTIME, Unix seconds) minus the simulation time, so that the
+  // step ending at simulation time t is due at wall time t + this. A
+  // controller that predicts a live car to the instant SUMO shows it (ViL)
+  // needs exactly that instant. NaN until the loop starts.
+  double wall_minus_sim_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RunOptions {

@@ -35,6 +35,10 @@ struct MpcControllerOptions {
   // predictions.csv: every prediction of an immediate preceding or trailing
   // vehicle made for a planning solve (the data behind (16)'s error model).
   bool record_predictions = false;
+  // neighbours.csv: for every planning solve, each neighbour and whether the
+  // CAV planned against its shared intention or its prediction (which is
+  // what tells a silent vehicle-in-the-loop car from a sharing one).
+  bool record_neighbours = false;
 };
 
 class MpcController final : public CavController {
@@ -94,6 +98,7 @@ class MpcController final : public CavController {
   std::map<std::string, std::vector<planner::Intention>> recent_plans_;  // newest last
   std::vector<double> follow_lateral_lane_[2], follow_longitudinal_m_[2];
   std::ostringstream predictions_;  // rows of predictions.csv
+  std::ostringstream neighbours_;   // rows of neighbours.csv
 };
 
 // The options of the MPC planner `name` (gnep, ...) as the command line sets

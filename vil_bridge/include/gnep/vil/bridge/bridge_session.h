@@ -7,14 +7,18 @@
 // step it sends the car its plan. The run is paced to the wall clock, so
 // simulation time maps onto wall time by a fixed offset.
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "gnep/cosim/loop/cav_plant.h"
+#include "gnep/cosim/loop/cosim_run.h"
 #include "gnep/cosim/sumo/road_frame.h"
 #include "gnep/cosim/sumo/sumo_connection.h"
 #include "gnep/planner/gnep_planner.h"
@@ -40,6 +44,9 @@ struct BridgeOptions {
   PoseFilterOptions filter;
   StreamWatchdogOptions watchdog;
   std::uint32_t sender_id = 100;  // the bridge's id in its command messages
+  // Every pose injected into SUMO, with the wall-clock instant it stands for
+  // (injections.csv, see BridgeSession::car_state); empty: none.
+  std::filesystem::path injection_log;
 };
 
 // SUMO's projection of the net, for geodetic poses (gpsd).
@@ -63,10 +70,22 @@ class BridgeSession {
   // tells which are on the road. Implausible poses are dropped and counted
   // (PoseDropReason); nothing a source sends makes it throw.
   void poll(double sim_time_s, cosim::SumoConnection& sumo, const cosim::RoadFrame& road);
-  // The car's state at sim_time_s in the road frame, once poses arrived.
-  // Empty also when the estimate, predicted to sim_time_s, is off the road
-  // (counted as estimate_off_road_steps; the ego then keeps its last state).
+  // The car's state at sim_time_s in the road frame, once poses arrived: the
+  // filter's estimate predicted to the wall-clock instant SUMO shows that
+  // simulation time (the step's deadline, through the run's pacing; see
+  // use_pacing). Each one is logged (BridgeOptions::injection_log):
+  //   wall_time_s,sim_time_s,x_m,y_m,s_m,l_lanes,heading_rad,speed_mps,age_ms
+  // wall_time_s that instant (CLOCK_REALTIME), x, y the car's centre as
+  // written to SUMO, age_ms how far past the newest fused pose the filter
+  // predicted. Empty also when the estimate, predicted to sim_time_s, is off
+  // the road (counted as estimate_off_road_steps; the ego then keeps its last
+  // state).
   std::optional<cosim::PlantState> car_state(double sim_time_s, const cosim::RoadFrame& road);
+  // The run's pacing (cosim::RealTimeStats::wall_minus_sim_s), read at the
+  // first poll: simulation time t is shown by SUMO at wall time t + that.
+  // Without it the mapping is fixed at the first poll instead, which lags
+  // the step's deadline by whatever of the step was left then.
+  void use_pacing(const cosim::RealTimeStats* pacing) { pacing_ = pacing; }
   // Fresh once poses arrive; stale when they stop (the watchdog).
   bool started() const { return started_; }
   bool stale() const { return watchdog_.stale(); }
@@ -79,11 +98,20 @@ class BridgeSession {
 
  private:
   double wall_at(double sim_time_s) const;
-  void accept(const PoseMeasurement& pose, double receive_time_s, cosim::SumoConnection& sumo,
+  // When a pose was received: the kernel's time (NaN: not known) and the
+  // time it was decoded, both on the wall clock.
+  struct Arrival {
+    double kernel_s;
+    double decoded_s;
+  };
+  void accept(const PoseMeasurement& pose, Arrival arrival, cosim::SumoConnection& sumo,
               const cosim::RoadFrame& road);
+  void record_injection(double instant_s, double sim_time_s, const cosim::PlantState& state,
+                        const cosim::RoadFrame& road, double age_s);
   std::optional<PoseDropReason> to_road_net(PoseMeasurement& pose, cosim::SumoConnection& sumo,
                                             const cosim::RoadFrame& road) const;
   void restart_tracking();
+  nlohmann::json latency_split_json() const;
   void align_clock(PoseMeasurement& pose, double receive_time_s);
 
   BridgeOptions options_;
@@ -102,8 +130,26 @@ class BridgeSession {
   std::uint64_t last_pose_sequence_ = 0;
   std::uint64_t poses_accepted_ = 0, filter_rejects_ = 0, commands_sent_ = 0, command_send_failures_ = 0;
   std::uint64_t estimate_off_road_steps_ = 0;
-  std::vector<double> pending_pose_times_s_;  // stamped, not yet injected
-  std::vector<double> latencies_ms_;
+  const cosim::RealTimeStats* pacing_ = nullptr;
+  double poll_sim_time_s_ = 0.0;  // of the poll under way
+  // Every change of the stream's state: (simulation time of the poll that
+  // saw it, stale or not); summary.json vil.stream_transitions.
+  std::vector<std::pair<double, bool>> stream_transitions_;
+  // A fused pose on its way into SUMO: its (aligned) fix time, when it
+  // arrived, when the filter had it; all wall clock.
+  struct PendingPose {
+    double fix_s;
+    Arrival arrival;
+    double fused_s;
+  };
+  std::vector<PendingPose> pending_poses_;  // fused, not yet injected
+  // Per pose, fix -> injection instant, and its parts (summary.json
+  // vil.latency_split): fix -> kernel receive (network), kernel receive ->
+  // decoded (the wait in the socket until the step's poll, and the
+  // decoding), decoded -> fused (clock alignment, plausibility, filter),
+  // fused -> the injection instant (the wait for the step).
+  std::vector<double> latencies_ms_, network_ms_, queued_decode_ms_, network_decode_ms_, filter_ms_, step_wait_ms_;
+  std::ofstream injection_log_;
 };
 
 // The plant of the CAV that the real car drives: it does not integrate the
