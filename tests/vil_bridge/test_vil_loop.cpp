@@ -77,14 +77,15 @@ struct PoseErrors {
   double max_speed_mps = 0.0;
 };
 
-// Every injected pose (injections.csv: wall_time_s,sim_time_s,x_m,y_m,...)
+// Every injected pose (injections.csv: wall_time_s,predicted_to_s,sim_time_s,
+// x_m,y_m,...; wall_time_s the instant SUMO shows it)
 // against the car's truth log (wall_time_s,x_m,y_m,heading_rad,speed_mps,
 // s_m,l_lanes; every 10 ms) linearly interpolated at the injection instant:
 // both files are on CLOCK_REALTIME of this host. Along-road and lateral in
 // the car's own road frame (the default two_lane road), where the truth's s
 // and l are.
 PoseErrors pose_errors_at_injection(const std::filesystem::path& injections, const std::filesystem::path& truth) {
-  const auto injected = csv_rows(injections, 9);
+  const auto injected = csv_rows(injections, 10);
   const auto real = csv_rows(truth, 7);
   const tracker::StraightRoad road = car_sim::make_road({});
   PoseErrors e;
@@ -97,7 +98,7 @@ PoseErrors pose_errors_at_injection(const std::filesystem::path& injections, con
     const auto& a = *(hi - 1);
     const double w = (t - a[0]) / (b[0] - a[0]);
     const auto lerp = [&](int i) { return a[i] + w * (b[i] - a[i]); };
-    const tracker::RoadPoint at = road.ToRoad({inj[2], inj[3]});
+    const tracker::RoadPoint at = road.ToRoad({inj[3], inj[4]});
     e.along_m.push_back(std::abs(at.s_m - lerp(5)));
     e.lateral_m.push_back(std::abs(at.lane - lerp(6)) * road.lane_width_m());
     e.max_speed_mps = std::max(e.max_speed_mps, lerp(4));

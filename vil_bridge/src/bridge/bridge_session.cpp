@@ -82,7 +82,7 @@ BridgeSession::BridgeSession(BridgeOptions options)
   if (!options_.injection_log.empty()) {
     injection_log_.open(options_.injection_log, std::ios::out | std::ios::trunc);
     if (!injection_log_) throw std::runtime_error(options_.injection_log.string() + ": cannot write it");
-    injection_log_ << "wall_time_s,sim_time_s,x_m,y_m,s_m,l_lanes,heading_rad,speed_mps,age_ms\n";
+    injection_log_ << "wall_time_s,predicted_to_s,sim_time_s,x_m,y_m,s_m,l_lanes,heading_rad,speed_mps,age_ms\n";
   }
 }
 
@@ -203,34 +203,41 @@ std::optional<cosim::PlantState> BridgeSession::car_state(double sim_time_s, con
     return std::nullopt;
   }
   // Each pose fused since the last injection is in SUMO from this instant.
+  const double shown_s = shown_at(sim_time_s);
   for (const PendingPose& p : pending_poses_) {
-    latencies_ms_.push_back((instant_s - p.fix_s) * 1e3);
+    latencies_ms_.push_back((shown_s - p.fix_s) * 1e3);
     if (!std::isnan(p.arrival.kernel_s)) {
       network_ms_.push_back((p.arrival.kernel_s - p.fix_s) * 1e3);
       queued_decode_ms_.push_back((p.arrival.decoded_s - p.arrival.kernel_s) * 1e3);
     }
     network_decode_ms_.push_back((p.arrival.decoded_s - p.fix_s) * 1e3);
     filter_ms_.push_back((p.fused_s - p.arrival.decoded_s) * 1e3);
-    step_wait_ms_.push_back((instant_s - p.fused_s) * 1e3);
+    step_wait_ms_.push_back((shown_s - p.fused_s) * 1e3);
   }
   pending_poses_.clear();
   s.speed_mps = estimate->speed_mps;
   s.accel_mps2 = estimate->accel_mps2;
   s.heading_rel_road_rad = core::wrap_rad_closed(estimate->heading_rad - road.heading_rad(s.pose.s_m));
   s.lateral_rate_lanes_per_s = s.speed_mps * std::sin(s.heading_rel_road_rad) / lane_width_at(road, s.pose.s_m);
-  record_injection(instant_s, sim_time_s, s, road, estimate->age_s);
+  record_injection(shown_s, instant_s, sim_time_s, s, road, estimate->age_s);
   return s;
 }
 
-void BridgeSession::record_injection(double instant_s, double sim_time_s, const cosim::PlantState& state,
-                                     const cosim::RoadFrame& road, double age_s) {
+double BridgeSession::shown_at(double sim_time_s) const {
+  const bool paced = pacing_ != nullptr && std::isfinite(pacing_->wall_minus_sim_s);
+  return paced ? sim_time_s + pacing_->wall_minus_sim_s : wall_at(sim_time_s);
+}
+
+void BridgeSession::record_injection(double shown_s, double predicted_to_s, double sim_time_s,
+                                     const cosim::PlantState& state, const cosim::RoadFrame& road, double age_s) {
   if (!injection_log_.is_open()) return;
   // The centre as write_poses puts it into SUMO (before the move to the
   // front bumper), so the log is what SUMO got, round trip included.
   const core::PointXY centre = road.to_xy(state.pose);
   const double heading = road.heading_rad(state.pose.s_m) + state.heading_rel_road_rad;
   char line[256];
-  std::snprintf(line, sizeof line, "%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f\n", instant_s, sim_time_s,
+  std::snprintf(line, sizeof line, "%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f\n", shown_s, predicted_to_s,
+                sim_time_s,
                 centre.x_m, centre.y_m, state.pose.s_m, state.pose.l_lanes, core::wrap_rad_excl_minus_pi(heading),
                 state.speed_mps, age_s * 1e3);
   injection_log_ << line;

@@ -74,10 +74,11 @@ class BridgeSession {
   // filter's estimate predicted to the wall-clock instant SUMO shows that
   // simulation time (the step's deadline, through the run's pacing; see
   // use_pacing). Each one is logged (BridgeOptions::injection_log):
-  //   wall_time_s,sim_time_s,x_m,y_m,s_m,l_lanes,heading_rad,speed_mps,age_ms
-  // wall_time_s that instant (CLOCK_REALTIME), x, y the car's centre as
-  // written to SUMO, age_ms how far past the newest fused pose the filter
-  // predicted. Empty also when the estimate, predicted to sim_time_s, is off
+  //   wall_time_s,predicted_to_s,sim_time_s,x_m,y_m,s_m,l_lanes,heading_rad,speed_mps,age_ms
+  // wall_time_s that instant (CLOCK_REALTIME, from the pacing), predicted_to_s
+  // the instant the filter predicted to (the same with use_pacing), x, y the
+  // car's centre as written to SUMO, age_ms how far past the newest fused
+  // pose the filter predicted. Empty also when the estimate, predicted to sim_time_s, is off
   // the road (counted as estimate_off_road_steps; the ego then keeps its last
   // state).
   std::optional<cosim::PlantState> car_state(double sim_time_s, const cosim::RoadFrame& road);
@@ -106,7 +107,12 @@ class BridgeSession {
   };
   void accept(const PoseMeasurement& pose, Arrival arrival, cosim::SumoConnection& sumo,
               const cosim::RoadFrame& road);
-  void record_injection(double instant_s, double sim_time_s, const cosim::PlantState& state,
+  // The wall-clock instant SUMO shows sim_time_s: the pacing's, whatever
+  // mapping the filter was asked to predict to (they agree once use_pacing
+  // is given; the log keeps both so that a run is scored against the
+  // instant SUMO shows, not the one the bridge believed).
+  double shown_at(double sim_time_s) const;
+  void record_injection(double shown_s, double predicted_to_s, double sim_time_s, const cosim::PlantState& state,
                         const cosim::RoadFrame& road, double age_s);
   std::optional<PoseDropReason> to_road_net(PoseMeasurement& pose, cosim::SumoConnection& sumo,
                                             const cosim::RoadFrame& road) const;
