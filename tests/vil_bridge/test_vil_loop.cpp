@@ -2,7 +2,9 @@
 // bridge, with SUMO and the ghost vehicles) and `gnep-car-sim` (the car:
 // lane-change logic, NMPC, noisy plant) as separate processes, through
 // sub-scenario 1 in real time (about 90 s), then the same scenario in SiL for
-// comparison. The car emulator also plays the car's OBD-II adapter (an
+// comparison; then a free-road drive at 17 m/s (about 45 s). The pose the
+// bridge injects at each step is scored against the car's true pose at the
+// instant SUMO shows that step (the car's --truth-log). The car emulator also plays the car's OBD-II adapter (an
 // emulated ELM327 on a pty, its MAF and lambda made from the car's own (17)
 // fuel), and the bridge reads it (issue 16): the fuel it measures must match
 // the car's (17) fuel over the same stretch, and `obd-fuel` on the bridge's
@@ -74,6 +76,7 @@ std::vector<std::vector<double>> csv_rows(const std::filesystem::path& file, std
 
 struct PoseErrors {
   std::vector<double> along_m, lateral_m;  // absolute
+  std::vector<double> speed_mps;           // the car's true speed at each
   double max_speed_mps = 0.0;
 };
 
@@ -101,9 +104,31 @@ PoseErrors pose_errors_at_injection(const std::filesystem::path& injections, con
     const tracker::RoadPoint at = road.ToRoad({inj[3], inj[4]});
     e.along_m.push_back(std::abs(at.s_m - lerp(5)));
     e.lateral_m.push_back(std::abs(at.lane - lerp(6)) * road.lane_width_m());
+    e.speed_mps.push_back(lerp(4));
     e.max_speed_mps = std::max(e.max_speed_mps, lerp(4));
   }
   return e;
+}
+
+// The errors of the steps at which the car drove at least min_speed_mps.
+PoseErrors at_speed(const PoseErrors& all, double min_speed_mps) {
+  PoseErrors fast;
+  for (std::size_t i = 0; i < all.speed_mps.size(); ++i) {
+    if (all.speed_mps[i] < min_speed_mps) continue;
+    fast.along_m.push_back(all.along_m[i]);
+    fast.lateral_m.push_back(all.lateral_m[i]);
+    fast.speed_mps.push_back(all.speed_mps[i]);
+    fast.max_speed_mps = std::max(fast.max_speed_mps, all.speed_mps[i]);
+  }
+  return fast;
+}
+
+void print_errors(const char* what, const PoseErrors& e) {
+  std::printf("%s: pose error at injection (%zu steps, car up to %.1f m/s): along-road p50 %.3f / p99 %.3f / max %.3f m,"
+              " lateral p50 %.3f / p99 %.3f / max %.3f m\n",
+              what, e.along_m.size(), e.max_speed_mps, core::percentile(e.along_m, 50),
+              core::percentile(e.along_m, 99), core::percentile(e.along_m, 100), core::percentile(e.lateral_m, 50),
+              core::percentile(e.lateral_m, 99), core::percentile(e.lateral_m, 100));
 }
 
 std::string spread_text(const nlohmann::json& block) {
@@ -187,11 +212,7 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   ASSERT_GT(errors.along_m.size(), 500u) << "injections scored against the truth log";
   const double along_p99 = core::percentile(errors.along_m, 99), lateral_p99 = core::percentile(errors.lateral_m, 99);
   const auto& split = vil["vil"]["latency_split"];
-  std::printf("ViL pose error at injection (%zu steps, car up to %.1f m/s): along-road p50 %.3f / p99 %.3f / max %.3f m,"
-              " lateral p50 %.3f / p99 %.3f / max %.3f m\n",
-              errors.along_m.size(), errors.max_speed_mps, core::percentile(errors.along_m, 50), along_p99,
-              core::percentile(errors.along_m, 100), core::percentile(errors.lateral_m, 50), lateral_p99,
-              core::percentile(errors.lateral_m, 100));
+  print_errors("ViL sub-scenario 1", errors);
   std::printf("ViL latency fix -> injection instant p50 %.2f / p99 %.2f ms: network + decode %s (network %s, in the"
               " socket until the step's poll + decode %s), filter %s, wait for the step %s; steps overrun %ld of %ld"
               " (worst %.2f ms)\n",
@@ -245,6 +266,56 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   const auto sil = nlohmann::json::parse(testing::read_text(dir / "sil/summary.json"));
   const double e_vil = ego["energy_g"].get<double>(), e_sil = sil["vehicles"]["cav1"]["energy_g"].get<double>();
   EXPECT_LE(std::abs(e_vil - e_sil) / e_sil, kEnergyBand) << "ViL " << e_vil << " g, SiL " << e_sil << " g";
+}
+
+// The issue's targets hold "at up to 17 m/s", and in sub-scenario 1 the
+// ego, held up by the CAVs ahead and the impeding vehicle, stays near
+// 13 m/s. So a second drive: the front CAV (cav4) as the ViL car on a free
+// road with a 17 m/s preference (tests/vil_bridge/data/free_road_17.yaml),
+// scored the same way, over the whole drive and over its steps at 16 m/s
+// and more.
+TEST(VilLoop, PoseErrorAtInjectionHoldsAtTheTopSpeed) {
+  // "At 17 m/s": within 1 m/s of it, the spread of the car's NMPC tracking
+  // its plan's speed (the plans hold 17 m/s; the car's noisy plant wanders
+  // about it).
+  constexpr double kTopSpeedBand_mps = 1.0;
+  // Enough steps near the top speed that their p99 is not the largest one:
+  // 100 steps are 10 s at 17 m/s, a third of the 600 m.
+  constexpr std::size_t kMinStepsAtTopSpeed = 100;
+  const auto dir = testing::fresh_temp_dir("vil_loop_17");
+  std::ofstream(dir / "vil.key") << "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
+  const std::string poses = "udp://127.0.0.1:" + std::to_string(free_udp_port());
+  const std::string commands = "udp://127.0.0.1:" + std::to_string(free_udp_port());
+  const std::string key = (dir / "vil.key").string();
+  int car_status = -1;
+  std::thread car([&] {
+    car_status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " +
+                              commands + " --key-file " + key + " --idle-timeout 3 --max-time 200 --truth-log " +
+                              (dir / "car_truth.csv").string() + " >" + (dir / "car.log").string() + " 2>&1")
+                                 .c_str());
+  });
+  const int bridge_status = std::system(
+      (std::string(GNEP_COSIM_BINARY) + " vil --quiet --scenario " + GNEP_SOURCE_DIR +
+       "/tests/vil_bridge/data/free_road_17.yaml --ego cav4 --max-time 60 --source " + poses + " --command-to " +
+       commands + " --key-file " + key + " --out " + (dir / "vil").string() + " >" + (dir / "bridge.log").string() +
+       " 2>&1")
+          .c_str());
+  car.join();
+  ASSERT_EQ(bridge_status, 0) << testing::read_text(dir / "bridge.log");
+  EXPECT_EQ(car_status, 0) << testing::read_text(dir / "car.log");
+  const auto vil = nlohmann::json::parse(testing::read_text(dir / "vil/summary.json"));
+  const PoseErrors errors = pose_errors_at_injection(dir / "vil/injections.csv", dir / "car_truth.csv");
+  const PoseErrors fast = at_speed(errors, 17.0 - kTopSpeedBand_mps);
+  print_errors("ViL free road, whole drive", errors);
+  print_errors("ViL free road, at >= 16 m/s", fast);
+  std::printf("ViL free road: steps overrun %ld of %ld (worst %.2f ms)\n", vil["vil"]["step_overruns"].get<long>(),
+              vil["vil"]["paced_steps"].get<long>(), vil["vil"]["worst_overrun_ms"].get<double>());
+  ASSERT_GE(fast.along_m.size(), kMinStepsAtTopSpeed) << "the car must reach 17 m/s";
+  EXPECT_LE(core::percentile(errors.lateral_m, 99), kLateralErrorP99Max_m);
+  EXPECT_LE(core::percentile(errors.along_m, 99), kAlongErrorP99Max_m);
+  EXPECT_LE(core::percentile(fast.lateral_m, 99), kLateralErrorP99Max_m);
+  EXPECT_LE(core::percentile(fast.along_m, 99), kAlongErrorP99Max_m);
+  EXPECT_EQ(vil["collisions"]["sumo"], 0);
 }
 
 }  // namespace
