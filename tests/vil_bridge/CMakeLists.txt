@@ -64,13 +64,15 @@ if(TARGET gnep-car-sim)
 endif()
 
 # The whole ViL loop on loopback, bridge and car emulator as two processes;
-# real time, about 100 s. It and the gpsd bridge test below keep real-time
+# real time, about 100 s, a 17 m/s drive (~65 s), and a car that goes silent
+# mid-run (~20 s; which version of the car the other CAVs planned against,
+# from neighbours.csv). It and the gpsd bridge test below keep real-time
 # loops against the wall clock; beside other tests under -j 2 (the gpsd
 # bridge test, the planner's Bonmin tests) on a loaded machine the car
 # emulator fell behind (collisions, off the road), so they run alone.
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_vil_loop
-    SOURCES test_vil_loop.cpp
+    SOURCES test_vil_loop.cpp bridge/test_vil_stale_car.cpp
     LIBS gnep_vil gnep_car_sim
     LABELS vil
     RUN_SERIAL)
@@ -78,22 +80,6 @@ if(TARGET gnep-car-sim)
     GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
     GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
   add_dependencies(test_vil_loop gnep-cosim gnep-car-sim)
-endif()
-
-# A ViL car that goes silent mid-run (issues 13 and 17): bridge and car
-# emulator as two processes, the car's poses withheld for 2 s; which version
-# of the car the other CAVs planned against, from neighbours.csv. Real time,
-# about 20 s; serial for the same reason as the loop test.
-if(TARGET gnep-car-sim)
-  gnep_add_test(NAME test_vil_stale_car
-    SOURCES bridge/test_vil_stale_car.cpp
-    LIBS gnep_vil
-    LABELS vil
-    RUN_SERIAL)
-  target_compile_definitions(test_vil_stale_car PRIVATE
-    GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
-    GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
-  add_dependencies(test_vil_stale_car gnep-cosim gnep-car-sim)
 endif()
 
 # The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time.

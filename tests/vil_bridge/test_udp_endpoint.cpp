@@ -105,6 +105,10 @@ TEST(UdpEndpoint, LoopbackSendAndReceiveIpv4) {
 TEST(UdpEndpoint, DatagramsCarryTheKernelsReceiveTime) {
   UdpReceiver receiver(parse_udp_address("udp://127.0.0.1:0", "test", true));
   UdpSender sender(UdpAddress{"127.0.0.1", receiver.port()});
+  // The first socket of a host to ask for timestamps switches them on from
+  // a kernel work queue, a moment later; until then a datagram is stamped
+  // when read. The bridge's socket is bound long before the first pose.
+  ::usleep(200000);
   const double sent_s = wall_clock_s();
   ASSERT_EQ(sender.send(std::vector<std::uint8_t>(16, 0x5a)).status, SendStatus::Sent);
   ASSERT_TRUE(receiver.wait_readable(2.0));

@@ -25,8 +25,7 @@
 #include "gnep/core/percentile.h"
 #include "gnep/tracker/road_frame.h"
 #include "gnep/vil/car_sim/car_sim_core.h"
-#include "gnep/vil/udp_endpoint.h"
-#include "vil_test_support.h"
+#include "vil_loop_support.h"
 
 namespace gnep::vil {
 namespace {
@@ -170,33 +169,13 @@ std::string number_text(double v) {
   return buf;
 }
 
-std::uint16_t free_udp_port() {
-  UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
-  return probe.port();
-}
-
 TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
-  const auto dir = testing::fresh_temp_dir("vil_loop");
-  std::ofstream(dir / "vil.key") << "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
-  const std::string poses = "udp://127.0.0.1:" + std::to_string(free_udp_port());
-  const std::string commands = "udp://127.0.0.1:" + std::to_string(free_udp_port());
-  const std::string key = (dir / "vil.key").string();
-  int car_status = -1;
-  std::thread car([&] {
-    car_status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " +
-                              commands + " --key-file " + key + " --idle-timeout 3 --max-time 400 --obd-pty " +
-                              (dir / "ttyOBD").string() + " --fuel-log " + (dir / "car_fuel.csv").string() +
-                              " --truth-log " + (dir / "car_truth.csv").string() + " >" +
-                              (dir / "car.log").string() + " 2>&1")
-                                 .c_str());
-  });
-  const int bridge_status =
-      std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --source " + poses + " --command-to " + commands +
-                   " --key-file " + key + " --obd " + (dir / "ttyOBD").string() + " --obd-log " +
-                   (dir / "obd.csv").string() + " --out " + (dir / "vil").string() + " >" + (dir / "bridge.log").string() +
-                   " 2>&1")
-                      .c_str());
-  car.join();
+  testing::CarAndBridge loop("vil_loop");
+  const auto& dir = loop.dir;
+  loop.run("--idle-timeout 3 --max-time 400 --obd-pty " + loop.path("ttyOBD") + " --fuel-log " +
+               loop.path("car_fuel.csv") + " --truth-log " + loop.path("car_truth.csv"),
+           "--obd " + loop.path("ttyOBD") + " --obd-log " + loop.path("obd.csv") + " --out " + loop.path("vil"));
+  const int bridge_status = loop.bridge_status, car_status = loop.car_status;
   ASSERT_EQ(bridge_status, 0) << testing::read_text(dir / "bridge.log");
   EXPECT_EQ(car_status, 0) << testing::read_text(dir / "car.log");
   const auto vil = nlohmann::json::parse(testing::read_text(dir / "vil/summary.json"));
@@ -282,25 +261,12 @@ TEST(VilLoop, PoseErrorAtInjectionHoldsAtTheTopSpeed) {
   // Enough steps near the top speed that their p99 is not the largest one:
   // 100 steps are 10 s at 17 m/s, a third of the 600 m.
   constexpr std::size_t kMinStepsAtTopSpeed = 100;
-  const auto dir = testing::fresh_temp_dir("vil_loop_17");
-  std::ofstream(dir / "vil.key") << "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
-  const std::string poses = "udp://127.0.0.1:" + std::to_string(free_udp_port());
-  const std::string commands = "udp://127.0.0.1:" + std::to_string(free_udp_port());
-  const std::string key = (dir / "vil.key").string();
-  int car_status = -1;
-  std::thread car([&] {
-    car_status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " +
-                              commands + " --key-file " + key + " --idle-timeout 3 --max-time 200 --truth-log " +
-                              (dir / "car_truth.csv").string() + " >" + (dir / "car.log").string() + " 2>&1")
-                                 .c_str());
-  });
-  const int bridge_status = std::system(
-      (std::string(GNEP_COSIM_BINARY) + " vil --quiet --scenario " + GNEP_SOURCE_DIR +
-       "/tests/vil_bridge/data/free_road_17.yaml --ego cav4 --max-time 60 --source " + poses + " --command-to " +
-       commands + " --key-file " + key + " --out " + (dir / "vil").string() + " >" + (dir / "bridge.log").string() +
-       " 2>&1")
-          .c_str());
-  car.join();
+  testing::CarAndBridge loop("vil_loop_17");
+  const auto& dir = loop.dir;
+  loop.run("--idle-timeout 3 --max-time 200 --truth-log " + loop.path("car_truth.csv"),
+           std::string("--scenario ") + GNEP_SOURCE_DIR + "/tests/vil_bridge/data/free_road_17.yaml --ego cav4" +
+               " --max-time 60 --out " + loop.path("vil"));
+  const int bridge_status = loop.bridge_status, car_status = loop.car_status;
   ASSERT_EQ(bridge_status, 0) << testing::read_text(dir / "bridge.log");
   EXPECT_EQ(car_status, 0) << testing::read_text(dir / "car.log");
   const auto vil = nlohmann::json::parse(testing::read_text(dir / "vil/summary.json"));

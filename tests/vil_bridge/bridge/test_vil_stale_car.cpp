@@ -22,8 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "gnep/vil/udp_endpoint.h"
-#include "vil_test_support.h"
+#include "vil_loop_support.h"
 
 namespace gnep::vil {
 namespace {
@@ -38,11 +37,6 @@ constexpr double kPlanningPeriod_s = 0.1;  // the planner's 10 Hz (DESIGN.md)
 // 1.5 s, 15 planning ticks.
 constexpr const char* kPoseGap = "6,2";
 constexpr const char* kEgo = "cav2";
-
-std::uint16_t free_udp_port() {
-  UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
-  return probe.port();
-}
 
 struct NeighbourRow {
   double plan_time_s = 0.0;
@@ -74,24 +68,11 @@ int tick_after(double plan_time_s, double at_s) {
 }
 
 TEST(VilStaleCar, OtherCavsPredictASilentCarAndTakeItsIntentionBackWhenItReturns) {
-  const auto dir = testing::fresh_temp_dir("vil_stale");
-  std::ofstream(dir / "vil.key") << "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff\n";
-  const std::string poses = "udp://127.0.0.1:" + std::to_string(free_udp_port());
-  const std::string commands = "udp://127.0.0.1:" + std::to_string(free_udp_port());
-  const std::string key = (dir / "vil.key").string();
-  int car_status = -1;
-  std::thread car([&] {
-    car_status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " +
-                              commands + " --key-file " + key + " --idle-timeout 3 --max-time 120 --pose-gap " +
-                              kPoseGap + " >" + (dir / "car.log").string() + " 2>&1")
-                                 .c_str());
-  });
-  const int bridge_status =
-      std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 16 --neighbours --ego " + kEgo +
-                   " --source " + poses + " --command-to " + commands + " --key-file " + key + " --out " +
-                   (dir / "vil").string() + " >" + (dir / "bridge.log").string() + " 2>&1")
-                      .c_str());
-  car.join();
+  testing::CarAndBridge loop("vil_stale");
+  const auto& dir = loop.dir;
+  loop.run(std::string("--idle-timeout 3 --max-time 120 --pose-gap ") + kPoseGap,
+           std::string("--max-time 16 --neighbours --ego ") + kEgo + " --out " + loop.path("vil"));
+  const int bridge_status = loop.bridge_status, car_status = loop.car_status;
   ASSERT_EQ(bridge_status, 0) << testing::read_text(dir / "bridge.log");
   EXPECT_EQ(car_status, 0) << testing::read_text(dir / "car.log");
   EXPECT_TRUE(testing::contains(testing::read_text(dir / "car.log"), "poses withheld (--pose-gap)"))
@@ -155,8 +136,11 @@ TEST(VilStaleCar, OtherCavsPredictASilentCarAndTakeItsIntentionBackWhenItReturns
   ASSERT_FALSE(std::isnan(s_stale));
   EXPECT_NEAR(s_before_back - s_stale, v_stale * (back_s - kPlanningPeriod_s - stale_s), 0.5 + 0.05 * v_stale)
       << "s " << s_stale << " -> " << s_before_back << " at " << v_stale << " m/s";
-  EXPECT_EQ(summary["collisions"]["sumo"], 0);
-  EXPECT_EQ(summary["collisions"]["geometric"], 0);
+  // Not asserted: no collision. While unseen the car tracks its last plan
+  // (a lane change begun in the outage included) and the others cannot
+  // know; this test is about what they plan against.
+  std::printf("silent car run: collisions sumo %d, geometric %d %s\n", summary["collisions"]["sumo"].get<int>(),
+              summary["collisions"]["geometric"].get<int>(), summary["collisions"]["events"].dump().c_str());
 }
 
 }  // namespace

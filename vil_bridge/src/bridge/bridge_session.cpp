@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <iostream>
-#include <cstdio>
 #include <sstream>
 
 #include "gnep/core/angle.h"
@@ -129,6 +129,8 @@ std::optional<PoseDropReason> BridgeSession::to_road_net(PoseMeasurement& pose, 
 
 void BridgeSession::accept(const PoseMeasurement& measured, Arrival arrival, cosim::SumoConnection& sumo,
                            const cosim::RoadFrame& road) {
+  // The kernel's time, when known, leaves the wait in the socket out of the
+  // clock's receive - fix estimate (and out of --clock receive's stamps).
   const double receive_time_s = std::isnan(arrival.kernel_s) ? arrival.decoded_s : arrival.kernel_s;
   // Values first: a NaN fix time must not reach the clock's estimate.
   if (!pose_problem(measured).empty()) {
@@ -237,9 +239,8 @@ void BridgeSession::record_injection(double shown_s, double predicted_to_s, doub
   const double heading = road.heading_rad(state.pose.s_m) + state.heading_rel_road_rad;
   char line[256];
   std::snprintf(line, sizeof line, "%.6f,%.6f,%.4f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.3f\n", shown_s, predicted_to_s,
-                sim_time_s,
-                centre.x_m, centre.y_m, state.pose.s_m, state.pose.l_lanes, core::wrap_rad_excl_minus_pi(heading),
-                state.speed_mps, age_s * 1e3);
+                sim_time_s, centre.x_m, centre.y_m, state.pose.s_m, state.pose.l_lanes,
+                core::wrap_rad_excl_minus_pi(heading), state.speed_mps, age_s * 1e3);
   injection_log_ << line;
 }
 

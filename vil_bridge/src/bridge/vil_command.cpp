@@ -57,9 +57,12 @@ std::string vil_command_help() {
          "the live pose stream of a real car (Kalman-filtered, latency compensated) and\n"
          "its plan sent back to the car; the other CAVs and the impeding vehicle are\n"
          "simulated as in SiL. summary.json gains \"vil\": poses accepted and dropped,\n"
-         "stale episodes, commands sent, the clock offset of the source (host - fix)\n"
-         "and its steps, pose-to-injection latency p50/p99/max (from the aligned fix\n"
-         "times), steps that finished after their wall-clock deadline and the worst.\n\noptions:\n" +
+         "stale episodes and the stream's transitions, commands sent, the clock offset\n"
+         "of the source (host - fix) and its steps, the latency from the aligned fix\n"
+         "time to the instant SUMO shows the pose (p50/p99/max) and its split (network,\n"
+         "in the socket + decode, filter, wait for the step), steps that finished after\n"
+         "their wall-clock deadline and the worst. DIR/injections.csv: every injected\n"
+         "pose with the wall-clock instant it stands for.\n\noptions:\n" +
          core::format_options_help(vil_options());
 }
 
