@@ -25,6 +25,7 @@ add_library(gnep_planner STATIC
   src/baseline_predictor.cpp
   src/chance_constraints.cpp
   src/gnep_planner.cpp
+  src/lane_change_guard.cpp
   src/instance_generator.cpp
 )
 target_include_directories(gnep_planner PUBLIC

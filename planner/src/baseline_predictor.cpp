@@ -53,6 +53,11 @@ double baseline_acceleration(double a_nv, double v_nv, double v_r,
   return 0.0;
 }
 
+BaselinePredictorParams with_vehicle_noise_band(BaselinePredictorParams params, const VehicleObservation& v) {
+  params.accel_noise_band_mps2 = std::max(params.accel_noise_band_mps2, v.accel_noise_band_mps2);
+  return params;
+}
+
 double idm_desired_speed(double v_nv, double v_r) { return v_nv < v_r ? v_r : v_nv; }
 
 double idm_acceleration(double v, double dv, double gap_m, double v0,
@@ -106,8 +111,8 @@ std::vector<double> BaselinePredictor::free_positions(const VehicleObservation& 
                                                       const MpcParams& p) const {
   Motion x = start_of(v);
   const double ceiling = speed_ceiling(x, p);
-  const double a_r = baseline_acceleration(v.accel_mps2, x.v_mps,
-                                           ego.observation.speed_preference_mps, params_);
+  const double a_r = baseline_acceleration(v.accel_mps2, x.v_mps, ego.observation.speed_preference_mps,
+                                           with_vehicle_noise_band(params_, v));
   std::vector<double> s{x.s_m};
   for (int k = 0; k < p.horizon_steps; ++k) {
     x = advance(x, a_r, p.dt_s, ceiling);

@@ -144,13 +144,15 @@ CavPlan GnepPlanner::plan_one(const VehicleObservation& ego,
   auto mem_it = memory_.find(ego.id);
   const bool warm = mem_it != memory_.end() && mem_it->second.has_plan;
   const WarmStart ws = warm ? warm_start(mem_it->second, time_s) : WarmStart{};
-  const MpcSolution sol = solver_->solve(pb, warm ? &ws : nullptr);
+  const GuardedSolution guarded = solve_guarded(*solver_, pb, warm ? &ws : nullptr, options_.lane_change_guard);
+  const MpcSolution& sol = guarded.solution;
   if (options_.on_solve) options_.on_solve(pb, sol);
 
   CavPlan plan;
   plan.id = ego.id;
   plan.solve = sol.info;
   plan.planning_time_s = sol.info.solve_time_s;
+  plan.lane_held = guarded.lane_held;
   Intention& in = plan.intention;
   in.vehicle_id = ego.id;
   in.plan_time_s = time_s;
@@ -199,7 +201,7 @@ double GnepPlanner::nash_gap_of(const VehicleObservation& ego, const CavPlan& pl
   }
   // The posted plan is a feasible point of the re-solve: its first incumbent.
   const WarmStart posted_plan = posted_plan_warm_start(plan.id, u_a, u_l);
-  const MpcSolution best = solver_->solve(pb, &posted_plan);
+  const MpcSolution best = solve_guarded(*solver_, pb, &posted_plan, options_.lane_change_guard).solution;
   const FixedControlEvaluation posted = evaluate_fixed_controls(pb, u_a, u_l);
   if (!has_solution(best.info.status) || !posted.admissible) return std::numeric_limits<double>::quiet_NaN();
   // The best response can only be better; a tiny negative difference is the
@@ -242,6 +244,9 @@ PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObs
     if (v.is_cav && !(v.speed_preference_mps > 0.0))
       throw std::invalid_argument("GnepPlanner::plan: CAV '" + v.id +
                                   "': speed_preference_mps must be > 0");
+    if (!(v.accel_noise_band_mps2 >= 0.0 && v.accel_noise_band_mps2 <= limits::kMaxAccel_mps2))
+      throw std::invalid_argument("GnepPlanner::plan: vehicle '" + v.id +
+                                  "': accel_noise_band_mps2 must be >= 0 and within the acceleration limit");
   }
   // One index of this step's vehicles serves every CAV's selection.
   index_ = std::make_unique<NeighbourIndex>(vehicles, options_.mpc.num_lanes);

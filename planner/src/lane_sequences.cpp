@@ -39,6 +39,7 @@ struct Enumerator {
     for (int u = 0; u < pb.params.num_lanes; ++u) {
       const double du = u - prev, l = lat(0);
       if (du + l - prev > bound || prev - du - l > bound) continue;  // (9a), (9b)
+      if (pb.hold_lane && u != prev) continue;
       current.u_l[k] = u;
       current.change[k] = std::abs(u - prev);
       visit(k + 1, A * lat + B * u, u);

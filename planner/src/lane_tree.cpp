@@ -38,6 +38,7 @@ void LaneTree::expand(int i, const MpcProblem& pb, const Eigen::Matrix2d& A, con
   for (int u = 0; u < p.num_lanes; ++u) {
     const double du = u - command;
     if (du + l - command > bound || command - du - l > bound) continue;  // (9a), (9b)
+    if (pb.hold_lane && u != command) continue;
     const Eigen::Vector2d next = drift + B * u;
     LaneTreeNode& c = nodes_.emplace_back();
     c.depth = depth + 1;

@@ -81,8 +81,10 @@ class BigMBuilder {
     for (int k = 0; k < T_; ++k)
       m_.add_variable(at("u_a", k), VariableType::Continuous, p_.u_a_min_mps2,
                       p_.u_a_max_mps2);
+    const double held = pb_.previous_lane_command;
     for (int k = 0; k < T_; ++k)
-      m_.add_variable(at("u_l", k), VariableType::Integer, 0.0, p_.num_lanes - 1.0);
+      m_.add_variable(at("u_l", k), VariableType::Integer, pb_.hold_lane ? held : 0.0,
+                      pb_.hold_lane ? held : p_.num_lanes - 1.0);
     static const char* kSlackNames[kNumSlacks] = {"eps_lane_speed", "eps_speed_bound",
                                                   "eps_collision"};
     for (const char* s : kSlackNames) m_.add_variable(s, VariableType::Continuous, 0.0, kInf);

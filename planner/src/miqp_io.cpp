@@ -162,12 +162,14 @@ json mpc_to_json(const MpcProblem& pb) {
     if (!nb.extra_gap_ahead_m.empty()) j["extra_gap_ahead_m"] = nb.extra_gap_ahead_m;     // optional
     nbs.push_back(std::move(j));
   }
-  return {{"params", params_to_json(pb.params)},
-          {"x0", std::vector<double>(pb.x0.data(), pb.x0.data() + kStateDim)},
-          {"previous_lane_command", pb.previous_lane_command},
-          {"v_ref_mps", pb.v_ref_mps}, {"s_ref_m", pb.s_ref_m},
-          {"ego_length_m", pb.ego_length_m}, {"ego_width_m", pb.ego_width_m},
-          {"neighbours", nbs}};
+  json out = {{"params", params_to_json(pb.params)},
+              {"x0", std::vector<double>(pb.x0.data(), pb.x0.data() + kStateDim)},
+              {"previous_lane_command", pb.previous_lane_command},
+              {"v_ref_mps", pb.v_ref_mps}, {"s_ref_m", pb.s_ref_m},
+              {"ego_length_m", pb.ego_length_m}, {"ego_width_m", pb.ego_width_m},
+              {"neighbours", nbs}};
+  if (pb.hold_lane) out["hold_lane"] = true;  // optional, default false
+  return out;
 }
 
 MpcProblem mpc_from_json(const json& j, const Reader& r) {
@@ -182,6 +184,10 @@ MpcProblem mpc_from_json(const json& j, const Reader& r) {
   pb.s_ref_m = r.real(r.at(j, "s_ref_m", "mpc."), "mpc.s_ref_m", 0.0);
   r.optional_real(j, "ego_length_m", "mpc.", &pb.ego_length_m);
   r.optional_real(j, "ego_width_m", "mpc.", &pb.ego_width_m);
+  if (j.contains("hold_lane")) {
+    if (!j["hold_lane"].is_boolean()) r.fail("mpc.hold_lane", "true or false");
+    pb.hold_lane = j["hold_lane"].get<bool>();
+  }
   const json& nbs = r.at(j, "neighbours", "mpc.");
   if (!nbs.is_array()) r.fail("mpc.neighbours", "an array");
   for (size_t i = 0; i < nbs.size(); ++i) {

@@ -204,6 +204,7 @@ bool admissible_with(const MpcProblem& pb, const LinearModel& d, const std::vect
   for (int k = 0; k < T; ++k) {
     const int u = u_l[k];
     if (u < 0 || u >= pb.params.num_lanes) return false;
+    if (pb.hold_lane && u != prev) return false;
     const double du = u - prev, l = x[k](kL);
     if (du + l - prev > bound) return false;  // (9a)
     if (prev - du - l > bound) return false;  // (9b)

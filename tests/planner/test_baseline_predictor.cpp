@@ -89,6 +89,27 @@ TEST(planner_baseline_predictor, TheBandAndVrGiveConstantSpeed) {
 }
 
 // ---- (14): the trailing vehicle -----------------------------------------------------
+// A Krauss human (dawdle band sigma * accel = 0.5 * 2.6 = 1.3 m/s^2) measured at
+// -1 m/s^2 for one step: with the paper's band alone (13a) would predict it
+// braking at b_0 to a stop within 17 m (the case above); its own band says the
+// measurement is dawdling, so it keeps its speed. Beyond that band it brakes.
+TEST(planner_baseline_predictor, AVehiclesOwnNoiseBandWidensTheBand) {
+  VehicleObservation human = vehicle(50.0, 10.0, -1.0);
+  human.accel_noise_band_mps2 = 1.3;
+  NeighbourTrajectory nb = predict(human, ego_at(0.0, 10.0, 17.0));
+  EXPECT_NEAR(nb.s_m[20], 50.0 + 80.0, 1e-12);
+  human.accel_noise_band_mps2 = 1.3;
+  human.accel_mps2 = -1.3;  // on the widened band's edge: braking
+  nb = predict(human, ego_at(0.0, 10.0, 17.0));
+  EXPECT_NEAR(nb.s_m[20], 50.0 + 100.0 / 5.88, 1e-9);
+  // A band narrower than the paper's never narrows it.
+  human.accel_noise_band_mps2 = 0.1;
+  human.accel_mps2 = 0.3;
+  nb = predict(human, ego_at(0.0, 10.0, 17.0));
+  EXPECT_NEAR(nb.s_m[20], 50.0 + 80.0, 1e-12);
+  EXPECT_DOUBLE_EQ(with_vehicle_noise_band(kPaper, human).accel_noise_band_mps2, 0.35);
+}
+
 
 TEST(planner_baseline_predictor, DesiredSpeedOfTheTrailingVehicle) {
   EXPECT_EQ(idm_desired_speed(10.0, 14.0), 14.0);  // slower than v_r: v_0 = v_r

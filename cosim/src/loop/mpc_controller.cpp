@@ -138,6 +138,7 @@ std::vector<planner::VehicleObservation> MpcController::observe(const TrafficSna
     o.lateral_rate_lane_ps = v.lateral_rate_lanes_per_s;
     o.length_m = v.length_m;
     o.width_m = v.width_m;
+    o.accel_noise_band_mps2 = v.dawdle_band_mps2;
     observations.push_back(o);
   }
   return observations;
@@ -197,6 +198,7 @@ void MpcController::plan(const TrafficSnapshot& now) {
     solve_times_ms_.push_back(p.planning_time_s * 1e3);
     proven_optimal_ += p.solve.status == planner::SolveStatus::Optimal;
     fallbacks_ += p.fallback;
+    lanes_held_ += p.lane_held;
     costs_.push_back({now.time_s, p.id, p.solve.objective});
     SharedIntention intention{p.id, p.intention.plan_time_s, p.intention.dt_s, {}};
     for (const auto& x : p.intention.states) intention.poses.push_back({x(0), x(3)});
@@ -296,7 +298,8 @@ nlohmann::json MpcController::mpc_summary() const {
             {"time_ms_p99", number_or_null(core::percentile(solve_times_ms_, 99))},
             {"time_ms_max", number_or_null(core::percentile(solve_times_ms_, 100))},
             {"proven_optimal_fraction", number_or_null(solves > 0 ? proven_optimal_ / solves : NAN)},
-            {"fallbacks", fallbacks_}}},
+            {"fallbacks", fallbacks_},
+            {"lanes_held", lanes_held_}}},
           // One planning step: every CAV's solves (all rounds) and the NI-gap
           // re-solves, wall and thread CPU time (the scaling figure of issue 15).
           {"planning_step",

@@ -133,6 +133,10 @@ class BACKEND_CLASS final : public SumoConnection {
   double vehicle_width_m(const std::string& id) override {
     return guarded("Vehicle::getWidth", [&] { return api::Vehicle::getWidth(id); });
   }
+  double vehicle_dawdle_band_mps2(const std::string& id) override {
+    return guarded("Vehicle::getImperfection",
+                   [&] { return std::max(0.0, api::Vehicle::getImperfection(id)) * api::Vehicle::getAccel(id); });
+  }
   double type_length_m(const std::string& type_id) override {
     return guarded("VehicleType::getLength", [&] { return api::VehicleType::getLength(type_id); });
   }

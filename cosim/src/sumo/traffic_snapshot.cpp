@@ -25,7 +25,8 @@ const VehicleState* TrafficSnapshot::find(const std::string& id) const {
 
 void TrafficReader::track(const std::string& id, VehicleRole role) {
   sumo_.subscribe_vehicle(id);
-  tracked_[id] = {role, sumo_.vehicle_length_m(id), sumo_.vehicle_width_m(id)};
+  const double dawdle = role == VehicleRole::kCav ? 0.0 : sumo_.vehicle_dawdle_band_mps2(id);
+  tracked_[id] = {role, sumo_.vehicle_length_m(id), sumo_.vehicle_width_m(id), dawdle};
 }
 
 int TrafficReader::track_departed() {
@@ -51,6 +52,7 @@ VehicleState TrafficReader::to_state(const std::string& id, const Tracked& track
   state.role = tracked.role;
   state.length_m = tracked.length_m;
   state.width_m = tracked.width_m;
+  state.dawdle_band_mps2 = tracked.dawdle_band_mps2;
   const double heading = sumo_angle_to_heading_rad(reading.angle_deg);
   // SUMO reports the front bumper; the planner's s is the centre.
   state.centre = {reading.front.x_m - 0.5 * tracked.length_m * std::cos(heading),

@@ -118,12 +118,12 @@ TEST(TrafficRun, SameSeedSameTrafficOtherSeedOtherTraffic) {
 // Under gnep the flows' vehicles share nothing: the planner predicts them
 // (predictions.csv holds a prediction of a flow vehicle as the immediate
 // trailing vehicle of a CAV: the CAVs start at rest at the road's start and
-// the flow arrives from behind on their lane at about 17 m/s). A flow on the
-// left lane too is left out: there a CAV's first lane change can cut in
-// front of a human closing at 15 m/s, and the trailing-vehicle model (14)
-// expects it to brake more than Krauss does (issue 15's report).
+// the flows arrive from behind at about 17 m/s, on both lanes, so that the
+// CAVs' first lane changes meet humans closing fast in the target lane: the
+// case of issue 15's contacts, which the lane-change guard and the humans'
+// dawdle band in (13a) address).
 TEST(TrafficRun, GnepPredictsTheFlowVehicles) {
-  RunOptions options = traffic_run("traffic_gnep", 1, {flow(0, 600, 1.0, 0.1)});
+  RunOptions options = traffic_run("traffic_gnep", 1, {flow(0, 600, 1.0, 0.1), flow(1, 600, 1.0, 0.1)});
   options.scenario.max_time_s = 10.0;
   options.planner = "gnep";
   options.planner_config.record_predictions = true;

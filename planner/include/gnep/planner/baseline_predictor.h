@@ -3,7 +3,8 @@
 // intention.
 //
 // Longitudinal (13): constant acceleration a_r, chosen from the measured
-// acceleration a_nv with a noise band a~: a_0 when the vehicle is measurably
+// acceleration a_nv with a noise band a~ (the paper's, or the vehicle's own
+// where wider: with_vehicle_noise_band): a_0 when the vehicle is measurably
 // accelerating below v_r, -b_0 when it is measurably braking while moving, 0
 // otherwise. v_r is the desired velocity of the ego vehicle, as the paper
 // states. The speed saturates at 0 (no reversing) and at the speed limit
@@ -62,6 +63,16 @@ struct BaselinePredictorParams {
 // v_r the ego's desired velocity.
 double baseline_acceleration(double a_nv_mps2, double v_nv_mps, double v_r_mps,
                              const BaselinePredictorParams& params);
+
+// `params` with a~ of (13a) widened to the vehicle's own acceleration noise
+// band (VehicleObservation::accel_noise_band_mps2) where that is wider. Why:
+// (13a) reads a_nv beyond a~ as an acceleration or braking the vehicle keeps
+// up over the whole horizon. A driver model's one-step randomness is no such
+// thing: SUMO's Krauss dawdling (sigma 0.5, accel 2.6 m/s^2 in our traffic)
+// puts 29 % of one-step human accelerations below -0.35 m/s^2, and (13a) then
+// predicts -b_0 for 8 s; the trailing human in a target lane so appears to
+// fall back, the preceding one to stop (issue 15, mixed_16 collisions).
+BaselinePredictorParams with_vehicle_noise_band(BaselinePredictorParams params, const VehicleObservation& v);
 
 // v_0 of (14): v_r when the vehicle is slower than v_r, else its own speed.
 double idm_desired_speed(double v_nv_mps, double v_r_mps);

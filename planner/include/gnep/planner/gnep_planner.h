@@ -47,6 +47,7 @@
 
 #include "gnep/planner/chance_constraints.h"
 #include "gnep/planner/intent_board.h"
+#include "gnep/planner/lane_change_guard.h"
 #include "gnep/planner/neighbour_selection.h"
 #include "gnep/planner/predictor.h"
 #include "gnep/planner/solver.h"
@@ -81,12 +82,18 @@ struct GnepOptions {
   // (SolverSettings: 1e-9 relative), so that a gap below it is a property of
   // the plans, not of the solver's rounding.
   double gne_epsilon = 1e-3;
+  // No lane change starts on the collision slack (lane_change_guard.h): for
+  // both planners, since both solve the same MIQP; the Nikaido-Isoda re-solves
+  // answer under the same rule.
+  LaneChangeGuardOptions lane_change_guard;
   // Applied when a solve returns no solution and no previous plan exists.
   double fallback_accel_mps2 = -2.0;
   // Non-empty: every MIQP solved is written there (miqp_io.h format).
   std::string dump_directory;
   // Called after every planning solve (not the Nash-gap re-solves), e.g. to
   // record instances or solve statistics.
+  // (When the lane-change guard held the lane, the solution is that of the
+  // problem with hold_lane set.)
   std::function<void(const MpcProblem&, const MpcSolution&)> on_solve;
   // Called for every predicted neighbour of a planning solve (not the NI-gap
   // re-solves), with the time, the ego and the neighbour's role, e.g. to
@@ -111,6 +118,9 @@ struct CavPlan {
   // Time of every planning solve of this CAV this step (all rounds).
   double planning_time_s = 0.0;
   bool fallback = false;  // the solver found nothing; commands are a fallback
+  // The optimum started a lane change on the collision slack; this plan keeps
+  // the lane instead (lane_change_guard.h).
+  bool lane_held = false;
 };
 
 struct NashGapReport {

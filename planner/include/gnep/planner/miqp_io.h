@@ -6,8 +6,8 @@
 //           "params" {every MpcParams field by name, nested "model",
 //           "weights", "slack_weights"; missing fields take their defaults},
 //           "x0" [s, v, a, l, l_dot], "previous_lane_command", "v_ref_mps",
-//           "s_ref_m", "ego_length_m", "ego_width_m",
-//           "neighbours" [{"id", "length_m", "width_m", "s_m" [T+1],
+//           "s_ref_m", "ego_length_m", "ego_width_m", optional "hold_lane"
+//           (true/false, absent: false), "neighbours" [{"id", "length_m", "width_m", "s_m" [T+1],
 //           "l_lane" [T+1], optional "extra_gap_behind_m" [T+1] and
 //           "extra_gap_ahead_m" [T+1] (absent: none); an older file's
 //           "extra_gap_m" [T+1] is read as both, its meaning then}]

@@ -145,6 +145,9 @@ struct MpcProblem {
   double ego_length_m = 5.0;      // SUMO passenger default
   double ego_width_m = 1.8;       // SUMO passenger default
   std::vector<NeighbourTrajectory> neighbours;
+  // true: every lane command stays previous_lane_command (a plan without a
+  // lane change; GnepPlanner's lane-change guard, gnep_planner.h).
+  bool hold_lane = false;
 };
 
 // Our reading of s_ref (the paper does not define it): where the vehicle would

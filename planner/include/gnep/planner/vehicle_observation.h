@@ -19,6 +19,13 @@ struct VehicleObservation {
   double width_m = 1.8;
   bool is_cav = false;               // plans with GNEP-MPC and shares intentions
   double speed_preference_mps = 0.0;  // v_ref of (2a), CAVs only
+  // How far accel_mps2 may stray from the acceleration the vehicle sustains
+  // for a reason other than the sensor (whose band is the a~ of (13a)): a
+  // driver model's own step-to-step randomness, e.g. SUMO's Krauss dawdling,
+  // which moves one step's acceleration by up to sigma * accel (m/s^2).
+  // 0: none (a CAV's plant, a driver model without dawdling). The prediction
+  // (13a) uses the wider of the two bands (baseline_predictor.h).
+  double accel_noise_band_mps2 = 0.0;
 };
 
 // [s, v, a, l, l_dot] of an observation.

@@ -77,6 +77,7 @@ class MpcController final : public CavController {
   std::vector<double> step_wall_ms_, step_cpu_ms_;  // per planning step
   long proven_optimal_ = 0;
   long fallbacks_ = 0;
+  long lanes_held_ = 0;  // plans whose lane change the guard deferred
   std::vector<double> nash_gaps_;  // measured gaps (NaN-free), every CAV and step
   struct GapStep {
     double time_s;

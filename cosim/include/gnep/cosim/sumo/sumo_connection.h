@@ -75,6 +75,13 @@ class SumoConnection {
   virtual SumoVehicleReading read_vehicle(const std::string& vehicle_id) = 0;
   virtual double vehicle_length_m(const std::string& vehicle_id) = 0;
   virtual double vehicle_width_m(const std::string& vehicle_id) = 0;
+  // sigma * accel of the vehicle's type (SUMO's driver imperfection times its
+  // maximum acceleration): how far Krauss's dawdling can move one step's
+  // acceleration (each step it takes up to sigma * accel * dt off the speed,
+  // and regains it the next). 0 for a model that does not dawdle: SUMO
+  // reports a negative imperfection for those (its IDM, whatever the type's
+  // sigma).
+  virtual double vehicle_dawdle_band_mps2(const std::string& vehicle_id) = 0;
   virtual double type_length_m(const std::string& type_id) = 0;
   // Empty when the loaded files define no such type.
   virtual std::optional<VehicleTypeFacts> vehicle_type(const std::string& type_id) = 0;

@@ -23,6 +23,9 @@ struct VehicleState {
   double lateral_rate_lanes_per_s = 0.0;
   double length_m = 0.0;
   double width_m = 0.0;
+  // SumoConnection::vehicle_dawdle_band_mps2 (0 for a vehicle SUMO does not
+  // drive: the CAVs, whose plants move them).
+  double dawdle_band_mps2 = 0.0;
   PointXY centre;
   int lane_index = 0;
   double sumo_fuel_mg_per_s = 0.0;
@@ -55,6 +58,7 @@ class TrafficReader {
     VehicleRole role;
     double length_m;
     double width_m;
+    double dawdle_band_mps2;
   };
   VehicleState to_state(const std::string& id, const Tracked& tracked, const SumoVehicleReading& reading) const;
 
