@@ -4,6 +4,7 @@
 // traffic.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -144,6 +145,29 @@ TEST(TrafficRun, GnepPredictsTheFlowVehicles) {
   bool trailing = false;
   for (const std::string& p : predicted_flow_vehicles) trailing = trailing || p.find("/trailing") != std::string::npos;
   EXPECT_TRUE(trailing) << predicted_flow_vehicles.size() << " flow vehicles predicted";
+}
+
+// issue 15's mixed_16 scenario, seed 7, the first 23 s after the warm-up:
+// on main 138dbb5 gnep's cav9 changed lanes at t = 170.9 s into the gap ahead
+// of the human hv7 (15 m/s, 6.9 m behind in lane 1) on the collision slack
+// that a phantom braking of the human ahead of it forced, and SUMO recorded
+// the contact at 171.8 s (and cav11/hv9 at 183.3 s; both geometric too).
+// With the dawdle band in (13a) and the lane-change guard there is none, and
+// the guard is seen at work.
+TEST(TrafficRun, MixedSixteenSeedSevenChangesLanesWithoutContact) {
+  RunOptions options;
+  options.scenario = load_scenario(std::filesystem::path(GNEP_DATA_DIR) / "scenarios" / "mixed_16.yaml");
+  options.scenario.max_time_s = 23.0;
+  options.seed = 7;
+  options.planner = "gnep";
+  options.out_dir = fresh_temp_dir("traffic_mixed16_seed7");
+  options.progress_period_s = 0.0;
+  const nlohmann::json s = run_cosim(options);
+  EXPECT_EQ(s["collisions"]["sumo"], 0);
+  EXPECT_EQ(s["collisions"]["geometric"], 0);
+  EXPECT_EQ(s["solver"]["fallbacks"], 0);
+  EXPECT_GT(s["solver"]["lanes_held"].get<int>(), 0);
+  EXPECT_EQ(s["solver"]["proven_optimal_fraction"], 1.0);
 }
 
 // The mixed pattern with SUMO's models driving the CAVs: every slot is filled
