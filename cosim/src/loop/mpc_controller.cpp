@@ -148,6 +148,7 @@ std::vector<planner::VehicleObservation> MpcController::observe(const TrafficSna
     o.lateral_rate_lane_ps = v.lateral_rate_lanes_per_s;
     o.length_m = v.length_m;
     o.width_m = v.width_m;
+    o.accel_noise_band_mps2 = v.dawdle_band_mps2;
     observations.push_back(o);
   }
   return observations;
@@ -208,6 +209,7 @@ void MpcController::plan(const TrafficSnapshot& now) {
     proven_optimal_ += p.solve.status == planner::SolveStatus::Optimal;
     fallbacks_ += p.fallback;
     infeasible_nodes_ += p.solve.infeasible_nodes;
+    lanes_held_ += p.lane_held;
     costs_.push_back({now.time_s, p.id, p.solve.objective});
     SharedIntention intention{p.id, p.intention.plan_time_s, p.intention.dt_s, {}};
     for (const auto& x : p.intention.states) intention.poses.push_back({x(0), x(3)});
@@ -309,7 +311,8 @@ nlohmann::json MpcController::mpc_summary() const {
             {"time_ms_max", number_or_null(core::percentile(solve_times_ms_, 100))},
             {"proven_optimal_fraction", number_or_null(solves > 0 ? proven_optimal_ / solves : NAN)},
             {"fallbacks", fallbacks_},
-            {"infeasible_node_qps", infeasible_nodes_}}},
+            {"infeasible_node_qps", infeasible_nodes_},
+            {"lanes_held", lanes_held_}}},
           // One planning step: every CAV's solves (all rounds) and the NI-gap
           // re-solves, wall and thread CPU time (the scaling figure of issue 15).
           {"planning_step",

@@ -82,6 +82,7 @@ class MpcController final : public CavController {
   long proven_optimal_ = 0;
   long fallbacks_ = 0;
   int64_t infeasible_nodes_ = 0;  // planner::SolveInfo::infeasible_nodes, summed
+  long lanes_held_ = 0;  // plans whose lane change the guard deferred
   std::vector<double> nash_gaps_;  // measured gaps (NaN-free), every CAV and step
   struct GapStep {
     double time_s;
