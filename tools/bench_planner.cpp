@@ -47,7 +47,7 @@ struct Stats {
   void add(const SolveInfo& info) {
     ms.push_back(info.solve_time_s * 1e3);
     cpu_ms.push_back(info.cpu_time_s * 1e3);
-    optimal += info.status == SolveStatus::Optimal;
+    optimal += info.status == SolveStatus::kOptimal;
   }
   static std::string percentiles(std::vector<double> s) {
     std::sort(s.begin(), s.end());
@@ -64,7 +64,7 @@ struct Stats {
   }
 };
 
-const SolverKind kCores[2] = {SolverKind::BranchAndBoundClassic, SolverKind::BranchAndBound};
+const SolverKind kCores[2] = {SolverKind::kBranchAndBoundClassic, SolverKind::kBranchAndBound};
 
 std::vector<SolverKind> selected_cores(const std::string& only) {
   std::vector<SolverKind> out;
@@ -113,7 +113,7 @@ void closed_loop(const std::vector<SolverKind>& cores) {
 void random_instances(int count, const std::vector<SolverKind>& cores) {
   std::mt19937_64 rng(2024);
   std::vector<std::unique_ptr<MpcSolver>> solvers;
-  SolverSettings settings;
+  SolverOptions settings;
   settings.measure_cpu_time = true;
   for (SolverKind k : cores) solvers.push_back(make_solver(k, settings));
   std::vector<Stats> st(cores.size()), no_slack(cores.size());
@@ -176,10 +176,10 @@ std::vector<MpcProblem> small_set(int count, uint64_t seed) {
 }
 
 void small_vs_bonmin(int count) {
-  SolverSettings settings;
+  SolverOptions settings;
   settings.measure_cpu_time = true;
   BranchAndBoundSolver bnb(settings);
-  const std::unique_ptr<MpcSolver> bonmin_solver = make_solver(SolverKind::Bonmin, settings);
+  const std::unique_ptr<MpcSolver> bonmin_solver = make_solver(SolverKind::kBonmin, settings);
   Stats ours, bonmin;
   double worst = 0;
   for (const MpcProblem& pb : small_set(count, 99)) {
@@ -203,7 +203,7 @@ void small_vs_bonmin(int count) {
 bool write_with_reference(const MpcProblem& pb, const std::string& dir, const char* prefix, int index) {
   MiqpInstance inst = make_instance(pb);
   const MiqpResult oracle = solve_by_enumeration(inst.miqp);
-  if (oracle.info.status != SolveStatus::Optimal) return false;
+  if (oracle.info.status != SolveStatus::kOptimal) return false;
   inst.reference_objective = oracle.info.objective;
   inst.reference_solver = "enumeration";
   char name[64];

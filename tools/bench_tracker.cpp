@@ -20,7 +20,7 @@
 //     (p50/p99/max), iterations, statuses, and the lane error; and the load
 //     average, since wall times on a shared machine depend on it (the CPU
 //     times and iterations much less).
-//  2. The SiL tracker's cost per vehicle step (one Step() of 0.1 s: 10 RK4
+//  2. The SiL tracker's cost per vehicle step (one step() of 0.1 s: 10 RK4
 //     sub-steps with the steering law, plus noise).
 //
 // With --paced the closed loops run on the wall clock as a controller does:
@@ -132,7 +132,7 @@ struct Loop {
       : config(c),
         car_side(MakeOptions(c), road),
         car{0.0, 0.0, speed, 0.0, 0.0},
-        noise(DefaultNoiseCovariance(), kSeed) {}
+        noise(default_noise_covariance(), kSeed) {}
 
   static CarSideTrackerOptions MakeOptions(const Config& c) {
     CarSideTrackerOptions options;
@@ -153,10 +153,10 @@ struct Loop {
 
 void Tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double t,
           double tilt_mps2) {
-  const KinematicModelParameters model;
-  loop.car_side.SetPlan(SyntheticPlan(scenario, loop.car.x, t, tilt_mps2), t);
+  const KinematicModelParams model;
+  loop.car_side.set_plan(SyntheticPlan(scenario, loop.car.x, t, tilt_mps2), t);
   const CarCommand cmd =
-      loop.car_side.Update({loop.car.x, loop.car.y, loop.car.theta, loop.car.v, loop.steer}, t);
+      loop.car_side.update({loop.car.x, loop.car.y, loop.car.theta, loop.car.v, loop.steer}, t);
   const NmpcSolution& solution = loop.car_side.nmpc().solution();
   loop.wall_ms.push_back(1e3 * solution.solve_time_s);
   loop.cpu_ms.push_back(1e3 * solution.cpu_time_s);
@@ -169,14 +169,14 @@ void Tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double
   loop.previous_reference = loop.car_side.reference();
   for (int k = 0; k < 10; ++k) {
     loop.steer += cmd.steering_rate_radps * kPeriod / 10;
-    loop.car = Rk4Step(model, loop.car, {cmd.acceleration_mps2, loop.steer}, kPeriod / 10);
+    loop.car = rk4_step(model, loop.car, {cmd.acceleration_mps2, loop.steer}, kPeriod / 10);
   }
   if (scenario.jumping) {
-    loop.car = VehicleState::FromVector(loop.car.ToVector() + loop.noise.Sample());
+    loop.car = VehicleState::from_vector(loop.car.to_vector() + loop.noise.sample());
   }
   // From the commanded lane, 6 to 12 s after each switch (the car leaves
   // about 3 s before the next switch: the logic looks 8 plan steps ahead).
-  const double lane = road.ToRoad({loop.car.x, loop.car.y}).lane;
+  const double lane = road.to_road({loop.car.x, loop.car.y}).lane;
   const double since_switch = std::fmod(std::max(0.0, t - 4.0), 16.0);
   if (t > 4.0 && since_switch > 6.0 && since_switch < 12.0) {
     loop.max_lane_error = std::max(loop.max_lane_error, std::abs(lane - CommandedLane(t)));
@@ -244,7 +244,7 @@ void BenchSil() {
   for (int i = 0; i < kSteps; ++i) {
     const double lane_command = (i / 100) % 2;  // a lane change every 10 s
     for (SilTracker& tracker : trackers) {
-      tracker.Step({0.0, lane_command}, RoadGeometry::OnStraightRoad(road, tracker.state()),
+      tracker.step({0.0, lane_command}, RoadGeometry::on_straight_road(road, tracker.state()),
                    kPeriod);
     }
   }

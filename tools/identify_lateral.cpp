@@ -159,13 +159,13 @@ double steer_at_step(const tracker::SteeringGains& gains, double speed_mps) {
   tracker::SteeringLawInput at_step;
   at_step.lane_command = 1.0;
   at_step.speed_mps = speed_mps;
-  return tracker::SteeringAngle(tracker_options(gains, false).steering, at_step);
+  return tracker::steering_angle(tracker_options(gains, false).steering, at_step);
 }
 
 // Lateral acceleration of the path at that steer: v^2 sin(beta) / L_m.
 double lateral_acceleration_at_step(const tracker::SteeringGains& gains, double speed_mps) {
-  const double rear_m = 0.5 * tracker::KinematicModelParameters{}.wheelbase_m;
-  return speed_mps * speed_mps * std::sin(tracker::SideSlipAngle(steer_at_step(gains, speed_mps))) / rear_m;
+  const double rear_m = 0.5 * tracker::KinematicModelParams{}.wheelbase_m;
+  return speed_mps * speed_mps * std::sin(tracker::side_slip_angle(steer_at_step(gains, speed_mps))) / rear_m;
 }
 
 struct LaneKeeping {
@@ -424,7 +424,7 @@ int tune(const Args& a) {
 }
 
 int run(const Args& a) {
-  tracker::Validate(tracker_options(a.gains, true).steering);
+  tracker::validate(tracker_options(a.gains, true).steering);
   if (a.tune) return tune(a);
   const std::vector<LateralRecord> records = record_all(a, a.gains);
   std::size_t samples = 0;

@@ -125,8 +125,8 @@ TrackerLateralPlant::TrackerLateralPlant(const tracker::SilTrackerOptions& optio
 
 LateralObservation TrackerLateralPlant::observe() const {
   const tracker::VehicleState& s = tracker_.state();
-  const double heading_rel_road = tracker::WrapAngle(s.theta - road_.heading_rad());
-  return {road_.ToRoad({s.x, s.y}).lane, s.v * std::sin(heading_rel_road) / road_.lane_width_m()};
+  const double heading_rel_road = tracker::wrap_angle(s.theta - road_.heading_rad());
+  return {road_.to_road({s.x, s.y}).lane, s.v * std::sin(heading_rel_road) / road_.lane_width_m()};
 }
 
 void TrackerLateralPlant::step(double lane_command, double dt_s) {
@@ -134,8 +134,8 @@ void TrackerLateralPlant::step(double lane_command, double dt_s) {
   // dynamics, so it does not disturb them.
   constexpr double kSpeedGainPerS = 0.5;
   const double accel_command = kSpeedGainPerS * (speed_mps_ - tracker_.speed());
-  tracker_.Step({accel_command, lane_command},
-                tracker::RoadGeometry::OnStraightRoad(road_, tracker_.state()), dt_s);
+  tracker_.step({accel_command, lane_command},
+                tracker::RoadGeometry::on_straight_road(road_, tracker_.state()), dt_s);
 }
 
 ModelLateralPlant::ModelLateralPlant(const planner::ModelParams& params, double lane_noise_std,
@@ -149,8 +149,8 @@ void ModelLateralPlant::step(double lane_command, double dt_s) {
   const LateralStep s = lateral_step(params_, dt_s);
   Eigen::Vector2d x(state_.lane, state_.lane_rate);
   x = s.a * x + s.b * lane_command;
-  state_.lane = x(0) + lane_noise_std_ * normals_.Next();
-  state_.lane_rate = x(1) + rate_noise_std_ * normals_.Next();
+  state_.lane = x(0) + lane_noise_std_ * normals_.next();
+  state_.lane_rate = x(1) + rate_noise_std_ * normals_.next();
 }
 
 LateralRecord record_responses(LateralPlant& plant, const ExperimentOptions& options,

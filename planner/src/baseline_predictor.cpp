@@ -98,7 +98,7 @@ NeighbourTrajectory BaselinePredictor::predict(const VehicleObservation& v, Neig
   nb.id = v.id;
   nb.length_m = v.length_m;
   nb.width_m = v.width_m;
-  nb.s_m = role == NeighbourRole::ImmediateTrailing ? following_positions(v, ego, p)
+  nb.s_m = role == NeighbourRole::kImmediateTrailing ? following_positions(v, ego, p)
                                                     : free_positions(v, ego, p);
   for (int k = 0; k <= p.horizon_steps; ++k)
     nb.l_lane.push_back(predicted_lane_position(v.l_lane, v.lateral_rate_lane_ps, k * p.dt_s,

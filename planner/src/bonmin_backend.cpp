@@ -40,7 +40,7 @@ std::vector<Triplet> merged(const std::vector<Triplet>& in) {
 Miqp split_integer_equalities(const Miqp& in) {
   std::vector<bool> integer_only(static_cast<size_t>(in.num_rows()), true);
   for (const Triplet& t : in.rows)
-    if (in.variable_types[t.col] == VariableType::Continuous) integer_only[t.row] = false;
+    if (in.variable_types[t.col] == VariableType::kContinuous) integer_only[t.row] = false;
   Miqp out = in;
   for (int r = 0; r < in.num_rows(); ++r) {
     if (!integer_only[r] || in.row_lower[r] != in.row_upper[r]) continue;
@@ -79,9 +79,9 @@ class MiqpTminlp final : public Bonmin::TMINLP {
   bool get_variables_types(Ipopt::Index n, VariableType* types) override {
     for (Ipopt::Index i = 0; i < n; ++i) {
       switch (m_.variable_types[i]) {
-        case gnep::planner::VariableType::Continuous: types[i] = CONTINUOUS; break;
-        case gnep::planner::VariableType::Binary: types[i] = BINARY; break;
-        case gnep::planner::VariableType::Integer: types[i] = INTEGER; break;
+        case gnep::planner::VariableType::kContinuous: types[i] = CONTINUOUS; break;
+        case gnep::planner::VariableType::kBinary: types[i] = BINARY; break;
+        case gnep::planner::VariableType::kInteger: types[i] = INTEGER; break;
       }
     }
     return true;
@@ -176,7 +176,7 @@ class MiqpTminlp final : public Bonmin::TMINLP {
   BranchingInfo branching_;
 };
 
-void set_options(Bonmin::BonminSetup& setup, const SolverSettings& s, const BonminOptions& o) {
+void set_options(Bonmin::BonminSetup& setup, const SolverOptions& s, const BonminOptions& o) {
   auto opt = setup.options();
   opt->SetStringValue("bonmin.algorithm", "B-BB");
   opt->SetStringValue("bonmin.node_comparison", o.node_comparison);
@@ -208,7 +208,7 @@ class BoundReportingBab : public Bonmin::Bab {
 };
 
 // One Bonmin run on `miqp` (integer equalities split, see above).
-MiqpResult run_bonmin(const Miqp& miqp, const SolverSettings& settings,
+MiqpResult run_bonmin(const Miqp& miqp, const SolverOptions& settings,
                       const BonminOptions& options, double bound_relax_factor) {
   MiqpResult res;
   const Miqp split = split_integer_equalities(miqp);
@@ -235,35 +235,35 @@ MiqpResult run_bonmin(const Miqp& miqp, const SolverSettings& settings,
     const bool out_of_time = elapsed >= settings.time_limit_s;
     switch (bab.mipStatus()) {
       case Bonmin::Bab::FeasibleOptimal:
-        res.info.status = SolveStatus::Optimal;
+        res.info.status = SolveStatus::kOptimal;
         break;
       case Bonmin::Bab::ProvenInfeasible:
-        res.info.status = SolveStatus::Infeasible;
+        res.info.status = SolveStatus::kInfeasible;
         break;
       case Bonmin::Bab::Feasible:
-        res.info.status = out_of_time ? SolveStatus::TimeLimitWithIncumbent
-                                      : SolveStatus::NodeLimitWithIncumbent;
+        res.info.status = out_of_time ? SolveStatus::kTimeLimitWithIncumbent
+                                      : SolveStatus::kNodeLimitWithIncumbent;
         break;
       case Bonmin::Bab::NoSolutionKnown:
-        res.info.status = out_of_time ? SolveStatus::TimeLimitNoIncumbent
-                                      : SolveStatus::NodeLimitNoIncumbent;
+        res.info.status = out_of_time ? SolveStatus::kTimeLimitNoIncumbent
+                                      : SolveStatus::kNodeLimitNoIncumbent;
         break;
       default:
-        res.info.status = SolveStatus::NumericalError;
+        res.info.status = SolveStatus::kNumericalError;
         res.info.message = "Bonmin: continuous relaxation unbounded or infeasible";
     }
   } catch (const std::exception& e) {
-    res.info.status = SolveStatus::NumericalError;
+    res.info.status = SolveStatus::kNumericalError;
     res.info.message = std::string("Bonmin: ") + e.what();
   } catch (Bonmin::TNLPSolver::UnsolvedError* e) {
     // Bonmin throws this one by pointer and the catcher owns it; caught by
     // `...` it leaked, with the NLP it holds (LeakSanitizer in the sanitizer
     // build, planner_solver.AnOverflowingMiqpIsANumericalErrorForEveryBigMBackend).
     const std::unique_ptr<Bonmin::TNLPSolver::UnsolvedError> error(e);
-    res.info.status = SolveStatus::NumericalError;
+    res.info.status = SolveStatus::kNumericalError;
     res.info.message = "Bonmin: " + error->solverName() + " could not solve a node's NLP (" + error->errorName() + ")";
   } catch (...) {
-    res.info.status = SolveStatus::NumericalError;
+    res.info.status = SolveStatus::kNumericalError;
     res.info.message = "Bonmin threw an exception";
   }
   return res;
@@ -275,12 +275,12 @@ bool fix_integers(const Miqp& miqp, const std::vector<double>& x, Miqp* fixed) {
   *fixed = Miqp();
   std::vector<bool> has_continuous(static_cast<size_t>(miqp.num_rows()), false);
   for (const Triplet& t : miqp.rows)
-    if (miqp.variable_types[t.col] == VariableType::Continuous) has_continuous[t.row] = true;
+    if (miqp.variable_types[t.col] == VariableType::kContinuous) has_continuous[t.row] = true;
   std::vector<double> rounded = x;
   for (int i = 0; i < miqp.num_variables(); ++i) {
-    const bool integer = miqp.variable_types[i] != VariableType::Continuous;
+    const bool integer = miqp.variable_types[i] != VariableType::kContinuous;
     if (integer) rounded[i] = std::round(x[i]);
-    fixed->add_variable(miqp.variable_names[i], VariableType::Continuous,
+    fixed->add_variable(miqp.variable_names[i], VariableType::kContinuous,
                         integer ? rounded[i] : miqp.var_lower[i],
                         integer ? rounded[i] : miqp.var_upper[i]);
   }
@@ -304,7 +304,7 @@ bool fix_integers(const Miqp& miqp, const std::vector<double>& x, Miqp* fixed) {
 
 }  // namespace
 
-MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverSettings& settings,
+MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverOptions& settings,
                              const BonminOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   // B-BB with Ipopt's default bound relaxation (an interior point needs an
@@ -318,10 +318,10 @@ MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverSettings& settings,
   if (options.polish && has_solution(res.info.status) && fix_integers(miqp, res.x, &fixed)) {
     BonminOptions tight = options;
     tight.ipopt_tol = options.polish_tol;
-    SolverSettings once = settings;
+    SolverOptions once = settings;
     once.time_limit_s = kInf;
     const MiqpResult polished = run_bonmin(fixed, once, tight, 0.0);
-    if (polished.info.status == SolveStatus::Optimal) {
+    if (polished.info.status == SolveStatus::kOptimal) {
       res.x = polished.x;
       res.info.objective = miqp.objective(res.x);
       res.info.qp_solves += polished.info.qp_solves;

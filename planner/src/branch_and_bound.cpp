@@ -22,8 +22,8 @@ struct Disjunction {
   int k = 0;
   double behind_limit = 0.0;
   double ahead_limit = 0.0;
-  Side hint = Side::None;
-  Side decided = Side::None;
+  Side hint = Side::kNone;
+  Side decided = Side::kNone;
 };
 
 // What a branch restores when it returns. The QP's iterate is saved only
@@ -76,11 +76,11 @@ using detail::LaneTreeNode;
 using detail::QpRow;
 using detail::RowKind;
 
-Side opposite(Side s) { return s == Side::Behind ? Side::Ahead : Side::Behind; }
+Side opposite(Side s) { return s == Side::kBehind ? Side::kAhead : Side::kBehind; }
 
 class Search {
  public:
-  Search(const MpcProblem& pb, const SolverSettings& s, const WarmStart* warm, detail::BnbWorkspace& ws)
+  Search(const MpcProblem& pb, const SolverOptions& s, const WarmStart* warm, detail::BnbWorkspace& ws)
       : pb_(pb), limits_(s), warm_(warm), ws_(ws), qp_(ws.qp) {}
 
   MpcSolution run() {
@@ -150,7 +150,7 @@ class Search {
   }
 
   void read_hints() {
-    ws_.hints.assign(static_cast<size_t>(J_ * (T_ + 1)), Side::None);
+    ws_.hints.assign(static_cast<size_t>(J_ * (T_ + 1)), Side::kNone);
     if (!warm_) return;
     for (int j = 0; j < J_; ++j)
       for (size_t w = 0; w < warm_->neighbour_ids.size() && w < warm_->sides.size(); ++w) {
@@ -187,7 +187,7 @@ class Search {
     for (int k = 0; k < T_; ++k)  // (10) with Delta u = 0: v_k + eps_1 >= -gamma v_low
       qp_.add_row({RowKind::kSpeed, k, 1.0, kSlackLaneSpeed, -gamma * vlow - d.v_free(k)});
     ++qp_solves_;
-    return solve_qp(kInf) == QpStatus::Optimal;
+    return solve_qp(kInf) == QpStatus::kOptimal;
   }
 
   double prune_threshold() const { return limits_.prune_threshold(incumbent_); }
@@ -215,7 +215,7 @@ class Search {
         ++qp_solves_;
         const QpStatus st = solve_qp(prune_threshold() - off);
         if (limits_.node_failed(st)) return;
-        if (st == QpStatus::Cutoff) {
+        if (st == QpStatus::kCutoff) {
           prune(qp_.objective() + off);
           return;
         }
@@ -275,7 +275,7 @@ class Search {
     const int open = depth_ > 0 ? ws_.frames[static_cast<size_t>(depth_ - 1)].version : -1;
     while (saved_ > 0 && ws_.saved[static_cast<size_t>(saved_ - 1)].version > open) --saved_;
     while (static_cast<int>(ws_.decisions.size()) > f.decisions) {
-      ws_.disjunctions[static_cast<size_t>(ws_.decisions.back())].decided = Side::None;
+      ws_.disjunctions[static_cast<size_t>(ws_.decisions.back())].decided = Side::kNone;
       ws_.decisions.pop_back();
     }
     while (static_cast<int>(ws_.disjunctions.size()) > f.disjunctions) {
@@ -357,12 +357,12 @@ class Search {
     const int index = static_cast<int>(ws_.disjunctions.size());
     ws_.disjunctions.push_back({j, k, centre - collision_reach(pb_, j, k, GapSide::kBehind),
                                 centre + collision_reach(pb_, j, k, GapSide::kAhead), ws_.hints[at(j, k)],
-                                Side::None});
+                                Side::kNone});
     ws_.slot[at(j, k)] = index;
     const int before = k > 1 ? ws_.slot[at(j, k - 1)] : -1;
     if (before < 0) return;
     const Side side = ws_.disjunctions[static_cast<size_t>(before)].decided;
-    if (side == Side::None) return;
+    if (side == Side::kNone) return;
     const double flip = std::max(bound, ws_.flips.flip(j, k - 1, side));
     if (flip < prune_threshold()) return;
     prune(flip);
@@ -374,7 +374,7 @@ class Search {
     d.decided = side;
     ws_.decisions.push_back(index);
     const double s_free = ws_.data.s_free(d.k);
-    if (side == Side::Behind)  // -s_k + eps_3 >= -limit
+    if (side == Side::kBehind)  // -s_k + eps_3 >= -limit
       qp_.add_row({RowKind::kPosition, d.k, -1.0, kSlackCollision, s_free - d.behind_limit});
     else  // s_k + eps_3 >= limit
       qp_.add_row({RowKind::kPosition, d.k, 1.0, kSlackCollision, d.ahead_limit - s_free});
@@ -400,7 +400,7 @@ class Search {
     double worst = 0.0;
     for (size_t i = 0; i < ws_.disjunctions.size(); ++i) {
       const Disjunction& d = ws_.disjunctions[i];
-      if (d.decided != Side::None) continue;
+      if (d.decided != Side::kNone) continue;
       double behind, ahead;
       violations(d, &behind, &ahead);
       const double v = std::min(behind, ahead);
@@ -419,13 +419,13 @@ class Search {
     double lb = 0.0;
     if (d.k > 1) {
       const int before = ws_.slot[at(d.neighbour, d.k - 1)];
-      const Side s = before >= 0 ? ws_.disjunctions[static_cast<size_t>(before)].decided : Side::None;
-      if (s != Side::None && s != side) lb = std::max(lb, ws_.flips.flip(d.neighbour, d.k - 1, s));
+      const Side s = before >= 0 ? ws_.disjunctions[static_cast<size_t>(before)].decided : Side::kNone;
+      if (s != Side::kNone && s != side) lb = std::max(lb, ws_.flips.flip(d.neighbour, d.k - 1, s));
     }
     if (d.k < T_) {
       const int after = ws_.slot[at(d.neighbour, d.k + 1)];
-      const Side s = after >= 0 ? ws_.disjunctions[static_cast<size_t>(after)].decided : Side::None;
-      if (s != Side::None && s != side) lb = std::max(lb, ws_.flips.flip(d.neighbour, d.k, side));
+      const Side s = after >= 0 ? ws_.disjunctions[static_cast<size_t>(after)].decided : Side::kNone;
+      if (s != Side::kNone && s != side) lb = std::max(lb, ws_.flips.flip(d.neighbour, d.k, side));
     }
     return lb;
   }
@@ -437,7 +437,7 @@ class Search {
     double behind, ahead;
     violations(ws_.disjunctions[static_cast<size_t>(b)], &behind, &ahead);
     Side first = ws_.disjunctions[static_cast<size_t>(b)].hint;
-    if (first == Side::None) first = behind < ahead ? Side::Behind : Side::Ahead;
+    if (first == Side::kNone) first = behind < ahead ? Side::kBehind : Side::kAhead;
     const Side sides[2] = {first, opposite(first)};
     double lb[2];
     bool take[2];
@@ -467,13 +467,13 @@ class Search {
     incumbent_ = value;
     best_leaf_ = leaf;
     ws_.best_y = qp_.y();
-    ws_.best_sides.assign(static_cast<size_t>(J_ * (T_ + 1)), Side::None);
+    ws_.best_sides.assign(static_cast<size_t>(J_ * (T_ + 1)), Side::kNone);
     for (const Disjunction& d : ws_.disjunctions) {
       Side side = d.decided;
-      if (side == Side::None) {
+      if (side == Side::kNone) {
         double behind, ahead;
         violations(d, &behind, &ahead);
-        side = behind <= ahead ? Side::Behind : Side::Ahead;
+        side = behind <= ahead ? Side::kBehind : Side::kAhead;
       }
       ws_.best_sides[at(d.neighbour, d.k)] = side;
     }
@@ -482,14 +482,14 @@ class Search {
   // The sides of a plan given by its states (the warm incumbent): for each
   // overlap, the side it violates least.
   std::vector<std::vector<Side>> sides_of(const std::vector<State>& x, double eps3) const {
-    std::vector<std::vector<Side>> out(static_cast<size_t>(J_), std::vector<Side>(T_ + 1, Side::None));
+    std::vector<std::vector<Side>> out(static_cast<size_t>(J_), std::vector<Side>(T_ + 1, Side::kNone));
     for (int j = 0; j < J_; ++j) {
       const NeighbourTrajectory& nb = pb_.neighbours[static_cast<size_t>(j)];
       for (int k = 1; k <= T_; ++k) {
         if (std::abs(x[k](kL) - nb.l_lane[k]) >= ws_.half_band[j]) continue;
         const double behind = x[k](kS) - eps3 - (nb.s_m[k] - collision_reach(pb_, j, k, GapSide::kBehind));
         const double ahead = (nb.s_m[k] + collision_reach(pb_, j, k, GapSide::kAhead)) - x[k](kS) - eps3;
-        out[j][k] = behind <= ahead ? Side::Behind : Side::Ahead;
+        out[j][k] = behind <= ahead ? Side::kBehind : Side::kAhead;
       }
     }
     return out;
@@ -500,7 +500,7 @@ class Search {
       sol.u_a.assign(ws_.best_y.data(), ws_.best_y.data() + T_);
       ws_.tree.commands(best_leaf_, &sol.u_l);
       for (int i = 0; i < kNumSlacks; ++i) sol.slacks[i] = ws_.best_y(T_ + i);
-      sol.sides.assign(static_cast<size_t>(J_), std::vector<Side>(T_ + 1, Side::None));
+      sol.sides.assign(static_cast<size_t>(J_), std::vector<Side>(T_ + 1, Side::kNone));
       for (int j = 0; j < J_; ++j)
         for (int k = 0; k <= T_; ++k) sol.sides[j][k] = ws_.best_sides[at(j, k)];
       sol.states = simulate(pb_, ws_.shape.model, sol.u_a, sol.u_l);
@@ -549,7 +549,7 @@ class Search {
 
 }  // namespace
 
-BranchAndBoundSolver::BranchAndBoundSolver(SolverSettings settings)
+BranchAndBoundSolver::BranchAndBoundSolver(SolverOptions settings)
     : settings_(settings), workspace_(std::make_unique<detail::BnbWorkspace>()) {}
 BranchAndBoundSolver::~BranchAndBoundSolver() = default;
 BranchAndBoundSolver::BranchAndBoundSolver(BranchAndBoundSolver&&) noexcept = default;

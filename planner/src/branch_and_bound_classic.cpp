@@ -29,12 +29,12 @@ struct Disjunction {
   int k = 0;
   double behind_limit = 0.0;
   double ahead_limit = 0.0;
-  Side hint = Side::None;
+  Side hint = Side::kNone;
 };
 
 class Search {
  public:
-  Search(const MpcProblem& pb, const SolverSettings& s, const WarmStart* warm)
+  Search(const MpcProblem& pb, const SolverOptions& s, const WarmStart* warm)
       : pb_(pb), limits_(s), warm_(warm) {}
 
   MpcSolution run() {
@@ -45,7 +45,7 @@ class Search {
     read_hints();
     DenseQp root(cond_.H, cond_.g);
     detail::add_base_constraints(cond_, pb_, root);
-    if (root.solve() != QpStatus::Optimal) {
+    if (root.solve() != QpStatus::kOptimal) {
       limits_.root_failed();
       sol.info.message = "the collision-free root QP failed";
       return finish(sol);
@@ -72,7 +72,7 @@ class Search {
   // Hints from the warm start, by neighbour id.
   void read_hints() {
     const int T = pb_.params.horizon_steps;
-    hints_.assign(pb_.neighbours.size(), std::vector<Side>(T + 1, Side::None));
+    hints_.assign(pb_.neighbours.size(), std::vector<Side>(T + 1, Side::kNone));
     if (!warm_) return;
     for (size_t j = 0; j < pb_.neighbours.size(); ++j)
       for (size_t w = 0; w < warm_->neighbour_ids.size() && w < warm_->sides.size(); ++w) {
@@ -118,7 +118,7 @@ class Search {
     DenseQp node = root;
     for (int k = 0; k < T; ++k)
       if (seq.change[k] != 0) detail::add_lane_change_speed_row(cond_, pb_, k, seq.change[k], node);
-    std::vector<Side> decided(disj.size(), Side::None);
+    std::vector<Side> decided(disj.size(), Side::kNone);
     Context ctx{index, seq.lateral_cost + cond_.constant, disj, decided};
     explore(std::move(node), ctx, -kInf);
   }
@@ -140,7 +140,7 @@ class Search {
     const QpStatus st = qp.solve(prune_threshold() - ctx.offset);
     if (limits_.node_failed(st)) return;
     const double bound = qp.objective() + ctx.offset;
-    if (st == QpStatus::Cutoff || bound >= prune_threshold()) {
+    if (st == QpStatus::kCutoff || bound >= prune_threshold()) {
       pruned_bound_ = std::min(pruned_bound_, bound);
       return;
     }
@@ -149,7 +149,7 @@ class Search {
     int branch = -1;
     double worst = 0.0;
     for (size_t i = 0; i < ctx.disj.size(); ++i) {
-      if (ctx.decided[i] != Side::None) continue;
+      if (ctx.decided[i] != Side::kNone) continue;
       const Disjunction& d = ctx.disj[i];
       const double s = cond_.position(y, d.k);
       const double v = std::min(s - eps3 - d.behind_limit, d.ahead_limit - s - eps3);
@@ -165,21 +165,21 @@ class Search {
     const Disjunction& d = ctx.disj[branch];
     const double s = cond_.position(y, d.k);
     Side first = d.hint;
-    if (first == Side::None)
-      first = (s - eps3 - d.behind_limit) < (d.ahead_limit - s - eps3) ? Side::Behind : Side::Ahead;
-    const Side second = first == Side::Behind ? Side::Ahead : Side::Behind;
+    if (first == Side::kNone)
+      first = (s - eps3 - d.behind_limit) < (d.ahead_limit - s - eps3) ? Side::kBehind : Side::kAhead;
+    const Side second = first == Side::kBehind ? Side::kAhead : Side::kBehind;
     for (Side side : {first, second}) {
       if (bound >= prune_threshold()) {
         pruned_bound_ = std::min(pruned_bound_, bound);
         return;
       }
-      const bool behind = side == Side::Behind;
+      const bool behind = side == Side::kBehind;
       // The first child copies the node; the last one takes it over.
       DenseQp child = side == first ? DenseQp(qp) : DenseQp(std::move(qp));
       detail::add_side_row(cond_, d.k, behind, behind ? d.behind_limit : d.ahead_limit, child);
       ctx.decided[branch] = side;
       explore(std::move(child), ctx, bound);
-      ctx.decided[branch] = Side::None;
+      ctx.decided[branch] = Side::kNone;
     }
   }
 
@@ -189,14 +189,14 @@ class Search {
     best_y_ = y;
     best_sequence_ = ctx.sequence;
     const int T = pb_.params.horizon_steps;
-    best_sides_.assign(pb_.neighbours.size(), std::vector<Side>(T + 1, Side::None));
+    best_sides_.assign(pb_.neighbours.size(), std::vector<Side>(T + 1, Side::kNone));
     const double eps3 = y(cond_.slack(kSlackCollision));
     for (size_t i = 0; i < ctx.disj.size(); ++i) {
       const Disjunction& d = ctx.disj[i];
       Side side = ctx.decided[i];
-      if (side == Side::None) {
+      if (side == Side::kNone) {
         const double s = cond_.position(y, d.k);
-        side = (s - eps3 - d.behind_limit) <= (d.ahead_limit - s - eps3) ? Side::Behind : Side::Ahead;
+        side = (s - eps3 - d.behind_limit) <= (d.ahead_limit - s - eps3) ? Side::kBehind : Side::kAhead;
       }
       best_sides_[d.neighbour][d.k] = side;
     }

@@ -8,11 +8,11 @@ namespace gnep::planner {
 
 const char* to_string(QpStatus s) {
   switch (s) {
-    case QpStatus::Optimal: return "Optimal";
-    case QpStatus::Infeasible: return "Infeasible";
-    case QpStatus::Cutoff: return "Cutoff";
-    case QpStatus::IterationLimit: return "IterationLimit";
-    case QpStatus::NotConvex: return "NotConvex";
+    case QpStatus::kOptimal: return "Optimal";
+    case QpStatus::kInfeasible: return "Infeasible";
+    case QpStatus::kCutoff: return "Cutoff";
+    case QpStatus::kIterationLimit: return "IterationLimit";
+    case QpStatus::kNotConvex: return "NotConvex";
   }
   return "?";
 }
@@ -31,7 +31,7 @@ void rotate_columns(Eigen::MatrixXd& M, int a, int b, double c, double s) {
 }  // namespace
 
 DenseQp::DenseQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                 DenseQpSettings settings)
+                 DenseQpOptions settings)
     : settings_(settings),
       H_(std::make_shared<const Eigen::MatrixXd>(H)),
       g_(std::make_shared<const Eigen::VectorXd>(g)) {
@@ -78,14 +78,14 @@ double DenseQp::violation_tolerance(int i) const {
 }
 
 QpStatus DenseQp::solve(double cutoff) {
-  if (!convex_) return QpStatus::NotConvex;
+  if (!convex_) return QpStatus::kNotConvex;
   const int n = num_variables(), m = num_constraints();
   const int max_iterations =
       settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n + m) + 100;
   int budget = max_iterations;
   Eigen::VectorXd dvec(n), z(n), r(n);
   while (true) {
-    if (f_ >= cutoff) return QpStatus::Cutoff;
+    if (f_ >= cutoff) return QpStatus::kCutoff;
     // The most violated constraint enters next.
     int p = -1;
     double worst = 0.0;
@@ -98,18 +98,18 @@ QpStatus DenseQp::solve(double cutoff) {
     if (p < 0) {
       // The running objective accumulates rounding over the updates.
       f_ = 0.5 * x_.dot(*H_ * x_) + g_->dot(x_);
-      return QpStatus::Optimal;
+      return QpStatus::kOptimal;
     }
     double u_p = 0.0;
     while (true) {
-      if (--budget < 0) return QpStatus::IterationLimit;
+      if (--budget < 0) return QpStatus::kIterationLimit;
       const auto np = C_.row(p).transpose();
       dvec.noalias() = J_.transpose() * np;
       z.noalias() = J_.rightCols(n - q_) * dvec.tail(n - q_);
       r.head(q_) = R_.topLeftCorner(q_, q_).triangularView<Eigen::Upper>().solve(dvec.head(q_));
       const double zn = z.dot(np);
       const detail::GiStep step = detail::choose_step(u_, r, q_, zn, np.dot(x_) - d_(p), dvec.squaredNorm());
-      if (step.infeasible) return QpStatus::Infeasible;
+      if (step.infeasible) return QpStatus::kInfeasible;
       const double t = step.length;
       if (step.primal) {
         x_ += t * z;
@@ -119,12 +119,12 @@ QpStatus DenseQp::solve(double cutoff) {
       u_p += t;
       if (step.enters) {
         u_(q_) = u_p;
-        if (!add_active(p)) return QpStatus::IterationLimit;
+        if (!add_active(p)) return QpStatus::kIterationLimit;
         break;
       }
       drop_active(step.drop);  // a constraint leaves; with no primal step only the duals moved
       if (!step.primal) continue;
-      if (f_ >= cutoff) return QpStatus::Cutoff;
+      if (f_ >= cutoff) return QpStatus::kCutoff;
     }
   }
 }

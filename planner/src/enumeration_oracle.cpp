@@ -83,7 +83,7 @@ class BoundPropagator {
 
   bool update(int c, double new_lo, double new_hi, std::vector<double>& lb,
               std::vector<double>& ub, bool* changed) const {
-    const bool integer = m_.variable_types[c] != VariableType::Continuous;
+    const bool integer = m_.variable_types[c] != VariableType::kContinuous;
     // Loosen every derived bound a little (never cut a feasible point) and
     // accept only real improvements (no endless creeping).
     auto margin = [](double v) { return 1e-9 * (1.0 + std::abs(v)); };
@@ -119,7 +119,7 @@ class LeafQp {
   explicit LeafQp(const Miqp& m) : m_(m), n_(m.num_variables()) {
     std::vector<bool> is_pinned(static_cast<size_t>(n_), false);
     for (int i = 0; i < n_; ++i)
-      if (m.variable_types[i] != VariableType::Continuous || m.var_lower[i] == m.var_upper[i]) {
+      if (m.variable_types[i] != VariableType::kContinuous || m.var_lower[i] == m.var_upper[i]) {
         pinned_.push_back(i);
         is_pinned[i] = true;
       }
@@ -196,8 +196,8 @@ class LeafQp {
     DenseQp qp(Hr_, gr);
     for (size_t i = 0; i < G_.size(); ++i) qp.add_constraint(G_[i], h_[i] - a_[i].dot(xp));
     const QpStatus st = qp.solve();
-    if (st == QpStatus::Infeasible) return false;
-    if (st != QpStatus::Optimal) {
+    if (st == QpStatus::kInfeasible) return false;
+    if (st != QpStatus::kOptimal) {
       *error = true;
       return false;
     }
@@ -224,10 +224,10 @@ class LeafQp {
 
 class Enumerator {
  public:
-  Enumerator(const Miqp& m, const SolverSettings& s)
+  Enumerator(const Miqp& m, const SolverOptions& s)
       : m_(m), settings_(s), propagator_(m), leaf_(m), start_(Clock::now()) {
     for (int i = 0; i < m.num_variables(); ++i)
-      if (m.variable_types[i] != VariableType::Continuous) integers_.push_back(i);
+      if (m.variable_types[i] != VariableType::kContinuous) integers_.push_back(i);
   }
 
   MiqpResult run() {
@@ -245,14 +245,14 @@ class Enumerator {
     res.info.solve_time_s = elapsed();
     const bool found = !best_x_.empty();
     if (error_) {
-      res.info.status = SolveStatus::NumericalError;
+      res.info.status = SolveStatus::kNumericalError;
       res.info.message = "a leaf QP failed";
     } else if (stopped_time_) {
-      res.info.status = found ? SolveStatus::TimeLimitWithIncumbent : SolveStatus::TimeLimitNoIncumbent;
+      res.info.status = found ? SolveStatus::kTimeLimitWithIncumbent : SolveStatus::kTimeLimitNoIncumbent;
     } else if (stopped_nodes_) {
-      res.info.status = found ? SolveStatus::NodeLimitWithIncumbent : SolveStatus::NodeLimitNoIncumbent;
+      res.info.status = found ? SolveStatus::kNodeLimitWithIncumbent : SolveStatus::kNodeLimitNoIncumbent;
     } else {
-      res.info.status = found ? SolveStatus::Optimal : SolveStatus::Infeasible;
+      res.info.status = found ? SolveStatus::kOptimal : SolveStatus::kInfeasible;
       if (found) {
         res.info.bound = best_;
         res.info.gap = 0.0;
@@ -294,7 +294,7 @@ class Enumerator {
   }
 
   const Miqp& m_;
-  SolverSettings settings_;
+  SolverOptions settings_;
   BoundPropagator propagator_;
   LeafQp leaf_;
   Clock::time_point start_;
@@ -307,7 +307,7 @@ class Enumerator {
 
 }  // namespace
 
-MiqpResult solve_by_enumeration(const Miqp& miqp, const SolverSettings& settings) {
+MiqpResult solve_by_enumeration(const Miqp& miqp, const SolverOptions& settings) {
   return Enumerator(miqp, settings).run();
 }
 
@@ -326,25 +326,25 @@ MiqpResult FixedIntegerQp::solve(const std::vector<double>& values) const {
   const Miqp& m = impl_->miqp;
   MiqpResult res;
   if (static_cast<int>(values.size()) != m.num_variables()) {
-    res.info.status = SolveStatus::InvalidProblem;
+    res.info.status = SolveStatus::kInvalidProblem;
     res.info.message = "FixedIntegerQp::solve: one value per variable expected";
     return res;
   }
   // Integers at the given values, fixed continuous variables at their bound.
   std::vector<double> pinned = m.var_lower;
   for (int i = 0; i < m.num_variables(); ++i)
-    if (m.variable_types[i] != VariableType::Continuous) pinned[i] = std::round(values[i]);
-  res.info.status = SolveStatus::Infeasible;
+    if (m.variable_types[i] != VariableType::kContinuous) pinned[i] = std::round(values[i]);
+  res.info.status = SolveStatus::kInfeasible;
   if (!impl_->leaf.pinned_rows_hold(pinned)) return res;
   bool error = false;
   double objective = kInf;
   if (impl_->leaf.solve(pinned, &res.x, &objective, &error)) {
-    res.info.status = SolveStatus::Optimal;
+    res.info.status = SolveStatus::kOptimal;
     res.info.objective = objective;
     res.info.bound = objective;
     res.info.gap = 0.0;
   } else if (error) {
-    res.info.status = SolveStatus::NumericalError;
+    res.info.status = SolveStatus::kNumericalError;
     res.info.message = "the leaf QP failed";
   }
   res.info.qp_solves = 1;

@@ -32,7 +32,7 @@ class FlipBounds {
   // (1 <= k < T).
   double flip(int j, int k, Side from) const {
     const size_t i = static_cast<size_t>(j * stride_ + k);
-    return from == Side::Behind ? behind_to_ahead_[i] : ahead_to_behind_[i];
+    return from == Side::kBehind ? behind_to_ahead_[i] : ahead_to_behind_[i];
   }
 
  private:

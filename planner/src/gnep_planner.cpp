@@ -73,9 +73,9 @@ NeighbourTrajectory GnepPlanner::modelled_neighbour(const VehicleObservation& v,
   // immediate trailing one.
   nb.extra_gap_behind_m.clear();
   nb.extra_gap_ahead_m.clear();
-  if (!options_.share_intentions && role == NeighbourRole::ImmediatePreceding)
+  if (!options_.share_intentions && role == NeighbourRole::kImmediatePreceding)
     nb.extra_gap_behind_m = chance_gaps_preceding_;
-  if (!options_.share_intentions && role == NeighbourRole::ImmediateTrailing)
+  if (!options_.share_intentions && role == NeighbourRole::kImmediateTrailing)
     nb.extra_gap_ahead_m = chance_gaps_trailing_;
   return nb;
 }
@@ -126,7 +126,7 @@ WarmStart GnepPlanner::warm_start(const Memory& m, double time_s) const {
   }
   w.neighbour_ids = m.neighbour_ids;
   for (const auto& sides : m.last.sides) {
-    std::vector<Side> shifted(static_cast<size_t>(T) + 1, Side::None);
+    std::vector<Side> shifted(static_cast<size_t>(T) + 1, Side::kNone);
     for (int k = 1; k <= T; ++k) shifted[k] = sides[static_cast<size_t>(std::min(k + shift, T))];
     w.sides.push_back(shifted);
   }

@@ -13,13 +13,13 @@ namespace gnep::planner {
 
 bool gurobi_available() { return true; }
 
-MiqpResult solve_with_gurobi(const Miqp& m, const SolverSettings& s) {
+MiqpResult solve_with_gurobi(const Miqp& m, const SolverOptions& s) {
   const auto start = std::chrono::steady_clock::now();
   MiqpResult res;
   GRBenv* env = nullptr;
   GRBmodel* model = nullptr;
   auto fail = [&](const char* what) {
-    res.info.status = SolveStatus::NumericalError;
+    res.info.status = SolveStatus::kNumericalError;
     res.info.message = std::string("Gurobi: ") + what + (env ? std::string(": ") + GRBgeterrormsg(env) : "");
   };
   if (GRBloadenv(&env, nullptr) != 0) {
@@ -34,8 +34,8 @@ MiqpResult solve_with_gurobi(const Miqp& m, const SolverSettings& s) {
   std::vector<char> types(static_cast<size_t>(n));
   std::vector<double> lb(m.var_lower), ub(m.var_upper);
   for (int i = 0; i < n; ++i) {
-    types[i] = m.variable_types[i] == VariableType::Continuous ? GRB_CONTINUOUS
-               : m.variable_types[i] == VariableType::Binary   ? GRB_BINARY
+    types[i] = m.variable_types[i] == VariableType::kContinuous ? GRB_CONTINUOUS
+               : m.variable_types[i] == VariableType::kBinary   ? GRB_BINARY
                                                                 : GRB_INTEGER;
     if (std::isinf(lb[i])) lb[i] = -GRB_INFINITY;
     if (std::isinf(ub[i])) ub[i] = GRB_INFINITY;
@@ -81,12 +81,12 @@ MiqpResult solve_with_gurobi(const Miqp& m, const SolverSettings& s) {
     double nodes = 0;
     GRBgetdblattr(model, "NodeCount", &nodes);
     res.info.nodes = static_cast<int64_t>(nodes);
-    if (status == GRB_OPTIMAL) res.info.status = SolveStatus::Optimal;
-    else if (status == GRB_INFEASIBLE) res.info.status = SolveStatus::Infeasible;
+    if (status == GRB_OPTIMAL) res.info.status = SolveStatus::kOptimal;
+    else if (status == GRB_INFEASIBLE) res.info.status = SolveStatus::kInfeasible;
     else if (status == GRB_TIME_LIMIT)
-      res.info.status = count > 0 ? SolveStatus::TimeLimitWithIncumbent : SolveStatus::TimeLimitNoIncumbent;
+      res.info.status = count > 0 ? SolveStatus::kTimeLimitWithIncumbent : SolveStatus::kTimeLimitNoIncumbent;
     else if (status == GRB_NODE_LIMIT)
-      res.info.status = count > 0 ? SolveStatus::NodeLimitWithIncumbent : SolveStatus::NodeLimitNoIncumbent;
+      res.info.status = count > 0 ? SolveStatus::kNodeLimitWithIncumbent : SolveStatus::kNodeLimitNoIncumbent;
     else fail("unexpected status");
   }
   if (model) GRBfreemodel(model);

@@ -6,7 +6,7 @@
 
 namespace gnep::planner::detail {
 
-void LongitudinalQp::set_shape(const LongitudinalShape& sh, DenseQpSettings settings) {
+void LongitudinalQp::set_shape(const LongitudinalShape& sh, DenseQpOptions settings) {
   settings_ = settings;
   T_ = sh.T;
   n_ = sh.num_variables();
@@ -167,26 +167,26 @@ int LongitudinalQp::most_violated() {
 }
 
 QpStatus LongitudinalQp::solve(double cutoff) {
-  if (!convex_) return QpStatus::NotConvex;
+  if (!convex_) return QpStatus::kNotConvex;
   const int max_iterations =
       settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n_ + m_) + 100;
   int budget = max_iterations;
   bool moved = false;
   while (true) {
-    if (f_ >= cutoff) return QpStatus::Cutoff;
+    if (f_ >= cutoff) return QpStatus::kCutoff;
     const int p = most_violated();
     if (p < 0) {
       if (moved) {  // the running objective accumulates rounding over the updates
         hx_.noalias() = H_ * x_;
         f_ = 0.5 * x_.dot(hx_) + g_.dot(x_);
       }
-      return QpStatus::Optimal;
+      return QpStatus::kOptimal;
     }
     moved = true;
     const StoredRow& np = rows_[static_cast<size_t>(p)];
     double u_p = 0.0;
     while (true) {
-      if (--budget < 0) return QpStatus::IterationLimit;
+      if (--budget < 0) return QpStatus::kIterationLimit;
       transposed_product(np);
       const int free = n_ - q_;
       z_.noalias() = J_.rightCols(free) * d_.tail(free);
@@ -197,7 +197,7 @@ QpStatus LongitudinalQp::solve(double cutoff) {
       }
       const double zn = dot(np, z_);
       const detail::GiStep step = detail::choose_step(u_, r_, q_, zn, value(np), d_.squaredNorm());
-      if (step.infeasible) return QpStatus::Infeasible;
+      if (step.infeasible) return QpStatus::kInfeasible;
       const double t = step.length;
       if (step.primal) {
         x_ += t * z_;
@@ -209,12 +209,12 @@ QpStatus LongitudinalQp::solve(double cutoff) {
       u_p += t;
       if (step.enters) {
         u_(q_) = u_p;
-        if (!add_active(p)) return QpStatus::IterationLimit;
+        if (!add_active(p)) return QpStatus::kIterationLimit;
         break;
       }
       drop_active(step.drop);  // a row leaves; with no primal step only the duals moved
       if (!step.primal) continue;
-      if (f_ >= cutoff) return QpStatus::Cutoff;
+      if (f_ >= cutoff) return QpStatus::kCutoff;
     }
   }
 }

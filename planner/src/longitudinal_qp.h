@@ -55,7 +55,7 @@ class LongitudinalQp {
   };
 
   // Sizes the workspace for a shape and factors its H.
-  void set_shape(const LongitudinalShape& shape, DenseQpSettings settings = {});
+  void set_shape(const LongitudinalShape& shape, DenseQpOptions settings = {});
   bool convex() const { return convex_; }
 
   // The unconstrained optimum of 0.5 y'Hy + g'y; no rows.
@@ -112,7 +112,7 @@ class LongitudinalQp {
   void drop_active(int position);
   void rotate_columns(int a, int b, double c, double s);
 
-  DenseQpSettings settings_;
+  DenseQpOptions settings_;
   int T_ = 0, n_ = 0;
   bool convex_ = false;
   Eigen::Matrix3d lon_A_;  // [s, v, a] block of the discrete model

@@ -39,7 +39,7 @@ double Miqp::max_violation(const std::vector<double>& x) const {
     worst = std::max({worst, row_lower[r] - ax[r], ax[r] - row_upper[r]});
   for (int i = 0; i < num_variables(); ++i) {
     worst = std::max({worst, var_lower[i] - x[i], x[i] - var_upper[i]});
-    if (variable_types[i] != VariableType::Continuous)
+    if (variable_types[i] != VariableType::kContinuous)
       worst = std::max(worst, std::abs(x[i] - std::round(x[i])));
   }
   return worst;
@@ -75,19 +75,19 @@ class BigMBuilder {
     for (int k = 0; k <= T_; ++k)
       for (int c = 0; c < kStateDim; ++c) {
         const bool given = k == 0;  // x_0 is the measured state
-        m_.add_variable(at(kStateNames[c], k), VariableType::Continuous,
+        m_.add_variable(at(kStateNames[c], k), VariableType::kContinuous,
                         given ? pb_.x0(c) : -kInf, given ? pb_.x0(c) : kInf);
       }
     for (int k = 0; k < T_; ++k)
-      m_.add_variable(at("u_a", k), VariableType::Continuous, p_.u_a_min_mps2,
+      m_.add_variable(at("u_a", k), VariableType::kContinuous, p_.u_a_min_mps2,
                       p_.u_a_max_mps2);
     const double held = pb_.previous_lane_command;
     for (int k = 0; k < T_; ++k)
-      m_.add_variable(at("u_l", k), VariableType::Integer, pb_.hold_lane ? held : 0.0,
+      m_.add_variable(at("u_l", k), VariableType::kInteger, pb_.hold_lane ? held : 0.0,
                       pb_.hold_lane ? held : p_.num_lanes - 1.0);
     static const char* kSlackNames[kNumSlacks] = {"eps_lane_speed", "eps_speed_bound",
                                                   "eps_collision"};
-    for (const char* s : kSlackNames) m_.add_variable(s, VariableType::Continuous, 0.0, kInf);
+    for (const char* s : kSlackNames) m_.add_variable(s, VariableType::kContinuous, 0.0, kInf);
     static const char* kBinaryNames[BigMLayout::kNumBinaries] = {
         "lambda", "mu_below", "mu_above", "sigma_front", "sigma_rear"};
     for (int j = 0; j < L_.num_neighbours; ++j)
@@ -95,7 +95,7 @@ class BigMBuilder {
         for (const char* b : kBinaryNames)
           m_.add_variable(std::string(b) + "[" + std::to_string(j) + "][" +
                               std::to_string(k) + "]",
-                          VariableType::Binary, 0.0, 1.0);
+                          VariableType::kBinary, 0.0, 1.0);
   }
 
   // Lane commands first (they fix the lateral trajectory and with it every

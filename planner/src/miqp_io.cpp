@@ -218,7 +218,7 @@ MpcProblem mpc_from_json(const json& j, const Reader& r) {
 }
 
 const char* type_code(VariableType t) {
-  return t == VariableType::Continuous ? "C" : t == VariableType::Binary ? "B" : "I";
+  return t == VariableType::kContinuous ? "C" : t == VariableType::kBinary ? "B" : "I";
 }
 
 json miqp_to_json(const Miqp& m) {
@@ -247,7 +247,7 @@ Miqp miqp_from_json(const json& j, const Reader& r) {
     const std::string t = v[1].get<std::string>();
     if (t != "C" && t != "B" && t != "I") r.fail(f, "type C, B or I");
     m.add_variable(v[0].get<std::string>(),
-                   t == "C" ? VariableType::Continuous : t == "B" ? VariableType::Binary : VariableType::Integer,
+                   t == "C" ? VariableType::kContinuous : t == "B" ? VariableType::kBinary : VariableType::kInteger,
                    r.real(v[2], f, -kInf), r.real(v[3], f, kInf));
   }
   const json& rows = r.at(j, "rows", "miqp.");

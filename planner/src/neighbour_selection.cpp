@@ -55,7 +55,7 @@ std::vector<SelectedNeighbour> select_neighbours(const VehicleObservation& ego,
     SelectedNeighbour n;
     n.index = c.index;
     if (c.lane == ego_lane && count == 0)
-      n.role = c.ahead ? NeighbourRole::ImmediatePreceding : NeighbourRole::ImmediateTrailing;
+      n.role = c.ahead ? NeighbourRole::kImmediatePreceding : NeighbourRole::kImmediateTrailing;
     ++count;
     out.push_back(n);
   }
@@ -124,7 +124,7 @@ std::vector<SelectedNeighbour> NeighbourIndex::select(const VehicleObservation& 
     n.index = c.index;
     bool& first = c.ahead ? first_ahead_taken : first_behind_taken;
     if (c.lane == ego_lane && !first) {
-      n.role = c.ahead ? NeighbourRole::ImmediatePreceding : NeighbourRole::ImmediateTrailing;
+      n.role = c.ahead ? NeighbourRole::kImmediatePreceding : NeighbourRole::kImmediateTrailing;
       first = true;
     }
     out.push_back(n);

@@ -1,5 +1,5 @@
 // Internal: what both branch-and-bound searches (bnb, bnb-classic) share:
-// the pruning threshold that the gap tolerances of SolverSettings give, the
+// the pruning threshold that the gap tolerances of SolverOptions give, the
 // node and time limits, what counts as a failed node QP, and the status a
 // finished search reports.
 #pragma once
@@ -18,10 +18,10 @@ namespace gnep::planner::detail {
 
 class SearchLimits {
  public:
-  explicit SearchLimits(const SolverSettings& settings)
+  explicit SearchLimits(const SolverOptions& settings)
       : settings_(settings), start_(std::chrono::steady_clock::now()) {}
 
-  const SolverSettings& settings() const { return settings_; }
+  const SolverOptions& settings() const { return settings_; }
 
   // Nodes whose bound reaches this cannot improve the incumbent by more than
   // the gap tolerances.
@@ -32,12 +32,12 @@ class SearchLimits {
 
   // True from the first call at which a limit is reached on.
   bool stopped(int64_t nodes) {
-    if (reason_ != SolveStatus::Optimal) return true;
+    if (reason_ != SolveStatus::kOptimal) return true;
     if (settings_.node_limit >= 0 && nodes >= settings_.node_limit)
-      reason_ = SolveStatus::NodeLimitWithIncumbent;
+      reason_ = SolveStatus::kNodeLimitWithIncumbent;
     else if (elapsed() > settings_.time_limit_s)
-      reason_ = SolveStatus::TimeLimitWithIncumbent;
-    return reason_ != SolveStatus::Optimal;
+      reason_ = SolveStatus::kTimeLimitWithIncumbent;
+    return reason_ != SolveStatus::kOptimal;
   }
 
   double elapsed() const {
@@ -48,9 +48,9 @@ class SearchLimits {
   // Infeasible (numerical, see SolveInfo::infeasible_nodes), an iteration
   // limit, or a Hessian found not positive definite.
   bool node_failed(QpStatus st) {
-    if (st == QpStatus::Infeasible) ++infeasible_nodes_;
+    if (st == QpStatus::kInfeasible) ++infeasible_nodes_;
     const bool failed =
-        st == QpStatus::Infeasible || st == QpStatus::IterationLimit || st == QpStatus::NotConvex;
+        st == QpStatus::kInfeasible || st == QpStatus::kIterationLimit || st == QpStatus::kNotConvex;
     numerical_error_ = numerical_error_ || failed;
     return failed;
   }
@@ -75,7 +75,7 @@ class SearchLimits {
                       "(numerical); any incumbent is not proven optimal";
     if (numerical_error_ && info->message.empty())
       info->message = "a node QP failed; any incumbent is not proven optimal";
-    if (info->status == SolveStatus::Infeasible && o.no_lane_sequence)
+    if (info->status == SolveStatus::kInfeasible && o.no_lane_sequence)
       info->message = "no lane-command sequence satisfies (9)";
     info->nodes = o.nodes;
     info->qp_solves = o.qp_solves;
@@ -88,17 +88,17 @@ class SearchLimits {
   }
 
   SolveStatus status(bool found, bool numerical_error) const {
-    if (numerical_error) return SolveStatus::NumericalError;
-    if (reason_ == SolveStatus::Optimal) return found ? SolveStatus::Optimal : SolveStatus::Infeasible;
-    if (reason_ == SolveStatus::TimeLimitWithIncumbent)
-      return found ? SolveStatus::TimeLimitWithIncumbent : SolveStatus::TimeLimitNoIncumbent;
-    return found ? SolveStatus::NodeLimitWithIncumbent : SolveStatus::NodeLimitNoIncumbent;
+    if (numerical_error) return SolveStatus::kNumericalError;
+    if (reason_ == SolveStatus::kOptimal) return found ? SolveStatus::kOptimal : SolveStatus::kInfeasible;
+    if (reason_ == SolveStatus::kTimeLimitWithIncumbent)
+      return found ? SolveStatus::kTimeLimitWithIncumbent : SolveStatus::kTimeLimitNoIncumbent;
+    return found ? SolveStatus::kNodeLimitWithIncumbent : SolveStatus::kNodeLimitNoIncumbent;
   }
 
  private:
-  const SolverSettings settings_;
+  const SolverOptions settings_;
   const std::chrono::steady_clock::time_point start_;
-  SolveStatus reason_ = SolveStatus::Optimal;  // Optimal = no limit reached
+  SolveStatus reason_ = SolveStatus::kOptimal;  // Optimal = no limit reached
   bool numerical_error_ = false;
   int64_t infeasible_nodes_ = 0;
 };

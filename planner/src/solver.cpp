@@ -14,22 +14,22 @@ namespace gnep::planner {
 
 const char* to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::Optimal: return "Optimal";
-    case SolveStatus::TimeLimitWithIncumbent: return "TimeLimitWithIncumbent";
-    case SolveStatus::TimeLimitNoIncumbent: return "TimeLimitNoIncumbent";
-    case SolveStatus::NodeLimitWithIncumbent: return "NodeLimitWithIncumbent";
-    case SolveStatus::NodeLimitNoIncumbent: return "NodeLimitNoIncumbent";
-    case SolveStatus::Infeasible: return "Infeasible";
-    case SolveStatus::NumericalError: return "NumericalError";
-    case SolveStatus::InvalidProblem: return "InvalidProblem";
-    case SolveStatus::BackendUnavailable: return "BackendUnavailable";
+    case SolveStatus::kOptimal: return "Optimal";
+    case SolveStatus::kTimeLimitWithIncumbent: return "TimeLimitWithIncumbent";
+    case SolveStatus::kTimeLimitNoIncumbent: return "TimeLimitNoIncumbent";
+    case SolveStatus::kNodeLimitWithIncumbent: return "NodeLimitWithIncumbent";
+    case SolveStatus::kNodeLimitNoIncumbent: return "NodeLimitNoIncumbent";
+    case SolveStatus::kInfeasible: return "Infeasible";
+    case SolveStatus::kNumericalError: return "NumericalError";
+    case SolveStatus::kInvalidProblem: return "InvalidProblem";
+    case SolveStatus::kBackendUnavailable: return "BackendUnavailable";
   }
   return "?";
 }
 
 bool has_solution(SolveStatus s) {
-  return s == SolveStatus::Optimal || s == SolveStatus::TimeLimitWithIncumbent ||
-         s == SolveStatus::NodeLimitWithIncumbent;
+  return s == SolveStatus::kOptimal || s == SolveStatus::kTimeLimitWithIncumbent ||
+         s == SolveStatus::kNodeLimitWithIncumbent;
 }
 
 void reject_non_finite(SolveInfo& info) {
@@ -39,14 +39,14 @@ void reject_non_finite(SolveInfo& info) {
   info.message = std::string("the solver reported ") + to_string(info.status) + " with objective " +
                  std::to_string(info.objective) + " and bound " + std::to_string(info.bound) +
                  ": not finite, so no solution (the problem's numbers overflow double arithmetic)";
-  info.status = SolveStatus::NumericalError;
+  info.status = SolveStatus::kNumericalError;
 }
 
 bool reject_invalid(const MpcProblem& problem, SolveInfo& info) {
   try {
     validate(problem);
   } catch (const std::invalid_argument& e) {
-    info.status = SolveStatus::InvalidProblem;
+    info.status = SolveStatus::kInvalidProblem;
     info.message = e.what();
     return true;
   }
@@ -54,22 +54,22 @@ bool reject_invalid(const MpcProblem& problem, SolveInfo& info) {
 }
 
 SolverKind parse_solver_kind(const std::string& name) {
-  if (name == "bnb") return SolverKind::BranchAndBound;
-  if (name == "bnb-classic") return SolverKind::BranchAndBoundClassic;
-  if (name == "bonmin") return SolverKind::Bonmin;
-  if (name == "enumeration") return SolverKind::Enumeration;
-  if (name == "gurobi") return SolverKind::Gurobi;
+  if (name == "bnb") return SolverKind::kBranchAndBound;
+  if (name == "bnb-classic") return SolverKind::kBranchAndBoundClassic;
+  if (name == "bonmin") return SolverKind::kBonmin;
+  if (name == "enumeration") return SolverKind::kEnumeration;
+  if (name == "gurobi") return SolverKind::kGurobi;
   throw std::invalid_argument("solver: expected one of bnb, bnb-classic, bonmin, enumeration, gurobi; got '" +
                               name + "'");
 }
 
 const char* to_string(SolverKind k) {
   switch (k) {
-    case SolverKind::BranchAndBound: return "bnb";
-    case SolverKind::BranchAndBoundClassic: return "bnb-classic";
-    case SolverKind::Bonmin: return "bonmin";
-    case SolverKind::Enumeration: return "enumeration";
-    case SolverKind::Gurobi: return "gurobi";
+    case SolverKind::kBranchAndBound: return "bnb";
+    case SolverKind::kBranchAndBoundClassic: return "bnb-classic";
+    case SolverKind::kBonmin: return "bonmin";
+    case SolverKind::kEnumeration: return "enumeration";
+    case SolverKind::kGurobi: return "gurobi";
   }
   return "?";
 }
@@ -99,27 +99,27 @@ MpcSolution extract_solution(const MpcProblem& pb, const BigMLayout& L,
     sol.u_l.push_back(static_cast<int>(std::lround(res.x[L.lane_command(k)])));
   }
   for (int i = 0; i < kNumSlacks; ++i) sol.slacks[i] = res.x[L.slack(i)];
-  sol.sides.assign(pb.neighbours.size(), std::vector<Side>(T + 1, Side::None));
+  sol.sides.assign(pb.neighbours.size(), std::vector<Side>(T + 1, Side::kNone));
   for (int j = 0; j < L.num_neighbours; ++j)
     for (int k = 1; k <= T; ++k) {
-      if (res.x[L.binary(j, k, BigMLayout::kSigmaFront)] > 0.5) sol.sides[j][k] = Side::Behind;
-      if (res.x[L.binary(j, k, BigMLayout::kSigmaRear)] > 0.5) sol.sides[j][k] = Side::Ahead;
+      if (res.x[L.binary(j, k, BigMLayout::kSigmaFront)] > 0.5) sol.sides[j][k] = Side::kBehind;
+      if (res.x[L.binary(j, k, BigMLayout::kSigmaRear)] > 0.5) sol.sides[j][k] = Side::kAhead;
     }
   return sol;
 }
 
 namespace {
 
-using MiqpBackend = MiqpResult (*)(const Miqp&, const SolverSettings&);
+using MiqpBackend = MiqpResult (*)(const Miqp&, const SolverOptions&);
 
-MiqpResult bonmin_default(const Miqp& m, const SolverSettings& s) {
+MiqpResult bonmin_default(const Miqp& m, const SolverOptions& s) {
   return solve_with_bonmin(m, s);
 }
 
 // Any backend that solves the Big-M MIQP itself.
 class BigMSolver final : public MpcSolver {
  public:
-  BigMSolver(std::string name, MiqpBackend backend, SolverSettings settings)
+  BigMSolver(std::string name, MiqpBackend backend, SolverOptions settings)
       : name_(std::move(name)), backend_(backend), settings_(settings) {}
   std::string name() const override { return name_; }
   MpcSolution solve(const MpcProblem& problem, const WarmStart*) override {
@@ -131,7 +131,7 @@ class BigMSolver final : public MpcSolver {
       miqp = build_big_m_miqp(problem, &layout);
     } catch (const std::invalid_argument& e) {
       MpcSolution bad;
-      bad.info.status = SolveStatus::InvalidProblem;
+      bad.info.status = SolveStatus::kInvalidProblem;
       bad.info.message = e.what();
       return bad;
     }
@@ -145,21 +145,21 @@ class BigMSolver final : public MpcSolver {
  private:
   std::string name_;
   MiqpBackend backend_;
-  SolverSettings settings_;
+  SolverOptions settings_;
 };
 
 }  // namespace
 
-std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverSettings& settings) {
+std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverOptions& settings) {
   switch (kind) {
-    case SolverKind::BranchAndBound: return std::make_unique<BranchAndBoundSolver>(settings);
-    case SolverKind::BranchAndBoundClassic:
+    case SolverKind::kBranchAndBound: return std::make_unique<BranchAndBoundSolver>(settings);
+    case SolverKind::kBranchAndBoundClassic:
       return std::make_unique<ClassicBranchAndBoundSolver>(settings);
-    case SolverKind::Bonmin:
+    case SolverKind::kBonmin:
       return std::make_unique<BigMSolver>("bonmin", &bonmin_default, settings);
-    case SolverKind::Enumeration:
+    case SolverKind::kEnumeration:
       return std::make_unique<BigMSolver>("enumeration", &solve_by_enumeration, settings);
-    case SolverKind::Gurobi:
+    case SolverKind::kGurobi:
       return std::make_unique<BigMSolver>("gurobi", &solve_with_gurobi, settings);
   }
   throw std::invalid_argument("make_solver: unknown solver kind");
@@ -167,9 +167,9 @@ std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverSettings& se
 
 #ifndef GNEP_HAVE_GUROBI
 bool gurobi_available() { return false; }
-MiqpResult solve_with_gurobi(const Miqp&, const SolverSettings&) {
+MiqpResult solve_with_gurobi(const Miqp&, const SolverOptions&) {
   MiqpResult r;
-  r.info.status = SolveStatus::BackendUnavailable;
+  r.info.status = SolveStatus::kBackendUnavailable;
   r.info.message = "gnep_planner was built without Gurobi (CMake did not find it)";
   return r;
 }

@@ -38,7 +38,7 @@ using vil::PlanPosition;
 bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
 void check_position(vil::PlanFrame frame, const PlanPosition& p) {
-  const double l_bound = frame == vil::PlanFrame::Road ? vil::kMaxAbsLaneOffset : vil::kMaxAbsNetCoordinate_m;
+  const double l_bound = frame == vil::PlanFrame::kRoad ? vil::kMaxAbsLaneOffset : vil::kMaxAbsNetCoordinate_m;
   require(within(p.s_or_x_m, -vil::kMaxAbsNetCoordinate_m, vil::kMaxAbsNetCoordinate_m),
           "accepted s/x in range");
   require(within(p.l_or_y, -l_bound, l_bound), "accepted l/y in range");
@@ -49,7 +49,7 @@ void check_valid(const CommandMessage& c, double now_s, const vil::ReplayOptions
   require(c.timestamp_s >= now_s - replay.max_age_s && c.timestamp_s <= now_s + replay.max_lead_s,
           "accepted command is inside the replay window");
   require(std::isfinite(c.plan_time_s) && c.plan_time_s > 0.0, "accepted plan time finite and positive");
-  require(c.frame == vil::PlanFrame::Road || c.frame == vil::PlanFrame::Net, "accepted plan frame is road or net");
+  require(c.frame == vil::PlanFrame::kRoad || c.frame == vil::PlanFrame::kNet, "accepted plan frame is road or net");
   require(within(c.accel_command_mps2, -vil::kMaxAbsAccel_mps2, vil::kMaxAbsAccel_mps2),
           "accepted acceleration command in range");
   require(c.lane_command >= 0 && c.lane_command <= vil::kMaxLaneCommand, "accepted lane command in range");
@@ -106,7 +106,7 @@ void check_round_trip(const vil::AuthKey& key, const CommandMessage& c, const st
   const std::vector<std::uint8_t> encoded = vil::encode_command(key, c);
   vil::CommandDecoder fresh(key);
   CommandMessage again;
-  require(fresh.decode(encoded, now_s, again) == vil::DecodeStatus::Ok, "re-encoded command is accepted");
+  require(fresh.decode(encoded, now_s, again) == vil::DecodeStatus::kOk, "re-encoded command is accepted");
   require(same_command(c, again), "decode(encode(command)) is the command");
   require(is_frame_modulo_absent_end(encoded, received, c), "encode(decode(frame)) is the frame");
 }
@@ -123,14 +123,14 @@ void run(const std::uint8_t* data, std::size_t size) {
     CommandMessage c;
     const vil::DecodeStatus status = decoder.decode(datagram, now_s, c);
     ++decodes;
-    if (status != vil::DecodeStatus::Ok) return;
+    if (status != vil::DecodeStatus::kOk) return;
     ++oks;
     check_valid(c, now_s, replay);
     require(accepted.insert({c.sender_id, c.sequence}).second, "no (sender, sequence) is accepted twice");
     check_round_trip(key, c, datagram, now_s);
     CommandMessage replayed;
     ++decodes;
-    require(decoder.decode(datagram, now_s, replayed) == vil::DecodeStatus::Replayed,
+    require(decoder.decode(datagram, now_s, replayed) == vil::DecodeStatus::kReplayed,
             "the same datagram again is Replayed");
   });
   require(decoder.counters().total() == decodes, "every datagram is counted once");

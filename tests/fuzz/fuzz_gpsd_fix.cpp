@@ -91,7 +91,7 @@ void check_wire(const vil::PoseMeasurement& m) {
   const std::vector<std::uint8_t> frame = vil::encode_pose(key, message);
   vil::PoseDecoder decoder(key);
   vil::PoseMessage got;
-  require(decoder.decode(frame, m.time_s, got) == vil::DecodeStatus::Ok, "a plausible fix's pose is accepted");
+  require(decoder.decode(frame, m.time_s, got) == vil::DecodeStatus::kOk, "a plausible fix's pose is accepted");
   const vil::PoseMeasurement& g = got.pose;
   require(same_bits(g.time_s, m.time_s) && same_bits(g.geo.lat_deg, m.geo.lat_deg) &&
               same_bits(g.geo.lon_deg, m.geo.lon_deg) && g.frame == m.frame,
@@ -106,7 +106,7 @@ void run(const std::uint8_t* data, std::size_t size) {
   InputReader in(data, size);
   const vil::GnssFix fix = read_fix(in);
   const vil::PoseMeasurement m = vil::to_pose_measurement(fix);
-  require(m.frame == vil::PositionFrame::Geodetic, "the measurement is geodetic");
+  require(m.frame == vil::PositionFrame::kGeodetic, "the measurement is geodetic");
   require(same_bits(m.time_s, fix.time_s) && same_bits(m.geo.lat_deg, fix.lat_deg) &&
               same_bits(m.geo.lon_deg, fix.lon_deg),
           "time and position are the fix's");

@@ -68,8 +68,8 @@ bool small(const MpcProblem& p) {
 
 void check_solution(const MpcProblem& p, const planner::MpcSolution& s, const char* solver) {
   const planner::SolveInfo& info = s.info;
-  require(info.status != planner::SolveStatus::InvalidProblem, "a validated problem is not InvalidProblem", solver);
-  if (info.status == planner::SolveStatus::Optimal) {
+  require(info.status != planner::SolveStatus::kInvalidProblem, "a validated problem is not InvalidProblem", solver);
+  if (info.status == planner::SolveStatus::kOptimal) {
     require(std::isfinite(info.bound) && info.bound <= info.objective + 1e-6 * std::max(1.0, std::abs(info.objective)),
             "Optimal has a finite bound at most the objective", solver);
   }
@@ -89,20 +89,20 @@ void check_solution(const MpcProblem& p, const planner::MpcSolution& s, const ch
 }
 
 void solve_and_check(const MpcProblem& p) {
-  planner::SolverSettings settings;
+  planner::SolverOptions settings;
   settings.node_limit = kNodeLimit;
-  const auto ours = planner::make_solver(planner::SolverKind::BranchAndBound, settings)->solve(p);
-  const auto classic = planner::make_solver(planner::SolverKind::BranchAndBoundClassic, settings)->solve(p);
+  const auto ours = planner::make_solver(planner::SolverKind::kBranchAndBound, settings)->solve(p);
+  const auto classic = planner::make_solver(planner::SolverKind::kBranchAndBoundClassic, settings)->solve(p);
   check_solution(p, ours, "bnb");
   check_solution(p, classic, "bnb-classic");
-  if (ours.info.status == planner::SolveStatus::Optimal && classic.info.status == planner::SolveStatus::Optimal) {
+  if (ours.info.status == planner::SolveStatus::kOptimal && classic.info.status == planner::SolveStatus::kOptimal) {
     const double scale = std::max(1.0, std::abs(ours.info.objective));
     require(std::abs(ours.info.objective - classic.info.objective) <= kAgreement * scale,
             "bnb and bnb-classic agree on the optimum",
             std::to_string(ours.info.objective) + " vs " + std::to_string(classic.info.objective));
   }
-  const bool ours_infeasible = ours.info.status == planner::SolveStatus::Infeasible;
-  const bool classic_infeasible = classic.info.status == planner::SolveStatus::Infeasible;
+  const bool ours_infeasible = ours.info.status == planner::SolveStatus::kInfeasible;
+  const bool classic_infeasible = classic.info.status == planner::SolveStatus::kInfeasible;
   require(!(ours_infeasible && planner::has_solution(classic.info.status)) &&
               !(classic_infeasible && planner::has_solution(ours.info.status)),
           "no solver finds a solution where the other proved there is none");

@@ -40,10 +40,10 @@ void check_valid(const PoseMessage& m, double now_s, const vil::ReplayOptions& r
   require(std::isfinite(p.time_s) && p.time_s > 0.0, "accepted pose has a finite positive time");
   require(p.time_s >= now_s - replay.max_age_s && p.time_s <= now_s + replay.max_lead_s,
           "accepted pose is inside the replay window");
-  if (p.frame == vil::PositionFrame::Geodetic) {
+  if (p.frame == vil::PositionFrame::kGeodetic) {
     require(within(p.geo.lat_deg, 90.0) && within(p.geo.lon_deg, 180.0), "accepted lat/lon in range");
   } else {
-    require(p.frame == vil::PositionFrame::Net, "accepted frame is geodetic or net");
+    require(p.frame == vil::PositionFrame::kNet, "accepted frame is geodetic or net");
     require(within(p.net.x_m, vil::kMaxAbsNetCoordinate_m) && within(p.net.y_m, vil::kMaxAbsNetCoordinate_m),
             "accepted net x/y in range");
   }
@@ -59,7 +59,7 @@ bool same_optional(const std::optional<double>& a, const std::optional<double>& 
 
 bool same_message(const PoseMessage& a, const PoseMessage& b) {
   const PoseMeasurement &p = a.pose, &q = b.pose;
-  const bool position = p.frame == vil::PositionFrame::Geodetic
+  const bool position = p.frame == vil::PositionFrame::kGeodetic
                             ? same_bits(p.geo.lat_deg, q.geo.lat_deg) && same_bits(p.geo.lon_deg, q.geo.lon_deg)
                             : same_bits(p.net.x_m, q.net.x_m) && same_bits(p.net.y_m, q.net.y_m);
   return a.sender_id == b.sender_id && a.sequence == b.sequence && same_bits(p.time_s, q.time_s) &&
@@ -97,7 +97,7 @@ void check_round_trip(const vil::AuthKey& key, const PoseMessage& m, const std::
   require(encoded.size() == vil::kPoseFrameBytes, "encoded pose has the pose frame's size");
   vil::PoseDecoder fresh(key);
   PoseMessage again;
-  require(fresh.decode(encoded, now_s, again) == vil::DecodeStatus::Ok, "re-encoded pose is accepted");
+  require(fresh.decode(encoded, now_s, again) == vil::DecodeStatus::kOk, "re-encoded pose is accepted");
   require(same_message(m, again), "decode(encode(pose)) is the pose");
   require(differs_only_where_absent(encoded, received, m), "encode(decode(frame)) is the frame");
 }
@@ -114,14 +114,14 @@ void run(const std::uint8_t* data, std::size_t size) {
     PoseMessage m;
     const vil::DecodeStatus status = decoder.decode(datagram, now_s, m);
     ++decodes;
-    if (status != vil::DecodeStatus::Ok) return;
+    if (status != vil::DecodeStatus::kOk) return;
     ++oks;
     check_valid(m, now_s, replay);
     require(accepted.insert({m.sender_id, m.sequence}).second, "no (sender, sequence) is accepted twice");
     check_round_trip(key, m, datagram.data(), datagram.size(), now_s);
     PoseMessage replayed;
     ++decodes;
-    require(decoder.decode(datagram, now_s, replayed) == vil::DecodeStatus::Replayed,
+    require(decoder.decode(datagram, now_s, replayed) == vil::DecodeStatus::kReplayed,
             "the same datagram again is Replayed");
   });
   require(decoder.counters().total() == decodes, "every datagram is counted once");

@@ -20,7 +20,7 @@ class FixedIntegerTnlp final : public Ipopt::TNLP {
  public:
   FixedIntegerTnlp(const Miqp& m, const std::vector<double>& values) : m_(m), lower_(m.var_lower), upper_(m.var_upper) {
     for (int i = 0; i < m.num_variables(); ++i)
-      if (m.variable_types[i] != VariableType::Continuous) lower_[i] = upper_[i] = std::round(values[i]);
+      if (m.variable_types[i] != VariableType::kContinuous) lower_[i] = upper_[i] = std::round(values[i]);
     jac_ = merged(m.rows);
     hess_ = merged(m.hessian);
   }

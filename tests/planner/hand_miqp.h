@@ -10,9 +10,9 @@ namespace gnep::planner::testing {
 
 inline Miqp hand_miqp() {
   Miqp m;
-  m.add_variable("x", VariableType::Continuous, -10, 10);
-  m.add_variable("y", VariableType::Integer, 0, 4);
-  m.add_variable("z", VariableType::Binary, 0, 1);
+  m.add_variable("x", VariableType::kContinuous, -10, 10);
+  m.add_variable("y", VariableType::kInteger, 0, 4);
+  m.add_variable("z", VariableType::kBinary, 0, 1);
   m.hessian = {{0, 0, 2.0}, {1, 1, 2.0}};
   m.linear = {-0.6, -5.2, 1.0};
   m.constant = 0.09 + 6.76;

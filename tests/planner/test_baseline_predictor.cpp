@@ -32,7 +32,7 @@ EgoContext ego_at(double s, double v, double v_r) {
 }
 
 NeighbourTrajectory predict(const VehicleObservation& v, const EgoContext& ego,
-                            NeighbourRole role = NeighbourRole::Other,
+                            NeighbourRole role = NeighbourRole::kOther,
                             const BaselinePredictorParams& c = kPaper, const MpcParams& p = {}) {
   return BaselinePredictor(c).predict(v, role, ego, p);
 }
@@ -144,7 +144,7 @@ TEST(planner_baseline_predictor, TrailingVehicleFollowsTheEgosPlanByHand) {
   BaselinePredictorParams c = kPaper;
   c.idm_substep_s = 0.4;
   const NeighbourTrajectory nb = predict(vehicle(30.0, 15.0), ego_at(50.0, 10.0, 17.0),
-                                         NeighbourRole::ImmediateTrailing, c);
+                                         NeighbourRole::kImmediateTrailing, c);
   const double a = idm_acceleration(15.0, 5.0, 15.0, 17.0, c);
   EXPECT_NEAR(a, -7.479041844686355, 1e-9);
   EXPECT_NEAR(nb.s_m[1], 30.0 + 15.0 * 0.4 + 0.5 * a * 0.16, 1e-12);  // 35.4017
@@ -158,7 +158,7 @@ TEST(planner_baseline_predictor, TrailingVehicleSettlesBehindTheEgo) {
   // never closer than s_0 = 4 m.
   const EgoContext ego = ego_at(50.0, 10.0, 17.0);
   const NeighbourTrajectory nb =
-      predict(vehicle(30.0, 15.0), ego, NeighbourRole::ImmediateTrailing);
+      predict(vehicle(30.0, 15.0), ego, NeighbourRole::kImmediateTrailing);
   for (int k = 0; k <= 20; ++k) {
     const double gap = 50.0 + 10.0 * k * 0.4 - nb.s_m[k] - 5.0;
     EXPECT_GT(gap, 4.0) << k;
@@ -180,7 +180,7 @@ TEST(planner_baseline_predictor, TrailingVehicleStopsBehindAStoppingEgo) {
         (State() << 40.0 + 10.0 * t - 2.0 * t * t, 10.0 - 4.0 * t, 0.0, 0.0, 0.0).finished());
   }
   const NeighbourTrajectory nb =
-      predict(vehicle(20.0, 10.0), ego, NeighbourRole::ImmediateTrailing, kPaper, p);
+      predict(vehicle(20.0, 10.0), ego, NeighbourRole::kImmediateTrailing, kPaper, p);
   const double ego_rear = 40.0 + 12.5 - 2.5;
   // Stops behind the ego, at about the stand-still gap s_0 = 4 m; never reverses.
   EXPECT_GT(ego_rear - (nb.s_m[20] + 2.5), 3.0);
@@ -189,7 +189,7 @@ TEST(planner_baseline_predictor, TrailingVehicleStopsBehindAStoppingEgo) {
   for (int k = 1; k <= 20; ++k) EXPECT_GE(nb.s_m[k], nb.s_m[k - 1]);
   // The plan is what counts: against the constant-speed guess it would not stop.
   const NeighbourTrajectory guessed =
-      predict(vehicle(20.0, 10.0), ego_at(40.0, 10.0, 17.0), NeighbourRole::ImmediateTrailing);
+      predict(vehicle(20.0, 10.0), ego_at(40.0, 10.0, 17.0), NeighbourRole::kImmediateTrailing);
   EXPECT_GT(guessed.s_m[20], nb.s_m[20] + 20.0);
 }
 
@@ -197,18 +197,18 @@ TEST(planner_baseline_predictor, TrailingVehicleDesiredSpeedOnAFreeRoad) {
   // The ego 1 km ahead: no interaction to speak of.
   // Slower than v_r = 10: v_0 = 10, it accelerates towards 10 but not beyond.
   NeighbourTrajectory nb =
-      predict(vehicle(0.0, 8.0), ego_at(1000.0, 10.0, 10.0), NeighbourRole::ImmediateTrailing);
+      predict(vehicle(0.0, 8.0), ego_at(1000.0, 10.0, 10.0), NeighbourRole::kImmediateTrailing);
   EXPECT_GT(nb.s_m[20], 8.0 * 8.0 + 1.0);
   EXPECT_LT(nb.s_m[20], 10.0 * 8.0);
   // Faster than v_r: v_0 is its own 16 m/s, it keeps it (up to the tiny s* term).
-  nb = predict(vehicle(0.0, 16.0), ego_at(1000.0, 10.0, 10.0), NeighbourRole::ImmediateTrailing);
+  nb = predict(vehicle(0.0, 16.0), ego_at(1000.0, 10.0, 10.0), NeighbourRole::kImmediateTrailing);
   EXPECT_NEAR(nb.s_m[20], 16.0 * 8.0, 0.05);
 }
 
 TEST(planner_baseline_predictor, RejectsAnEgoTrajectoryOfTheWrongLength) {
   EgoContext ego = ego_at(50.0, 10.0, 17.0);
   ego.trajectory.resize(3, State::Zero());
-  EXPECT_THROW(predict(vehicle(0.0, 10.0), ego, NeighbourRole::ImmediateTrailing),
+  EXPECT_THROW(predict(vehicle(0.0, 10.0), ego, NeighbourRole::kImmediateTrailing),
                std::invalid_argument);
 }
 

@@ -16,7 +16,7 @@ namespace {
 TEST(planner_bonmin_backend, SolvesAHandMiqp) {
   // Optimum 0.25 at (0, 3, 0) (hand_miqp.h).
   const MiqpResult res = solve_with_bonmin(testing::hand_miqp());
-  ASSERT_EQ(res.info.status, SolveStatus::Optimal) << res.info.message;
+  ASSERT_EQ(res.info.status, SolveStatus::kOptimal) << res.info.message;
   EXPECT_NEAR(res.info.objective, 0.25, 1e-7);
   EXPECT_NEAR(res.x[1], 3.0, 1e-9);
 }
@@ -31,7 +31,7 @@ TEST(planner_bonmin_backend, AgreesWithBranchAndBoundOnAnMpc) {
   while (lateral_decision_margin(pb) < 1e-4) pb = random_scenario_problem(rng, p, o);
   const MiqpResult b = solve_with_bonmin(build_big_m_miqp(pb));
   const MpcSolution a = BranchAndBoundSolver().solve(pb);
-  ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+  ASSERT_EQ(b.info.status, SolveStatus::kOptimal) << b.info.message;
   EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * std::max(1.0, a.info.objective));
 }
 
@@ -57,8 +57,8 @@ TEST(planner_bonmin_backend, AgreesWithBranchAndBoundWithAnExtraGap) {
     if (a.info.objective > without + 1e-3 * std::max(1.0, without)) break;
   }
   const MiqpResult b = solve_with_bonmin(build_big_m_miqp(pb));
-  ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
-  ASSERT_EQ(a.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(b.info.status, SolveStatus::kOptimal) << b.info.message;
+  ASSERT_EQ(a.info.status, SolveStatus::kOptimal);
   EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * std::max(1.0, a.info.objective));
 }
 
@@ -71,7 +71,7 @@ TEST(planner_bonmin_backend, ReportsTheBoundItProvedNotItsObjective) {
   const MiqpInstance inst = read_instance(GNEP_SOURCE_DIR "/tests/planner/data/run_003.json");
   ASSERT_TRUE(inst.reference_objective.has_value());
   const MiqpResult b = solve_with_bonmin(inst.miqp);
-  ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+  ASSERT_EQ(b.info.status, SolveStatus::kOptimal) << b.info.message;
   const double ref = *inst.reference_objective;
   EXPECT_NEAR(b.info.objective, ref, 1e-6 * std::max(1.0, ref));
   EXPECT_LT(b.info.bound, b.info.objective);
@@ -81,12 +81,12 @@ TEST(planner_bonmin_backend, ReportsTheBoundItProvedNotItsObjective) {
 
 TEST(planner_bonmin_backend, ReportsInfeasibility) {
   Miqp m;
-  m.add_variable("y", VariableType::Binary, 0, 1);
+  m.add_variable("y", VariableType::kBinary, 0, 1);
   m.hessian = {{0, 0, 1.0}};
   m.linear = {0.0};
   const int r = m.add_row("y>=2", 2.0, kInf);
   m.rows = {{r, 0, 1.0}};
-  EXPECT_EQ(solve_with_bonmin(m).info.status, SolveStatus::Infeasible);
+  EXPECT_EQ(solve_with_bonmin(m).info.status, SolveStatus::kInfeasible);
 }
 
 }  // namespace

@@ -41,8 +41,8 @@ TEST(planner_branch_and_bound, MatchesEnumerationOnRandomSmallInstances) {
   for (const MpcProblem& pb : small_instances(40, 7)) {
     const MpcSolution ours = bnb.solve(pb);
     const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
-    ASSERT_EQ(ours.info.status, SolveStatus::Optimal) << "instance " << i;
-    ASSERT_EQ(oracle.info.status, SolveStatus::Optimal) << "instance " << i;
+    ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << i;
+    ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << i;
     EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
         << "instance " << i << ": bnb " << ours.info.objective << " enumeration "
         << oracle.info.objective;
@@ -77,8 +77,8 @@ TEST(planner_branch_and_bound, MatchesEnumerationWithExtraGaps) {
     const MpcProblem pb = with_extra_gaps(plain, rng);
     const MpcSolution ours = bnb.solve(pb);
     const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
-    ASSERT_EQ(ours.info.status, SolveStatus::Optimal) << "instance " << i;
-    ASSERT_EQ(oracle.info.status, SolveStatus::Optimal) << "instance " << i;
+    ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << i;
+    ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << i;
     EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
         << "instance " << i << ": bnb " << ours.info.objective << " enumeration "
         << oracle.info.objective;
@@ -109,22 +109,22 @@ MpcProblem busy_problem() {
 }
 
 TEST(planner_branch_and_bound, TimeLimitZeroGivesNoIncumbent) {
-  SolverSettings s;
+  SolverOptions s;
   s.time_limit_s = 0.0;
   const MpcSolution sol = BranchAndBoundSolver(s).solve(busy_problem());
-  EXPECT_EQ(sol.info.status, SolveStatus::TimeLimitNoIncumbent);
+  EXPECT_EQ(sol.info.status, SolveStatus::kTimeLimitNoIncumbent);
   EXPECT_TRUE(sol.u_a.empty());
 }
 
 TEST(planner_branch_and_bound, NodeLimitKeepsTheIncumbentWithAProvenGap) {
   const MpcProblem pb = busy_problem();
   const MpcSolution full = BranchAndBoundSolver().solve(pb);
-  ASSERT_EQ(full.info.status, SolveStatus::Optimal);
-  SolverSettings s;
+  ASSERT_EQ(full.info.status, SolveStatus::kOptimal);
+  SolverOptions s;
   s.node_limit = 25;
   const MpcSolution cut = BranchAndBoundSolver(s).solve(pb);
-  if (cut.info.status == SolveStatus::Optimal) GTEST_SKIP() << "solved within the limit";
-  ASSERT_EQ(cut.info.status, SolveStatus::NodeLimitWithIncumbent);
+  if (cut.info.status == SolveStatus::kOptimal) GTEST_SKIP() << "solved within the limit";
+  ASSERT_EQ(cut.info.status, SolveStatus::kNodeLimitWithIncumbent);
   EXPECT_GE(cut.info.objective, full.info.objective - 1e-9);
   EXPECT_LE(cut.info.bound, full.info.objective + 1e-6);
   EXPECT_GE(cut.info.gap, 0.0);
@@ -139,7 +139,7 @@ TEST(planner_branch_and_bound, WarmStartChangesTheWorkNotTheOptimum) {
   for (const auto& nb : pb.neighbours) w.neighbour_ids.push_back(nb.id);
   w.sides = cold.sides;
   const MpcSolution warm = BranchAndBoundSolver().solve(pb, &w);
-  ASSERT_EQ(warm.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(warm.info.status, SolveStatus::kOptimal);
   EXPECT_NEAR(warm.info.objective, cold.info.objective, 1e-9 * std::max(1.0, cold.info.objective));
   EXPECT_LE(warm.info.nodes, cold.info.nodes);
 }
@@ -149,7 +149,7 @@ TEST(planner_branch_and_bound, ReportedObjectiveIsTheCostOfTheReturnedControls) 
   for (int i = 0; i < 20; ++i) {
     const MpcProblem pb = random_scenario_problem(rng, MpcParams{});
     const MpcSolution s = BranchAndBoundSolver().solve(pb);
-    ASSERT_EQ(s.info.status, SolveStatus::Optimal);
+    ASSERT_EQ(s.info.status, SolveStatus::kOptimal);
     const FixedControlEvaluation ev = evaluate_fixed_controls(pb, s.u_a, s.u_l);
     ASSERT_TRUE(ev.admissible);
     EXPECT_NEAR(ev.cost, s.info.objective, 1e-7 * std::max(1.0, s.info.objective));
@@ -169,8 +169,8 @@ TEST(planner_branch_and_bound, AgreesWithTheClassicSearchAtTheFullHorizon) {
   for (int i = 0; i < 30; ++i) {
     const MpcProblem pb = random_scenario_problem(rng, MpcParams{});
     const MpcSolution a = bnb.solve(pb), b = classic.solve(pb);
-    ASSERT_EQ(a.info.status, SolveStatus::Optimal) << "instance " << i;
-    ASSERT_EQ(b.info.status, SolveStatus::Optimal) << "instance " << i;
+    ASSERT_EQ(a.info.status, SolveStatus::kOptimal) << "instance " << i;
+    ASSERT_EQ(b.info.status, SolveStatus::kOptimal) << "instance " << i;
     EXPECT_LT(relative_difference(a.info.objective, b.info.objective), 1e-9) << "instance " << i;
   }
 }
@@ -185,7 +185,7 @@ TEST(planner_branch_and_bound, OneSolverServesProblemsOfDifferentShapes) {
     if (i % 4 == 1) p.weights.accel = 3.0;
     const MpcProblem pb = random_scenario_problem(rng, p);
     const MpcSolution a = kept.solve(pb), b = BranchAndBoundSolver().solve(pb);
-    ASSERT_EQ(a.info.status, SolveStatus::Optimal);
+    ASSERT_EQ(a.info.status, SolveStatus::kOptimal);
     EXPECT_EQ(a.info.objective, b.info.objective) << "solve " << i;
     EXPECT_EQ(a.u_a, b.u_a) << "solve " << i;
   }
@@ -194,7 +194,7 @@ TEST(planner_branch_and_bound, OneSolverServesProblemsOfDifferentShapes) {
 TEST(planner_branch_and_bound, AWarmPlanWithControlsIsTheFirstIncumbent) {
   const MpcProblem pb = busy_problem();
   const MpcSolution cold = BranchAndBoundSolver().solve(pb);
-  ASSERT_EQ(cold.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(cold.info.status, SolveStatus::kOptimal);
   std::vector<std::string> ids;
   for (const auto& nb : pb.neighbours) ids.push_back(nb.id);
   // A worse plan than the optimum: its commands a little off.
@@ -203,21 +203,21 @@ TEST(planner_branch_and_bound, AWarmPlanWithControlsIsTheFirstIncumbent) {
   const WarmStart plan = plan_warm_start(u_a, cold.u_l, ids, cold.sides);
   const double plan_cost = evaluate_fixed_controls(pb, u_a, cold.u_l).cost;
   ASSERT_GT(plan_cost, cold.info.objective);
-  SolverSettings none;
+  SolverOptions none;
   none.node_limit = 0;  // no QP beyond the root: only the warm plan is known
   const MpcSolution stopped = BranchAndBoundSolver(none).solve(pb, &plan);
-  ASSERT_EQ(stopped.info.status, SolveStatus::NodeLimitWithIncumbent);
+  ASSERT_EQ(stopped.info.status, SolveStatus::kNodeLimitWithIncumbent);
   EXPECT_NEAR(stopped.info.objective, plan_cost, 1e-9 * plan_cost);
   EXPECT_EQ(stopped.u_a, u_a);
   const MpcSolution full = BranchAndBoundSolver().solve(pb, &plan);
-  ASSERT_EQ(full.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(full.info.status, SolveStatus::kOptimal);
   EXPECT_NEAR(full.info.objective, cold.info.objective, 1e-9 * std::max(1.0, cold.info.objective));
   // A plan whose lane commands break (9) is no incumbent, only hints.
   std::vector<int> bad = cold.u_l;
   for (size_t k = 0; k < bad.size(); ++k) bad[k] = static_cast<int>(k % 2);
   ASSERT_FALSE(lane_sequence_admissible(pb, bad));
   const WarmStart broken = plan_warm_start(u_a, bad, ids, cold.sides);
-  EXPECT_EQ(BranchAndBoundSolver(none).solve(pb, &broken).info.status, SolveStatus::NodeLimitNoIncumbent);
+  EXPECT_EQ(BranchAndBoundSolver(none).solve(pb, &broken).info.status, SolveStatus::kNodeLimitNoIncumbent);
   EXPECT_NEAR(BranchAndBoundSolver().solve(pb, &broken).info.objective, cold.info.objective,
               1e-9 * std::max(1.0, cold.info.objective));
 }

@@ -39,8 +39,8 @@ TEST(planner_branch_and_bound_classic, MatchesEnumerationOfTheBigMMiqp) {
     if (lateral_decision_margin(pb) < 1e-4 || enumeration_leaf_count(pb) > 2048) continue;
     const MpcSolution ours = classic.solve(pb);
     const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
-    ASSERT_EQ(ours.info.status, SolveStatus::Optimal) << "instance " << solved;
-    ASSERT_EQ(oracle.info.status, SolveStatus::Optimal) << "instance " << solved;
+    ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << solved;
+    ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << solved;
     EXPECT_LT(scaled(ours.info.objective, oracle.info.objective), 1e-6)
         << "instance " << solved << ": classic " << ours.info.objective << ", enumeration "
         << oracle.info.objective;
@@ -53,7 +53,7 @@ TEST(planner_branch_and_bound_classic, TheSolutionIsAdmissibleAndCostsWhatItRepo
   for (int i = 0; i < 15; ++i) {
     const MpcProblem pb = random_scenario_problem(rng, MpcParams{});
     const MpcSolution s = ClassicBranchAndBoundSolver().solve(pb);
-    ASSERT_EQ(s.info.status, SolveStatus::Optimal) << "instance " << i;
+    ASSERT_EQ(s.info.status, SolveStatus::kOptimal) << "instance " << i;
     ASSERT_TRUE(lane_sequence_admissible(pb, s.u_l));
     for (double u : s.u_a) {
       EXPECT_GE(u, pb.params.u_a_min_mps2 - 1e-9);
@@ -72,16 +72,16 @@ TEST(planner_branch_and_bound_classic, TheSolutionIsAdmissibleAndCostsWhatItRepo
 TEST(planner_branch_and_bound_classic, ANodeLimitKeepsTheIncumbentAndAValidBound) {
   const MpcProblem pb = searched_instance();
   const MpcSolution full = ClassicBranchAndBoundSolver().solve(pb);
-  ASSERT_EQ(full.info.status, SolveStatus::Optimal);
-  SolverSettings s;
+  ASSERT_EQ(full.info.status, SolveStatus::kOptimal);
+  SolverOptions s;
   s.node_limit = 10;
   const MpcSolution cut = ClassicBranchAndBoundSolver(s).solve(pb);
-  ASSERT_TRUE(cut.info.status == SolveStatus::NodeLimitWithIncumbent ||
-              cut.info.status == SolveStatus::NodeLimitNoIncumbent)
+  ASSERT_TRUE(cut.info.status == SolveStatus::kNodeLimitWithIncumbent ||
+              cut.info.status == SolveStatus::kNodeLimitNoIncumbent)
       << to_string(cut.info.status);
   EXPECT_LE(cut.info.nodes, 10);
   EXPECT_LE(cut.info.bound, full.info.objective + 1e-6 * std::max(1.0, full.info.objective));
-  if (cut.info.status == SolveStatus::NodeLimitWithIncumbent) {
+  if (cut.info.status == SolveStatus::kNodeLimitWithIncumbent) {
     EXPECT_GE(cut.info.objective, full.info.objective - 1e-9 * std::max(1.0, full.info.objective));
     EXPECT_GE(cut.info.gap, 0.0);
     EXPECT_NEAR(cut.info.gap, (cut.info.objective - cut.info.bound) / std::max(1.0, cut.info.objective), 1e-12);
@@ -92,23 +92,23 @@ TEST(planner_branch_and_bound_classic, ANodeLimitKeepsTheIncumbentAndAValidBound
 }
 
 TEST(planner_branch_and_bound_classic, ATimeLimitOfZeroGivesNoIncumbent) {
-  SolverSettings s;
+  SolverOptions s;
   s.time_limit_s = 0.0;
   const MpcSolution sol = ClassicBranchAndBoundSolver(s).solve(searched_instance());
-  EXPECT_EQ(sol.info.status, SolveStatus::TimeLimitNoIncumbent);
+  EXPECT_EQ(sol.info.status, SolveStatus::kTimeLimitNoIncumbent);
   EXPECT_TRUE(sol.u_a.empty());
 }
 
 TEST(planner_branch_and_bound_classic, AWarmStartFromTheOptimumKeepsItWithNoMoreWork) {
   const MpcProblem pb = searched_instance();
   const MpcSolution cold = ClassicBranchAndBoundSolver().solve(pb);
-  ASSERT_EQ(cold.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(cold.info.status, SolveStatus::kOptimal);
   WarmStart w;
   w.u_l = cold.u_l;
   for (const auto& nb : pb.neighbours) w.neighbour_ids.push_back(nb.id);
   w.sides = cold.sides;
   const MpcSolution warm = ClassicBranchAndBoundSolver().solve(pb, &w);
-  ASSERT_EQ(warm.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(warm.info.status, SolveStatus::kOptimal);
   EXPECT_NEAR(warm.info.objective, cold.info.objective, 1e-9 * std::max(1.0, cold.info.objective));
   EXPECT_LE(warm.info.nodes, cold.info.nodes);
 }
@@ -118,7 +118,7 @@ TEST(planner_branch_and_bound_classic, AMalformedProblemIsRefusedNamingTheField)
   MpcProblem pb = random_scenario_problem(rng, MpcParams{});
   pb.neighbours[0].s_m.pop_back();
   const MpcSolution s = ClassicBranchAndBoundSolver().solve(pb);
-  EXPECT_EQ(s.info.status, SolveStatus::InvalidProblem);
+  EXPECT_EQ(s.info.status, SolveStatus::kInvalidProblem);
   EXPECT_NE(s.info.message.find("neighbours[0].s_m"), std::string::npos) << s.info.message;
   EXPECT_TRUE(s.u_a.empty());
 }
@@ -131,7 +131,7 @@ TEST(planner_branch_and_bound_classic, NoAdmissibleLaneSequenceIsInfeasible) {
   pb.v_ref_mps = 10.0;
   pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, pb.params);
   const MpcSolution s = ClassicBranchAndBoundSolver().solve(pb);
-  EXPECT_EQ(s.info.status, SolveStatus::Infeasible) << to_string(s.info.status) << ": " << s.info.message;
+  EXPECT_EQ(s.info.status, SolveStatus::kInfeasible) << to_string(s.info.status) << ": " << s.info.message;
   EXPECT_FALSE(s.info.message.empty());
   EXPECT_TRUE(s.u_a.empty());
 }

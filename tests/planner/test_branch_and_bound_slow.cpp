@@ -72,7 +72,7 @@ double relative_difference(double a, double b) {
 }
 
 // An assignment of the MPC's integer decisions: lane commands, and the side
-// of each neighbour at each step of lateral overlap (Side::None elsewhere).
+// of each neighbour at each step of lateral overlap (Side::kNone elsewhere).
 struct Assignment {
   LinearModel model;  // the problem's, discretised once
   std::vector<int> u_l;
@@ -96,7 +96,7 @@ std::vector<double> big_m_values(const MpcProblem& pb, const BigMLayout& L, cons
       if (overlapping(pb, x, j, k)) {
         v[L.binary(j, k, BigMLayout::kLambda)] = 1.0;
         const Side s = a.sides[j][k];
-        v[L.binary(j, k, s == Side::Behind ? BigMLayout::kSigmaFront : BigMLayout::kSigmaRear)] = 1.0;
+        v[L.binary(j, k, s == Side::kBehind ? BigMLayout::kSigmaFront : BigMLayout::kSigmaRear)] = 1.0;
       } else {
         const bool below = x[k](kL) < pb.neighbours[j].l_lane[k];
         v[L.binary(j, k, below ? BigMLayout::kMuBelow : BigMLayout::kMuAbove)] = 1.0;
@@ -144,9 +144,9 @@ Assignment random_assignment(const MpcProblem& pb, const LinearModel& model, con
   a.model = model;
   a.u_l = rule == SideRule::kNearOptimum && rng() % 2 == 0 ? best.u_l : random_lane_sequence(pb, model, rng);
   const std::vector<State> x = simulate(pb, model, std::vector<double>(T, 0.0), a.u_l);
-  a.sides.assign(static_cast<size_t>(J), std::vector<Side>(T + 1, Side::None));
+  a.sides.assign(static_cast<size_t>(J), std::vector<Side>(T + 1, Side::kNone));
   std::vector<std::pair<int, int>> intervals;  // (neighbour, first step)
-  auto coin = [&] { return rng() % 2 == 0 ? Side::Behind : Side::Ahead; };
+  auto coin = [&] { return rng() % 2 == 0 ? Side::kBehind : Side::kAhead; };
   for (int j = 0; j < J; ++j)
     for (int k = 1; k <= T; ++k) {
       if (!overlapping(pb, x, j, k)) continue;
@@ -155,13 +155,13 @@ Assignment random_assignment(const MpcProblem& pb, const LinearModel& model, con
       Side s = coin();
       if (rule == SideRule::kPerInterval && !starts) s = a.sides[j][k - 1];
       if (rule == SideRule::kNearOptimum)
-        s = best.states[k](kS) < pb.neighbours[j].s_m[k] ? Side::Behind : Side::Ahead;
+        s = best.states[k](kS) < pb.neighbours[j].s_m[k] ? Side::kBehind : Side::kAhead;
       a.sides[j][k] = s;
     }
   if (rule == SideRule::kNearOptimum && !intervals.empty()) {
     const auto [j, first] = intervals[std::uniform_int_distribution<size_t>(0, intervals.size() - 1)(rng)];
     for (int k = first; k <= T && overlapping(pb, x, j, k); ++k)
-      a.sides[j][k] = a.sides[j][k] == Side::Behind ? Side::Ahead : Side::Behind;
+      a.sides[j][k] = a.sides[j][k] == Side::kBehind ? Side::kAhead : Side::kBehind;
   }
   return a;
 }
@@ -185,7 +185,7 @@ TEST(planner_branch_and_bound_slow, IpoptAtTheBinariesOfTheOptimumGivesItsObject
     ASSERT_EQ(pb.params.horizon_steps, 20);
     ASSERT_EQ(pb.neighbours.size(), 4u);
     const MpcSolution sol = bnb.solve(pb);
-    ASSERT_EQ(sol.info.status, SolveStatus::Optimal);
+    ASSERT_EQ(sol.info.status, SolveStatus::kOptimal);
     EXPECT_EQ(sol.info.infeasible_nodes, 0);  // the slacks make every node feasible
     BigMLayout L;
     const Miqp miqp = build_big_m_miqp(pb, &L);
@@ -211,7 +211,7 @@ void no_random_assignment_beats_the_optimum(int chunk) {
     SCOPED_TRACE("instance " + std::to_string(i));
     const MpcProblem& pb = *instances()[i].mpc;
     const MpcSolution sol = bnb.solve(pb);
-    ASSERT_EQ(sol.info.status, SolveStatus::Optimal);
+    ASSERT_EQ(sol.info.status, SolveStatus::kOptimal);
     const double optimum = sol.info.objective, scale = std::max(1.0, std::abs(optimum));
     const LinearModel model = discretize_zoh(pb.params.model, pb.params.dt_s);
     BigMLayout L;
@@ -219,7 +219,7 @@ void no_random_assignment_beats_the_optimum(int chunk) {
     const FixedIntegerQp leaf(miqp);
     // The leaf QP itself agrees at the B&B's binaries, to its accuracy.
     const MiqpResult own = leaf.solve(big_m_values(pb, L, assignment_of(pb, sol)));
-    ASSERT_EQ(own.info.status, SolveStatus::Optimal);
+    ASSERT_EQ(own.info.status, SolveStatus::kOptimal);
     EXPECT_LT(relative_difference(own.info.objective, optimum), kLeafAccuracy);
     std::vector<std::vector<double>> decided;  // near-ties Ipopt has solved
     for (int n = 0; n < per_instance; ++n) {
@@ -228,7 +228,7 @@ void no_random_assignment_beats_the_optimum(int chunk) {
       const std::vector<double> values = big_m_values(pb, L, a);
       const MiqpResult r = leaf.solve(values);
       // Every assignment is feasible: the slacks of (5a) absorb any violation.
-      ASSERT_EQ(r.info.status, SolveStatus::Optimal) << to_string(r.info.status);
+      ASSERT_EQ(r.info.status, SolveStatus::kOptimal) << to_string(r.info.status);
       ++tested;
       double margin = (r.info.objective - optimum) / scale;
       if (margin < kScreen) {

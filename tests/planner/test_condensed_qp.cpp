@@ -192,7 +192,7 @@ TEST(planner_condensed_qp, TheRowsEnforceTheirConstraintsAtTheQpOptimum) {
     add_base_constraints(c, pb, qp);
     add_lane_change_speed_row(c, pb, 3, 1, qp);
     if (side_k >= 0) add_side_row(c, side_k, /*behind=*/true, side_limit, qp);
-    EXPECT_EQ(qp.solve(), QpStatus::Optimal);
+    EXPECT_EQ(qp.solve(), QpStatus::kOptimal);
     return Eigen::VectorXd(qp.x());
   };
   const Eigen::VectorXd free_y = solve(-1, 0.0);

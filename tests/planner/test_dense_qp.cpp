@@ -32,7 +32,7 @@ TEST(planner_dense_qp, UnconstrainedMinimum) {
   H << 2, 0.5, 0.5, 1;
   const Eigen::VectorXd g = Eigen::Vector2d(-1, 3);
   DenseQp qp(H, g);
-  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  ASSERT_EQ(qp.solve(), QpStatus::kOptimal);
   EXPECT_LT((qp.x() - H.ldlt().solve(-g)).norm(), 1e-12);
 }
 
@@ -44,7 +44,7 @@ TEST(planner_dense_qp, BoxConstrainedByHand) {
   qp.add_constraint(Eigen::Vector2d(-1, 0), -1);
   qp.add_constraint(Eigen::Vector2d(0, 1), 0);
   qp.add_constraint(Eigen::Vector2d(0, -1), -1);
-  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  ASSERT_EQ(qp.solve(), QpStatus::kOptimal);
   EXPECT_NEAR(qp.x()(0), 1.0, 1e-12);
   EXPECT_NEAR(qp.x()(1), 0.0, 1e-12);
   EXPECT_NEAR(qp.objective(), 1 - 4 + 0, 1e-12);
@@ -64,7 +64,7 @@ TEST(planner_dense_qp, RandomProblemsSatisfyKkt) {
     for (int i = 0; i < m; ++i) d(i) = C.row(i).dot(x_feasible) - std::abs(N(rng));  // feasible
     DenseQp qp(H, g);
     for (int i = 0; i < m; ++i) qp.add_constraint(C.row(i).transpose(), d(i));
-    ASSERT_EQ(qp.solve(), QpStatus::Optimal) << trial;
+    ASSERT_EQ(qp.solve(), QpStatus::kOptimal) << trial;
     expect_kkt(H, g, C, d, qp.x());
     EXPECT_NEAR(qp.objective(), 0.5 * qp.x().dot(H * qp.x()) + g.dot(qp.x()), 1e-9);
   }
@@ -84,11 +84,11 @@ TEST(planner_dense_qp, WarmStartEqualsColdStart) {
   DenseQp warm(H, g), cold(H, g);
   for (int i = 0; i < m; ++i) cold.add_constraint(C.row(i).transpose(), d(i));
   for (int i = 0; i < m / 2; ++i) warm.add_constraint(C.row(i).transpose(), d(i));
-  ASSERT_EQ(warm.solve(), QpStatus::Optimal);
+  ASSERT_EQ(warm.solve(), QpStatus::kOptimal);
   DenseQp child = warm;  // a B&B child: parent + rows
   for (int i = m / 2; i < m; ++i) child.add_constraint(C.row(i).transpose(), d(i));
-  ASSERT_EQ(child.solve(), QpStatus::Optimal);
-  ASSERT_EQ(cold.solve(), QpStatus::Optimal);
+  ASSERT_EQ(child.solve(), QpStatus::kOptimal);
+  ASSERT_EQ(cold.solve(), QpStatus::kOptimal);
   EXPECT_LT((child.x() - cold.x()).norm(), 1e-9);
   EXPECT_NEAR(child.objective(), cold.objective(), 1e-9);
 }
@@ -98,14 +98,14 @@ TEST(planner_dense_qp, DetectsInfeasibility) {
   qp.add_constraint(Eigen::Vector2d(1, 1), 2);     // x + y >= 2
   qp.add_constraint(Eigen::Vector2d(-1, 0), -0.5);  // x <= 0.5
   qp.add_constraint(Eigen::Vector2d(0, -1), -0.5);  // y <= 0.5
-  EXPECT_EQ(qp.solve(), QpStatus::Infeasible);
+  EXPECT_EQ(qp.solve(), QpStatus::kInfeasible);
 }
 
 TEST(planner_dense_qp, CutoffStopsEarlyWithAValidLowerBound) {
   const Eigen::MatrixXd H = 2.0 * Eigen::MatrixXd::Identity(1, 1);
   DenseQp qp(H, Eigen::VectorXd::Zero(1));
   qp.add_constraint(Eigen::VectorXd::Ones(1), 3.0);  // x >= 3: optimum 9
-  EXPECT_EQ(qp.solve(5.0), QpStatus::Cutoff);
+  EXPECT_EQ(qp.solve(5.0), QpStatus::kCutoff);
   EXPECT_GE(qp.objective(), 5.0);
   EXPECT_LE(qp.objective(), 9.0 + 1e-12);
 }
@@ -114,7 +114,7 @@ TEST(planner_dense_qp, RejectsIndefiniteHessian) {
   Eigen::MatrixXd H(2, 2);
   H << 1, 0, 0, -1;
   DenseQp qp(H, Eigen::Vector2d::Zero());
-  EXPECT_EQ(qp.solve(), QpStatus::NotConvex);
+  EXPECT_EQ(qp.solve(), QpStatus::kNotConvex);
 }
 
 }  // namespace

@@ -20,10 +20,10 @@ double flip_optimum(const MpcProblem& pb, const CondensedLongitudinal& c, int j,
     return behind ? nb.s_m[step] - collision_reach(pb, j, step, GapSide::kBehind)
                   : nb.s_m[step] + collision_reach(pb, j, step, GapSide::kAhead);
   };
-  const bool behind = from == Side::Behind;
+  const bool behind = from == Side::kBehind;
   add_side_row(c, k, behind, limit(k, behind), qp);
   add_side_row(c, k + 1, !behind, limit(k + 1, !behind), qp);
-  EXPECT_EQ(qp.solve(), QpStatus::Optimal);
+  EXPECT_EQ(qp.solve(), QpStatus::kOptimal);
   return qp.objective() + c.constant;
 }
 
@@ -42,7 +42,7 @@ TEST(planner_flip_bounds, NeverExceedTheCostOfTheFlipAndPriceMost) {
     for (int n = 0; n < 5; ++n) {
       const int j = static_cast<int>(rng() % pb.neighbours.size());
       const int k = 1 + static_cast<int>(rng() % (pb.params.horizon_steps - 1));
-      const Side from = rng() % 2 ? Side::Behind : Side::Ahead;
+      const Side from = rng() % 2 ? Side::kBehind : Side::kAhead;
       const double bound = flips.flip(j, k, from), optimum = flip_optimum(pb, c, j, k, from);
       EXPECT_LE(bound, optimum * (1.0 + 1e-12) + 1e-9) << "trial " << trial << " j " << j << " k " << k;
       ++tested;

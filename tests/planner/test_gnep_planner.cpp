@@ -41,7 +41,7 @@ TEST(planner_gnep_planner, PlansEveryCavWithAFullIntention) {
   ASSERT_EQ(r.plans.size(), 4u);
   const int T = planner.options().mpc.horizon_steps;
   for (const CavPlan& p : r.plans) {
-    EXPECT_EQ(p.solve.status, SolveStatus::Optimal) << p.id;
+    EXPECT_EQ(p.solve.status, SolveStatus::kOptimal) << p.id;
     EXPECT_FALSE(p.fallback);
     ASSERT_EQ(p.intention.states.size(), static_cast<size_t>(T) + 1);
     ASSERT_EQ(p.intention.controls.size(), static_cast<size_t>(T));
@@ -95,7 +95,7 @@ std::vector<double> recomputed_gaps(const GnepPlanner& planner, const std::vecto
     for (const CavPlan& other : r.plans)
       if (other.id != plan.id) nbs.push_back(shift_intention(other.intention, p.model, time_s, p.dt_s, p.horizon_steps));
     for (const auto& v : all)
-      if (!v.is_cav) nbs.push_back(ConstantSpeedPredictor().predict(v, NeighbourRole::Other, {}, p));
+      if (!v.is_cav) nbs.push_back(ConstantSpeedPredictor().predict(v, NeighbourRole::kOther, {}, p));
     const MpcProblem pb = planner.build_problem(ego, nbs);
     std::vector<double> u_a;
     std::vector<int> u_l;
@@ -104,7 +104,7 @@ std::vector<double> recomputed_gaps(const GnepPlanner& planner, const std::vecto
       u_l.push_back(static_cast<int>(std::lround(u(kUl))));
     }
     const MpcSolution best = BranchAndBoundSolver().solve(pb);
-    EXPECT_EQ(best.info.status, SolveStatus::Optimal);
+    EXPECT_EQ(best.info.status, SolveStatus::kOptimal);
     gaps.push_back(evaluate_fixed_controls(pb, u_a, u_l).cost - best.info.objective);
   }
   return gaps;
@@ -353,7 +353,7 @@ TEST(planner_gnep_planner, PredictorSeesTheEgosPreviousPlanShiftedToNow) {
     // No plan yet: the constant-speed guess (standing at 0 m).
     EXPECT_EQ(call.ego_trajectory.size(), static_cast<size_t>(p.horizon_steps) + 1);
     EXPECT_EQ(call.ego_trajectory.back()(kS), 0.0);
-    EXPECT_EQ(call.role, call.vehicle == "cav2" ? NeighbourRole::ImmediatePreceding : NeighbourRole::Other);
+    EXPECT_EQ(call.role, call.vehicle == "cav2" ? NeighbourRole::kImmediatePreceding : NeighbourRole::kOther);
   }
   recorder->calls->clear();
   planner.plan(0.1, paper_start());

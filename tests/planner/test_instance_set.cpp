@@ -43,9 +43,9 @@ void check_chunk(int chunk) {
     const MpcSolution ours = bnb.solve(*inst.mpc);
     const MiqpResult oracle = solve_by_enumeration(inst.miqp);
     const MiqpResult bonmin = solve_with_bonmin(inst.miqp);
-    ASSERT_EQ(ours.info.status, SolveStatus::Optimal);
-    ASSERT_EQ(oracle.info.status, SolveStatus::Optimal);
-    ASSERT_EQ(bonmin.info.status, SolveStatus::Optimal) << bonmin.info.message;
+    ASSERT_EQ(ours.info.status, SolveStatus::kOptimal);
+    ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal);
+    ASSERT_EQ(bonmin.info.status, SolveStatus::kOptimal) << bonmin.info.message;
     EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
         << "bnb " << ours.info.objective << " enumeration " << oracle.info.objective;
     EXPECT_LT(relative_difference(ours.info.objective, bonmin.info.objective), 1e-6)

@@ -50,7 +50,7 @@ TEST(planner_lane_change_guard, TheRecordedOptimumCutsInOnTheSlack) {
   ASSERT_EQ(pb.previous_lane_command, 0);
   BranchAndBoundSolver bnb;
   const MpcSolution sol = bnb.solve(pb, nullptr);
-  ASSERT_EQ(sol.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(sol.info.status, SolveStatus::kOptimal);
   EXPECT_EQ(sol.u_l.front(), 1);
   EXPECT_GT(sol.slacks[kSlackCollision], 1.0);
   EXPECT_GT(intrusion(pb, sol, neighbour(pb, "hv7")), 1.0);
@@ -62,7 +62,7 @@ TEST(planner_lane_change_guard, TheGuardKeepsTheLaneInstead) {
   BranchAndBoundSolver bnb;
   const GuardedSolution g = solve_guarded(bnb, pb, nullptr, {});
   ASSERT_TRUE(g.lane_held);
-  EXPECT_EQ(g.solution.info.status, SolveStatus::Optimal);
+  EXPECT_EQ(g.solution.info.status, SolveStatus::kOptimal);
   for (int u : g.solution.u_l) EXPECT_EQ(u, 0);
   EXPECT_EQ(intrusion(pb, g.solution, neighbour(pb, "hv7")), 0.0);
   // Off: the optimum as it is.
@@ -82,8 +82,8 @@ TEST(planner_lane_change_guard, BothSearchesAgreeOnTheHeldOptimum) {
   held.hold_lane = true;
   const MpcSolution a = BranchAndBoundSolver().solve(held, nullptr);
   const MpcSolution b = ClassicBranchAndBoundSolver().solve(held, nullptr);
-  ASSERT_EQ(a.info.status, SolveStatus::Optimal);
-  ASSERT_EQ(b.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(a.info.status, SolveStatus::kOptimal);
+  ASSERT_EQ(b.info.status, SolveStatus::kOptimal);
   EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * std::abs(a.info.objective));
   EXPECT_GE(a.info.objective, free_optimum);
   for (int u : b.u_l) EXPECT_EQ(u, 0);
@@ -97,7 +97,7 @@ TEST(planner_lane_change_guard, OnlyALaneChangeStartingOnTheSlackCounts) {
   MpcProblem pb;
   pb.previous_lane_command = 0;
   MpcSolution sol;
-  sol.info.status = SolveStatus::Optimal;
+  sol.info.status = SolveStatus::kOptimal;
   sol.u_l = {1, 1, 1};
   sol.slacks[kSlackCollision] = 0.0;
   EXPECT_FALSE(starts_lane_change_on_slack(pb, sol, {}));  // no slack
@@ -106,7 +106,7 @@ TEST(planner_lane_change_guard, OnlyALaneChangeStartingOnTheSlackCounts) {
   sol.u_l = {0, 1, 1};  // a change later in the horizon: decided at a later step
   EXPECT_FALSE(starts_lane_change_on_slack(pb, sol, {}));
   sol.u_l = {1, 1, 1};
-  sol.info.status = SolveStatus::Infeasible;
+  sol.info.status = SolveStatus::kInfeasible;
   EXPECT_FALSE(starts_lane_change_on_slack(pb, sol, {}));
 }
 

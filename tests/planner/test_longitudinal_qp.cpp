@@ -66,8 +66,8 @@ TEST(planner_longitudinal_qp, MatchesTheDenseQpOnTheSameRows) {
       qp.add_row(r);
       dense.add_constraint(f.dense(r), r.rhs);
     }
-    ASSERT_EQ(qp.solve(), QpStatus::Optimal) << "trial " << trial;
-    ASSERT_EQ(dense.solve(), QpStatus::Optimal) << "trial " << trial;
+    ASSERT_EQ(qp.solve(), QpStatus::kOptimal) << "trial " << trial;
+    ASSERT_EQ(dense.solve(), QpStatus::kOptimal) << "trial " << trial;
     EXPECT_NEAR(qp.objective(), dense.objective(), 1e-9 * std::max(1.0, std::abs(dense.objective())));
     EXPECT_LT((qp.y() - dense.x()).norm(), 1e-7);
     // The trajectory parts it reports are S_k u and V_k u at its solution.
@@ -86,13 +86,13 @@ TEST(planner_longitudinal_qp, RestoringASnapshotUndoesTheRowsAddedSince) {
   qp.start(f.data.g);
   const std::vector<QpRow> base = random_rows(f, rng, 6), more = random_rows(f, rng, 6);
   for (const QpRow& r : base) qp.add_row(r);
-  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  ASSERT_EQ(qp.solve(), QpStatus::kOptimal);
   LongitudinalQp::Snapshot snap;
   qp.save(&snap);
   const double before = qp.objective();
   const Eigen::VectorXd y_before = qp.y();
   for (size_t i = f.shape.T + kNumSlacks; i < more.size(); ++i) qp.add_row(more[i]);
-  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  ASSERT_EQ(qp.solve(), QpStatus::kOptimal);
   EXPECT_GE(qp.objective(), before - 1e-12);  // more rows: no lower optimum
   qp.restore(snap);
   EXPECT_EQ(qp.num_rows(), static_cast<int>(base.size()));
@@ -102,13 +102,13 @@ TEST(planner_longitudinal_qp, RestoringASnapshotUndoesTheRowsAddedSince) {
   // the same rows gives.
   const QpRow extra{RowKind::kPosition, 12, -1.0, kSlackCollision, -(f.data.s_free(12) + 2.0) + f.data.s_free(12)};
   qp.add_row(extra);
-  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  ASSERT_EQ(qp.solve(), QpStatus::kOptimal);
   LongitudinalQp fresh;
   fresh.set_shape(f.shape);
   fresh.start(f.data.g);
   for (const QpRow& r : base) fresh.add_row(r);
   fresh.add_row(extra);
-  ASSERT_EQ(fresh.solve(), QpStatus::Optimal);
+  ASSERT_EQ(fresh.solve(), QpStatus::kOptimal);
   EXPECT_NEAR(qp.objective(), fresh.objective(), 1e-9 * std::max(1.0, fresh.objective()));
 }
 
@@ -118,14 +118,14 @@ TEST(planner_longitudinal_qp, StopsAtTheCutoffAndTellsWhetherANewRowHolds) {
   qp.set_shape(f.shape);
   qp.start(f.data.g);
   for (int i = 0; i < kNumSlacks; ++i) qp.add_row({RowKind::kSlackOnly, 0, 1.0, i, 0.0});
-  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  ASSERT_EQ(qp.solve(), QpStatus::kOptimal);
   const double free_optimum = qp.objective();
   // v_10 <= 2 m/s with a slack priced at 1e4 per m/s: far above the optimum.
   qp.add_row({RowKind::kSpeed, 10, -1.0, kSlackSpeedBound, f.data.v_free(10) - 2.0});
   EXPECT_FALSE(qp.last_row_holds());
-  EXPECT_EQ(qp.solve(free_optimum + 1.0), QpStatus::Cutoff);
+  EXPECT_EQ(qp.solve(free_optimum + 1.0), QpStatus::kCutoff);
   EXPECT_GE(qp.objective(), free_optimum + 1.0);
-  ASSERT_EQ(qp.solve(), QpStatus::Optimal);
+  ASSERT_EQ(qp.solve(), QpStatus::kOptimal);
   qp.add_row({RowKind::kSpeed, 10, -1.0, kSlackSpeedBound, f.data.v_free(10) - 30.0});  // v <= 30: holds
   EXPECT_TRUE(qp.last_row_holds());
 }

@@ -32,8 +32,8 @@ std::vector<double> big_m_point(const MpcProblem& pb, const BigMLayout& L, const
       x[L.binary(j, k, BigMLayout::kLambda)] = inside;
       x[L.binary(j, k, BigMLayout::kMuBelow)] = !inside && dl < 0;
       x[L.binary(j, k, BigMLayout::kMuAbove)] = !inside && dl > 0;
-      x[L.binary(j, k, BigMLayout::kSigmaFront)] = inside && s.sides[j][k] == Side::Behind;
-      x[L.binary(j, k, BigMLayout::kSigmaRear)] = inside && s.sides[j][k] == Side::Ahead;
+      x[L.binary(j, k, BigMLayout::kSigmaFront)] = inside && s.sides[j][k] == Side::kBehind;
+      x[L.binary(j, k, BigMLayout::kSigmaRear)] = inside && s.sides[j][k] == Side::kAhead;
     }
   }
   return x;
@@ -50,8 +50,8 @@ TEST(planner_miqp, LayoutCountsEveryVariable) {
   EXPECT_EQ(L.num_variables(), m.num_variables());
   EXPECT_EQ(m.variable_names[L.lane_command(2)], "u_l[2]");
   EXPECT_EQ(m.variable_names[L.binary(1, 3, BigMLayout::kSigmaRear)], "sigma_rear[1][3]");
-  EXPECT_EQ(m.variable_types[L.lane_command(0)], VariableType::Integer);
-  EXPECT_EQ(m.variable_types[L.binary(0, 1, BigMLayout::kLambda)], VariableType::Binary);
+  EXPECT_EQ(m.variable_types[L.lane_command(0)], VariableType::kInteger);
+  EXPECT_EQ(m.variable_types[L.binary(0, 1, BigMLayout::kLambda)], VariableType::kBinary);
   // x_0 is fixed at the measured state.
   EXPECT_EQ(m.var_lower[L.state(0, kV)], m.var_upper[L.state(0, kV)]);
 }
@@ -65,7 +65,7 @@ TEST(planner_miqp, SolutionsOfTheMpcAreFeasiblePointsWithTheSameObjective) {
     const MpcProblem pb = random_scenario_problem(rng, p);
     if (lateral_decision_margin(pb) < 1e-6) continue;
     const MpcSolution s = bnb.solve(pb);
-    ASSERT_EQ(s.info.status, SolveStatus::Optimal);
+    ASSERT_EQ(s.info.status, SolveStatus::kOptimal);
     BigMLayout L;
     const Miqp m = build_big_m_miqp(pb, &L);
     const std::vector<double> x = big_m_point(pb, L, s);
@@ -106,7 +106,7 @@ TEST(planner_miqp, ExtraGapTightensTheOrderingRowsOfItsStep) {
   BigMLayout L;
   const Miqp m = build_big_m_miqp(pb, &L);
   const MpcSolution s = BranchAndBoundSolver().solve(pb);
-  ASSERT_EQ(s.info.status, SolveStatus::Optimal);
+  ASSERT_EQ(s.info.status, SolveStatus::kOptimal);
   std::vector<double> x = big_m_point(pb, L, s);
   EXPECT_LT(m.max_violation(x), 1e-8);
   EXPECT_LE(s.states[2](kS), 40.0 - 10.5 + 1e-9);
@@ -121,8 +121,8 @@ TEST(planner_miqp, ExtraGapTightensTheOrderingRowsOfItsStep) {
 
 TEST(planner_miqp, ObjectiveOfHandCase) {
   Miqp m;
-  m.add_variable("x", VariableType::Continuous, 0, 1);
-  m.add_variable("y", VariableType::Binary, 0, 1);
+  m.add_variable("x", VariableType::kContinuous, 0, 1);
+  m.add_variable("y", VariableType::kBinary, 0, 1);
   m.hessian = {{0, 0, 2.0}, {1, 0, 1.0}};
   m.linear = {1.0, -1.0};
   m.constant = 3.0;

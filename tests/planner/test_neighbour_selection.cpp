@@ -40,9 +40,9 @@ TEST(planner_neighbour_selection, TwoAheadAndTwoBehindPerLane) {
   };
   using R = NeighbourRole;
   const std::map<std::string, R> expected = {
-      {"r_a1", R::ImmediatePreceding}, {"r_a2", R::Other}, {"r_b1", R::ImmediateTrailing},
-      {"r_b2", R::Other}, {"l_a1", R::Other}, {"l_a2", R::Other}, {"l_b1", R::Other},
-      {"l_b2", R::Other}};
+      {"r_a1", R::kImmediatePreceding}, {"r_a2", R::kOther}, {"r_b1", R::kImmediateTrailing},
+      {"r_b2", R::kOther}, {"l_a1", R::kOther}, {"l_a2", R::kOther}, {"l_b1", R::kOther},
+      {"l_b2", R::kOther}};
   EXPECT_EQ(selected(ego, all), expected);
 }
 
@@ -52,8 +52,8 @@ TEST(planner_neighbour_selection, RangeIs250mInclusive) {
                                                at("edge_behind", 50, 0), at("far_behind", 49, 1)};
   const auto s = selected(ego, all);
   EXPECT_EQ(s.size(), 2u);
-  EXPECT_EQ(s.at("edge_ahead"), NeighbourRole::ImmediatePreceding);
-  EXPECT_EQ(s.at("edge_behind"), NeighbourRole::Other);  // the adjacent lane
+  EXPECT_EQ(s.at("edge_ahead"), NeighbourRole::kImmediatePreceding);
+  EXPECT_EQ(s.at("edge_behind"), NeighbourRole::kOther);  // the adjacent lane
 }
 
 TEST(planner_neighbour_selection, OnlyAdjacentLanesOfTheRoad) {
@@ -66,7 +66,7 @@ TEST(planner_neighbour_selection, OnlyAdjacentLanesOfTheRoad) {
   // Ego in the middle lane: all of them.
   s = selected(at("ego", 100, 1), all, 3);
   EXPECT_EQ(s.size(), 4u);
-  EXPECT_EQ(s.at("lane1"), NeighbourRole::ImmediatePreceding);
+  EXPECT_EQ(s.at("lane1"), NeighbourRole::kImmediatePreceding);
   // On two lanes, 1.6 and 2 clamp to lane 1, the leftmost.
   s = selected(at("ego", 100, 0), all, 2);
   EXPECT_EQ(s.size(), 3u);  // lane0, and the two nearest ahead in lane 1
@@ -77,8 +77,8 @@ TEST(planner_neighbour_selection, EgoLaneFromItsPositionAndTiesCountAsAhead) {
   // Ego mid-change at 0.6: its lane is 1.
   const std::vector<VehicleObservation> all = {at("beside", 100, 1), at("behind", 90, 1)};
   const auto s = selected(at("ego", 100, 0.6), all);
-  EXPECT_EQ(s.at("beside"), NeighbourRole::ImmediatePreceding);
-  EXPECT_EQ(s.at("behind"), NeighbourRole::ImmediateTrailing);
+  EXPECT_EQ(s.at("beside"), NeighbourRole::kImmediatePreceding);
+  EXPECT_EQ(s.at("behind"), NeighbourRole::kImmediateTrailing);
 }
 
 TEST(planner_neighbour_selection, NearestFirstAndCountsAreOptions) {
@@ -95,7 +95,7 @@ TEST(planner_neighbour_selection, NearestFirstAndCountsAreOptions) {
   o.trailing_per_lane = 0;
   const auto s = selected(ego, all, 2, o);
   EXPECT_EQ(s.size(), 1u);
-  EXPECT_EQ(s.at("near"), NeighbourRole::ImmediatePreceding);
+  EXPECT_EQ(s.at("near"), NeighbourRole::kImmediatePreceding);
   o.trailing_per_lane = -1;
   EXPECT_THROW(select_neighbours(ego, all, o, 2), std::invalid_argument);
 }

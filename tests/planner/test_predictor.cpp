@@ -13,7 +13,7 @@ TEST(planner_predictor, ConstantSpeedKeepsLaneAndSpeed) {
   v.l_lane = 0.1;
   v.length_m = 12.0;
   MpcParams p;
-  const NeighbourTrajectory nb = ConstantSpeedPredictor().predict(v, NeighbourRole::Other, {}, p);
+  const NeighbourTrajectory nb = ConstantSpeedPredictor().predict(v, NeighbourRole::kOther, {}, p);
   ASSERT_EQ(nb.s_m.size(), static_cast<size_t>(p.horizon_steps) + 1);
   EXPECT_EQ(nb.id, "iv");
   EXPECT_EQ(nb.length_m, 12.0);

@@ -21,7 +21,7 @@ SearchLimits::Outcome with_incumbent(double incumbent, double least_other_bound)
 }
 
 TEST(planner_search_limits, PruneThresholdIsTheIncumbentLessTheLargerGapTolerance) {
-  SolverSettings s;
+  SolverOptions s;
   s.absolute_gap = 1e-3;
   s.relative_gap = 1e-2;
   const SearchLimits limits(s);
@@ -31,7 +31,7 @@ TEST(planner_search_limits, PruneThresholdIsTheIncumbentLessTheLargerGapToleranc
 }
 
 TEST(planner_search_limits, NodeLimitStopsAndKeepsTheIncumbent) {
-  SolverSettings s;
+  SolverOptions s;
   s.node_limit = 3;
   SearchLimits limits(s);
   EXPECT_FALSE(limits.stopped(2));
@@ -39,16 +39,16 @@ TEST(planner_search_limits, NodeLimitStopsAndKeepsTheIncumbent) {
   EXPECT_TRUE(limits.stopped(0));  // once stopped, stays stopped
   SolveInfo info;
   limits.report(with_incumbent(10.0, 8.0), &info);
-  EXPECT_EQ(info.status, SolveStatus::NodeLimitWithIncumbent);
+  EXPECT_EQ(info.status, SolveStatus::kNodeLimitWithIncumbent);
   EXPECT_DOUBLE_EQ(info.bound, 8.0);
   EXPECT_DOUBLE_EQ(info.gap, 0.2);
 }
 
 TEST(planner_search_limits, ACompleteSearchIsOptimalWithTheIncumbentAsItsBound) {
-  SearchLimits limits{SolverSettings{}};
+  SearchLimits limits{SolverOptions{}};
   SolveInfo info;
   limits.report(with_incumbent(10.0, kInf), &info);
-  EXPECT_EQ(info.status, SolveStatus::Optimal);
+  EXPECT_EQ(info.status, SolveStatus::kOptimal);
   EXPECT_DOUBLE_EQ(info.objective, 10.0);
   EXPECT_DOUBLE_EQ(info.bound, 10.0);
   EXPECT_EQ(info.gap, 0.0);
@@ -58,37 +58,37 @@ TEST(planner_search_limits, ACompleteSearchIsOptimalWithTheIncumbentAsItsBound) 
 }
 
 TEST(planner_search_limits, AnInfeasibleNodeQpIsCountedAndMakesTheSolveANumericalError) {
-  SearchLimits limits{SolverSettings{}};
-  EXPECT_FALSE(limits.node_failed(QpStatus::Optimal));
-  EXPECT_FALSE(limits.node_failed(QpStatus::Cutoff));
-  EXPECT_TRUE(limits.node_failed(QpStatus::Infeasible));
-  EXPECT_TRUE(limits.node_failed(QpStatus::Infeasible));
+  SearchLimits limits{SolverOptions{}};
+  EXPECT_FALSE(limits.node_failed(QpStatus::kOptimal));
+  EXPECT_FALSE(limits.node_failed(QpStatus::kCutoff));
+  EXPECT_TRUE(limits.node_failed(QpStatus::kInfeasible));
+  EXPECT_TRUE(limits.node_failed(QpStatus::kInfeasible));
   SolveInfo info;
   limits.report(with_incumbent(10.0, kInf), &info);
-  EXPECT_EQ(info.status, SolveStatus::NumericalError);
+  EXPECT_EQ(info.status, SolveStatus::kNumericalError);
   EXPECT_EQ(info.infeasible_nodes, 2);
   EXPECT_NE(info.message.find("2 node QP(s) reported infeasible"), std::string::npos) << info.message;
 }
 
 TEST(planner_search_limits, OtherNodeFailuresAreNumericalErrorsWithoutAnInfeasibleCount) {
-  for (const QpStatus st : {QpStatus::IterationLimit, QpStatus::NotConvex}) {
-    SearchLimits limits{SolverSettings{}};
+  for (const QpStatus st : {QpStatus::kIterationLimit, QpStatus::kNotConvex}) {
+    SearchLimits limits{SolverOptions{}};
     EXPECT_TRUE(limits.node_failed(st));
     SolveInfo info;
     limits.report(with_incumbent(10.0, kInf), &info);
-    EXPECT_EQ(info.status, SolveStatus::NumericalError);
+    EXPECT_EQ(info.status, SolveStatus::kNumericalError);
     EXPECT_EQ(info.infeasible_nodes, 0);
     EXPECT_EQ(info.message, "a node QP failed; any incumbent is not proven optimal");
   }
 }
 
 TEST(planner_search_limits, NoIncumbentWithoutLaneSequencesSaysWhy) {
-  SearchLimits limits{SolverSettings{}};
+  SearchLimits limits{SolverOptions{}};
   SearchLimits::Outcome o;
   o.no_lane_sequence = true;
   SolveInfo info;
   limits.report(o, &info);
-  EXPECT_EQ(info.status, SolveStatus::Infeasible);
+  EXPECT_EQ(info.status, SolveStatus::kInfeasible);
   EXPECT_EQ(info.message, "no lane-command sequence satisfies (9)");
   EXPECT_TRUE(std::isinf(info.objective));
 }

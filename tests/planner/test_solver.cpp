@@ -28,26 +28,26 @@ MpcProblem small_problem(uint64_t seed) {
 }
 
 TEST(planner_solver, ParsesSolverNames) {
-  EXPECT_EQ(parse_solver_kind("bnb"), SolverKind::BranchAndBound);
-  EXPECT_EQ(parse_solver_kind("bnb-classic"), SolverKind::BranchAndBoundClassic);
-  EXPECT_EQ(make_solver(SolverKind::BranchAndBoundClassic)->name(), "bnb-classic");
-  EXPECT_EQ(parse_solver_kind("bonmin"), SolverKind::Bonmin);
-  EXPECT_EQ(parse_solver_kind("enumeration"), SolverKind::Enumeration);
-  EXPECT_EQ(parse_solver_kind("gurobi"), SolverKind::Gurobi);
+  EXPECT_EQ(parse_solver_kind("bnb"), SolverKind::kBranchAndBound);
+  EXPECT_EQ(parse_solver_kind("bnb-classic"), SolverKind::kBranchAndBoundClassic);
+  EXPECT_EQ(make_solver(SolverKind::kBranchAndBoundClassic)->name(), "bnb-classic");
+  EXPECT_EQ(parse_solver_kind("bonmin"), SolverKind::kBonmin);
+  EXPECT_EQ(parse_solver_kind("enumeration"), SolverKind::kEnumeration);
+  EXPECT_EQ(parse_solver_kind("gurobi"), SolverKind::kGurobi);
   EXPECT_THROW(parse_solver_kind("cplex"), std::invalid_argument);
-  EXPECT_STREQ(to_string(SolveStatus::TimeLimitWithIncumbent), "TimeLimitWithIncumbent");
+  EXPECT_STREQ(to_string(SolveStatus::kTimeLimitWithIncumbent), "TimeLimitWithIncumbent");
 }
 
 TEST(planner_solver, EveryBackendGivesTheSameOptimumThroughTheInterface) {
   const MpcProblem pb = small_problem(21);
-  const MpcSolution a = make_solver(SolverKind::BranchAndBound)->solve(pb);
-  const MpcSolution b = make_solver(SolverKind::Bonmin)->solve(pb);
-  const MpcSolution e = make_solver(SolverKind::Enumeration)->solve(pb);
-  const MpcSolution c = make_solver(SolverKind::BranchAndBoundClassic)->solve(pb);
-  ASSERT_EQ(c.info.status, SolveStatus::Optimal);
-  ASSERT_EQ(a.info.status, SolveStatus::Optimal);
-  ASSERT_EQ(b.info.status, SolveStatus::Optimal);
-  ASSERT_EQ(e.info.status, SolveStatus::Optimal);
+  const MpcSolution a = make_solver(SolverKind::kBranchAndBound)->solve(pb);
+  const MpcSolution b = make_solver(SolverKind::kBonmin)->solve(pb);
+  const MpcSolution e = make_solver(SolverKind::kEnumeration)->solve(pb);
+  const MpcSolution c = make_solver(SolverKind::kBranchAndBoundClassic)->solve(pb);
+  ASSERT_EQ(c.info.status, SolveStatus::kOptimal);
+  ASSERT_EQ(a.info.status, SolveStatus::kOptimal);
+  ASSERT_EQ(b.info.status, SolveStatus::kOptimal);
+  ASSERT_EQ(e.info.status, SolveStatus::kOptimal);
   const double tol = 1e-6 * std::max(1.0, a.info.objective);
   EXPECT_NEAR(a.info.objective, b.info.objective, tol);
   EXPECT_NEAR(a.info.objective, e.info.objective, tol);
@@ -61,10 +61,10 @@ TEST(planner_solver, EveryBackendGivesTheSameOptimumThroughTheInterface) {
 
 TEST(planner_solver, CpuTimeIsMeasuredOnlyWhenAsked) {
   const MpcProblem pb = small_problem(3);
-  SolverSettings s;
-  EXPECT_EQ(make_solver(SolverKind::BranchAndBound, s)->solve(pb).info.cpu_time_s, 0.0);
+  SolverOptions s;
+  EXPECT_EQ(make_solver(SolverKind::kBranchAndBound, s)->solve(pb).info.cpu_time_s, 0.0);
   s.measure_cpu_time = true;
-  for (SolverKind k : {SolverKind::BranchAndBound, SolverKind::BranchAndBoundClassic, SolverKind::Enumeration}) {
+  for (SolverKind k : {SolverKind::kBranchAndBound, SolverKind::kBranchAndBoundClassic, SolverKind::kEnumeration}) {
     const SolveInfo info = make_solver(k, s)->solve(pb).info;
     EXPECT_GT(info.cpu_time_s, 0.0) << to_string(k);
     EXPECT_LE(info.cpu_time_s, info.solve_time_s + 1e-3) << to_string(k);  // a thread's CPU time never runs ahead
@@ -73,37 +73,37 @@ TEST(planner_solver, CpuTimeIsMeasuredOnlyWhenAsked) {
 
 TEST(planner_solver, GurobiIsReportedUnavailableWhenNotBuilt) {
   if (gurobi_available()) GTEST_SKIP() << "built with Gurobi";
-  const MpcSolution s = make_solver(SolverKind::Gurobi)->solve(small_problem(1));
-  EXPECT_EQ(s.info.status, SolveStatus::BackendUnavailable);
+  const MpcSolution s = make_solver(SolverKind::kGurobi)->solve(small_problem(1));
+  EXPECT_EQ(s.info.status, SolveStatus::kBackendUnavailable);
   EXPECT_FALSE(s.info.message.empty());
 }
 
 TEST(planner_solver, MalformedProblemIsInvalidNotACrash) {
   MpcProblem pb = small_problem(2);
   pb.neighbours[0].s_m.pop_back();
-  for (SolverKind k : {SolverKind::BranchAndBound, SolverKind::Bonmin, SolverKind::Enumeration}) {
+  for (SolverKind k : {SolverKind::kBranchAndBound, SolverKind::kBonmin, SolverKind::kEnumeration}) {
     const MpcSolution s = make_solver(k)->solve(pb);
-    EXPECT_EQ(s.info.status, SolveStatus::InvalidProblem) << to_string(k);
+    EXPECT_EQ(s.info.status, SolveStatus::kInvalidProblem) << to_string(k);
     EXPECT_NE(s.info.message.find("neighbours[0].s_m"), std::string::npos) << s.info.message;
   }
 }
 
 TEST(planner_solver, ANonFiniteObjectiveIsNeverASolution) {
   SolveInfo info;
-  info.status = SolveStatus::Optimal;
+  info.status = SolveStatus::kOptimal;
   info.objective = std::numeric_limits<double>::quiet_NaN();
   info.bound = info.objective;
   reject_non_finite(info);
-  EXPECT_EQ(info.status, SolveStatus::NumericalError);
+  EXPECT_EQ(info.status, SolveStatus::kNumericalError);
   EXPECT_NE(info.message.find("not finite"), std::string::npos) << info.message;
-  info.status = SolveStatus::TimeLimitWithIncumbent;
+  info.status = SolveStatus::kTimeLimitWithIncumbent;
   info.objective = 1.0;
   info.bound = -std::numeric_limits<double>::infinity();  // no bound proven yet: still a solution
   reject_non_finite(info);
-  EXPECT_EQ(info.status, SolveStatus::TimeLimitWithIncumbent);
+  EXPECT_EQ(info.status, SolveStatus::kTimeLimitWithIncumbent);
   info.objective = std::numeric_limits<double>::infinity();
   reject_non_finite(info);
-  EXPECT_EQ(info.status, SolveStatus::NumericalError);
+  EXPECT_EQ(info.status, SolveStatus::kNumericalError);
 }
 
 TEST(planner_solver, AnOverflowingMiqpIsANumericalErrorForEveryBigMBackend) {
@@ -115,7 +115,7 @@ TEST(planner_solver, AnOverflowingMiqpIsANumericalErrorForEveryBigMBackend) {
   const MiqpResult bonmin = solve_with_bonmin(inst.miqp, {});
   for (const MiqpResult& r : {solve_by_enumeration(inst.miqp, {}), bonmin}) {
     EXPECT_FALSE(has_solution(r.info.status)) << to_string(r.info.status) << " objective " << r.info.objective;
-    EXPECT_FALSE(r.info.status == SolveStatus::Optimal && !std::isfinite(r.info.objective));
+    EXPECT_FALSE(r.info.status == SolveStatus::kOptimal && !std::isfinite(r.info.objective));
   }
   // Bonmin gives up by throwing its UnsolvedError (by pointer): the message
   // is the error's own, and in the sanitizer build LeakSanitizer fails this
@@ -130,19 +130,19 @@ TEST(planner_solver, BackendsAgreeAtTheEdgesOfTheLaneWidthRange) {
   for (double width : {limits::kMinLaneWidth_m, limits::kMaxLaneWidth_m}) {
     MpcProblem pb = small_problem(5);
     pb.params.lane_width_m = width;
-    const MpcSolution a = make_solver(SolverKind::BranchAndBound)->solve(pb);
-    const MpcSolution b = make_solver(SolverKind::Bonmin)->solve(pb);
-    const MpcSolution e = make_solver(SolverKind::Enumeration)->solve(pb);
-    ASSERT_EQ(a.info.status, SolveStatus::Optimal) << width;
-    ASSERT_EQ(b.info.status, SolveStatus::Optimal) << width;
-    ASSERT_EQ(e.info.status, SolveStatus::Optimal) << width;
+    const MpcSolution a = make_solver(SolverKind::kBranchAndBound)->solve(pb);
+    const MpcSolution b = make_solver(SolverKind::kBonmin)->solve(pb);
+    const MpcSolution e = make_solver(SolverKind::kEnumeration)->solve(pb);
+    ASSERT_EQ(a.info.status, SolveStatus::kOptimal) << width;
+    ASSERT_EQ(b.info.status, SolveStatus::kOptimal) << width;
+    ASSERT_EQ(e.info.status, SolveStatus::kOptimal) << width;
     const double tol = 1e-6 * std::max(1.0, a.info.objective);
     EXPECT_NEAR(a.info.objective, b.info.objective, tol) << width;
     EXPECT_NEAR(a.info.objective, e.info.objective, tol) << width;
     pb.params.lane_width_m = 1e-300;
-    for (SolverKind k : {SolverKind::BranchAndBound, SolverKind::Bonmin, SolverKind::Enumeration}) {
+    for (SolverKind k : {SolverKind::kBranchAndBound, SolverKind::kBonmin, SolverKind::kEnumeration}) {
       const MpcSolution s = make_solver(k)->solve(pb);
-      EXPECT_EQ(s.info.status, SolveStatus::InvalidProblem) << to_string(k);
+      EXPECT_EQ(s.info.status, SolveStatus::kInvalidProblem) << to_string(k);
       EXPECT_NE(s.info.message.find("params.lane_width_m"), std::string::npos) << s.info.message;
     }
   }

@@ -43,20 +43,20 @@ DriveLog Drive(NmpcBackend backend, double switch_time_s, double duration_s) {
   CarSideTrackerOptions options;
   options.nmpc.backend = backend;
   CarSideTracker car_side(options, kRoad);
-  const KinematicModelParameters model;
+  const KinematicModelParams model;
   VehicleState car{0.0, 0.0, 17.0, 0.0, 0.0};
   double steer = 0.0;
   DriveLog run;
   for (int p = 0; p * kPeriod < duration_s; ++p) {
     const double t = p * kPeriod;
-    car_side.SetPlan(SyntheticPlan(car.x, t, switch_time_s, 0.0, 1.0), t);
-    const CarCommand cmd = car_side.Update({car.x, car.y, car.theta, car.v, steer}, t);
+    car_side.set_plan(SyntheticPlan(car.x, t, switch_time_s, 0.0, 1.0), t);
+    const CarCommand cmd = car_side.update({car.x, car.y, car.theta, car.v, steer}, t);
     if (!has_solution(cmd.status)) ++run.failed;
     for (int k = 0; k < 10; ++k) {
       steer += cmd.steering_rate_radps * kPeriod / 10;
-      car = Rk4Step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
+      car = rk4_step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
     }
-    run.lane.push_back(kRoad.ToRoad({car.x, car.y}).lane);
+    run.lane.push_back(kRoad.to_road({car.x, car.y}).lane);
     run.modes.push_back(car_side.mode());
   }
   return run;
@@ -128,21 +128,21 @@ StopLog HardStop(NmpcBackend backend, bool reachable) {
   options.nmpc.backend = backend;
   options.reachable_reference_speeds = reachable;
   CarSideTracker car_side(options, kRoad);
-  const KinematicModelParameters model;
+  const KinematicModelParams model;
   VehicleState car{0.0, 0.0, 14.0, 0.0, 0.0};
   double steer = 0.0;
   StopLog log;
   for (int p = 0; p < 100; ++p) {
     const double t = p * kPeriod;
     const bool braking = p >= 20;
-    car_side.SetPlan(braking ? BrakingPlan(car.x, car.v - 4.8, 5.0) : BrakingPlan(car.x, 14.0, 0.0), t);
-    const CarCommand cmd = car_side.Update({car.x, car.y, car.theta, car.v, steer}, t);
+    car_side.set_plan(braking ? BrakingPlan(car.x, car.v - 4.8, 5.0) : BrakingPlan(car.x, 14.0, 0.0), t);
+    const CarCommand cmd = car_side.update({car.x, car.y, car.theta, car.v, steer}, t);
     for (int k = 0; k < 10; ++k) {
       steer += cmd.steering_rate_radps * kPeriod / 10;
-      car = Rk4Step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
+      car = rk4_step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
       car.v = std::max(0.0, car.v);  // brakes do not reverse a car (as the emulator's plant)
     }
-    log.max_abs_lane = std::max(log.max_abs_lane, std::abs(kRoad.ToRoad({car.x, car.y}).lane));
+    log.max_abs_lane = std::max(log.max_abs_lane, std::abs(kRoad.to_road({car.x, car.y}).lane));
     if (p == 39) log.speed_after_2s = car.v;
     if (braking && car.v < 0.05 && log.stopped_after_s == 0.0) log.stopped_after_s = t + kPeriod - 2.0;
   }
@@ -170,7 +170,7 @@ TEST_P(TrackerCarSideTrackerBackends, BrakesInLaneWhenThePlanBrakesHarderThanThe
 
 TEST(TrackerCarSideTracker, RequiresAPlanAndConsistentOptions) {
   CarSideTracker car_side({}, kRoad);
-  EXPECT_THROW(car_side.Update({}, 0.0), std::logic_error);
+  EXPECT_THROW(car_side.update({}, 0.0), std::logic_error);
   CarSideTrackerOptions options;
   options.trajectory.sample_count = 5;
   EXPECT_THROW(CarSideTracker(options, kRoad), std::invalid_argument);

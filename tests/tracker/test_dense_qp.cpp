@@ -25,7 +25,7 @@ TEST(TrackerDenseQp, UnconstrainedIsTheNewtonStep) {
   const Eigen::MatrixXd H = RandomSpd(g, 6);
   const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, -3.0, 2.0);
   DenseQpSolver solver(6, 0);
-  const DenseQpResult& r = solver.Solve(H, q, Eigen::MatrixXd(0, 6), Eigen::VectorXd(0), {});
+  const DenseQpResult& r = solver.solve(H, q, Eigen::MatrixXd(0, 6), Eigen::VectorXd(0), {});
   ASSERT_EQ(r.status, DenseQpStatus::kSolved);
   const Eigen::VectorXd expected = -H.ldlt().solve(q);
   EXPECT_LT((r.z - expected).lpNorm<Eigen::Infinity>(), 1e-9);
@@ -42,7 +42,7 @@ TEST(TrackerDenseQp, BoxWithIdentityIsAProjection) {
   Eigen::VectorXd d = Eigen::VectorXd::Constant(2 * n, 1.0);  // -1 <= z <= 1
   DenseQpSolver solver(n, 2 * n);
   const DenseQpResult& r =
-      solver.Solve(Eigen::MatrixXd::Identity(n, n), q, C, d, DenseQpOptions{});
+      solver.solve(Eigen::MatrixXd::Identity(n, n), q, C, d, DenseQpOptions{});
   ASSERT_EQ(r.status, DenseQpStatus::kSolved);
   Eigen::VectorXd expected(n);
   expected << -1.0, 0.2, 0.0, 1.0, -0.9;
@@ -72,7 +72,7 @@ TEST(TrackerDenseQp, RandomProblemsMeetTheKktConditions) {
       for (int j = 0; j < n; ++j) C(i, j) = normal(g);
     for (int i = 0; i < m; ++i) d(i) = C.row(i).dot(z0) + (uniform(g) < 0.3 ? 0.0 : uniform(g));
     DenseQpSolver solver(n, m);
-    const DenseQpResult& r = solver.Solve(H, q, C, d, DenseQpOptions{});
+    const DenseQpResult& r = solver.solve(H, q, C, d, DenseQpOptions{});
     ASSERT_EQ(r.status, DenseQpStatus::kSolved) << "trial " << trial;
     const double scale = 1.0 + q.lpNorm<Eigen::Infinity>();
     const Eigen::VectorXd stationarity = H * r.z + q + C.transpose() * r.lambda;
@@ -94,20 +94,20 @@ TEST(TrackerDenseQp, BudgetAndBadInputHaveTheirStatus) {
   DenseQpSolver solver(4, 4);
   DenseQpOptions one;
   one.max_iterations = 1;
-  EXPECT_EQ(solver.Solve(H, q, C, d, one).status, DenseQpStatus::kIterationLimit);
-  EXPECT_EQ(solver.Solve(H, q, C, d, {}).status, DenseQpStatus::kSolved);
+  EXPECT_EQ(solver.solve(H, q, C, d, one).status, DenseQpStatus::kIterationLimit);
+  EXPECT_EQ(solver.solve(H, q, C, d, {}).status, DenseQpStatus::kSolved);
   // Infeasible (z_0 <= -1 and -z_0 <= -1): never reported solved.
   Eigen::MatrixXd C2(2, 4);
   C2.setZero();
   C2(0, 0) = 1.0;
   C2(1, 0) = -1.0;
   DenseQpSolver small(4, 2);
-  EXPECT_NE(small.Solve(H, q, C2, Eigen::Vector2d(-1.0, -1.0), {}).status,
+  EXPECT_NE(small.solve(H, q, C2, Eigen::Vector2d(-1.0, -1.0), {}).status,
             DenseQpStatus::kSolved);
   Eigen::VectorXd nan_q = q;
   nan_q(2) = std::nan("");
-  EXPECT_EQ(solver.Solve(H, nan_q, C, d, {}).status, DenseQpStatus::kNumericalError);
-  EXPECT_THROW(solver.Solve(H, q, C2, Eigen::Vector2d(1.0, 1.0), {}), std::invalid_argument);
+  EXPECT_EQ(solver.solve(H, nan_q, C, d, {}).status, DenseQpStatus::kNumericalError);
+  EXPECT_THROW(solver.solve(H, q, C2, Eigen::Vector2d(1.0, 1.0), {}), std::invalid_argument);
   EXPECT_STREQ(to_string(DenseQpStatus::kSolved), "Solved");
 }
 

@@ -12,9 +12,9 @@ TEST(TrackerGaussianNoise, SameSeedSameSequenceOtherSeedOther) {
   StandardNormalSource a(42), b(42), c(43);
   bool any_difference = false;
   for (int i = 0; i < 100; ++i) {
-    const double va = a.Next();
-    EXPECT_EQ(va, b.Next());
-    any_difference |= (va != c.Next());
+    const double va = a.next();
+    EXPECT_EQ(va, b.next());
+    any_difference |= (va != c.next());
   }
   EXPECT_TRUE(any_difference);
 }
@@ -33,7 +33,7 @@ TEST(TrackerGaussianNoise, MomentsMatchStandardNormal) {
   const int n = 200000;
   double sum = 0.0, sum_sq = 0.0, sum_4 = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double z = source.Next();
+    const double z = source.next();
     sum += z;
     sum_sq += z * z;
     sum_4 += z * z * z * z;
@@ -52,7 +52,7 @@ TEST(TrackerGaussianNoise, SampleCovarianceMatchesGivenCovariance) {
   const int n = 100000;
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d w = noise.Sample();
+    const Eigen::Vector3d w = noise.sample();
     sum += w * w.transpose();
   }
   const Eigen::Matrix3d estimate = sum / n;
@@ -63,7 +63,7 @@ TEST(TrackerGaussianNoise, SampleCovarianceMatchesGivenCovariance) {
 TEST(TrackerGaussianNoise, ZeroCovarianceGivesZero) {
   GaussianNoise<2> noise(Eigen::Matrix2d::Zero(), 1);
   EXPECT_TRUE(noise.is_zero());
-  EXPECT_TRUE(noise.Sample().isZero(0.0));
+  EXPECT_TRUE(noise.sample().isZero(0.0));
 }
 
 TEST(TrackerGaussianNoise, RejectsIndefiniteOrAsymmetricCovariance) {

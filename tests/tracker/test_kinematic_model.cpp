@@ -7,17 +7,17 @@
 namespace gnep::tracker {
 namespace {
 
-VehicleState Integrate(const KinematicModelParameters& params, VehicleState state,
+VehicleState Integrate(const KinematicModelParams& params, VehicleState state,
                        const ModelInput& input, double duration_s, int steps) {
   const double dt = duration_s / steps;
-  for (int i = 0; i < steps; ++i) state = Rk4Step(params, state, input, dt);
+  for (int i = 0; i < steps; ++i) state = rk4_step(params, state, input, dt);
   return state;
 }
 
 // With a = u_a from the start, the lag is settled and the motion is a
 // quadratic in time: RK4 integrates it exactly (to rounding).
 TEST(TrackerKinematicModel, ConstantAccelerationOnStraightLineIsExact) {
-  KinematicModelParameters params;
+  KinematicModelParams params;
   const double accel = 1.5;
   const double v0 = 3.0;
   const double heading = 0.3;
@@ -36,7 +36,7 @@ TEST(TrackerKinematicModel, ConstantAccelerationOnStraightLineIsExact) {
 // Step in u_a from rest: a = u (1 - e^{-t/tau}), v = u (t - tau (1 - e^{-t/tau})).
 // RK4 is fourth order: halving the step must cut the error by about 16.
 TEST(TrackerKinematicModel, AccelerationLagMatchesAnalyticWithFourthOrderError) {
-  KinematicModelParameters params;
+  KinematicModelParams params;
   params.tau_s = 0.5;
   const double u = 2.0;
   const double t = 3.0;
@@ -60,9 +60,9 @@ TEST(TrackerKinematicModel, AccelerationLagMatchesAnalyticWithFourthOrderError) 
 // while the speed is still settling under the lag; once a = u_a = 0 the yaw
 // rate is v / R.
 TEST(TrackerKinematicModel, ConstantSteerDrivesACircle) {
-  KinematicModelParameters params;
+  KinematicModelParams params;
   const double steer = 0.2;
-  const double beta = SideSlipAngle(steer);
+  const double beta = side_slip_angle(steer);
   EXPECT_NEAR(beta, std::atan(0.5 * std::tan(steer)), 1e-15);
   const double radius = 0.5 * params.wheelbase_m / std::sin(beta);
 
@@ -76,7 +76,7 @@ TEST(TrackerKinematicModel, ConstantSteerDrivesACircle) {
   const double dt = 0.01;
   double max_radius_error = 0.0;
   for (int i = 0; i < 2000; ++i) {  // 20 s, about 40 tau
-    state = Rk4Step(params, state, {0.0, steer}, dt);
+    state = rk4_step(params, state, {0.0, steer}, dt);
     max_radius_error =
         std::max(max_radius_error, std::abs(std::hypot(state.x - cx, state.y - cy) - radius));
   }
@@ -87,12 +87,12 @@ TEST(TrackerKinematicModel, ConstantSteerDrivesACircle) {
 
   // Settled: one more second turns the heading by v / R.
   const double theta_before = state.theta;
-  for (int i = 0; i < 100; ++i) state = Rk4Step(params, state, {0.0, steer}, dt);
+  for (int i = 0; i < 100; ++i) state = rk4_step(params, state, {0.0, steer}, dt);
   EXPECT_NEAR(state.theta - theta_before, v_settled / radius * 1.0, 1e-9);
 }
 
 TEST(TrackerKinematicModel, StraightAheadKeepsHeading) {
-  KinematicModelParameters params;
+  KinematicModelParams params;
   const VehicleState end = Integrate(params, {0, 0, 10, 0, -1.0}, {0.0, 0.0}, 2.0, 20);
   EXPECT_DOUBLE_EQ(end.theta, -1.0);
   EXPECT_NEAR(std::hypot(end.x, end.y), 20.0, 1e-12);

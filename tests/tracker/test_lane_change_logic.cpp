@@ -21,7 +21,7 @@ LanePlan Plan(const std::vector<double>& lane_command) {
 }
 
 TEST(TrackerLaneChangeLogic, ConstantCommandsKeepTheLane) {
-  const LaneChangeDecision d = DecideLaneChange({}, Plan({1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, Plan({1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
   EXPECT_FALSE(d.lane_change_required);
   EXPECT_EQ(d.lane_command_std, 0.0);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 8);
@@ -30,7 +30,7 @@ TEST(TrackerLaneChangeLogic, ConstantCommandsKeepTheLane) {
 
 TEST(TrackerLaneChangeLogic, ChangeInsideTheWindowIsRequired) {
   // k = 8; commands 0,0,0,1,1,1,1,1 -> p = 5/8, std = sqrt(p (1 - p)).
-  const LaneChangeDecision d = DecideLaneChange({}, Plan({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, Plan({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_NEAR(d.lane_command_std, std::sqrt(5.0 / 8.0 * 3.0 / 8.0), 1e-15);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 8);
@@ -38,7 +38,7 @@ TEST(TrackerLaneChangeLogic, ChangeInsideTheWindowIsRequired) {
 }
 
 TEST(TrackerLaneChangeLogic, ChangeBeyondTheWindowIsNotYetRequired) {
-  const LaneChangeDecision d = DecideLaneChange({}, Plan({0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, Plan({0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1}));
   EXPECT_FALSE(d.lane_change_required);
   EXPECT_EQ(d.end_point.lane, 0.0);
 }
@@ -49,22 +49,22 @@ TEST(TrackerLaneChangeLogic, ThresholdIsStrict) {
   options.k = 4;
   const LanePlan plan = Plan({0, 0, 0, 1, 1, 1});
   options.epsilon_l = 0.44;
-  EXPECT_FALSE(DecideLaneChange(options, plan).lane_change_required);
+  EXPECT_FALSE(decide_lane_change(options, plan).lane_change_required);
   options.epsilon_l = 0.43;
-  EXPECT_TRUE(DecideLaneChange(options, plan).lane_change_required);
+  EXPECT_TRUE(decide_lane_change(options, plan).lane_change_required);
 }
 
 TEST(TrackerLaneChangeLogic, PaperEndPointUsesPlannedLanePosition) {
   LaneChangeLogicOptions options;
   options.end_lane = EndLane::kPlannedLanePosition;
   const LanePlan plan = Plan({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1});
-  const LaneChangeDecision d = DecideLaneChange(options, plan);
+  const LaneChangeDecision d = decide_lane_change(options, plan);
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_EQ(d.end_point.lane, plan.lane[8]);
 }
 
 TEST(TrackerLaneChangeLogic, ShortPlanIsExaminedAsFarAsItGoes) {
-  const LaneChangeDecision d = DecideLaneChange({}, Plan({0, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, Plan({0, 1, 1}));
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 3);
   EXPECT_EQ(d.end_point.lane, 1.0);
@@ -73,10 +73,10 @@ TEST(TrackerLaneChangeLogic, ShortPlanIsExaminedAsFarAsItGoes) {
 TEST(TrackerLaneChangeLogic, RejectsBadOptions) {
   LaneChangeLogicOptions options;
   options.k = 0;
-  EXPECT_THROW(DecideLaneChange(options, Plan({0, 0})), std::invalid_argument);
+  EXPECT_THROW(decide_lane_change(options, Plan({0, 0})), std::invalid_argument);
   options = {};
   options.epsilon_l = -1.0;
-  EXPECT_THROW(DecideLaneChange(options, Plan({0, 0})), std::invalid_argument);
+  EXPECT_THROW(decide_lane_change(options, Plan({0, 0})), std::invalid_argument);
 }
 
 }  // namespace

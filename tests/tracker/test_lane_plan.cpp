@@ -19,30 +19,30 @@ LanePlan ThreeSteps() {
 
 TEST(TrackerLanePlan, SpeedIsInterpolatedAndHeld) {
   const LanePlan plan = ThreeSteps();
-  EXPECT_DOUBLE_EQ(PlannedSpeedAt(plan, 0.0), 10.0);
-  EXPECT_DOUBLE_EQ(PlannedSpeedAt(plan, 0.2), 10.5);
-  EXPECT_DOUBLE_EQ(PlannedSpeedAt(plan, 0.7), 11.75);
-  EXPECT_DOUBLE_EQ(PlannedSpeedAt(plan, 5.0), 12.0);
-  EXPECT_DOUBLE_EQ(PlannedSpeedAt(plan, -1.0), 10.0);
+  EXPECT_DOUBLE_EQ(planned_speed_at(plan, 0.0), 10.0);
+  EXPECT_DOUBLE_EQ(planned_speed_at(plan, 0.2), 10.5);
+  EXPECT_DOUBLE_EQ(planned_speed_at(plan, 0.7), 11.75);
+  EXPECT_DOUBLE_EQ(planned_speed_at(plan, 5.0), 12.0);
+  EXPECT_DOUBLE_EQ(planned_speed_at(plan, -1.0), 10.0);
 }
 
 TEST(TrackerLanePlan, ValidateNamesTheField) {
-  EXPECT_NO_THROW(Validate(ThreeSteps()));
+  EXPECT_NO_THROW(validate(ThreeSteps()));
   LanePlan plan = ThreeSteps();
   plan.speed_mps.pop_back();
   try {
-    Validate(plan);
+    validate(plan);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("speed_mps"), std::string::npos);
   }
   plan = ThreeSteps();
   plan.lane_command = {0.0};
-  EXPECT_THROW(Validate(plan), std::invalid_argument);
+  EXPECT_THROW(validate(plan), std::invalid_argument);
   plan = ThreeSteps();
   plan.step_s = 0.0;
-  EXPECT_THROW(Validate(plan), std::invalid_argument);
-  EXPECT_THROW(Validate(LanePlan{}), std::invalid_argument);
+  EXPECT_THROW(validate(plan), std::invalid_argument);
+  EXPECT_THROW(validate(LanePlan{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -51,17 +51,17 @@ LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path,
                          VehicleState car, double duration_s) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
   const LanePlan plan = ConstantSpeedPlan(speed);
-  const KinematicModelParameters model;
+  const KinematicModelParams model;
   Nmpc nmpc(options);
   double steer = 0.0;
   LoopResult r;
   const int periods = static_cast<int>(std::lround(duration_s / kControlPeriod));
   for (int p = 0; p < periods; ++p) {
-    const RoadPoint here = road.ToRoad({car.x, car.y});
-    const double arc = path.ArcLengthAt(here.s_m);
-    const std::vector<ReferencePose> ref = SampleReference({}, road, path, arc, plan, 0.0);
+    const RoadPoint here = road.to_road({car.x, car.y});
+    const double arc = path.arc_length_at(here.s_m);
+    const std::vector<ReferencePose> ref = sample_reference({}, road, path, arc, plan, 0.0);
     const NmpcSolution& sol =
-        nmpc.Solve({car.x, car.y, car.theta, car.v, steer}, ref, kControlPeriod);
+        nmpc.solve({car.x, car.y, car.theta, car.v, steer}, ref, kControlPeriod);
     ++r.solves;
     if (!has_solution(sol.status)) ++r.failed_solves;
     r.max_solve_s = std::max(r.max_solve_s, sol.solve_time_s);
@@ -70,11 +70,11 @@ LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path,
     // Apply u_0 for one control period in 10 RK4 sub-steps.
     for (int k = 0; k < 10; ++k) {
       steer += u.steering_rate_radps * kControlPeriod / 10;
-      car = Rk4Step(model, car, {u.acceleration_mps2, steer}, kControlPeriod / 10);
+      car = rk4_step(model, car, {u.acceleration_mps2, steer}, kControlPeriod / 10);
     }
     r.max_abs_steer = std::max(r.max_abs_steer, std::abs(steer));
-    const RoadPoint now = road.ToRoad({car.x, car.y});
-    const RoadPose on_path = path.At(path.ArcLengthAt(now.s_m));
+    const RoadPoint now = road.to_road({car.x, car.y});
+    const RoadPose on_path = path.at(path.arc_length_at(now.s_m));
     const double cross_track = (now.lane - on_path.lane) * kLaneWidth;
     r.max_cross_track_m = std::max(r.max_cross_track_m, std::abs(cross_track));
     r.final_cross_track_m = cross_track;
@@ -154,17 +154,17 @@ TEST_P(TrackerNmpcBackends, WarmStartFromThePreviousSolution) {
   Nmpc nmpc(Converging(GetParam()));
   const NmpcState start{0.0, 0.4, 0.02, 15.0, 0.0};
   const std::vector<ReferencePose> ref = StraightReference(15.0);
-  const NmpcSolution cold = nmpc.Solve(start, ref, 0.0);
+  const NmpcSolution cold = nmpc.solve(start, ref, 0.0);
   ASSERT_EQ(cold.status, NmpcStatus::kOptimal);
-  const NmpcSolution warm = nmpc.Solve(start, ref, 0.0);
+  const NmpcSolution warm = nmpc.solve(start, ref, 0.0);
   ASSERT_EQ(warm.status, NmpcStatus::kOptimal);
   EXPECT_LT(warm.iterations, cold.iterations);
   // Ipopt: at most 2 iterations; the SQP: its first step is already below
   // the step tolerance.
   EXPECT_LE(warm.iterations, GetParam() == NmpcBackend::kIpopt ? 2 : 1);
   EXPECT_NEAR(warm.cost, cold.cost, 1e-6 * (1.0 + cold.cost));
-  nmpc.ResetWarmStart();
-  EXPECT_EQ(nmpc.Solve(start, ref, 0.0).iterations, cold.iterations);
+  nmpc.reset_warm_start();
+  EXPECT_EQ(nmpc.solve(start, ref, 0.0).iterations, cold.iterations);
   // The solution starts at the given state and is consistent in size.
   ASSERT_EQ(warm.states.size(), 12u);
   ASSERT_EQ(warm.controls.size(), 11u);
@@ -181,10 +181,10 @@ TEST_P(TrackerNmpcBackends, ReferenceHeadingsAreUnwrapped) {
   constexpr double kTwoPi = 6.283185307179586;
   std::vector<ReferencePose> ref = StraightReference(10.0);
   Nmpc plain(WithBackend(GetParam()));
-  const NmpcSolution a = plain.Solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
+  const NmpcSolution a = plain.solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   for (ReferencePose& pose : ref) pose.heading_rad += kTwoPi;
   Nmpc wrapped(WithBackend(GetParam()));
-  const NmpcSolution b = wrapped.Solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
+  const NmpcSolution b = wrapped.solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   EXPECT_NEAR(a.cost, b.cost, 1e-9);
   EXPECT_NEAR(b.cost, 0.0, 1e-6);
 }
@@ -201,12 +201,12 @@ TEST_P(TrackerNmpcBackends, SlackAbsorbsAnInfeasibleSteeringBound) {
   // cheaper than the last bit of rate: minimising 10 w^2 + 1e4 eps^2 with
   // eps = 0.7 + 0.5 w - 0.5 gives eps = 8e-4.
   Nmpc feasible(options);
-  const NmpcSolution s = feasible.Solve({0.0, 0.0, 0.0, 5.0, 0.7}, StraightReference(5.0), 0.0);
+  const NmpcSolution s = feasible.solve({0.0, 0.0, 0.0, 5.0, 0.7}, StraightReference(5.0), 0.0);
   EXPECT_EQ(s.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(s.steering_slack, 8e-4, 2e-4);
   // delta_0 = 0.9: even at full rate delta_1 = 0.65, so eps_theta = 0.15.
   Nmpc infeasible(options);
-  const NmpcSolution far = infeasible.Solve({0.0, 0.0, 0.0, 5.0, 0.9}, StraightReference(5.0), 0.0);
+  const NmpcSolution far = infeasible.solve({0.0, 0.0, 0.0, 5.0, 0.9}, StraightReference(5.0), 0.0);
   EXPECT_EQ(far.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(far.controls[0].steering_rate_radps, -0.5, 1e-6);
   EXPECT_NEAR(far.steering_slack, 0.15, 1e-3);
@@ -217,7 +217,7 @@ TEST_P(TrackerNmpcBackends, SlackAbsorbsAnInfeasibleSteeringBound) {
 TEST_P(TrackerNmpcBackends, NanStateIsANumericalError) {
   Nmpc nmpc(WithBackend(GetParam()));
   const double nan = std::nan("");
-  const NmpcSolution& s = nmpc.Solve({0.0, nan, 0.0, 15.0, 0.0}, StraightReference(15.0), 0.1);
+  const NmpcSolution& s = nmpc.solve({0.0, nan, 0.0, 15.0, 0.0}, StraightReference(15.0), 0.1);
   EXPECT_EQ(s.status, NmpcStatus::kNumericalError);
   EXPECT_FALSE(has_solution(s.status));
 }
@@ -247,7 +247,7 @@ TEST(TrackerNmpc, RejectsBadInput) {
   options.ipopt.ipopt_string_options["no_such_option"] = "yes";
   EXPECT_THROW(Nmpc{options}, std::invalid_argument);
   Nmpc nmpc;
-  EXPECT_THROW(nmpc.Solve({}, std::vector<ReferencePose>(5), 0.1), std::invalid_argument);
+  EXPECT_THROW(nmpc.solve({}, std::vector<ReferencePose>(5), 0.1), std::invalid_argument);
 }
 
 }  // namespace

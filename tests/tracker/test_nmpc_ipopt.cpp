@@ -38,8 +38,8 @@ TEST(TrackerNmpcIpopt, ImpliedSlackBoundsSameSolutionsFewerIterations) {
     const NmpcState state{1.5 * tick, 0.0, 0.0, 15.0, 0.0};
     const std::vector<ReferencePose> ref = StraightReference(15.0, y);
     for (ReferencePose& pose : const_cast<std::vector<ReferencePose>&>(ref)) pose.x += state.x;
-    const NmpcSolution& a = with_bounds.Solve(state, ref, 0.1);
-    const NmpcSolution& b = implied.Solve(state, ref, 0.1);
+    const NmpcSolution& a = with_bounds.solve(state, ref, 0.1);
+    const NmpcSolution& b = implied.solve(state, ref, 0.1);
     ASSERT_EQ(a.status, NmpcStatus::kOptimal) << "tick " << tick;
     ASSERT_EQ(b.status, NmpcStatus::kOptimal) << "tick " << tick;
     EXPECT_NEAR(a.controls[0].acceleration_mps2, b.controls[0].acceleration_mps2, 1e-3);
@@ -60,14 +60,14 @@ TEST(TrackerNmpcIpopt, BudgetsEndASolveWithTheirStatus) {
   NmpcOptions options = Ipopt(false);
   options.ipopt.max_iterations = 1;
   Nmpc few(options);
-  const NmpcSolution& a = few.Solve(state, ref, 0.0);
+  const NmpcSolution& a = few.solve(state, ref, 0.0);
   EXPECT_EQ(a.status, NmpcStatus::kIterationLimit);
   EXPECT_EQ(a.iterations, 1);
   EXPECT_TRUE(std::isfinite(a.controls[0].steering_rate_radps));
   options = Ipopt(false);
   options.ipopt.max_cpu_time_s = 1e-9;
   Nmpc quick(options);
-  const NmpcSolution& b = quick.Solve(state, ref, 0.0);
+  const NmpcSolution& b = quick.solve(state, ref, 0.0);
   EXPECT_EQ(b.status, NmpcStatus::kTimeLimit);
   EXPECT_TRUE(std::isfinite(b.controls[0].steering_rate_radps));
 }

@@ -13,7 +13,7 @@ constexpr double kRear = 1.375;  // half the default wheelbase
 
 TEST(TrackerNmpcModel, EulerStepHandCase) {
   const StateVector x = (StateVector() << 1.0, 2.0, 0.0, 10.0, 0.0).finished();
-  const StateVector next = EulerStep(x, ControlVector(1.0, 0.2), kRear, 0.25, 0.5);
+  const StateVector next = euler_step(x, ControlVector(1.0, 0.2), kRear, 0.25, 0.5);
   EXPECT_DOUBLE_EQ(next(kX), 6.0);  // 1 + 0.5 * 10
   EXPECT_DOUBLE_EQ(next(kY), 2.0);
   EXPECT_DOUBLE_EQ(next(kHeading), 0.0);  // no steer yet
@@ -23,7 +23,7 @@ TEST(TrackerNmpcModel, EulerStepHandCase) {
 
 TEST(TrackerNmpcModel, PlainEulerMatchesSilModelDerivative) {
   // With no lookahead, F is the right-hand side of (20a), (20b), (20e).
-  const KinematicTerms k = EvaluateKinematicTerms(0.3, 12.0, 0.2, kRear, 0.0);
+  const KinematicTerms k = evaluate_kinematic_terms(0.3, 12.0, 0.2, kRear, 0.0);
   const double beta = std::atan(0.5 * std::tan(0.2));
   EXPECT_NEAR(k.value(0), 12.0 * std::cos(0.3 + beta), 1e-14);
   EXPECT_NEAR(k.value(1), 12.0 * std::sin(0.3 + beta), 1e-14);
@@ -40,8 +40,8 @@ TEST(TrackerNmpcModel, MidpointDirectionFollowsTheCircle) {
   const double beta = std::atan(0.5 * std::tan(steer));
   const double radius = kRear / std::sin(beta);
   const double cx = -radius * std::sin(beta), cy = radius * std::cos(beta);
-  const StateVector midpoint = EulerStep(x, ControlVector::Zero(), kRear, 0.5 * dt, dt);
-  const StateVector plain = EulerStep(x, ControlVector::Zero(), kRear, 0.0, dt);
+  const StateVector midpoint = euler_step(x, ControlVector::Zero(), kRear, 0.5 * dt, dt);
+  const StateVector plain = euler_step(x, ControlVector::Zero(), kRear, 0.0, dt);
   const double midpoint_error = std::abs(std::hypot(midpoint(kX) - cx, midpoint(kY) - cy) - radius);
   const double plain_error = std::abs(std::hypot(plain(kX) - cx, plain(kY) - cy) - radius);
   EXPECT_LT(midpoint_error, 0.005);
@@ -51,10 +51,10 @@ TEST(TrackerNmpcModel, MidpointDirectionFollowsTheCircle) {
 TEST(TrackerNmpcModel, SideSlipDerivativesMatchFiniteDifferences) {
   const double h = 1e-5;
   for (double d = -0.6; d <= 0.6; d += 0.05) {
-    const SideSlip s = EvaluateSideSlip(d);
-    EXPECT_NEAR(s.first, (EvaluateSideSlip(d + h).value - EvaluateSideSlip(d - h).value) / (2 * h),
+    const SideSlip s = evaluate_side_slip(d);
+    EXPECT_NEAR(s.first, (evaluate_side_slip(d + h).value - evaluate_side_slip(d - h).value) / (2 * h),
                 1e-8);
-    EXPECT_NEAR(s.second, (EvaluateSideSlip(d + h).first - EvaluateSideSlip(d - h).first) / (2 * h),
+    EXPECT_NEAR(s.second, (evaluate_side_slip(d + h).first - evaluate_side_slip(d - h).first) / (2 * h),
                 1e-7);
   }
 }
@@ -66,7 +66,7 @@ TEST_P(TrackerNmpcModelDerivatives, JacobianAndHessiansMatchFiniteDifferences) {
   const double lookahead = GetParam();
   const Eigen::Vector3d z(0.4, 9.0, -0.25);  // heading, speed, steer
   auto eval = [lookahead](const Eigen::Vector3d& p) {
-    return EvaluateKinematicTerms(p(0), p(1), p(2), kRear, lookahead);
+    return evaluate_kinematic_terms(p(0), p(1), p(2), kRear, lookahead);
   };
   const KinematicTerms k = eval(z);
   for (int c = 0; c < 3; ++c) {

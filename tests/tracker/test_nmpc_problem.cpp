@@ -57,10 +57,10 @@ Iterate RandomPoint(const Layout& layout, const NmpcOptions& options,
   Iterate it;
   it.x.resize(layout.variables());
   for (int i = 0; i < layout.steps; ++i) {
-    it.x[layout.Control(i)] = Uniform(g, -2.0, 2.0);
-    it.x[layout.Control(i) + 1] = Uniform(g, 0.8 * options.limits.steering_rate_min_radps,
+    it.x[layout.control(i)] = Uniform(g, -2.0, 2.0);
+    it.x[layout.control(i) + 1] = Uniform(g, 0.8 * options.limits.steering_rate_min_radps,
                                           0.8 * options.limits.steering_rate_max_radps);
-    const int s = layout.State(i + 1);
+    const int s = layout.state(i + 1);
     const StateVector& r = reference[i + 1];
     it.x[s + kX] = r(kX) + Uniform(g, -0.3, 0.3);
     it.x[s + kY] = r(kY) + Uniform(g, -0.3, 0.3);
@@ -68,8 +68,8 @@ Iterate RandomPoint(const Layout& layout, const NmpcOptions& options,
     it.x[s + kSpeed] = r(kSpeed) + Uniform(g, -1.0, 1.0);
     it.x[s + kSteer] = Uniform(g, -0.45, 0.45);
   }
-  it.x[layout.SteeringSlack()] = Uniform(g, 0.005, 0.02);
-  it.x[layout.AccelerationSlack()] = Uniform(g, 0.005, 0.02);
+  it.x[layout.steering_slack()] = Uniform(g, 0.005, 0.02);
+  it.x[layout.acceleration_slack()] = Uniform(g, 0.005, 0.02);
   return it;
 }
 
@@ -104,7 +104,7 @@ TEST_P(TrackerNmpcProblemDerivatives, DerivativeCheckerFindsNoErrors) {
     Ipopt::SmartPtr<NmpcProblem> problem = new NmpcProblem(options);
     const StateVector x0 = (StateVector() << -44.0, -1.6, 0.0, 15.0, 0.1).finished();
     const std::vector<StateVector> ref = Reference(options.horizon_steps);
-    problem->Set(x0, ref, RandomPoint(problem->layout(), options, ref, seed), false);
+    problem->set_data(x0, ref, RandomPoint(problem->layout(), options, ref, seed), false);
     const std::string output = RunDerivativeChecker(problem);
     EXPECT_NE(output.find("Starting derivative checker for second derivatives"), std::string::npos)
         << output;
@@ -135,7 +135,7 @@ TEST(TrackerNmpcProblem, DerivativeCheckerCatchesAWrongHessian) {
   const NmpcOptions options;
   Ipopt::SmartPtr<NmpcProblem> problem = new WrongHessian(options);
   const std::vector<StateVector> ref = Reference(options.horizon_steps);
-  problem->Set(ref[0], ref, RandomPoint(problem->layout(), options, ref, 9), false);
+  problem->set_data(ref[0], ref, RandomPoint(problem->layout(), options, ref, 9), false);
   const std::string output = RunDerivativeChecker(problem);
   EXPECT_NE(output.find("Derivative checker detected"), std::string::npos) << output;
 }
@@ -150,7 +150,7 @@ TEST(TrackerNmpcProblem, EveryDeclaredNonzeroIsNonzero) {
   const Layout& layout = problem.layout();
   const std::vector<StateVector> ref = Reference(options.horizon_steps);
   const Iterate point = RandomPoint(layout, options, ref, 11);
-  problem.Set((StateVector() << -44.0, -1.6, 0.0, 15.0, 0.1).finished(), ref, point, false);
+  problem.set_data((StateVector() << -44.0, -1.6, 0.0, 15.0, 0.1).finished(), ref, point, false);
   Ipopt::Index n, m, nnz_jac, nnz_hess;
   Ipopt::TNLP::IndexStyleEnum style;
   ASSERT_TRUE(problem.get_nlp_info(n, m, nnz_jac, nnz_hess, style));
@@ -175,12 +175,12 @@ TEST(TrackerNmpcProblem, LayoutIsDenseAndDisjoint) {
   const Layout layout{11};
   EXPECT_EQ(layout.variables(), 79);
   EXPECT_EQ(layout.constraints(), 99);
-  EXPECT_EQ(layout.State(1), 2);
-  EXPECT_EQ(layout.Control(1), 7);
-  EXPECT_EQ(layout.State(11) + 5, layout.SteeringSlack());
-  EXPECT_EQ(layout.DynamicsRow(10) + 5, layout.SteeringRow(1));
-  EXPECT_EQ(layout.SteeringRow(11) + 2, layout.AccelerationRow(0));
-  EXPECT_EQ(layout.AccelerationRow(10) + 2, layout.constraints());
+  EXPECT_EQ(layout.state(1), 2);
+  EXPECT_EQ(layout.control(1), 7);
+  EXPECT_EQ(layout.state(11) + 5, layout.steering_slack());
+  EXPECT_EQ(layout.dynamics_row(10) + 5, layout.steering_row(1));
+  EXPECT_EQ(layout.steering_row(11) + 2, layout.acceleration_row(0));
+  EXPECT_EQ(layout.acceleration_row(10) + 2, layout.constraints());
 }
 
 // The cost is (18a): zero at the reference with zero controls and slacks.
@@ -191,12 +191,12 @@ TEST(TrackerNmpcProblem, CostIsZeroOnTheReference) {
   Iterate start;
   start.x.assign(problem.layout().variables(), 0.0);
   for (int j = 1; j <= options.horizon_steps; ++j) {
-    for (int c = 0; c < 5; ++c) start.x[problem.layout().State(j) + c] = ref[j](c);
+    for (int c = 0; c < 5; ++c) start.x[problem.layout().state(j) + c] = ref[j](c);
   }
-  problem.Set(ref[0], ref, start, false);
-  EXPECT_EQ(problem.Cost(start.x.data()), 0.0);
-  start.x[problem.layout().SteeringSlack()] = 0.1;
-  EXPECT_NEAR(problem.Cost(start.x.data()), options.weights.steering_slack * 0.01, 1e-9);
+  problem.set_data(ref[0], ref, start, false);
+  EXPECT_EQ(problem.cost(start.x.data()), 0.0);
+  start.x[problem.layout().steering_slack()] = 0.1;
+  EXPECT_NEAR(problem.cost(start.x.data()), options.weights.steering_slack * 0.01, 1e-9);
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ LanePlan Plan(double speed, double accel) {
 }
 
 std::vector<ReferencePose> Reference(const LaneChangePath& path, double speed, double accel) {
-  return SampleReference({}, kRoad, path, 0.0, Plan(speed, accel), 0.0);
+  return sample_reference({}, kRoad, path, 0.0, Plan(speed, accel), 0.0);
 }
 
 NmpcOptions Ipopt() {
@@ -79,8 +79,8 @@ TEST(TrackerNmpcRti, IteratedToConvergenceItReachesIpoptsOptimum) {
   for (const Problem& p : Problems()) {
     Nmpc rti(ConvergedRti());
     Nmpc ipopt(Ipopt());
-    const NmpcSolution& a = rti.Solve(p.state, p.reference, 0.0);
-    const NmpcSolution& b = ipopt.Solve(p.state, p.reference, 0.0);
+    const NmpcSolution& a = rti.solve(p.state, p.reference, 0.0);
+    const NmpcSolution& b = ipopt.solve(p.state, p.reference, 0.0);
     ASSERT_EQ(a.status, NmpcStatus::kOptimal) << p.name;
     ASSERT_EQ(b.status, NmpcStatus::kOptimal) << p.name;
     EXPECT_NEAR(a.cost, b.cost, 1e-7 * (1.0 + b.cost)) << p.name;
@@ -98,7 +98,7 @@ TEST(TrackerNmpcRti, IteratedToConvergenceItReachesIpoptsOptimum) {
   }
   // The standstill problem does use its slack.
   Nmpc ipopt(Ipopt());
-  EXPECT_GT(ipopt.Solve(Problems().back().state, Problems().back().reference, 0.0).acceleration_slack,
+  EXPECT_GT(ipopt.solve(Problems().back().state, Problems().back().reference, 0.0).acceleration_slack,
             0.1);
 }
 
@@ -114,7 +114,7 @@ TEST(TrackerNmpcRti, EachStepLowersTheCost) {
     NmpcStatus status = NmpcStatus::kNumericalError;
     int steps = 0;
     for (; steps < 60 && status != NmpcStatus::kOptimal; ++steps) {
-      const NmpcSolution& s = rti.Solve(p.state, p.reference, 0.0);
+      const NmpcSolution& s = rti.solve(p.state, p.reference, 0.0);
       EXPECT_LE(s.cost, previous * (1.0 + 1e-12)) << p.name << ", step " << steps;
       previous = s.cost;
       status = s.status;
@@ -124,7 +124,7 @@ TEST(TrackerNmpcRti, EachStepLowersTheCost) {
     }
     EXPECT_EQ(status, NmpcStatus::kOptimal) << p.name;
     Nmpc ipopt(Ipopt());
-    EXPECT_NEAR(previous, ipopt.Solve(p.state, p.reference, 0.0).cost, 1e-4 * (1.0 + previous))
+    EXPECT_NEAR(previous, ipopt.solve(p.state, p.reference, 0.0).cost, 1e-4 * (1.0 + previous))
         << p.name;
     std::printf("%s: converged in %d real-time iterations\n", p.name, steps);
   }
@@ -142,7 +142,7 @@ TEST(TrackerNmpcRti, EachStepLowersTheCost) {
 TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
   const LaneChangePath keep({0.0, 0.0}, {2000.0, 0.0}, kLaneWidth, {});
   std::optional<LaneChangePath> change;
-  const KinematicModelParameters model;
+  const KinematicModelParams model;
   Nmpc rti;
   Nmpc ipopt(Ipopt());
   VehicleState car{0.0, 0.0, 17.0, 0.0, 0.0};
@@ -150,15 +150,15 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
   double worst_a = 0.0, worst_w = 0.0, worst_budget_a = 0.0, worst_budget_w = 0.0;
   int budget_spent = 0;
   for (int p = 0; p < 150; ++p) {
-    const RoadPoint here = kRoad.ToRoad({car.x, car.y});
+    const RoadPoint here = kRoad.to_road({car.x, car.y});
     if (p == 20) change.emplace(here, RoadPoint{here.s_m + 60.0, 1.0}, kLaneWidth, TrajectoryGeneratorOptions{});
     const LaneChangePath& path = change ? *change : keep;
     const LanePlan plan = Plan(p < 60 ? 17.0 : 14.0, 0.0);
     const std::vector<ReferencePose> ref =
-        SampleReference({}, kRoad, path, path.ArcLengthAt(here.s_m), plan, 0.0);
+        sample_reference({}, kRoad, path, path.arc_length_at(here.s_m), plan, 0.0);
     const NmpcState state{car.x, car.y, car.theta, car.v, steer};
-    const NmpcSolution& a = rti.Solve(state, ref, 0.1);
-    const NmpcSolution& b = ipopt.Solve(state, ref, 0.1);
+    const NmpcSolution& a = rti.solve(state, ref, 0.1);
+    const NmpcSolution& b = ipopt.solve(state, ref, 0.1);
     ASSERT_TRUE(has_solution(a.status));
     ASSERT_EQ(b.status, NmpcStatus::kOptimal);
     const double da = std::abs(a.controls[0].acceleration_mps2 - b.controls[0].acceleration_mps2);
@@ -174,7 +174,7 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
     }
     for (int k = 0; k < 10; ++k) {
       steer += a.controls[0].steering_rate_radps * 0.01;
-      car = Rk4Step(model, car, {a.controls[0].acceleration_mps2, steer}, 0.01);
+      car = rk4_step(model, car, {a.controls[0].acceleration_mps2, steer}, 0.01);
     }
   }
   std::printf("converged ticks: |da| %.2g |dw| %.2g; %d ticks on budget: |da| %.2g |dw| %.2g\n",
@@ -185,7 +185,7 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
   EXPECT_LE(worst_w, 3e-4);
   EXPECT_LE(worst_budget_a, 0.05);
   EXPECT_LE(worst_budget_w, 0.01);
-  EXPECT_NEAR(kRoad.ToRoad({car.x, car.y}).lane, 1.0, 0.02);  // and it got there
+  EXPECT_NEAR(kRoad.to_road({car.x, car.y}).lane, 1.0, 0.02);  // and it got there
 }
 
 // A QP that runs out of iterations keeps the previous iterate (here, from a
@@ -195,7 +195,7 @@ TEST(TrackerNmpcRti, QpBudgetHitKeepsThePreviousIterate) {
   options.rti.qp_max_iterations = 1;
   Nmpc rti(options);
   const Problem p = Problems()[1];
-  const NmpcSolution& s = rti.Solve(p.state, p.reference, 0.0);
+  const NmpcSolution& s = rti.solve(p.state, p.reference, 0.0);
   EXPECT_EQ(s.status, NmpcStatus::kIterationLimit);
   EXPECT_FALSE(has_solution(s.status));
   for (const NmpcControl& u : s.controls) {

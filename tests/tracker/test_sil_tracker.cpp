@@ -30,8 +30,8 @@ LaneRun Drive(SilTracker& tracker, double lane_command, double duration_s) {
   LaneRun run;
   const int steps = static_cast<int>(std::lround(duration_s / kStep));
   for (int i = 0; i < steps; ++i) {
-    tracker.Step({0.0, lane_command}, RoadGeometry::OnStraightRoad(kRoad, tracker.state()), kStep);
-    run.lane.push_back(kRoad.ToRoad({tracker.x(), tracker.y()}).lane);
+    tracker.step({0.0, lane_command}, RoadGeometry::on_straight_road(kRoad, tracker.state()), kStep);
+    run.lane.push_back(kRoad.to_road({tracker.x(), tracker.y()}).lane);
     run.max_abs_steer = std::max(run.max_abs_steer, std::abs(tracker.steering_angle()));
   }
   return run;
@@ -114,7 +114,7 @@ TEST(TrackerSilTracker, SameSeedSameRunOtherSeedOtherRun) {
     SilTracker tracker(SilTrackerOptions{}, {0.0, 0.0, 10.0, 0.0, 0.0}, seed);
     std::vector<double> trace;
     for (int i = 0; i < 200; ++i) {
-      tracker.Step({0.5, i < 50 ? 0.0 : 1.0}, RoadGeometry::OnStraightRoad(kRoad, tracker.state()),
+      tracker.step({0.5, i < 50 ? 0.0 : 1.0}, RoadGeometry::on_straight_road(kRoad, tracker.state()),
                    kStep);
       const VehicleState& s = tracker.state();
       trace.insert(trace.end(), {s.x, s.y, s.v, s.a, s.theta});
@@ -131,7 +131,7 @@ TEST(TrackerSilTracker, SameSeedSameRunOtherSeedOtherRun) {
 TEST(TrackerSilTracker, NoiseFreeAccelerationFollowsLag) {
   SilTrackerOptions options = NoiseFree();
   SilTracker tracker(options, {}, 0);
-  for (int i = 0; i < 30; ++i) tracker.Step({1.0, 0.0}, {0.0, 0.0}, kStep);
+  for (int i = 0; i < 30; ++i) tracker.step({1.0, 0.0}, {0.0, 0.0}, kStep);
   const double tau = options.model.tau_s;
   EXPECT_NEAR(tracker.acceleration(), 1.0 - std::exp(-3.0 / tau), 1e-8);
   EXPECT_NEAR(tracker.speed(), 3.0 - tau * (1.0 - std::exp(-3.0 / tau)), 1e-8);
@@ -141,13 +141,13 @@ TEST(TrackerSilTracker, NoiseFreeAccelerationFollowsLag) {
 TEST(TrackerSilTracker, NoiseNeverMakesSpeedNegative) {
   SilTracker tracker(SilTrackerOptions{}, {}, 3);
   for (int i = 0; i < 100; ++i) {
-    tracker.Step({0.0, 0.0}, RoadGeometry::OnStraightRoad(kRoad, tracker.state()), kStep);
+    tracker.step({0.0, 0.0}, RoadGeometry::on_straight_road(kRoad, tracker.state()), kStep);
     ASSERT_GE(tracker.speed(), 0.0);
   }
 }
 
 TEST(TrackerSilTracker, LateralOffsetConversion) {
-  const RoadGeometry g = RoadGeometry::FromLateralOffset(0.1, 1.6, 3.2);
+  const RoadGeometry g = RoadGeometry::from_lateral_offset(0.1, 1.6, 3.2);
   EXPECT_DOUBLE_EQ(g.road_heading_rad, 0.1);
   EXPECT_DOUBLE_EQ(g.lane_position, 0.5);
 }
@@ -160,7 +160,7 @@ TEST(TrackerSilTracker, RejectsBadOptions) {
   options.model.tau_s = 0.0;
   EXPECT_THROW(SilTracker(options, {}, 0), std::invalid_argument);
   SilTracker ok(SilTrackerOptions{}, {}, 0);
-  EXPECT_THROW(ok.Step({}, {}, 0.0), std::invalid_argument);
+  EXPECT_THROW(ok.step({}, {}, 0.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ SteeringLawInput OnLaneCentre(double speed) {
 }
 
 TEST(TrackerSteeringLaw, ZeroErrorsGiveZeroSteer) {
-  EXPECT_EQ(SteeringAngle({}, OnLaneCentre(17.0)), 0.0);
+  EXPECT_EQ(steering_angle({}, OnLaneCentre(17.0)), 0.0);
 }
 
 TEST(TrackerSteeringLaw, HeadingTermIsK1TimesHeadingError) {
@@ -23,7 +23,7 @@ TEST(TrackerSteeringLaw, HeadingTermIsK1TimesHeadingError) {
   SteeringLawInput in = OnLaneCentre(17.0);
   in.road_heading_rad = 0.3;
   in.vehicle_heading_rad = 0.25;
-  EXPECT_NEAR(SteeringAngle(options, in), options.gains.k1 * 0.05, 1e-15);
+  EXPECT_NEAR(steering_angle(options, in), options.gains.k1 * 0.05, 1e-15);
 }
 
 TEST(TrackerSteeringLaw, LaneTermMatchesEquation21) {
@@ -32,11 +32,11 @@ TEST(TrackerSteeringLaw, LaneTermMatchesEquation21) {
   SteeringLawInput in = OnLaneCentre(17.0);
   in.lane_command = 1.0;
   in.lane_position = 0.2;
-  EXPECT_NEAR(SteeringAngle(options, in), std::atan(0.6 * 0.8 / (17.0 + 1.0)), 1e-15);
+  EXPECT_NEAR(steering_angle(options, in), std::atan(0.6 * 0.8 / (17.0 + 1.0)), 1e-15);
   // Steering right towards the right lane.
   in.lane_command = 0.0;
   in.lane_position = 1.0;
-  EXPECT_NEAR(SteeringAngle(options, in), -std::atan(0.6 / 18.0), 1e-15);
+  EXPECT_NEAR(steering_angle(options, in), -std::atan(0.6 / 18.0), 1e-15);
 }
 
 TEST(TrackerSteeringLaw, HeadingErrorIsWrapped) {
@@ -44,7 +44,7 @@ TEST(TrackerSteeringLaw, HeadingErrorIsWrapped) {
   in.road_heading_rad = 3.1;
   in.vehicle_heading_rad = -3.1;  // 0.083 rad to the left of the road
   const double expected = SteeringGains{}.k1 * (6.2 - 2.0 * 3.14159265358979323846);
-  EXPECT_NEAR(SteeringAngle({}, in), expected, 1e-12);
+  EXPECT_NEAR(steering_angle({}, in), expected, 1e-12);
 }
 
 TEST(TrackerSteeringLaw, ClampsToLimits) {
@@ -52,9 +52,9 @@ TEST(TrackerSteeringLaw, ClampsToLimits) {
   options.limits = {-0.3, 0.2};
   SteeringLawInput in = OnLaneCentre(1.0);
   in.road_heading_rad = 1.5;
-  EXPECT_EQ(SteeringAngle(options, in), 0.2);
+  EXPECT_EQ(steering_angle(options, in), 0.2);
   in.road_heading_rad = -1.5;
-  EXPECT_EQ(SteeringAngle(options, in), -0.3);
+  EXPECT_EQ(steering_angle(options, in), -0.3);
 }
 
 TEST(TrackerSteeringLaw, NegativeSpeedTreatedAsStandstill) {
@@ -62,19 +62,19 @@ TEST(TrackerSteeringLaw, NegativeSpeedTreatedAsStandstill) {
   in.lane_command = 1.0;
   SteeringLawInput at_rest = in;
   at_rest.speed_mps = 0.0;
-  EXPECT_EQ(SteeringAngle({}, in), SteeringAngle({}, at_rest));
-  EXPECT_GT(SteeringAngle({}, in), 0.0);
+  EXPECT_EQ(steering_angle({}, in), steering_angle({}, at_rest));
+  EXPECT_GT(steering_angle({}, in), 0.0);
 }
 
 TEST(TrackerSteeringLaw, ValidateNamesTheBadField) {
   SteeringLawOptions options;
-  EXPECT_NO_THROW(Validate(options));
+  EXPECT_NO_THROW(validate(options));
   options.limits = {0.1, -0.1};
-  EXPECT_THROW(Validate(options), std::invalid_argument);
+  EXPECT_THROW(validate(options), std::invalid_argument);
   options = {};
   options.gains.k4 = 0.0;
   try {
-    Validate(options);
+    validate(options);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("k4"), std::string::npos);

@@ -30,7 +30,7 @@ CommandMessage plan(std::size_t points = 20) {
   c.timestamp_s = kNow - 0.005;
   c.plan_time_s = kNow - 0.05;
   c.pose_sequence = 123456789;
-  c.frame = PlanFrame::Road;
+  c.frame = PlanFrame::kRoad;
   c.accel_command_mps2 = 1.25;
   c.lane_command = 1;
   c.lane_change_end = PlanPosition{85.0, 1.0};
@@ -48,14 +48,14 @@ TEST(CommandMessage, RoundTrip) {
   EXPECT_EQ(bytes.size(), kFrameHeaderBytes + kCommandFixedPayloadBytes + 20 * kPlanPointBytes + kTagBytes);
   CommandDecoder d(key);
   CommandMessage out;
-  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::Ok);
+  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kOk);
   EXPECT_EQ(out.sender_id, 7u);
   EXPECT_EQ(out.sequence, 1u);
   EXPECT_EQ(out.timestamp_s, c.timestamp_s);
   EXPECT_EQ(out.plan_time_s, c.plan_time_s);
   EXPECT_EQ(out.pose_sequence, 123456789u);
   EXPECT_FALSE(out.pose_stream_stale);
-  EXPECT_EQ(out.frame, PlanFrame::Road);
+  EXPECT_EQ(out.frame, PlanFrame::kRoad);
   EXPECT_EQ(out.accel_command_mps2, 1.25);
   EXPECT_EQ(out.lane_command, 1);
   ASSERT_TRUE(out.lane_change_end);
@@ -78,7 +78,7 @@ TEST(CommandMessage, MatchesTheExampleInProtocolMd) {
   c.timestamp_s = 1714564800.3;
   c.plan_time_s = 1714564800.2;
   c.pose_sequence = 1000;
-  c.frame = PlanFrame::Road;
+  c.frame = PlanFrame::kRoad;
   c.accel_command_mps2 = 0.5;
   c.lane_command = 1;
   c.lane_change_end = PlanPosition{530.0, 1.0};
@@ -102,7 +102,7 @@ TEST(CommandMessage, StaleFlagNetFrameNoEndPointEmptyPlan) {
   const auto key = testing::test_key();
   CommandMessage c = plan(0);
   c.pose_stream_stale = true;
-  c.frame = PlanFrame::Net;
+  c.frame = PlanFrame::kNet;
   c.lane_change_end.reset();
   c.lane_command = 0;
   const auto bytes = encode_command(key, c);
@@ -111,9 +111,9 @@ TEST(CommandMessage, StaleFlagNetFrameNoEndPointEmptyPlan) {
   EXPECT_EQ(bytes[29], 1);     // net frame
   CommandDecoder d(key);
   CommandMessage out;
-  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::Ok);
+  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kOk);
   EXPECT_TRUE(out.pose_stream_stale);
-  EXPECT_EQ(out.frame, PlanFrame::Net);
+  EXPECT_EQ(out.frame, PlanFrame::kNet);
   EXPECT_FALSE(out.lane_change_end);
   EXPECT_TRUE(out.trajectory.empty());
 }
@@ -133,7 +133,7 @@ TEST(CommandMessage, EncoderStampsAndNumbers) {
   CommandDecoder d(key);
   for (int i = 0; i < 3; ++i) {
     CommandMessage out;
-    ASSERT_EQ(d.decode(e.encode(plan(), kNow - 0.001 * i), kNow, out), DecodeStatus::Ok);
+    ASSERT_EQ(d.decode(e.encode(plan(), kNow - 0.001 * i), kNow, out), DecodeStatus::kOk);
     EXPECT_EQ(out.sender_id, 99u);
     EXPECT_EQ(out.sequence, 500u + i);
     EXPECT_EQ(out.timestamp_s, kNow - 0.001 * i);
@@ -163,14 +163,14 @@ TEST(CommandMessage, ProblemsNameTheField) {
   EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) { c.trajectory[0].time_offset_s = -0.1; }),
                                 "trajectory[0].time_offset_s"));
   EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) {
-                                  c.frame = PlanFrame::Net;
+                                  c.frame = PlanFrame::kNet;
                                   c.trajectory[2].position.l_or_y = NAN;
                                 }),
                                 "trajectory[2].y_m"));
 }
 
 std::vector<std::uint8_t> authentic(const CommandMessage& c) {
-  FrameHeader h{MessageType::Command, c.sender_id, c.sequence, c.timestamp_s};
+  FrameHeader h{MessageType::kCommand, c.sender_id, c.sequence, c.timestamp_s};
   return seal_frame(testing::test_key(), h, encode_command_payload(c));
 }
 
@@ -184,23 +184,23 @@ TEST(CommandMessage, AuthenticButInvalidValues) {
     change(c);
     return d.decode(authentic(c), kNow, out);
   };
-  EXPECT_EQ(check([](CommandMessage& c) { c.accel_command_mps2 = NAN; }), DecodeStatus::InvalidValue);
-  EXPECT_EQ(check([](CommandMessage& c) { c.lane_command = 200; }), DecodeStatus::InvalidValue);
-  EXPECT_EQ(check([](CommandMessage& c) { c.trajectory[4].time_offset_s = 0.0; }), DecodeStatus::InvalidValue);
-  EXPECT_EQ(check([](CommandMessage& c) { c.trajectory[1].position.s_or_x_m = INFINITY; }), DecodeStatus::InvalidValue);
-  EXPECT_EQ(check([](CommandMessage& c) { c.frame = static_cast<PlanFrame>(3); }), DecodeStatus::InvalidValue);
-  EXPECT_EQ(d.counters().count(DecodeStatus::InvalidValue), 5u);
+  EXPECT_EQ(check([](CommandMessage& c) { c.accel_command_mps2 = NAN; }), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(check([](CommandMessage& c) { c.lane_command = 200; }), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(check([](CommandMessage& c) { c.trajectory[4].time_offset_s = 0.0; }), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(check([](CommandMessage& c) { c.trajectory[1].position.s_or_x_m = INFINITY; }), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(check([](CommandMessage& c) { c.frame = static_cast<PlanFrame>(3); }), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kInvalidValue), 5u);
   // A point count that disagrees with the payload length.
   CommandMessage c = plan(4);
   c.sequence = sequence++;
   auto payload = encode_command_payload(c);
   payload[3] = 5;
-  FrameHeader h{MessageType::Command, c.sender_id, c.sequence, c.timestamp_s};
-  EXPECT_EQ(d.decode(seal_frame(testing::test_key(), h, payload), kNow, out), DecodeStatus::BadLength);
+  FrameHeader h{MessageType::kCommand, c.sender_id, c.sequence, c.timestamp_s};
+  EXPECT_EQ(d.decode(seal_frame(testing::test_key(), h, payload), kNow, out), DecodeStatus::kBadLength);
   // Reserved flag bits.
   payload[3] = 4;
   payload[0] |= 0x40;
-  EXPECT_EQ(d.decode(seal_frame(testing::test_key(), h, payload), kNow, out), DecodeStatus::InvalidValue);
+  EXPECT_EQ(d.decode(seal_frame(testing::test_key(), h, payload), kNow, out), DecodeStatus::kInvalidValue);
   EXPECT_EQ(d.counters().accepted(), 0u);
 }
 
@@ -209,8 +209,8 @@ TEST(CommandMessage, DamagedPacketsAreCountedUnderTheRightReason) {
   const auto bytes = encode_command(key, plan(3));
   CommandDecoder d(key);
   CommandMessage out;
-  for (std::size_t n = 0; n < bytes.size(); ++n) EXPECT_EQ(d.decode(bytes.data(), n, kNow, out), DecodeStatus::Truncated);
-  EXPECT_EQ(d.counters().count(DecodeStatus::Truncated), bytes.size());
+  for (std::size_t n = 0; n < bytes.size(); ++n) EXPECT_EQ(d.decode(bytes.data(), n, kNow, out), DecodeStatus::kTruncated);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kTruncated), bytes.size());
   // Every bit of the signed part and the tag: past the header's first 8 bytes
   // all are BadTag. The length bytes: BadLength unless the flip makes another
   // allowed length (44 + 32 k, k <= 40), which then does not match the size.
@@ -219,7 +219,7 @@ TEST(CommandMessage, DamagedPacketsAreCountedUnderTheRightReason) {
     for (int bit = 0; bit < 8; ++bit) {
       auto f = bytes;
       f[byte] ^= static_cast<std::uint8_t>(1u << bit);
-      ASSERT_EQ(d.decode(f, kNow, out), DecodeStatus::BadTag) << byte << ":" << bit;
+      ASSERT_EQ(d.decode(f, kNow, out), DecodeStatus::kBadTag) << byte << ":" << bit;
       ++bad_tag;
     }
   }
@@ -230,22 +230,22 @@ TEST(CommandMessage, DamagedPacketsAreCountedUnderTheRightReason) {
       const std::size_t length = (std::size_t{f[6]} << 8) | f[7];
       const bool allowed = length >= 44 && (length - 44) % 32 == 0 && (length - 44) / 32 <= kMaxPlanPoints;
       const DecodeStatus want =
-          !allowed ? DecodeStatus::BadLength
-                   : (length > 44 + 3 * 32 ? DecodeStatus::Truncated : DecodeStatus::BadLength);
+          !allowed ? DecodeStatus::kBadLength
+                   : (length > 44 + 3 * 32 ? DecodeStatus::kTruncated : DecodeStatus::kBadLength);
       EXPECT_EQ(d.decode(f, kNow, out), want) << byte << ":" << bit << " length " << length;
     }
   }
-  EXPECT_EQ(d.counters().count(DecodeStatus::BadTag), bad_tag);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kBadTag), bad_tag);
   // Replays and the wrong key.
-  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::Ok);
-  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::Replayed);
+  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kOk);
+  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kReplayed);
   CommandDecoder other(testing::test_key(9));
-  EXPECT_EQ(other.decode(bytes, kNow, out), DecodeStatus::BadTag);
+  EXPECT_EQ(other.decode(bytes, kNow, out), DecodeStatus::kBadTag);
   // A pose is the wrong type for the car's decoder.
   PoseMeasurement p;
   p.time_s = kNow;
   p.net = {1, 2};
-  EXPECT_EQ(d.decode(encode_pose(key, PoseMessage{1, 1, p}), kNow, out), DecodeStatus::WrongType);
+  EXPECT_EQ(d.decode(encode_pose(key, PoseMessage{1, 1, p}), kNow, out), DecodeStatus::kWrongType);
 }
 
 TEST(CommandMessage, RandomBytesNeverPass) {
@@ -262,10 +262,10 @@ TEST(CommandMessage, RandomBytesNeverPass) {
                                     static_cast<std::uint8_t>(length)};
       std::copy(head, head + 8, packet.begin());
       CommandMessage out;
-      ASSERT_EQ(d.decode(packet, kNow, out), DecodeStatus::BadTag);
+      ASSERT_EQ(d.decode(packet, kNow, out), DecodeStatus::kBadTag);
     } else {
       CommandMessage out;
-      ASSERT_NE(d.decode(packet, kNow, out), DecodeStatus::Ok);
+      ASSERT_NE(d.decode(packet, kNow, out), DecodeStatus::kOk);
     }
   }
   EXPECT_EQ(d.counters().total(), 5000u);

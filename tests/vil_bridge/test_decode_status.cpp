@@ -13,20 +13,20 @@ TEST(DecodeStatus, EveryStatusHasItsOwnName) {
   for (std::size_t i = 0; i < kDecodeStatusCount; ++i) names.insert(to_string(static_cast<DecodeStatus>(i)));
   EXPECT_EQ(names.size(), kDecodeStatusCount);
   EXPECT_EQ(names.count("Unknown"), 0u);
-  EXPECT_STREQ(to_string(DecodeStatus::TooManySenders), "TooManySenders");
+  EXPECT_STREQ(to_string(DecodeStatus::kTooManySenders), "TooManySenders");
 }
 
 TEST(DecodeStatus, CountersCountEachOutcome) {
   DropCounters c;
-  c.record(DecodeStatus::Ok);
-  c.record(DecodeStatus::Ok);
-  c.record(DecodeStatus::BadTag);
-  c.record(DecodeStatus::Replayed);
-  c.record(DecodeStatus::BadTag);
+  c.record(DecodeStatus::kOk);
+  c.record(DecodeStatus::kOk);
+  c.record(DecodeStatus::kBadTag);
+  c.record(DecodeStatus::kReplayed);
+  c.record(DecodeStatus::kBadTag);
   EXPECT_EQ(c.accepted(), 2u);
-  EXPECT_EQ(c.count(DecodeStatus::BadTag), 2u);
-  EXPECT_EQ(c.count(DecodeStatus::Replayed), 1u);
-  EXPECT_EQ(c.count(DecodeStatus::Truncated), 0u);
+  EXPECT_EQ(c.count(DecodeStatus::kBadTag), 2u);
+  EXPECT_EQ(c.count(DecodeStatus::kReplayed), 1u);
+  EXPECT_EQ(c.count(DecodeStatus::kTruncated), 0u);
   EXPECT_EQ(c.dropped(), 3u);
   EXPECT_EQ(c.total(), 5u);
   EXPECT_EQ(c.summary(), "accepted 2, dropped 3 (BadTag 2, Replayed 1)");

@@ -34,7 +34,7 @@ TEST(GeoToNet, NetPosesPassUnchanged) {
   LocalTangentPlane plane(kItic);
   PoseMeasurement p;
   p.time_s = 1.0;
-  p.frame = PositionFrame::Net;
+  p.frame = PositionFrame::kNet;
   p.net = {12.0, 3.0};
   p.heading_rad = 0.3;
   const PoseMeasurement q = to_net_frame(p, plane);
@@ -46,14 +46,14 @@ TEST(GeoToNet, GeodeticPosesConvertPositionAndHeading) {
   LocalTangentPlane plane(kItic, {100.0, 50.0});
   PoseMeasurement p;
   p.time_s = 1.0;
-  p.frame = PositionFrame::Geodetic;
+  p.frame = PositionFrame::kGeodetic;
   p.geo = plane.to_geo({130.0, 40.0});
   p.speed_mps = 10.0;
   p.accel_mps2 = 0.5;
   for (double h : {0.0, 0.7, kPi / 2, 2.5, -1.2}) {
     p.heading_rad = h;
     const PoseMeasurement q = to_net_frame(p, plane);
-    EXPECT_EQ(q.frame, PositionFrame::Net);
+    EXPECT_EQ(q.frame, PositionFrame::kNet);
     EXPECT_NEAR(q.net.x_m, 130.0, 1e-6);
     EXPECT_NEAR(q.net.y_m, 40.0, 1e-6);
     // This map is not rotated: east-based heading is the net's heading.
@@ -81,7 +81,7 @@ TEST(GeoToNet, HeadingFollowsTheNetsRotation) {
   RotatedNet net;
   PoseMeasurement p;
   p.time_s = 1.0;
-  p.frame = PositionFrame::Geodetic;
+  p.frame = PositionFrame::kGeodetic;
   p.geo = kItic;
   p.heading_rad = 0.0;  // due east
   const PoseMeasurement q = to_net_frame(p, net);

@@ -107,7 +107,7 @@ TEST(GpsdSource, FixToPoseMeasurement) {
   fix.speed_mps = 3.0;
   fix.track_deg = 0.0;  // north
   const PoseMeasurement m = to_pose_measurement(fix);
-  EXPECT_EQ(m.frame, PositionFrame::Geodetic);
+  EXPECT_EQ(m.frame, PositionFrame::kGeodetic);
   EXPECT_EQ(m.time_s, kStartUnix_s);
   EXPECT_EQ(m.geo.lat_deg, kLat0);
   EXPECT_EQ(m.speed_mps, 3.0);
@@ -148,7 +148,7 @@ TEST(GpsdSource, ReadsFixesFromGpsfake) {
     double last_fix = monotonic_clock_s();
     while (monotonic_clock_s() < read_deadline && fixes.size() < static_cast<std::size_t>(kEpochs)) {
       const std::size_t before = fixes.size();
-      if (source->poll(fixes, 0.2) == GpsdPollStatus::Closed) break;
+      if (source->poll(fixes, 0.2) == GpsdPollStatus::kClosed) break;
       if (fixes.size() > before) last_fix = monotonic_clock_s();
       if (!fixes.empty() && monotonic_clock_s() - last_fix > 3.0) break;
     }

@@ -17,7 +17,7 @@ bool exactly_three(std::size_t n) { return n == 3; }
 
 FrameHeader header(std::uint64_t sequence = 7) {
   FrameHeader h;
-  h.type = MessageType::Command;
+  h.type = MessageType::kCommand;
   h.sender_id = 0x01020304;
   h.sequence = sequence;
   h.timestamp_s = 1.7e9;
@@ -53,8 +53,8 @@ TEST(MessageFrame, OpensWhatWasSealed) {
   const std::vector<std::uint8_t> payload = {1, 2, 3};
   const auto frame = seal_frame(key, header(), payload);
   OpenedFrame opened;
-  ASSERT_EQ(open_frame(key, frame.data(), frame.size(), MessageType::Command, &exactly_three, opened),
-            DecodeStatus::Ok);
+  ASSERT_EQ(open_frame(key, frame.data(), frame.size(), MessageType::kCommand, &exactly_three, opened),
+            DecodeStatus::kOk);
   EXPECT_EQ(opened.header.sender_id, 0x01020304u);
   EXPECT_EQ(opened.header.sequence, 7u);
   EXPECT_EQ(opened.header.timestamp_s, 1.7e9);
@@ -66,34 +66,34 @@ TEST(MessageFrame, EachStatelessCheckHasItsStatus) {
   const auto key = testing::test_key();
   const auto frame = seal_frame(key, header(), {1, 2, 3});
   OpenedFrame o;
-  auto open = [&](const std::vector<std::uint8_t>& bytes, MessageType type = MessageType::Command,
+  auto open = [&](const std::vector<std::uint8_t>& bytes, MessageType type = MessageType::kCommand,
                   PayloadLengthRule rule = &exactly_three) {
     return open_frame(key, bytes.data(), bytes.size(), type, rule, o);
   };
-  EXPECT_EQ(open(frame, MessageType::Pose), DecodeStatus::WrongType);
-  EXPECT_EQ(open(frame, MessageType::Command, &any_length), DecodeStatus::Ok);
+  EXPECT_EQ(open(frame, MessageType::kPose), DecodeStatus::kWrongType);
+  EXPECT_EQ(open(frame, MessageType::kCommand, &any_length), DecodeStatus::kOk);
   auto longer = frame;
   longer.push_back(0);
-  EXPECT_EQ(open(longer), DecodeStatus::BadLength);
+  EXPECT_EQ(open(longer), DecodeStatus::kBadLength);
   auto magic = frame;
   magic[0] = 'X';
-  EXPECT_EQ(open(magic), DecodeStatus::BadMagic);
-  EXPECT_EQ(open({'X'}), DecodeStatus::BadMagic);  // wrong from the first byte on
-  EXPECT_EQ(open({'G', 'N'}), DecodeStatus::Truncated);
+  EXPECT_EQ(open(magic), DecodeStatus::kBadMagic);
+  EXPECT_EQ(open({'X'}), DecodeStatus::kBadMagic);  // wrong from the first byte on
+  EXPECT_EQ(open({'G', 'N'}), DecodeStatus::kTruncated);
   auto version = frame;
   version[4] = 2;
-  EXPECT_EQ(open(version), DecodeStatus::UnsupportedVersion);
+  EXPECT_EQ(open(version), DecodeStatus::kUnsupportedVersion);
   auto tag = frame;
   tag.back() ^= 0x80;
-  EXPECT_EQ(open(tag), DecodeStatus::BadTag);
-  EXPECT_EQ(open_frame(testing::test_key(1), frame.data(), frame.size(), MessageType::Command, &exactly_three, o),
-            DecodeStatus::BadTag);
-  EXPECT_EQ(open_frame(key, nullptr, 100, MessageType::Command, &exactly_three, o), DecodeStatus::Truncated);
+  EXPECT_EQ(open(tag), DecodeStatus::kBadTag);
+  EXPECT_EQ(open_frame(testing::test_key(1), frame.data(), frame.size(), MessageType::kCommand, &exactly_three, o),
+            DecodeStatus::kBadTag);
+  EXPECT_EQ(open_frame(key, nullptr, 100, MessageType::kCommand, &exactly_three, o), DecodeStatus::kTruncated);
   // A declared length beyond the maximum is refused before anything else.
   auto huge = frame;
   huge[6] = 0xff;
   huge[7] = 0xff;
-  EXPECT_EQ(open(huge, MessageType::Command, &any_length), DecodeStatus::BadLength);
+  EXPECT_EQ(open(huge, MessageType::kCommand, &any_length), DecodeStatus::kBadLength);
 }
 
 TEST(MessageFrame, EveryPrefixIsTruncated) {
@@ -101,7 +101,7 @@ TEST(MessageFrame, EveryPrefixIsTruncated) {
   const auto frame = seal_frame(key, header(), {1, 2, 3});
   OpenedFrame o;
   for (std::size_t n = 0; n < frame.size(); ++n) {
-    EXPECT_EQ(open_frame(key, frame.data(), n, MessageType::Command, &exactly_three, o), DecodeStatus::Truncated)
+    EXPECT_EQ(open_frame(key, frame.data(), n, MessageType::kCommand, &exactly_three, o), DecodeStatus::kTruncated)
         << n << " bytes";
   }
 }
@@ -113,8 +113,8 @@ TEST(MessageFrame, AuthenticTimestampMustBeFiniteAndPositive) {
     h.timestamp_s = t;
     const auto frame = seal_frame(key, h, {1, 2, 3});
     OpenedFrame o;
-    EXPECT_EQ(open_frame(key, frame.data(), frame.size(), MessageType::Command, &exactly_three, o),
-              DecodeStatus::InvalidValue)
+    EXPECT_EQ(open_frame(key, frame.data(), frame.size(), MessageType::kCommand, &exactly_three, o),
+              DecodeStatus::kInvalidValue)
         << t;
   }
 }

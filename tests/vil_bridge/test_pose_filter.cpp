@@ -40,7 +40,7 @@ struct Noise {
 PoseMeasurement measure(const StraightLine& line, double t, Noise& noise, bool full = true) {
   PoseMeasurement m;
   m.time_s = kT0 + t;
-  m.frame = PositionFrame::Net;
+  m.frame = PositionFrame::kNet;
   m.net = {line.x(t) + noise.pos(), line.y(t) + noise.pos()};
   if (full) {
     m.heading_rad = line.heading + noise.heading();
@@ -67,11 +67,11 @@ TEST(PoseFilter, ConvergesOnANoisyConstantAccelerationStream) {
   const PoseFilterOptions o;
   Noise noise(12345);
   PoseFilter f;
-  EXPECT_EQ(f.update(measure(line, 0.0, noise)), FilterUpdateStatus::Initialised);
+  EXPECT_EQ(f.update(measure(line, 0.0, noise)), FilterUpdateStatus::kInitialised);
   ErrorStats pos, speed, accel, heading;
   for (int k = 1; k <= 300; ++k) {  // 30 s at 10 Hz
     const double t = 0.1 * k;
-    ASSERT_EQ(f.update(measure(line, t, noise)), FilterUpdateStatus::Updated);
+    ASSERT_EQ(f.update(measure(line, t, noise)), FilterUpdateStatus::kUpdated);
     if (t < 5.0) continue;  // judged after 5 s
     const StateEstimate e = *f.estimate_at(kT0 + t);
     pos.add(std::hypot(e.position.x_m - line.x(t), e.position.y_m - line.y(t)));
@@ -171,12 +171,12 @@ TEST(PoseFilter, StatusesAndTheFilterStateRules) {
   EXPECT_FALSE(f.estimate_at(kT0));
   PoseMeasurement geo;
   geo.time_s = kT0;
-  geo.frame = PositionFrame::Geodetic;
-  EXPECT_EQ(f.update(geo), FilterUpdateStatus::WrongFrame);
+  geo.frame = PositionFrame::kGeodetic;
+  EXPECT_EQ(f.update(geo), FilterUpdateStatus::kWrongFrame);
   PoseMeasurement bad;
   bad.time_s = kT0;
   bad.net = {NAN, 0};
-  EXPECT_EQ(f.update(bad), FilterUpdateStatus::InvalidMeasurement);
+  EXPECT_EQ(f.update(bad), FilterUpdateStatus::kInvalidMeasurement);
   EXPECT_FALSE(f.initialised());
 
   PoseMeasurement m;
@@ -184,16 +184,16 @@ TEST(PoseFilter, StatusesAndTheFilterStateRules) {
   m.net = {10, 20};
   m.heading_rad = 1.0;
   m.speed_mps = 0.0;
-  EXPECT_EQ(f.update(m), FilterUpdateStatus::Initialised);
+  EXPECT_EQ(f.update(m), FilterUpdateStatus::kInitialised);
   EXPECT_TRUE(f.initialised());
   EXPECT_EQ(f.last_measurement_time_s(), kT0 + 1.0);
   PoseMeasurement old = m;
   old.time_s = kT0 + 0.5;
-  EXPECT_EQ(f.update(old), FilterUpdateStatus::OutOfOrder);
+  EXPECT_EQ(f.update(old), FilterUpdateStatus::kOutOfOrder);
   m.time_s = kT0 + 1.1;
-  EXPECT_EQ(f.update(m), FilterUpdateStatus::Updated);
+  EXPECT_EQ(f.update(m), FilterUpdateStatus::kUpdated);
   m.time_s = kT0 + 1.1;  // the same time again is fine (dt = 0)
-  EXPECT_EQ(f.update(m), FilterUpdateStatus::Updated);
+  EXPECT_EQ(f.update(m), FilterUpdateStatus::kUpdated);
 
   // estimate_at does not change the filter.
   const StateEstimate a = *f.estimate_at(kT0 + 3.0);
@@ -207,8 +207,8 @@ TEST(PoseFilter, StatusesAndTheFilterStateRules) {
 
   f.reset();
   EXPECT_FALSE(f.initialised());
-  EXPECT_EQ(f.update(m), FilterUpdateStatus::Initialised);
-  EXPECT_STREQ(to_string(FilterUpdateStatus::OutOfOrder), "OutOfOrder");
+  EXPECT_EQ(f.update(m), FilterUpdateStatus::kInitialised);
+  EXPECT_STREQ(to_string(FilterUpdateStatus::kOutOfOrder), "OutOfOrder");
 }
 
 TEST(PoseFilter, ALongGapStartsAfresh) {
@@ -219,15 +219,15 @@ TEST(PoseFilter, ALongGapStartsAfresh) {
   m.heading_rad = 0.0;
   m.speed_mps = 10.0;
   m.accel_mps2 = 2.0;
-  ASSERT_EQ(f.update(m), FilterUpdateStatus::Initialised);
+  ASSERT_EQ(f.update(m), FilterUpdateStatus::kInitialised);
   m.time_s = kT0 + 1.9;  // within reinitialise_after_s (2 s): predicted and corrected
   m.net = {21.0, 0};
-  EXPECT_EQ(f.update(m), FilterUpdateStatus::Updated);
+  EXPECT_EQ(f.update(m), FilterUpdateStatus::kUpdated);
   m.time_s = kT0 + 10.0;  // the car stopped meanwhile
   m.net = {40.0, 0};
   m.speed_mps = 0.0;
   m.accel_mps2 = 0.0;
-  EXPECT_EQ(f.update(m), FilterUpdateStatus::Initialised);
+  EXPECT_EQ(f.update(m), FilterUpdateStatus::kInitialised);
   const StateEstimate e = *f.estimate_at(kT0 + 10.0);
   EXPECT_NEAR(e.position.x_m, 40.0, 1e-9);
   EXPECT_NEAR(e.speed_mps, 0.0, 1e-9);
@@ -241,7 +241,7 @@ TEST(PoseFilter, MixedMeasurementSetsFromUpdateToUpdate) {
   PoseFilter f;
   for (int k = 0; k <= 200; ++k) {
     const double t = 0.1 * k;
-    ASSERT_NE(f.update(measure(line, t, noise, k % 5 == 0)), FilterUpdateStatus::InvalidMeasurement);
+    ASSERT_NE(f.update(measure(line, t, noise, k % 5 == 0)), FilterUpdateStatus::kInvalidMeasurement);
   }
   const StateEstimate e = *f.estimate_at(kT0 + 20.0);
   EXPECT_NEAR(e.speed_mps, line.v(20.0), 0.05);

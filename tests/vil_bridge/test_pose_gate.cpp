@@ -13,7 +13,7 @@ namespace {
 PoseMeasurement at(double t, double x, double y = -4.8) {
   PoseMeasurement p;
   p.time_s = t;
-  p.frame = PositionFrame::Net;
+  p.frame = PositionFrame::kNet;
   p.net = {x, y};
   p.speed_mps = 17.0;
   return p;

@@ -21,7 +21,7 @@ TEST(PoseMeasurement, ValidPosesHaveNoProblem) {
   p.speed_mps = -2.0;  // reversing
   p.accel_mps2 = 9.0;
   EXPECT_EQ(pose_problem(p), "");
-  p.frame = PositionFrame::Geodetic;
+  p.frame = PositionFrame::kGeodetic;
   p.geo = {-90.0, 180.0};
   EXPECT_EQ(pose_problem(p), "");
 }
@@ -37,7 +37,7 @@ TEST(PoseMeasurement, ProblemsNameTheFieldAndTheRange) {
   p.time_s = 0;
   EXPECT_TRUE(testing::contains(pose_problem(p), "time_s"));
   p.time_s = 1;
-  p.frame = PositionFrame::Geodetic;
+  p.frame = PositionFrame::kGeodetic;
   p.geo.lat_deg = 90.5;
   EXPECT_TRUE(testing::contains(pose_problem(p), "lat_deg"));
   p.geo.lat_deg = 0;

@@ -20,7 +20,7 @@ constexpr double kNow = 1.7e9;
 PoseMeasurement net_pose(double time_s = kNow - 0.02) {
   PoseMeasurement p;
   p.time_s = time_s;
-  p.frame = PositionFrame::Net;
+  p.frame = PositionFrame::kNet;
   p.net = {123.456, -7.5};
   p.heading_rad = 0.25;
   p.speed_mps = 12.5;
@@ -49,7 +49,7 @@ std::string hex(const std::vector<std::uint8_t>& bytes) {
 // An authentic frame around any payload (values unchecked).
 std::vector<std::uint8_t> authentic(const PoseMeasurement& pose, std::uint64_t sequence = 1) {
   FrameHeader h;
-  h.type = MessageType::Pose;
+  h.type = MessageType::kPose;
   h.sender_id = 42;
   h.sequence = sequence;
   h.timestamp_s = kNow - 0.01;
@@ -63,11 +63,11 @@ TEST(PoseMessage, RoundTripNetFrame) {
   EXPECT_EQ(bytes.size(), 102u);
   PoseDecoder d(key);
   PoseMessage out;
-  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::Ok);
+  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kOk);
   EXPECT_EQ(out.sender_id, 42u);
   EXPECT_EQ(out.sequence, 1000u);
   EXPECT_EQ(out.pose.time_s, kNow - 0.02);
-  EXPECT_EQ(out.pose.frame, PositionFrame::Net);
+  EXPECT_EQ(out.pose.frame, PositionFrame::kNet);
   EXPECT_EQ(out.pose.net.x_m, 123.456);
   EXPECT_EQ(out.pose.net.y_m, -7.5);
   EXPECT_EQ(out.pose.heading_rad, 0.25);
@@ -80,15 +80,15 @@ TEST(PoseMessage, RoundTripGeodeticWithoutOptionalFields) {
   const auto key = testing::test_key();
   PoseMeasurement p;
   p.time_s = kNow;
-  p.frame = PositionFrame::Geodetic;
+  p.frame = PositionFrame::kGeodetic;
   p.geo = {34.7951234567, -82.3101234567};
   const auto bytes = encode_pose(key, message(5, p));
   EXPECT_EQ(bytes[28], 0);  // frame: geodetic
   EXPECT_EQ(bytes[29], 0);  // no optional fields
   PoseDecoder d(key);
   PoseMessage out;
-  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::Ok);
-  EXPECT_EQ(out.pose.frame, PositionFrame::Geodetic);
+  ASSERT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kOk);
+  EXPECT_EQ(out.pose.frame, PositionFrame::kGeodetic);
   EXPECT_EQ(out.pose.geo.lat_deg, 34.7951234567);
   EXPECT_EQ(out.pose.geo.lon_deg, -82.3101234567);
   EXPECT_FALSE(out.pose.heading_rad);
@@ -104,7 +104,7 @@ TEST(PoseMessage, MatchesTheExampleInProtocolMd) {
   m.sender_id = 1;
   m.sequence = 1000;
   m.pose.time_s = 1714564800.25;
-  m.pose.frame = PositionFrame::Net;
+  m.pose.frame = PositionFrame::kNet;
   m.pose.net = {512.5, -1.75};
   m.pose.heading_rad = 0.0;
   m.pose.speed_mps = 12.0;
@@ -141,7 +141,7 @@ TEST(PoseMessage, EncoderNumbersItsMessages) {
   PoseDecoder d(key);
   for (int i = 0; i < 5; ++i) {
     PoseMessage out;
-    ASSERT_EQ(d.decode(encoder.encode(net_pose()), kNow, out), DecodeStatus::Ok);
+    ASSERT_EQ(d.decode(encoder.encode(net_pose()), kNow, out), DecodeStatus::kOk);
     EXPECT_EQ(out.sequence, 10u + i);
     EXPECT_EQ(out.sender_id, 3u);
   }
@@ -153,13 +153,13 @@ TEST(PoseMessage, TruncatedAtEveryLength) {
   PoseDecoder d(key);
   for (std::size_t n = 0; n < bytes.size(); ++n) {
     PoseMessage out;
-    EXPECT_EQ(d.decode(bytes.data(), n, kNow, out), DecodeStatus::Truncated) << n;
+    EXPECT_EQ(d.decode(bytes.data(), n, kNow, out), DecodeStatus::kTruncated) << n;
   }
-  EXPECT_EQ(d.counters().count(DecodeStatus::Truncated), bytes.size());
+  EXPECT_EQ(d.counters().count(DecodeStatus::kTruncated), bytes.size());
   EXPECT_EQ(d.counters().total(), bytes.size());
   // The whole message still goes through afterwards.
   PoseMessage out;
-  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::Ok);
+  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kOk);
 }
 
 TEST(PoseMessage, EveryFlippedBitIsCaughtUnderItsReason) {
@@ -171,11 +171,11 @@ TEST(PoseMessage, EveryFlippedBitIsCaughtUnderItsReason) {
     for (int bit = 0; bit < 8; ++bit) {
       auto flipped = bytes;
       flipped[byte] ^= static_cast<std::uint8_t>(1u << bit);
-      DecodeStatus want = DecodeStatus::BadTag;
-      if (byte < 4) want = DecodeStatus::BadMagic;
-      else if (byte == 4) want = DecodeStatus::UnsupportedVersion;
-      else if (byte == 5) want = DecodeStatus::WrongType;
-      else if (byte < 8) want = DecodeStatus::BadLength;  // a pose payload is exactly 42 bytes
+      DecodeStatus want = DecodeStatus::kBadTag;
+      if (byte < 4) want = DecodeStatus::kBadMagic;
+      else if (byte == 4) want = DecodeStatus::kUnsupportedVersion;
+      else if (byte == 5) want = DecodeStatus::kWrongType;
+      else if (byte < 8) want = DecodeStatus::kBadLength;  // a pose payload is exactly 42 bytes
       ++expected[static_cast<std::size_t>(want)];
       PoseMessage out;
       EXPECT_EQ(d.decode(flipped, kNow, out), want) << "byte " << byte << " bit " << bit;
@@ -185,7 +185,7 @@ TEST(PoseMessage, EveryFlippedBitIsCaughtUnderItsReason) {
     EXPECT_EQ(d.counters().count(static_cast<DecodeStatus>(i)), expected[i]) << to_string(static_cast<DecodeStatus>(i));
   }
   EXPECT_EQ(d.counters().accepted(), 0u);
-  EXPECT_EQ(d.counters().count(DecodeStatus::BadTag), (bytes.size() - 8) * 8);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kBadTag), (bytes.size() - 8) * 8);
 }
 
 TEST(PoseMessage, RandomBytesNeverPassAndAreAllCounted) {
@@ -208,24 +208,24 @@ TEST(PoseMessage, RandomBytesNeverPassAndAreAllCounted) {
     }
     PoseMessage out;
     const DecodeStatus s = d.decode(packet, kNow, out);
-    ASSERT_NE(s, DecodeStatus::Ok) << i;
+    ASSERT_NE(s, DecodeStatus::kOk) << i;
     if (i % 2 == 1) {
-      EXPECT_EQ(s, DecodeStatus::BadTag) << i;
+      EXPECT_EQ(s, DecodeStatus::kBadTag) << i;
     }
   }
   const DropCounters& c = d.counters();
   EXPECT_EQ(c.total(), static_cast<std::uint64_t>(kPackets));
-  EXPECT_EQ(c.count(DecodeStatus::BadTag), static_cast<std::uint64_t>(with_header));
+  EXPECT_EQ(c.count(DecodeStatus::kBadTag), static_cast<std::uint64_t>(with_header));
   // Random first bytes are almost never "GNVL".
-  EXPECT_GE(c.count(DecodeStatus::BadMagic) + c.count(DecodeStatus::Truncated), static_cast<std::uint64_t>(kPackets - with_header));
+  EXPECT_GE(c.count(DecodeStatus::kBadMagic) + c.count(DecodeStatus::kTruncated), static_cast<std::uint64_t>(kPackets - with_header));
 }
 
 TEST(PoseMessage, WrongKeyIsBadTag) {
   const auto bytes = encode_pose(testing::test_key(1), message(1));
   PoseDecoder d(testing::test_key(2));
   PoseMessage out;
-  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::BadTag);
-  EXPECT_EQ(d.counters().count(DecodeStatus::BadTag), 1u);
+  EXPECT_EQ(d.decode(bytes, kNow, out), DecodeStatus::kBadTag);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kBadTag), 1u);
 }
 
 TEST(PoseMessage, ReplayedAndOutOfOrderPackets) {
@@ -235,15 +235,15 @@ TEST(PoseMessage, ReplayedAndOutOfOrderPackets) {
   const auto p10 = encode_pose(key, message(10));
   const auto p9 = encode_pose(key, message(9));
   const auto p11 = encode_pose(key, message(11));
-  EXPECT_EQ(d.decode(p10, kNow, out), DecodeStatus::Ok);
-  EXPECT_EQ(d.decode(p10, kNow, out), DecodeStatus::Replayed);
-  EXPECT_EQ(d.decode(p9, kNow, out), DecodeStatus::OutOfOrder);
-  EXPECT_EQ(d.decode(p11, kNow, out), DecodeStatus::Ok);
-  EXPECT_EQ(d.decode(p10, kNow, out), DecodeStatus::Replayed);
-  EXPECT_EQ(d.decode(p11, kNow, out), DecodeStatus::Replayed);
+  EXPECT_EQ(d.decode(p10, kNow, out), DecodeStatus::kOk);
+  EXPECT_EQ(d.decode(p10, kNow, out), DecodeStatus::kReplayed);
+  EXPECT_EQ(d.decode(p9, kNow, out), DecodeStatus::kOutOfOrder);
+  EXPECT_EQ(d.decode(p11, kNow, out), DecodeStatus::kOk);
+  EXPECT_EQ(d.decode(p10, kNow, out), DecodeStatus::kReplayed);
+  EXPECT_EQ(d.decode(p11, kNow, out), DecodeStatus::kReplayed);
   EXPECT_EQ(d.counters().accepted(), 2u);
-  EXPECT_EQ(d.counters().count(DecodeStatus::Replayed), 3u);
-  EXPECT_EQ(d.counters().count(DecodeStatus::OutOfOrder), 1u);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kReplayed), 3u);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kOutOfOrder), 1u);
   EXPECT_EQ(out.sequence, 11u);  // `out` kept the last accepted message
 }
 
@@ -251,9 +251,9 @@ TEST(PoseMessage, StaleAndFutureTimestamps) {
   const auto key = testing::test_key();
   PoseDecoder d(key);  // default window: 1 s old, 0.5 s ahead
   PoseMessage out;
-  EXPECT_EQ(d.decode(encode_pose(key, message(1, net_pose(kNow - 1.5))), kNow, out), DecodeStatus::StaleTimestamp);
-  EXPECT_EQ(d.decode(encode_pose(key, message(2, net_pose(kNow + 0.7))), kNow, out), DecodeStatus::FutureTimestamp);
-  EXPECT_EQ(d.decode(encode_pose(key, message(3, net_pose(kNow - 0.9))), kNow, out), DecodeStatus::Ok);
+  EXPECT_EQ(d.decode(encode_pose(key, message(1, net_pose(kNow - 1.5))), kNow, out), DecodeStatus::kStaleTimestamp);
+  EXPECT_EQ(d.decode(encode_pose(key, message(2, net_pose(kNow + 0.7))), kNow, out), DecodeStatus::kFutureTimestamp);
+  EXPECT_EQ(d.decode(encode_pose(key, message(3, net_pose(kNow - 0.9))), kNow, out), DecodeStatus::kOk);
 }
 
 TEST(PoseMessage, AuthenticButInvalidValues) {
@@ -278,25 +278,25 @@ TEST(PoseMessage, AuthenticButInvalidValues) {
   p.accel_mps2 = -inf;
   bad.push_back(p);
   p = net_pose();
-  p.frame = PositionFrame::Geodetic;
+  p.frame = PositionFrame::kGeodetic;
   p.geo = {91.0, 0.0};
   bad.push_back(p);
   p.geo = {45.0, -180.5};
   bad.push_back(p);
   std::uint64_t sequence = 100;
   for (const auto& pose : bad) {
-    EXPECT_EQ(d.decode(authentic(pose, sequence++), kNow, out), DecodeStatus::InvalidValue) << pose_problem(pose);
+    EXPECT_EQ(d.decode(authentic(pose, sequence++), kNow, out), DecodeStatus::kInvalidValue) << pose_problem(pose);
   }
   // Reserved bits and an unknown frame.
   auto reserved = encode_pose_payload(net_pose());
   reserved[1] |= 0x80;
-  FrameHeader h{MessageType::Pose, 42, sequence++, kNow};
-  EXPECT_EQ(d.decode(seal_frame(key, h, reserved), kNow, out), DecodeStatus::InvalidValue);
+  FrameHeader h{MessageType::kPose, 42, sequence++, kNow};
+  EXPECT_EQ(d.decode(seal_frame(key, h, reserved), kNow, out), DecodeStatus::kInvalidValue);
   auto frame = encode_pose_payload(net_pose());
   frame[0] = 7;
   h.sequence = sequence++;
-  EXPECT_EQ(d.decode(seal_frame(key, h, frame), kNow, out), DecodeStatus::InvalidValue);
-  EXPECT_EQ(d.counters().count(DecodeStatus::InvalidValue), bad.size() + 2);
+  EXPECT_EQ(d.decode(seal_frame(key, h, frame), kNow, out), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(d.counters().count(DecodeStatus::kInvalidValue), bad.size() + 2);
   // Absent fields are not checked: NaN in an absent speed is ignored.
   p = net_pose();
   auto absent = encode_pose_payload(p);
@@ -307,7 +307,7 @@ TEST(PoseMessage, AuthenticButInvalidValues) {
   std::memcpy(&bits, &nan_bits, 8);
   for (int i = 0; i < 8; ++i) absent[26 + i] = static_cast<std::uint8_t>(bits >> (56 - 8 * i));
   h.sequence = 1;
-  EXPECT_EQ(d.decode(seal_frame(key, h, absent), kNow, out), DecodeStatus::Ok);
+  EXPECT_EQ(d.decode(seal_frame(key, h, absent), kNow, out), DecodeStatus::kOk);
   EXPECT_FALSE(out.pose.speed_mps);
 }
 
@@ -317,9 +317,9 @@ TEST(PoseMessage, InvalidPacketsDoNotAdvanceTheSequence) {
   PoseMessage out;
   PoseMeasurement bad = net_pose();
   bad.net.x_m = std::nan("");
-  EXPECT_EQ(d.decode(authentic(bad, 1000), kNow, out), DecodeStatus::InvalidValue);
-  EXPECT_EQ(d.decode(encode_pose(key, message(999, net_pose(kNow + 5))), kNow, out), DecodeStatus::FutureTimestamp);
-  EXPECT_EQ(d.decode(encode_pose(key, message(50)), kNow, out), DecodeStatus::Ok);
+  EXPECT_EQ(d.decode(authentic(bad, 1000), kNow, out), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(d.decode(encode_pose(key, message(999, net_pose(kNow + 5))), kNow, out), DecodeStatus::kFutureTimestamp);
+  EXPECT_EQ(d.decode(encode_pose(key, message(50)), kNow, out), DecodeStatus::kOk);
 }
 
 TEST(PoseMessage, ACommandIsTheWrongType) {
@@ -329,7 +329,7 @@ TEST(PoseMessage, ACommandIsTheWrongType) {
   c.plan_time_s = kNow;
   PoseDecoder d(key);
   PoseMessage out;
-  EXPECT_EQ(d.decode(encode_command(key, c), kNow, out), DecodeStatus::WrongType);
+  EXPECT_EQ(d.decode(encode_command(key, c), kNow, out), DecodeStatus::kWrongType);
 }
 
 TEST(PoseMessage, MixedFuzzNeverCrashesAndNothingBadPasses) {
@@ -363,7 +363,7 @@ TEST(PoseMessage, MixedFuzzNeverCrashesAndNothingBadPasses) {
     }
     PoseMessage out;
     const DecodeStatus s = d.decode(packet, kNow, out);
-    if (s == DecodeStatus::Ok) {
+    if (s == DecodeStatus::kOk) {
       ++ok;
       // Only an unmodified message can pass.
       EXPECT_TRUE(std::find(valid.begin(), valid.end(), packet) != valid.end());

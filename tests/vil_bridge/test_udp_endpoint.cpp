@@ -81,7 +81,7 @@ TEST(UdpEndpoint, LoopbackSendAndReceiveIpv4) {
     p.time_s = 1.7e9 + 0.1 * i;
     p.net = {double(i), 0.0};
     const SendResult r = sender.send(encoder.encode(p));
-    ASSERT_EQ(r.status, SendStatus::Sent) << to_string(r.status) << " errno " << r.error_number;
+    ASSERT_EQ(r.status, SendStatus::kSent) << to_string(r.status) << " errno " << r.error_number;
   }
   // All pending datagrams come in one poll (loopback does not drop 50 small ones).
   ASSERT_TRUE(receiver.wait_readable(2.0));
@@ -95,7 +95,7 @@ TEST(UdpEndpoint, LoopbackSendAndReceiveIpv4) {
     EXPECT_EQ(got[i].bytes.size(), kPoseFrameBytes);
     EXPECT_TRUE(testing::contains(got[i].source, "127.0.0.1:")) << got[i].source;
     PoseMessage m;
-    ASSERT_EQ(decoder.decode(got[i].bytes, 1.7e9 + 0.1 * i, m), DecodeStatus::Ok);
+    ASSERT_EQ(decoder.decode(got[i].bytes, 1.7e9 + 0.1 * i, m), DecodeStatus::kOk);
     EXPECT_EQ(m.pose.net.x_m, double(i));
   }
 }
@@ -110,7 +110,7 @@ TEST(UdpEndpoint, DatagramsCarryTheKernelsReceiveTime) {
   // when read. The bridge's socket is bound long before the first pose.
   ::usleep(200000);
   const double sent_s = wall_clock_s();
-  ASSERT_EQ(sender.send(std::vector<std::uint8_t>(16, 0x5a)).status, SendStatus::Sent);
+  ASSERT_EQ(sender.send(std::vector<std::uint8_t>(16, 0x5a)).status, SendStatus::kSent);
   ASSERT_TRUE(receiver.wait_readable(2.0));
   ::usleep(50000);  // the datagram waits in the socket
   std::vector<Datagram> got;
@@ -124,7 +124,7 @@ TEST(UdpEndpoint, DatagramsCarryTheKernelsReceiveTime) {
 TEST(UdpEndpoint, MaxDatagramsBoundsOnePoll) {
   UdpReceiver receiver(UdpAddress{"127.0.0.1", 0});
   UdpSender sender(UdpAddress{"127.0.0.1", receiver.port()});
-  for (int i = 0; i < 10; ++i) ASSERT_EQ(sender.send(std::vector<std::uint8_t>{std::uint8_t(i)}).status, SendStatus::Sent);
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(sender.send(std::vector<std::uint8_t>{std::uint8_t(i)}).status, SendStatus::kSent);
   ASSERT_TRUE(receiver.wait_readable(2.0));
   std::vector<Datagram> got;
   EXPECT_EQ(receiver.receive_pending(got, 4), 4u);
@@ -144,7 +144,7 @@ TEST(UdpEndpoint, LoopbackIpv6) {
     GTEST_SKIP() << "no IPv6 loopback here: " << e.what();
   }
   UdpSender sender(UdpAddress{"::1", receiver->port()});
-  ASSERT_EQ(sender.send(std::vector<std::uint8_t>{1, 2, 3}).status, SendStatus::Sent);
+  ASSERT_EQ(sender.send(std::vector<std::uint8_t>{1, 2, 3}).status, SendStatus::kSent);
   ASSERT_TRUE(receiver->wait_readable(2.0));
   std::vector<Datagram> got;
   ASSERT_EQ(receiver->receive_pending(got), 1u);
@@ -163,11 +163,11 @@ TEST(UdpEndpoint, SendingToNobodyIsReportedAsRefused) {
   // The first datagram draws an ICMP "port unreachable"; the kernel reports
   // it on a later send on the connected socket.
   SendResult r = sender.send(std::vector<std::uint8_t>{1});
-  for (int i = 0; i < 20 && r.status == SendStatus::Sent; ++i) {
+  for (int i = 0; i < 20 && r.status == SendStatus::kSent; ++i) {
     UdpReceiver(UdpAddress{"127.0.0.1", 0}).wait_readable(0.01);
     r = sender.send(std::vector<std::uint8_t>{1});
   }
-  EXPECT_EQ(r.status, SendStatus::Refused) << to_string(r.status);
+  EXPECT_EQ(r.status, SendStatus::kRefused) << to_string(r.status);
   EXPECT_EQ(r.error_number, ECONNREFUSED);
 }
 
@@ -186,14 +186,14 @@ TEST(UdpEndpoint, BindingATakenPortNamesTheAddress) {
 TEST(UdpEndpoint, OversizedDatagramIsCutNotLost) {
   UdpReceiver receiver(UdpAddress{"127.0.0.1", 0});
   UdpSender sender(UdpAddress{"127.0.0.1", receiver.port()});
-  ASSERT_EQ(sender.send(std::vector<std::uint8_t>(5000, 0x55)).status, SendStatus::Sent);
+  ASSERT_EQ(sender.send(std::vector<std::uint8_t>(5000, 0x55)).status, SendStatus::kSent);
   ASSERT_TRUE(receiver.wait_readable(2.0));
   std::vector<Datagram> got;
   ASSERT_EQ(receiver.receive_pending(got), 1u);
   EXPECT_EQ(got[0].bytes.size(), UdpReceiver::kMaxDatagramBytes);
   PoseDecoder d(testing::test_key());
   PoseMessage m;
-  EXPECT_EQ(d.decode(got[0].bytes, 1.7e9, m), DecodeStatus::BadMagic);
+  EXPECT_EQ(d.decode(got[0].bytes, 1.7e9, m), DecodeStatus::kBadMagic);
 }
 
 }  // namespace

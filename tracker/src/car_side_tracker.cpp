@@ -33,14 +33,14 @@ CarSideTracker::CarSideTracker(const CarSideTrackerOptions& options, const Strai
   }
 }
 
-void CarSideTracker::SetPlan(const LanePlan& plan, double plan_time_s) {
-  Validate(plan);
+void CarSideTracker::set_plan(const LanePlan& plan, double plan_time_s) {
+  validate(plan);
   plan_ = plan;
   plan_time_s_ = plan_time_s;
-  decision_ = DecideLaneChange(options_.lane_change, plan);
+  decision_ = decide_lane_change(options_.lane_change, plan);
 }
 
-void CarSideTracker::UpdatePath(const RoadPoint& here) {
+void CarSideTracker::update_path(const RoadPoint& here) {
   const double wanted_lane = decision_.end_point.lane;
   const bool retarget = mode_ == CarSideMode::kChangingLane &&
                         std::abs(wanted_lane - target_lane_) > options_.lane_tolerance;
@@ -62,10 +62,10 @@ void CarSideTracker::UpdatePath(const RoadPoint& here) {
   }
 }
 
-CarCommand CarSideTracker::Update(const NmpcState& measured, double time_s) {
+CarCommand CarSideTracker::update(const NmpcState& measured, double time_s) {
   if (!plan_) throw std::logic_error("CarSideTracker::Update: no plan yet (call SetPlan)");
-  const RoadPoint here = road_.ToRoad({measured.x, measured.y});
-  UpdatePath(here);
+  const RoadPoint here = road_.to_road({measured.x, measured.y});
+  update_path(here);
   std::optional<ReachableSpeed> reachable;
   // (A non-finite measurement reaches the NMPC as it is, which then fails
   // visibly and the car coasts; see below.)
@@ -74,16 +74,16 @@ CarCommand CarSideTracker::Update(const NmpcState& measured, double time_s) {
     reachable = ReachableSpeed{measured.speed_mps, limits.acceleration_min_mps2,
                                limits.acceleration_max_mps2};
   }
-  reference_ = SampleReference(options_.trajectory, road_, *path_, path_->ArcLengthAt(here.s_m),
+  reference_ = sample_reference(options_.trajectory, road_, *path_, path_->arc_length_at(here.s_m),
                                *plan_, time_s - plan_time_s_, reachable);
   const double elapsed_s = last_update_s_ ? time_s - *last_update_s_ : 0.0;
   last_update_s_ = time_s;
-  const NmpcSolution& solution = nmpc_.Solve(measured, reference_, elapsed_s);
+  const NmpcSolution& solution = nmpc_.solve(measured, reference_, elapsed_s);
   const NmpcControl& u = solution.controls.front();
   if (!std::isfinite(u.acceleration_mps2) || !std::isfinite(u.steering_rate_radps)) {
     // Never hand the actuators a NaN: hold the wheel and coast, and start the
     // next solve afresh.
-    nmpc_.ResetWarmStart();
+    nmpc_.reset_warm_start();
     return {0.0, 0.0, NmpcStatus::kNumericalError, solution.solve_time_s};
   }
   return {u.acceleration_mps2, u.steering_rate_radps, solution.status, solution.solve_time_s};

@@ -13,7 +13,7 @@ namespace {
 // interior without slowing the final iterations.
 constexpr double kToBoundary = 0.995;
 
-double MaxNorm(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.lpNorm<Eigen::Infinity>(); }
+double max_norm(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.lpNorm<Eigen::Infinity>(); }
 
 }  // namespace
 
@@ -48,7 +48,7 @@ DenseQpSolver::DenseQpSolver(int variables, int constraints)
   result_.slack.resize(constraints);
 }
 
-void DenseQpSolver::Direction(const Eigen::MatrixXd& C, const Eigen::VectorXd& rc) {
+void DenseQpSolver::direction(const Eigen::MatrixXd& C, const Eigen::VectorXd& rc) {
   const Eigen::VectorXd& s = result_.slack;
   const Eigen::VectorXd& lambda = result_.lambda;
   scratch_ = (rc - lambda.cwiseProduct(r_primal_)).cwiseQuotient(s);
@@ -60,7 +60,7 @@ void DenseQpSolver::Direction(const Eigen::MatrixXd& C, const Eigen::VectorXd& r
   dlambda_ = -(rc + lambda.cwiseProduct(ds_)).cwiseQuotient(s);
 }
 
-double DenseQpSolver::StepToBoundary() const {
+double DenseQpSolver::step_to_boundary() const {
   double alpha = std::numeric_limits<double>::infinity();
   for (int i = 0; i < m_; ++i) {
     if (ds_(i) < 0.0) alpha = std::min(alpha, -result_.slack(i) / ds_(i));
@@ -69,7 +69,7 @@ double DenseQpSolver::StepToBoundary() const {
   return alpha;
 }
 
-const DenseQpResult& DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
+const DenseQpResult& DenseQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                                           const Eigen::MatrixXd& C, const Eigen::VectorXd& d,
                                           const DenseQpOptions& options) {
   if (H.rows() != n_ || H.cols() != n_ || g.size() != n_ || C.rows() != m_ || C.cols() != n_ ||
@@ -85,8 +85,8 @@ const DenseQpResult& DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen:
   z.setZero();
   s = d.cwiseMax(1.0);
   lambda.setOnes();
-  const double g_scale = 1.0 + MaxNorm(g);
-  const double d_scale = 1.0 + MaxNorm(d);
+  const double g_scale = 1.0 + max_norm(g);
+  const double d_scale = 1.0 + max_norm(d);
   r.status = DenseQpStatus::kIterationLimit;
   for (r.iterations = 0;; ++r.iterations) {
     r_dual_.noalias() = H * z;
@@ -100,8 +100,8 @@ const DenseQpResult& DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen:
       r.status = DenseQpStatus::kNumericalError;
       return r;
     }
-    if (MaxNorm(r_primal_) <= options.tolerance * d_scale &&
-        MaxNorm(r_dual_) <= options.tolerance * g_scale &&
+    if (max_norm(r_primal_) <= options.tolerance * d_scale &&
+        max_norm(r_dual_) <= options.tolerance * g_scale &&
         mu <= options.tolerance * (1.0 + std::abs(objective))) {
       r.status = DenseQpStatus::kSolved;
       return r;
@@ -118,16 +118,16 @@ const DenseQpResult& DenseQpSolver::Solve(const Eigen::MatrixXd& H, const Eigen:
     }
     // Predictor: the affine-scaling step (complementarity target 0).
     rc_ = s.cwiseProduct(lambda);
-    Direction(C, rc_);
-    const double alpha_affine = std::min(1.0, StepToBoundary());
+    direction(C, rc_);
+    const double alpha_affine = std::min(1.0, step_to_boundary());
     const double mu_affine =
         m_ > 0 ? (s + alpha_affine * ds_).dot(lambda + alpha_affine * dlambda_) / m_ : 0.0;
     const double sigma = mu > 0.0 ? std::pow(mu_affine / mu, 3) : 0.0;
     // Corrector: centring towards sigma mu plus the second-order term.
     rc_ = s.cwiseProduct(lambda) + ds_.cwiseProduct(dlambda_);
     rc_.array() -= sigma * mu;
-    Direction(C, rc_);
-    const double alpha = std::min(1.0, kToBoundary * StepToBoundary());
+    direction(C, rc_);
+    const double alpha = std::min(1.0, kToBoundary * step_to_boundary());
     z += alpha * dz_;
     s += alpha * ds_;
     lambda += alpha * dlambda_;

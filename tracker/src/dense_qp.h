@@ -47,15 +47,15 @@ class DenseQpSolver {
   DenseQpSolver(int variables, int constraints);
 
   // Throws std::invalid_argument when the sizes do not match.
-  const DenseQpResult& Solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
+  const DenseQpResult& solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                              const Eigen::MatrixXd& C, const Eigen::VectorXd& d,
                              const DenseQpOptions& options);
 
  private:
   // The Newton step for complementarity target r_c (s o lambda - r_c = 0),
   // with the factorisation of the current iterate.
-  void Direction(const Eigen::MatrixXd& C, const Eigen::VectorXd& rc);
-  double StepToBoundary() const;
+  void direction(const Eigen::MatrixXd& C, const Eigen::VectorXd& rc);
+  double step_to_boundary() const;
 
   int n_;
   int m_;

@@ -9,27 +9,27 @@ namespace gnep::tracker {
 
 StandardNormalSource::StandardNormalSource(std::uint64_t seed) : generator_(seed) {}
 
-double StandardNormalSource::NextOpenUniform() {
+double StandardNormalSource::next_open_uniform() {
   // (k + 0.5) / 2^53 for k in [0, 2^53): never 0 and never 1, so log() below
   // is finite.
   const std::uint64_t k = generator_() >> 11;
   return (static_cast<double>(k) + 0.5) * 0x1.0p-53;
 }
 
-double StandardNormalSource::Next() {
+double StandardNormalSource::next() {
   if (has_spare_) {
     has_spare_ = false;
     return spare_;
   }
   constexpr double kTwoPi = 6.283185307179586476925286766559;
-  const double radius = std::sqrt(-2.0 * std::log(NextOpenUniform()));
-  const double angle = kTwoPi * NextOpenUniform();
+  const double radius = std::sqrt(-2.0 * std::log(next_open_uniform()));
+  const double angle = kTwoPi * next_open_uniform();
   spare_ = radius * std::sin(angle);
   has_spare_ = true;
   return radius * std::cos(angle);
 }
 
-Eigen::MatrixXd CovarianceFactor(const Eigen::MatrixXd& covariance) {
+Eigen::MatrixXd covariance_factor(const Eigen::MatrixXd& covariance) {
   if (covariance.rows() != covariance.cols()) {
     throw std::invalid_argument("noise covariance: expected a square matrix");
   }

@@ -6,7 +6,7 @@
 
 namespace gnep::tracker {
 
-void Validate(const LanePlan& plan) {
+void validate(const LanePlan& plan) {
   if (!(plan.step_s > 0.0)) throw std::invalid_argument("LanePlan.step_s: expected > 0");
   const std::size_t states = plan.s_m.size();
   if (states < 2) throw std::invalid_argument("LanePlan.s_m: expected at least 2 entries");
@@ -22,7 +22,7 @@ void Validate(const LanePlan& plan) {
   }
 }
 
-double PlannedSpeedAt(const LanePlan& plan, double t_s) {
+double planned_speed_at(const LanePlan& plan, double t_s) {
   const std::vector<double>& v = plan.speed_mps;
   const double position = std::max(0.0, t_s / plan.step_s);
   const std::size_t k = static_cast<std::size_t>(std::floor(position));

@@ -38,7 +38,7 @@ bool has_solution(NmpcStatus status) {
          status == NmpcStatus::kRealTimeIteration;
 }
 
-void Validate(const NmpcOptions& options) {
+void validate(const NmpcOptions& options) {
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("NmpcOptions." + what);
   };
@@ -71,8 +71,8 @@ void Validate(const NmpcOptions& options) {
 struct Nmpc::Impl {
   explicit Impl(const NmpcOptions& opts)
       : options(opts),
-        backend(opts.backend == NmpcBackend::kIpopt ? nmpc_detail::MakeIpoptBackend(opts)
-                                                    : nmpc_detail::MakeRtiBackend(opts)) {}
+        backend(opts.backend == NmpcBackend::kIpopt ? nmpc_detail::make_ipopt_backend(opts)
+                                                    : nmpc_detail::make_rti_backend(opts)) {}
 
   NmpcOptions options;
   std::unique_ptr<nmpc_detail::Backend> backend;
@@ -81,13 +81,13 @@ struct Nmpc::Impl {
 };
 
 Nmpc::Nmpc(const NmpcOptions& options) {
-  Validate(options);
+  validate(options);
   impl_ = std::make_unique<Impl>(options);
 }
 
 Nmpc::~Nmpc() = default;
 
-const NmpcSolution& Nmpc::Solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
+const NmpcSolution& Nmpc::solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
                                 double elapsed_s) {
   Impl& m = *impl_;
   const int steps = m.options.horizon_steps;
@@ -106,18 +106,18 @@ const NmpcSolution& Nmpc::Solve(const NmpcState& state, const std::vector<Refere
   m.targets.clear();
   double heading = state.heading_rad;
   for (const ReferencePose& pose : reference) {
-    heading += WrapAngle(pose.heading_rad - heading);
+    heading += wrap_angle(pose.heading_rad - heading);
     m.targets.push_back(
         (StateVector() << pose.x, pose.y, heading, pose.speed_mps, 0.0).finished());
   }
-  m.backend->Solve(x0, m.targets, elapsed_s, m.solution);
+  m.backend->solve(x0, m.targets, elapsed_s, m.solution);
   m.solution.cpu_time_s = core::thread_cpu_seconds() - cpu_start;
   m.solution.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return m.solution;
 }
 
-void Nmpc::ResetWarmStart() { impl_->backend->ResetWarmStart(); }
+void Nmpc::reset_warm_start() { impl_->backend->reset_warm_start(); }
 const NmpcSolution& Nmpc::solution() const { return impl_->solution; }
 const NmpcOptions& Nmpc::options() const { return impl_->options; }
 

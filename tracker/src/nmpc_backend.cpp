@@ -5,7 +5,7 @@
 
 namespace gnep::tracker::nmpc_detail {
 
-void ShiftBlocks(const double* source, double* target, int offset, int stride, int size,
+void shift_blocks(const double* source, double* target, int offset, int stride, int size,
                  int blocks, double shift) {
   for (int i = 0; i < blocks; ++i) {
     const double position = std::min(i + shift, static_cast<double>(blocks - 1));
@@ -20,20 +20,20 @@ void ShiftBlocks(const double* source, double* target, int offset, int stride, i
   }
 }
 
-void RollOut(const NmpcOptions& options, const StateVector& initial_state, const double* controls,
+void roll_out(const NmpcOptions& options, const StateVector& initial_state, const double* controls,
              std::vector<StateVector>& states) {
   const int steps = options.horizon_steps;
   const double rear_length_m = 0.5 * options.wheelbase_m;
-  const double lookahead_s = LookaheadS(options);
+  const double lookahead_s = lookahead_time_s(options);
   states.resize(steps + 1);
   states[0] = initial_state;
   for (int i = 0; i < steps; ++i) {
     const Eigen::Map<const ControlVector> u(controls + 2 * i);
-    states[i + 1] = EulerStep(states[i], u, rear_length_m, lookahead_s, options.step_s);
+    states[i + 1] = euler_step(states[i], u, rear_length_m, lookahead_s, options.step_s);
   }
 }
 
-double TrackingCost(const NmpcOptions& options, const std::vector<StateVector>& states,
+double tracking_cost(const NmpcOptions& options, const std::vector<StateVector>& states,
                     const double* controls, const std::vector<StateVector>& targets,
                     double steering_slack, double acceleration_slack) {
   const NmpcWeights& w = options.weights;
@@ -48,6 +48,6 @@ double TrackingCost(const NmpcOptions& options, const std::vector<StateVector>& 
          w.acceleration_slack * acceleration_slack * acceleration_slack;
 }
 
-NmpcState ToNmpcState(const StateVector& v) { return {v(0), v(1), v(2), v(3), v(4)}; }
+NmpcState to_nmpc_state(const StateVector& v) { return {v(0), v(1), v(2), v(3), v(4)}; }
 
 }  // namespace gnep::tracker::nmpc_detail

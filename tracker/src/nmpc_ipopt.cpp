@@ -14,7 +14,7 @@
 namespace gnep::tracker::nmpc_detail {
 namespace {
 
-NmpcStatus FromIpopt(Ipopt::ApplicationReturnStatus status) {
+NmpcStatus from_ipopt(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
     case Ipopt::Solve_Succeeded: return NmpcStatus::kOptimal;
     case Ipopt::Solved_To_Acceptable_Level: return NmpcStatus::kAcceptable;
@@ -25,7 +25,7 @@ NmpcStatus FromIpopt(Ipopt::ApplicationReturnStatus status) {
   }
 }
 
-void ApplyOptions(const NmpcIpoptOptions& opts, Ipopt::OptionsList& o) {
+void apply_options(const NmpcIpoptOptions& opts, Ipopt::OptionsList& o) {
   o.SetIntegerValue("print_level", opts.print_level);
   o.SetStringValue("sb", "yes");  // no banner
   o.SetStringValue("linear_solver", opts.linear_solver);
@@ -59,29 +59,29 @@ class IpoptBackend : public Backend {
         layout_{options.horizon_steps},
         problem_(new NmpcProblem(options)),
         app_(IpoptApplicationFactory()) {
-    ApplyOptions(options.ipopt, *app_->Options());
+    apply_options(options.ipopt, *app_->Options());
     if (app_->Initialize() != Ipopt::Solve_Succeeded) {
       throw std::runtime_error("Nmpc: Ipopt failed to initialise");
     }
   }
 
-  void Solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
+  void solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
              double elapsed_s, NmpcSolution& out) override {
     const bool with_multipliers =
         has_previous_ && previous_has_multipliers_ && options_.ipopt.warm_start_multipliers;
-    const Iterate guess = InitialGuess(initial_state, elapsed_s, with_multipliers);
-    problem_->Set(initial_state, targets, guess, with_multipliers);
-    SetWarmStartOptions(with_multipliers);
+    const Iterate guess = initial_guess(initial_state, elapsed_s, with_multipliers);
+    problem_->set_data(initial_state, targets, guess, with_multipliers);
+    set_warm_start_options(with_multipliers);
     const Ipopt::ApplicationReturnStatus status = app_->OptimizeTNLP(problem_);
-    Publish(initial_state, guess, status, out);
+    publish(initial_state, guess, status, out);
   }
 
-  void ResetWarmStart() override { has_previous_ = false; }
+  void reset_warm_start() override { has_previous_ = false; }
 
  private:
-  Iterate InitialGuess(const StateVector& x0, double elapsed_s, bool with_multipliers) const;
-  void SetWarmStartOptions(bool with_multipliers);
-  void Publish(const StateVector& x0, const Iterate& guess, Ipopt::ApplicationReturnStatus status,
+  Iterate initial_guess(const StateVector& x0, double elapsed_s, bool with_multipliers) const;
+  void set_warm_start_options(bool with_multipliers);
+  void publish(const StateVector& x0, const Iterate& guess, Ipopt::ApplicationReturnStatus status,
                NmpcSolution& out);
 
   NmpcOptions options_;
@@ -93,46 +93,46 @@ class IpoptBackend : public Backend {
   Iterate previous_;
 };
 
-Iterate IpoptBackend::InitialGuess(const StateVector& x0, double elapsed_s,
+Iterate IpoptBackend::initial_guess(const StateVector& x0, double elapsed_s,
                                    bool with_multipliers) const {
   Iterate guess;
   guess.x.assign(layout_.variables(), 0.0);
   const int steps = layout_.steps;
   if (has_previous_) {
     const double shift = std::max(0.0, elapsed_s / options_.step_s);
-    ShiftBlocks(previous_.x.data(), guess.x.data(), 0, 7, 2, steps, shift);  // controls
-    guess.x[layout_.SteeringSlack()] = previous_.x[layout_.SteeringSlack()];
-    guess.x[layout_.AccelerationSlack()] = previous_.x[layout_.AccelerationSlack()];
+    shift_blocks(previous_.x.data(), guess.x.data(), 0, 7, 2, steps, shift);  // controls
+    guess.x[layout_.steering_slack()] = previous_.x[layout_.steering_slack()];
+    guess.x[layout_.acceleration_slack()] = previous_.x[layout_.acceleration_slack()];
     if (with_multipliers) {
       guess.z_lower.assign(layout_.variables(), 0.0);
       guess.z_upper.assign(layout_.variables(), 0.0);
       guess.lambda.assign(layout_.constraints(), 0.0);
-      ShiftBlocks(previous_.z_lower.data(), guess.z_lower.data(), 0, 7, 7, steps, shift);
-      ShiftBlocks(previous_.z_upper.data(), guess.z_upper.data(), 0, 7, 7, steps, shift);
-      for (int s = layout_.SteeringSlack(); s < layout_.variables(); ++s) {
+      shift_blocks(previous_.z_lower.data(), guess.z_lower.data(), 0, 7, 7, steps, shift);
+      shift_blocks(previous_.z_upper.data(), guess.z_upper.data(), 0, 7, 7, steps, shift);
+      for (int s = layout_.steering_slack(); s < layout_.variables(); ++s) {
         guess.z_lower[s] = previous_.z_lower[s];
         guess.z_upper[s] = previous_.z_upper[s];
       }
       const double* lambda = previous_.lambda.data();
-      ShiftBlocks(lambda, guess.lambda.data(), layout_.DynamicsRow(0), 5, 5, steps, shift);
-      ShiftBlocks(lambda, guess.lambda.data(), layout_.SteeringRow(1), 2, 2, steps, shift);
-      ShiftBlocks(lambda, guess.lambda.data(), layout_.AccelerationRow(0), 2, 2, steps, shift);
+      shift_blocks(lambda, guess.lambda.data(), layout_.dynamics_row(0), 5, 5, steps, shift);
+      shift_blocks(lambda, guess.lambda.data(), layout_.steering_row(1), 2, 2, steps, shift);
+      shift_blocks(lambda, guess.lambda.data(), layout_.acceleration_row(0), 2, 2, steps, shift);
     }
   }
   // States: roll the controls out from the measured state, so that the guess
   // satisfies the dynamics exactly.
   StateVector state = x0;
   const double rear_length_m = 0.5 * options_.wheelbase_m;
-  const double lookahead_s = LookaheadS(options_);
+  const double lookahead_s = lookahead_time_s(options_);
   for (int i = 0; i < steps; ++i) {
-    const Eigen::Map<const ControlVector> u(guess.x.data() + layout_.Control(i));
-    state = EulerStep(state, u, rear_length_m, lookahead_s, options_.step_s);
-    Eigen::Map<StateVector>(guess.x.data() + layout_.State(i + 1)) = state;
+    const Eigen::Map<const ControlVector> u(guess.x.data() + layout_.control(i));
+    state = euler_step(state, u, rear_length_m, lookahead_s, options_.step_s);
+    Eigen::Map<StateVector>(guess.x.data() + layout_.state(i + 1)) = state;
   }
   return guess;
 }
 
-void IpoptBackend::SetWarmStartOptions(bool with_multipliers) {
+void IpoptBackend::set_warm_start_options(bool with_multipliers) {
   Ipopt::OptionsList& o = *app_->Options();
   if (with_multipliers) {
     // A start close to the solution: keep it (small pushes) and start with a
@@ -147,25 +147,25 @@ void IpoptBackend::SetWarmStartOptions(bool with_multipliers) {
   }
 }
 
-void IpoptBackend::Publish(const StateVector& x0, const Iterate& guess,
+void IpoptBackend::publish(const StateVector& x0, const Iterate& guess,
                            Ipopt::ApplicationReturnStatus status, NmpcSolution& out) {
   const bool have_result =
       problem_->result().x.size() == static_cast<std::size_t>(layout_.variables());
   const std::vector<double>& x = have_result ? problem_->result().x : guess.x;
   out.backend = NmpcBackend::kIpopt;
-  out.status = have_result ? FromIpopt(status) : NmpcStatus::kNumericalError;
+  out.status = have_result ? from_ipopt(status) : NmpcStatus::kNumericalError;
   const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
   out.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
   out.qp_iterations = 0;
-  out.cost = problem_->Cost(x.data());
-  out.states.assign(1, ToNmpcState(x0));
+  out.cost = problem_->cost(x.data());
+  out.states.assign(1, to_nmpc_state(x0));
   out.controls.clear();
   for (int i = 0; i < layout_.steps; ++i) {
-    out.controls.push_back({x[layout_.Control(i)], x[layout_.Control(i) + 1]});
-    out.states.push_back(ToNmpcState(Eigen::Map<const StateVector>(x.data() + layout_.State(i + 1))));
+    out.controls.push_back({x[layout_.control(i)], x[layout_.control(i) + 1]});
+    out.states.push_back(to_nmpc_state(Eigen::Map<const StateVector>(x.data() + layout_.state(i + 1))));
   }
-  out.steering_slack = x[layout_.SteeringSlack()];
-  out.acceleration_slack = x[layout_.AccelerationSlack()];
+  out.steering_slack = x[layout_.steering_slack()];
+  out.acceleration_slack = x[layout_.acceleration_slack()];
 
   // After a budget hit the next solve starts from the last iterate, shifted:
   // still the best information available. After a numerical failure it
@@ -177,7 +177,7 @@ void IpoptBackend::Publish(const StateVector& x0, const Iterate& guess,
 
 }  // namespace
 
-std::unique_ptr<Backend> MakeIpoptBackend(const NmpcOptions& options) {
+std::unique_ptr<Backend> make_ipopt_backend(const NmpcOptions& options) {
   return std::make_unique<IpoptBackend>(options);
 }
 

@@ -4,7 +4,7 @@
 
 namespace gnep::tracker::nmpc_detail {
 
-SideSlip EvaluateSideSlip(double steer) {
+SideSlip evaluate_side_slip(double steer) {
   // b = atan(r t), t = tan(delta), r = 1/2:
   //   b'  = r (1 + t^2) / (1 + r^2 t^2)
   //   b'' = 2 r t (1 + t^2) (1 - r^2) / (1 + r^2 t^2)^2
@@ -16,9 +16,9 @@ SideSlip EvaluateSideSlip(double steer) {
           2.0 * r * t * sec2 * (1.0 - r * r) / (denominator * denominator)};
 }
 
-KinematicTerms EvaluateKinematicTerms(double heading, double speed, double steer,
+KinematicTerms evaluate_kinematic_terms(double heading, double speed, double steer,
                                       double rear_length_m, double lookahead_s) {
-  const SideSlip b = EvaluateSideSlip(steer);
+  const SideSlip b = evaluate_side_slip(steer);
   const double v = speed;
   const double cb = std::cos(b.value);
   const double sb = std::sin(b.value);
@@ -64,9 +64,9 @@ KinematicTerms EvaluateKinematicTerms(double heading, double speed, double steer
   return k;
 }
 
-StateVector EulerStep(const StateVector& state, const ControlVector& control, double rear_length_m,
+StateVector euler_step(const StateVector& state, const ControlVector& control, double rear_length_m,
                       double lookahead_s, double dt_s) {
-  const KinematicTerms k = EvaluateKinematicTerms(state(kHeading), state(kSpeed), state(kSteer),
+  const KinematicTerms k = evaluate_kinematic_terms(state(kHeading), state(kSpeed), state(kSteer),
                                                   rear_length_m, lookahead_s);
   StateVector derivative;
   derivative << k.value, control(kAcceleration), control(kSteerRate);

@@ -39,7 +39,7 @@ struct KinematicTerms {
   std::array<Eigen::Matrix3d, 3> hessian;  // d^2 value_r / d z d z, per r
 };
 
-KinematicTerms EvaluateKinematicTerms(double heading, double speed, double steer,
+KinematicTerms evaluate_kinematic_terms(double heading, double speed, double steer,
                                       double rear_length_m, double lookahead_s);
 
 // The side-slip angle b(delta) and its first two derivatives.
@@ -48,10 +48,10 @@ struct SideSlip {
   double first;
   double second;
 };
-SideSlip EvaluateSideSlip(double steer);
+SideSlip evaluate_side_slip(double steer);
 
 // One step of length dt_s of the model above.
-StateVector EulerStep(const StateVector& state, const ControlVector& control, double rear_length_m,
+StateVector euler_step(const StateVector& state, const ControlVector& control, double rear_length_m,
                       double lookahead_s, double dt_s);
 
 }  // namespace gnep::tracker::nmpc_detail

@@ -24,15 +24,15 @@ NmpcProblem::NmpcProblem(const NmpcOptions& options)
     : options_(options),
       layout_{options.horizon_steps},
       rear_length_m_(0.5 * options.wheelbase_m),
-      lookahead_s_(LookaheadS(options)) {
+      lookahead_s_(lookahead_time_s(options)) {
   const std::vector<double> zeros(layout_.variables(), 0.0);
   const std::vector<double> no_multipliers(layout_.constraints(), 0.0);
-  VisitJacobian(zeros.data(), [this](int, int, double) { ++jacobian_nonzeros_; });
-  VisitHessian(zeros.data(), 1.0, no_multipliers.data(),
+  visit_jacobian(zeros.data(), [this](int, int, double) { ++jacobian_nonzeros_; });
+  visit_hessian(zeros.data(), 1.0, no_multipliers.data(),
                [this](int, int, double) { ++hessian_nonzeros_; });
 }
 
-void NmpcProblem::Set(const StateVector& initial_state, const std::vector<StateVector>& reference,
+void NmpcProblem::set_data(const StateVector& initial_state, const std::vector<StateVector>& reference,
                       const Iterate& start, bool start_has_multipliers) {
   initial_state_ = initial_state;
   reference_ = reference;
@@ -42,26 +42,26 @@ void NmpcProblem::Set(const StateVector& initial_state, const std::vector<StateV
   result_status_ = Ipopt::UNASSIGNED;
 }
 
-StateVector NmpcProblem::StateAt(const double* x, int i) const {
+StateVector NmpcProblem::state_at(const double* x, int i) const {
   if (i == 0) return initial_state_;
-  return Eigen::Map<const StateVector>(x + layout_.State(i));
+  return Eigen::Map<const StateVector>(x + layout_.state(i));
 }
 
-const Eigen::Matrix<double, 5, 1>& NmpcProblem::StateWeight(int j) const {
+const Eigen::Matrix<double, 5, 1>& NmpcProblem::state_weight(int j) const {
   return j == layout_.steps ? options_.weights.terminal : options_.weights.state;
 }
 
-double NmpcProblem::Cost(const double* x) const {
+double NmpcProblem::cost(const double* x) const {
   const NmpcWeights& w = options_.weights;
   double cost = 0.0;
   for (int i = 0; i < layout_.steps; ++i) {
-    const Eigen::Map<const ControlVector> u(x + layout_.Control(i));
+    const Eigen::Map<const ControlVector> u(x + layout_.control(i));
     cost += u.cwiseAbs2().dot(w.control);
     const int j = i + 1;
-    cost += (StateAt(x, j) - reference_[j]).cwiseAbs2().dot(StateWeight(j));
+    cost += (state_at(x, j) - reference_[j]).cwiseAbs2().dot(state_weight(j));
   }
-  const double eps_theta = x[layout_.SteeringSlack()];
-  const double eps_a = x[layout_.AccelerationSlack()];
+  const double eps_theta = x[layout_.steering_slack()];
+  const double eps_a = x[layout_.acceleration_slack()];
   return cost + w.steering_slack * eps_theta * eps_theta + w.acceleration_slack * eps_a * eps_a;
 }
 
@@ -81,25 +81,25 @@ bool NmpcProblem::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Num
   std::fill(x_l, x_l + n, -kInfinity);
   std::fill(x_u, x_u + n, kInfinity);
   for (int i = 0; i < layout_.steps; ++i) {  // (18e): hard steering-rate bounds
-    x_l[layout_.Control(i) + kSteerRate] = lim.steering_rate_min_radps;
-    x_u[layout_.Control(i) + kSteerRate] = lim.steering_rate_max_radps;
+    x_l[layout_.control(i) + kSteerRate] = lim.steering_rate_min_radps;
+    x_u[layout_.control(i) + kSteerRate] = lim.steering_rate_max_radps;
   }
   if (options_.ipopt.explicit_slack_bounds) {  // (18f)
-    x_l[layout_.SteeringSlack()] = 0.0;
-    x_l[layout_.AccelerationSlack()] = 0.0;
+    x_l[layout_.steering_slack()] = 0.0;
+    x_l[layout_.acceleration_slack()] = 0.0;
   }
 
   std::fill(g_l, g_l + m, -kInfinity);
   std::fill(g_u, g_u + m, kInfinity);
   for (int i = 0; i < layout_.steps; ++i) {
-    std::fill(g_l + layout_.DynamicsRow(i), g_l + layout_.DynamicsRow(i) + 5, 0.0);
-    std::fill(g_u + layout_.DynamicsRow(i), g_u + layout_.DynamicsRow(i) + 5, 0.0);
-    g_u[layout_.AccelerationRow(i)] = lim.acceleration_max_mps2;  // (18d)
-    g_l[layout_.AccelerationRow(i) + 1] = lim.acceleration_min_mps2;
+    std::fill(g_l + layout_.dynamics_row(i), g_l + layout_.dynamics_row(i) + 5, 0.0);
+    std::fill(g_u + layout_.dynamics_row(i), g_u + layout_.dynamics_row(i) + 5, 0.0);
+    g_u[layout_.acceleration_row(i)] = lim.acceleration_max_mps2;  // (18d)
+    g_l[layout_.acceleration_row(i) + 1] = lim.acceleration_min_mps2;
   }
   for (int j = 1; j <= layout_.steps; ++j) {  // (18c)
-    g_u[layout_.SteeringRow(j)] = lim.steering_max_rad;
-    g_l[layout_.SteeringRow(j) + 1] = lim.steering_min_rad;
+    g_u[layout_.steering_row(j)] = lim.steering_max_rad;
+    g_l[layout_.steering_row(j) + 1] = lim.steering_min_rad;
   }
   return true;
 }
@@ -118,107 +118,107 @@ bool NmpcProblem::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number*
 }
 
 bool NmpcProblem::eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) {
-  obj_value = Cost(x);
+  obj_value = cost(x);
   return true;
 }
 
 bool NmpcProblem::eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* grad_f) {
   const NmpcWeights& w = options_.weights;
   for (int i = 0; i < layout_.steps; ++i) {
-    const int u = layout_.Control(i);
+    const int u = layout_.control(i);
     grad_f[u] = 2.0 * w.control(0) * x[u];
     grad_f[u + 1] = 2.0 * w.control(1) * x[u + 1];
     const int j = i + 1;
-    Eigen::Map<StateVector>(grad_f + layout_.State(j)) =
-        2.0 * StateWeight(j).cwiseProduct(StateAt(x, j) - reference_[j]);
+    Eigen::Map<StateVector>(grad_f + layout_.state(j)) =
+        2.0 * state_weight(j).cwiseProduct(state_at(x, j) - reference_[j]);
   }
-  grad_f[layout_.SteeringSlack()] = 2.0 * w.steering_slack * x[layout_.SteeringSlack()];
-  grad_f[layout_.AccelerationSlack()] = 2.0 * w.acceleration_slack * x[layout_.AccelerationSlack()];
+  grad_f[layout_.steering_slack()] = 2.0 * w.steering_slack * x[layout_.steering_slack()];
+  grad_f[layout_.acceleration_slack()] = 2.0 * w.acceleration_slack * x[layout_.acceleration_slack()];
   return true;
 }
 
 bool NmpcProblem::eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index,
                          Ipopt::Number* g) {
-  const double eps_theta = x[layout_.SteeringSlack()];
-  const double eps_a = x[layout_.AccelerationSlack()];
+  const double eps_theta = x[layout_.steering_slack()];
+  const double eps_a = x[layout_.acceleration_slack()];
   for (int i = 0; i < layout_.steps; ++i) {
-    const Eigen::Map<const ControlVector> u(x + layout_.Control(i));
-    Eigen::Map<StateVector>(g + layout_.DynamicsRow(i)) =
-        StateAt(x, i + 1) -
-        EulerStep(StateAt(x, i), u, rear_length_m_, lookahead_s_, options_.step_s);
-    g[layout_.AccelerationRow(i)] = u(kAcceleration) - eps_a;
-    g[layout_.AccelerationRow(i) + 1] = u(kAcceleration) + eps_a;
+    const Eigen::Map<const ControlVector> u(x + layout_.control(i));
+    Eigen::Map<StateVector>(g + layout_.dynamics_row(i)) =
+        state_at(x, i + 1) -
+        euler_step(state_at(x, i), u, rear_length_m_, lookahead_s_, options_.step_s);
+    g[layout_.acceleration_row(i)] = u(kAcceleration) - eps_a;
+    g[layout_.acceleration_row(i) + 1] = u(kAcceleration) + eps_a;
   }
   for (int j = 1; j <= layout_.steps; ++j) {
-    const double steer = x[layout_.State(j) + kSteer];
-    g[layout_.SteeringRow(j)] = steer - eps_theta;
-    g[layout_.SteeringRow(j) + 1] = steer + eps_theta;
+    const double steer = x[layout_.state(j) + kSteer];
+    g[layout_.steering_row(j)] = steer - eps_theta;
+    g[layout_.steering_row(j) + 1] = steer + eps_theta;
   }
   return true;
 }
 
 template <class Sink>
-void NmpcProblem::VisitJacobian(const double* x, Sink&& sink) const {
+void NmpcProblem::visit_jacobian(const double* x, Sink&& sink) const {
   const double dt = options_.step_s;
   for (int i = 0; i < layout_.steps; ++i) {
-    const int row = layout_.DynamicsRow(i);
-    for (int r = 0; r < 5; ++r) sink(row + r, layout_.State(i + 1) + r, 1.0);
-    sink(row + kSpeed, layout_.Control(i) + kAcceleration, -dt);
-    sink(row + kSteer, layout_.Control(i) + kSteerRate, -dt);
+    const int row = layout_.dynamics_row(i);
+    for (int r = 0; r < 5; ++r) sink(row + r, layout_.state(i + 1) + r, 1.0);
+    sink(row + kSpeed, layout_.control(i) + kAcceleration, -dt);
+    sink(row + kSteer, layout_.control(i) + kSteerRate, -dt);
     if (i == 0) continue;  // X_0 is a constant
-    const StateVector xi = StateAt(x, i);
+    const StateVector xi = state_at(x, i);
     const KinematicTerms k =
-        EvaluateKinematicTerms(xi(kHeading), xi(kSpeed), xi(kSteer), rear_length_m_, lookahead_s_);
+        evaluate_kinematic_terms(xi(kHeading), xi(kSpeed), xi(kSteer), rear_length_m_, lookahead_s_);
     for (int r = 0; r < 5; ++r) {
       for (int c = 0; c < 5; ++c) {
         if (!kDependsOn[r][c]) continue;
         const double df = (r < 3 && c >= kHeading) ? k.jacobian(r, c - kHeading) : 0.0;
-        sink(row + r, layout_.State(i) + c, -(r == c ? 1.0 : 0.0) - dt * df);
+        sink(row + r, layout_.state(i) + c, -(r == c ? 1.0 : 0.0) - dt * df);
       }
     }
   }
   for (int j = 1; j <= layout_.steps; ++j) {
-    const int row = layout_.SteeringRow(j);
-    const int steer = layout_.State(j) + kSteer;
+    const int row = layout_.steering_row(j);
+    const int steer = layout_.state(j) + kSteer;
     sink(row, steer, 1.0);
-    sink(row, layout_.SteeringSlack(), -1.0);
+    sink(row, layout_.steering_slack(), -1.0);
     sink(row + 1, steer, 1.0);
-    sink(row + 1, layout_.SteeringSlack(), 1.0);
+    sink(row + 1, layout_.steering_slack(), 1.0);
   }
   for (int i = 0; i < layout_.steps; ++i) {
-    const int row = layout_.AccelerationRow(i);
-    const int accel = layout_.Control(i) + kAcceleration;
+    const int row = layout_.acceleration_row(i);
+    const int accel = layout_.control(i) + kAcceleration;
     sink(row, accel, 1.0);
-    sink(row, layout_.AccelerationSlack(), -1.0);
+    sink(row, layout_.acceleration_slack(), -1.0);
     sink(row + 1, accel, 1.0);
-    sink(row + 1, layout_.AccelerationSlack(), 1.0);
+    sink(row + 1, layout_.acceleration_slack(), 1.0);
   }
 }
 
 template <class Sink>
-void NmpcProblem::VisitHessian(const double* x, double obj_factor, const double* lambda,
+void NmpcProblem::visit_hessian(const double* x, double obj_factor, const double* lambda,
                                Sink&& sink) const {
   const NmpcWeights& w = options_.weights;
   const double dt = options_.step_s;
   for (int i = 0; i < layout_.steps; ++i) {
-    const int u = layout_.Control(i);
+    const int u = layout_.control(i);
     sink(u, u, 2.0 * obj_factor * w.control(0));
     sink(u + 1, u + 1, 2.0 * obj_factor * w.control(1));
 
     // X_j (j = i + 1) enters the cost and, for j < T, the dynamics of stage j
     // through F(X_j): sum_r lambda_r * (-dt) * d^2 F_r / dz^2, z = (psi, v, delta).
     const int j = i + 1;
-    const int col = layout_.State(j);
+    const int col = layout_.state(j);
     Eigen::Matrix3d curvature = Eigen::Matrix3d::Zero();
     const bool feeds_dynamics = j < layout_.steps;
     if (feeds_dynamics) {
-      const StateVector xj = StateAt(x, j);
-      const KinematicTerms k = EvaluateKinematicTerms(xj(kHeading), xj(kSpeed), xj(kSteer),
+      const StateVector xj = state_at(x, j);
+      const KinematicTerms k = evaluate_kinematic_terms(xj(kHeading), xj(kSpeed), xj(kSteer),
                                                       rear_length_m_, lookahead_s_);
-      const double* mult = lambda + layout_.DynamicsRow(j);
+      const double* mult = lambda + layout_.dynamics_row(j);
       for (int r = 0; r < 3; ++r) curvature -= dt * mult[r] * k.hessian[r];
     }
-    const Eigen::Matrix<double, 5, 1>& q = StateWeight(j);
+    const Eigen::Matrix<double, 5, 1>& q = state_weight(j);
     for (int c = 0; c < 5; ++c) {
       const double from_dynamics = c >= kHeading ? curvature(c - kHeading, c - kHeading) : 0.0;
       sink(col + c, col + c, 2.0 * obj_factor * q(c) + from_dynamics);
@@ -229,8 +229,8 @@ void NmpcProblem::VisitHessian(const double* x, double obj_factor, const double*
       sink(col + kSteer, col + kSpeed, curvature(2, 1));
     }
   }
-  sink(layout_.SteeringSlack(), layout_.SteeringSlack(), 2.0 * obj_factor * w.steering_slack);
-  sink(layout_.AccelerationSlack(), layout_.AccelerationSlack(),
+  sink(layout_.steering_slack(), layout_.steering_slack(), 2.0 * obj_factor * w.steering_slack);
+  sink(layout_.acceleration_slack(), layout_.acceleration_slack(),
        2.0 * obj_factor * w.acceleration_slack);
 }
 
@@ -239,13 +239,13 @@ bool NmpcProblem::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::
   int k = 0;
   if (values == nullptr) {
     const std::vector<double> zeros(layout_.variables(), 0.0);
-    VisitJacobian(zeros.data(), [&](int r, int c, double) {
+    visit_jacobian(zeros.data(), [&](int r, int c, double) {
       iRow[k] = r;
       jCol[k] = c;
       ++k;
     });
   } else {
-    VisitJacobian(x, [&](int, int, double v) { values[k++] = v; });
+    visit_jacobian(x, [&](int, int, double v) { values[k++] = v; });
   }
   return true;
 }
@@ -257,13 +257,13 @@ bool NmpcProblem::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Numb
   if (values == nullptr) {
     const std::vector<double> zeros(layout_.variables(), 0.0);
     const std::vector<double> no_multipliers(layout_.constraints(), 0.0);
-    VisitHessian(zeros.data(), 1.0, no_multipliers.data(), [&](int r, int c, double) {
+    visit_hessian(zeros.data(), 1.0, no_multipliers.data(), [&](int r, int c, double) {
       iRow[k] = r;
       jCol[k] = c;
       ++k;
     });
   } else {
-    VisitHessian(x, obj_factor, lambda, [&](int, int, double v) { values[k++] = v; });
+    visit_hessian(x, obj_factor, lambda, [&](int, int, double v) { values[k++] = v; });
   }
   return true;
 }

@@ -27,15 +27,15 @@ namespace gnep::tracker::nmpc_detail {
 struct Layout {
   int steps;  // T
 
-  int Control(int i) const { return 7 * i; }          // a_i; omega_i at +1
-  int State(int j) const { return 7 * (j - 1) + 2; }  // X_j, j = 1..T
-  int SteeringSlack() const { return 7 * steps; }
-  int AccelerationSlack() const { return 7 * steps + 1; }
+  int control(int i) const { return 7 * i; }          // a_i; omega_i at +1
+  int state(int j) const { return 7 * (j - 1) + 2; }  // X_j, j = 1..T
+  int steering_slack() const { return 7 * steps; }
+  int acceleration_slack() const { return 7 * steps + 1; }
   int variables() const { return 7 * steps + 2; }
 
-  int DynamicsRow(int i) const { return 5 * i; }
-  int SteeringRow(int j) const { return 5 * steps + 2 * (j - 1); }  // upper; lower at +1
-  int AccelerationRow(int i) const { return 7 * steps + 2 * i; }    // upper; lower at +1
+  int dynamics_row(int i) const { return 5 * i; }
+  int steering_row(int j) const { return 5 * steps + 2 * (j - 1); }  // upper; lower at +1
+  int acceleration_row(int i) const { return 7 * steps + 2 * i; }    // upper; lower at +1
   int constraints() const { return 9 * steps; }
 };
 
@@ -51,7 +51,7 @@ class NmpcProblem : public Ipopt::TNLP {
   // The data of one solve: measured state, references X_0^ref..X_T^ref (the
   // steering entry is the reference steering, usually 0), and the start.
   // Clears the previous result.
-  void Set(const StateVector& initial_state, const std::vector<StateVector>& reference,
+  void set_data(const StateVector& initial_state, const std::vector<StateVector>& reference,
            const Iterate& start, bool start_has_multipliers);
 
   const Layout& layout() const { return layout_; }
@@ -60,7 +60,7 @@ class NmpcProblem : public Ipopt::TNLP {
   Ipopt::SolverReturn result_status() const { return result_status_; }
 
   // Objective and constraints at x, for tests and the rollout.
-  double Cost(const double* x) const;
+  double cost(const double* x) const;
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override;
@@ -91,13 +91,13 @@ class NmpcProblem : public Ipopt::TNLP {
   // The sparse structure and the values come from the same code, so they
   // cannot disagree: Visit* calls sink(row, col, value) for every non-zero.
   template <class Sink>
-  void VisitJacobian(const double* x, Sink&& sink) const;
+  void visit_jacobian(const double* x, Sink&& sink) const;
   template <class Sink>
-  void VisitHessian(const double* x, double obj_factor, const double* lambda, Sink&& sink) const;
+  void visit_hessian(const double* x, double obj_factor, const double* lambda, Sink&& sink) const;
 
   // X_i from the decision vector (X_0 from the measured state).
-  StateVector StateAt(const double* x, int i) const;
-  const Eigen::Matrix<double, 5, 1>& StateWeight(int j) const;
+  StateVector state_at(const double* x, int i) const;
+  const Eigen::Matrix<double, 5, 1>& state_weight(int j) const;
 
   NmpcOptions options_;
   Layout layout_;

@@ -51,39 +51,39 @@ class RtiBackend : public Backend {
         guess_(2 * steps_),
         trial_(2 * steps_),
         sensitivities_(steps_ + 1, SensitivityMatrix::Zero(5, 2 * steps_)),
-        hessian_(Variables(), Variables()),
-        gradient_(Variables()),
-        rows_(Eigen::MatrixXd::Zero(Rows(), Variables())),
-        bounds_(Rows()),
-        qp_(Variables(), Rows()) {
+        hessian_(variables(), variables()),
+        gradient_(variables()),
+        rows_(Eigen::MatrixXd::Zero(rows(), variables())),
+        bounds_(rows()),
+        qp_(variables(), rows()) {
     qp_options_.max_iterations = options.rti.qp_max_iterations;
     qp_options_.tolerance = options.rti.qp_tolerance;
   }
 
-  void Solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
+  void solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
              double elapsed_s, NmpcSolution& out) override;
-  void ResetWarmStart() override { has_previous_ = false; }
+  void reset_warm_start() override { has_previous_ = false; }
 
  private:
-  int Variables() const { return 2 * steps_ + 2; }
-  int Rows() const { return 6 * steps_; }
-  int SteeringSlack() const { return 2 * steps_; }
-  int AccelerationSlack() const { return 2 * steps_ + 1; }
+  int variables() const { return 2 * steps_ + 2; }
+  int rows() const { return 6 * steps_; }
+  int steering_slack() const { return 2 * steps_; }
+  int acceleration_slack() const { return 2 * steps_ + 1; }
 
-  void Linearise(const StateVector& initial_state, const std::vector<StateVector>& targets);
+  void linearise(const StateVector& initial_state, const std::vector<StateVector>& targets);
   // (18a) of controls u with the smallest slacks that make them feasible
   // (what the NLP would pick for them); sets steering_slack_ and
   // acceleration_slack_.
-  double Merit(const StateVector& initial_state, const std::vector<StateVector>& targets,
+  double evaluate_merit(const StateVector& initial_state, const std::vector<StateVector>& targets,
                const Eigen::VectorXd& u);
   // Backtracking along the QP's step z from guess_ (whose merit is `merit`,
   // updated): the first of 1, 1/2, 1/4, ... that achieves a fraction of the
   // decrease the QP predicts. Returns the step length taken (0: none).
-  double LineSearch(const StateVector& initial_state, const std::vector<StateVector>& targets,
+  double line_search(const StateVector& initial_state, const std::vector<StateVector>& targets,
                     const Eigen::VectorXd& z, double& merit);
-  void BuildCost(const std::vector<StateVector>& targets);
-  void BuildConstraints();
-  void Publish(const StateVector& initial_state, const std::vector<StateVector>& targets,
+  void build_cost(const std::vector<StateVector>& targets);
+  void build_constraints();
+  void publish(const StateVector& initial_state, const std::vector<StateVector>& targets,
                NmpcSolution& out);
 
   NmpcOptions options_;
@@ -105,16 +105,16 @@ class RtiBackend : public Backend {
   DenseQpOptions qp_options_;
 };
 
-void RtiBackend::Linearise(const StateVector& initial_state,
+void RtiBackend::linearise(const StateVector& initial_state,
                            const std::vector<StateVector>& targets) {
-  RollOut(options_, initial_state, guess_.data(), states_);
+  roll_out(options_, initial_state, guess_.data(), states_);
   const double dt = options_.step_s;
   const double rear_length_m = 0.5 * options_.wheelbase_m;
-  const double lookahead_s = LookaheadS(options_);
+  const double lookahead_s = lookahead_time_s(options_);
   sensitivities_[0].setZero();
   for (int i = 0; i < steps_; ++i) {
     const StateVector& x = states_[i];
-    const KinematicTerms k = EvaluateKinematicTerms(x(kHeading), x(kSpeed), x(kSteer),
+    const KinematicTerms k = evaluate_kinematic_terms(x(kHeading), x(kSpeed), x(kSteer),
                                                     rear_length_m, lookahead_s);
     const SensitivityMatrix& s = sensitivities_[i];
     SensitivityMatrix& next = sensitivities_[i + 1];
@@ -127,11 +127,11 @@ void RtiBackend::Linearise(const StateVector& initial_state,
     next(kSpeed, 2 * i + kAcceleration) = dt;
     next(kSteer, 2 * i + kSteerRate) = dt;
   }
-  BuildCost(targets);
-  BuildConstraints();
+  build_cost(targets);
+  build_constraints();
 }
 
-void RtiBackend::BuildCost(const std::vector<StateVector>& targets) {
+void RtiBackend::build_cost(const std::vector<StateVector>& targets) {
   const NmpcWeights& w = options_.weights;
   hessian_.setZero();
   gradient_.setZero();
@@ -149,14 +149,14 @@ void RtiBackend::BuildCost(const std::vector<StateVector>& targets) {
       gradient_(2 * i + c) += w.control(c) * guess_(2 * i + c);
     }
   }
-  hessian_(SteeringSlack(), SteeringSlack()) = w.steering_slack;
-  hessian_(AccelerationSlack(), AccelerationSlack()) = w.acceleration_slack;
+  hessian_(steering_slack(), steering_slack()) = w.steering_slack;
+  hessian_(acceleration_slack(), acceleration_slack()) = w.acceleration_slack;
   // The QP is 1/2 z'Hz + g'z: twice the weighted sums above.
   hessian_ *= 2.0;
   gradient_ *= 2.0;
 }
 
-void RtiBackend::BuildConstraints() {
+void RtiBackend::build_constraints() {
   const NmpcLimits& lim = options_.limits;
   const int nu = 2 * steps_;
   const int t = steps_;
@@ -167,8 +167,8 @@ void RtiBackend::BuildConstraints() {
     const double steer = states_[j](kSteer);
     rows_.row(upper).head(nu) = sensitivities_[j].row(kSteer);
     rows_.row(lower).head(nu) = -sensitivities_[j].row(kSteer);
-    rows_(upper, SteeringSlack()) = -1.0;
-    rows_(lower, SteeringSlack()) = -1.0;
+    rows_(upper, steering_slack()) = -1.0;
+    rows_(lower, steering_slack()) = -1.0;
     bounds_(upper) = lim.steering_max_rad - steer;
     bounds_(lower) = steer - lim.steering_min_rad;
   }
@@ -178,8 +178,8 @@ void RtiBackend::BuildConstraints() {
     const int upper_a = 2 * t + i, lower_a = 3 * t + i;  // (18d)
     rows_(upper_a, a) = 1.0;
     rows_(lower_a, a) = -1.0;
-    rows_(upper_a, AccelerationSlack()) = -1.0;
-    rows_(lower_a, AccelerationSlack()) = -1.0;
+    rows_(upper_a, acceleration_slack()) = -1.0;
+    rows_(lower_a, acceleration_slack()) = -1.0;
     bounds_(upper_a) = lim.acceleration_max_mps2 - guess_(a);
     bounds_(lower_a) = guess_(a) - lim.acceleration_min_mps2;
     const int upper_w = 4 * t + i, lower_w = 5 * t + i;  // (18e)
@@ -190,10 +190,10 @@ void RtiBackend::BuildConstraints() {
   }
 }
 
-double RtiBackend::Merit(const StateVector& initial_state, const std::vector<StateVector>& targets,
+double RtiBackend::evaluate_merit(const StateVector& initial_state, const std::vector<StateVector>& targets,
                          const Eigen::VectorXd& u) {
   const NmpcLimits& lim = options_.limits;
-  RollOut(options_, initial_state, u.data(), trial_states_);
+  roll_out(options_, initial_state, u.data(), trial_states_);
   double steer_excess = 0.0;
   double accel_excess = 0.0;
   for (int j = 1; j <= steps_; ++j) {
@@ -204,10 +204,10 @@ double RtiBackend::Merit(const StateVector& initial_state, const std::vector<Sta
   }
   steering_slack_ = steer_excess;
   acceleration_slack_ = accel_excess;
-  return TrackingCost(options_, trial_states_, u.data(), targets, steer_excess, accel_excess);
+  return tracking_cost(options_, trial_states_, u.data(), targets, steer_excess, accel_excess);
 }
 
-double RtiBackend::LineSearch(const StateVector& initial_state,
+double RtiBackend::line_search(const StateVector& initial_state,
                               const std::vector<StateVector>& targets, const Eigen::VectorXd& z,
                               double& merit) {
   const NmpcWeights& w = options_.weights;
@@ -223,7 +223,7 @@ double RtiBackend::LineSearch(const StateVector& initial_state,
   if (predicted > 0.0) {
     for (double alpha = 1.0; alpha >= kMinStep; alpha *= 0.5) {
       trial_ = guess_ + alpha * z.head(nu);
-      const double trial_merit = Merit(initial_state, targets, trial_);
+      const double trial_merit = evaluate_merit(initial_state, targets, trial_);
       if (trial_merit <= merit - kSufficientDecrease * alpha * predicted) {
         guess_ = trial_;
         merit = trial_merit;
@@ -236,11 +236,11 @@ double RtiBackend::LineSearch(const StateVector& initial_state,
   return 0.0;
 }
 
-void RtiBackend::Solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
+void RtiBackend::solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
                        double elapsed_s, NmpcSolution& out) {
   if (has_previous_) {
     const double shift = std::max(0.0, elapsed_s / options_.step_s);
-    ShiftBlocks(controls_.data(), guess_.data(), 0, 2, 2, steps_, shift);
+    shift_blocks(controls_.data(), guess_.data(), 0, 2, 2, steps_, shift);
   } else {
     guess_.setZero();
   }
@@ -249,10 +249,10 @@ void RtiBackend::Solve(const StateVector& initial_state, const std::vector<State
   NmpcStatus status = NmpcStatus::kNumericalError;
   int qp_iterations = 0;
   int iterations = 0;
-  double merit = Merit(initial_state, targets, guess_);
+  double merit = evaluate_merit(initial_state, targets, guess_);
   while (iterations < max_steps) {
-    Linearise(initial_state, targets);
-    const DenseQpResult& qp = qp_.Solve(hessian_, gradient_, rows_, bounds_, qp_options_);
+    linearise(initial_state, targets);
+    const DenseQpResult& qp = qp_.solve(hessian_, gradient_, rows_, bounds_, qp_options_);
     qp_iterations += qp.iterations;
     ++iterations;
     if (qp.status != DenseQpStatus::kSolved) {
@@ -262,7 +262,7 @@ void RtiBackend::Solve(const StateVector& initial_state, const std::vector<State
                                                            : NmpcStatus::kNumericalError;
       break;
     }
-    const double step = LineSearch(initial_state, targets, qp.z, merit);
+    const double step = line_search(initial_state, targets, qp.z, merit);
     if (step * qp.z.head(nu).lpNorm<Eigen::Infinity>() <= options_.rti.step_tolerance) {
       status = NmpcStatus::kOptimal;
       break;
@@ -272,7 +272,7 @@ void RtiBackend::Solve(const StateVector& initial_state, const std::vector<State
   out.status = status;
   out.iterations = iterations;
   out.qp_iterations = qp_iterations;
-  Publish(initial_state, targets, out);
+  publish(initial_state, targets, out);
   if (!guess_.allFinite()) {
     out.status = NmpcStatus::kNumericalError;
     has_previous_ = false;
@@ -282,23 +282,23 @@ void RtiBackend::Solve(const StateVector& initial_state, const std::vector<State
   has_previous_ = true;
 }
 
-void RtiBackend::Publish(const StateVector& initial_state, const std::vector<StateVector>& targets,
+void RtiBackend::publish(const StateVector& initial_state, const std::vector<StateVector>& targets,
                          NmpcSolution& out) {
-  RollOut(options_, initial_state, guess_.data(), states_);
+  roll_out(options_, initial_state, guess_.data(), states_);
   out.backend = NmpcBackend::kRealTimeIteration;
   out.steering_slack = steering_slack_;
   out.acceleration_slack = acceleration_slack_;
-  out.cost = TrackingCost(options_, states_, guess_.data(), targets, steering_slack_,
+  out.cost = tracking_cost(options_, states_, guess_.data(), targets, steering_slack_,
                           acceleration_slack_);
   out.states.clear();
-  for (const StateVector& x : states_) out.states.push_back(ToNmpcState(x));
+  for (const StateVector& x : states_) out.states.push_back(to_nmpc_state(x));
   out.controls.clear();
   for (int i = 0; i < steps_; ++i) out.controls.push_back({guess_(2 * i), guess_(2 * i + 1)});
 }
 
 }  // namespace
 
-std::unique_ptr<Backend> MakeRtiBackend(const NmpcOptions& options) {
+std::unique_ptr<Backend> make_rti_backend(const NmpcOptions& options) {
   return std::make_unique<RtiBackend>(options);
 }
 

@@ -16,7 +16,7 @@ StraightRoad::StraightRoad(CartesianPoint origin, double heading_rad, double lan
   }
 }
 
-RoadPoint StraightRoad::ToRoad(CartesianPoint point) const {
+RoadPoint StraightRoad::to_road(CartesianPoint point) const {
   const double dx = point.x - origin_.x;
   const double dy = point.y - origin_.y;
   const double along_m = dx * cos_heading_ + dy * sin_heading_;
@@ -24,7 +24,7 @@ RoadPoint StraightRoad::ToRoad(CartesianPoint point) const {
   return {along_m, left_m / lane_width_m_};
 }
 
-CartesianPoint StraightRoad::ToCartesian(RoadPoint point) const {
+CartesianPoint StraightRoad::to_cartesian(RoadPoint point) const {
   const double left_m = point.lane * lane_width_m_;
   return {origin_.x + point.s_m * cos_heading_ - left_m * sin_heading_,
           origin_.y + point.s_m * sin_heading_ + left_m * cos_heading_};

@@ -8,9 +8,9 @@
 
 namespace gnep::tracker {
 
-double SteeringAngle(const SteeringLawOptions& options, const SteeringLawInput& input) {
+double steering_angle(const SteeringLawOptions& options, const SteeringLawInput& input) {
   const SteeringGains& k = options.gains;
-  const double heading_error = WrapAngle(input.road_heading_rad - input.vehicle_heading_rad);
+  const double heading_error = wrap_angle(input.road_heading_rad - input.vehicle_heading_rad);
   const double lane_error = input.lane_command - input.lane_position;
   // Vehicles do not reverse here; a negative speed from noise near standstill
   // must not flip the sign of the lateral term.
@@ -19,7 +19,7 @@ double SteeringAngle(const SteeringLawOptions& options, const SteeringLawInput& 
   return std::clamp(delta, options.limits.min_rad, options.limits.max_rad);
 }
 
-void Validate(const SteeringLawOptions& options) {
+void validate(const SteeringLawOptions& options) {
   if (!(options.limits.min_rad < options.limits.max_rad)) {
     throw std::invalid_argument("SteeringLawOptions.limits: expected min_rad < max_rad");
   }

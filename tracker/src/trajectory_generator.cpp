@@ -11,7 +11,7 @@ namespace {
 // Below this lateral distance (m) the path is a straight line.
 constexpr double kStraightToleranceM = 1e-9;
 
-void Validate(const TrajectoryGeneratorOptions& options) {
+void validate(const TrajectoryGeneratorOptions& options) {
   auto require = [](bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("TrajectoryGeneratorOptions.") + what);
   };
@@ -26,7 +26,7 @@ void Validate(const TrajectoryGeneratorOptions& options) {
 LaneChangePath::LaneChangePath(RoadPoint start, RoadPoint end, double lane_width_m,
                                const TrajectoryGeneratorOptions& options)
     : start_(start), end_lane_(end.lane), lane_width_m_(lane_width_m) {
-  Validate(options);
+  validate(options);
   if (!(lane_width_m > 0.0))
     throw std::invalid_argument("LaneChangePath: lane_width_m must be > 0");
   length_along_m_ = std::max(end.s_m - start.s_m, options.min_transition_length_m);
@@ -53,32 +53,32 @@ LaneChangePath::LaneChangePath(RoadPoint start, RoadPoint end, double lane_width
   straight_m_ = std::max(0.0, (h - r2 * (1.0 - std::cos(turn_rad_))) / std::sin(turn_rad_));
 }
 
-RoadPose LaneChangePath::FromLocal(double along_m, double left_m, double heading_rad) const {
+RoadPose LaneChangePath::from_local(double along_m, double left_m, double heading_rad) const {
   return {start_.s_m + along_m, start_.lane + side_ * left_m / lane_width_m_, side_ * heading_rad};
 }
 
-RoadPose LaneChangePath::At(double arc_m) const {
+RoadPose LaneChangePath::at(double arc_m) const {
   const double r = radius_m_;
   const double g = turn_rad_;
-  if (arc_m <= 0.0 || offset_m_ < kStraightToleranceM) return FromLocal(arc_m, 0.0, 0.0);
+  if (arc_m <= 0.0 || offset_m_ < kStraightToleranceM) return from_local(arc_m, 0.0, 0.0);
   if (arc_m <= arc_m_) {  // first arc, turning towards the target lane
     const double angle = arc_m / r;
-    return FromLocal(r * std::sin(angle), r * (1.0 - std::cos(angle)), angle);
+    return from_local(r * std::sin(angle), r * (1.0 - std::cos(angle)), angle);
   }
   if (arc_m <= arc_m_ + straight_m_) {  // the straight connecting line
     const double along_line = arc_m - arc_m_;
-    return FromLocal(r * std::sin(g) + along_line * std::cos(g),
+    return from_local(r * std::sin(g) + along_line * std::cos(g),
                      r * (1.0 - std::cos(g)) + along_line * std::sin(g), g);
   }
   if (arc_m <= length_m()) {  // second arc, turning back to the road direction
     const double heading = g - (arc_m - arc_m_ - straight_m_) / r;
-    return FromLocal(length_along_m_ - r * std::sin(heading),
+    return from_local(length_along_m_ - r * std::sin(heading),
                      offset_m_ - r * (1.0 - std::cos(heading)), heading);
   }
-  return FromLocal(length_along_m_ + (arc_m - length_m()), offset_m_, 0.0);
+  return from_local(length_along_m_ + (arc_m - length_m()), offset_m_, 0.0);
 }
 
-double LaneChangePath::ArcLengthAt(double s_m) const {
+double LaneChangePath::arc_length_at(double s_m) const {
   const double along = s_m - start_.s_m;
   if (along <= 0.0 || offset_m_ < kStraightToleranceM) return along;
   const double r = radius_m_;
@@ -94,13 +94,13 @@ double LaneChangePath::ArcLengthAt(double s_m) const {
   return length_m() + (along - length_along_m_);
 }
 
-std::vector<ReferencePose> SampleReference(const TrajectoryGeneratorOptions& options,
+std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& options,
                                            const StraightRoad& road, const LaneChangePath& path,
                                            double start_arc_m, const LanePlan& plan,
                                            double plan_age_s,
                                            const std::optional<ReachableSpeed>& reachable) {
-  Validate(options);
-  Validate(plan);
+  validate(options);
+  validate(plan);
   if (reachable && !(reachable->min_acceleration_mps2 <= 0.0 &&
                      reachable->max_acceleration_mps2 >= 0.0 &&
                      std::isfinite(reachable->start_speed_mps))) {
@@ -112,9 +112,9 @@ std::vector<ReferencePose> SampleReference(const TrajectoryGeneratorOptions& opt
   samples.reserve(options.sample_count);
   const double dt = options.sample_step_s;
   double arc_m = start_arc_m;
-  double previous_speed = PlannedSpeedAt(plan, plan_age_s);
+  double previous_speed = planned_speed_at(plan, plan_age_s);
   for (int i = 0; i < options.sample_count; ++i) {
-    double speed = PlannedSpeedAt(plan, plan_age_s + i * dt);
+    double speed = planned_speed_at(plan, plan_age_s + i * dt);
     if (reachable) {
       speed = i == 0 ? reachable->start_speed_mps
                      : std::clamp(speed, previous_speed + reachable->min_acceleration_mps2 * dt,
@@ -123,8 +123,8 @@ std::vector<ReferencePose> SampleReference(const TrajectoryGeneratorOptions& opt
     }
     if (i > 0) arc_m += 0.5 * (previous_speed + speed) * dt;
     previous_speed = speed;
-    const RoadPose pose = path.At(arc_m);
-    const CartesianPoint p = road.ToCartesian({pose.s_m, pose.lane});
+    const RoadPose pose = path.at(arc_m);
+    const CartesianPoint p = road.to_cartesian({pose.s_m, pose.lane});
     samples.push_back({p.x, p.y, road.heading_rad() + pose.heading_rad, speed});
   }
   return samples;

@@ -28,7 +28,7 @@ std::string range_problem(const std::string& name, double value, double lo, doub
 }
 
 std::string position_problem(const std::string& name, PlanFrame frame, const PlanPosition& p) {
-  if (frame == PlanFrame::Road) {
+  if (frame == PlanFrame::kRoad) {
     if (!within(p.s_or_x_m, -kMaxAbsNetCoordinate_m, kMaxAbsNetCoordinate_m)) {
       return range_problem(name + ".s_m", p.s_or_x_m, -kMaxAbsNetCoordinate_m, kMaxAbsNetCoordinate_m);
     }
@@ -55,7 +55,7 @@ std::string command_problem(const CommandMessage& c) {
   if (!std::isfinite(c.plan_time_s) || c.plan_time_s <= 0.0) {
     return range_problem("plan_time_s", c.plan_time_s, 0.0, HUGE_VAL);
   }
-  if (c.frame != PlanFrame::Road && c.frame != PlanFrame::Net) {
+  if (c.frame != PlanFrame::kRoad && c.frame != PlanFrame::kNet) {
     return "frame = " + std::to_string(static_cast<int>(c.frame)) + ": expected 0 (road) or 1 (net)";
   }
   if (!within(c.accel_command_mps2, -kMaxAbsAccel_mps2, kMaxAbsAccel_mps2)) {
@@ -127,7 +127,7 @@ std::vector<std::uint8_t> encode_command(const AuthKey& key, const CommandMessag
   const std::string problem = command_problem(command);
   if (!problem.empty()) throw std::invalid_argument("command message: " + problem);
   FrameHeader header;
-  header.type = MessageType::Command;
+  header.type = MessageType::kCommand;
   header.sender_id = command.sender_id;
   header.sequence = command.sequence;
   header.timestamp_s = command.timestamp_s;
@@ -152,8 +152,8 @@ DecodeStatus CommandDecoder::decode(const std::uint8_t* data, std::size_t size, 
                                     CommandMessage& out) {
   OpenedFrame frame;
   CommandMessage c;
-  DecodeStatus status = open_frame(key_, data, size, MessageType::Command, &command_payload_length, frame);
-  if (status == DecodeStatus::Ok) {
+  DecodeStatus status = open_frame(key_, data, size, MessageType::kCommand, &command_payload_length, frame);
+  if (status == DecodeStatus::kOk) {
     ByteReader r(frame.payload, frame.payload_bytes);
     std::uint8_t flags = 0, plan_frame = 0, lane = 0, count = 0;
     PlanPosition end;
@@ -162,9 +162,9 @@ DecodeStatus CommandDecoder::decode(const std::uint8_t* data, std::size_t size, 
     // The point count must agree with the payload length (which the frame
     // already checked to be 44 + 32 k for some k <= kMaxPlanPoints).
     if (ok && count * kPlanPointBytes != r.remaining()) {
-      status = DecodeStatus::BadLength;
-    } else if (!ok || (flags & ~kKnownFlagBits) != 0 || plan_frame > static_cast<std::uint8_t>(PlanFrame::Net)) {
-      status = DecodeStatus::InvalidValue;
+      status = DecodeStatus::kBadLength;
+    } else if (!ok || (flags & ~kKnownFlagBits) != 0 || plan_frame > static_cast<std::uint8_t>(PlanFrame::kNet)) {
+      status = DecodeStatus::kInvalidValue;
     } else {
       c.sender_id = frame.header.sender_id;
       c.sequence = frame.header.sequence;
@@ -180,14 +180,14 @@ DecodeStatus CommandDecoder::decode(const std::uint8_t* data, std::size_t size, 
         r.f64(p.position.l_or_y);
         r.f64(p.speed_mps);
       }
-      if (!command_problem(c).empty()) status = DecodeStatus::InvalidValue;
+      if (!command_problem(c).empty()) status = DecodeStatus::kInvalidValue;
     }
   }
-  if (status == DecodeStatus::Ok) {
+  if (status == DecodeStatus::kOk) {
     status = guard_.check_and_accept(c.sender_id, c.sequence, c.timestamp_s, receiver_now_s);
   }
   counters_.record(status);
-  if (status == DecodeStatus::Ok) out = std::move(c);
+  if (status == DecodeStatus::kOk) out = std::move(c);
   return status;
 }
 

@@ -4,19 +4,19 @@ namespace gnep::vil {
 
 const char* to_string(DecodeStatus status) {
   switch (status) {
-    case DecodeStatus::Ok: return "Ok";
-    case DecodeStatus::Truncated: return "Truncated";
-    case DecodeStatus::BadMagic: return "BadMagic";
-    case DecodeStatus::UnsupportedVersion: return "UnsupportedVersion";
-    case DecodeStatus::WrongType: return "WrongType";
-    case DecodeStatus::BadLength: return "BadLength";
-    case DecodeStatus::BadTag: return "BadTag";
-    case DecodeStatus::InvalidValue: return "InvalidValue";
-    case DecodeStatus::StaleTimestamp: return "StaleTimestamp";
-    case DecodeStatus::FutureTimestamp: return "FutureTimestamp";
-    case DecodeStatus::Replayed: return "Replayed";
-    case DecodeStatus::OutOfOrder: return "OutOfOrder";
-    case DecodeStatus::TooManySenders: return "TooManySenders";
+    case DecodeStatus::kOk: return "Ok";
+    case DecodeStatus::kTruncated: return "Truncated";
+    case DecodeStatus::kBadMagic: return "BadMagic";
+    case DecodeStatus::kUnsupportedVersion: return "UnsupportedVersion";
+    case DecodeStatus::kWrongType: return "WrongType";
+    case DecodeStatus::kBadLength: return "BadLength";
+    case DecodeStatus::kBadTag: return "BadTag";
+    case DecodeStatus::kInvalidValue: return "InvalidValue";
+    case DecodeStatus::kStaleTimestamp: return "StaleTimestamp";
+    case DecodeStatus::kFutureTimestamp: return "FutureTimestamp";
+    case DecodeStatus::kReplayed: return "Replayed";
+    case DecodeStatus::kOutOfOrder: return "OutOfOrder";
+    case DecodeStatus::kTooManySenders: return "TooManySenders";
   }
   return "Unknown";
 }

@@ -31,9 +31,9 @@ void radii(double lat_deg, double& per_deg_lat, double& per_deg_lon) {
 }  // namespace
 
 PoseMeasurement to_net_frame(const PoseMeasurement& pose, GeoToNet& geo) {
-  if (pose.frame == PositionFrame::Net) return pose;
+  if (pose.frame == PositionFrame::kNet) return pose;
   PoseMeasurement out = pose;
-  out.frame = PositionFrame::Net;
+  out.frame = PositionFrame::kNet;
   out.net = geo.to_net(pose.geo);
   out.geo = {};
   if (pose.heading_rad) {

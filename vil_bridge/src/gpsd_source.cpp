@@ -72,7 +72,7 @@ GpsdAddress parse_gpsd_address(const std::string& text, const std::string& where
 PoseMeasurement to_pose_measurement(const GnssFix& fix) {
   PoseMeasurement m;
   m.time_s = fix.time_s;
-  m.frame = PositionFrame::Geodetic;
+  m.frame = PositionFrame::kGeodetic;
   m.geo = {fix.lat_deg, fix.lon_deg};
   m.speed_mps = fix.speed_mps;
   if (fix.track_deg) m.heading_rad = heading_from_course_deg(*fix.track_deg);
@@ -111,11 +111,11 @@ GpsdSource::~GpsdSource() {
 
 GpsdPollStatus GpsdSource::poll(std::vector<GnssFix>& out, double wait_s, std::size_t max_reports) {
   Impl& g = *impl_;
-  if (!g.open) return GpsdPollStatus::Closed;
+  if (!g.open) return GpsdPollStatus::kClosed;
   // gps_waiting takes microseconds as an int: at most about 35 minutes.
   const int wait_us = wait_s <= 0.0 ? 0 : static_cast<int>(std::min(wait_s, 60.0) * 1e6);
   // A closed connection reads as "waiting", and gps_read then reports it.
-  if (!::gps_waiting(&g.data, wait_us)) return GpsdPollStatus::Ok;
+  if (!::gps_waiting(&g.data, wait_us)) return GpsdPollStatus::kOk;
   for (std::size_t n = 0; n < max_reports; ++n) {
     if (n > 0 && !::gps_waiting(&g.data, 0)) break;
     g.data.set = 0;
@@ -124,7 +124,7 @@ GpsdPollStatus GpsdSource::poll(std::vector<GnssFix>& out, double wait_s, std::s
     if (r < 0) {
       ::gps_close(&g.data);
       g.open = false;
-      return GpsdPollStatus::Closed;
+      return GpsdPollStatus::kClosed;
     }
     if (r == 0) break;  // a partial report: the rest comes with the next read
     ++counters_.reports;
@@ -166,7 +166,7 @@ GpsdPollStatus GpsdSource::poll(std::vector<GnssFix>& out, double wait_s, std::s
     ++counters_.fixes;
     out.push_back(fix);
   }
-  return GpsdPollStatus::Ok;
+  return GpsdPollStatus::kOk;
 }
 
 }  // namespace gnep::vil

@@ -33,25 +33,25 @@ DecodeStatus open_frame(const AuthKey& key, const std::uint8_t* data, std::size_
                         MessageType expected, PayloadLengthRule rule, OpenedFrame& out) {
   if (data == nullptr) size = 0;
   for (std::size_t i = 0; i < sizeof kFrameMagic; ++i) {
-    if (i >= size) return DecodeStatus::Truncated;
-    if (data[i] != kFrameMagic[i]) return DecodeStatus::BadMagic;
+    if (i >= size) return DecodeStatus::kTruncated;
+    if (data[i] != kFrameMagic[i]) return DecodeStatus::kBadMagic;
   }
-  if (size < 5) return DecodeStatus::Truncated;
-  if (data[4] != kProtocolVersion) return DecodeStatus::UnsupportedVersion;
-  if (size < 6) return DecodeStatus::Truncated;
-  if (data[5] != static_cast<std::uint8_t>(expected)) return DecodeStatus::WrongType;
-  if (size < 8) return DecodeStatus::Truncated;
+  if (size < 5) return DecodeStatus::kTruncated;
+  if (data[4] != kProtocolVersion) return DecodeStatus::kUnsupportedVersion;
+  if (size < 6) return DecodeStatus::kTruncated;
+  if (data[5] != static_cast<std::uint8_t>(expected)) return DecodeStatus::kWrongType;
+  if (size < 8) return DecodeStatus::kTruncated;
   const std::size_t payload_bytes = (std::size_t{data[6]} << 8) | data[7];
   if (payload_bytes > kMaxPayloadBytes || (rule != nullptr && !rule(payload_bytes))) {
-    return DecodeStatus::BadLength;
+    return DecodeStatus::kBadLength;
   }
   const std::size_t frame_bytes = kFrameHeaderBytes + payload_bytes + kTagBytes;
-  if (size < frame_bytes) return DecodeStatus::Truncated;
-  if (size > frame_bytes) return DecodeStatus::BadLength;
+  if (size < frame_bytes) return DecodeStatus::kTruncated;
+  if (size > frame_bytes) return DecodeStatus::kBadLength;
 
   const std::size_t signed_bytes = kFrameHeaderBytes + payload_bytes;
   const AuthTag tag = hmac_sha256(key, data, signed_bytes);
-  if (!tags_equal(tag.data(), data + signed_bytes)) return DecodeStatus::BadTag;
+  if (!tags_equal(tag.data(), data + signed_bytes)) return DecodeStatus::kBadTag;
 
   ByteReader r(data + 8, kFrameHeaderBytes - 8);
   FrameHeader header;
@@ -59,12 +59,12 @@ DecodeStatus open_frame(const AuthKey& key, const std::uint8_t* data, std::size_
   r.u32(header.sender_id);
   r.u64(header.sequence);
   r.f64(header.timestamp_s);
-  if (!std::isfinite(header.timestamp_s) || header.timestamp_s <= 0.0) return DecodeStatus::InvalidValue;
+  if (!std::isfinite(header.timestamp_s) || header.timestamp_s <= 0.0) return DecodeStatus::kInvalidValue;
 
   out.header = header;
   out.payload = data + kFrameHeaderBytes;
   out.payload_bytes = payload_bytes;
-  return DecodeStatus::Ok;
+  return DecodeStatus::kOk;
 }
 
 std::uint64_t first_sequence_from_clock() {

@@ -52,11 +52,11 @@ void set_rotated_block(cv::Mat& P, int first, double h, double along, double acr
 
 const char* to_string(FilterUpdateStatus status) {
   switch (status) {
-    case FilterUpdateStatus::Initialised: return "Initialised";
-    case FilterUpdateStatus::Updated: return "Updated";
-    case FilterUpdateStatus::OutOfOrder: return "OutOfOrder";
-    case FilterUpdateStatus::WrongFrame: return "WrongFrame";
-    case FilterUpdateStatus::InvalidMeasurement: return "InvalidMeasurement";
+    case FilterUpdateStatus::kInitialised: return "Initialised";
+    case FilterUpdateStatus::kUpdated: return "Updated";
+    case FilterUpdateStatus::kOutOfOrder: return "OutOfOrder";
+    case FilterUpdateStatus::kWrongFrame: return "WrongFrame";
+    case FilterUpdateStatus::kInvalidMeasurement: return "InvalidMeasurement";
   }
   return "Unknown";
 }
@@ -174,16 +174,16 @@ PoseFilter::PoseFilter(PoseFilter&&) noexcept = default;
 PoseFilter& PoseFilter::operator=(PoseFilter&&) noexcept = default;
 
 FilterUpdateStatus PoseFilter::update(const PoseMeasurement& m) {
-  if (m.frame != PositionFrame::Net) return FilterUpdateStatus::WrongFrame;
-  if (!pose_problem(m).empty()) return FilterUpdateStatus::InvalidMeasurement;
-  if (impl_->initialised && m.time_s < impl_->time_s) return FilterUpdateStatus::OutOfOrder;
+  if (m.frame != PositionFrame::kNet) return FilterUpdateStatus::kWrongFrame;
+  if (!pose_problem(m).empty()) return FilterUpdateStatus::kInvalidMeasurement;
+  if (impl_->initialised && m.time_s < impl_->time_s) return FilterUpdateStatus::kOutOfOrder;
   if (!impl_->initialised || m.time_s - impl_->time_s > impl_->options.reinitialise_after_s) {
     impl_->initialise(m);
-    return FilterUpdateStatus::Initialised;
+    return FilterUpdateStatus::kInitialised;
   }
   impl_->predict_to(m.time_s);
   impl_->correct(m);
-  return FilterUpdateStatus::Updated;
+  return FilterUpdateStatus::kUpdated;
 }
 
 std::optional<StateEstimate> PoseFilter::estimate_at(double time_s) const {

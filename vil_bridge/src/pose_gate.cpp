@@ -47,7 +47,7 @@ PoseGate::PoseGate(PoseGateOptions options) : options_(options) { options_.valid
 
 std::optional<PoseDropReason> PoseGate::check(const PoseMeasurement& pose) const {
   if (!pose_problem(pose).empty()) return PoseDropReason::kInvalidValue;
-  if (!last_ || pose.frame != PositionFrame::Net || last_->frame != PositionFrame::Net) return std::nullopt;
+  if (!last_ || pose.frame != PositionFrame::kNet || last_->frame != PositionFrame::kNet) return std::nullopt;
   // Fixes out of order get no allowance for time: the filter drops them anyway.
   const double dt = std::max(0.0, pose.time_s - last_->time_s);
   const double allowed = options_.speed_limit_mps * options_.speed_margin_factor * dt + options_.position_slack_m;

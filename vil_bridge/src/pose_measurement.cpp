@@ -27,13 +27,13 @@ std::string pose_problem(const PoseMeasurement& pose) {
     return s.str();
   }
   switch (pose.frame) {
-    case PositionFrame::Geodetic:
+    case PositionFrame::kGeodetic:
       if (!within(pose.geo.lat_deg, -90.0, 90.0)) return out_of_range("lat_deg", pose.geo.lat_deg, -90.0, 90.0);
       if (!within(pose.geo.lon_deg, -180.0, 180.0)) {
         return out_of_range("lon_deg", pose.geo.lon_deg, -180.0, 180.0);
       }
       break;
-    case PositionFrame::Net:
+    case PositionFrame::kNet:
       if (!within(pose.net.x_m, -kMaxAbsNetCoordinate_m, kMaxAbsNetCoordinate_m)) {
         return out_of_range("x_m", pose.net.x_m, -kMaxAbsNetCoordinate_m, kMaxAbsNetCoordinate_m);
       }

@@ -14,7 +14,7 @@ constexpr std::uint8_t kKnownFieldBits = kHasHeading | kHasSpeed | kHasAccel;
 
 bool pose_payload_length(std::size_t bytes) { return bytes == kPosePayloadBytes; }
 
-// DecodeStatus::InvalidValue when the payload's bytes do not make a valid pose.
+// DecodeStatus::kInvalidValue when the payload's bytes do not make a valid pose.
 bool parse_pose_payload(const std::uint8_t* data, std::size_t size, double time_s, PoseMeasurement& out) {
   ByteReader r(data, size);
   std::uint8_t frame = 0, fields = 0;
@@ -22,11 +22,11 @@ bool parse_pose_payload(const std::uint8_t* data, std::size_t size, double time_
   if (!(r.u8(frame) && r.u8(fields) && r.f64(a) && r.f64(b) && r.f64(heading) && r.f64(speed) && r.f64(accel))) {
     return false;
   }
-  if (frame > static_cast<std::uint8_t>(PositionFrame::Net) || (fields & ~kKnownFieldBits) != 0) return false;
+  if (frame > static_cast<std::uint8_t>(PositionFrame::kNet) || (fields & ~kKnownFieldBits) != 0) return false;
   PoseMeasurement pose;
   pose.time_s = time_s;
   pose.frame = static_cast<PositionFrame>(frame);
-  if (pose.frame == PositionFrame::Geodetic) {
+  if (pose.frame == PositionFrame::kGeodetic) {
     pose.geo = {a, b};
   } else {
     pose.net = {a, b};
@@ -49,7 +49,7 @@ std::vector<std::uint8_t> encode_pose_payload(const PoseMeasurement& pose) {
   if (pose.speed_mps) fields |= kHasSpeed;
   if (pose.accel_mps2) fields |= kHasAccel;
   w.u8(fields);
-  const bool geodetic = pose.frame == PositionFrame::Geodetic;
+  const bool geodetic = pose.frame == PositionFrame::kGeodetic;
   w.f64(geodetic ? pose.geo.lat_deg : pose.net.x_m);
   w.f64(geodetic ? pose.geo.lon_deg : pose.net.y_m);
   w.f64(pose.heading_rad.value_or(0.0));
@@ -62,7 +62,7 @@ std::vector<std::uint8_t> encode_pose(const AuthKey& key, const PoseMessage& mes
   const std::string problem = pose_problem(message.pose);
   if (!problem.empty()) throw std::invalid_argument("pose message: " + problem);
   FrameHeader header;
-  header.type = MessageType::Pose;
+  header.type = MessageType::kPose;
   header.sender_id = message.sender_id;
   header.sequence = message.sequence;
   header.timestamp_s = message.pose.time_s;
@@ -86,20 +86,20 @@ PoseDecoder::PoseDecoder(AuthKey key, ReplayOptions options) : key_(std::move(ke
 
 DecodeStatus PoseDecoder::decode(const std::uint8_t* data, std::size_t size, double receiver_now_s,
                                  PoseMessage& out) {
-  DecodeStatus status = DecodeStatus::Ok;
+  DecodeStatus status = DecodeStatus::kOk;
   OpenedFrame frame;
   PoseMeasurement pose;
-  status = open_frame(key_, data, size, MessageType::Pose, &pose_payload_length, frame);
-  if (status == DecodeStatus::Ok &&
+  status = open_frame(key_, data, size, MessageType::kPose, &pose_payload_length, frame);
+  if (status == DecodeStatus::kOk &&
       !parse_pose_payload(frame.payload, frame.payload_bytes, frame.header.timestamp_s, pose)) {
-    status = DecodeStatus::InvalidValue;
+    status = DecodeStatus::kInvalidValue;
   }
-  if (status == DecodeStatus::Ok) {
+  if (status == DecodeStatus::kOk) {
     status = guard_.check_and_accept(frame.header.sender_id, frame.header.sequence, frame.header.timestamp_s,
                                      receiver_now_s);
   }
   counters_.record(status);
-  if (status == DecodeStatus::Ok) {
+  if (status == DecodeStatus::kOk) {
     out.sender_id = frame.header.sender_id;
     out.sequence = frame.header.sequence;
     out.pose = pose;

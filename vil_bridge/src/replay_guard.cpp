@@ -9,18 +9,18 @@ ReplayGuard::ReplayGuard(ReplayOptions options) : options_(options) {}
 DecodeStatus ReplayGuard::check(std::uint32_t sender_id, std::uint64_t sequence, double timestamp_s,
                                 double receiver_now_s) const {
   // Written so that NaN in either time fails the check.
-  if (!(receiver_now_s - timestamp_s <= options_.max_age_s)) return DecodeStatus::StaleTimestamp;
-  if (!(timestamp_s - receiver_now_s <= options_.max_lead_s)) return DecodeStatus::FutureTimestamp;
+  if (!(receiver_now_s - timestamp_s <= options_.max_age_s)) return DecodeStatus::kStaleTimestamp;
+  if (!(timestamp_s - receiver_now_s <= options_.max_lead_s)) return DecodeStatus::kFutureTimestamp;
   const auto it = senders_.find(sender_id);
   if (it == senders_.end()) {
-    return senders_.size() >= options_.max_senders ? DecodeStatus::TooManySenders : DecodeStatus::Ok;
+    return senders_.size() >= options_.max_senders ? DecodeStatus::kTooManySenders : DecodeStatus::kOk;
   }
   const SenderState& s = it->second;
-  if (sequence > s.newest) return DecodeStatus::Ok;
-  if (sequence == s.newest) return DecodeStatus::Replayed;
+  if (sequence > s.newest) return DecodeStatus::kOk;
+  if (sequence == s.newest) return DecodeStatus::kReplayed;
   const std::uint64_t below = s.newest - sequence;  // >= 1
-  if (below <= kWindow && ((s.seen_below >> (below - 1)) & 1u) != 0) return DecodeStatus::Replayed;
-  return DecodeStatus::OutOfOrder;
+  if (below <= kWindow && ((s.seen_below >> (below - 1)) & 1u) != 0) return DecodeStatus::kReplayed;
+  return DecodeStatus::kOutOfOrder;
 }
 
 void ReplayGuard::accept(std::uint32_t sender_id, std::uint64_t sequence) {
@@ -45,7 +45,7 @@ void ReplayGuard::accept(std::uint32_t sender_id, std::uint64_t sequence) {
 DecodeStatus ReplayGuard::check_and_accept(std::uint32_t sender_id, std::uint64_t sequence, double timestamp_s,
                                            double receiver_now_s) {
   const DecodeStatus status = check(sender_id, sequence, timestamp_s, receiver_now_s);
-  if (status == DecodeStatus::Ok) accept(sender_id, sequence);
+  if (status == DecodeStatus::kOk) accept(sender_id, sequence);
   return status;
 }
 

@@ -6,9 +6,9 @@ namespace gnep::vil {
 
 const char* to_string(StreamState state) {
   switch (state) {
-    case StreamState::NeverSeen: return "NeverSeen";
-    case StreamState::Fresh: return "Fresh";
-    case StreamState::Stale: return "Stale";
+    case StreamState::kNeverSeen: return "NeverSeen";
+    case StreamState::kFresh: return "Fresh";
+    case StreamState::kStale: return "Stale";
   }
   return "Unknown";
 }
@@ -23,24 +23,24 @@ WatchdogTransition StreamWatchdog::on_pose(double now_s) {
   const bool at_rate = have_pose_ && now_s - last_pose_s_ <= options_.stale_after_s;
   have_pose_ = true;
   last_pose_s_ = now_s;
-  if (state_ == StreamState::Fresh) return transition;
+  if (state_ == StreamState::kFresh) return transition;
   streak_ = at_rate ? streak_ + 1 : 1;
   if (streak_ >= options_.poses_to_recover) {
-    state_ = StreamState::Fresh;
+    state_ = StreamState::kFresh;
     streak_ = 0;
-    return WatchdogTransition::BecameFresh;
+    return WatchdogTransition::kBecameFresh;
   }
   return transition;
 }
 
 WatchdogTransition StreamWatchdog::update(double now_s) {
-  if (state_ == StreamState::Fresh && silence_s(now_s) > options_.stale_after_s) {
-    state_ = StreamState::Stale;
+  if (state_ == StreamState::kFresh && silence_s(now_s) > options_.stale_after_s) {
+    state_ = StreamState::kStale;
     streak_ = 0;
     ++stale_episodes_;
-    return WatchdogTransition::BecameStale;
+    return WatchdogTransition::kBecameStale;
   }
-  return WatchdogTransition::None;
+  return WatchdogTransition::kNone;
 }
 
 double StreamWatchdog::silence_s(double now_s) const {

@@ -218,11 +218,11 @@ UdpAddress UdpReceiver::local_address() const {
 
 const char* to_string(SendStatus status) {
   switch (status) {
-    case SendStatus::Sent: return "Sent";
-    case SendStatus::WouldBlock: return "WouldBlock";
-    case SendStatus::Refused: return "Refused";
-    case SendStatus::TooLarge: return "TooLarge";
-    case SendStatus::Failed: return "Failed";
+    case SendStatus::kSent: return "Sent";
+    case SendStatus::kWouldBlock: return "WouldBlock";
+    case SendStatus::kRefused: return "Refused";
+    case SendStatus::kTooLarge: return "TooLarge";
+    case SendStatus::kFailed: return "Failed";
   }
   return "Unknown";
 }
@@ -258,14 +258,14 @@ UdpSender& UdpSender::operator=(UdpSender&& other) noexcept {
 }
 
 SendResult UdpSender::send(const std::uint8_t* data, std::size_t size) {
-  if (fd_ < 0) return {SendStatus::Failed, EBADF};
+  if (fd_ < 0) return {SendStatus::kFailed, EBADF};
   ssize_t n;
   do {
     n = ::send(fd_, data, size, MSG_DONTWAIT | MSG_NOSIGNAL);
   } while (n < 0 && errno == EINTR);
   if (n >= 0) {
-    if (static_cast<std::size_t>(n) == size) return {SendStatus::Sent, 0};
-    return {SendStatus::Failed, EIO};  // UDP sends all or nothing; kept for completeness
+    if (static_cast<std::size_t>(n) == size) return {SendStatus::kSent, 0};
+    return {SendStatus::kFailed, EIO};  // UDP sends all or nothing; kept for completeness
   }
   const int error = errno;
   switch (error) {
@@ -274,10 +274,10 @@ SendResult UdpSender::send(const std::uint8_t* data, std::size_t size) {
     case EWOULDBLOCK:
 #endif
     case ENOBUFS:
-      return {SendStatus::WouldBlock, error};
-    case ECONNREFUSED: return {SendStatus::Refused, error};
-    case EMSGSIZE: return {SendStatus::TooLarge, error};
-    default: return {SendStatus::Failed, error};
+      return {SendStatus::kWouldBlock, error};
+    case ECONNREFUSED: return {SendStatus::kRefused, error};
+    case EMSGSIZE: return {SendStatus::kTooLarge, error};
+    default: return {SendStatus::kFailed, error};
   }
 }
 

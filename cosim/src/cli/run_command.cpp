@@ -114,8 +114,8 @@ planner::SolverKind solver_kind(const std::string& name) {
   }
 }
 
-PlannerConfig planner_config(const core::ParsedOptions& parsed) {
-  PlannerConfig config;
+PlannerOptions planner_config(const core::ParsedOptions& parsed) {
+  PlannerOptions config;
   if (auto s = parsed.get("--solver")) config.solver = solver_kind(*s);
   if (auto p = parsed.get("--plant")) config.plant = parse_plant_kind(*p);
   if (auto k = parsed.get("--gne-iterations"))

@@ -49,7 +49,7 @@ PlantState SilTrackerPlant::read_back() const {
 
 void SilTrackerPlant::step(double accel_command_mps2, double lane_command, double dt_s) {
   const tracker::RoadGeometry geometry{road_.heading_rad(state_.pose.s_m), state_.pose.l_lanes};
-  tracker_.Step({accel_command_mps2, lane_command}, geometry, dt_s);
+  tracker_.step({accel_command_mps2, lane_command}, geometry, dt_s);
   state_ = read_back();
 }
 

@@ -5,7 +5,7 @@
 
 namespace gnep::cosim {
 
-MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config) {
+MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerOptions& config) {
   MpcControllerOptions options;
   options.plant = config.plant;
   options.planner.solver = config.solver;
@@ -30,7 +30,7 @@ MpcControllerOptions mpc_controller_options(const std::string& name, const Plann
 
 std::vector<std::string> controller_names() { return {"gnep", "baseline", "sumo"}; }
 
-std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config) {
+std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerOptions& config) {
   if (name == "sumo") return std::make_unique<SumoController>();
   // Both run the same MIQP MPC; the baseline shares no intentions and
   // predicts every neighbour with the planner's prediction model (13)-(16).

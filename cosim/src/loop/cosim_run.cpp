@@ -143,7 +143,7 @@ struct Loop {
 }  // namespace
 
 nlohmann::json run_cosim(const RunOptions& options) {
-  PlannerConfig config = options.planner_config;
+  PlannerOptions config = options.planner_config;
   config.mpc = options.scenario.planner;
   return run_cosim(options, make_controller(options.planner, config));
 }

@@ -72,8 +72,8 @@ void MpcController::start(const ControlSetup& setup) {
     predictions_.precision(10);
     options_.planner.on_prediction = [this](double time_s, const std::string& ego, planner::NeighbourRole role,
                                             const planner::NeighbourTrajectory& nb) {
-      if (role == planner::NeighbourRole::Other) return;
-      const char* name = role == planner::NeighbourRole::ImmediatePreceding ? "preceding" : "trailing";
+      if (role == planner::NeighbourRole::kOther) return;
+      const char* name = role == planner::NeighbourRole::kImmediatePreceding ? "preceding" : "trailing";
       for (std::size_t k = 0; k < nb.s_m.size(); ++k)
         predictions_ << time_s << "," << ego << "," << nb.id << "," << name << "," << k << ","
                      << time_s + static_cast<double>(k) * options_.planner.mpc.dt_s << "," << nb.s_m[k] << ","
@@ -206,7 +206,7 @@ void MpcController::plan(const TrafficSnapshot& now) {
     held_[p.id] = {p.u_a_mps2, p.u_l};
     if (options_.on_plan) options_.on_plan(p, now.time_s);
     solve_times_ms_.push_back(p.planning_time_s * 1e3);
-    proven_optimal_ += p.solve.status == planner::SolveStatus::Optimal;
+    proven_optimal_ += p.solve.status == planner::SolveStatus::kOptimal;
     fallbacks_ += p.fallback;
     infeasible_nodes_ += p.solve.infeasible_nodes;
     lanes_held_ += p.lane_held;
@@ -303,7 +303,7 @@ nlohmann::json MpcController::mpc_summary() const {
     gap_sum += g;
   }
   return {{"solver",
-           {{"name", options_.planner.solver == planner::SolverKind::BranchAndBound ? "bnb"
+           {{"name", options_.planner.solver == planner::SolverKind::kBranchAndBound ? "bnb"
                                                                                       : planner::to_string(options_.planner.solver)},
             {"solves", solve_times_ms_.size()},
             {"time_ms_p50", number_or_null(core::percentile(solve_times_ms_, 50))},

@@ -24,12 +24,12 @@ const std::vector<core::OptionSpec>& solve_options() {
 }
 
 planner::SolveInfo solve(const planner::MiqpInstance& instance, planner::SolverKind kind,
-                         const planner::SolverSettings& settings, const std::string& file) {
+                         const planner::SolverOptions& settings, const std::string& file) {
   if (instance.mpc) return planner::make_solver(kind, settings)->solve(*instance.mpc).info;
   // Without the MPC structure only the backends that take a Big-M MIQP apply.
   switch (kind) {
-    case planner::SolverKind::Bonmin: return planner::solve_with_bonmin(instance.miqp, settings).info;
-    case planner::SolverKind::Enumeration: return planner::solve_by_enumeration(instance.miqp, settings).info;
+    case planner::SolverKind::kBonmin: return planner::solve_with_bonmin(instance.miqp, settings).info;
+    case planner::SolverKind::kEnumeration: return planner::solve_by_enumeration(instance.miqp, settings).info;
     default:
       throw core::InputError(file + ": the instance has no \"mpc\" section, which the bnb solver needs; use --solver bonmin or enumeration");
   }
@@ -76,7 +76,7 @@ int solve_command(const std::vector<std::string>& args) {
   } catch (const std::invalid_argument&) {
     throw core::field_error("command line", "--solver", "bnb, bonmin or enumeration", "'" + solver_name + "'");
   }
-  planner::SolverSettings settings;
+  planner::SolverOptions settings;
   if (auto t = parsed.get("--time-limit")) {
     char* end = nullptr;
     settings.time_limit_s = std::strtod(t->c_str(), &end);
@@ -91,7 +91,7 @@ int solve_command(const std::vector<std::string>& args) {
     throw core::InputError(e.what());
   }
   const planner::SolveInfo info = solve(instance, kind, settings, file);
-  if (info.status == planner::SolveStatus::InvalidProblem) throw core::InputError(file + ": " + info.message);
+  if (info.status == planner::SolveStatus::kInvalidProblem) throw core::InputError(file + ": " + info.message);
   std::printf("instance   %s\nsolver     %s\nstatus     %s\nobjective  %.12g\nbound      %.12g\ngap        %.3g\n"
               "nodes      %lld\ninfeasible %lld node QPs (numerical)\ntime_ms    %.3f\n",
               file.c_str(), solver_name.c_str(), planner::to_string(info.status), info.objective, info.bound, info.gap,

@@ -39,8 +39,8 @@ TEST(ControllerRegistry, EveryListedNameMakesItsControllerAndNoOtherDoes) {
 }
 
 TEST(ControllerRegistry, TheOptionsCarryTheCommandLineAndTheScenariosPlannerFields) {
-  PlannerConfig c;
-  c.solver = planner::SolverKind::Enumeration;
+  PlannerOptions c;
+  c.solver = planner::SolverKind::kEnumeration;
   c.plant = PlantKind::kIdeal;
   c.solver_time_limit_s = 0.25;
   c.gne_epsilon = 0.02;
@@ -56,7 +56,7 @@ TEST(ControllerRegistry, TheOptionsCarryTheCommandLineAndTheScenariosPlannerFiel
   c.mpc.gne_rounds = 3;
   const MpcControllerOptions o = mpc_controller_options("gnep", c);
   EXPECT_EQ(o.plant, PlantKind::kIdeal);
-  EXPECT_EQ(o.planner.solver, planner::SolverKind::Enumeration);
+  EXPECT_EQ(o.planner.solver, planner::SolverKind::kEnumeration);
   EXPECT_EQ(o.planner.solver_settings.time_limit_s, 0.25);
   EXPECT_EQ(o.planner.gne_epsilon, 0.02);
   EXPECT_FALSE(o.planner.compute_nash_gap);
@@ -80,9 +80,9 @@ TEST(ControllerRegistry, TheOptionsCarryTheCommandLineAndTheScenariosPlannerFiel
 }
 
 TEST(ControllerRegistry, UnsetFieldsKeepThePlannersDefaults) {
-  const MpcControllerOptions o = mpc_controller_options("baseline", PlannerConfig{});
+  const MpcControllerOptions o = mpc_controller_options("baseline", PlannerOptions{});
   const planner::GnepOptions defaults;
-  EXPECT_EQ(o.planner.solver, planner::SolverKind::BranchAndBound);
+  EXPECT_EQ(o.planner.solver, planner::SolverKind::kBranchAndBound);
   EXPECT_EQ(o.planner.solver_settings.time_limit_s, defaults.solver_settings.time_limit_s);  // none
   EXPECT_EQ(o.planner.best_response_rounds, 1);
   EXPECT_EQ(o.planner.mpc.horizon_steps, defaults.mpc.horizon_steps);

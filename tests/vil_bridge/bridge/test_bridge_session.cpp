@@ -73,7 +73,7 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
   while (!done && wall_clock_s() - t0 < 6.0) {
     PoseMeasurement pose;
     pose.time_s = wall_clock_s();
-    pose.frame = PositionFrame::Net;
+    pose.frame = PositionFrame::kNet;
     pose.net = {20.0 + 3.0 * (pose.time_s - t0), -4.8};
     pose.heading_rad = 0.0;
     pose.speed_mps = 3.0;
@@ -148,7 +148,7 @@ TEST(BridgeSession, ImplausiblePosesAreDroppedByReasonAndTheEgoNeverJumps) {
   while (!done && wall_clock_s() - t0 < 6.0) {
     PoseMeasurement pose;
     pose.time_s = wall_clock_s();
-    pose.frame = PositionFrame::Net;
+    pose.frame = PositionFrame::kNet;
     pose.net = {20.0 + 3.0 * (pose.time_s - t0), -4.8};
     pose.heading_rad = 0.0;
     pose.speed_mps = 3.0;
@@ -164,7 +164,7 @@ TEST(BridgeSession, ImplausiblePosesAreDroppedByReasonAndTheEgoNeverJumps) {
           break;
         case 1: {
           bad.net.x_m = std::numeric_limits<double>::quiet_NaN();
-          const FrameHeader header{MessageType::Pose, 9, nan_sequence.next(), bad.time_s};
+          const FrameHeader header{MessageType::kPose, 9, nan_sequence.next(), bad.time_s};
           sender.send(seal_frame(key, header, encode_pose_payload(bad)));
           ++nan;
           break;

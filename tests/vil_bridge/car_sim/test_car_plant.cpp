@@ -26,7 +26,7 @@ TEST(CarSimPlant, ConstantAccelerationFromRestGivesTheAnalyticDistance) {
   start.y = -4.8;
   start.a = u;
   CarPlant plant(noise_free(), start, 1);
-  for (int i = 0; i < 500; ++i) plant.Step(u, 0.0);  // 5 s at 100 Hz
+  for (int i = 0; i < 500; ++i) plant.step(u, 0.0);  // 5 s at 100 Hz
   const double t = 5.0;
   EXPECT_EQ(plant.steps(), 500u);
   EXPECT_NEAR(plant.state().x - 20.0, 0.5 * u * t * t, 1e-9);
@@ -43,7 +43,7 @@ TEST(CarSimPlant, AccelerationLagFromRestMatchesTheClosedForm) {
   const double u = 2.0;
   const double tau = options.model.tau_s;
   CarPlant plant(options, {}, 1);
-  for (int i = 0; i < 400; ++i) plant.Step(u, 0.0);
+  for (int i = 0; i < 400; ++i) plant.step(u, 0.0);
   const double t = 4.0;
   const double e = std::exp(-t / tau);
   EXPECT_NEAR(plant.state().a, u * (1.0 - e), 1e-9);
@@ -54,13 +54,13 @@ TEST(CarSimPlant, AccelerationLagFromRestMatchesTheClosedForm) {
 TEST(CarSimPlant, SteeringIntegratesTheRateAndStopsAtTheLimits) {
   const CarPlantOptions options = noise_free();
   CarPlant plant(options, {0.0, 0.0, 10.0, 0.0, 0.0}, 1);
-  for (int i = 0; i < 10; ++i) plant.Step(0.0, 0.2);  // 0.1 s at 0.2 rad/s
+  for (int i = 0; i < 10; ++i) plant.step(0.0, 0.2);  // 0.1 s at 0.2 rad/s
   EXPECT_NEAR(plant.steering_rad(), 0.02, 1e-12);
   EXPECT_GT(plant.state().theta, 0.0);  // turning left
   EXPECT_GT(plant.state().y, 0.0);
-  for (int i = 0; i < 1000; ++i) plant.Step(0.0, 0.5);
+  for (int i = 0; i < 1000; ++i) plant.step(0.0, 0.5);
   EXPECT_DOUBLE_EQ(plant.steering_rad(), options.steering_max_rad);
-  for (int i = 0; i < 1000; ++i) plant.Step(0.0, -0.5);
+  for (int i = 0; i < 1000; ++i) plant.step(0.0, -0.5);
   EXPECT_DOUBLE_EQ(plant.steering_rad(), options.steering_min_rad);
   const tracker::NmpcState m = plant.measured();
   EXPECT_DOUBLE_EQ(m.steering_rad, options.steering_min_rad);
@@ -70,13 +70,13 @@ TEST(CarSimPlant, SteeringIntegratesTheRateAndStopsAtTheLimits) {
 
 TEST(CarSimPlant, NoiseIsSeededAndScaledToTheStep) {
   // Per-step covariance: the SiL one (per 0.1 s) times step / 0.1.
-  EXPECT_TRUE(plant_noise_covariance(0.01).isApprox(tracker::DefaultNoiseCovariance() * 0.1));
+  EXPECT_TRUE(plant_noise_covariance(0.01).isApprox(tracker::default_noise_covariance() * 0.1));
   const tracker::VehicleState start{0.0, 0.0, 10.0, 0.0, 0.0};
   CarPlant a(CarPlantOptions{}, start, 7), b(CarPlantOptions{}, start, 7), c(CarPlantOptions{}, start, 8);
   for (int i = 0; i < 100; ++i) {
-    a.Step(0.0, 0.0);
-    b.Step(0.0, 0.0);
-    c.Step(0.0, 0.0);
+    a.step(0.0, 0.0);
+    b.step(0.0, 0.0);
+    c.step(0.0, 0.0);
   }
   EXPECT_EQ(a.state().x, b.state().x);
   EXPECT_EQ(a.state().y, b.state().y);
@@ -90,7 +90,7 @@ TEST(CarSimPlant, NoiseIsSeededAndScaledToTheStep) {
 
 TEST(CarSimPlant, NeverReverses) {
   CarPlant plant(CarPlantOptions{}, {}, 3);
-  for (int i = 0; i < 200; ++i) plant.Step(-2.0, 0.0);
+  for (int i = 0; i < 200; ++i) plant.step(-2.0, 0.0);
   EXPECT_GE(plant.state().v, 0.0);
 }
 

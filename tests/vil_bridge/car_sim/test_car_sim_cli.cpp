@@ -35,7 +35,7 @@ std::string error_of(const std::vector<std::string>& args) {
 }
 
 TEST(CarSimCli, DefaultsMatchTheTwoLaneNet) {
-  const CarSimConfig c = parse_car_sim_command_line(kRequired).config;
+  const CarSimOptions c = parse_car_sim_command_line(kRequired).config;
   EXPECT_EQ(c.poses_to.port, 50710);
   EXPECT_EQ(c.commands_on.host, "127.0.0.1");
   EXPECT_EQ(c.commands_on.port, 50711);
@@ -54,7 +54,7 @@ TEST(CarSimCli, DefaultsMatchTheTwoLaneNet) {
 }
 
 TEST(CarSimCli, ReadsEveryOption) {
-  const CarSimConfig c =
+  const CarSimOptions c =
       parse_car_sim_command_line(with({"--sender-id", "7", "--seed", "18446744073709551615", "--pose-rate-hz", "50",
                                        "--road-origin", "-1.5,2e3", "--road-heading-deg", "90", "--lane-width",
                                        "3.5", "--idle-timeout", "0.5", "--max-time", "12", "--obd-pty",

@@ -17,7 +17,7 @@ constexpr double kStart = 1000.0;  // car clock = the bridge's wall clock here (
 CommandMessage straight_plan(double t, double s, double speed, double lane = 0.0) {
   CommandMessage c;
   c.plan_time_s = t;
-  c.frame = PlanFrame::Road;
+  c.frame = PlanFrame::kRoad;
   c.lane_command = static_cast<int>(lane);
   for (int k = 0; k < 12; ++k) c.trajectory.push_back({0.4 * k, {s + speed * 0.4 * k, lane}, speed});
   return c;
@@ -34,7 +34,7 @@ double planned_lane(double t, double t_switch) {
 CommandMessage lane_change_plan(double t, double s, double speed, double t_switch) {
   CommandMessage c;
   c.plan_time_s = t;
-  c.frame = PlanFrame::Road;
+  c.frame = PlanFrame::kRoad;
   c.lane_command = t >= t_switch ? 1 : 0;
   for (int k = 0; k < 12; ++k) {
     c.trajectory.push_back({0.4 * k, {s + speed * 0.4 * k, planned_lane(t + 0.4 * k, t_switch)}, speed});
@@ -50,9 +50,9 @@ TEST(CarSimCore, WaitsForTheFirstUsableCommand) {
   EXPECT_EQ(core.stats().plant_steps, 0u);
 
   CommandMessage net = straight_plan(kStart, 0.0, 10.0);
-  net.frame = PlanFrame::Net;
+  net.frame = PlanFrame::kNet;
   std::string problem;
-  EXPECT_EQ(core.on_command(net, kStart, 0.0, &problem), CommandOutcome::Rejected);
+  EXPECT_EQ(core.on_command(net, kStart, 0.0, &problem), CommandOutcome::kRejected);
   EXPECT_FALSE(problem.empty());
   EXPECT_FALSE(core.started());
 
@@ -60,12 +60,12 @@ TEST(CarSimCore, WaitsForTheFirstUsableCommand) {
   // (before the car's first pose the bridge cannot see anything else).
   CommandMessage first = straight_plan(kStart, 30.0, 8.0, 1.0);
   first.pose_stream_stale = true;
-  EXPECT_EQ(core.on_command(first, kStart + 0.01), CommandOutcome::Started);
+  EXPECT_EQ(core.on_command(first, kStart + 0.01), CommandOutcome::kStarted);
   ASSERT_TRUE(core.started());
   // Placed at point 0: road (30 m, lane 1) on the two_lane defaults.
   const PoseMeasurement pose = core.pose();
   EXPECT_DOUBLE_EQ(pose.time_s, kStart + 0.01);
-  EXPECT_EQ(pose.frame, PositionFrame::Net);
+  EXPECT_EQ(pose.frame, PositionFrame::kNet);
   EXPECT_NEAR(pose.net.x_m, 20.0 + 30.0, 1e-12);
   EXPECT_NEAR(pose.net.y_m, -4.8 + 3.2, 1e-12);
   EXPECT_DOUBLE_EQ(*pose.heading_rad, 0.0);
@@ -83,7 +83,7 @@ TEST(CarSimCore, TracksAStraightPlanInRealTimeSteps) {
     const double t = kStart + 0.1 * p;
     const double s = p == 0 ? s0 : core.road_position().s_m;
     const CommandOutcome outcome = core.on_command(straight_plan(t, s, v), t);
-    EXPECT_EQ(outcome, p == 0 ? CommandOutcome::Started : CommandOutcome::Used);
+    EXPECT_EQ(outcome, p == 0 ? CommandOutcome::kStarted : CommandOutcome::kUsed);
     core.advance_to(t + 0.1);
   }
   EXPECT_EQ(core.stats().plant_steps, 300u);
@@ -99,21 +99,21 @@ TEST(CarSimCore, TracksAStraightPlanInRealTimeSteps) {
 
 TEST(CarSimCore, KeepsTheLastPlanWhileTheBridgeSeesTheStreamStale) {
   CarSimCore core({});
-  ASSERT_EQ(core.on_command(straight_plan(kStart, 0.0, 10.0), kStart), CommandOutcome::Started);
+  ASSERT_EQ(core.on_command(straight_plan(kStart, 0.0, 10.0), kStart), CommandOutcome::kStarted);
   core.advance_to(kStart + 0.1);
   CommandMessage stale = straight_plan(kStart + 0.1, 1.0, 3.0);
   stale.pose_stream_stale = true;
-  EXPECT_EQ(core.on_command(stale, kStart + 0.1), CommandOutcome::KeptLastPlan);
+  EXPECT_EQ(core.on_command(stale, kStart + 0.1), CommandOutcome::kKeptLastPlan);
   ASSERT_TRUE(core.plan().has_value());
   EXPECT_DOUBLE_EQ(core.plan()->plan.speed_mps.front(), 10.0);
   EXPECT_EQ(core.stats().commands_stale, 1u);
-  EXPECT_EQ(core.on_command(straight_plan(kStart + 0.2, 2.0, 3.0), kStart + 0.2), CommandOutcome::Used);
+  EXPECT_EQ(core.on_command(straight_plan(kStart + 0.2, 2.0, 3.0), kStart + 0.2), CommandOutcome::kUsed);
   EXPECT_DOUBLE_EQ(core.plan()->plan.speed_mps.front(), 3.0);
 }
 
 TEST(CarSimCore, SkipsWholeControlPeriodsWhenFarBehind) {
   CarSimCore core({});
-  ASSERT_EQ(core.on_command(straight_plan(kStart, 0.0, 10.0), kStart), CommandOutcome::Started);
+  ASSERT_EQ(core.on_command(straight_plan(kStart, 0.0, 10.0), kStart), CommandOutcome::kStarted);
   core.advance_to(kStart + 2.0);  // 1.5 s more than the 0.5 s catch-up limit
   EXPECT_NEAR(core.plant_time_s(), kStart + 2.0, 1e-9);
   EXPECT_EQ(core.stats().skipped_plant_steps, 150u);

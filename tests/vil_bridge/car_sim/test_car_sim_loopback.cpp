@@ -136,7 +136,7 @@ struct Fixture {
 CommandMessage straight_command(double now_wall, double t0, double s_start, double v) {
   CommandMessage c;
   c.plan_time_s = now_wall;
-  c.frame = PlanFrame::Road;
+  c.frame = PlanFrame::kRoad;
   c.lane_command = 0;
   c.accel_command_mps2 = 0.0;
   const double s = s_start + v * (now_wall - t0);
@@ -193,12 +193,12 @@ TEST(CarSimLoopback, TracksAStraightPlanAndStopsWhenIdle) {
     f.poses.receive_pending(datagrams);
     for (const Datagram& d : datagrams) {
       PoseMessage pose;
-      if (decoder.decode(d.bytes, wall_clock_s(), pose) != DecodeStatus::Ok) {
+      if (decoder.decode(d.bytes, wall_clock_s(), pose) != DecodeStatus::kOk) {
         ++not_ok;
         continue;
       }
       if (!first_pose_mono) first_pose_mono = monotonic_clock_s();
-      ASSERT_EQ(pose.pose.frame, PositionFrame::Net);
+      ASSERT_EQ(pose.pose.frame, PositionFrame::kNet);
       ASSERT_TRUE(pose.pose.heading_rad && pose.pose.speed_mps && pose.pose.accel_mps2);
       // Road frame of the two_lane defaults: s = x - 20, l = (y + 4.8) / 3.2.
       received.push_back({pose.pose.time_s, pose.pose.net.x_m - 20.0, (pose.pose.net.y_m + 4.8) / 3.2,

@@ -14,7 +14,7 @@ CommandMessage command(const std::vector<double>& offsets, const std::vector<dou
                        const std::vector<double>& l, const std::vector<double>& v, int lane_command = 0) {
   CommandMessage c;
   c.plan_time_s = 1000.0;
-  c.frame = PlanFrame::Road;
+  c.frame = PlanFrame::kRoad;
   c.lane_command = lane_command;
   c.accel_command_mps2 = 0.5;
   for (std::size_t i = 0; i < offsets.size(); ++i) c.trajectory.push_back({offsets[i], {s[i], l[i]}, v[i]});
@@ -100,7 +100,7 @@ TEST(CarSimCommandToPlan, OnePointIsHeldForOneStep) {
 
 TEST(CarSimCommandToPlan, UnusablePlansAreRejectedNamingTheField) {
   CommandMessage net = command({0.0, 0.4}, {500.0, 504.0}, {-4.8, -4.8}, {10, 10});
-  net.frame = PlanFrame::Net;
+  net.frame = PlanFrame::kNet;
   try {
     command_to_plan(net);
     FAIL() << "a net-frame plan was taken";

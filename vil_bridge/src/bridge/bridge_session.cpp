@@ -116,7 +116,7 @@ void BridgeSession::restart_tracking() {
 std::optional<PoseDropReason> BridgeSession::to_road_net(PoseMeasurement& pose, cosim::SumoConnection& sumo,
                                                          const cosim::RoadFrame& road) const {
   try {
-    if (pose.frame == PositionFrame::Geodetic) {
+    if (pose.frame == PositionFrame::kGeodetic) {
       SumoGeoToNet geo(sumo);
       pose = to_net_frame(pose, geo);
     }
@@ -146,12 +146,12 @@ void BridgeSession::accept(const PoseMeasurement& measured, Arrival arrival, cos
     return;
   }
   const FilterUpdateStatus fused = filter_.update(pose);
-  if (fused != FilterUpdateStatus::Initialised && fused != FilterUpdateStatus::Updated) {
+  if (fused != FilterUpdateStatus::kInitialised && fused != FilterUpdateStatus::kUpdated) {
     ++filter_rejects_;
     return;
   }
   gate_.accept(pose);
-  if (watchdog_.on_pose(monotonic_clock_s()) == WatchdogTransition::BecameFresh) {
+  if (watchdog_.on_pose(monotonic_clock_s()) == WatchdogTransition::kBecameFresh) {
     stream_transitions_.emplace_back(poll_sim_time_s_, false);
   }
   started_ = true;
@@ -171,7 +171,7 @@ void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo, const c
     const double received_s = wall_clock_s();
     for (const auto& d : datagrams) {
       PoseMessage message;
-      if (decoder_->decode(d.bytes, received_s, message) != DecodeStatus::Ok) continue;  // counted by the decoder
+      if (decoder_->decode(d.bytes, received_s, message) != DecodeStatus::kOk) continue;  // counted by the decoder
       last_pose_sequence_ = message.sequence;
       accept(message.pose, {d.kernel_time_s, wall_clock_s()}, sumo, road);
     }
@@ -184,7 +184,7 @@ void BridgeSession::poll(double sim_time_s, cosim::SumoConnection& sumo, const c
   }
   // A filter that coasted through a silence would start from a stale state.
   // Nor may a jump be measured from a pose before the silence.
-  if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::BecameStale) {
+  if (watchdog_.update(monotonic_clock_s()) == WatchdogTransition::kBecameStale) {
     restart_tracking();
     stream_transitions_.emplace_back(sim_time_s, true);
   }
@@ -250,7 +250,7 @@ void BridgeSession::send_plan(const planner::CavPlan* plan, double sim_time_s) {
   m.plan_time_s = wall_at(sim_time_s);
   m.pose_sequence = last_pose_sequence_;
   m.pose_stream_stale = started_ && stale();
-  m.frame = PlanFrame::Road;
+  m.frame = PlanFrame::kRoad;
   if (plan) {
     m.accel_command_mps2 = plan->u_a_mps2;
     m.lane_command = plan->u_l;
@@ -261,7 +261,7 @@ void BridgeSession::send_plan(const planner::CavPlan* plan, double sim_time_s) {
     m.lane_change_end = lane_change_end(plan->intention);
   }
   const SendResult sent = command_sender_->send(command_encoder_->encode(m, wall_clock_s()));
-  if (sent.status == SendStatus::Sent) ++commands_sent_;
+  if (sent.status == SendStatus::kSent) ++commands_sent_;
   else ++command_send_failures_;
 }
 
@@ -282,9 +282,9 @@ nlohmann::json BridgeSession::latency_split_json() const {
 nlohmann::json BridgeSession::summary() const {
   nlohmann::json drops = nlohmann::json::object();
   if (decoder_) {
-    for (int status = 0; status <= static_cast<int>(DecodeStatus::TooManySenders); ++status) {
+    for (int status = 0; status <= static_cast<int>(DecodeStatus::kTooManySenders); ++status) {
       const auto s = static_cast<DecodeStatus>(status);
-      if (s != DecodeStatus::Ok && decoder_->counters().count(s) > 0) drops[to_string(s)] = decoder_->counters().count(s);
+      if (s != DecodeStatus::kOk && decoder_->counters().count(s) > 0) drops[to_string(s)] = decoder_->counters().count(s);
     }
   }
   // The bridge's own checks, every reason listed (zeros too); gpsd's reports

@@ -108,7 +108,7 @@ int vil_command(const std::vector<std::string>& args) {
   // mapped through the session's pacing offset (set at its first poll) it
   // began before the run did, ahead of the adapter's first readings.
   double sim_start_s = 0.0, wall_start_s = 0.0;
-  cosim::PlannerConfig config;
+  cosim::PlannerOptions config;
   config.mpc = run.scenario.planner;
   cosim::MpcControllerOptions options = cosim::mpc_controller_options(run.planner, config);
   options.record_neighbours = parsed.has("--neighbours");

@@ -10,7 +10,7 @@
 namespace gnep::vil::car_sim {
 namespace {
 
-// The step DefaultNoiseCovariance() is given for (SUMO's default step).
+// The step default_noise_covariance() is given for (SUMO's default step).
 constexpr double kSilNoiseStepS = 0.1;
 
 const CarPlantOptions& validated(const CarPlantOptions& options) {
@@ -28,18 +28,18 @@ const CarPlantOptions& validated(const CarPlantOptions& options) {
 }  // namespace
 
 Eigen::Matrix<double, 5, 5> plant_noise_covariance(double step_s) {
-  return tracker::DefaultNoiseCovariance() * (step_s / kSilNoiseStepS);
+  return tracker::default_noise_covariance() * (step_s / kSilNoiseStepS);
 }
 
 CarPlant::CarPlant(const CarPlantOptions& options, const tracker::VehicleState& initial, std::uint64_t seed)
     : options_(validated(options)), state_(initial), noise_(options.noise_covariance, seed) {}
 
-void CarPlant::Step(double acceleration_command_mps2, double steering_rate_radps) {
+void CarPlant::step(double acceleration_command_mps2, double steering_rate_radps) {
   const double dt = options_.step_s;
   steering_rad_ = std::clamp(steering_rad_ + steering_rate_radps * dt, options_.steering_min_rad,
                              options_.steering_max_rad);
-  state_ = tracker::Rk4Step(options_.model, state_, {acceleration_command_mps2, steering_rad_}, dt);
-  if (!noise_.is_zero()) state_ = tracker::VehicleState::FromVector(state_.ToVector() + noise_.Sample());
+  state_ = tracker::rk4_step(options_.model, state_, {acceleration_command_mps2, steering_rad_}, dt);
+  if (!noise_.is_zero()) state_ = tracker::VehicleState::from_vector(state_.to_vector() + noise_.sample());
   state_.v = std::max(0.0, state_.v);
   ++steps_;
 }

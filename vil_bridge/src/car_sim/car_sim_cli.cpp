@@ -120,7 +120,7 @@ CarSimCommandLine parse_car_sim_command_line(const std::vector<std::string>& arg
   core::reject_repeated_options(options(), parsed);
   for (const char* required : {"--poses-to", "--commands-on", "--key-file"}) require(parsed, required);
 
-  CarSimConfig& c = out.config;
+  CarSimOptions& c = out.config;
   c.poses_to = parse_udp_address(*parsed.get("--poses-to"), "command line (--poses-to)");
   c.commands_on = parse_udp_address(*parsed.get("--commands-on"), "command line (--commands-on)");
   file_name(parsed, "--key-file", c.key_file);

@@ -25,10 +25,10 @@ const CarSimCoreOptions& validated(const CarSimCoreOptions& options) {
 
 const char* to_string(CommandOutcome outcome) {
   switch (outcome) {
-    case CommandOutcome::Started: return "Started";
-    case CommandOutcome::Used: return "Used";
-    case CommandOutcome::KeptLastPlan: return "KeptLastPlan";
-    case CommandOutcome::Rejected: return "Rejected";
+    case CommandOutcome::kStarted: return "Started";
+    case CommandOutcome::kUsed: return "Used";
+    case CommandOutcome::kKeptLastPlan: return "KeptLastPlan";
+    case CommandOutcome::kRejected: return "Rejected";
   }
   return "?";
 }
@@ -51,24 +51,24 @@ CommandOutcome CarSimCore::on_command(const CommandMessage& command, double now_
   } catch (const std::invalid_argument& e) {
     ++stats_.commands_rejected;
     if (problem) *problem = e.what();
-    return CommandOutcome::Rejected;
+    return CommandOutcome::kRejected;
   }
   const bool first = !started();
   if (!first && command.pose_stream_stale) {
     ++stats_.commands_stale;
-    return CommandOutcome::KeptLastPlan;
+    return CommandOutcome::kKeptLastPlan;
   }
   const double origin_s = first ? now_s : start_time_s_;
   try {
-    car_side_.SetPlan(converted.plan, converted.plan_time_s + clock_offset_s - origin_s);
+    car_side_.set_plan(converted.plan, converted.plan_time_s + clock_offset_s - origin_s);
   } catch (const std::invalid_argument& e) {
     ++stats_.commands_rejected;
     if (problem) *problem = e.what();
-    return CommandOutcome::Rejected;
+    return CommandOutcome::kRejected;
   }
   if (first) {
     const tracker::LanePlan& p = converted.plan;
-    const tracker::CartesianPoint xy = road_.ToCartesian({p.s_m.front(), p.lane.front()});
+    const tracker::CartesianPoint xy = road_.to_cartesian({p.s_m.front(), p.lane.front()});
     tracker::VehicleState initial;
     initial.x = xy.x;
     initial.y = xy.y;
@@ -81,7 +81,7 @@ CommandOutcome CarSimCore::on_command(const CommandMessage& command, double now_
   }
   plan_ = std::move(converted);
   ++stats_.commands_used;
-  return first ? CommandOutcome::Started : CommandOutcome::Used;
+  return first ? CommandOutcome::kStarted : CommandOutcome::kUsed;
 }
 
 double CarSimCore::plant_time_s() const {
@@ -95,7 +95,7 @@ double CarSimCore::next_step_time_s() const {
 void CarSimCore::control(double time_s) {
   ++stats_.control_updates;
   try {
-    const tracker::CarCommand command = car_side_.Update(plant_->measured(), time_s - start_time_s_);
+    const tracker::CarCommand command = car_side_.update(plant_->measured(), time_s - start_time_s_);
     const tracker::NmpcSolution& solution = car_side_.nmpc().solution();
     stats_.solve_times_s.push_back(command.solve_time_s);
     stats_.solve_cpu_times_s.push_back(solution.cpu_time_s);
@@ -127,7 +127,7 @@ void CarSimCore::advance_to(double now_s) {
   // A step is due once its end time has come (tolerance: float noise of n * dt).
   while (next_step_time_s() <= now_s + 1e-9) {
     if (step_index_ % per_control == 0) control(plant_time_s());
-    plant_->Step(acceleration_command_, steering_rate_);
+    plant_->step(acceleration_command_, steering_rate_);
     ++step_index_;
     ++stats_.plant_steps;
     if (options_.on_plant_step) options_.on_plant_step(plant_time_s(), plant_->state());
@@ -138,7 +138,7 @@ PoseMeasurement CarSimCore::pose() const {
   const tracker::VehicleState& s = plant_->state();
   PoseMeasurement pose;
   pose.time_s = plant_time_s();
-  pose.frame = PositionFrame::Net;
+  pose.frame = PositionFrame::kNet;
   pose.net.x_m = s.x;
   pose.net.y_m = s.y;
   pose.heading_rad = core::wrap_rad_excl_minus_pi(s.theta);
@@ -148,7 +148,7 @@ PoseMeasurement CarSimCore::pose() const {
 }
 
 tracker::RoadPoint CarSimCore::road_position() const {
-  return road_.ToRoad({plant_->state().x, plant_->state().y});
+  return road_.to_road({plant_->state().x, plant_->state().y});
 }
 
 }  // namespace gnep::vil::car_sim

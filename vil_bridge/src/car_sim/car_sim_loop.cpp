@@ -50,17 +50,17 @@ double percentile_or_zero(std::vector<double> values, double p) {
 
 const char* to_string(StopReason reason) {
   switch (reason) {
-    case StopReason::IdleTimeout: return "idle timeout";
-    case StopReason::MaxTime: return "max time";
-    case StopReason::Signal: return "signal";
+    case StopReason::kIdleTimeout: return "idle timeout";
+    case StopReason::kMaxTime: return "max time";
+    case StopReason::kSignal: return "signal";
   }
   return "?";
 }
 
-CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_atomic_t* stop_requested,
+CarSimReport run_car_sim(const CarSimOptions& config, const volatile std::sig_atomic_t* stop_requested,
                          std::ostream& log) {
   const AuthKey key = load_auth_key(config.key_file);
-  if (!(config.pose_rate_hz > 0.0)) throw std::invalid_argument("CarSimConfig.pose_rate_hz: expected > 0");
+  if (!(config.pose_rate_hz > 0.0)) throw std::invalid_argument("CarSimOptions.pose_rate_hz: expected > 0");
 
   // The model (17) with its defaults (core::FuelModelParams), as the
   // bridge's default scenario uses it.
@@ -112,16 +112,16 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
 
   while (true) {
     if (stop_requested != nullptr && *stop_requested != 0) {
-      report.reason = StopReason::Signal;
+      report.reason = StopReason::kSignal;
       break;
     }
     double now = monotonic_clock_s();
     if (now - t0 >= config.max_time_s) {
-      report.reason = StopReason::MaxTime;
+      report.reason = StopReason::kMaxTime;
       break;
     }
     if (core.started() && now - last_valid_s >= config.idle_timeout_s) {
-      report.reason = StopReason::IdleTimeout;
+      report.reason = StopReason::kIdleTimeout;
       break;
     }
     if (core.started()) core.advance_to(now);
@@ -134,7 +134,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
       const double wall_s = wall_clock_s();
       const double mono_s = monotonic_clock_s();
       const DecodeStatus status = decoder.decode(datagram.bytes, wall_s, command);
-      if (status != DecodeStatus::Ok) {
+      if (status != DecodeStatus::kOk) {
         if (logged_problems++ < kMaxLoggedProblems) {
           log << "gnep-car-sim: dropped a command from " << datagram.source << ": " << vil::to_string(status)
               << (logged_problems == kMaxLoggedProblems ? " (further problems are only counted)" : "") << "\n";
@@ -144,7 +144,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
       ++report.commands_received;
       std::string problem;
       const CommandOutcome outcome = core.on_command(command, mono_s, mono_s - wall_s, &problem);
-      if (outcome == CommandOutcome::Rejected) {
+      if (outcome == CommandOutcome::kRejected) {
         if (logged_problems++ < kMaxLoggedProblems) {
           log << "gnep-car-sim: rejected command " << command.sequence << ": " << problem
               << (logged_problems == kMaxLoggedProblems ? " (further problems are only counted)" : "") << "\n";
@@ -152,7 +152,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
         continue;
       }
       last_valid_s = mono_s;
-      if (outcome == CommandOutcome::Started) {
+      if (outcome == CommandOutcome::kStarted) {
         const PoseMeasurement pose = core.pose();
         const tracker::RoadPoint at = core.road_position();
         log << "gnep-car-sim: started at s " << fixed(at.s_m, 2) << " m, l " << fixed(at.lane, 2) << " (x "
@@ -186,7 +186,7 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
         bool sent = false;
         try {
           const SendResult result = sender.send(encoder.encode(pose));
-          sent = result.status == SendStatus::Sent;
+          sent = result.status == SendStatus::kSent;
           if (!sent && logged_send_failures.insert(result.status).second) {
             log << "gnep-car-sim: a pose could not be sent to " << config.poses_to.to_string() << ": "
                 << vil::to_string(result.status) << " (further ones of this kind are only counted)\n";
@@ -224,8 +224,8 @@ CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_ato
 std::string format_summary(const CarSimReport& r) {
   std::ostringstream out;
   out << "gnep-car-sim: stopped (" << to_string(r.reason);
-  if (r.reason == StopReason::IdleTimeout) out << ": no valid command for " << r.idle_timeout_s << " s";
-  if (r.reason == StopReason::MaxTime) out << ": " << r.max_time_s << " s";
+  if (r.reason == StopReason::kIdleTimeout) out << ": no valid command for " << r.idle_timeout_s << " s";
+  if (r.reason == StopReason::kMaxTime) out << ": " << r.max_time_s << " s";
   out << ") after " << fixed(r.run_time_s, 1) << " s" << (r.started ? "" : ", never started (no usable command)")
       << "; poses sent " << r.poses_sent << " (not sent " << r.poses_not_sent << ")"
       << (r.poses_withheld > 0 ? "; poses withheld (--pose-gap) " + std::to_string(r.poses_withheld) : "")

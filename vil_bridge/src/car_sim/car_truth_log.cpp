@@ -22,7 +22,7 @@ CarTruthLog::CarTruthLog(const std::string& file, const tracker::StraightRoad& r
 }
 
 void CarTruthLog::record(double wall_time_s, const tracker::VehicleState& state) {
-  const tracker::RoadPoint on_road = road_.ToRoad({state.x, state.y});
+  const tracker::RoadPoint on_road = road_.to_road({state.x, state.y});
   // Microseconds of Unix time and micrometres: finer than anything scored.
   char line[200];
   std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", wall_time_s, state.x, state.y,

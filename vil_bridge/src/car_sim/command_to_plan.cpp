@@ -43,7 +43,7 @@ std::vector<double> derive_lane_commands(int lane_command, const std::vector<dou
 
 ConvertedPlan command_to_plan(const CommandMessage& command, const PlanConversionOptions& options) {
   if (!(options.step_s > 0.0)) throw std::invalid_argument("PlanConversionOptions.step_s: expected > 0");
-  if (command.frame != PlanFrame::Road) {
+  if (command.frame != PlanFrame::kRoad) {
     throw std::invalid_argument("frame: expected a road-frame plan (s, l), got a net-frame plan");
   }
   const std::vector<PlanPoint>& points = command.trajectory;
@@ -90,7 +90,7 @@ ConvertedPlan command_to_plan(const CommandMessage& command, const PlanConversio
   }
   plan.lane_command = derive_lane_commands(command.lane_command, plan.lane, command.lane_change_end,
                                            options.onset_threshold_lane, &out.lane_change_step, &out.target_lane);
-  tracker::Validate(plan);
+  tracker::validate(plan);
   return out;
 }
 

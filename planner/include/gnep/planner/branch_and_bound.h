@@ -46,7 +46,7 @@ struct BnbWorkspace;
 
 class BranchAndBoundSolver final : public MpcSolver {
  public:
-  explicit BranchAndBoundSolver(SolverSettings settings = {});
+  explicit BranchAndBoundSolver(SolverOptions settings = {});
   ~BranchAndBoundSolver() override;
   BranchAndBoundSolver(BranchAndBoundSolver&&) noexcept;
   BranchAndBoundSolver& operator=(BranchAndBoundSolver&&) noexcept;
@@ -54,7 +54,7 @@ class BranchAndBoundSolver final : public MpcSolver {
   MpcSolution solve(const MpcProblem& problem, const WarmStart* warm = nullptr) override;
 
  private:
-  SolverSettings settings_;
+  SolverOptions settings_;
   std::unique_ptr<detail::BnbWorkspace> workspace_;  // reused across solves
 };
 
@@ -64,12 +64,12 @@ class BranchAndBoundSolver final : public MpcSolver {
 // until the search above has been proven in closed loop.
 class ClassicBranchAndBoundSolver final : public MpcSolver {
  public:
-  explicit ClassicBranchAndBoundSolver(SolverSettings settings = {}) : settings_(settings) {}
+  explicit ClassicBranchAndBoundSolver(SolverOptions settings = {}) : settings_(settings) {}
   std::string name() const override { return "bnb-classic"; }
   MpcSolution solve(const MpcProblem& problem, const WarmStart* warm = nullptr) override;
 
  private:
-  SolverSettings settings_;
+  SolverOptions settings_;
 };
 
 }  // namespace gnep::planner

@@ -20,7 +20,7 @@
 
 namespace gnep::planner {
 
-struct DenseQpSettings {
+struct DenseQpOptions {
   // A constraint counts as violated when c'x - d < -feasibility_tol (1 + |d|)
   // after normalising ||c|| = 1. Tight: a collision row is priced at 1e5 per
   // metre, so 1e-8 m of slop would already show in the 8th digit.
@@ -30,18 +30,18 @@ struct DenseQpSettings {
 };
 
 enum class QpStatus {
-  Optimal,         // every constraint holds within tolerance
-  Infeasible,      // proven: the constraints have no common point
-  Cutoff,          // the objective passed the cutoff: optimum >= cutoff
-  IterationLimit,  // gave up (degenerate cycling); treat as a numerical error
-  NotConvex,       // H is not positive definite
+  kOptimal,         // every constraint holds within tolerance
+  kInfeasible,      // proven: the constraints have no common point
+  kCutoff,          // the objective passed the cutoff: optimum >= cutoff
+  kIterationLimit,  // gave up (degenerate cycling); treat as a numerical error
+  kNotConvex,       // H is not positive definite
 };
 const char* to_string(QpStatus status);
 
 class DenseQp {
  public:
   DenseQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-          DenseQpSettings settings = {});
+          DenseQpOptions settings = {});
 
   int num_variables() const { return static_cast<int>(x_.size()); }
   int num_constraints() const { return static_cast<int>(d_.size()); }
@@ -66,7 +66,7 @@ class DenseQp {
   bool add_active(int p);
   void drop_active(int position);
 
-  DenseQpSettings settings_;
+  DenseQpOptions settings_;
   // Shared by copies (B&B children): the objective never changes.
   std::shared_ptr<const Eigen::MatrixXd> H_;
   std::shared_ptr<const Eigen::VectorXd> g_;

@@ -16,7 +16,7 @@
 namespace gnep::planner {
 
 // node_limit caps the complete assignments (leaves) visited.
-MiqpResult solve_by_enumeration(const Miqp& miqp, const SolverSettings& settings = {});
+MiqpResult solve_by_enumeration(const Miqp& miqp, const SolverOptions& settings = {});
 
 // One leaf of the enumeration on its own: the MIQP with every integer
 // variable fixed, solved as the oracle solves its leaves (equalities and

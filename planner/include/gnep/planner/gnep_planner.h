@@ -65,8 +65,8 @@ const char* to_string(NeighbourSource source);
 
 struct GnepOptions {
   MpcParams mpc;
-  SolverKind solver = SolverKind::BranchAndBound;
-  SolverSettings solver_settings;
+  SolverKind solver = SolverKind::kBranchAndBound;
+  SolverOptions solver_settings;
   V2vChannelOptions channel;
   // Which vehicles enter a CAV's MIQP (the paper's sensor model; both
   // planners use it).
@@ -87,7 +87,7 @@ struct GnepOptions {
   // epsilon of an epsilon-equilibrium, in units of the cost (2a)/(5a). Our
   // choice: 1e-3, a millionth of the cost of a typical step (~1e3 at the start
   // of the scenario) and six orders above the solvers' optimality tolerance
-  // (SolverSettings: 1e-9 relative), so that a gap below it is a property of
+  // (SolverOptions: 1e-9 relative), so that a gap below it is a property of
   // the plans, not of the solver's rounding.
   double gne_epsilon = 1e-3;
   // No lane change starts on the collision slack (lane_change_guard.h): for

@@ -1,6 +1,6 @@
 // Optional Gurobi backend on the Big-M MIQP (the paper's solver). Compiled
 // only where CMake finds Gurobi (GNEP_HAVE_GUROBI); elsewhere it returns
-// SolveStatus::BackendUnavailable.
+// SolveStatus::kBackendUnavailable.
 #pragma once
 
 #include "gnep/planner/miqp.h"
@@ -9,6 +9,6 @@
 namespace gnep::planner {
 
 bool gurobi_available();
-MiqpResult solve_with_gurobi(const Miqp& miqp, const SolverSettings& settings = {});
+MiqpResult solve_with_gurobi(const Miqp& miqp, const SolverOptions& settings = {});
 
 }  // namespace gnep::planner

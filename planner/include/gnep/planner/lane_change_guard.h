@@ -29,7 +29,7 @@ struct LaneChangeGuardOptions {
   bool enabled = true;
   // eps_3 above this is in use. Our choice: 1 micrometre, orders of magnitude
   // below any gap that matters and far above the solvers' rounding (their
-  // optimality tolerance is 1e-9 relative, SolverSettings).
+  // optimality tolerance is 1e-9 relative, SolverOptions).
   double slack_tolerance_m = 1e-6;
 };
 

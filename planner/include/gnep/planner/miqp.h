@@ -18,7 +18,7 @@ namespace gnep::planner {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
-enum class VariableType { Continuous, Binary, Integer };
+enum class VariableType { kContinuous, kBinary, kInteger };
 
 struct Triplet {
   int row = 0;

@@ -25,11 +25,11 @@ struct NeighbourSelectionOptions {
 // The immediate preceding and trailing vehicles are the nearest ahead of and
 // behind the ego in the ego's own lane: the two that the chance constraints
 // (16) and the trailing-vehicle model (14) are about.
-enum class NeighbourRole { Other, ImmediatePreceding, ImmediateTrailing };
+enum class NeighbourRole { kOther, kImmediatePreceding, kImmediateTrailing };
 
 struct SelectedNeighbour {
   size_t index = 0;  // into the observation list
-  NeighbourRole role = NeighbourRole::Other;
+  NeighbourRole role = NeighbourRole::kOther;
 };
 
 // The lane a lane position lies in: the nearest lane centre, clamped to the

@@ -14,20 +14,20 @@
 namespace gnep::planner {
 
 enum class SolveStatus {
-  Optimal,                 // proven optimal within the gap tolerances
-  TimeLimitWithIncumbent,  // stopped at the time limit; best solution and its gap
-  TimeLimitNoIncumbent,    // stopped at the time limit before any solution
-  NodeLimitWithIncumbent,  // stopped at the node limit; best solution and its gap
-  NodeLimitNoIncumbent,
-  Infeasible,              // proven infeasible
-  NumericalError,          // a QP failed (cycling, loss of definiteness)
-  InvalidProblem,          // malformed input (see SolveInfo::message)
-  BackendUnavailable,      // the backend is not compiled in (e.g. Gurobi)
+  kOptimal,                 // proven optimal within the gap tolerances
+  kTimeLimitWithIncumbent,  // stopped at the time limit; best solution and its gap
+  kTimeLimitNoIncumbent,    // stopped at the time limit before any solution
+  kNodeLimitWithIncumbent,  // stopped at the node limit; best solution and its gap
+  kNodeLimitNoIncumbent,
+  kInfeasible,              // proven infeasible
+  kNumericalError,          // a QP failed (cycling, loss of definiteness)
+  kInvalidProblem,          // malformed input (see SolveInfo::message)
+  kBackendUnavailable,      // the backend is not compiled in (e.g. Gurobi)
 };
 const char* to_string(SolveStatus status);
 bool has_solution(SolveStatus status);
 
-struct SolverSettings {
+struct SolverOptions {
   // Wall-clock limit for one solve. Default: none.
   double time_limit_s = std::numeric_limits<double>::infinity();
   // Optimality is proven when (objective - bound) <= max(absolute_gap,
@@ -44,12 +44,12 @@ struct SolverSettings {
 };
 
 struct SolveInfo {
-  SolveStatus status = SolveStatus::NumericalError;
+  SolveStatus status = SolveStatus::kNumericalError;
   double objective = std::numeric_limits<double>::infinity();  // incumbent
   double bound = -std::numeric_limits<double>::infinity();     // proven lower bound
   double gap = std::numeric_limits<double>::infinity();  // (objective-bound)/max(|objective|,1)
   double solve_time_s = 0.0;  // wall clock
-  // CPU time of the solving thread, when SolverSettings::measure_cpu_time is
+  // CPU time of the solving thread, when SolverOptions::measure_cpu_time is
   // set (bnb, bnb-classic, and the Big-M backends through make_solver):
   // unlike solve_time_s it leaves out the time the thread waited for a core,
   // so it stays comparable on a shared machine.
@@ -80,7 +80,7 @@ struct MiqpResult {
 };
 
 // Which side of neighbour j the ego is at step k, when laterally aligned.
-enum class Side : int8_t { None = 0, Behind = 1 /* sigma_front */, Ahead = -1 /* sigma_rear */ };
+enum class Side : int8_t { kNone = 0, kBehind = 1 /* sigma_front */, kAhead = -1 /* sigma_rear */ };
 
 struct MpcSolution {
   SolveInfo info;
@@ -118,17 +118,17 @@ class MpcSolver {
 };
 
 enum class SolverKind {
-  BranchAndBound,  // default: our exact structured B&B (branch_and_bound.h)
-  BranchAndBoundClassic,  // the same B&B before issue 11, for comparison (bnb-classic)
-  Bonmin,          // reference: Bonmin B-BB on the Big-M MIQP
-  Enumeration,     // oracle for tiny instances
-  Gurobi,          // only where CMake found Gurobi
+  kBranchAndBound,  // default: our exact structured B&B (branch_and_bound.h)
+  kBranchAndBoundClassic,  // the same B&B before issue 11, for comparison (bnb-classic)
+  kBonmin,          // reference: Bonmin B-BB on the Big-M MIQP
+  kEnumeration,     // oracle for tiny instances
+  kGurobi,          // only where CMake found Gurobi
 };
 // "bnb", "bnb-classic", "bonmin", "enumeration", "gurobi"; throws
 // std::invalid_argument.
 SolverKind parse_solver_kind(const std::string& name);
 const char* to_string(SolverKind kind);
-std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverSettings& settings = {});
+std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverOptions& settings = {});
 
 // Maps a Big-M MIQP solution vector back to the MPC's quantities.
 MpcSolution extract_solution(const MpcProblem& problem, const BigMLayout& layout,

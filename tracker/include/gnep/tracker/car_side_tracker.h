@@ -62,16 +62,16 @@ class CarSideTracker {
 
   // A new plan, whose k = 0 is at time plan_time_s (the clock of Update).
   // Throws std::invalid_argument if the plan is malformed.
-  void SetPlan(const LanePlan& plan, double plan_time_s);
+  void set_plan(const LanePlan& plan, double plan_time_s);
 
   // One control period: the car's measured state at time_s. Requires a plan
   // (throws std::logic_error otherwise). The NMPC is warm-started from its
   // previous solution shifted by the time since the previous Update.
-  CarCommand Update(const NmpcState& measured, double time_s);
+  CarCommand update(const NmpcState& measured, double time_s);
 
   CarSideMode mode() const { return mode_; }
   double target_lane() const { return target_lane_; }
-  // The path and reference of the last Update (the path is empty before the
+  // The path and reference of the last update (the path is empty before the
   // first Update).
   const std::optional<LaneChangePath>& path() const { return path_; }
   const std::vector<ReferencePose>& reference() const { return reference_; }
@@ -79,7 +79,7 @@ class CarSideTracker {
   const Nmpc& nmpc() const { return nmpc_; }
 
  private:
-  void UpdatePath(const RoadPoint& here);
+  void update_path(const RoadPoint& here);
 
   CarSideTrackerOptions options_;
   StraightRoad road_;

@@ -22,11 +22,11 @@ class StandardNormalSource {
   explicit StandardNormalSource(std::uint64_t seed);
 
   // One N(0, 1) sample.
-  double Next();
+  double next();
 
  private:
   // Uniform on the open interval (0, 1) from the generator's top 53 bits.
-  double NextOpenUniform();
+  double next_open_uniform();
 
   std::mt19937_64 generator_;
   // Box-Muller makes two samples at a time; the second is kept for the next
@@ -46,7 +46,7 @@ class GaussianNoise {
   // a noise-free source (and draws no random numbers).
   GaussianNoise(const Matrix& covariance, std::uint64_t seed);
 
-  Vector Sample();
+  Vector sample();
   bool is_zero() const { return is_zero_; }
 
  private:
@@ -58,17 +58,17 @@ class GaussianNoise {
 // A factor F with F F^T = covariance; works for semi-definite matrices (zero
 // variances allowed). Throws std::invalid_argument if the
 // matrix is not symmetric positive semi-definite.
-Eigen::MatrixXd CovarianceFactor(const Eigen::MatrixXd& covariance);
+Eigen::MatrixXd covariance_factor(const Eigen::MatrixXd& covariance);
 
 template <int Dim>
 GaussianNoise<Dim>::GaussianNoise(const Matrix& covariance, std::uint64_t seed)
-    : factor_(CovarianceFactor(covariance)), is_zero_(covariance.isZero(0.0)), normals_(seed) {}
+    : factor_(covariance_factor(covariance)), is_zero_(covariance.isZero(0.0)), normals_(seed) {}
 
 template <int Dim>
-typename GaussianNoise<Dim>::Vector GaussianNoise<Dim>::Sample() {
+typename GaussianNoise<Dim>::Vector GaussianNoise<Dim>::sample() {
   if (is_zero_) return Vector::Zero();
   Vector standard;
-  for (int i = 0; i < Dim; ++i) standard(i) = normals_.Next();
+  for (int i = 0; i < Dim; ++i) standard(i) = normals_.next();
   return factor_ * standard;
 }
 

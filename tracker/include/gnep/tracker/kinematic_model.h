@@ -18,8 +18,8 @@ struct VehicleState {
   double theta = 0.0;
 
   using Vector = Eigen::Matrix<double, 5, 1>;
-  Vector ToVector() const { return Vector(x, y, v, a, theta); }
-  static VehicleState FromVector(const Vector& s) { return {s(0), s(1), s(2), s(3), s(4)}; }
+  Vector to_vector() const { return Vector(x, y, v, a, theta); }
+  static VehicleState from_vector(const Vector& s) { return {s(0), s(1), s(2), s(3), s(4)}; }
 };
 
 // Controls U = [u_a, u_delta] of (20): acceleration command (m/s^2) and
@@ -29,7 +29,7 @@ struct ModelInput {
   double steering_angle = 0.0;
 };
 
-struct KinematicModelParameters {
+struct KinematicModelParams {
   // Wheelbase L (m). Default: Mazda CX-7, the paper's ViL car (2.75 m,
   // manufacturer's specification). The paper splits it L_m = L_p = L/2.
   double wheelbase_m = 2.75;
@@ -41,15 +41,15 @@ struct KinematicModelParameters {
 
 // Side-slip angle at the centre of gravity, beta = atan(L_m / (L_p + L_m) *
 // tan(u_delta)) with L_m = L_p (the paper's choice).
-double SideSlipAngle(double steering_angle);
+double side_slip_angle(double steering_angle);
 
 // dX/dt = f(X, U), eqs. (20a)-(20e).
-VehicleState::Vector StateDerivative(const KinematicModelParameters& params,
+VehicleState::Vector state_derivative(const KinematicModelParams& params,
                                      const VehicleState::Vector& state, const ModelInput& input);
 
 // One classical fourth-order Runge-Kutta step of length dt_s with the input
 // held constant over the step.
-VehicleState Rk4Step(const KinematicModelParameters& params, const VehicleState& state,
+VehicleState rk4_step(const KinematicModelParams& params, const VehicleState& state,
                      const ModelInput& input, double dt_s);
 
 }  // namespace gnep::tracker

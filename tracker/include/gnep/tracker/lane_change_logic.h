@@ -50,6 +50,6 @@ struct LaneChangeDecision {
 
 // Throws std::invalid_argument naming the field if the options or the plan
 // are unusable (k < 1, epsilon_l < 0, plan invalid).
-LaneChangeDecision DecideLaneChange(const LaneChangeLogicOptions& options, const LanePlan& plan);
+LaneChangeDecision decide_lane_change(const LaneChangeLogicOptions& options, const LanePlan& plan);
 
 }  // namespace gnep::tracker

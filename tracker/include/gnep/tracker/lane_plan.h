@@ -20,10 +20,10 @@ struct LanePlan {
 
 // Throws std::invalid_argument naming the field if the plan is unusable
 // (empty, lengths that disagree, non-positive step).
-void Validate(const LanePlan& plan);
+void validate(const LanePlan& plan);
 
 // Planned speed at time t_s after the plan's k = 0 (linear interpolation,
 // held constant after the horizon).
-double PlannedSpeedAt(const LanePlan& plan, double t_s);
+double planned_speed_at(const LanePlan& plan, double t_s);
 
 }  // namespace gnep::tracker

@@ -184,7 +184,7 @@ struct NmpcOptions {
   // Step and horizon: 0.5 s and 11 steps, from the paper.
   double step_s = 0.5;
   int horizon_steps = 11;
-  // Wheelbase (m), L_m = L_p = L / 2: the Mazda CX-7's 2.75 m, as the SiL
+  // wheelbase (m), L_m = L_p = L / 2: the Mazda CX-7's 2.75 m, as the SiL
   // model.
   double wheelbase_m = 2.75;
   // The paper's "Euler discretized kinematic bicycle model with some minor
@@ -240,7 +240,7 @@ struct NmpcSolution {
 };
 
 // Throws std::invalid_argument naming the bad field.
-void Validate(const NmpcOptions& options);
+void validate(const NmpcOptions& options);
 
 class Nmpc {
  public:
@@ -255,11 +255,11 @@ class Nmpc {
   // current heading. The initial guess is the previous solution shifted by
   // elapsed_s (the time since the previous Solve, typically the control
   // period) and rolled out from `state`; the first call, or a call after
-  // ResetWarmStart(), starts from zero controls.
-  const NmpcSolution& Solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
+  // reset_warm_start(), starts from zero controls.
+  const NmpcSolution& solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
                             double elapsed_s);
 
-  void ResetWarmStart();
+  void reset_warm_start();
   const NmpcSolution& solution() const;
   const NmpcOptions& options() const;
 

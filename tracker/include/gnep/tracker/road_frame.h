@@ -28,8 +28,8 @@ class StraightRoad {
   // travel (counter-clockwise from +x); lane_width_m > 0.
   StraightRoad(CartesianPoint origin, double heading_rad, double lane_width_m);
 
-  RoadPoint ToRoad(CartesianPoint point) const;
-  CartesianPoint ToCartesian(RoadPoint point) const;
+  RoadPoint to_road(CartesianPoint point) const;
+  CartesianPoint to_cartesian(RoadPoint point) const;
 
   double heading_rad() const { return heading_rad_; }
   double lane_width_m() const { return lane_width_m_; }
@@ -43,6 +43,6 @@ class StraightRoad {
 };
 
 // Wraps an angle to [-pi, pi).
-inline double WrapAngle(double angle_rad) { return core::wrap_rad_excl_plus_pi(angle_rad); }
+inline double wrap_angle(double angle_rad) { return core::wrap_rad_excl_plus_pi(angle_rad); }
 
 }  // namespace gnep::tracker

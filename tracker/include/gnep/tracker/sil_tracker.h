@@ -1,5 +1,5 @@
 // The SiL low-level tracker of the paper's Appendix A: one object per
-// simulated vehicle. Each Step() applies the planner's commands (u_a, u_l)
+// simulated vehicle. Each step() applies the planner's commands (u_a, u_l)
 // for one simulator step: the steering law (21) closes the lateral loop, the
 // model (20) is integrated by RK4 in sub-steps, and Gaussian process noise is
 // added once per step (X_{k+1} = f_k(X_k, U_k) + W).
@@ -17,26 +17,26 @@
 
 namespace gnep::tracker {
 
-// Covariance of W per Step() call (the paper gives no value). Our choice:
+// Covariance of W per step() call (the paper gives no value). Our choice:
 // standard deviations 0.01 m (x, y), 0.01 m/s (v), 0.02 m/s^2 (a) and
 // 0.001 rad (theta) per 0.1 s step -- small against the planner's safety
 // margins, large enough that the planner never sees an exact model.
-Eigen::Matrix<double, 5, 5> DefaultNoiseCovariance();
+Eigen::Matrix<double, 5, 5> default_noise_covariance();
 
 struct SilTrackerOptions {
-  KinematicModelParameters model;
+  KinematicModelParams model;
   SteeringLawOptions steering;
   // Converts lateral displacement (m) to lane units inside a step. Default:
   // SUMO's default lane width, 3.2 m. Must match the road cosim builds.
   double lane_width_m = core::kDefaultLaneWidth_m;
-  // RK4 sub-steps per Step(). 10 gives 10 ms sub-steps at SUMO's 0.1 s step,
+  // RK4 sub-steps per step(). 10 gives 10 ms sub-steps at SUMO's 0.1 s step,
   // where the RK4 error is far below the noise (our choice). The steering law
   // is re-evaluated at every sub-step, as a low-level controller running
   // faster than the simulator would be.
   int substeps = 10;
-  // Covariance of W, added once per Step() call, in the state order
+  // Covariance of W, added once per step() call, in the state order
   // [x, y, v, a, theta]. Set to zero for a noise-free tracker.
-  Eigen::Matrix<double, 5, 5> noise_covariance = DefaultNoiseCovariance();
+  Eigen::Matrix<double, 5, 5> noise_covariance = default_noise_covariance();
 };
 
 // The planner's commands for this step.
@@ -51,10 +51,10 @@ struct RoadGeometry {
   double lane_position = 0.0;     // l (lane units)
 
   // From a lateral offset (m, positive left) from the right lane's centre.
-  static RoadGeometry FromLateralOffset(double road_heading_rad, double offset_m,
+  static RoadGeometry from_lateral_offset(double road_heading_rad, double offset_m,
                                         double lane_width_m);
   // For a vehicle on a straight road.
-  static RoadGeometry OnStraightRoad(const StraightRoad& road, const VehicleState& state);
+  static RoadGeometry on_straight_road(const StraightRoad& road, const VehicleState& state);
 };
 
 class SilTracker {
@@ -66,7 +66,7 @@ class SilTracker {
   // Advances the vehicle by dt_s (> 0) under the commands. Within the step,
   // the lane position is propagated from road.lane_position by projecting the
   // vehicle's displacement on the road normal (exact on a straight road).
-  void Step(const TrackerCommands& commands, const RoadGeometry& road, double dt_s);
+  void step(const TrackerCommands& commands, const RoadGeometry& road, double dt_s);
 
   const VehicleState& state() const { return state_; }
   double x() const { return state_.x; }
@@ -74,7 +74,7 @@ class SilTracker {
   double speed() const { return state_.v; }
   double acceleration() const { return state_.a; }
   double heading() const { return state_.theta; }
-  // u_delta applied in the last sub-step of the last Step() (rad).
+  // u_delta applied in the last sub-step of the last step() (rad).
   double steering_angle() const { return steering_angle_; }
 
   // Places the vehicle (e.g. at the start of a scenario); keeps the noise

@@ -67,10 +67,10 @@ struct SteeringLawInput {
 
 // Eq. (21). The heading error is wrapped to [-pi, pi) so that headings that
 // differ by a full turn give the same command.
-double SteeringAngle(const SteeringLawOptions& options, const SteeringLawInput& input);
+double steering_angle(const SteeringLawOptions& options, const SteeringLawInput& input);
 
 // Throws std::invalid_argument naming the field if the options cannot work
 // (min > max, or k3 * v + k4 could vanish for v >= 0).
-void Validate(const SteeringLawOptions& options);
+void validate(const SteeringLawOptions& options);
 
 }  // namespace gnep::tracker

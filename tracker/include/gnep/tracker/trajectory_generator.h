@@ -58,10 +58,10 @@ class LaneChangePath {
 
   // Pose at arc length arc_m from the start. Before the start (arc_m < 0) and
   // after the end the path is straight along the road.
-  RoadPose At(double arc_m) const;
+  RoadPose at(double arc_m) const;
   // Arc length at which the path reaches road position s_m (the path is
   // monotone in s, so this is how a car is projected on it).
-  double ArcLengthAt(double s_m) const;
+  double arc_length_at(double s_m) const;
 
   RoadPoint start() const { return start_; }
   RoadPoint end() const { return {start_.s_m + length_along_m_, end_lane_}; }
@@ -72,7 +72,7 @@ class LaneChangePath {
   double length_m() const { return 2.0 * arc_m_ + straight_m_; }
 
  private:
-  RoadPose FromLocal(double along_m, double left_m, double heading_rad) const;
+  RoadPose from_local(double along_m, double left_m, double heading_rad) const;
 
   RoadPoint start_;
   double end_lane_;
@@ -100,7 +100,7 @@ struct ReachableSpeed {
 // the plan's k = 0) -- limited by `reachable` if given -- and spaced along
 // the path by integrating that speed (trapezoidal rule). Sampling starts at
 // arc length start_arc_m.
-std::vector<ReferencePose> SampleReference(const TrajectoryGeneratorOptions& options,
+std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& options,
                                            const StraightRoad& road, const LaneChangePath& path,
                                            double start_arc_m, const LanePlan& plan,
                                            double plan_age_s,

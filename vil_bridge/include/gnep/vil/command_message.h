@@ -52,8 +52,8 @@ inline constexpr double kMaxAbsLaneOffset = 16.0;
 inline constexpr double kMaxPlanOffset_s = 60.0;
 
 enum class PlanFrame : std::uint8_t {
-  Road = 0,  // s (m along the road, the planner's frame), l (lane units: 0 = right lane centre, 1 = left)
-  Net = 1,   // the SUMO net's x, y (m)
+  kRoad = 0,  // s (m along the road, the planner's frame), l (lane units: 0 = right lane centre, 1 = left)
+  kNet = 1,   // the SUMO net's x, y (m)
 };
 
 struct PlanPosition {
@@ -74,7 +74,7 @@ struct CommandMessage {
   double plan_time_s = 0.0;  // the time the trajectory's offsets count from (sender's wall clock)
   std::uint64_t pose_sequence = 0;
   bool pose_stream_stale = false;
-  PlanFrame frame = PlanFrame::Road;
+  PlanFrame frame = PlanFrame::kRoad;
   double accel_command_mps2 = 0.0;
   int lane_command = 0;
   std::optional<PlanPosition> lane_change_end;  // P_end(s_k, l_k), when a lane change is planned

@@ -11,20 +11,20 @@
 namespace gnep::vil {
 
 enum class DecodeStatus : std::uint8_t {
-  Ok = 0,              // accepted: authentic, valid, fresh, newer than any before from its sender
-  Truncated,           // fewer bytes than the header (or the declared payload) needs
-  BadMagic,            // the first 4 bytes are not "GNVL": not one of our messages
-  UnsupportedVersion,  // a protocol version this build does not speak
-  WrongType,           // a valid frame of another (or an unknown) message type
-  BadLength,           // payload length not one the type allows, or bytes after the tag
-  BadTag,              // HMAC-SHA256 tag does not match: wrong key, forged or corrupted
-  InvalidValue,        // authentic but a field is NaN/inf, out of range, or a reserved bit is set
-  StaleTimestamp,      // timestamp older than the receiver's clock minus ReplayOptions::max_age_s
-  FutureTimestamp,     // timestamp ahead of the receiver's clock by more than max_lead_s
-  Replayed,            // this sender's sequence number was accepted before
-  OutOfOrder,          // older than this sender's newest accepted sequence number, not seen before
+  kOk = 0,              // accepted: authentic, valid, fresh, newer than any before from its sender
+  kTruncated,           // fewer bytes than the header (or the declared payload) needs
+  kBadMagic,            // the first 4 bytes are not "GNVL": not one of our messages
+  kUnsupportedVersion,  // a protocol version this build does not speak
+  kWrongType,           // a valid frame of another (or an unknown) message type
+  kBadLength,           // payload length not one the type allows, or bytes after the tag
+  kBadTag,              // HMAC-SHA256 tag does not match: wrong key, forged or corrupted
+  kInvalidValue,        // authentic but a field is NaN/inf, out of range, or a reserved bit is set
+  kStaleTimestamp,      // timestamp older than the receiver's clock minus ReplayOptions::max_age_s
+  kFutureTimestamp,     // timestamp ahead of the receiver's clock by more than max_lead_s
+  kReplayed,            // this sender's sequence number was accepted before
+  kOutOfOrder,          // older than this sender's newest accepted sequence number, not seen before
                        // (or too old to tell)
-  TooManySenders,      // a new sender id while ReplayOptions::max_senders are already tracked
+  kTooManySenders,      // a new sender id while ReplayOptions::max_senders are already tracked
 };
 
 inline constexpr std::size_t kDecodeStatusCount = 13;
@@ -38,7 +38,7 @@ class DropCounters {
  public:
   void record(DecodeStatus status);
   std::uint64_t count(DecodeStatus status) const { return counts_[static_cast<std::size_t>(status)]; }
-  std::uint64_t accepted() const { return count(DecodeStatus::Ok); }
+  std::uint64_t accepted() const { return count(DecodeStatus::kOk); }
   std::uint64_t dropped() const;  // all but Ok
   std::uint64_t total() const;    // everything recorded
   // One line for logs: "accepted 10, dropped 3 (BadTag 2, Replayed 1)".

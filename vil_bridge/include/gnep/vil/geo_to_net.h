@@ -12,7 +12,7 @@
 //     }
 //   };
 //
-// Poses that arrive in the net frame (PositionFrame::Net) need no conversion:
+// Poses that arrive in the net frame (PositionFrame::kNet) need no conversion:
 // x/y are the net's, heading is radians counter-clockwise from +x.
 #include "gnep/core/point_xy.h"
 #include "gnep/vil/pose_measurement.h"

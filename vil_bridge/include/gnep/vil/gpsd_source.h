@@ -53,8 +53,8 @@ struct GpsdCounters {
 };
 
 enum class GpsdPollStatus : std::uint8_t {
-  Ok,      // read what was pending (maybe nothing)
-  Closed,  // gpsd closed the connection or a read failed; open a new GpsdSource
+  kOk,      // read what was pending (maybe nothing)
+  kClosed,  // gpsd closed the connection or a read failed; open a new GpsdSource
 };
 
 class GpsdSource {

@@ -33,12 +33,12 @@ inline constexpr std::size_t kMaxPayloadBytes = 1392;
 inline constexpr std::size_t kMaxFrameBytes = kFrameHeaderBytes + kMaxPayloadBytes + kTagBytes;
 
 enum class MessageType : std::uint8_t {
-  Pose = 1,     // car -> bridge: the car's localisation (pose_message.h)
-  Command = 2,  // bridge -> car: the ego's plan and commands (command_message.h)
+  kPose = 1,     // car -> bridge: the car's localisation (pose_message.h)
+  kCommand = 2,  // bridge -> car: the ego's plan and commands (command_message.h)
 };
 
 struct FrameHeader {
-  MessageType type = MessageType::Pose;
+  MessageType type = MessageType::kPose;
   std::uint32_t sender_id = 0;
   std::uint64_t sequence = 0;
   double timestamp_s = 0.0;

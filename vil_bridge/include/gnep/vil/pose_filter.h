@@ -58,7 +58,7 @@ struct PoseFilterOptions {
   // alone makes about 0.3 m/s of apparent velocity over 0.1 s).
   double min_speed_for_heading_mps = 0.5;
   // A measurement more than this after the previous one starts the filter
-  // afresh from it (FilterUpdateStatus::Initialised), as after reset(): over
+  // afresh from it (FilterUpdateStatus::kInitialised), as after reset(): over
   // such a gap the constant-acceleration prediction extrapolates a stale
   // acceleration for seconds. 2 s is four times the watchdog's silence limit
   // (StreamWatchdogOptions::stale_after_s), so a stream that the watchdog
@@ -67,11 +67,11 @@ struct PoseFilterOptions {
 };
 
 enum class FilterUpdateStatus : std::uint8_t {
-  Initialised,         // the first measurement (after reset(), or a gap past reinitialise_after_s) set the state
-  Updated,             // predicted to the measurement's time and corrected
-  OutOfOrder,          // older than the newest measurement used; ignored
-  WrongFrame,          // not in the net frame (convert with to_net_frame first); ignored
-  InvalidMeasurement,  // fails pose_problem(); ignored
+  kInitialised,         // the first measurement (after reset(), or a gap past reinitialise_after_s) set the state
+  kUpdated,             // predicted to the measurement's time and corrected
+  kOutOfOrder,          // older than the newest measurement used; ignored
+  kWrongFrame,          // not in the net frame (convert with to_net_frame first); ignored
+  kInvalidMeasurement,  // fails pose_problem(); ignored
 };
 
 const char* to_string(FilterUpdateStatus status);

@@ -25,8 +25,8 @@
 namespace gnep::vil {
 
 enum class PositionFrame : std::uint8_t {
-  Geodetic = 0,
-  Net = 1,
+  kGeodetic = 0,
+  kNet = 1,
 };
 
 struct GeoPoint {
@@ -38,7 +38,7 @@ struct PoseMeasurement {
   // When the car was at this pose: seconds since the Unix epoch, on the
   // sender's clock (the time of the GNSS/INS solution, not of sending).
   double time_s = 0.0;
-  PositionFrame frame = PositionFrame::Net;
+  PositionFrame frame = PositionFrame::kNet;
   GeoPoint geo;       // meaningful when frame == Geodetic
   core::PointXY net;  // meaningful when frame == Net
   std::optional<double> heading_rad;

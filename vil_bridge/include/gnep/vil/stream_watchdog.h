@@ -3,7 +3,7 @@
 // fresh again once poses come at the normal rate again. All times are the
 // receiver's monotonic clock at receipt (vil_clock.h: monotonic_clock_s),
 // never the sender's timestamps, so a sender's clock error cannot hide a
-// silence. Feed it accepted poses only (DecodeStatus::Ok): forged or replayed
+// silence. Feed it accepted poses only (DecodeStatus::kOk): forged or replayed
 // packets must not keep a dead stream alive.
 #include <cstdint>
 
@@ -30,15 +30,15 @@ struct StreamWatchdogOptions {
 };
 
 enum class StreamState : std::uint8_t {
-  NeverSeen,  // no pose yet (treated as stale)
-  Fresh,
-  Stale,
+  kNeverSeen,  // no pose yet (treated as stale)
+  kFresh,
+  kStale,
 };
 
 enum class WatchdogTransition : std::uint8_t {
-  None,
-  BecameFresh,  // from NeverSeen or Stale
-  BecameStale,
+  kNone,
+  kBecameFresh,  // from NeverSeen or Stale
+  kBecameStale,
 };
 
 const char* to_string(StreamState state);
@@ -53,7 +53,7 @@ class StreamWatchdog {
   WatchdogTransition update(double now_s);
 
   StreamState state() const { return state_; }
-  bool stale() const { return state_ != StreamState::Fresh; }
+  bool stale() const { return state_ != StreamState::kFresh; }
   // Seconds since the last pose (infinity before the first).
   double silence_s(double now_s) const;
   // How many times the stream went stale after having been fresh.
@@ -62,7 +62,7 @@ class StreamWatchdog {
 
  private:
   StreamWatchdogOptions options_;
-  StreamState state_ = StreamState::NeverSeen;
+  StreamState state_ = StreamState::kNeverSeen;
   bool have_pose_ = false;
   double last_pose_s_ = 0.0;
   int streak_ = 0;  // consecutive poses at the normal rate while not fresh

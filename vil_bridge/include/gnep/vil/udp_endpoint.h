@@ -74,15 +74,15 @@ class UdpReceiver {
 };
 
 enum class SendStatus {
-  Sent,        // the whole datagram went to the kernel
-  WouldBlock,  // the socket buffer is full; the datagram was not sent
-  Refused,     // an earlier datagram drew "port unreachable": nobody listens there (yet)
-  TooLarge,    // larger than the path allows (EMSGSIZE)
-  Failed,      // any other error; SendResult::error_number says which
+  kSent,        // the whole datagram went to the kernel
+  kWouldBlock,  // the socket buffer is full; the datagram was not sent
+  kRefused,     // an earlier datagram drew "port unreachable": nobody listens there (yet)
+  kTooLarge,    // larger than the path allows (EMSGSIZE)
+  kFailed,      // any other error; SendResult::error_number says which
 };
 
 struct SendResult {
-  SendStatus status = SendStatus::Sent;
+  SendStatus status = SendStatus::kSent;
   int error_number = 0;  // errno for everything but Sent
 };
 

@@ -86,8 +86,8 @@ class CavController {
 };
 
 // How the MPC planners run, from the command line.
-struct PlannerConfig {
-  planner::SolverKind solver = planner::SolverKind::BranchAndBound;  // --solver (planner::parse_solver_kind)
+struct PlannerOptions {
+  planner::SolverKind solver = planner::SolverKind::kBranchAndBound;  // --solver (planner::parse_solver_kind)
   PlantKind plant = PlantKind::kTracker;                              // --plant
   // Cap on best-response rounds per planning step (--gne-iterations; auto is
   // planner::kAutoBestResponseRounds). Unset: the scenario's, else 1.
@@ -104,6 +104,6 @@ struct PlannerConfig {
 
 // The planners this build has; make_controller throws core::InputError for others.
 std::vector<std::string> controller_names();
-std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerConfig& config = {});
+std::unique_ptr<CavController> make_controller(const std::string& name, const PlannerOptions& config = {});
 
 }  // namespace gnep::cosim

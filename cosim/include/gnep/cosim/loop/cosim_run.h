@@ -35,7 +35,7 @@ struct RealTimeStats {
 struct RunOptions {
   Scenario scenario;
   std::string planner = "sumo";
-  PlannerConfig planner_config;  // how gnep/baseline run
+  PlannerOptions planner_config;  // how gnep/baseline run
   // Also write DIR/intentions.csv: every shared intention at every planning step.
   bool write_intentions = false;
   std::uint64_t seed = 1;

@@ -105,7 +105,7 @@ class MpcController final : public CavController {
 
 // The options of the MPC planner `name` (gnep, ...) as the command line sets
 // them; throws core::InputError for a bad solver or plant name.
-MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerConfig& config);
+MpcControllerOptions mpc_controller_options(const std::string& name, const PlannerOptions& config);
 
 // The MPC's own model (8) as the plant: no mismatch, no noise.
 class IdealPlant final : public CavPlant {

@@ -15,14 +15,14 @@
 
 namespace gnep::vil::car_sim {
 
-// The SiL tracker's noise (tracker::DefaultNoiseCovariance(), given per
+// The SiL tracker's noise (tracker::default_noise_covariance(), given per
 // 0.1 s step) rescaled to a step of step_s: a random walk's variance grows
 // with time, so covariance * step_s / 0.1 keeps the spread per second the
 // same at the plant's 100 Hz as in the 10 Hz SiL.
 Eigen::Matrix<double, 5, 5> plant_noise_covariance(double step_s);
 
 struct CarPlantOptions {
-  tracker::KinematicModelParameters model;  // wheelbase, tau: as the SiL tracker
+  tracker::KinematicModelParams model;  // wheelbase, tau: as the SiL tracker
   // 100 Hz: ten plant steps per control period (the NMPC runs at 10 Hz), as
   // the SiL tracker's 10 RK4 sub-steps per 0.1 s.
   double step_s = 0.01;
@@ -42,7 +42,7 @@ class CarPlant {
   // (clamped to the limits), then the model is integrated (RK4) with the
   // acceleration command and that angle held over the step, then W is added.
   // Speed never goes below 0 (noise at standstill must not reverse the car).
-  void Step(double acceleration_command_mps2, double steering_rate_radps);
+  void step(double acceleration_command_mps2, double steering_rate_radps);
 
   const tracker::VehicleState& state() const { return state_; }
   double steering_rad() const { return steering_rad_; }

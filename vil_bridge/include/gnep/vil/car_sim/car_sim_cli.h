@@ -21,7 +21,7 @@ namespace gnep::vil::car_sim {
 
 struct CarSimCommandLine {
   bool help = false;  // --help: print car_sim_usage() and exit 0
-  CarSimConfig config;
+  CarSimOptions config;
 };
 
 // args: the arguments after the program name.

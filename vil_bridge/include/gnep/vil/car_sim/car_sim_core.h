@@ -74,10 +74,10 @@ struct CarSimCoreOptions {
 };
 
 enum class CommandOutcome {
-  Started,         // the first usable command: the car was placed and took its plan
-  Used,            // the plan replaced the previous one
-  KeptLastPlan,    // flagged pose_stream_stale: the car keeps tracking the last plan
-  Rejected,        // no usable plan in it (problem says why); nothing changed
+  kStarted,         // the first usable command: the car was placed and took its plan
+  kUsed,            // the plan replaced the previous one
+  kKeptLastPlan,    // flagged pose_stream_stale: the car keeps tracking the last plan
+  kRejected,        // no usable plan in it (problem says why); nothing changed
 };
 
 const char* to_string(CommandOutcome outcome);

@@ -41,7 +41,7 @@ struct PoseGap {
   double length_s = 0.0;
 };
 
-struct CarSimConfig {
+struct CarSimOptions {
   UdpAddress poses_to;     // the bridge's pose address (--poses-to)
   UdpAddress commands_on;  // where the car listens for commands (--commands-on)
   std::string key_file;    // the shared key (--key-file)
@@ -64,11 +64,11 @@ struct CarSimConfig {
   std::optional<PoseGap> pose_gap;  // none: poses all the time
 };
 
-enum class StopReason { IdleTimeout, MaxTime, Signal };
+enum class StopReason { kIdleTimeout, kMaxTime, kSignal };
 const char* to_string(StopReason reason);
 
 struct CarSimReport {
-  StopReason reason = StopReason::MaxTime;
+  StopReason reason = StopReason::kMaxTime;
   bool started = false;
   double run_time_s = 0.0;
   std::uint64_t poses_sent = 0;
@@ -90,7 +90,7 @@ struct CarSimReport {
 // Throws core::InputError for a bad key file, std::runtime_error when a
 // socket cannot be opened or bound. `log` gets progress lines (start, stale
 // transitions, rejected commands, send failures).
-CarSimReport run_car_sim(const CarSimConfig& config, const volatile std::sig_atomic_t* stop_requested,
+CarSimReport run_car_sim(const CarSimOptions& config, const volatile std::sig_atomic_t* stop_requested,
                          std::ostream& log);
 
 // The one-line summary printed on exit.
