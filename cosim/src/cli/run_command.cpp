@@ -57,7 +57,7 @@ void print_result(const nlohmann::json& s, const std::filesystem::path& out) {
   for (const auto& [id, v] : s["vehicles"].items()) {
     std::printf("  %-7s %9.2f %14.2f %14.2f %8s %10.2f%s\n", id.c_str(), v["energy_g"].get<double>(),
                 v["energy_sumo_g"].get<double>(), fmt(v["travel_time_s"]), v["reached_end"].get<bool>() ? "yes" : "NO",
-                fmt(v["min_gap_m"]), id == s["ego_id"] ? "   (ego)" : "");
+                fmt(v["min_gap_m"]), s["ego_id"] == id ? "   (ego)" : "");
   }
   const auto& g = s["group"];
   std::printf("  %-7s %9.2f %14.2f %14.2f %8s\n", "group", g["energy_g"].get<double>(),

@@ -35,13 +35,19 @@ const std::vector<core::OptionSpec>& sweep_options() {
   static const std::vector<core::OptionSpec> specs = {
       {"--out", "DIR", "sweep directory (required); a sweep started again in the same\n"
                        "DIR skips the runs that are complete"},
-      {"--set", "paper|all", "paper: the four sub-scenarios of Table I (default);\nall: the 24 permutations of (17, 14, 11, 8) m/s"},
+      {"--set", "paper|all|penetration",
+       "paper: the four sub-scenarios of Table I (default);\nall: the 24 permutations of (17, 14, 11, 8) m/s;\n"
+       "penetration: the base scenario's mixed traffic with a share of its\ninserted vehicles CAVs (see --penetrations)"},
+      {"--penetrations", "LIST", "with --set penetration: comma-separated shares of CAVs in %,\n"
+                                 "whole numbers in [0, 100] (default: 0,25,50,75,100)"},
       {"--trials", "N", "trials per sub-scenario and planner; trial k has seed SEED + k (default: 3)"},
       {"--jobs", "J", "runs at a time (default: the number of cores, " + std::to_string(default_jobs()) + ")"},
       {"--planners", "LIST", "comma-separated planners (default: those this build has of\ngnep,baseline,sumo: " +
                                  join(controller_names()) + ")"},
       {"--seed", "SEED", "seed of trial 0 (default: 1)"},
-      {"--scenario", "FILE", "base scenario whose speed preferences are permuted\n(default: sumo_nets/scenarios/paper_1.yaml)"},
+      {"--scenario", "FILE", "base scenario whose speed preferences are permuted, or whose\nmixed traffic "
+                             "--set penetration automates (default:\nsumo_nets/scenarios/paper_1.yaml; with "
+                             "--set penetration mixed_16.yaml)"},
       {"--no-figures", "", "skip the figures (DIR/figures/*.png, drawn by tools/plot_figures.py\nwith Debian's /usr/bin/python3 and matplotlib)"},
       {"--help", "", "this text"},
   };
@@ -77,22 +83,50 @@ std::vector<std::string> default_planners() {
   return planners;
 }
 
+// Whole percentages in [0, 100], each once.
+std::vector<int> parse_penetrations(const std::string& text) {
+  const std::string expected = "comma-separated whole percentages in [0, 100], each once";
+  std::vector<int> percents;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    const auto p = static_cast<int>(core::parse_count("--penetrations", item, 0, 100));
+    if (std::find(percents.begin(), percents.end(), p) != percents.end()) {
+      throw core::field_error("command line", "--penetrations", expected, "'" + text + "' (" + item + " twice)");
+    }
+    percents.push_back(p);
+  }
+  if (percents.empty()) throw core::field_error("command line", "--penetrations", expected, "'" + text + "'");
+  return percents;
+}
+
 SweepOptions parse_sweep_options(const core::ParsedOptions& parsed) {
   SweepOptions options;
   const auto out = parsed.get("--out");
   if (!out) throw core::InputError("command line: sweep needs --out DIR (see 'gnep-cosim sweep --help')");
   options.out_dir = *out;
   options.set = parsed.get("--set").value_or("paper");
-  if (options.set != "paper" && options.set != "all") {
-    throw core::field_error("command line", "--set", "paper or all", "'" + options.set + "'");
+  check_sweep_set(options.set, "command line", "--set");
+  if (parsed.has("--penetrations")) {
+    if (options.set != "penetration") {
+      throw core::InputError("command line: option '--penetrations' needs --set penetration");
+    }
+    options.penetrations_percent = parse_penetrations(*parsed.get("--penetrations"));
   }
   options.trials = static_cast<int>(core::parse_count("--trials", parsed.get("--trials").value_or("3"), 1, 1000));
   options.jobs = static_cast<int>(
       core::parse_count("--jobs", parsed.get("--jobs").value_or(std::to_string(default_jobs())), 1, 256));
   options.planners = parsed.has("--planners") ? parse_planners(*parsed.get("--planners")) : default_planners();
   options.base_seed = core::parse_count("--seed", parsed.get("--seed").value_or("1"), 0, 4294967295ULL);
-  options.base_scenario = parsed.get("--scenario").value_or(default_scenario_file().string());
-  load_scenario(options.base_scenario);  // reports a bad base scenario before anything runs
+  const std::filesystem::path default_base =
+      options.set == "penetration" ? default_mixed_scenario_file() : default_scenario_file();
+  options.base_scenario = parsed.get("--scenario").value_or(default_base.string());
+  // Reports a bad base scenario (or one without mixed traffic for a
+  // penetration sweep, or penetrations it cannot tell apart) before anything runs.
+  if (options.set == "penetration") {
+    make_sweep_plan(options);
+  } else {
+    load_scenario(options.base_scenario);
+  }
   return options;
 }
 

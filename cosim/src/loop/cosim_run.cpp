@@ -104,7 +104,7 @@ struct Loop {
     LoopResult result;
     const auto wall_start = std::chrono::steady_clock::now();
     // The small margin keeps round-off in SUMO's clock from adding one step.
-    while (!metrics.all_reached_end() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
+    while (!metrics.run_complete() && snapshot.time_s - start_s < options.scenario.max_time_s - 1e-9) {
       const std::vector<CavPoseCommand> poses = controller.advance(snapshot, dt);
       write_poses(sumo, road, snapshot, poses);
       if (options.real_time) {
@@ -169,6 +169,7 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
     metrics.measure_traffic(options.scenario.travel_distance_m,
                             road.length_m() - 0.5 * sumo->type_length_m(options.scenario.cav_type_id));
   }
+  metrics.wait_for(setup.inserted_humans);
   TrajectoryLog log;
   std::unique_ptr<BirdseyeVideo> video;
   if (!options.video_file.empty()) {

@@ -25,6 +25,7 @@ double standard_normal(std::mt19937_64& rng) {
 }  // namespace
 
 int pattern_size(const MixedInsertionSpec& spec) {
+  if (spec.vehicles > 0) return spec.vehicles;
   if (spec.cavs <= 0) return 0;
   return std::max(spec.cavs, static_cast<int>(std::lround(spec.cavs / spec.cav_penetration)));
 }
@@ -42,6 +43,15 @@ std::vector<PatternVehicle> insertion_pattern(const MixedInsertionSpec& spec, in
   }
   std::vector<bool> is_cav(static_cast<std::size_t>(n), false);
   for (int i = 0; i < spec.cavs; ++i) is_cav[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = true;
+  // A desired speed for every slot, drawn whether or not the slot is a CAV:
+  // with the same slots and seed, a penetration sweep then gets nested CAV
+  // sets (the first k of the same permutation) and each slot's CAV the same
+  // desired speed at every penetration, so only the automation changes.
+  std::vector<double> slot_speed(static_cast<std::size_t>(n));
+  for (double& v : slot_speed) {
+    const double drawn = spec.cav_speed.mean_mps + spec.cav_speed.dev_mps * standard_normal(rng);
+    v = std::clamp(drawn, spec.cav_speed.min_mps, spec.cav_speed.max_mps);
+  }
   std::vector<PatternVehicle> out;
   int cavs = 0, humans = 0;
   for (int j = 0; j < n; ++j) {
@@ -51,8 +61,7 @@ std::vector<PatternVehicle> insertion_pattern(const MixedInsertionSpec& spec, in
     v.s_m = j * spec.spacing_m;
     if (v.cav) {
       v.id = "cav" + std::to_string(++cavs);
-      const double drawn = spec.cav_speed.mean_mps + spec.cav_speed.dev_mps * standard_normal(rng);
-      v.speed_preference_mps = std::clamp(drawn, spec.cav_speed.min_mps, spec.cav_speed.max_mps);
+      v.speed_preference_mps = slot_speed[static_cast<std::size_t>(j)];
     } else {
       v.id = "hv" + std::to_string(++humans);
     }

@@ -195,6 +195,10 @@ std::filesystem::path default_scenario_file() {
   return std::filesystem::path(GNEP_DATA_DIR) / "scenarios" / "paper_1.yaml";
 }
 
+std::filesystem::path default_mixed_scenario_file() {
+  return std::filesystem::path(GNEP_DATA_DIR) / "scenarios" / "mixed_16.yaml";
+}
+
 std::string cav_id(std::size_t index) { return "cav" + std::to_string(index + 1); }
 
 }  // namespace gnep::cosim

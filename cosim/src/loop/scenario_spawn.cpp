@@ -171,9 +171,13 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
     const double length = v.cav ? cav_length : sumo.type_length_m(type);
     sumo.add_vehicle(v.id, kRouteId, type, v.lane, v.s_m + scenario.road_origin_m + length / 2,
                      scenario_start_speed_mps(scenario));
-    if (v.cav) setup.cavs.push_back({v.id, v.speed_preference_mps, v.s_m + scenario.travel_distance_m});
+    if (v.cav) {
+      setup.cavs.push_back({v.id, v.speed_preference_mps, v.s_m + scenario.travel_distance_m});
+    } else {
+      setup.inserted_humans.push_back(v.id);
+    }
   }
-  setup.ego_id = setup.cavs.front().id;
+  if (!setup.cavs.empty()) setup.ego_id = setup.cavs.front().id;
   if (scenario.impeding.enabled) {
     sumo.add_vehicle(kImpedingVehicleId, kRouteId, scenario.impeding.type_id, scenario.impeding.lane,
                      scenario.impeding.start_m + scenario.road_origin_m + iv_length / 2,

@@ -1,8 +1,10 @@
 #include "gnep/cosim/loop/scenario_traffic.h"
 
+#include <cmath>
 #include <set>
 #include <sstream>
 
+#include "gnep/cosim/loop/insertion_pattern.h"
 #include "scenario_fields.h"
 
 namespace gnep::cosim {
@@ -70,15 +72,33 @@ void read_cav_speed(const FieldReader& r, const YAML::Node& node, const std::str
 }
 
 void read_mixed(const FieldReader& r, const YAML::Node& node, const std::string& prefix, MixedInsertionSpec& m) {
+  bool has_cavs = false, has_penetration = false;
   r.each_field(node, prefix, {
-      {"cavs", [&](auto& n, auto& f) { m.cavs = r.integer(n, f, 1, kMaxCavs); }},
-      {"cav_penetration", [&](auto& n, auto& f) { m.cav_penetration = r.number(n, f, 0.01, 1.0, ""); }},
+      {"cavs", [&](auto& n, auto& f) {
+         m.cavs = r.integer(n, f, 0, kMaxCavs);
+         has_cavs = true;
+       }},
+      {"cav_penetration", [&](auto& n, auto& f) {
+         m.cav_penetration = r.number(n, f, 0.0, 1.0, "");
+         has_penetration = true;
+       }},
+      {"vehicles", [&](auto& n, auto& f) { m.vehicles = r.integer(n, f, 1, kMaxPatternVehicles); }},
       // Below a vehicle length per lane (2 x spacing) the slots would overlap.
       {"spacing_m", [&](auto& n, auto& f) { m.spacing_m = r.number(n, f, 3.0, 500.0, "m"); }},
       {"speed_mps", [&](auto& n, auto& f) { m.speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
       {"cav_speed", [&](auto& n, auto& f) { read_cav_speed(r, n, f, m.cav_speed); }},
   });
-  if (!m.enabled()) throw r.error(node, prefix + ".cavs", "the number of CAVs (field missing)");
+  if (m.vehicles == 0) {
+    // Without the slot count the CAVs and their share define it.
+    if (m.cavs == 0) throw r.error(node, prefix + ".cavs", "the number of CAVs, at least 1 (or vehicles)");
+    if (m.cav_penetration < 0.01) throw r.error(node, prefix + ".cav_penetration", "a number in [0.01, 1] with cavs");
+    return;
+  }
+  if (has_cavs && has_penetration) throw r.error(node, prefix, "cavs or cav_penetration with vehicles, not both");
+  if (!has_cavs) m.cavs = static_cast<int>(std::lround(m.cav_penetration * m.vehicles));
+  if (m.cavs > m.vehicles) throw r.error(node, prefix + ".cavs", "at most vehicles (" + std::to_string(m.vehicles) + ")");
+  if (m.cavs > kMaxCavs) throw r.error(node, prefix + ".cav_penetration", "at most " + std::to_string(kMaxCavs) + " CAVs");
+  m.cav_penetration = static_cast<double>(m.cavs) / m.vehicles;
 }
 
 }  // namespace
@@ -126,8 +146,15 @@ std::string traffic_to_yaml(const TrafficSpec& traffic) {
   }
   if (const MixedInsertionSpec& m = traffic.mixed_insertion; m.enabled()) {
     y << "  mixed_insertion:\n"
-      << "    cavs: " << m.cavs << "\n"
-      << "    cav_penetration: " << m.cav_penetration << "\n"
+      << "    cavs: " << m.cavs << "\n";
+    // With the slot count the share follows from it; written, it would be a
+    // second definition of the CAVs.
+    if (m.vehicles > 0) {
+      y << "    vehicles: " << m.vehicles << "\n";
+    } else {
+      y << "    cav_penetration: " << m.cav_penetration << "\n";
+    }
+    y
       << "    spacing_m: " << m.spacing_m << "\n"
       << "    speed_mps: " << m.speed_mps << "\n"
       << "    cav_speed: {mean_mps: " << m.cav_speed.mean_mps << ", dev_mps: " << m.cav_speed.dev_mps
@@ -152,6 +179,7 @@ nlohmann::json traffic_to_json(const TrafficSpec& traffic) {
   if (const MixedInsertionSpec& m = traffic.mixed_insertion; m.enabled()) {
     mixed = {{"cavs", m.cavs},
              {"cav_penetration", m.cav_penetration},
+             {"vehicles", pattern_size(m)},
              {"spacing_m", m.spacing_m},
              {"speed_mps", m.speed_mps},
              {"cav_speed",

@@ -182,6 +182,18 @@ bool RunMetrics::all_reached_end() const {
   return std::all_of(cavs_.begin(), cavs_.end(), [](const auto& entry) { return entry.second.reached_end; });
 }
 
+void RunMetrics::wait_for(const std::vector<std::string>& human_ids) { waited_humans_ = human_ids; }
+
+bool RunMetrics::run_complete() const {
+  if (!all_reached_end()) return false;
+  // A waited-for human that is not measured (off the road's measurable part)
+  // never arrives: the run then lasts max_time_s, visibly.
+  return std::all_of(waited_humans_.begin(), waited_humans_.end(), [&](const std::string& id) {
+    auto it = humans_.find(id);
+    return it != humans_.end() && it->second.reached_end;
+  });
+}
+
 int RunMetrics::collision_count(const std::string& source) const {
   return static_cast<int>(std::count_if(events_.begin(), events_.end(),
                                         [&](const CollisionEvent& e) { return e.source == source; }));

@@ -49,6 +49,8 @@ nlohmann::json group_to_json(const RunMetrics& metrics) {
     energy_sumo += m.energy_sumo_g;
     travel += m.travel_time_s;  // NaN when any CAV did not arrive
   }
+  // No CAVs (a 0 % penetration run): no group travel time, rather than 0 s.
+  if (metrics.cavs().empty()) travel = NAN;
   return {{"energy_g", energy},
           {"energy_sumo_g", energy_sumo},
           {"travel_time_s", number_or_null(travel)},
@@ -127,7 +129,7 @@ nlohmann::json make_summary(const RunOptions& options, const RunMetrics& metrics
       {"planner", options.planner},
       {"seed", options.seed},
       {"scenario", scenario_to_json(options.scenario)},
-      {"ego_id", facts.ego_id},
+      {"ego_id", facts.ego_id.empty() ? nlohmann::json(nullptr) : nlohmann::json(facts.ego_id)},
       {"vehicles", vehicles_to_json(metrics)},
       {"group", group_to_json(metrics)},
       {"traffic", traffic_metrics_to_json(metrics, facts.traffic_cleared)},

@@ -14,6 +14,10 @@ void write_tables(const std::filesystem::path& dir, const std::vector<SweepRecor
   const SweepTables tables = make_sweep_tables(records);
   write_file_atomically(dir / "table.md", tables.markdown);
   write_file_atomically(dir / "table.csv", tables.csv);
+  if (!tables.groups_csv.empty()) {
+    write_file_atomically(dir / "table_groups.csv", tables.groups_csv);
+    std::cout << "sweep: wrote " << (dir / "table_groups.csv").string() << "\n";
+  }
   std::cout << "sweep: wrote " << (dir / "table.md").string() << " and " << (dir / "table.csv").string() << "\n";
 }
 

@@ -30,12 +30,15 @@ T manifest_field(const nlohmann::json& manifest, const std::string& key, const s
 }  // namespace
 
 void write_sweep_manifest(const SweepOptions& options) {
-  const nlohmann::json manifest = {{"schema_version", 1},
-                                   {"set", options.set},
-                                   {"trials", options.trials},
-                                   {"planners", options.planners},
-                                   {"base_seed", options.base_seed},
-                                   {"base_scenario", std::filesystem::absolute(options.base_scenario).string()}};
+  nlohmann::json manifest = {{"schema_version", 1},
+                             {"set", options.set},
+                             {"trials", options.trials},
+                             {"planners", options.planners},
+                             {"base_seed", options.base_seed},
+                             {"base_scenario", std::filesystem::absolute(options.base_scenario).string()}};
+  // Every engine and subcommand makes its plan from the manifest, so the
+  // penetrations must be in it; only there, so older manifests still read.
+  if (options.set == "penetration") manifest["penetrations_percent"] = options.penetrations_percent;
   std::filesystem::create_directories(options.out_dir);
   write_file_atomically(manifest_file(options.out_dir), manifest.dump(2) + "\n");
 }
@@ -49,8 +52,16 @@ SweepOptions read_sweep_manifest(const std::filesystem::path& dir) {
   }
   SweepOptions options;
   options.out_dir = dir;
-  options.set = manifest_field<std::string>(*manifest, "set", file, "paper or all");
-  if (options.set != "paper" && options.set != "all") throw core::field_error(file.string(), "set", "paper or all", options.set);
+  options.set = manifest_field<std::string>(*manifest, "set", file, "paper, all or penetration");
+  check_sweep_set(options.set, file.string(), "set");
+  if (options.set == "penetration") {
+    const std::string expected = "a list of whole percentages in [0, 100]";
+    options.penetrations_percent = manifest_field<std::vector<int>>(*manifest, "penetrations_percent", file, expected);
+    for (int p : options.penetrations_percent) {
+      if (p < 0 || p > 100) throw core::field_error(file.string(), "penetrations_percent", expected, std::to_string(p));
+    }
+    if (options.penetrations_percent.empty()) throw core::field_error(file.string(), "penetrations_percent", expected, "[]");
+  }
   options.trials = manifest_field<int>(*manifest, "trials", file, "a whole number >= 1");
   if (options.trials < 1) throw core::field_error(file.string(), "trials", "a whole number >= 1", std::to_string(options.trials));
   options.planners = manifest_field<std::vector<std::string>>(*manifest, "planners", file, "a list of planner names");

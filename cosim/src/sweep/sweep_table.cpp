@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 
@@ -37,11 +38,54 @@ const std::vector<Metric>& metrics() {
 
 // One figure of a run's summary; NaN when it does not exist (e.g. a CAV that
 // never arrived has no travel time).
+// A run without CAVs (0 % penetration) has no ego.
 double figure(const nlohmann::json& s, const Metric& m, const std::string& energy_key) {
+  if (!m.group && !s.value("ego_id", nlohmann::json()).is_string()) return NAN;
   const nlohmann::json& node =
       m.group ? s["group"] : s["vehicles"][s["ego_id"].get<std::string>()];
   const nlohmann::json& value = node[m.travel_time ? "travel_time_s" : energy_key];
   return value.is_number() ? value.get<double>() : NAN;
+}
+
+// The flow-weighted traffic groups of summary.json (traffic.groups): every
+// vehicle that covered the travel distance counts once.
+struct GroupMetric {
+  std::string group;    // all, cavs, humans
+  std::string key;      // field of traffic.groups.<group>
+  std::string heading;  // column heading
+};
+
+const std::vector<GroupMetric>& group_metrics() {
+  static const std::vector<GroupMetric> m = {
+      {"all", "energy_sumo_g_mean", "all: energy [g/veh]"},
+      {"all", "travel_time_s_mean", "all: travel time [s]"},
+      {"cavs", "energy_sumo_g_mean", "CAVs: energy [g/veh]"},
+      {"cavs", "travel_time_s_mean", "CAVs: travel time [s]"},
+      {"humans", "energy_sumo_g_mean", "humans: energy [g/veh]"},
+      {"humans", "travel_time_s_mean", "humans: travel time [s]"},
+  };
+  return m;
+}
+
+// The node at keys..., or null when a step is missing (a summary is read, not trusted).
+const nlohmann::json& at_path(const nlohmann::json& s, std::initializer_list<std::string> keys) {
+  static const nlohmann::json missing;
+  const nlohmann::json* node = &s;
+  for (const std::string& key : keys) {
+    if (!node->is_object() || !node->contains(key)) return missing;
+    node = &(*node)[key];
+  }
+  return *node;
+}
+
+double group_figure(const nlohmann::json& s, const GroupMetric& m) {
+  const nlohmann::json& v = at_path(s, {"traffic", "groups", m.group, m.key});
+  return v.is_number() ? v.get<double>() : NAN;
+}
+
+int count_at(const nlohmann::json& s, std::initializer_list<std::string> keys) {
+  const nlohmann::json& v = at_path(s, keys);
+  return v.is_number_integer() ? v.get<int>() : 0;
 }
 
 struct Stats {
@@ -93,6 +137,14 @@ std::string cell(const Stats& s) {
   return out.str();
 }
 
+std::string speeds_text(const std::vector<double>& v);
+
+// How a row names its scenario: the speed preferences, or the share of CAVs.
+std::string scenario_label(const SweepJob& job) {
+  if (job.penetration_percent) return std::to_string(*job.penetration_percent) + " % CAVs";
+  return speeds_text(job.speed_preferences_mps);
+}
+
 std::string speeds_text(const std::vector<double>& v) {
   std::ostringstream out;
   out << "(";
@@ -103,7 +155,8 @@ std::string speeds_text(const std::vector<double>& v) {
 
 // Summaries indexed by scenario, planner and trial; scenarios in plan order.
 struct Index {
-  std::vector<std::pair<std::string, std::vector<double>>> scenarios;
+  std::vector<std::pair<std::string, std::string>> scenarios;  // name, label
+  std::string heading = "Sub-scenario [m/s]";                  // of the label column
   std::map<std::string, std::map<std::string, std::map<int, const nlohmann::json*>>> runs;
   int trials = 0;
   bool has(const std::string& planner) const {
@@ -120,8 +173,9 @@ Index index_records(const std::vector<SweepRecord>& records) {
     if (index.scenarios.empty() || index.scenarios.back().first != r.job.scenario_name) {
       bool seen = false;
       for (const auto& s : index.scenarios) seen |= s.first == r.job.scenario_name;
-      if (!seen) index.scenarios.emplace_back(r.job.scenario_name, r.job.speed_preferences_mps);
+      if (!seen) index.scenarios.emplace_back(r.job.scenario_name, scenario_label(r.job));
     }
+    if (r.job.penetration_percent) index.heading = "CAV penetration";
     index.trials = std::max(index.trials, r.job.trial + 1);
     if (r.summary) index.runs[r.job.scenario_name][r.job.planner][r.job.trial] = &*r.summary;
   }
@@ -148,15 +202,15 @@ Stats improvement(const Index& index, const std::string& scenario, const std::st
 void improvement_table(std::ostringstream& md, std::ostringstream& csv, const Index& index, const std::string& title,
                        const std::string& planner, const std::string& reference, const std::string& energy_key,
                        bool with_paper) {
-  md << "### " << title << "\n\n| S.No. | Sub-scenario [m/s] |";
+  md << "### " << title << "\n\n| S.No. | " << index.heading << " |";
   for (const auto& m : metrics()) md << " " << m.name << " |";
   md << "\n|---|---|";
   for (std::size_t i = 0; i < metrics().size(); ++i) md << "---|";
   md << "\n";
   int row = 0;
   std::vector<int> better(metrics().size(), 0), worse(metrics().size(), 0);
-  for (const auto& [scenario, speeds] : index.scenarios) {
-    md << "| " << ++row << " | " << speeds_text(speeds) << " |";
+  for (const auto& [scenario, label] : index.scenarios) {
+    md << "| " << ++row << " | " << label << " |";
     auto paper = paper_table_1().find(scenario);
     for (std::size_t i = 0; i < metrics().size(); ++i) {
       const Metric& m = metrics()[i];
@@ -167,7 +221,7 @@ void improvement_table(std::ostringstream& md, std::ostringstream& csv, const In
       const bool paper_cell = with_paper && paper != paper_table_1().end();
       if (paper_cell) md << " (paper " << paper->second[i] << ")";
       md << " |";
-      csv << scenario << ",\"" << speeds_text(speeds) << "\"," << planner << "," << reference << "," << energy_key << ","
+      csv << scenario << ",\"" << label << "\"," << planner << "," << reference << "," << energy_key << ","
           << m.key << "," << (s.n ? std::to_string(s.mean) : "") << "," << (s.n > 1 ? std::to_string(s.sd) : "") << ","
           << number(s.ci_low) << "," << number(s.ci_high) << "," << s.n << ","
           << (paper_cell ? std::to_string(paper->second[i]) : "") << "\n";
@@ -182,9 +236,9 @@ void improvement_table(std::ostringstream& md, std::ostringstream& csv, const In
 
 void absolute_table(std::ostringstream& md, const Index& index, const std::vector<std::string>& planners) {
   md << "### Mean figures per planner (fuel model (17); travel times in s)\n\n"
-     << "| Sub-scenario [m/s] | planner | runs | energy ego [g] | energy group [g] | travel time ego [s] | "
+     << "| " << index.heading << " | planner | runs | energy ego [g] | energy group [g] | travel time ego [s] | "
         "travel time group [s] | collisions |\n|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [scenario, speeds] : index.scenarios) {
+  for (const auto& [scenario, label] : index.scenarios) {
     for (const auto& planner : planners) {
       auto sr = index.runs.find(scenario);
       if (sr == index.runs.end() || !sr->second.count(planner)) continue;
@@ -197,12 +251,66 @@ void absolute_table(std::ostringstream& md, const Index& index, const std::vecto
         }
         collisions += (*s)["collisions"]["sumo"].get<int>() + (*s)["collisions"]["geometric"].get<int>();
       }
-      md << "| " << speeds_text(speeds) << " | " << planner << " | " << sr->second.at(planner).size() << " |";
+      md << "| " << label << " | " << planner << " | " << sr->second.at(planner).size() << " |";
       for (const auto& c : columns) md << " " << cell(stats(c)) << " |";
       md << " " << collisions << " |\n";
     }
   }
   md << "\n";
+}
+
+bool has_traffic_groups(const Index& index) {
+  for (const auto& [scenario, by_planner] : index.runs) {
+    for (const auto& [planner, by_trial] : by_planner) {
+      for (const auto& [trial, s] : by_trial) {
+        // Every summary has the groups; only a scenario with traffic has humans in them.
+        if (!at_path(*s, {"scenario", "traffic"}).is_null()) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// The traffic groups' absolute figures per scenario and planner, mean ± sd
+// over the trials, with the CAVs that arrived and the collisions beside them.
+void group_table(std::ostringstream& md, std::ostringstream& csv, const Index& index,
+                 const std::vector<std::string>& planners) {
+  md << "### Traffic groups per planner (flow-weighted: each vehicle that covered the travel distance counts "
+        "once; energy by SUMO's emission model, per vehicle)\n\n| "
+     << index.heading << " | planner | runs |";
+  for (const auto& m : group_metrics()) md << " " << m.heading << " |";
+  md << " CAVs arrived | collisions sumo / geometric |\n|---|---|---|";
+  for (std::size_t i = 0; i < group_metrics().size(); ++i) md << "---|";
+  md << "---|---|\n";
+  for (const auto& [scenario, label] : index.scenarios) {
+    auto sr = index.runs.find(scenario);
+    for (const auto& planner : planners) {
+      if (sr == index.runs.end() || !sr->second.count(planner)) continue;
+      const auto& by_trial = sr->second.at(planner);
+      md << "| " << label << " | " << planner << " | " << by_trial.size() << " |";
+      for (const auto& m : group_metrics()) {
+        std::vector<double> xs;
+        for (const auto& [trial, s] : by_trial) {
+          if (const double v = group_figure(*s, m); std::isfinite(v)) xs.push_back(v);
+        }
+        const Stats st = stats(xs);
+        md << " " << cell(st) << " |";
+        csv << scenario << ",\"" << label << "\"," << planner << "," << m.group << "," << m.key << ","
+            << number(st.mean) << "," << number(st.sd) << "," << number(st.ci_low) << "," << number(st.ci_high)
+            << "," << st.n << "\n";
+      }
+      int arrived = 0, cavs = 0, sumo = 0, geometric = 0;
+      for (const auto& [trial, s] : by_trial) {
+        arrived += count_at(*s, {"traffic", "groups", "cavs", "arrived"});
+        cavs += count_at(*s, {"traffic", "groups", "cavs", "vehicles"});
+        sumo += count_at(*s, {"collisions", "sumo"});
+        geometric += count_at(*s, {"collisions", "geometric"});
+      }
+      md << " " << arrived << " of " << cavs << " | " << sumo << " / " << geometric << " |\n";
+    }
+  }
+  md << "\nmean ± sample standard deviation over the trials [95 % confidence interval of the mean]; CAVs "
+        "arrived and collisions are totals over the trials.\n\n";
 }
 
 }  // namespace
@@ -238,6 +346,11 @@ SweepTables make_sweep_tables(const std::vector<SweepRecord>& records) {
                       "energy_g", false);
   }
   absolute_table(md, index, planners);
+  std::ostringstream groups_csv;
+  if (has_traffic_groups(index)) {
+    groups_csv << "scenario,label,planner,group,metric,mean,sd,ci95_low,ci95_high,trials\n";
+    group_table(md, groups_csv, index, planners);
+  }
   std::vector<std::string> missing;
   for (const auto& r : records) {
     if (!r.summary) missing.push_back(r.job.scenario_name + "/" + r.job.planner + "/trial" + std::to_string(r.job.trial));
@@ -247,7 +360,7 @@ SweepTables make_sweep_tables(const std::vector<SweepRecord>& records) {
     for (const auto& m : missing) md << "- " << m << "\n";
     md << "\n";
   }
-  return {md.str(), csv.str()};
+  return {md.str(), csv.str(), groups_csv.str()};
 }
 
 }  // namespace gnep::cosim

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 namespace gnep::cosim {
 namespace {
@@ -66,6 +68,33 @@ TEST(InsertionPattern, SameSeedSamePatternOtherSeedsOtherPatterns) {
   }
   // C(32, 16) patterns: ten seeds all giving a's pattern would be a broken draw.
   EXPECT_EQ(differing_seeds, 10);
+}
+
+// A penetration sweep keeps the slots and the seed: more CAVs add slots to
+// the fewer CAVs' ones, and a slot's CAV has one desired speed at every share.
+TEST(InsertionPattern, FixedSlotsGiveNestedCavsWithTheSameDesiredSpeeds) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    std::map<int, double> speed_of_slot;  // slot -> the desired speed of its CAV
+    std::set<int> fewer;
+    for (int cavs : {0, 8, 16, 24, 32}) {
+      MixedInsertionSpec s;
+      s.vehicles = 32;
+      s.cavs = cavs;
+      const auto p = insertion_pattern(s, 2, seed);
+      ASSERT_EQ(p.size(), 32u);
+      std::set<int> slots;
+      for (int j = 0; j < 32; ++j) {
+        if (!p[static_cast<std::size_t>(j)].cav) continue;
+        slots.insert(j);
+        const double v = p[static_cast<std::size_t>(j)].speed_preference_mps;
+        const auto [it, fresh] = speed_of_slot.emplace(j, v);
+        EXPECT_EQ(it->second, v) << "slot " << j << " at " << cavs << " CAVs, seed " << seed;
+      }
+      EXPECT_EQ(slots.size(), static_cast<std::size_t>(cavs));
+      for (int j : fewer) EXPECT_EQ(slots.count(j), 1u) << "slot " << j << " lost at " << cavs << " CAVs";
+      fewer = slots;
+    }
+  }
 }
 
 TEST(InsertionPattern, DesiredSpeedsFollowTheDistributionWithinItsBounds) {

@@ -130,6 +130,23 @@ TEST(ScenarioTraffic, ReadsTheMixedInsertionAndKeepsItInTheRoundTrip) {
   EXPECT_EQ(back.traffic.mixed_insertion.cavs, 32);
 }
 
+TEST(ScenarioTraffic, VehiclesFixTheSlotsAndAllowNoCavs) {
+  const std::string flows = "traffic:\n  flows: [{lane: 0}]\n  mixed_insertion: ";
+  const MixedInsertionSpec none = load(with_traffic(flows + "{vehicles: 20, cavs: 0}\n"), "none").traffic.mixed_insertion;
+  EXPECT_TRUE(none.enabled());
+  EXPECT_EQ(none.cavs, 0);
+  EXPECT_EQ(none.vehicles, 20);
+  EXPECT_DOUBLE_EQ(none.cav_penetration, 0.0);
+  // A share of the slots: round(0.3 x 20) = 6 CAVs, and the share they are.
+  const Scenario shared = load(with_traffic(flows + "{vehicles: 20, cav_penetration: 0.33}\n"), "shared");
+  EXPECT_EQ(shared.traffic.mixed_insertion.cavs, 7);  // 6.6 rounds to 7
+  EXPECT_DOUBLE_EQ(shared.traffic.mixed_insertion.cav_penetration, 0.35);
+  const Scenario back = load(scenario_to_yaml(shared), "shared_back");
+  EXPECT_EQ(scenario_to_yaml(back), scenario_to_yaml(shared));
+  EXPECT_EQ(back.traffic.mixed_insertion.vehicles, 20);
+  EXPECT_EQ(back.traffic.mixed_insertion.cavs, 7);
+}
+
 TEST(ScenarioTraffic, MixedInsertionBadValuesNameTheField) {
   const std::string flows = "traffic:\n  flows: [{lane: 0}]\n  mixed_insertion: ";
   struct Case {
@@ -146,6 +163,10 @@ TEST(ScenarioTraffic, MixedInsertionBadValuesNameTheField) {
       {flows + "{cavs: 4, cav_speed: {min_mps: 15, max_mps: 10}}\n", "traffic.mixed_insertion.cav_speed"},
       {flows + "{cavs: 4, cav_speed: {mean_mps: 0}}\n", "traffic.mixed_insertion.cav_speed.mean_mps"},
       {"traffic:\n  mixed_insertion: {cavs: 4}\n", "traffic.flows"},
+      {flows + "{vehicles: 0}\n", "traffic.mixed_insertion.vehicles"},
+      {flows + "{vehicles: 8, cavs: 9}\n", "traffic.mixed_insertion.cavs"},
+      {flows + "{vehicles: 64, cav_penetration: 0.75}\n", "traffic.mixed_insertion.cav_penetration"},  // 48 CAVs
+      {flows + "{vehicles: 8, cavs: 2, cav_penetration: 0.25}\n", "traffic.mixed_insertion"},
   };
   for (const Case& c : cases) {
     const std::string message = error_of(with_traffic(c.traffic), "bad_mixed");

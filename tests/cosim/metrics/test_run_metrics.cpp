@@ -131,6 +131,28 @@ TEST_F(RunMetricsTest, HumansAndTheFlowWeightedGroups) {
   EXPECT_NEAR(all.energy_sumo_g_mean, (4.0 + 4.5 + 2.0) / 3, 1e-12);
 }
 
+// The mixed pattern's humans keep the run going like CAVs; without CAVs
+// (a 0 % penetration run) only they do.
+TEST(RunMetricsWait, TheRunLastsUntilTheWaitedHumansArrive) {
+  RunMetrics metrics({}, FuelModelParams{}, 3.2);
+  metrics.measure_traffic(20.0, 100.0);
+  metrics.wait_for({"hv1", "hv2"});
+  metrics.start(at(0.0, {human("hv1", 0.0, 1.0), human("hv2", 10.0, 1.0), human("flow0.3", 30.0, 1.0)}));
+  EXPECT_TRUE(metrics.all_reached_end());  // no CAVs
+  EXPECT_FALSE(metrics.run_complete());
+  metrics.record_step(at(1.0, {human("hv1", 10.0, 1.0), human("hv2", 30.0, 1.0), human("flow0.3", 40.0, 1.0)}), 1.0, {});
+  EXPECT_FALSE(metrics.run_complete());  // hv2 arrived, hv1 not yet
+  metrics.record_step(at(2.0, {human("hv1", 20.0, 1.0), human("hv2", 40.0, 1.0)}), 1.0, {});
+  EXPECT_TRUE(metrics.run_complete());   // flow0.3 is measured but not waited for
+  EXPECT_FALSE(metrics.humans().at("flow0.3").reached_end);
+  // One waited for that is never measured keeps the run to its time limit.
+  RunMetrics never({}, FuelModelParams{}, 3.2);
+  never.measure_traffic(20.0, 100.0);
+  never.wait_for({"hv9"});
+  never.start(at(0.0, {human("hv1", 0.0, 1.0)}));
+  EXPECT_FALSE(never.run_complete());
+}
+
 TEST_F(RunMetricsTest, WithoutMeasureTrafficHumansAreNotMeasured) {
   metrics.start(at(0.0, {vehicle("cav1", 0.0, 0.0, 10.0), human("h", 5.0, 2.0)}));
   metrics.record_step(at(1.0, {vehicle("cav1", 10.0, 0.0, 10.0), human("h", 15.0, 2.0)}), 1.0, {});

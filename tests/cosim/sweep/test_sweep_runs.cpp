@@ -44,6 +44,58 @@ TEST(SweepRuns, ManifestGivesBackThePlan) {
   EXPECT_THROW(read_sweep_manifest(dir), core::InputError);
 }
 
+SweepOptions penetration_sweep(const std::filesystem::path& dir) {
+  SweepOptions options = two_planner_sweep(dir);
+  options.set = "penetration";
+  options.penetrations_percent = {0, 50, 100};
+  options.base_scenario = testing::data_dir() / "scenarios/mixed_16.yaml";
+  return options;
+}
+
+// The Slurm engine and sweep-status/collect plan from the manifest.
+TEST(SweepRuns, ManifestKeepsThePenetrations) {
+  const auto dir = fresh_temp_dir("sweep_manifest_penetration");
+  write_sweep_manifest(penetration_sweep(dir));
+  const SweepOptions read = read_sweep_manifest(dir);
+  EXPECT_EQ(read.set, "penetration");
+  EXPECT_EQ(read.penetrations_percent, (std::vector<int>{0, 50, 100}));
+  const auto a = make_sweep_plan(penetration_sweep(dir)), b = make_sweep_plan(read);
+  ASSERT_EQ(a.size(), 6u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].spec(), b[i].spec());
+  write_text(dir / "sweep.json",
+             "{\"set\": \"penetration\", \"trials\": 1, \"planners\": [\"gnep\"], \"base_seed\": 1, "
+             "\"base_scenario\": \"x.yaml\", \"penetrations_percent\": [50, 150]}");
+  try {
+    read_sweep_manifest(dir);
+    ADD_FAILURE() << "150 % read";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("penetrations_percent"), std::string::npos) << e.what();
+  }
+}
+
+// A run directory whose job.json records another penetration (the same name
+// pen_050 of a base with another pattern, or another share) is run again.
+TEST(SweepRuns, ResumeRedoesARunWhosePenetrationChanged) {
+  const auto dir = fresh_temp_dir("sweep_resume_penetration");
+  const auto plan = make_sweep_plan(penetration_sweep(dir));
+  for (const auto& job : plan) complete(job);
+  ASSERT_TRUE(incomplete_runs(read_sweep_records(plan)).empty());
+  SweepJob other = plan[2];  // pen_050/gnep
+  ASSERT_EQ(other.run_dir.parent_path().parent_path().filename(), "pen_050");
+  other.penetration_percent = 75;
+  write_text(plan[2].run_dir / "job.json", other.spec().dump());
+  EXPECT_EQ(incomplete_runs(read_sweep_records(plan)), (std::vector<std::size_t>{2}));
+  // A base whose pattern has 24 slots instead of 32 is other traffic at
+  // every share (even at 0 %, where both have no CAVs): every run is redone.
+  Scenario fewer = load_scenario(testing::data_dir() / "scenarios/mixed_16.yaml");
+  fewer.traffic.mixed_insertion.cavs = 12;  // 24 slots at 50 %
+  SweepOptions changed = penetration_sweep(dir);
+  changed.base_scenario = dir / "mixed_12.yaml";
+  write_text(changed.base_scenario, scenario_to_yaml(fewer));
+  EXPECT_EQ(incomplete_runs(read_sweep_records(make_sweep_plan(changed))).size(), plan.size());
+}
+
 TEST(SweepRuns, ResumeSelectsRunsWithoutACompleteSummaryOfTheirConfiguration) {
   const auto dir = fresh_temp_dir("sweep_resume_selection");
   const auto plan = make_sweep_plan(two_planner_sweep(dir));

@@ -73,5 +73,67 @@ TEST(SweepTable, UnpairedOrMissingFiguresAreNotAvailable) {
   EXPECT_NE(t.markdown.find("- paper_1/baseline/trial1"), std::string::npos) << t.markdown;
 }
 
+// A run in traffic: the flow-weighted groups of summary.json (traffic.groups)
+// and, with CAVs, an ego; without CAVs (0 %) no ego and an empty CAV group.
+nlohmann::json traffic_summary(int cavs, double all_g, double all_s, double cav_g, double cav_s, double human_g,
+                               double human_s) {
+  auto group = [](int n, double g, double s) {
+    return nlohmann::json{{"vehicles", n}, {"arrived", n},
+                          {"energy_sumo_g_mean", n ? nlohmann::json(g) : nlohmann::json(nullptr)},
+                          {"travel_time_s_mean", n ? nlohmann::json(s) : nlohmann::json(nullptr)}};
+  };
+  nlohmann::json s = cavs ? summary(cav_g, cav_g * cavs, cav_s, cav_s * cavs)
+                          : nlohmann::json{{"ego_id", nullptr},
+                                           {"vehicles", nlohmann::json::object()},
+                                           {"group", {{"energy_g", 0.0}, {"energy_sumo_g", 0.0}, {"travel_time_s", nullptr}}},
+                                           {"collisions", {{"sumo", 0}, {"geometric", 0}}}};
+  s["scenario"] = {{"traffic", {{"warmup_s", 150}}}};
+  s["traffic"] = {{"groups", {{"all", group(40, all_g, all_s)}, {"cavs", group(cavs, cav_g, cav_s)},
+                              {"humans", group(40 - cavs, human_g, human_s)}}}};
+  return s;
+}
+
+SweepRecord penetration_record(int percent, const std::string& planner, int trial, nlohmann::json s) {
+  SweepJob job;
+  job.scenario_name = percent ? "pen_050" : "pen_000";
+  job.penetration_percent = percent;
+  job.planner = planner;
+  job.trial = trial;
+  return {job, std::move(s)};
+}
+
+TEST(SweepTable, TrafficGroupsAppearPerShareAndPlanner) {
+  const std::vector<SweepRecord> records = {
+      penetration_record(0, "gnep", 0, traffic_summary(0, 60, 40, 0, 0, 60, 40)),
+      penetration_record(0, "baseline", 0, traffic_summary(0, 60, 40, 0, 0, 60, 40)),
+      penetration_record(50, "gnep", 0, traffic_summary(16, 50, 44, 40, 48, 58, 41)),
+      penetration_record(50, "gnep", 1, traffic_summary(16, 54, 46, 44, 50, 62, 43)),
+      penetration_record(50, "baseline", 0, traffic_summary(16, 56, 45, 50, 49, 60, 42)),
+  };
+  const SweepTables t = make_sweep_tables(records);
+  EXPECT_NE(t.markdown.find("| CAV penetration | planner | runs | all: energy [g/veh] | all: travel time [s] | "
+                            "CAVs: energy [g/veh] | CAVs: travel time [s] | humans: energy [g/veh] | "
+                            "humans: travel time [s] | CAVs arrived | collisions sumo / geometric |"),
+            std::string::npos)
+      << t.markdown;
+  // gnep at 50 %: two trials, all 50 and 54 g: 52 ± 2.8.
+  EXPECT_NE(t.markdown.find("| 50 % CAVs | gnep | 2 | 52.0 ± 2.8 [26.6, 77.4] | 45.0 ± 1.4"), std::string::npos)
+      << t.markdown;
+  // Without CAVs the CAV columns have nothing to average, and the ego's
+  // improvement does not exist.
+  EXPECT_NE(t.markdown.find("| 0 % CAVs | gnep | 1 | 60.0 | 40.0 | n/a | n/a | 60.0 | 40.0 | 0 of 0 | 0 / 0 |"),
+            std::string::npos)
+      << t.markdown;
+  EXPECT_NE(t.markdown.find("| 1 | 0 % CAVs | n/a |"), std::string::npos) << t.markdown;
+  EXPECT_NE(t.groups_csv.find("pen_050,\"50 % CAVs\",gnep,all,energy_sumo_g_mean,52.000000,2.828427,"),
+            std::string::npos)
+      << t.groups_csv;
+  EXPECT_NE(t.groups_csv.find("pen_050,\"50 % CAVs\",baseline,cavs,travel_time_s_mean,49.000000,,,,1"),
+            std::string::npos)
+      << t.groups_csv;
+  // Runs without traffic have no group table.
+  EXPECT_TRUE(make_sweep_tables({record("gnep", 0, summary(90, 400, 50, 200))}).groups_csv.empty());
+}
+
 }  // namespace
 }  // namespace gnep::cosim

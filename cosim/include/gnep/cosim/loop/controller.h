@@ -29,7 +29,9 @@ struct ControlSetup {
   const RoadFrame* road = nullptr;  // both live as long as the run
   SumoConnection* sumo = nullptr;
   std::vector<CavSpec> cavs;  // CAV 1 (the ego) first
-  std::string ego_id;
+  std::string ego_id;  // empty when the scenario has no CAVs (a 0 % penetration run)
+  // The mixed pattern's humans (hv1, ...), whom the run waits for like the CAVs.
+  std::vector<std::string> inserted_humans;
   double step_length_s = 0.1;
   double lane_width_m = core::kDefaultLaneWidth_m;
   unsigned long long seed = 1;

@@ -21,12 +21,14 @@ struct PatternVehicle {
 };
 
 // Slot j is on lane j % num_lanes at s = j * spacing_m (rear first). Exactly
-// spec.cavs of the round(cavs / cav_penetration) slots are CAVs. The CAVs are
+// spec.cavs of the pattern_size(spec) slots are CAVs. The same slot count and
+// seed with more CAVs keeps the fewer CAVs' slots and each slot's desired
+// speed (a penetration sweep changes only which vehicles are CAVs). The CAVs are
 // numbered from the rear, so CAV 1, the ego, is the rearmost, as in the
 // paper's column. Desired speeds: normal, clamped to [min, max].
 std::vector<PatternVehicle> insertion_pattern(const MixedInsertionSpec& spec, int num_lanes, std::uint64_t seed);
 
-// How many slots the pattern has.
+// How many slots the pattern has: spec.vehicles, or round(cavs / cav_penetration).
 int pattern_size(const MixedInsertionSpec& spec);
 
 }  // namespace gnep::cosim

@@ -50,12 +50,18 @@ struct CavSpeedDistribution {
   double max_mps = 17.0;
 };
 
-// The mixed CAV/human insertion pattern (insertion_pattern.h). cavs = 0: the
-// paper's column of CAVs (speed_preferences_mps, cav_spacing_m) instead.
+// The mixed CAV/human insertion pattern (insertion_pattern.h). Without it
+// (vehicles = 0 and cavs = 0): the paper's column of CAVs
+// (speed_preferences_mps, cav_spacing_m) instead.
 struct MixedInsertionSpec {
   int cavs = 0;
-  // Share of the pattern's vehicles that are CAVs, the rest humans of the flows.
+  // Share of the pattern's vehicles that are CAVs, the rest humans of the
+  // flows; with `vehicles` set, cavs / vehicles.
   double cav_penetration = 0.5;
+  // The pattern's slots. 0: round(cavs / cav_penetration). Set, it fixes the
+  // traffic while cavs (0 to all) picks how much of it is automated: what a
+  // penetration sweep varies (sweep --set penetration).
+  int vehicles = 0;
   // Along the road between consecutive slots, which alternate lanes: 15 m is
   // the paper's spacing of the CAV column (so 30 m on each lane).
   double spacing_m = 15.0;
@@ -63,7 +69,7 @@ struct MixedInsertionSpec {
   double speed_mps = 0.0;
   CavSpeedDistribution cav_speed;
 
-  bool enabled() const { return cavs > 0; }
+  bool enabled() const { return cavs > 0 || vehicles > 0; }
 };
 
 struct TrafficSpec {
@@ -98,5 +104,9 @@ std::string human_type_for_lane(const TrafficSpec& traffic, int lane);
 
 // At most this many CAVs in a scenario (issue 15).
 inline constexpr int kMaxCavs = 32;
+// The most slots a mixed pattern can have: what kMaxCavs CAVs at the smallest
+// cav_penetration the reader accepts (0.01) give; whether they fit on the
+// road is checked against the net (check_fits_road).
+inline constexpr int kMaxPatternVehicles = 100 * kMaxCavs;
 
 }  // namespace gnep::cosim

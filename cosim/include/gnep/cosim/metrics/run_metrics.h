@@ -74,7 +74,14 @@ class RunMetrics {
   // counted as not measurable.
   void measure_traffic(double travel_distance_m, double last_end_s_m);
 
-  bool all_reached_end() const;
+  // The humans the run also waits for (the mixed pattern's): a run of a
+  // penetration sweep then covers the same inserted vehicles whether they
+  // are CAVs or not, and a run without CAVs measures something at all.
+  void wait_for(const std::vector<std::string>& human_ids);
+
+  bool all_reached_end() const;  // every CAV
+  // Every CAV and every human waited for covered the travel distance: the run can end.
+  bool run_complete() const;
   const std::map<std::string, CavMetrics>& cavs() const { return cavs_; }
   const std::map<std::string, HumanMetrics>& humans() const { return humans_; }
   int humans_not_measurable() const { return static_cast<int>(not_measurable_.size()); }
@@ -101,6 +108,7 @@ class RunMetrics {
   double travel_distance_m_ = 0.0, last_end_s_m_ = 0.0;
   std::map<std::string, HumanMetrics> humans_;
   std::set<std::string> not_measurable_;
+  std::vector<std::string> waited_humans_;
   std::map<std::string, double> last_s_m_;
   std::set<Pair> colliding_sumo_, colliding_geometric_;
   std::vector<CollisionEvent> events_;

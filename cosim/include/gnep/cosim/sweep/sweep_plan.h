@@ -1,9 +1,12 @@
 #pragma once
 // What a sweep runs: every (sub-scenario, planner, trial), each in its own
 // process. `paper` is the four sub-scenarios of the paper's Table I, `all` the
-// 24 permutations of (17, 14, 11, 8) m/s. Trial k runs with seed base_seed + k.
+// 24 permutations of (17, 14, 11, 8) m/s, `penetration` the base scenario's
+// mixed traffic with a share of its inserted vehicles automated (issue 15).
+// Trial k runs with seed base_seed + k.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,7 +18,10 @@ namespace gnep::cosim {
 
 struct SweepOptions {
   std::filesystem::path out_dir;
-  std::string set = "paper";  // "paper" or "all"
+  std::string set = "paper";  // "paper", "all" or "penetration"
+  // --set penetration: the shares of the base scenario's mixed pattern that
+  // are CAVs, in % (issue 15's five points from none to all).
+  std::vector<int> penetrations_percent = {0, 25, 50, 75, 100};
   int trials = 3;             // the paper's Table I averages three trials
   int jobs = 2;               // runs at a time; the command's default is the core count
   std::vector<std::string> planners = {"gnep", "baseline", "sumo"};
@@ -24,8 +30,9 @@ struct SweepOptions {
 };
 
 struct SweepJob {
-  std::string scenario_name;  // paper_1 ... or perm_17_14_11_8
-  std::vector<double> speed_preferences_mps;
+  std::string scenario_name;  // paper_1 ... or perm_17_14_11_8 or pen_025
+  std::vector<double> speed_preferences_mps;  // empty in a penetration sweep (drawn per CAV from the seed)
+  std::optional<int> penetration_percent;     // set in a penetration sweep only
   std::string planner;
   int trial = 0;
   std::uint64_t seed = 0;
@@ -50,11 +57,23 @@ std::string configuration_hash(const Scenario& scenario);
 // speed preferences.
 Scenario sweep_scenario(const Scenario& base, const std::string& name, const std::vector<double>& speeds_mps);
 
+// The base's mixed traffic with round(percent / 100 x slots) of its
+// pattern's slots CAVs: the same slots (so the same humans' flows, seeds and
+// inserted vehicles) at every penetration. A base without
+// traffic.mixed_insertion throws core::InputError naming --scenario.
+Scenario penetration_scenario(const Scenario& base, const std::string& name, int percent);
+std::string penetration_name(int percent);  // pen_025
+
+// "paper", "all" or "penetration"; else core::InputError naming `field` of `where`.
+void check_sweep_set(const std::string& set, const std::string& where, const std::string& field);
+
 // The paper's sub-scenarios in Table I order, and all 24 permutations.
 std::vector<std::pair<std::string, std::vector<double>>> sweep_scenarios(const std::string& set);
 
 // With a base scenario, each job carries its scenario's configuration_hash
-// (loading the base; a bad one throws core::InputError naming it).
+// (loading the base; a bad one throws core::InputError naming it). A
+// penetration sweep needs the base; two penetrations that give the same
+// number of CAVs throw core::InputError naming --penetrations.
 std::vector<SweepJob> make_sweep_plan(const SweepOptions& options);
 
 // Writes each scenario's YAML file (same content gives the same file).

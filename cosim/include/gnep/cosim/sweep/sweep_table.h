@@ -3,7 +3,8 @@
 // the % improvement of one planner over another, 100 (other - planner) /
 // other, in energy (ego, group) and travel time (ego, group), as mean and
 // sample standard deviation over the trials that both planners completed,
-// with the paper's figure beside ours.
+// with the paper's figure beside ours; the mean figures per planner; and,
+// for runs in traffic (issue 15), the traffic groups' mean figures.
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,9 @@ struct SweepRecord {
 struct SweepTables {
   std::string markdown;
   std::string csv;
+  // Runs with background traffic: the flow-weighted groups (all vehicles,
+  // CAVs, humans) per scenario and planner, one row per figure; else empty.
+  std::string groups_csv;
 };
 
 SweepTables make_sweep_tables(const std::vector<SweepRecord>& records);
