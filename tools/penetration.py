@@ -4,8 +4,12 @@
 One command: runs `gnep-cosim sweep --set penetration` (0, 25, 50, 75,
 100 % of the base scenario's inserted vehicles automated, in the same
 traffic: the same slots, human flows and seeds at every share) for the
-planners, then draws the figure and writes the tables into OUT:
+planners (default gnep, baseline and the sumo reference: SUMO's drivers
+with the CAVs' desired speeds), then draws the figure and writes the tables into OUT:
 
+  penetration.md             per share and planner: the inserted vehicles'
+                             and all vehicles' energy and travel time,
+                             collisions; gnep's paired % over the baseline
   table.md, table.csv        the sweep's tables (Table I layout per share,
                              mean figures, the traffic groups per planner)
   table_groups.csv           the flow-weighted groups (all vehicles, CAVs,
@@ -23,8 +27,8 @@ planners, then draws the figure and writes the tables into OUT:
 The sweep itself lives in SWEEP (resumable: the same command again runs
 only what is missing; a changed base scenario or share runs again).
 
-usage: tools/penetration.py --sweep DIR --out DIR [--trials 3] [--seed 1]
-                            [--planners gnep,baseline] [--jobs J]
+usage: tools/penetration.py --sweep DIR --out DIR [--trials 10] [--seed 1]
+                            [--planners gnep,baseline,sumo] [--jobs J]
                             [--scenario FILE] [--penetrations 0,25,50,75,100]
                             [--binary build/gnep-cosim]
 """
@@ -112,12 +116,63 @@ def mean(xs):
     return sum(xs) / len(xs) if xs else float("nan")
 
 
+def sd(xs):
+    xs = [x for x in xs if x == x]
+    if len(xs) < 2:
+        return float("nan")
+    m = sum(xs) / len(xs)
+    return (sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) ** 0.5
+
+
+def spread(xs):
+    return f"{mean(xs):.1f} ± {sd(xs):.1f}" if xs else "n/a"
+
+
+def write_summary(path, rows, shares, planners):
+    """Per share and planner: the inserted vehicles' figures and collisions;
+    then gnep's paired % improvement over the baseline (same seed)."""
+    out = ["# Penetration study", "",
+           "Inserted vehicles: the pattern's vehicles (CAVs and humans), the same ones at every share; mean ± "
+           "sample sd over the seeds. Energy by SUMO's emission model (HBEFA3/PC_G_EU4) per vehicle over the "
+           "travel distance; collisions summed over the seeds (runs with any in brackets).", "",
+           "| CAV penetration | planner | runs | inserted arrived | energy inserted [g/veh] | travel time inserted [s] "
+           "| energy all [g/veh] | travel time all [s] | collisions SUMO | collisions geometric |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    for share in shares:
+        for planner in planners:
+            r = [x for x in rows if x["penetration_percent"] == share and x["planner"] == planner]
+            if not r:
+                continue
+            with_contact = sum(1 for x in r if x["sumo_collisions"] + x["geometric_collisions"] > 0)
+            out.append(f"| {share} % | {planner} | {len(r)} | {sum(x['inserted_arrived'] for x in r)} of "
+                       f"{sum(x['inserted_vehicles'] for x in r)} | {spread([x['inserted_energy_sumo_g'] for x in r])} | "
+                       f"{spread([x['inserted_travel_time_s'] for x in r])} | {spread([x['all_energy_sumo_g'] for x in r])} | "
+                       f"{spread([x['all_travel_time_s'] for x in r])} | {sum(x['sumo_collisions'] for x in r)} | "
+                       f"{sum(x['geometric_collisions'] for x in r)} ({with_contact} of {len(r)} runs with any) |")
+    if "gnep" in planners and "baseline" in planners:
+        out += ["", "gnep over the baseline, % = 100 (baseline - gnep) / baseline per seed: mean ± sd [min, max]", "",
+                "| CAV penetration | seeds | energy inserted | travel time inserted | energy all | travel time all |",
+                "|---|---|---|---|---|---|"]
+        for share in shares:
+            by_seed = {p: {x["seed"]: x for x in rows if x["penetration_percent"] == share and x["planner"] == p}
+                       for p in ("gnep", "baseline")}
+            seeds = sorted(set(by_seed["gnep"]) & set(by_seed["baseline"]))
+            cells = []
+            for key in ("inserted_energy_sumo_g", "inserted_travel_time_s", "all_energy_sumo_g", "all_travel_time_s"):
+                d = [100 * (by_seed["baseline"][s][key] - by_seed["gnep"][s][key]) / by_seed["baseline"][s][key]
+                     for s in seeds]
+                d = [x for x in d if x == x]
+                cells.append(f"{spread(d)} [{min(d):.1f}, {max(d):.1f}]" if d else "n/a")
+            out.append(f"| {share} % | {len(seeds)} | " + " | ".join(cells) + " |")
+    Path(path).write_text("\n".join(out) + "\n")
+
+
 def draw(path, rows, shares, planners):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.2))
     # Planners side by side at each share, so their seeds' dots do not overlap.
     offset = {p: (i - (len(planners) - 1) / 2) * 1.2 for i, p in enumerate(planners)}
     for ax, key, label in ((axes[0], "energy_sumo_g", "energy per vehicle [g] (SUMO, HBEFA3/PC_G_EU4)"),
@@ -140,7 +195,8 @@ def draw(path, rows, shares, planners):
         ax.set_ylabel(label)
         ax.set_xticks(shares)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7, ncol=2)
+    # Below the panels: inside, it would cover the dashed lines.
+    axes[0].legend(fontsize=7, ncol=3, loc="upper left", bbox_to_anchor=(0.0, -0.14))
     ax = axes[2]
     for planner in planners:
         colour = PLANNER_COLOUR.get(planner, "black")
@@ -156,11 +212,12 @@ def draw(path, rows, shares, planners):
     ax.set_ylabel("collisions per run")
     ax.set_xticks(shares)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, ncol=2, loc="upper left", bbox_to_anchor=(0.0, -0.14))
     fig.suptitle("Mixed traffic, the same inserted vehicles at every share: each seed a dot, the mean a solid "
                  "line; dashed: all vehicles that covered the travel distance during the run (flow-weighted)",
                  fontsize=9)
-    fig.tight_layout()
+    # tight_layout would shrink the panels to fit the legends below them.
+    fig.subplots_adjust(left=0.05, right=0.98, top=0.92, bottom=0.27, wspace=0.22)
     fig.savefig(path, dpi=120)
 
 
@@ -168,9 +225,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sweep", type=Path, required=True, help="the sweep's directory (resumable; runs are large)")
     parser.add_argument("--out", type=Path, required=True, help="where the tables and the figure go")
-    parser.add_argument("--trials", type=int, default=3, help="seeds per share and planner (default: 3)")
+    parser.add_argument("--trials", type=int, default=10, help="seeds per share and planner (default: 10)")
     parser.add_argument("--seed", type=int, default=1, help="seed of trial 0 (default: 1)")
-    parser.add_argument("--planners", default="gnep,baseline", help="comma-separated (default: gnep,baseline)")
+    # sumo: SUMO's own drivers as the CAVs, with the same drawn desired speeds:
+    # what the CAVs' speed preferences do without either MPC.
+    parser.add_argument("--planners", default="gnep,baseline,sumo",
+                        help="comma-separated (default: gnep,baseline,sumo)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2, help="runs at a time (default: the cores)")
     parser.add_argument("--scenario", type=Path, help="base scenario (default: the sweep's, mixed_16.yaml)")
     parser.add_argument("--penetrations", default="0,25,50,75,100", help="shares of CAVs in %% (default: 0,25,50,75,100)")
@@ -191,8 +251,10 @@ def main():
             shutil.copyfile(args.sweep / name, args.out / name)
     rows = run_rows(args.sweep, shares, planners, args.trials)
     write_runs_csv(args.out / "runs.csv", rows)
+    write_summary(args.out / "penetration.md", rows, shares, planners)
     draw(args.out / "penetration.png", rows, shares, planners)
-    print(f"penetration: wrote {args.out}/table.md, table_groups.csv, runs.csv, penetration.png", file=sys.stderr)
+    print(f"penetration: wrote {args.out}/penetration.md, table.md, table_groups.csv, runs.csv, penetration.png",
+          file=sys.stderr)
     sys.exit(status)
 
 

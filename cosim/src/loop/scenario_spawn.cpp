@@ -114,6 +114,17 @@ void check_against_net(const Scenario& scenario, SumoConnection& sumo) {
     check_start_speed(scenario, sumo, "impeding_vehicle.start_speed_mps", scenario.impeding.start_speed_mps,
                       scenario.impeding.type_id, iv, scenario.impeding.lane);
   }
+  // The flows come from the run's traffic.rou.xml, which only a SUMO the run
+  // starts loads; a SUMO joined with --traci must have loaded it itself, or
+  // the run would go on without traffic (or fail on the pattern's first human).
+  for (std::size_t i = 0; i < scenario.traffic.flows.size(); ++i) {
+    if (sumo.vehicle_type(traffic_type_id(i))) continue;
+    throw core::field_error(where(scenario), "traffic.flows[" + std::to_string(i) + "]",
+                            "its vehicle type '" + traffic_type_id(i) +
+                                "' in SUMO: a SUMO joined with --traci must load the run's traffic.rou.xml "
+                                "(--route-files; see the README, Running scenarios)",
+                            "no such type");
+  }
   // The mixed insertion pattern places its vehicles on alternating lanes
   // with its own spacing; cav_spacing_m is the single-lane CAV column's.
   if (scenario.traffic.mixed_insertion.enabled()) return;

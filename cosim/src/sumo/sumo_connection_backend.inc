@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <memory>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -111,6 +112,7 @@ class BACKEND_CLASS final : public SumoConnection {
   void subscribe_vehicle(const std::string& vehicle_id) override {
     guarded("Vehicle::subscribe",
             [&] { api::Vehicle::subscribe(vehicle_id, subscribed_variables()); });
+    subscribed_.insert(vehicle_id);
   }
   SumoVehicleReading read_vehicle(const std::string& id) override {
     const libsumo::TraCIResults results =
@@ -173,7 +175,10 @@ class BACKEND_CLASS final : public SumoConnection {
   void remove_vehicle(const std::string& id) override {
     guarded("Vehicle::remove", [&] {
       // Its subscription would otherwise be served once more at the next step.
-      api::Vehicle::unsubscribe(id);
+      // Only if it has one: over TraCI, unsubscribing a vehicle without one is
+      // an error (libsumo ignores it), and the flow vehicles cleared after the
+      // warm-up were never subscribed.
+      if (subscribed_.erase(id) > 0) api::Vehicle::unsubscribe(id);
       api::Vehicle::remove(id, libsumo::REMOVE_ARRIVED);
     });
   }
@@ -215,6 +220,7 @@ class BACKEND_CLASS final : public SumoConnection {
 
  private:
   bool open_ = true;
+  std::set<std::string> subscribed_;  // the vehicles subscribe_vehicle subscribed
 };
 
 }  // namespace

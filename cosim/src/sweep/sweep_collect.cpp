@@ -42,7 +42,7 @@ CollectResult collect_sweep(const std::filesystem::path& dir, const CollectOptio
   const std::vector<SweepJob> plan = make_sweep_plan(read_sweep_manifest(dir));
   const std::vector<SweepRecord> records = read_sweep_records(plan);
   write_tables(dir, records);
-  if (options.figures && !plan.empty()) draw_figures(dir, plan.front().scenario_name);
+  if (options.figures && !plan.empty()) draw_figures(dir, figure_scenario(plan));
   CollectResult result;
   result.runs = static_cast<int>(records.size());
   result.complete = result.runs - static_cast<int>(incomplete_runs(records).size());

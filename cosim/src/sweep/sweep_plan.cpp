@@ -201,6 +201,13 @@ std::vector<SweepJob> make_sweep_plan(const SweepOptions& options) {
   return jobs;
 }
 
+std::string figure_scenario(const std::vector<SweepJob>& plan) {
+  for (const SweepJob& job : plan) {
+    if (!job.penetration_percent || *job.penetration_percent > 0) return job.scenario_name;
+  }
+  return plan.empty() ? "" : plan.front().scenario_name;
+}
+
 void write_sweep_scenarios(const SweepOptions& options, const std::vector<SweepJob>& jobs) {
   std::filesystem::create_directories(options.out_dir / "scenarios");
   // Each sweep scenario is the base scenario with other speed preferences,

@@ -128,7 +128,7 @@ ProcessSpec run_spec(const SweepJob& job, const std::vector<SweepJob>& plan, con
   ProcessSpec spec{{program, "run", "--quiet", "--scenario", job.scenario_file.string(), "--planner", job.planner,
                     "--seed", std::to_string(job.seed), "--out", job.run_dir.string()},
                    job.run_dir / "run.log"};
-  const bool first_scenario = !plan.empty() && job.scenario_name == plan.front().scenario_name;
+  const bool first_scenario = !plan.empty() && job.scenario_name == figure_scenario(plan);
   if (first_scenario && job.planner != "sumo") spec.argv.push_back("--intentions");
   return spec;
 }

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -95,6 +96,64 @@ TEST(SweepCommand, BadOptionsAreInputErrors) {
   EXPECT_EQ(run_process(kBinary + " sweep --planners warp --out " + (dir / "s").string(), dir).exit_status, 2);
   EXPECT_EQ(run_process(sweep(dir / "s", "--jobs 0"), dir).exit_status, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "s"));
+}
+
+// Issue 15's penetration options: each bad value is one error line naming
+// its option, exit 2, and nothing is written.
+TEST(SweepCommand, BadPenetrationValuesNameTheOption) {
+  const auto dir = fresh_temp_dir("sweep_bad_penetration");
+  const std::string paper_1 = (testing::data_dir() / "scenarios/paper_1.yaml").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--set penetration --penetrations 120", "--penetrations"},
+      {"--set penetration --penetrations 0,50,50", "--penetrations"},
+      {"--set penetration --penetrations 0,x", "--penetrations"},
+      {"--set penetration --penetrations 0,1", "--penetrations"},  // both 0 CAVs of 32 slots
+      {"--penetrations 25", "--penetrations"},                    // without --set penetration
+      {"--set penetration --scenario " + paper_1, "--scenario"},    // no mixed traffic to automate
+  };
+  for (const auto& [options, option] : cases) {
+    const auto r = run_process(sweep(dir / "s", options), dir);
+    EXPECT_EQ(r.exit_status, 2) << options;
+    EXPECT_NE(r.err.find(option), std::string::npos) << options << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << options << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "s"));
+}
+
+// A small penetration sweep end to end with the sumo planner: the run
+// without CAVs lasts until the pattern's humans arrive, the table has the
+// shares and the traffic groups, and a restart reuses every run.
+TEST(SweepCommand, PenetrationSweepRunsEveryShareAndTabulatesTheGroups) {
+  const auto dir = fresh_temp_dir("sweep_penetration");
+  write_text(dir / "mixed.yaml",
+             "net_file: " + (testing::data_dir() / "two_lane/two_lane.net.xml").string() +
+                 "\nadditional_files: [" + (testing::data_dir() / "two_lane/vtypes.add.xml").string() +
+                 "]\nimpeding_vehicle: {enabled: false}\ntravel_distance_m: 100\nmax_time_s: 40\n"
+                 "traffic:\n  warmup_s: 20\n  flows: [{lane: 0, vehicles_per_hour: 300}, {lane: 1, vehicles_per_hour: 300}]\n"
+                 "  mixed_insertion: {cavs: 2, cav_penetration: 0.5}\n");
+  const std::string options =
+      "--set penetration --penetrations 0,50,100 --trials 1 --scenario " + (dir / "mixed.yaml").string();
+  const auto r = run_process(sweep(dir / "s", options), dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::string table = read_text(dir / "s/table.md");
+  for (const char* row : {"| 0 % CAVs | sumo | 1 |", "| 50 % CAVs | sumo | 1 |", "| 100 % CAVs | sumo | 1 |"}) {
+    EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
+  }
+  EXPECT_NE(table.find("| 0 % CAVs | sumo | 1 | "), std::string::npos) << table;
+  EXPECT_NE(read_text(dir / "s/table_groups.csv").find("pen_100,\"100 % CAVs\",sumo,cavs,travel_time_s_mean,"),
+            std::string::npos);
+  const auto none = nlohmann::json::parse(read_text(dir / "s/runs/pen_000/sumo/trial0/summary.json"));
+  EXPECT_TRUE(none["ego_id"].is_null());
+  EXPECT_EQ(none["traffic"]["groups"]["cavs"]["vehicles"], 0);
+  for (const char* hv : {"hv1", "hv2", "hv3", "hv4"}) {
+    EXPECT_TRUE(none["traffic"]["humans"][hv]["reached_end"].get<bool>()) << hv;
+  }
+  EXPECT_LT(none["sim_time_s"].get<double>(), 40.0);  // ended when they arrived, not at the limit
+  const auto all = nlohmann::json::parse(read_text(dir / "s/runs/pen_100/sumo/trial0/summary.json"));
+  EXPECT_EQ(all["vehicles"].size(), 4u);
+  EXPECT_EQ(all["scenario"]["traffic"]["mixed_insertion"]["vehicles"], 4);
+  const auto again = run_process(sweep(dir / "s", options), dir);
+  EXPECT_NE(again.err.find("3 of 3 runs already complete"), std::string::npos) << again.err;
 }
 
 TEST(SweepCommand, AResumeWithAnotherScenarioRedoesEveryRun) {

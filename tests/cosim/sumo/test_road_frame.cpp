@@ -80,6 +80,46 @@ TEST_F(RoadFrameTest, PointOffTheRoadIsAnError) {
   EXPECT_THROW(road->to_road({5000.0, 300.0}), std::runtime_error);
 }
 
+// The 5 km net (issue 15, tools/build_net.sh): SUMO loads it through its
+// scenario, the road is 5000 m long, and it is geo-referenced as the 1.5 km
+// net: the same spot at x = 0, and 5 km of ground between its ends.
+TEST(FiveKmNet, LoadsWithItsLengthAndTheShortNetsGeoReference) {
+  constexpr double kPi = 3.14159265358979323846;
+  const Scenario scenario = load_scenario(testing::data_dir() / "scenarios/mixed_32_5km.yaml");
+  const auto dir = testing::fresh_temp_dir("five_km_net");
+  auto sumo = start_embedded_sumo(sumo_args(scenario, 1, dir / "sumo.log"));
+  const RoadFrame road(*sumo, scenario.road_edge, scenario.road_origin_m);
+  EXPECT_NEAR(road.length_m() + scenario.road_origin_m, 5000.0, 1e-6);
+  const auto [lon0, lat0] = sumo->xy_to_geo({0.0, 0.0});
+  const auto [lon1, lat1] = sumo->xy_to_geo({5000.0, 0.0});
+  // The short net's x = 0 (its own test above checks it lies near
+  // Greenville): the <location> elements agree, so the points do.
+  const auto location = [](const std::filesystem::path& net) {
+    const std::string text = testing::read_text(net);
+    const auto begin = text.find("<location ");
+    return text.substr(begin, text.find("/>", begin) - begin);
+  };
+  const std::string short_location = location(testing::data_dir() / "two_lane/two_lane.net.xml");
+  const std::string long_location = location(scenario.net_file);
+  for (const char* attribute : {"netOffset=\"-380000.00,-3851000.00\"", "projParameter=\"+proj=utm +zone=17 "}) {
+    EXPECT_NE(short_location.find(attribute), std::string::npos) << short_location;
+    EXPECT_NE(long_location.find(attribute), std::string::npos) << long_location;
+  }
+  // Ground distance on the WGS84 ellipsoid over so short a line: east by the
+  // prime vertical's radius times cos(lat), north by the meridian's radius.
+  // 5000 m of UTM grid are 5000 / k m of ground, k = 0.99978 here (0.9996
+  // scaled by 1 + x^2 / 2R^2 at 120 km from the central meridian): 5001.1 m;
+  // 1 m covers the flat-earth step and the rounding of k.
+  const double a = 6378137.0, e2 = 6.69437999014e-3, phi = lat0 * kPi / 180.0;
+  const double w = 1.0 - e2 * std::sin(phi) * std::sin(phi);
+  const double east_m = a / std::sqrt(w) * std::cos(phi) * (lon1 - lon0) * kPi / 180.0;
+  const double north_m = a * (1.0 - e2) / std::pow(w, 1.5) * (lat1 - lat0) * kPi / 180.0;
+  EXPECT_NEAR(std::hypot(east_m, north_m), 5001.1, 1.0);
+  // Grid east is 0.75 degrees off true east: 65 m across over 5 km.
+  EXPECT_NEAR(std::abs(north_m), 5001.1 * std::sin(0.75 * kPi / 180.0), 2.0);
+  sumo->close();
+}
+
 TEST(SumoAngle, ConvertsBetweenNavigationalAndMathematicalConventions) {
   EXPECT_NEAR(heading_rad_to_sumo_angle(0.0), 90.0, 1e-12);            // east
   EXPECT_NEAR(heading_rad_to_sumo_angle(M_PI / 2), 0.0, 1e-12);        // north

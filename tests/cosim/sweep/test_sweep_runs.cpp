@@ -154,6 +154,18 @@ TEST(SweepRuns, TheFirstSubScenariosMpcRunsRecordTheirIntentions) {
   EXPECT_EQ(run_label(plan[1]), "paper_1/baseline/trial0");
 }
 
+// 0 % has no CAVs to draw: a penetration sweep's figures are of its first
+// share with CAVs, whose MPC runs record their intentions.
+TEST(SweepRuns, APenetrationSweepDrawsItsFirstShareWithCavs) {
+  const auto plan = make_sweep_plan(penetration_sweep("/tmp/pen_sweep"));
+  EXPECT_EQ(figure_scenario(plan), "pen_050");
+  for (const SweepJob& job : plan) {
+    const bool records = run_spec(job, plan, "/bin/gnep-cosim").argv.back() == "--intentions";
+    EXPECT_EQ(records, job.scenario_name == "pen_050") << run_label(job);
+  }
+  EXPECT_EQ(figure_scenario(make_sweep_plan(two_planner_sweep("/tmp/sweep"))), "paper_1");
+}
+
 TEST(SweepRuns, ARunOfAnotherBaseScenarioIsNotReused) {
   // Issue 17: job.json recorded only speeds, seed and planner, so a sweep
   // rerun with another --scenario reused every run of the old one.

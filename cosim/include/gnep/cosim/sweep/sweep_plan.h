@@ -76,6 +76,11 @@ std::vector<std::pair<std::string, std::vector<double>>> sweep_scenarios(const s
 // number of CAVs throw core::InputError naming --penetrations.
 std::vector<SweepJob> make_sweep_plan(const SweepOptions& options);
 
+// The scenario whose figures a sweep draws (and whose MPC runs record their
+// intentions for them): the first, or in a penetration sweep the first with
+// CAVs (0 % has none to draw). Empty for an empty plan.
+std::string figure_scenario(const std::vector<SweepJob>& plan);
+
 // Writes each scenario's YAML file (same content gives the same file).
 void write_sweep_scenarios(const SweepOptions& options, const std::vector<SweepJob>& jobs);
 
