@@ -114,6 +114,17 @@ void check_against_net(const Scenario& scenario, SumoConnection& sumo) {
     check_start_speed(scenario, sumo, "impeding_vehicle.start_speed_mps", scenario.impeding.start_speed_mps,
                       scenario.impeding.type_id, iv, scenario.impeding.lane);
   }
+  // The flows come from the run's traffic.rou.xml, which only a SUMO the run
+  // starts loads; a SUMO joined with --traci must have loaded it itself, or
+  // the run would go on without traffic (or fail on the pattern's first human).
+  for (std::size_t i = 0; i < scenario.traffic.flows.size(); ++i) {
+    if (sumo.vehicle_type(traffic_type_id(i))) continue;
+    throw core::field_error(where(scenario), "traffic.flows[" + std::to_string(i) + "]",
+                            "its vehicle type '" + traffic_type_id(i) +
+                                "' in SUMO: a SUMO joined with --traci must load the run's traffic.rou.xml "
+                                "(--route-files; see the README, Running scenarios)",
+                            "no such type");
+  }
   // The mixed insertion pattern places its vehicles on alternating lanes
   // with its own spacing; cav_spacing_m is the single-lane CAV column's.
   if (scenario.traffic.mixed_insertion.enabled()) return;
@@ -171,9 +182,13 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
     const double length = v.cav ? cav_length : sumo.type_length_m(type);
     sumo.add_vehicle(v.id, kRouteId, type, v.lane, v.s_m + scenario.road_origin_m + length / 2,
                      scenario_start_speed_mps(scenario));
-    if (v.cav) setup.cavs.push_back({v.id, v.speed_preference_mps, v.s_m + scenario.travel_distance_m});
+    if (v.cav) {
+      setup.cavs.push_back({v.id, v.speed_preference_mps, v.s_m + scenario.travel_distance_m});
+    } else {
+      setup.inserted_humans.push_back(v.id);
+    }
   }
-  setup.ego_id = setup.cavs.front().id;
+  if (!setup.cavs.empty()) setup.ego_id = setup.cavs.front().id;
   if (scenario.impeding.enabled) {
     sumo.add_vehicle(kImpedingVehicleId, kRouteId, scenario.impeding.type_id, scenario.impeding.lane,
                      scenario.impeding.start_m + scenario.road_origin_m + iv_length / 2,

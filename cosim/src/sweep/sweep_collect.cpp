@@ -14,6 +14,10 @@ void write_tables(const std::filesystem::path& dir, const std::vector<SweepRecor
   const SweepTables tables = make_sweep_tables(records);
   write_file_atomically(dir / "table.md", tables.markdown);
   write_file_atomically(dir / "table.csv", tables.csv);
+  if (!tables.groups_csv.empty()) {
+    write_file_atomically(dir / "table_groups.csv", tables.groups_csv);
+    std::cout << "sweep: wrote " << (dir / "table_groups.csv").string() << "\n";
+  }
   std::cout << "sweep: wrote " << (dir / "table.md").string() << " and " << (dir / "table.csv").string() << "\n";
 }
 
@@ -38,7 +42,7 @@ CollectResult collect_sweep(const std::filesystem::path& dir, const CollectOptio
   const std::vector<SweepJob> plan = make_sweep_plan(read_sweep_manifest(dir));
   const std::vector<SweepRecord> records = read_sweep_records(plan);
   write_tables(dir, records);
-  if (options.figures && !plan.empty()) draw_figures(dir, plan.front().scenario_name);
+  if (options.figures && !plan.empty()) draw_figures(dir, figure_scenario(plan));
   CollectResult result;
   result.runs = static_cast<int>(records.size());
   result.complete = result.runs - static_cast<int>(incomplete_runs(records).size());
