@@ -20,7 +20,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <set>
 #include <utility>
 #include <vector>
 
@@ -117,34 +116,16 @@ void run(const std::uint8_t* data, std::size_t size) {
   vil::CommandDecoder decoder(key, replay);
   InputReader in(data, size);
   const double now_s = in.f64();
-  std::set<std::pair<std::uint32_t, std::uint64_t>> accepted;
-  std::uint64_t decodes = 0, oks = 0;
-  each_datagram(in, key, [&](const std::vector<std::uint8_t>& datagram) {
-    CommandMessage c;
-    const vil::DecodeStatus status = decoder.decode(datagram, now_s, c);
-    ++decodes;
-    if (status != vil::DecodeStatus::kOk) return;
-    ++oks;
-    check_valid(c, now_s, replay);
-    require(accepted.insert({c.sender_id, c.sequence}).second, "no (sender, sequence) is accepted twice");
-    check_round_trip(key, c, datagram, now_s);
-    CommandMessage replayed;
-    ++decodes;
-    require(decoder.decode(datagram, now_s, replayed) == vil::DecodeStatus::kReplayed,
-            "the same datagram again is Replayed");
-  });
-  require(decoder.counters().total() == decodes, "every datagram is counted once");
-  require(decoder.counters().accepted() == oks, "accepted counts the accepted datagrams");
+  check_decoder_stream<CommandMessage>(
+      in, key, decoder, now_s, [&](const CommandMessage& c) { check_valid(c, now_s, replay); },
+      [&](const CommandMessage& c, const std::vector<std::uint8_t>& datagram) {
+        check_round_trip(key, c, datagram, now_s);
+      });
 }
 
 }  // namespace
 }  // namespace gnep::fuzz
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  try {
-    gnep::fuzz::run(data, size);
-  } catch (const std::exception& e) {
-    gnep::fuzz::invariant_broken("nothing throws", e.what());
-  }
-  return 0;
+  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size);
 }

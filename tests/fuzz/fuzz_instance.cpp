@@ -131,10 +131,6 @@ void run(const std::uint8_t* data, std::size_t size) {
 }  // namespace gnep::fuzz
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  try {
-    gnep::fuzz::run(data, size);
-  } catch (const std::exception& e) {
-    gnep::fuzz::invariant_broken("nothing but the reader's std::runtime_error is thrown", e.what());
-  }
-  return 0;
+  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size,
+                                  "nothing but the reader's std::runtime_error is thrown");
 }

@@ -128,10 +128,5 @@ void run(const std::uint8_t* data, std::size_t size) {
 }  // namespace gnep::fuzz
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  try {
-    gnep::fuzz::run(data, size);
-  } catch (const std::exception& e) {
-    gnep::fuzz::invariant_broken("nothing throws", e.what());
-  }
-  return 0;
+  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size);
 }

@@ -19,7 +19,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <set>
 #include <utility>
 #include <vector>
 
@@ -108,34 +107,16 @@ void run(const std::uint8_t* data, std::size_t size) {
   vil::PoseDecoder decoder(key, replay);
   InputReader in(data, size);
   const double now_s = in.f64();
-  std::set<std::pair<std::uint32_t, std::uint64_t>> accepted;
-  std::uint64_t decodes = 0, oks = 0;
-  each_datagram(in, key, [&](const std::vector<std::uint8_t>& datagram) {
-    PoseMessage m;
-    const vil::DecodeStatus status = decoder.decode(datagram, now_s, m);
-    ++decodes;
-    if (status != vil::DecodeStatus::kOk) return;
-    ++oks;
-    check_valid(m, now_s, replay);
-    require(accepted.insert({m.sender_id, m.sequence}).second, "no (sender, sequence) is accepted twice");
-    check_round_trip(key, m, datagram.data(), datagram.size(), now_s);
-    PoseMessage replayed;
-    ++decodes;
-    require(decoder.decode(datagram, now_s, replayed) == vil::DecodeStatus::kReplayed,
-            "the same datagram again is Replayed");
-  });
-  require(decoder.counters().total() == decodes, "every datagram is counted once");
-  require(decoder.counters().accepted() == oks, "accepted counts the accepted datagrams");
+  check_decoder_stream<PoseMessage>(
+      in, key, decoder, now_s, [&](const PoseMessage& m) { check_valid(m, now_s, replay); },
+      [&](const PoseMessage& m, const std::vector<std::uint8_t>& datagram) {
+        check_round_trip(key, m, datagram.data(), datagram.size(), now_s);
+      });
 }
 
 }  // namespace
 }  // namespace gnep::fuzz
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  try {
-    gnep::fuzz::run(data, size);
-  } catch (const std::exception& e) {
-    gnep::fuzz::invariant_broken("nothing throws", e.what());
-  }
-  return 0;
+  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size);
 }

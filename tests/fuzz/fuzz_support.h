@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <string>
 
 namespace gnep::fuzz {
@@ -20,6 +21,19 @@ namespace gnep::fuzz {
 
 inline void require(bool holds, const char* what, const std::string& detail = {}) {
   if (!holds) invariant_broken(what, detail);
+}
+
+// Every harness's LLVMFuzzerTestOneInput: `run` on the input, where an
+// exception that escapes is itself a broken invariant (`what_may_throw` says
+// what the harness's run lets through, as its message).
+template <class Run>
+int run_guarded(Run run, const std::uint8_t* data, std::size_t size, const char* what_may_throw = "nothing throws") {
+  try {
+    run(data, size);
+  } catch (const std::exception& e) {
+    invariant_broken(what_may_throw, e.what());
+  }
+  return 0;
 }
 
 // Bit-for-bit equality: a round trip must keep -0.0 and every payload bit.

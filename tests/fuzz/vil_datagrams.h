@@ -11,10 +11,13 @@
 // it, so that they are authentic too.
 #include <cstddef>
 #include <cstdint>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "fuzz_support.h"
 #include "gnep/vil/auth_key.h"
+#include "gnep/vil/decode_status.h"
 
 namespace gnep::fuzz {
 
@@ -39,6 +42,34 @@ void each_datagram(InputReader& in, const vil::AuthKey& key, OnDatagram on_datag
     }
     on_datagram(datagram);
   }
+}
+
+// The invariants both decoder harnesses check on a stream of datagrams: an
+// accepted message is valid (check_valid(message)), no (sender, sequence) is
+// accepted twice, the round trip holds (check_round_trip(message, datagram)),
+// the same datagram again is Replayed, and the decoder counts every decode
+// once and every acceptance once.
+template <class Message, class Decoder, class CheckValid, class CheckRoundTrip>
+void check_decoder_stream(InputReader& in, const vil::AuthKey& key, Decoder& decoder, double now_s,
+                          CheckValid check_valid, CheckRoundTrip check_round_trip) {
+  std::set<std::pair<std::uint32_t, std::uint64_t>> accepted;
+  std::uint64_t decodes = 0, oks = 0;
+  each_datagram(in, key, [&](const std::vector<std::uint8_t>& datagram) {
+    Message m;
+    const vil::DecodeStatus status = decoder.decode(datagram, now_s, m);
+    ++decodes;
+    if (status != vil::DecodeStatus::kOk) return;
+    ++oks;
+    check_valid(m);
+    require(accepted.insert({m.sender_id, m.sequence}).second, "no (sender, sequence) is accepted twice");
+    check_round_trip(m, datagram);
+    Message replayed;
+    ++decodes;
+    require(decoder.decode(datagram, now_s, replayed) == vil::DecodeStatus::kReplayed,
+            "the same datagram again is Replayed");
+  });
+  require(decoder.counters().total() == decodes, "every datagram is counted once");
+  require(decoder.counters().accepted() == oks, "accepted counts the accepted datagrams");
 }
 
 }  // namespace gnep::fuzz
