@@ -25,6 +25,14 @@ if(GNEP_SANITIZE)
   add_compile_options(${gnep_sanitizers} -fno-omit-frame-pointer)
   add_link_options(${gnep_sanitizers})
 endif()
+# Debian's GCC links --as-needed by default, its clang does not: without it a
+# clang binary loads every library of OpenCV's and SUMO's link lines and
+# their dependencies (254 shared objects for test_vil_unit against 29), and
+# each test process of the sanitizer run spent ~2 s starting (a one-line
+# test: 3.0 s against 0.7 s with it, same build, loaded machine).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_link_options(LINKER:--as-needed)
+endif()
 set(GNEP_FUZZ OFF)
 if(GNEP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   include(CheckCXXSourceCompiles)

@@ -17,7 +17,10 @@ cxx=$(command -v clang++-14 || command -v clang++ || true)
 # -O1: what the sanitizers' authors advise (fast enough, and stack traces
 # still match the source); -g1: line tables for the reports, a fraction of
 # the size and link time of full debug information. Debug (no NDEBUG), so
-# that every assert, Eigen's size checks among them, is on.
+# that every assert, Eigen's size checks among them, is on. All of it at
+# -O1: the test code at -O0 compiled 40 % faster but made the tests up to
+# four times slower (the linker keeps one copy of each inline function and
+# template, and the library's calls went to the test code's -O0 copies).
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DGNEP_SANITIZE=ON -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" "$@" >/dev/null

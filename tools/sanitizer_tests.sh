@@ -22,13 +22,16 @@ export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_ord
 # plant, the gnep planner in a short closed loop and the ideal plant, a TraCI
 # join, background traffic predicted by gnep, and a complete run's outputs.
 sumo_tests='^test_cosim_sumo\.(RoadFrameTest\.RoundTripThroughSumo|CavPlantTest\.ChangesLaneOnTheLaneCommand|MpcController\.(GnepShortRunReportsSolverAndGapFigures|IdealPlantFollowsItsPlansExactly)|TraciJoin\.RunsTheScenarioInASharedSumo|TrafficRun\.GnepPredictsTheFlowVehicles|CosimRun\.SumoPlannerShortRunWritesCompleteOutputs)$'
-# Left out of the unit label here: the three solver cross-checks that are
-# Bonmin's and the enumeration's runs on recorded and random instances
-# (82 % of the unit label's CPU time in the normal build, 360 of 440 s;
-# five times that under the sanitizers would not fit CI's budget). The code
-# they exercise (bnb, bnb-classic, the oracle, the Bonmin backend) runs under
-# the sanitizers in the other planner tests and in the instance harness.
+# Left out of the unit label here: the solver cross-checks that are Bonmin's
+# and the enumeration's runs on recorded and random instances (82 % of the
+# unit label's CPU time in the normal build, 360 of 440 s; five times that
+# under the sanitizers would not fit CI's budget), and the three B&B tests
+# that compare it with enumeration over many random instances (145 of the
+# 847 s the rest of the label took under the sanitizers). The code they
+# exercise (bnb, bnb-classic, the oracle, the Bonmin backend) runs under the
+# sanitizers in the other planner tests and in the instance harness.
 heavy='^test_planner_instance_set\.|AgreesWithBranchAndBoundWithAnExtraGap$|EveryBackendGivesTheSameOptimumThroughTheInterface$'
+heavy+='|\.MatchesEnumerationOfTheBigMMiqp$|\.MatchesEnumerationWithExtraGaps$|classic\.TheSolutionIsAdmissibleAndCostsWhatItReports$'
 
 ctest --test-dir build-sanitize -j 2 --output-on-failure --no-tests=error -L '^unit$' -E "$heavy" "$@"
 ctest --test-dir build-sanitize -j 2 --output-on-failure --no-tests=error -L '^sumo$' -R "$sumo_tests" "$@"

@@ -5,7 +5,17 @@
 #   2. configures CMake in build/ and builds everything (2 parallel jobs,
 #      the size of the machines this project targets).
 # Safe to run again: both steps are idempotent.
+#   tools/setup.sh [--packages-only]
+# --packages-only: step 1 alone (.ci/run starts the sanitizer build after it,
+# beside the build and the suite).
 set -euo pipefail
+packages_only=0
+case "${1:-}" in
+  "") ;;
+  --packages-only) packages_only=1 ;;
+  -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) echo "setup: unknown option '$1' (try --help)" >&2; exit 2 ;;
+esac
 start_s=$SECONDS
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -41,6 +51,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 else
   echo "setup: all ${#packages[@]} Debian packages are installed"
 fi
+
+[ "$packages_only" = 1 ] && exit 0
 
 echo "setup: configuring and building in build/"
 # GNEP_NO_DEBUG_INFO=1 (CI sets it): RelWithDebInfo's -O2 -DNDEBUG without -g.

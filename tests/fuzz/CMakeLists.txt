@@ -6,7 +6,7 @@
 # other build each fuzz.<name> is still registered so that `ctest -L fuzz`
 # says why nothing ran: it prints the reason and is skipped (exit 77).
 set(gnep_fuzz_harnesses pose_decoder command_decoder gpsd_fix obd_reply instance scenario)
-# Wall-time bound of each harness under ctest. 20 s: enough for every seed
+# Wall-time bound of each harness under ctest. 10 s: enough for every seed
 # and some thousands of mutations of the parsers (the pose decoder does
 # about 10^5 per second), and six harnesses on two cores keep CI's fuzz part
 # near one minute; the long run of README.md is done by hand.

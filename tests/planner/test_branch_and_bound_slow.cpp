@@ -7,7 +7,7 @@
 //  (a) The QP at the B&B's binaries, solved independently by Ipopt on the
 //      Big-M MIQP (fixed_qp_ipopt.h), has the B&B's objective within 1e-6
 //      relative.
-//  (b) Of >= 250 random admissible assignments per instance (lane sequences
+//  (b) Of >= 100 random admissible assignments per instance (lane sequences
 //      satisfying (9), and orderings; GNEP_RANDOM_ASSIGNMENTS sets the
 //      count), none has a QP optimum below the B&B's.
 //      Those QPs are solved by the enumeration oracle's leaf QP
@@ -37,11 +37,12 @@
 namespace gnep::planner {
 namespace {
 
-// Random assignments per instance. The default keeps the label's share of a
-// 2-core CI run near a minute per part; the full falsification study
-// (1000 per instance, ~4x as long) is GNEP_RANDOM_ASSIGNMENTS=1000
-// ctest -L slow -R branch_and_bound_slow.
-constexpr int kDefaultAssignmentsPerInstance = 250;
+// Random assignments per instance. The default is what CI's 30 minutes
+// leave room for beside the sanitizer build: 100 per instance, 24 000 in
+// all (250 took 60-90 s per part, 320 s of CPU for the four). The full
+// falsification study (1000 per instance, ~10x as long) is
+// GNEP_RANDOM_ASSIGNMENTS=1000 ctest -L slow -R branch_and_bound_slow.
+constexpr int kDefaultAssignmentsPerInstance = 100;
 
 int assignments_per_instance() {
   const char* env = std::getenv("GNEP_RANDOM_ASSIGNMENTS");

@@ -102,6 +102,9 @@ NmpcOptions WithBackend(NmpcBackend backend) {
 NmpcOptions Converging(NmpcBackend backend) {
   NmpcOptions options = WithBackend(backend);
   options.rti.max_sqp_iterations = 100;
+  // These tests are about the optimum, not the real-time budget: under the
+  // sanitizers Ipopt needs several times the 0.05 s default.
+  options.ipopt.max_cpu_time_s = 10.0;
   return options;
 }
 

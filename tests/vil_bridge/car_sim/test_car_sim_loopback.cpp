@@ -280,7 +280,12 @@ TEST(CarSimLoopback, StopsOnSigterm) {
   Fixture f("car_sim_sigterm");
   Child car(f.args({}), f.out(), f.err());
   ASSERT_TRUE(car.running_ok());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Not a fixed sleep: the handler is installed before this line is written,
+  // and a sanitizer build takes seconds to get there (300 ms was too short).
+  const double until = monotonic_clock_s() + 30.0;
+  while (!testing::contains(read_text(f.err()), "waiting for the first command") && monotonic_clock_s() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(testing::contains(read_text(f.err()), "waiting for the first command")) << read_text(f.err());
   ASSERT_EQ(::kill(car.pid(), SIGTERM), 0);
   const std::optional<int> status = car.wait_for(3.0);
   ASSERT_TRUE(status.has_value());
