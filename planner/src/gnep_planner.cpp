@@ -82,7 +82,7 @@ NeighbourTrajectory GnepPlanner::modelled_neighbour(const VehicleObservation& v,
 
 std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
     const VehicleObservation& ego, const std::vector<VehicleObservation>& all, double time_s,
-    const std::unordered_map<std::string, Intention>* final_plans) const {
+    const std::unordered_map<std::string, Intention>* final_plans, int* shared) const {
   const MpcParams& p = options_.mpc;
   const EgoContext& context = contexts_.at(ego.id);
   const double horizon_s = p.horizon_steps * p.dt_s;
@@ -100,6 +100,7 @@ std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
     }
     if (intent && time_s - intent->plan_time_s < horizon_s) {
       out.push_back(shift_intention(*intent, p.model, time_s, p.dt_s, p.horizon_steps));
+      if (shared) ++*shared;
       if (!final_plans && options_.on_neighbour)
         options_.on_neighbour(time_s, ego.id, v.id, NeighbourSource::kSharedIntention, intent->plan_time_s);
       continue;
@@ -150,7 +151,8 @@ void GnepPlanner::dump(const MpcProblem& pb, const std::string& id) const {
 CavPlan GnepPlanner::plan_one(const VehicleObservation& ego,
                               const std::vector<VehicleObservation>& all, double time_s) {
   const MpcParams& p = options_.mpc;
-  std::vector<NeighbourTrajectory> nbs = neighbours_of(ego, all, time_s, nullptr);
+  int shared = 0;
+  std::vector<NeighbourTrajectory> nbs = neighbours_of(ego, all, time_s, nullptr, &shared);
   std::vector<std::string> ids;
   for (const auto& nb : nbs) ids.push_back(nb.id);
   const MpcProblem pb = build_problem(ego, std::move(nbs));
@@ -167,6 +169,8 @@ CavPlan GnepPlanner::plan_one(const VehicleObservation& ego,
   plan.solve = sol.info;
   plan.planning_time_s = sol.info.solve_time_s;
   plan.lane_held = guarded.lane_held;
+  plan.neighbours = static_cast<int>(ids.size());
+  plan.shared_neighbours = shared;
   Intention& in = plan.intention;
   in.vehicle_id = ego.id;
   in.plan_time_s = time_s;

@@ -210,6 +210,9 @@ void MpcController::plan(const TrafficSnapshot& now) {
     fallbacks_ += p.fallback;
     infeasible_nodes_ += p.solve.infeasible_nodes;
     lanes_held_ += p.lane_held;
+    solve_nodes_.push_back(static_cast<double>(p.solve.nodes));
+    solve_neighbours_.push_back(p.neighbours);
+    solve_shared_neighbours_.push_back(p.shared_neighbours);
     costs_.push_back({now.time_s, p.id, p.solve.objective});
     SharedIntention intention{p.id, p.intention.plan_time_s, p.intention.dt_s, {}};
     for (const auto& x : p.intention.states) intention.poses.push_back({x(0), x(3)});
@@ -295,6 +298,25 @@ void MpcController::write_outputs(const std::filesystem::path& out_dir) const {
   write_file_atomically(out_dir / "ni_gap.csv", csv.str());
 }
 
+nlohmann::json MpcController::by_shared_neighbours() const {
+  std::map<int, std::vector<std::size_t>> solves;  // shared neighbours -> indices of its solves
+  for (std::size_t i = 0; i < solve_shared_neighbours_.size(); ++i)
+    solves[static_cast<int>(solve_shared_neighbours_[i])].push_back(i);
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [shared, indices] : solves) {
+    std::vector<double> nodes, times;
+    for (std::size_t i : indices) {
+      nodes.push_back(solve_nodes_[i]);
+      times.push_back(solve_times_ms_[i]);
+    }
+    out.push_back({{"shared_neighbours", shared},
+                   {"solves", indices.size()},
+                   {"nodes_mean", number_or_null(core::mean(nodes))},
+                   {"time_ms_mean", number_or_null(core::mean(times))}});
+  }
+  return out;
+}
+
 nlohmann::json MpcController::mpc_summary() const {
   const double solves = static_cast<double>(solve_times_ms_.size());
   double gap_max = NAN, gap_sum = 0.0;
@@ -312,7 +334,14 @@ nlohmann::json MpcController::mpc_summary() const {
             {"proven_optimal_fraction", number_or_null(solves > 0 ? proven_optimal_ / solves : NAN)},
             {"fallbacks", fallbacks_},
             {"infeasible_node_qps", infeasible_nodes_},
-            {"lanes_held", lanes_held_}}},
+            {"lanes_held", lanes_held_},
+            {"nodes_mean", number_or_null(core::mean(solve_nodes_))},
+            {"nodes_p50", number_or_null(core::percentile(solve_nodes_, 50))},
+            {"nodes_p99", number_or_null(core::percentile(solve_nodes_, 99))},
+            {"neighbours_mean", number_or_null(core::mean(solve_neighbours_))},
+            {"neighbours_max", number_or_null(core::percentile(solve_neighbours_, 100))},
+            {"shared_neighbours_mean", number_or_null(core::mean(solve_shared_neighbours_))},
+            {"by_shared_neighbours", by_shared_neighbours()}}},
           // One planning step: every CAV's solves (all rounds) and the NI-gap
           // re-solves, wall and thread CPU time (the scaling figure of issue 15).
           {"planning_step",
@@ -322,7 +351,11 @@ nlohmann::json MpcController::mpc_summary() const {
             {"wall_ms_max", number_or_null(core::percentile(step_wall_ms_, 100))},
             {"cpu_ms_p50", number_or_null(core::percentile(step_cpu_ms_, 50))},
             {"cpu_ms_p99", number_or_null(core::percentile(step_cpu_ms_, 99))},
-            {"cpu_ms_max", number_or_null(core::percentile(step_cpu_ms_, 100))}}},
+            {"cpu_ms_max", number_or_null(core::percentile(step_cpu_ms_, 100))},
+            // The mean adds up over the CAVs (a median of a sum of skewed
+            // costs does not): the per-CAV figure of the scaling table.
+            {"wall_ms_mean", number_or_null(core::mean(step_wall_ms_))},
+            {"cpu_ms_mean", number_or_null(core::mean(step_cpu_ms_))}}},
           {"ni_gap_max", number_or_null(gap_max)},
           {"ni_gap_mean", number_or_null(nash_gaps_.empty() ? NAN : gap_sum / nash_gaps_.size())},
           {"gne", gne_summary()},

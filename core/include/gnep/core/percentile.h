@@ -18,4 +18,13 @@ inline double percentile(std::vector<double> sample, double p) {
   return sample[static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(sample.size()))) - 1];
 }
 
+// The arithmetic mean beside the percentiles (a mean adds up over parts, a
+// percentile does not); NaN for an empty sample.
+inline double mean(const std::vector<double>& sample) {
+  if (sample.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (double x : sample) sum += x;
+  return sum / static_cast<double>(sample.size());
+}
+
 }  // namespace gnep::core

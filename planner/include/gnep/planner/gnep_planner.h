@@ -136,6 +136,11 @@ struct CavPlan {
   // The optimum started a lane change on the collision slack; this plan keeps
   // the lane instead (lane_change_guard.h).
   bool lane_held = false;
+  // The vehicles in this plan's MIQP (the last round's), and how many of them
+  // entered with a shared intention rather than a prediction: what a solve's
+  // size depends on (issue 15's scaling figure).
+  int neighbours = 0;
+  int shared_neighbours = 0;
 };
 
 struct NashGapReport {
@@ -193,10 +198,11 @@ class GnepPlanner {
   EgoContext ego_context(const VehicleObservation& ego, double time_s) const;
   // The neighbours of `ego` with their trajectories: from the intent board as
   // the planner sees them (final_plans == null), or, for the NI gap, every
-  // sharing CAV from `final_plans`.
+  // sharing CAV from `final_plans`. `shared` (if given) counts the
+  // neighbours that came with an intention.
   std::vector<NeighbourTrajectory> neighbours_of(
       const VehicleObservation& ego, const std::vector<VehicleObservation>& all, double time_s,
-      const std::unordered_map<std::string, Intention>* final_plans) const;
+      const std::unordered_map<std::string, Intention>* final_plans, int* shared = nullptr) const;
   NeighbourTrajectory modelled_neighbour(const VehicleObservation& v, NeighbourRole role,
                                          const EgoContext& context) const;
   CavPlan plan_one(const VehicleObservation& ego, const std::vector<VehicleObservation>& all,

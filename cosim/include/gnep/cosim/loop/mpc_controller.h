@@ -65,6 +65,10 @@ class MpcController final : public CavController {
   void plan(const TrafficSnapshot& now);
   nlohmann::json mpc_summary() const;
   nlohmann::json gne_summary() const;
+  // The planning solves grouped by how many of their neighbours shared an
+  // intention: count, mean nodes and mean solve time of each group (what
+  // makes a solve harder as the CAVs get more; issue 15).
+  nlohmann::json by_shared_neighbours() const;
   void record_nash_gap(double time_s, const std::vector<planner::CavPlan>& plans,
                        const planner::NashGapReport& gap);
 
@@ -83,6 +87,9 @@ class MpcController final : public CavController {
   long fallbacks_ = 0;
   int64_t infeasible_nodes_ = 0;  // planner::SolveInfo::infeasible_nodes, summed
   long lanes_held_ = 0;  // plans whose lane change the guard deferred
+  // Per plan: B&B nodes (both solves when the guard held the lane), the
+  // MIQP's neighbours and how many of them shared an intention.
+  std::vector<double> solve_nodes_, solve_neighbours_, solve_shared_neighbours_;
   std::vector<double> nash_gaps_;  // measured gaps (NaN-free), every CAV and step
   struct GapStep {
     double time_s;
