@@ -89,14 +89,18 @@ std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
   std::vector<NeighbourTrajectory> out;
   for (const SelectedNeighbour& n : index_->select(ego, options_.neighbours)) {
     const VehicleObservation& v = all[n.index];
-    std::optional<Intention> intent;
+    // Points into final_plans or at the board's copy (held by `delivered`).
+    const Intention* intent = nullptr;
+    std::shared_ptr<const Intention> delivered;
     if (v.is_cav && final_plans) {
       const auto it = final_plans->find(v.id);
-      if (it != final_plans->end()) intent = it->second;
+      if (it != final_plans->end()) intent = &it->second;
     } else if (v.is_cav && options_.share_intentions) {
-      intent = board_.latest(ego.id, v.id, step_);
+      delivered = board_.latest(ego.id, v.id, step_);
+      intent = delivered.get();
       const auto withdrawn = withdrawn_until_s_.find(v.id);
-      if (intent && withdrawn != withdrawn_until_s_.end() && intent->plan_time_s <= withdrawn->second) intent.reset();
+      if (intent && withdrawn != withdrawn_until_s_.end() && intent->plan_time_s <= withdrawn->second)
+        intent = nullptr;
     }
     if (intent && time_s - intent->plan_time_s < horizon_s) {
       out.push_back(shift_intention(*intent, p.model, time_s, p.dt_s, p.horizon_steps));
@@ -200,10 +204,7 @@ CavPlan GnepPlanner::plan_one(const VehicleObservation& ego,
   memory.posted = in;
   plan.u_a_mps2 = u_a.front();
   plan.u_l = u_l.front();
-  std::vector<std::string> receivers;
-  for (const auto& v : all)
-    if (v.is_cav && v.id != ego.id) receivers.push_back(v.id);
-  board_.post(in, step_, receivers);
+  board_.post(in, step_, cav_ids_);
   return plan;
 }
 
@@ -269,9 +270,14 @@ PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObs
   // One index of this step's vehicles serves every CAV's selection.
   index_ = std::make_unique<NeighbourIndex>(vehicles, options_.mpc.num_lanes);
   contexts_.clear();  // every CAV's context before anyone plans this step
+  cav_ids_.clear();
   for (const auto& v : vehicles) {
-    if (v.is_cav) contexts_[v.id] = ego_context(v, time_s);
-    else if (memory_.count(v.id) > 0) withdrawn_until_s_[v.id] = time_s;
+    if (v.is_cav) {
+      cav_ids_.push_back(v.id);
+      contexts_[v.id] = ego_context(v, time_s);
+    } else if (memory_.count(v.id) > 0) {
+      withdrawn_until_s_[v.id] = time_s;
+    }
   }
   PlanningStepResult result;
   result.time_s = time_s;

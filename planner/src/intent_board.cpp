@@ -10,14 +10,17 @@ IntentBoard::IntentBoard(V2vChannelOptions options) : options_(options), rng_(op
 void IntentBoard::post(const Intention& intention, int64_t step,
                        const std::vector<std::string>& receivers) {
   std::bernoulli_distribution lose(options_.loss_probability);
+  const auto shared = std::make_shared<const Intention>(intention);
+  auto& from_sender = links_[intention.vehicle_id];
   for (const std::string& r : receivers) {
+    if (r == intention.vehicle_id) continue;
     ++sent_;
     if (options_.loss_probability > 0.0 && lose(rng_)) {
       ++lost_;
       continue;
     }
-    auto& packets = links_[{r, intention.vehicle_id}];
-    packets.push_back({step + options_.latency_steps, intention});
+    auto& packets = from_sender[r];
+    packets.push_back({step + options_.latency_steps, shared});
     // Keep the newest delivered packet and the ones still in flight.
     size_t newest_delivered = 0;
     for (size_t i = 0; i < packets.size(); ++i)
@@ -26,15 +29,16 @@ void IntentBoard::post(const Intention& intention, int64_t step,
   }
 }
 
-std::optional<Intention> IntentBoard::latest(const std::string& receiver,
-                                             const std::string& sender, int64_t step) const {
-  const auto it = links_.find({receiver, sender});
-  if (it == links_.end()) return std::nullopt;
+std::shared_ptr<const Intention> IntentBoard::latest(const std::string& receiver, const std::string& sender,
+                                                     int64_t step) const {
+  const auto from_sender = links_.find(sender);
+  if (from_sender == links_.end()) return nullptr;
+  const auto it = from_sender->second.find(receiver);
+  if (it == from_sender->second.end()) return nullptr;
   const Packet* best = nullptr;
   for (const Packet& p : it->second)
     if (p.deliver_step <= step) best = &p;  // posted in order: the last one is newest
-  if (!best) return std::nullopt;
-  return best->intention;
+  return best ? best->intention : nullptr;
 }
 
 std::vector<State> shift_intention_states(const Intention& in, const ModelParams& model,

@@ -78,8 +78,8 @@ TEST(planner_gnep_planner, LatencyHidesThisStepsPosts) {
   o.channel.latency_steps = 1;
   GnepPlanner planner(o);
   planner.plan(0.0, paper_start());
-  EXPECT_FALSE(planner.board().latest("cav2", "cav1", 0).has_value());
-  EXPECT_TRUE(planner.board().latest("cav2", "cav1", 1).has_value());
+  EXPECT_EQ(planner.board().latest("cav2", "cav1", 0), nullptr);
+  EXPECT_NE(planner.board().latest("cav2", "cav1", 1), nullptr);
 }
 
 // Each CAV's best response to the other CAVs' final plans, solved afresh, and

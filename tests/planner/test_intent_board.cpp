@@ -22,13 +22,24 @@ Intention plan_of(const std::string& id, double t, double speed) {
 
 TEST(planner_intent_board, IdealChannelDeliversAtOnce) {
   IntentBoard board;
-  EXPECT_FALSE(board.latest("b", "a", 0).has_value());
+  EXPECT_EQ(board.latest("b", "a", 0), nullptr);
   board.post(plan_of("a", 0.0, 10.0), 0, {"b", "c"});
-  ASSERT_TRUE(board.latest("b", "a", 0).has_value());
-  EXPECT_TRUE(board.latest("c", "a", 0).has_value());
-  EXPECT_FALSE(board.latest("a", "b", 0).has_value());
+  ASSERT_NE(board.latest("b", "a", 0), nullptr);
+  EXPECT_NE(board.latest("c", "a", 0), nullptr);
+  EXPECT_EQ(board.latest("a", "b", 0), nullptr);
   board.post(plan_of("a", 0.1, 12.0), 1, {"b"});
   EXPECT_EQ(board.latest("b", "a", 1)->plan_time_s, 0.1);  // the newest
+}
+
+TEST(planner_intent_board, PostSkipsItsSenderAndSharesOneCopy) {
+  IntentBoard board;
+  board.post(plan_of("a", 0.0, 10.0), 0, {"a", "b", "c"});
+  EXPECT_EQ(board.latest("a", "a", 0), nullptr);
+  EXPECT_EQ(board.packets_sent(), 2);
+  const auto to_b = board.latest("b", "a", 0), to_c = board.latest("c", "a", 0);
+  ASSERT_NE(to_b, nullptr);
+  EXPECT_EQ(to_b.get(), to_c.get());
+  EXPECT_EQ(to_b->states.back(), plan_of("a", 0.0, 10.0).states.back());
 }
 
 TEST(planner_intent_board, LatencyDelaysDelivery) {
@@ -37,7 +48,7 @@ TEST(planner_intent_board, LatencyDelaysDelivery) {
   IntentBoard board(o);
   board.post(plan_of("a", 0.0, 10.0), 0, {"b"});
   board.post(plan_of("a", 0.1, 11.0), 1, {"b"});
-  EXPECT_FALSE(board.latest("b", "a", 1).has_value());
+  EXPECT_EQ(board.latest("b", "a", 1), nullptr);
   EXPECT_EQ(board.latest("b", "a", 2)->plan_time_s, 0.0);
   EXPECT_EQ(board.latest("b", "a", 3)->plan_time_s, 0.1);
 }
@@ -52,7 +63,7 @@ TEST(planner_intent_board, LossIsSeededAndAtTheGivenRate) {
     a.post(plan_of("x", step * 0.1, 5.0), step, {"r"});
     b.post(plan_of("x", step * 0.1, 5.0), step, {"r"});
     const auto got_a = a.latest("r", "x", step), got_b = b.latest("r", "x", step);
-    ASSERT_EQ(got_a.has_value(), got_b.has_value());
+    ASSERT_EQ(got_a != nullptr, got_b != nullptr);
     if (got_a) {
       EXPECT_EQ(got_a->plan_time_s, got_b->plan_time_s);
     }
@@ -63,7 +74,7 @@ TEST(planner_intent_board, LossIsSeededAndAtTheGivenRate) {
   o.loss_probability = 1.0;
   IntentBoard dead(o);
   dead.post(plan_of("x", 0.0, 5.0), 0, {"r"});
-  EXPECT_FALSE(dead.latest("r", "x", 5).has_value());
+  EXPECT_EQ(dead.latest("r", "x", 5), nullptr);
 }
 
 TEST(planner_intent_board, ShiftedIntentionFollowsThePlanExactly) {

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace gnep::planner {
 namespace {
@@ -36,6 +38,28 @@ TEST(planner_vehicle_model, ContinuousMatrixMatchesEquation8) {
   EXPECT_DOUBLE_EQ(c.B(kLdot, kUl), 4.0);
   EXPECT_EQ((c.A.array() != 0).count(), 6);
   EXPECT_EQ((c.B.array() != 0).count(), 2);
+}
+
+// discretize_zoh keeps its last results: each (params, dt) must still get its
+// own model, through repeats, changes of any one field and evictions.
+TEST(planner_vehicle_model, RepeatedDiscretisationsAnswerTheirOwnParameters) {
+  std::vector<std::pair<ModelParams, double>> cases;
+  for (int i = 0; i < 12; ++i) {  // more than the memo holds
+    ModelParams p;
+    if (i % 4 == 1) p.tau_s = 0.3 + 0.05 * i;
+    if (i % 4 == 2) p.zeta = 0.7 + 0.1 * i;
+    if (i % 4 == 3) p.omega_n_radps = 1.5 + 0.2 * i;
+    if (i == 8) p.lateral_gain = 0.9;
+    cases.push_back({p, 0.1 * (1 + i % 4)});
+  }
+  const State x0 = (State() << 3.0, 9.0, 0.4, 0.2, -0.1).finished();
+  const Control u(-1.0, 1.0);
+  for (int round = 0; round < 3; ++round)
+    for (const auto& [p, dt] : cases) {
+      const LinearModel d = discretize_zoh(p, dt);
+      const State expected = rk4(p, x0, u, dt, 400);
+      EXPECT_LT((d.A * x0 + d.B * u - expected).cwiseAbs().maxCoeff(), 1e-9) << "round " << round << " dt " << dt;
+    }
 }
 
 TEST(planner_vehicle_model, ZeroOrderHoldMatchesRk4) {

@@ -233,6 +233,7 @@ class GnepPlanner {
   std::unordered_map<std::string, double> withdrawn_until_s_;
   std::unordered_map<std::string, EgoContext> contexts_;  // this planning step's
   std::unique_ptr<NeighbourIndex> index_;                 // this planning step's vehicles
+  std::vector<std::string> cav_ids_;  // this step's CAVs, input order: every post's receivers
   // (16) tightening per step k = 0..T: (16a) behind the preceding vehicle,
   // (16b) ahead of the trailing one.
   std::vector<double> chance_gaps_preceding_, chance_gaps_trailing_;

@@ -4,11 +4,10 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
-#include <optional>
+#include <memory>
 #include <random>
 #include <string>
-#include <utility>
+#include <unordered_map>
 #include <vector>
 
 #include "gnep/planner/mpc_problem.h"
@@ -40,12 +39,16 @@ class IntentBoard {
  public:
   explicit IntentBoard(V2vChannelOptions options = {});
 
-  // Sends `intention` at planning step `step` to each receiver.
+  // Sends `intention` at planning step `step` to each receiver but its
+  // sender (so one list of every CAV serves each CAV's post). The receivers
+  // share one copy: a post costs O(receivers) lookups, not O(receivers)
+  // copies of the plan (issue 15: 32 CAVs post to 31 others each step).
   void post(const Intention& intention, int64_t step, const std::vector<std::string>& receivers);
 
-  // The newest intention from `sender` that reached `receiver` by `step`.
-  std::optional<Intention> latest(const std::string& receiver, const std::string& sender,
-                                  int64_t step) const;
+  // The newest intention from `sender` that reached `receiver` by `step`;
+  // null if none has.
+  std::shared_ptr<const Intention> latest(const std::string& receiver, const std::string& sender,
+                                          int64_t step) const;
 
   const V2vChannelOptions& options() const { return options_; }
   int64_t packets_sent() const { return sent_; }
@@ -54,11 +57,13 @@ class IntentBoard {
  private:
   struct Packet {
     int64_t deliver_step;
-    Intention intention;
+    std::shared_ptr<const Intention> intention;
   };
   V2vChannelOptions options_;
   std::mt19937_64 rng_;
-  std::map<std::pair<std::string, std::string>, std::vector<Packet>> links_;  // (receiver, sender)
+  // sender -> receiver -> packets: a post finds its sender once, then one
+  // hashed look-up per receiver.
+  std::unordered_map<std::string, std::unordered_map<std::string, std::vector<Packet>>> links_;
   int64_t sent_ = 0, lost_ = 0;
 };
 

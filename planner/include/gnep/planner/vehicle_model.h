@@ -63,6 +63,8 @@ LinearModel continuous_model(const ModelParams& params);
 
 // Exact zero-order-hold discretisation x_{k+1} = A x_k + B u_k for a sampling
 // time dt_s, via the matrix exponential of the augmented matrix [A B; 0 0].
+// The last few results are kept per thread (the same ones are asked for over
+// and over); a repeat returns the identical matrices.
 LinearModel discretize_zoh(const ModelParams& params, double dt_s);
 
 // "Ideal plant": propagates a state over dt_s under commands held constant,
