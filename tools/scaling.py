@@ -40,11 +40,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def scenario_yaml(cavs, max_time_s, travel_distance_m):
+def scenario_yaml(cavs, max_time_s, travel_distance_m, block=None):
     nets = ROOT / "sumo_nets"
     # 64 slots at 32 CAVs end at 945 m; with 400 m of travel the foremost
     # slot's end stays on the 1.5 km road.
-    return f"""# Written by tools/scaling.py: {cavs} CAVs at 50 % in 1200 veh/h.
+    pattern = (f"cavs: {cavs}\n    cav_penetration: 0.5" if block is None else
+               f"vehicles: {block}\n    cavs: {cavs}")
+    return f"""# Written by tools/scaling.py: {cavs} CAVs, {pattern.split(chr(10))[0]}, in 1200 veh/h.
 name: scaling_{cavs}
 net_file: {nets / "two_lane" / "two_lane.net.xml"}
 additional_files: [{nets / "two_lane" / "vtypes.add.xml"}]
@@ -57,8 +59,7 @@ traffic:
     - {{lane: 0, vehicles_per_hour: 600}}
     - {{lane: 1, vehicles_per_hour: 600}}
   mixed_insertion:
-    cavs: {cavs}
-    cav_penetration: 0.5
+    {pattern}
 """
 
 
@@ -163,7 +164,8 @@ def median_rows(rows_by_seed):
 
 def table_lines(rows, title):
     lines = [title, "",
-             "Same traffic for every N (1200 veh/h, 50 % CAVs in the pattern). "
+             "Same flows for every N (1200 veh/h); inserted: 2N vehicles at 50 % CAVs, or with "
+             "--block the same block at every N, N of them CAVs. "
              "Ratios are to the smallest N. CPU times are the planning thread's. The per-CAV "
              "figures divide a step's CPU time by N: its median (p50) and its mean; only the mean "
              "adds up over the CAVs (the median of a sum of skewed costs tends to N times their mean, "
@@ -192,13 +194,16 @@ def table_lines(rows, title):
     return lines
 
 
-def write_tables(out, rows_by_seed):
+def write_tables(out, rows_by_seed, block, binary):
     all_rows = [r for rows in rows_by_seed for r in rows]
     with open(out / "scaling.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(all_rows[0].keys()))
         w.writeheader()
         w.writerows(all_rows)
-    lines = ["# Planner scaling in mixed traffic (tools/scaling.py)", ""]
+    inserted = ("2N vehicles, half of them CAVs" if block is None else
+                f"the same {block} vehicles at every N, N of them CAVs")
+    lines = ["# Planner scaling in mixed traffic (tools/scaling.py)", "",
+             f"Inserted: {inserted}. Binary: {binary}.", ""]
     for rows in rows_by_seed:
         lines += table_lines(rows, f"## Seed {rows[0]['seed']}") + [""]
     if len(rows_by_seed) > 1:
@@ -213,6 +218,9 @@ def main():
     parser.add_argument("--counts", default="4,8,16,32", help="numbers of CAVs, comma-separated (each 1-32)")
     parser.add_argument("--seed", type=int, default=1, help="seed of every run (traffic and pattern)")
     parser.add_argument("--seeds", help="several seeds, comma-separated (instead of --seed)")
+    parser.add_argument("--block", type=int,
+                        help="the same BLOCK inserted vehicles at every N, N of them CAVs (as a penetration "
+                             "sweep does), instead of 2N vehicles at 50 %%")
     parser.add_argument("--binary", type=Path, default=ROOT / "build" / "gnep-cosim", help="the gnep-cosim program")
     parser.add_argument("--max-time", type=float, default=60.0, help="simulated seconds per run after the warm-up")
     parser.add_argument("--travel-distance", type=float, default=400.0, help="each vehicle's measured distance in m")
@@ -224,6 +232,8 @@ def main():
         sys.exit(f"scaling.py: --counts: expected integers separated by commas, got '{args.counts}'")
     if not counts or any(c < 1 or c > 32 for c in counts):
         sys.exit(f"scaling.py: --counts: expected numbers in [1, 32], got '{args.counts}'")
+    if args.block is not None and not (max(counts) <= args.block <= 64):
+        sys.exit(f"scaling.py: --block: expected a number of vehicles in [{max(counts)}, 64], got {args.block}")
     if not args.binary.exists():
         sys.exit(f"scaling.py: --binary: '{args.binary}' not found (build the gnep-cosim target)")
     try:
@@ -236,7 +246,7 @@ def main():
         rows = []
         for cavs in counts:
             scenario = args.out / "scenarios" / f"cavs{cavs}.yaml"
-            scenario.write_text(scenario_yaml(cavs, args.max_time, args.travel_distance))
+            scenario.write_text(scenario_yaml(cavs, args.max_time, args.travel_distance, args.block))
             run_dir = args.out / (f"cavs{cavs}_seed{seed}" if args.seeds else f"cavs{cavs}")
             run(args.binary, scenario, run_dir, seed, args.planner)
             row = row_of(cavs, json.loads((run_dir / "summary.json").read_text()))
@@ -244,7 +254,7 @@ def main():
             row["seed"] = seed
             rows.append(row)
         rows_by_seed.append(with_ratios(rows))
-    write_tables(args.out, rows_by_seed)
+    write_tables(args.out, rows_by_seed, args.block, args.binary)
 
 
 if __name__ == "__main__":
