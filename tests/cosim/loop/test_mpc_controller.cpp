@@ -63,6 +63,25 @@ TEST(MpcController, GnepShortRunReportsSolverAndGapFigures) {
   EXPECT_LE(step["cpu_ms_p50"].get<double>(), step["cpu_ms_p99"].get<double>());
   EXPECT_GT(step["cpu_ms_p50"].get<double>(), 0.0);
   EXPECT_GT(step["wall_ms_p50"].get<double>(), s["solver"]["time_ms_p50"].get<double>());
+  EXPECT_GT(step["cpu_ms_mean"].get<double>(), 0.0);
+  EXPECT_LE(step["cpu_ms_mean"].get<double>(), step["cpu_ms_max"].get<double>());
+  // What the solves were made of: each CAV's MIQP holds the other three CAVs
+  // (sharing their plans) and whoever else is near, at most 8 vehicles; the
+  // groups by shared count hold every solve once.
+  const nlohmann::json& solver = s["solver"];
+  EXPECT_LE(solver["neighbours_max"].get<double>(), 8.0);
+  EXPECT_GT(solver["shared_neighbours_mean"].get<double>(), 0.0);
+  EXPECT_LE(solver["shared_neighbours_mean"].get<double>(), 3.0);
+  EXPECT_LE(solver["shared_neighbours_mean"].get<double>(), solver["neighbours_mean"].get<double>());
+  EXPECT_GE(solver["nodes_mean"].get<double>(), 0.0);
+  EXPECT_LE(solver["nodes_p50"].get<double>(), solver["nodes_p99"].get<double>());
+  int grouped = 0;
+  for (const nlohmann::json& g : solver["by_shared_neighbours"]) {
+    EXPECT_GE(g["shared_neighbours"].get<int>(), 0);
+    EXPECT_LE(g["shared_neighbours"].get<int>(), 3);
+    grouped += g["solves"].get<int>();
+  }
+  EXPECT_EQ(grouped, 4 * 150);
   EXPECT_EQ(s["collisions"]["sumo"], 0);
   EXPECT_EQ(s["collisions"]["geometric"], 0);
   // One pass of Algorithm 1: one round everywhere, every gap measured.
