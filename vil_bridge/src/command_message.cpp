@@ -14,11 +14,6 @@ constexpr std::uint8_t kPoseStreamStale = 1u << 0;
 constexpr std::uint8_t kHasLaneChangeEnd = 1u << 1;
 constexpr std::uint8_t kKnownFlagBits = kPoseStreamStale | kHasLaneChangeEnd;
 
-bool command_payload_length(std::size_t bytes) {
-  return bytes >= kCommandFixedPayloadBytes && (bytes - kCommandFixedPayloadBytes) % kPlanPointBytes == 0 &&
-         (bytes - kCommandFixedPayloadBytes) / kPlanPointBytes <= kMaxPlanPoints;
-}
-
 bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
 std::string range_problem(const std::string& name, double value, double lo, double hi) {
@@ -126,69 +121,51 @@ std::vector<std::uint8_t> encode_command_payload(const CommandMessage& c) {
 std::vector<std::uint8_t> encode_command(const AuthKey& key, const CommandMessage& command) {
   const std::string problem = command_problem(command);
   if (!problem.empty()) throw std::invalid_argument("command message: " + problem);
-  FrameHeader header;
-  header.type = MessageType::kCommand;
-  header.sender_id = command.sender_id;
-  header.sequence = command.sequence;
-  header.timestamp_s = command.timestamp_s;
+  const FrameHeader header{MessageType::kCommand, command.sender_id, command.sequence, command.timestamp_s};
   return seal_frame(key, header, encode_command_payload(command));
 }
 
-CommandEncoder::CommandEncoder(AuthKey key, std::uint32_t sender_id, std::uint64_t first_sequence)
-    : key_(std::move(key)), sender_id_(sender_id), sequence_(first_sequence) {}
-
 std::vector<std::uint8_t> CommandEncoder::encode(CommandMessage command, double now_s) {
-  command.sender_id = sender_id_;
-  command.sequence = sequence_.peek();
-  command.timestamp_s = now_s;
-  std::vector<std::uint8_t> bytes = encode_command(key_, command);
-  sequence_.next();
-  return bytes;
+  return seal_next([&](const AuthKey& key, std::uint32_t sender_id, std::uint64_t sequence) {
+    command.sender_id = sender_id;
+    command.sequence = sequence;
+    command.timestamp_s = now_s;
+    return encode_command(key, command);
+  });
 }
 
-CommandDecoder::CommandDecoder(AuthKey key, ReplayOptions options) : key_(std::move(key)), guard_(options) {}
+bool CommandWireFormat::payload_length(std::size_t bytes) {
+  return bytes >= kCommandFixedPayloadBytes && (bytes - kCommandFixedPayloadBytes) % kPlanPointBytes == 0 &&
+         (bytes - kCommandFixedPayloadBytes) / kPlanPointBytes <= kMaxPlanPoints;
+}
 
-DecodeStatus CommandDecoder::decode(const std::uint8_t* data, std::size_t size, double receiver_now_s,
-                                    CommandMessage& out) {
-  OpenedFrame frame;
-  CommandMessage c;
-  DecodeStatus status = open_frame(key_, data, size, MessageType::kCommand, &command_payload_length, frame);
-  if (status == DecodeStatus::kOk) {
-    ByteReader r(frame.payload, frame.payload_bytes);
-    std::uint8_t flags = 0, plan_frame = 0, lane = 0, count = 0;
-    PlanPosition end;
-    bool ok = r.u8(flags) && r.u8(plan_frame) && r.u8(lane) && r.u8(count) && r.u64(c.pose_sequence) &&
-              r.f64(c.plan_time_s) && r.f64(c.accel_command_mps2) && r.f64(end.s_or_x_m) && r.f64(end.l_or_y);
-    // The point count must agree with the payload length (which the frame
-    // already checked to be 44 + 32 k for some k <= kMaxPlanPoints).
-    if (ok && count * kPlanPointBytes != r.remaining()) {
-      status = DecodeStatus::kBadLength;
-    } else if (!ok || (flags & ~kKnownFlagBits) != 0 || plan_frame > static_cast<std::uint8_t>(PlanFrame::kNet)) {
-      status = DecodeStatus::kInvalidValue;
-    } else {
-      c.sender_id = frame.header.sender_id;
-      c.sequence = frame.header.sequence;
-      c.timestamp_s = frame.header.timestamp_s;
-      c.pose_stream_stale = (flags & kPoseStreamStale) != 0;
-      c.frame = static_cast<PlanFrame>(plan_frame);
-      c.lane_command = lane;
-      if (flags & kHasLaneChangeEnd) c.lane_change_end = end;
-      c.trajectory.resize(count);
-      for (PlanPoint& p : c.trajectory) {
-        r.f64(p.time_offset_s);
-        r.f64(p.position.s_or_x_m);
-        r.f64(p.position.l_or_y);
-        r.f64(p.speed_mps);
-      }
-      if (!command_problem(c).empty()) status = DecodeStatus::kInvalidValue;
-    }
+DecodeStatus CommandWireFormat::parse(const OpenedFrame& frame, CommandMessage& c) {
+  ByteReader r(frame.payload, frame.payload_bytes);
+  std::uint8_t flags = 0, plan_frame = 0, lane = 0, count = 0;
+  PlanPosition end;
+  const bool ok = r.u8(flags) && r.u8(plan_frame) && r.u8(lane) && r.u8(count) && r.u64(c.pose_sequence) &&
+                  r.f64(c.plan_time_s) && r.f64(c.accel_command_mps2) && r.f64(end.s_or_x_m) && r.f64(end.l_or_y);
+  // The point count must agree with the payload length (which the frame
+  // already checked to be 44 + 32 k for some k <= kMaxPlanPoints).
+  if (ok && count * kPlanPointBytes != r.remaining()) return DecodeStatus::kBadLength;
+  if (!ok || (flags & ~kKnownFlagBits) != 0 || plan_frame > static_cast<std::uint8_t>(PlanFrame::kNet)) {
+    return DecodeStatus::kInvalidValue;
   }
-  if (status == DecodeStatus::kOk) {
-    status = guard_.check_and_accept(c.sender_id, c.sequence, c.timestamp_s, receiver_now_s);
+  c.sender_id = frame.header.sender_id;
+  c.sequence = frame.header.sequence;
+  c.timestamp_s = frame.header.timestamp_s;
+  c.pose_stream_stale = (flags & kPoseStreamStale) != 0;
+  c.frame = static_cast<PlanFrame>(plan_frame);
+  c.lane_command = lane;
+  if (flags & kHasLaneChangeEnd) c.lane_change_end = end;
+  c.trajectory.resize(count);
+  for (PlanPoint& p : c.trajectory) {
+    r.f64(p.time_offset_s);
+    r.f64(p.position.s_or_x_m);
+    r.f64(p.position.l_or_y);
+    r.f64(p.speed_mps);
   }
-  counters_.record(status);
-  if (status == DecodeStatus::kOk) out = std::move(c);
-  return status;
+  return command_problem(c).empty() ? DecodeStatus::kOk : DecodeStatus::kInvalidValue;
 }
 
 }  // namespace gnep::vil

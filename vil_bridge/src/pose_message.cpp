@@ -12,9 +12,7 @@ constexpr std::uint8_t kHasSpeed = 1u << 1;
 constexpr std::uint8_t kHasAccel = 1u << 2;
 constexpr std::uint8_t kKnownFieldBits = kHasHeading | kHasSpeed | kHasAccel;
 
-bool pose_payload_length(std::size_t bytes) { return bytes == kPosePayloadBytes; }
-
-// DecodeStatus::kInvalidValue when the payload's bytes do not make a valid pose.
+// False when the payload's bytes do not make a valid pose.
 bool parse_pose_payload(const std::uint8_t* data, std::size_t size, double time_s, PoseMeasurement& out) {
   ByteReader r(data, size);
   std::uint8_t frame = 0, fields = 0;
@@ -61,50 +59,25 @@ std::vector<std::uint8_t> encode_pose_payload(const PoseMeasurement& pose) {
 std::vector<std::uint8_t> encode_pose(const AuthKey& key, const PoseMessage& message) {
   const std::string problem = pose_problem(message.pose);
   if (!problem.empty()) throw std::invalid_argument("pose message: " + problem);
-  FrameHeader header;
-  header.type = MessageType::kPose;
-  header.sender_id = message.sender_id;
-  header.sequence = message.sequence;
-  header.timestamp_s = message.pose.time_s;
+  const FrameHeader header{MessageType::kPose, message.sender_id, message.sequence, message.pose.time_s};
   return seal_frame(key, header, encode_pose_payload(message.pose));
 }
 
-PoseEncoder::PoseEncoder(AuthKey key, std::uint32_t sender_id, std::uint64_t first_sequence)
-    : key_(std::move(key)), sender_id_(sender_id), sequence_(first_sequence) {}
-
 std::vector<std::uint8_t> PoseEncoder::encode(const PoseMeasurement& pose) {
-  PoseMessage message;
-  message.sender_id = sender_id_;
-  message.sequence = sequence_.peek();
-  message.pose = pose;
-  std::vector<std::uint8_t> bytes = encode_pose(key_, message);  // throws before using up a number
-  sequence_.next();
-  return bytes;
+  return seal_next([&](const AuthKey& key, std::uint32_t sender_id, std::uint64_t sequence) {
+    return encode_pose(key, PoseMessage{sender_id, sequence, pose});
+  });
 }
 
-PoseDecoder::PoseDecoder(AuthKey key, ReplayOptions options) : key_(std::move(key)), guard_(options) {}
+bool PoseWireFormat::payload_length(std::size_t payload_bytes) { return payload_bytes == kPosePayloadBytes; }
 
-DecodeStatus PoseDecoder::decode(const std::uint8_t* data, std::size_t size, double receiver_now_s,
-                                 PoseMessage& out) {
-  DecodeStatus status = DecodeStatus::kOk;
-  OpenedFrame frame;
-  PoseMeasurement pose;
-  status = open_frame(key_, data, size, MessageType::kPose, &pose_payload_length, frame);
-  if (status == DecodeStatus::kOk &&
-      !parse_pose_payload(frame.payload, frame.payload_bytes, frame.header.timestamp_s, pose)) {
-    status = DecodeStatus::kInvalidValue;
+DecodeStatus PoseWireFormat::parse(const OpenedFrame& frame, PoseMessage& out) {
+  if (!parse_pose_payload(frame.payload, frame.payload_bytes, frame.header.timestamp_s, out.pose)) {
+    return DecodeStatus::kInvalidValue;
   }
-  if (status == DecodeStatus::kOk) {
-    status = guard_.check_and_accept(frame.header.sender_id, frame.header.sequence, frame.header.timestamp_s,
-                                     receiver_now_s);
-  }
-  counters_.record(status);
-  if (status == DecodeStatus::kOk) {
-    out.sender_id = frame.header.sender_id;
-    out.sequence = frame.header.sequence;
-    out.pose = pose;
-  }
-  return status;
+  out.sender_id = frame.header.sender_id;
+  out.sequence = frame.header.sequence;
+  return DecodeStatus::kOk;
 }
 
 }  // namespace gnep::vil

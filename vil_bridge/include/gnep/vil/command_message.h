@@ -34,6 +34,7 @@
 #include "gnep/vil/decode_status.h"
 #include "gnep/vil/message_frame.h"
 #include "gnep/vil/replay_guard.h"
+#include "gnep/vil/sealed_codec.h"
 
 namespace gnep::vil {
 
@@ -96,35 +97,22 @@ std::vector<std::uint8_t> encode_command(const AuthKey& key, const CommandMessag
 
 // A sender (the bridge): one sender id, its own sequence numbers; stamps
 // timestamp_s with the wall clock unless told otherwise.
-class CommandEncoder {
+class CommandEncoder : public SealedSender {
  public:
-  CommandEncoder(AuthKey key, std::uint32_t sender_id, std::uint64_t first_sequence = first_sequence_from_clock());
+  using SealedSender::SealedSender;
   // Fills sender_id, sequence, and timestamp_s (= now_s); throws like encode_command.
   std::vector<std::uint8_t> encode(CommandMessage command, double now_s);
-  std::uint64_t next_sequence() const { return sequence_.peek(); }
+};
 
- private:
-  AuthKey key_;
-  std::uint32_t sender_id_;
-  SequenceCounter sequence_;
+// How the command message travels (sealed_codec.h).
+struct CommandWireFormat {
+  using Message = CommandMessage;
+  static constexpr MessageType kType = MessageType::kCommand;
+  static bool payload_length(std::size_t payload_bytes);
+  static DecodeStatus parse(const OpenedFrame& frame, CommandMessage& out);
 };
 
 // A receiver (the car): the same checks and counters as PoseDecoder.
-class CommandDecoder {
- public:
-  explicit CommandDecoder(AuthKey key, ReplayOptions options = {});
-
-  DecodeStatus decode(const std::uint8_t* data, std::size_t size, double receiver_now_s, CommandMessage& out);
-  DecodeStatus decode(const std::vector<std::uint8_t>& datagram, double receiver_now_s, CommandMessage& out) {
-    return decode(datagram.data(), datagram.size(), receiver_now_s, out);
-  }
-
-  const DropCounters& counters() const { return counters_; }
-
- private:
-  AuthKey key_;
-  ReplayGuard guard_;
-  DropCounters counters_;
-};
+using CommandDecoder = SealedDecoder<CommandWireFormat>;
 
 }  // namespace gnep::vil

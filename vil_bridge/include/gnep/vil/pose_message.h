@@ -23,6 +23,7 @@
 #include "gnep/vil/message_frame.h"
 #include "gnep/vil/pose_measurement.h"
 #include "gnep/vil/replay_guard.h"
+#include "gnep/vil/sealed_codec.h"
 
 namespace gnep::vil {
 
@@ -45,39 +46,22 @@ std::vector<std::uint8_t> encode_pose_payload(const PoseMeasurement& pose);
 std::vector<std::uint8_t> encode_pose(const AuthKey& key, const PoseMessage& message);
 
 // A sender: one sender id, its own sequence numbers.
-class PoseEncoder {
+class PoseEncoder : public SealedSender {
  public:
-  PoseEncoder(AuthKey key, std::uint32_t sender_id, std::uint64_t first_sequence = first_sequence_from_clock());
+  using SealedSender::SealedSender;
   // Throws std::invalid_argument like encode_pose.
   std::vector<std::uint8_t> encode(const PoseMeasurement& pose);
-  std::uint64_t next_sequence() const { return sequence_.peek(); }
-  std::uint32_t sender_id() const { return sender_id_; }
-
- private:
-  AuthKey key_;
-  std::uint32_t sender_id_;
-  SequenceCounter sequence_;
 };
 
-// A receiver: checks every datagram (frame, tag, values, freshness, replay;
-// in that order) and counts the outcome. Never throws on any input bytes.
-class PoseDecoder {
- public:
-  explicit PoseDecoder(AuthKey key, ReplayOptions options = {});
-
-  // receiver_now_s: the receiver's wall clock (vil_clock.h), seconds since
-  // the Unix epoch. `out` is written only when the result is Ok.
-  DecodeStatus decode(const std::uint8_t* data, std::size_t size, double receiver_now_s, PoseMessage& out);
-  DecodeStatus decode(const std::vector<std::uint8_t>& datagram, double receiver_now_s, PoseMessage& out) {
-    return decode(datagram.data(), datagram.size(), receiver_now_s, out);
-  }
-
-  const DropCounters& counters() const { return counters_; }
-
- private:
-  AuthKey key_;
-  ReplayGuard guard_;
-  DropCounters counters_;
+// How the pose message travels (sealed_codec.h).
+struct PoseWireFormat {
+  using Message = PoseMessage;
+  static constexpr MessageType kType = MessageType::kPose;
+  static bool payload_length(std::size_t payload_bytes);
+  static DecodeStatus parse(const OpenedFrame& frame, PoseMessage& out);
 };
+
+// A receiver: the checks and counters of SealedDecoder.
+using PoseDecoder = SealedDecoder<PoseWireFormat>;
 
 }  // namespace gnep::vil
