@@ -176,7 +176,7 @@ void Tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double
   }
   // From the commanded lane, 6 to 12 s after each switch (the car leaves
   // about 3 s before the next switch: the logic looks 8 plan steps ahead).
-  const double lane = road.to_road({loop.car.x, loop.car.y}).lane;
+  const double lane = road.to_road({loop.car.x, loop.car.y}).l_lanes;
   const double since_switch = std::fmod(std::max(0.0, t - 4.0), 16.0);
   if (t > 4.0 && since_switch > 6.0 && since_switch < 12.0) {
     loop.max_lane_error = std::max(loop.max_lane_error, std::abs(lane - CommandedLane(t)));

@@ -126,7 +126,7 @@ TrackerLateralPlant::TrackerLateralPlant(const tracker::SilTrackerOptions& optio
 LateralObservation TrackerLateralPlant::observe() const {
   const tracker::VehicleState& s = tracker_.state();
   const double heading_rel_road = tracker::wrap_angle(s.theta - road_.heading_rad());
-  return {road_.to_road({s.x, s.y}).lane, s.v * std::sin(heading_rel_road) / road_.lane_width_m()};
+  return {road_.to_road({s.x, s.y}).l_lanes, s.v * std::sin(heading_rel_road) / road_.lane_width_m()};
 }
 
 void TrackerLateralPlant::step(double lane_command, double dt_s) {

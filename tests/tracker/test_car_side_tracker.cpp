@@ -56,7 +56,7 @@ DriveLog Drive(NmpcBackend backend, double switch_time_s, double duration_s) {
       steer += cmd.steering_rate_radps * kPeriod / 10;
       car = rk4_step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
     }
-    run.lane.push_back(kRoad.to_road({car.x, car.y}).lane);
+    run.lane.push_back(kRoad.to_road({car.x, car.y}).l_lanes);
     run.modes.push_back(car_side.mode());
   }
   return run;
@@ -142,7 +142,7 @@ StopLog HardStop(NmpcBackend backend, bool reachable) {
       car = rk4_step(model, car, {cmd.acceleration_mps2, steer}, kPeriod / 10);
       car.v = std::max(0.0, car.v);  // brakes do not reverse a car (as the emulator's plant)
     }
-    log.max_abs_lane = std::max(log.max_abs_lane, std::abs(kRoad.to_road({car.x, car.y}).lane));
+    log.max_abs_lane = std::max(log.max_abs_lane, std::abs(kRoad.to_road({car.x, car.y}).l_lanes));
     if (p == 39) log.speed_after_2s = car.v;
     if (braking && car.v < 0.05 && log.stopped_after_s == 0.0) log.stopped_after_s = t + kPeriod - 2.0;
   }

@@ -25,7 +25,7 @@ TEST(TrackerLaneChangeLogic, ConstantCommandsKeepTheLane) {
   EXPECT_FALSE(d.lane_change_required);
   EXPECT_EQ(d.lane_command_std, 0.0);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 8);
-  EXPECT_EQ(d.end_point.lane, 1.0);
+  EXPECT_EQ(d.end_point.l_lanes, 1.0);
 }
 
 TEST(TrackerLaneChangeLogic, ChangeInsideTheWindowIsRequired) {
@@ -34,13 +34,13 @@ TEST(TrackerLaneChangeLogic, ChangeInsideTheWindowIsRequired) {
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_NEAR(d.lane_command_std, std::sqrt(5.0 / 8.0 * 3.0 / 8.0), 1e-15);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 8);
-  EXPECT_EQ(d.end_point.lane, 1.0);  // the command, not the lagging l_k
+  EXPECT_EQ(d.end_point.l_lanes, 1.0);  // the command, not the lagging l_k
 }
 
 TEST(TrackerLaneChangeLogic, ChangeBeyondTheWindowIsNotYetRequired) {
   const LaneChangeDecision d = decide_lane_change({}, Plan({0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1}));
   EXPECT_FALSE(d.lane_change_required);
-  EXPECT_EQ(d.end_point.lane, 0.0);
+  EXPECT_EQ(d.end_point.l_lanes, 0.0);
 }
 
 TEST(TrackerLaneChangeLogic, ThresholdIsStrict) {
@@ -60,14 +60,14 @@ TEST(TrackerLaneChangeLogic, PaperEndPointUsesPlannedLanePosition) {
   const LanePlan plan = Plan({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1});
   const LaneChangeDecision d = decide_lane_change(options, plan);
   EXPECT_TRUE(d.lane_change_required);
-  EXPECT_EQ(d.end_point.lane, plan.lane[8]);
+  EXPECT_EQ(d.end_point.l_lanes, plan.lane[8]);
 }
 
 TEST(TrackerLaneChangeLogic, ShortPlanIsExaminedAsFarAsItGoes) {
   const LaneChangeDecision d = decide_lane_change({}, Plan({0, 1, 1}));
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 3);
-  EXPECT_EQ(d.end_point.lane, 1.0);
+  EXPECT_EQ(d.end_point.l_lanes, 1.0);
 }
 
 TEST(TrackerLaneChangeLogic, RejectsBadOptions) {

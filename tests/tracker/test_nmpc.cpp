@@ -57,7 +57,7 @@ LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path,
   LoopResult r;
   const int periods = static_cast<int>(std::lround(duration_s / kControlPeriod));
   for (int p = 0; p < periods; ++p) {
-    const RoadPoint here = road.to_road({car.x, car.y});
+    const core::RoadPose here = road.to_road({car.x, car.y});
     const double arc = path.arc_length_at(here.s_m);
     const std::vector<ReferencePose> ref = sample_reference({}, road, path, arc, plan, 0.0);
     const NmpcSolution& sol =
@@ -73,14 +73,14 @@ LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path,
       car = rk4_step(model, car, {u.acceleration_mps2, steer}, kControlPeriod / 10);
     }
     r.max_abs_steer = std::max(r.max_abs_steer, std::abs(steer));
-    const RoadPoint now = road.to_road({car.x, car.y});
-    const RoadPose on_path = path.at(path.arc_length_at(now.s_m));
-    const double cross_track = (now.lane - on_path.lane) * kLaneWidth;
+    const core::RoadPose now = road.to_road({car.x, car.y});
+    const PathPose on_path = path.at(path.arc_length_at(now.s_m));
+    const double cross_track = (now.l_lanes - on_path.position.l_lanes) * kLaneWidth;
     r.max_cross_track_m = std::max(r.max_cross_track_m, std::abs(cross_track));
     r.final_cross_track_m = cross_track;
     r.final_heading_error = car.theta - on_path.heading_rad;
     r.final_speed_error = car.v - speed;
-    r.max_lane = std::max(r.max_lane, now.lane);
+    r.max_lane = std::max(r.max_lane, now.l_lanes);
   }
   std::printf(
       "max cross-track %.3f m, final %.4f m, heading %.4f rad, speed %.3f m/s, "

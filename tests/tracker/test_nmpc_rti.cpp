@@ -150,8 +150,8 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
   double worst_a = 0.0, worst_w = 0.0, worst_budget_a = 0.0, worst_budget_w = 0.0;
   int budget_spent = 0;
   for (int p = 0; p < 150; ++p) {
-    const RoadPoint here = kRoad.to_road({car.x, car.y});
-    if (p == 20) change.emplace(here, RoadPoint{here.s_m + 60.0, 1.0}, kLaneWidth, TrajectoryGeneratorOptions{});
+    const core::RoadPose here = kRoad.to_road({car.x, car.y});
+    if (p == 20) change.emplace(here, core::RoadPose{here.s_m + 60.0, 1.0}, kLaneWidth, TrajectoryGeneratorOptions{});
     const LaneChangePath& path = change ? *change : keep;
     const LanePlan plan = Plan(p < 60 ? 17.0 : 14.0, 0.0);
     const std::vector<ReferencePose> ref =
@@ -185,7 +185,7 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
   EXPECT_LE(worst_w, 3e-4);
   EXPECT_LE(worst_budget_a, 0.05);
   EXPECT_LE(worst_budget_w, 0.01);
-  EXPECT_NEAR(kRoad.to_road({car.x, car.y}).lane, 1.0, 0.02);  // and it got there
+  EXPECT_NEAR(kRoad.to_road({car.x, car.y}).l_lanes, 1.0, 0.02);  // and it got there
 }
 
 // A QP that runs out of iterations keeps the previous iterate (here, from a

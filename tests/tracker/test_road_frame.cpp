@@ -10,24 +10,24 @@ namespace {
 
 TEST(TrackerRoadFrame, RoadAlongXMapsLanesToY) {
   const StraightRoad road({0.0, -1.6}, 0.0, 3.2);
-  const RoadPoint left_centre = road.to_road({25.0, 1.6});
+  const core::RoadPose left_centre = road.to_road({25.0, 1.6});
   EXPECT_DOUBLE_EQ(left_centre.s_m, 25.0);
-  EXPECT_DOUBLE_EQ(left_centre.lane, 1.0);
-  const CartesianPoint p = road.to_cartesian({10.0, 0.5});
-  EXPECT_DOUBLE_EQ(p.x, 10.0);
-  EXPECT_DOUBLE_EQ(p.y, 0.0);
+  EXPECT_DOUBLE_EQ(left_centre.l_lanes, 1.0);
+  const core::PointXY p = road.to_cartesian({10.0, 0.5});
+  EXPECT_DOUBLE_EQ(p.x_m, 10.0);
+  EXPECT_DOUBLE_EQ(p.y_m, 0.0);
 }
 
 TEST(TrackerRoadFrame, RotatedRoadRoundTrips) {
   const StraightRoad road({3.0, 4.0}, 2.0, 3.5);
-  const CartesianPoint p = road.to_cartesian({12.0, 0.7});
-  const RoadPoint back = road.to_road(p);
+  const core::PointXY p = road.to_cartesian({12.0, 0.7});
+  const core::RoadPose back = road.to_road(p);
   EXPECT_NEAR(back.s_m, 12.0, 1e-12);
-  EXPECT_NEAR(back.lane, 0.7, 1e-12);
+  EXPECT_NEAR(back.l_lanes, 0.7, 1e-12);
   // Left of the direction of travel is +90 degrees.
-  const CartesianPoint one_lane_left = road.to_cartesian({0.0, 1.0});
-  EXPECT_NEAR(one_lane_left.x, 3.0 - 3.5 * std::sin(2.0), 1e-12);
-  EXPECT_NEAR(one_lane_left.y, 4.0 + 3.5 * std::cos(2.0), 1e-12);
+  const core::PointXY one_lane_left = road.to_cartesian({0.0, 1.0});
+  EXPECT_NEAR(one_lane_left.x_m, 3.0 - 3.5 * std::sin(2.0), 1e-12);
+  EXPECT_NEAR(one_lane_left.y_m, 4.0 + 3.5 * std::cos(2.0), 1e-12);
 }
 
 TEST(TrackerRoadFrame, RejectsNonPositiveLaneWidth) {

@@ -31,7 +31,7 @@ LaneRun Drive(SilTracker& tracker, double lane_command, double duration_s) {
   const int steps = static_cast<int>(std::lround(duration_s / kStep));
   for (int i = 0; i < steps; ++i) {
     tracker.step({0.0, lane_command}, RoadGeometry::on_straight_road(kRoad, tracker.state()), kStep);
-    run.lane.push_back(kRoad.to_road({tracker.x(), tracker.y()}).lane);
+    run.lane.push_back(kRoad.to_road({tracker.x(), tracker.y()}).l_lanes);
     run.max_abs_steer = std::max(run.max_abs_steer, std::abs(tracker.steering_angle()));
   }
   return run;

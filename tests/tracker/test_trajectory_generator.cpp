@@ -10,9 +10,9 @@ namespace {
 
 constexpr double kLaneWidth = 3.2;
 
-void ExpectPose(const RoadPose& pose, double s, double lane, double heading, double tol) {
-  EXPECT_NEAR(pose.s_m, s, tol);
-  EXPECT_NEAR(pose.lane, lane, tol);
+void ExpectPose(const PathPose& pose, double s, double lane, double heading, double tol) {
+  EXPECT_NEAR(pose.position.s_m, s, tol);
+  EXPECT_NEAR(pose.position.l_lanes, lane, tol);
   EXPECT_NEAR(pose.heading_rad, heading, tol);
 }
 
@@ -49,15 +49,15 @@ TEST(TrackerTrajectoryGenerator, HeadingContinuousCurvatureBounded) {
     const double r = path.corner_radius_m();
     const double h = 0.01;
     for (double arc = -5.0; arc < path.length_m() + 5.0; arc += h) {
-      const RoadPose a = path.at(arc);
-      const RoadPose b = path.at(arc + h);
+      const PathPose a = path.at(arc);
+      const PathPose b = path.at(arc + h);
       ASSERT_LE(std::abs(b.heading_rad - a.heading_rad), h / r + 1e-12) << arc;
       // The path's direction is its heading (position and heading agree):
       // a chord points along the mean of its end headings, exactly on an
       // arc or a line; where the curvature jumps (by at most 2/R) inside the
       // chord, to within h / (4 R).
-      const double ds = b.s_m - a.s_m;
-      const double dl = (b.lane - a.lane) * kLaneWidth;
+      const double ds = b.position.s_m - a.position.s_m;
+      const double dl = (b.position.l_lanes - a.position.l_lanes) * kLaneWidth;
       ASSERT_NEAR(std::hypot(ds, dl), h, 1e-9) << arc;
       ASSERT_NEAR(std::atan2(dl, ds), 0.5 * (a.heading_rad + b.heading_rad), h / (4 * r) + 1e-9)
           << arc;
@@ -78,13 +78,13 @@ TEST(TrackerTrajectoryGenerator, ShortLaneChangeShrinksTheRadius) {
 TEST(TrackerTrajectoryGenerator, EndPointTooNearIsPushedOut) {
   const LaneChangePath path({50.0, 0.0}, {52.0, 1.0}, kLaneWidth, {});
   EXPECT_DOUBLE_EQ(path.end().s_m, 70.0);  // 50 + min_transition_length_m
-  EXPECT_DOUBLE_EQ(path.end().lane, 1.0);
+  EXPECT_DOUBLE_EQ(path.end().l_lanes, 1.0);
 }
 
 TEST(TrackerTrajectoryGenerator, ArcLengthAtInvertsAt) {
   const LaneChangePath path({5.0, 0.2}, {70.0, 1.0}, kLaneWidth, {});
   for (double arc = -3.0; arc < path.length_m() + 20.0; arc += 0.37) {
-    ASSERT_NEAR(path.arc_length_at(path.at(arc).s_m), arc, 1e-9) << arc;
+    ASSERT_NEAR(path.arc_length_at(path.at(arc).position.s_m), arc, 1e-9) << arc;
   }
 }
 
@@ -166,8 +166,8 @@ TEST(TrackerTrajectoryGenerator, RotatedRoadAndLaneChangeInCartesian) {
   EXPECT_NEAR(ref[0].heading_rad, heading, 1e-12);
   // After the lane change (arc > 54.2 m, i.e. sample 11 at 55 m of arc): on
   // the left lane's centre line, heading along the road.
-  const RoadPoint last = road.to_road({ref[11].x, ref[11].y});
-  EXPECT_NEAR(last.lane, 1.0, 1e-9);
+  const core::RoadPose last = road.to_road({ref[11].x, ref[11].y});
+  EXPECT_NEAR(last.l_lanes, 1.0, 1e-9);
   EXPECT_NEAR(ref[11].heading_rad, heading, 1e-12);
   // In the middle, turned left of the road.
   EXPECT_GT(ref[5].heading_rad, heading);

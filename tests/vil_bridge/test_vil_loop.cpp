@@ -100,9 +100,9 @@ PoseErrors pose_errors_at_injection(const std::filesystem::path& injections, con
     const auto& a = *(hi - 1);
     const double w = (t - a[0]) / (b[0] - a[0]);
     const auto lerp = [&](int i) { return a[i] + w * (b[i] - a[i]); };
-    const tracker::RoadPoint at = road.to_road({inj[3], inj[4]});
+    const core::RoadPose at = road.to_road({inj[3], inj[4]});
     e.along_m.push_back(std::abs(at.s_m - lerp(5)));
-    e.lateral_m.push_back(std::abs(at.lane - lerp(6)) * road.lane_width_m());
+    e.lateral_m.push_back(std::abs(at.l_lanes - lerp(6)) * road.lane_width_m());
     e.speed_mps.push_back(lerp(4));
     e.max_speed_mps = std::max(e.max_speed_mps, lerp(4));
   }

@@ -40,8 +40,8 @@ void CarSideTracker::set_plan(const LanePlan& plan, double plan_time_s) {
   decision_ = decide_lane_change(options_.lane_change, plan);
 }
 
-void CarSideTracker::update_path(const RoadPoint& here) {
-  const double wanted_lane = decision_.end_point.lane;
+void CarSideTracker::update_path(const core::RoadPose& here) {
+  const double wanted_lane = decision_.end_point.l_lanes;
   const bool retarget = mode_ == CarSideMode::kChangingLane &&
                         std::abs(wanted_lane - target_lane_) > options_.lane_tolerance;
   if (mode_ == CarSideMode::kChangingLane && !retarget && here.s_m < path_->end().s_m) {
@@ -49,14 +49,14 @@ void CarSideTracker::update_path(const RoadPoint& here) {
   }
   target_lane_ = wanted_lane;
   const double width = road_.lane_width_m();
-  if (std::abs(here.lane - target_lane_) > options_.lane_tolerance) {
+  if (std::abs(here.l_lanes - target_lane_) > options_.lane_tolerance) {
     // P_end from the plan; the path starts at the car, wherever it is.
-    path_.emplace(here, RoadPoint{decision_.end_point.s_m, target_lane_}, width,
+    path_.emplace(here, core::RoadPose{decision_.end_point.s_m, target_lane_}, width,
                   options_.trajectory);
     mode_ = CarSideMode::kChangingLane;
   } else {
-    path_.emplace(RoadPoint{here.s_m, target_lane_},
-                  RoadPoint{here.s_m + kLaneKeepingLengthM, target_lane_}, width,
+    path_.emplace(core::RoadPose{here.s_m, target_lane_},
+                  core::RoadPose{here.s_m + kLaneKeepingLengthM, target_lane_}, width,
                   options_.trajectory);
     mode_ = CarSideMode::kLaneKeeping;
   }
@@ -64,7 +64,7 @@ void CarSideTracker::update_path(const RoadPoint& here) {
 
 CarCommand CarSideTracker::update(const NmpcState& measured, double time_s) {
   if (!plan_) throw std::logic_error("CarSideTracker::Update: no plan yet (call SetPlan)");
-  const RoadPoint here = road_.to_road({measured.x, measured.y});
+  const core::RoadPose here = road_.to_road({measured.x, measured.y});
   update_path(here);
   std::optional<ReachableSpeed> reachable;
   // (A non-finite measurement reaches the NMPC as it is, which then fails

@@ -38,11 +38,11 @@ LaneChangeDecision decide_lane_change(const LaneChangeLogicOptions& options, con
   decision.lane_change_required = decision.lane_command_std > options.epsilon_l;
   decision.end_point.s_m = plan.s_m[end_index];
   if (!decision.lane_change_required) {
-    decision.end_point.lane = plan.lane_command.front();
+    decision.end_point.l_lanes = plan.lane_command.front();
   } else if (options.end_lane == EndLane::kLaneCommand) {
-    decision.end_point.lane = plan.lane_command[window - 1];
+    decision.end_point.l_lanes = plan.lane_command[window - 1];
   } else {
-    decision.end_point.lane = plan.lane[end_index];
+    decision.end_point.l_lanes = plan.lane[end_index];
   }
   return decision;
 }

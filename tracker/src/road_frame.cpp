@@ -5,7 +5,7 @@
 
 namespace gnep::tracker {
 
-StraightRoad::StraightRoad(CartesianPoint origin, double heading_rad, double lane_width_m)
+StraightRoad::StraightRoad(core::PointXY origin, double heading_rad, double lane_width_m)
     : origin_(origin),
       heading_rad_(heading_rad),
       lane_width_m_(lane_width_m),
@@ -16,18 +16,18 @@ StraightRoad::StraightRoad(CartesianPoint origin, double heading_rad, double lan
   }
 }
 
-RoadPoint StraightRoad::to_road(CartesianPoint point) const {
-  const double dx = point.x - origin_.x;
-  const double dy = point.y - origin_.y;
+core::RoadPose StraightRoad::to_road(core::PointXY point) const {
+  const double dx = point.x_m - origin_.x_m;
+  const double dy = point.y_m - origin_.y_m;
   const double along_m = dx * cos_heading_ + dy * sin_heading_;
   const double left_m = -dx * sin_heading_ + dy * cos_heading_;
   return {along_m, left_m / lane_width_m_};
 }
 
-CartesianPoint StraightRoad::to_cartesian(RoadPoint point) const {
-  const double left_m = point.lane * lane_width_m_;
-  return {origin_.x + point.s_m * cos_heading_ - left_m * sin_heading_,
-          origin_.y + point.s_m * sin_heading_ + left_m * cos_heading_};
+core::PointXY StraightRoad::to_cartesian(core::RoadPose pose) const {
+  const double left_m = pose.l_lanes * lane_width_m_;
+  return {origin_.x_m + pose.s_m * cos_heading_ - left_m * sin_heading_,
+          origin_.y_m + pose.s_m * sin_heading_ + left_m * cos_heading_};
 }
 
 }  // namespace gnep::tracker

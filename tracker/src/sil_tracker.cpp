@@ -34,7 +34,7 @@ RoadGeometry RoadGeometry::from_lateral_offset(double road_heading_rad, double o
 }
 
 RoadGeometry RoadGeometry::on_straight_road(const StraightRoad& road, const VehicleState& state) {
-  return {road.heading_rad(), road.to_road({state.x, state.y}).lane};
+  return {road.heading_rad(), road.to_road({state.x, state.y}).l_lanes};
 }
 
 SilTracker::SilTracker(const SilTrackerOptions& options, const VehicleState& initial_state,

@@ -23,14 +23,14 @@ void validate(const TrajectoryGeneratorOptions& options) {
 
 }  // namespace
 
-LaneChangePath::LaneChangePath(RoadPoint start, RoadPoint end, double lane_width_m,
+LaneChangePath::LaneChangePath(core::RoadPose start, core::RoadPose end, double lane_width_m,
                                const TrajectoryGeneratorOptions& options)
-    : start_(start), end_lane_(end.lane), lane_width_m_(lane_width_m) {
+    : start_(start), end_lane_(end.l_lanes), lane_width_m_(lane_width_m) {
   validate(options);
   if (!(lane_width_m > 0.0))
     throw std::invalid_argument("LaneChangePath: lane_width_m must be > 0");
   length_along_m_ = std::max(end.s_m - start.s_m, options.min_transition_length_m);
-  const double lateral_m = (end.lane - start.lane) * lane_width_m;
+  const double lateral_m = (end.l_lanes - start.l_lanes) * lane_width_m;
   side_ = lateral_m < 0.0 ? -1.0 : 1.0;
   offset_m_ = std::abs(lateral_m);
   if (offset_m_ < kStraightToleranceM) {
@@ -53,11 +53,11 @@ LaneChangePath::LaneChangePath(RoadPoint start, RoadPoint end, double lane_width
   straight_m_ = std::max(0.0, (h - r2 * (1.0 - std::cos(turn_rad_))) / std::sin(turn_rad_));
 }
 
-RoadPose LaneChangePath::from_local(double along_m, double left_m, double heading_rad) const {
-  return {start_.s_m + along_m, start_.lane + side_ * left_m / lane_width_m_, side_ * heading_rad};
+PathPose LaneChangePath::from_local(double along_m, double left_m, double heading_rad) const {
+  return {{start_.s_m + along_m, start_.l_lanes + side_ * left_m / lane_width_m_}, side_ * heading_rad};
 }
 
-RoadPose LaneChangePath::at(double arc_m) const {
+PathPose LaneChangePath::at(double arc_m) const {
   const double r = radius_m_;
   const double g = turn_rad_;
   if (arc_m <= 0.0 || offset_m_ < kStraightToleranceM) return from_local(arc_m, 0.0, 0.0);
@@ -123,9 +123,9 @@ std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& op
     }
     if (i > 0) arc_m += 0.5 * (previous_speed + speed) * dt;
     previous_speed = speed;
-    const RoadPose pose = path.at(arc_m);
-    const CartesianPoint p = road.to_cartesian({pose.s_m, pose.lane});
-    samples.push_back({p.x, p.y, road.heading_rad() + pose.heading_rad, speed});
+    const PathPose pose = path.at(arc_m);
+    const core::PointXY p = road.to_cartesian(pose.position);
+    samples.push_back({p.x_m, p.y_m, road.heading_rad() + pose.heading_rad, speed});
   }
   return samples;
 }

@@ -43,8 +43,8 @@ TEST(CarSimCli, DefaultsMatchTheTwoLaneNet) {
   EXPECT_EQ(c.sender_id, 1u);
   EXPECT_EQ(c.seed, 1u);
   EXPECT_DOUBLE_EQ(c.pose_rate_hz, 20.0);
-  EXPECT_DOUBLE_EQ(c.road.origin.x, 20.0);
-  EXPECT_DOUBLE_EQ(c.road.origin.y, -4.8);
+  EXPECT_DOUBLE_EQ(c.road.origin.x_m, 20.0);
+  EXPECT_DOUBLE_EQ(c.road.origin.y_m, -4.8);
   EXPECT_DOUBLE_EQ(c.road.heading_deg, 0.0);
   EXPECT_DOUBLE_EQ(c.road.lane_width_m, 3.2);
   EXPECT_DOUBLE_EQ(c.idle_timeout_s, 5.0);
@@ -70,8 +70,8 @@ TEST(CarSimCli, ReadsEveryOption) {
   EXPECT_EQ(c.sender_id, 7u);
   EXPECT_EQ(c.seed, 18446744073709551615ull);
   EXPECT_DOUBLE_EQ(c.pose_rate_hz, 50.0);
-  EXPECT_DOUBLE_EQ(c.road.origin.x, -1.5);
-  EXPECT_DOUBLE_EQ(c.road.origin.y, 2000.0);
+  EXPECT_DOUBLE_EQ(c.road.origin.x_m, -1.5);
+  EXPECT_DOUBLE_EQ(c.road.origin.y_m, 2000.0);
   EXPECT_DOUBLE_EQ(c.road.heading_deg, 90.0);
   EXPECT_DOUBLE_EQ(c.road.lane_width_m, 3.5);
   EXPECT_DOUBLE_EQ(c.idle_timeout_s, 0.5);

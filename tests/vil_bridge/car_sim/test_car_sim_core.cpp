@@ -91,9 +91,9 @@ TEST(CarSimCore, TracksAStraightPlanInRealTimeSteps) {
   EXPECT_EQ(core.stats().solve_times_s.size(), 30u);
   EXPECT_EQ(core.stats().nmpc_not_converged, 0u);
   EXPECT_NEAR(core.plant_time_s(), kStart + 3.0, 1e-9);
-  const tracker::RoadPoint at = core.road_position();
+  const core::RoadPose at = core.road_position();
   EXPECT_NEAR(at.s_m, s0 + 3.0 * v, 0.5);
-  EXPECT_NEAR(at.lane, 0.0, 0.05);
+  EXPECT_NEAR(at.l_lanes, 0.0, 0.05);
   EXPECT_NEAR(*core.pose().speed_mps, v, 0.3);
 }
 
@@ -134,7 +134,7 @@ TEST(CarSimCore, ChangesLaneWhenThePlanDoes) {
     const double s = p == 0 ? 0.0 : core.road_position().s_m;
     core.on_command(lane_change_plan(t, s, v, kStart + 5.0), t);
     core.advance_to(t + 0.1);
-    const double lane = core.road_position().lane;
+    const double lane = core.road_position().l_lanes;
     max_lane = std::max(max_lane, lane);
     if (p == 20) {
       EXPECT_NEAR(lane, 0.0, 0.02);  // 2 s: still keeping the lane
@@ -147,7 +147,7 @@ TEST(CarSimCore, ChangesLaneWhenThePlanDoes) {
   }
   EXPECT_TRUE(changed);
   EXPECT_EQ(core.car_side().mode(), tracker::CarSideMode::kLaneKeeping);
-  EXPECT_NEAR(core.road_position().lane, 1.0, 0.05);
+  EXPECT_NEAR(core.road_position().l_lanes, 1.0, 0.05);
   EXPECT_LT(max_lane, 1.1);
   EXPECT_EQ(core.stats().control_errors, 0u);
 }

@@ -57,7 +57,7 @@ std::optional<std::pair<std::string, std::string>> split_pair(const std::string&
   return std::pair{text.substr(0, comma), text.substr(comma + 1)};
 }
 
-tracker::CartesianPoint point(const std::string& option, const std::string& text) {
+core::PointXY point(const std::string& option, const std::string& text) {
   const std::string expected = "X,Y: two numbers (net x and y in metres, each within +-1e7) separated by a comma";
   const auto parts = split_pair(text);
   if (!parts) throw core::field_error(kWhere, option, expected, quoted(text));

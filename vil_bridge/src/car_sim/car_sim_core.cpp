@@ -68,10 +68,10 @@ CommandOutcome CarSimCore::on_command(const CommandMessage& command, double now_
   }
   if (first) {
     const tracker::LanePlan& p = converted.plan;
-    const tracker::CartesianPoint xy = road_.to_cartesian({p.s_m.front(), p.lane.front()});
+    const core::PointXY xy = road_.to_cartesian({p.s_m.front(), p.lane.front()});
     tracker::VehicleState initial;
-    initial.x = xy.x;
-    initial.y = xy.y;
+    initial.x = xy.x_m;
+    initial.y = xy.y_m;
     initial.v = std::max(0.0, p.speed_mps.front());
     initial.a = 0.0;
     initial.theta = road_.heading_rad();
@@ -147,7 +147,7 @@ PoseMeasurement CarSimCore::pose() const {
   return pose;
 }
 
-tracker::RoadPoint CarSimCore::road_position() const {
+core::RoadPose CarSimCore::road_position() const {
   return road_.to_road({plant_->state().x, plant_->state().y});
 }
 

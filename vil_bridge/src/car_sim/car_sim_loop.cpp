@@ -154,8 +154,8 @@ CarSimReport run_car_sim(const CarSimOptions& config, const volatile std::sig_at
       last_valid_s = mono_s;
       if (outcome == CommandOutcome::kStarted) {
         const PoseMeasurement pose = core.pose();
-        const tracker::RoadPoint at = core.road_position();
-        log << "gnep-car-sim: started at s " << fixed(at.s_m, 2) << " m, l " << fixed(at.lane, 2) << " (x "
+        const core::RoadPose at = core.road_position();
+        log << "gnep-car-sim: started at s " << fixed(at.s_m, 2) << " m, l " << fixed(at.l_lanes, 2) << " (x "
             << fixed(pose.net.x_m, 2) << ", y " << fixed(pose.net.y_m, 2) << "), speed "
             << fixed(*pose.speed_mps, 2) << " m/s"
             << (command.pose_stream_stale ? "; the bridge sees the pose stream as stale (no pose yet)" : "")

@@ -22,11 +22,11 @@ CarTruthLog::CarTruthLog(const std::string& file, const tracker::StraightRoad& r
 }
 
 void CarTruthLog::record(double wall_time_s, const tracker::VehicleState& state) {
-  const tracker::RoadPoint on_road = road_.to_road({state.x, state.y});
+  const core::RoadPose on_road = road_.to_road({state.x, state.y});
   // Microseconds of Unix time and micrometres: finer than anything scored.
   char line[200];
   std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", wall_time_s, state.x, state.y,
-                core::wrap_rad_excl_minus_pi(state.theta), state.v, on_road.s_m, on_road.lane);
+                core::wrap_rad_excl_minus_pi(state.theta), state.v, on_road.s_m, on_road.l_lanes);
   out_ << line;
   if (++records_ % kFlushEveryRecords == 0) out_.flush();
 }

@@ -79,7 +79,7 @@ class CarSideTracker {
   const Nmpc& nmpc() const { return nmpc_; }
 
  private:
-  void update_path(const RoadPoint& here);
+  void update_path(const core::RoadPose& here);
 
   CarSideTrackerOptions options_;
   StraightRoad road_;

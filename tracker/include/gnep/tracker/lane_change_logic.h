@@ -45,7 +45,7 @@ struct LaneChangeDecision {
   // Where the reference trajectory should arrive. If a lane change is
   // required: P_end = (s_k, lateral per options.end_lane). If not: the plan's
   // s_k on the lane of the current command u_{l,0} (lane keeping).
-  RoadPoint end_point;
+  core::RoadPose end_point;
 };
 
 // Throws std::invalid_argument naming the field if the options or the plan

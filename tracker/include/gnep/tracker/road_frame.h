@@ -9,33 +9,25 @@
 #pragma once
 
 #include "gnep/core/angle.h"
+#include "gnep/core/point_xy.h"
+#include "gnep/core/road_pose.h"
 
 namespace gnep::tracker {
-
-struct RoadPoint {
-  double s_m = 0.0;
-  double lane = 0.0;  // l, in lane units
-};
-
-struct CartesianPoint {
-  double x = 0.0;
-  double y = 0.0;
-};
 
 class StraightRoad {
  public:
   // origin: the centre of the right lane at s = 0; heading_rad: direction of
   // travel (counter-clockwise from +x); lane_width_m > 0.
-  StraightRoad(CartesianPoint origin, double heading_rad, double lane_width_m);
+  StraightRoad(core::PointXY origin, double heading_rad, double lane_width_m);
 
-  RoadPoint to_road(CartesianPoint point) const;
-  CartesianPoint to_cartesian(RoadPoint point) const;
+  core::RoadPose to_road(core::PointXY point) const;
+  core::PointXY to_cartesian(core::RoadPose pose) const;
 
   double heading_rad() const { return heading_rad_; }
   double lane_width_m() const { return lane_width_m_; }
 
  private:
-  CartesianPoint origin_;
+  core::PointXY origin_;
   double heading_rad_;
   double lane_width_m_;
   double cos_heading_;

@@ -34,10 +34,9 @@ struct TrajectoryGeneratorOptions {
   int sample_count = 12;
 };
 
-// A pose on the path, in the road frame.
-struct RoadPose {
-  double s_m = 0.0;
-  double lane = 0.0;
+// A pose on the path: where in the road frame, and which way.
+struct PathPose {
+  core::RoadPose position;
   double heading_rad = 0.0;  // relative to the road's direction
 };
 
@@ -53,18 +52,18 @@ class LaneChangePath {
  public:
   // start: the car's position; end: P_end. The path goes forward along the
   // road, so end.s_m is taken as at least start.s_m + min_transition_length_m.
-  LaneChangePath(RoadPoint start, RoadPoint end, double lane_width_m,
+  LaneChangePath(core::RoadPose start, core::RoadPose end, double lane_width_m,
                  const TrajectoryGeneratorOptions& options);
 
   // Pose at arc length arc_m from the start. Before the start (arc_m < 0) and
   // after the end the path is straight along the road.
-  RoadPose at(double arc_m) const;
+  PathPose at(double arc_m) const;
   // Arc length at which the path reaches road position s_m (the path is
   // monotone in s, so this is how a car is projected on it).
   double arc_length_at(double s_m) const;
 
-  RoadPoint start() const { return start_; }
-  RoadPoint end() const { return {start_.s_m + length_along_m_, end_lane_}; }
+  core::RoadPose start() const { return start_; }
+  core::RoadPose end() const { return {start_.s_m + length_along_m_, end_lane_}; }
   // The corner radius actually used (<= the option), and the straight part.
   double corner_radius_m() const { return radius_m_; }
   double straight_length_m() const { return straight_m_; }
@@ -72,9 +71,9 @@ class LaneChangePath {
   double length_m() const { return 2.0 * arc_m_ + straight_m_; }
 
  private:
-  RoadPose from_local(double along_m, double left_m, double heading_rad) const;
+  PathPose from_local(double along_m, double left_m, double heading_rad) const;
 
-  RoadPoint start_;
+  core::RoadPose start_;
   double end_lane_;
   double lane_width_m_;
   double length_along_m_;  // D: distance along the road from start to end

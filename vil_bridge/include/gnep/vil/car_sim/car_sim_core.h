@@ -35,6 +35,8 @@
 #include <vector>
 
 #include "gnep/core/lane_width.h"
+#include "gnep/core/point_xy.h"
+#include "gnep/core/road_pose.h"
 #include "gnep/tracker/car_side_tracker.h"
 #include "gnep/tracker/road_frame.h"
 #include "gnep/vil/car_sim/car_plant.h"
@@ -48,7 +50,7 @@ namespace gnep::vil::car_sim {
 // Defaults: sumo_nets/two_lane (right lane's centre at y = -4.8 m, road
 // s = 0 at x = 20 m, along +x, lanes 3.2 m wide).
 struct RoadOptions {
-  tracker::CartesianPoint origin{20.0, -4.8};  // right lane's centre at s = 0 (net x, y in m)
+  core::PointXY origin{20.0, -4.8};  // right lane's centre at s = 0 (net x, y in m)
   double heading_deg = 0.0;                    // direction of travel, counter-clockwise from +x
   double lane_width_m = core::kDefaultLaneWidth_m;
 };
@@ -122,7 +124,7 @@ class CarSimCore {
   // from +x in (-pi, pi], speed, realised acceleration. Requires started().
   PoseMeasurement pose() const;
   // The car's position in the road frame. Requires started().
-  tracker::RoadPoint road_position() const;
+  core::RoadPose road_position() const;
 
   const CarPlant& plant() const { return *plant_; }
   const tracker::CarSideTracker& car_side() const { return car_side_; }
