@@ -85,7 +85,7 @@ void closed_loop(const std::vector<SolverKind>& cores) {
       PaperScenarioOptions o;
       std::copy(prefs, prefs + 4, o.preferences_mps);
       o.planner.solver = cores[c];
-      o.planner.solver_settings.measure_cpu_time = true;
+      o.planner.solver_options.measure_cpu_time = true;
       Stats one;
       o.planner.on_solve = [&](const MpcProblem&, const MpcSolution& s) {
         one.add(s.info);

@@ -43,6 +43,7 @@
 #include <thread>
 #include <vector>
 
+#include "gnep/core/percentile.h"
 #include "gnep/tracker/car_side_tracker.h"
 #include "gnep/tracker/gaussian_noise.h"
 #include "gnep/tracker/kinematic_model.h"
@@ -62,7 +63,7 @@ constexpr double kTiltStdMps2 = 0.065;
 constexpr std::uint64_t kSeed = 13;
 
 // Left at 4 s, back right at 20 s, and so on every 16 s.
-double CommandedLane(double t) { return t >= 4.0 && std::fmod(t - 4.0, 32.0) < 16.0 ? 1.0 : 0.0; }
+double commanded_lane(double t) { return t >= 4.0 && std::fmod(t - 4.0, 32.0) < 16.0 ? 1.0 : 0.0; }
 
 struct Scenario {
   const char* name;
@@ -70,10 +71,10 @@ struct Scenario {
   bool jumping;
 };
 
-LanePlan SyntheticPlan(const Scenario& scenario, double s, double t, double tilt_mps2) {
+LanePlan synthetic_plan(const Scenario& scenario, double s, double t, double tilt_mps2) {
   LanePlan plan;
   for (int k = 0; k <= 12; ++k) {
-    const double command = CommandedLane(t + 0.4 * k);
+    const double command = commanded_lane(t + 0.4 * k);
     plan.s_m.push_back(s + scenario.speed_mps * 0.4 * k);
     plan.speed_mps.push_back(scenario.speed_mps + tilt_mps2 * 0.4 * k);
     plan.lane.push_back(command);
@@ -82,16 +83,9 @@ LanePlan SyntheticPlan(const Scenario& scenario, double s, double t, double tilt
   return plan;
 }
 
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t index = static_cast<std::size_t>(std::ceil(p * values.size()));
-  return values[std::min(index == 0 ? 0 : index - 1, values.size() - 1)];
-}
-
 // Largest distance between a pose of `current` and the pose the previous
 // reference had at the same time (interpolated): how far the reference moved.
-double ReferenceShift(const std::vector<ReferencePose>& previous,
+double reference_shift(const std::vector<ReferencePose>& previous,
                       const std::vector<ReferencePose>& current, double shift_steps) {
   double worst = 0.0;
   for (std::size_t i = 0; i + 1 < current.size(); ++i) {
@@ -111,7 +105,7 @@ struct Config {
   NmpcOptions nmpc;
 };
 
-std::vector<Config> Configs() {
+std::vector<Config> configs() {
   Config old{"old", {}};
   old.nmpc.backend = NmpcBackend::kIpopt;
   NmpcIpoptOptions& o = old.nmpc.ipopt;
@@ -151,10 +145,10 @@ struct Loop {
   std::vector<ReferencePose> previous_reference;
 };
 
-void Tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double t,
+void tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double t,
           double tilt_mps2) {
   const KinematicModelParams model;
-  loop.car_side.set_plan(SyntheticPlan(scenario, loop.car.x, t, tilt_mps2), t);
+  loop.car_side.set_plan(synthetic_plan(scenario, loop.car.x, t, tilt_mps2), t);
   const CarCommand cmd =
       loop.car_side.update({loop.car.x, loop.car.y, loop.car.theta, loop.car.v, loop.steer}, t);
   const NmpcSolution& solution = loop.car_side.nmpc().solution();
@@ -163,7 +157,7 @@ void Tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double
   loop.iterations.push_back(solution.iterations);
   ++loop.statuses[to_string(cmd.status)];
   if (!loop.previous_reference.empty()) {
-    loop.shift_m.push_back(ReferenceShift(loop.previous_reference, loop.car_side.reference(),
+    loop.shift_m.push_back(reference_shift(loop.previous_reference, loop.car_side.reference(),
                                           kPeriod / loop.config.nmpc.step_s));
   }
   loop.previous_reference = loop.car_side.reference();
@@ -179,11 +173,11 @@ void Tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double
   const double lane = road.to_road({loop.car.x, loop.car.y}).l_lanes;
   const double since_switch = std::fmod(std::max(0.0, t - 4.0), 16.0);
   if (t > 4.0 && since_switch > 6.0 && since_switch < 12.0) {
-    loop.max_lane_error = std::max(loop.max_lane_error, std::abs(lane - CommandedLane(t)));
+    loop.max_lane_error = std::max(loop.max_lane_error, std::abs(lane - commanded_lane(t)));
   }
 }
 
-void Report(const Loop& loop) {
+void report(const Loop& loop) {
   double mean_iterations = 0.0;
   for (double i : loop.iterations) mean_iterations += i;
   mean_iterations /= std::max<std::size_t>(1, loop.iterations.size());
@@ -194,16 +188,16 @@ void Report(const Loop& loop) {
   std::printf(
       "  %-5s wall [ms] p50 %6.3f p99 %6.3f max %7.3f | CPU [ms] p50 %6.3f p99 %6.3f max %7.3f"
       " | iterations mean %5.2f max %3.0f | lane error %.4f | %s\n",
-      loop.config.name.c_str(), Percentile(loop.wall_ms, 0.5), Percentile(loop.wall_ms, 0.99),
-      Percentile(loop.wall_ms, 1.0), Percentile(loop.cpu_ms, 0.5), Percentile(loop.cpu_ms, 0.99),
-      Percentile(loop.cpu_ms, 1.0), mean_iterations, Percentile(loop.iterations, 1.0),
+      loop.config.name.c_str(), gnep::core::percentile(loop.wall_ms, 50.0), gnep::core::percentile(loop.wall_ms, 99.0),
+      gnep::core::percentile(loop.wall_ms, 100.0), gnep::core::percentile(loop.cpu_ms, 50.0), gnep::core::percentile(loop.cpu_ms, 99.0),
+      gnep::core::percentile(loop.cpu_ms, 100.0), mean_iterations, gnep::core::percentile(loop.iterations, 100.0),
       loop.max_lane_error, statuses.c_str());
 }
 
-void BenchNmpc(const Scenario& scenario, double duration_s, bool paced) {
+void bench_nmpc(const Scenario& scenario, double duration_s, bool paced) {
   const StraightRoad road({0.0, 0.0}, 0.0, 3.2);
   std::vector<std::unique_ptr<Loop>> loops;  // Loop holds an Nmpc: not movable
-  for (const Config& c : Configs()) loops.push_back(std::make_unique<Loop>(c, road, scenario.speed_mps));
+  for (const Config& c : configs()) loops.push_back(std::make_unique<Loop>(c, road, scenario.speed_mps));
   std::mt19937_64 random(kSeed);
   std::normal_distribution<double> tilt(0.0, kTiltStdMps2);
   int ticks = 0;
@@ -220,18 +214,18 @@ void BenchNmpc(const Scenario& scenario, double duration_s, bool paced) {
             start + std::chrono::duration_cast<Clock::duration>(
                         std::chrono::duration<double>(t + static_cast<double>(i) * phase_s)));
       }
-      Tick(*loops[(p + i) % loops.size()], scenario, road, t, tilt_mps2);
+      tick(*loops[(p + i) % loops.size()], scenario, road, t, tilt_mps2);
     }
   }
   std::printf(
       "NMPC (0.5 s x 11) closed loop, %s plans%s: %.0f s at 10 Hz, lane changes every 16 s, %d "
       "solves per configuration; reference shift per tick p50 %.2f m, p99 %.2f m\n",
-      scenario.name, paced ? ", paced on the wall clock" : "", duration_s, ticks, Percentile(loops.back()->shift_m, 0.5),
-      Percentile(loops.back()->shift_m, 0.99));
-  for (const auto& loop : loops) Report(*loop);
+      scenario.name, paced ? ", paced on the wall clock" : "", duration_s, ticks, gnep::core::percentile(loops.back()->shift_m, 50.0),
+      gnep::core::percentile(loops.back()->shift_m, 99.0));
+  for (const auto& loop : loops) report(*loop);
 }
 
-void BenchSil() {
+void bench_sil() {
   constexpr int kVehicles = 4;
   constexpr int kSteps = 50000;
   const StraightRoad road({0.0, 0.0}, 0.0, 3.2);
@@ -259,7 +253,7 @@ void BenchSil() {
 
 }  // namespace
 
-void PrintLoad(const char* when) {
+void print_load(const char* when) {
   double load[3] = {0.0, 0.0, 0.0};
   if (getloadavg(load, 3) == 3) {
     std::printf("load average %s: %.2f %.2f %.2f\n", when, load[0], load[1], load[2]);
@@ -277,10 +271,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_tracker: expected [closed_loop_seconds] [--paced]\n");
     return 2;
   }
-  PrintLoad("at start");
-  BenchNmpc({"steady", 17.0, false}, duration_s, paced);
-  BenchNmpc({"jumping", 15.0, true}, duration_s, paced);
-  PrintLoad("after the NMPC runs");
-  BenchSil();
+  print_load("at start");
+  bench_nmpc({"steady", 17.0, false}, duration_s, paced);
+  bench_nmpc({"jumping", 15.0, true}, duration_s, paced);
+  print_load("after the NMPC runs");
+  bench_sil();
   return 0;
 }

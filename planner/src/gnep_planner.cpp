@@ -21,7 +21,7 @@ const char* to_string(NeighbourSource source) {
 
 GnepPlanner::GnepPlanner(GnepOptions options)
     : options_(std::move(options)),
-      solver_(make_solver(options_.solver, options_.solver_settings)),
+      solver_(make_solver(options_.solver, options_.solver_options)),
       predictor_(std::make_shared<BaselinePredictor>()),
       board_(options_.channel),
       chance_gaps_preceding_(chance_constraint_gaps(options_.chance_constraints,

@@ -21,7 +21,7 @@ const StraightRoad kRoad({0.0, 0.0}, 0.0, 3.2);
 
 // The plan a planner would send at time t from the car's position s: 17 m/s,
 // lane command `from` until switch_time_s and `to` after it.
-LanePlan SyntheticPlan(double s, double t, double switch_time_s, double from, double to) {
+LanePlan synthetic_plan(double s, double t, double switch_time_s, double from, double to) {
   LanePlan plan;
   for (int k = 0; k <= 12; ++k) {
     const double command = t + 0.4 * k >= switch_time_s ? to : from;
@@ -39,7 +39,7 @@ struct DriveLog {
   int failed = 0;
 };
 
-DriveLog Drive(NmpcBackend backend, double switch_time_s, double duration_s) {
+DriveLog drive(NmpcBackend backend, double switch_time_s, double duration_s) {
   CarSideTrackerOptions options;
   options.nmpc.backend = backend;
   CarSideTracker car_side(options, kRoad);
@@ -49,7 +49,7 @@ DriveLog Drive(NmpcBackend backend, double switch_time_s, double duration_s) {
   DriveLog run;
   for (int p = 0; p * kPeriod < duration_s; ++p) {
     const double t = p * kPeriod;
-    car_side.set_plan(SyntheticPlan(car.x, t, switch_time_s, 0.0, 1.0), t);
+    car_side.set_plan(synthetic_plan(car.x, t, switch_time_s, 0.0, 1.0), t);
     const CarCommand cmd = car_side.update({car.x, car.y, car.theta, car.v, steer}, t);
     if (!has_solution(cmd.status)) ++run.failed;
     for (int k = 0; k < 10; ++k) {
@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Backend, TrackerCarSideTrackerBackends,
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 TEST_P(TrackerCarSideTrackerBackends, KeepsTheLaneWhenThePlanDoes) {
-  const DriveLog run = Drive(GetParam(), 1e9, 5.0);
+  const DriveLog run = drive(GetParam(), 1e9, 5.0);
   EXPECT_EQ(run.failed, 0);
   for (std::size_t i = 0; i < run.lane.size(); ++i) {
     ASSERT_EQ(run.modes[i], CarSideMode::kLaneKeeping);
@@ -83,7 +83,7 @@ TEST_P(TrackerCarSideTrackerBackends, KeepsTheLaneWhenThePlanDoes) {
 // returns to lane keeping. Bounds: overshoot <= 0.05 lane; within 0.02 lane
 // of the left lane's centre after 8 s.
 TEST_P(TrackerCarSideTrackerBackends, ChangesLaneAheadOfTheCommand) {
-  const DriveLog run = Drive(GetParam(), 4.0, 12.0);
+  const DriveLog run = drive(GetParam(), 4.0, 12.0);
   EXPECT_EQ(run.failed, 0);
   // Lane keeping until the change enters the window, then changing lane.
   EXPECT_EQ(run.modes[10], CarSideMode::kLaneKeeping);   // t = 1.0 s
@@ -102,7 +102,7 @@ TEST_P(TrackerCarSideTrackerBackends, ChangesLaneAheadOfTheCommand) {
 // limit and stays in its lane; without, the NMPC sheds the distance it cannot
 // brake away by steering out of the lane.
 // Braking at `decel` from `speed` (m/s, m/s^2), in the right lane.
-LanePlan BrakingPlan(double s, double speed, double decel) {
+LanePlan braking_plan(double s, double speed, double decel) {
   LanePlan plan;
   double v = speed;
   for (int k = 0; k <= 12; ++k) {
@@ -123,7 +123,7 @@ struct StopLog {
   double stopped_after_s = 0.0;
 };
 
-StopLog HardStop(NmpcBackend backend, bool reachable) {
+StopLog hard_stop(NmpcBackend backend, bool reachable) {
   CarSideTrackerOptions options;
   options.nmpc.backend = backend;
   options.reachable_reference_speeds = reachable;
@@ -135,7 +135,7 @@ StopLog HardStop(NmpcBackend backend, bool reachable) {
   for (int p = 0; p < 100; ++p) {
     const double t = p * kPeriod;
     const bool braking = p >= 20;
-    car_side.set_plan(braking ? BrakingPlan(car.x, car.v - 4.8, 5.0) : BrakingPlan(car.x, 14.0, 0.0), t);
+    car_side.set_plan(braking ? braking_plan(car.x, car.v - 4.8, 5.0) : braking_plan(car.x, 14.0, 0.0), t);
     const CarCommand cmd = car_side.update({car.x, car.y, car.theta, car.v, steer}, t);
     for (int k = 0; k < 10; ++k) {
       steer += cmd.steering_rate_radps * kPeriod / 10;
@@ -150,7 +150,7 @@ StopLog HardStop(NmpcBackend backend, bool reachable) {
 }
 
 TEST_P(TrackerCarSideTrackerBackends, BrakesInLaneWhenThePlanBrakesHarderThanTheCar) {
-  const StopLog in_lane = HardStop(GetParam(), true);
+  const StopLog in_lane = hard_stop(GetParam(), true);
   // The car's centre stays in its lane (|l| < 0.5). The real-time iteration
   // drives straight (measured 0.0000 lane); Ipopt's exact-Hessian iterations
   // find local optima with a steering excursion (measured 0.24 lane).
@@ -161,7 +161,7 @@ TEST_P(TrackerCarSideTrackerBackends, BrakesInLaneWhenThePlanBrakesHarderThanThe
   EXPECT_NEAR(in_lane.speed_after_2s, 9.47, 0.3);
   EXPECT_GT(in_lane.stopped_after_s, 0.0);
   EXPECT_LT(in_lane.stopped_after_s, 5.5);
-  const StopLog unreachable = HardStop(GetParam(), false);
+  const StopLog unreachable = hard_stop(GetParam(), false);
   EXPECT_GT(unreachable.max_abs_lane, 1.0);  // the defect the option removes
   std::printf("in lane: max |l| %.4f, %.2f m/s after 2 s, stopped after %.1f s; unreachable: max |l| %.2f\n",
               in_lane.max_abs_lane, in_lane.speed_after_2s, in_lane.stopped_after_s,

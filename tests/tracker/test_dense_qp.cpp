@@ -11,7 +11,7 @@
 namespace gnep::tracker::nmpc_detail {
 namespace {
 
-Eigen::MatrixXd RandomSpd(std::mt19937_64& g, int n) {
+Eigen::MatrixXd random_spd(std::mt19937_64& g, int n) {
   std::normal_distribution<double> normal;
   Eigen::MatrixXd a(n, n);
   for (int i = 0; i < n; ++i)
@@ -22,7 +22,7 @@ Eigen::MatrixXd RandomSpd(std::mt19937_64& g, int n) {
 // No constraints: z = -H^-1 g.
 TEST(TrackerDenseQp, UnconstrainedIsTheNewtonStep) {
   std::mt19937_64 g(1);
-  const Eigen::MatrixXd H = RandomSpd(g, 6);
+  const Eigen::MatrixXd H = random_spd(g, 6);
   const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, -3.0, 2.0);
   DenseQpSolver solver(6, 0);
   const DenseQpResult& r = solver.solve(H, q, Eigen::MatrixXd(0, 6), Eigen::VectorXd(0), {});
@@ -64,7 +64,7 @@ TEST(TrackerDenseQp, RandomProblemsMeetTheKktConditions) {
   for (int trial = 0; trial < 50; ++trial) {
     const int n = 2 + trial % 23;
     const int m = 3 * n;
-    const Eigen::MatrixXd H = RandomSpd(g, n);
+    const Eigen::MatrixXd H = random_spd(g, n);
     Eigen::VectorXd q(n), z0(n), d(m);
     Eigen::MatrixXd C(m, n);
     for (int i = 0; i < n; ++i) q(i) = 10.0 * normal(g), z0(i) = normal(g);
@@ -87,7 +87,7 @@ TEST(TrackerDenseQp, RandomProblemsMeetTheKktConditions) {
 
 TEST(TrackerDenseQp, BudgetAndBadInputHaveTheirStatus) {
   std::mt19937_64 g(3);
-  const Eigen::MatrixXd H = RandomSpd(g, 4);
+  const Eigen::MatrixXd H = random_spd(g, 4);
   const Eigen::VectorXd q = Eigen::VectorXd::Constant(4, 5.0);
   const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(4, 4);
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(4, -1.0);  // z <= -1, the unconstrained z is not

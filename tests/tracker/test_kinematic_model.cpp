@@ -7,7 +7,7 @@
 namespace gnep::tracker {
 namespace {
 
-VehicleState Integrate(const KinematicModelParams& params, VehicleState state,
+VehicleState integrate(const KinematicModelParams& params, VehicleState state,
                        const ModelInput& input, double duration_s, int steps) {
   const double dt = duration_s / steps;
   for (int i = 0; i < steps; ++i) state = rk4_step(params, state, input, dt);
@@ -23,7 +23,7 @@ TEST(TrackerKinematicModel, ConstantAccelerationOnStraightLineIsExact) {
   const double heading = 0.3;
   const VehicleState start{10.0, -2.0, v0, accel, heading};
   const double t = 4.0;
-  const VehicleState end = Integrate(params, start, {accel, 0.0}, t, 40);
+  const VehicleState end = integrate(params, start, {accel, 0.0}, t, 40);
 
   const double distance = v0 * t + 0.5 * accel * t * t;
   EXPECT_NEAR(end.x, 10.0 + distance * std::cos(heading), 1e-10);
@@ -45,8 +45,8 @@ TEST(TrackerKinematicModel, AccelerationLagMatchesAnalyticWithFourthOrderError) 
   const double x_exact =
       u * (0.5 * t * t - params.tau_s * t + params.tau_s * params.tau_s * (1.0 - decay));
 
-  const VehicleState coarse = Integrate(params, {}, {u, 0.0}, t, 30);
-  const VehicleState fine = Integrate(params, {}, {u, 0.0}, t, 60);
+  const VehicleState coarse = integrate(params, {}, {u, 0.0}, t, 30);
+  const VehicleState fine = integrate(params, {}, {u, 0.0}, t, 60);
   EXPECT_NEAR(fine.a, u * (1.0 - decay), 1e-7);
   EXPECT_NEAR(fine.v, v_exact, 1e-7);
   EXPECT_NEAR(fine.x, x_exact, 1e-7);
@@ -93,7 +93,7 @@ TEST(TrackerKinematicModel, ConstantSteerDrivesACircle) {
 
 TEST(TrackerKinematicModel, StraightAheadKeepsHeading) {
   KinematicModelParams params;
-  const VehicleState end = Integrate(params, {0, 0, 10, 0, -1.0}, {0.0, 0.0}, 2.0, 20);
+  const VehicleState end = integrate(params, {0, 0, 10, 0, -1.0}, {0.0, 0.0}, 2.0, 20);
   EXPECT_DOUBLE_EQ(end.theta, -1.0);
   EXPECT_NEAR(std::hypot(end.x, end.y), 20.0, 1e-12);
 }

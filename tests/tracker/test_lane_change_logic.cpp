@@ -9,7 +9,7 @@ namespace gnep::tracker {
 namespace {
 
 // A 12-step plan at 17 m/s; lane commands as given, lane positions lagging.
-LanePlan Plan(const std::vector<double>& lane_command) {
+LanePlan plan_with_commands(const std::vector<double>& lane_command) {
   LanePlan plan;
   for (std::size_t k = 0; k <= lane_command.size(); ++k) {
     plan.s_m.push_back(100.0 + 17.0 * 0.4 * k);
@@ -21,7 +21,7 @@ LanePlan Plan(const std::vector<double>& lane_command) {
 }
 
 TEST(TrackerLaneChangeLogic, ConstantCommandsKeepTheLane) {
-  const LaneChangeDecision d = decide_lane_change({}, Plan({1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, plan_with_commands({1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
   EXPECT_FALSE(d.lane_change_required);
   EXPECT_EQ(d.lane_command_std, 0.0);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 8);
@@ -30,7 +30,7 @@ TEST(TrackerLaneChangeLogic, ConstantCommandsKeepTheLane) {
 
 TEST(TrackerLaneChangeLogic, ChangeInsideTheWindowIsRequired) {
   // k = 8; commands 0,0,0,1,1,1,1,1 -> p = 5/8, std = sqrt(p (1 - p)).
-  const LaneChangeDecision d = decide_lane_change({}, Plan({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, plan_with_commands({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1}));
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_NEAR(d.lane_command_std, std::sqrt(5.0 / 8.0 * 3.0 / 8.0), 1e-15);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 8);
@@ -38,7 +38,7 @@ TEST(TrackerLaneChangeLogic, ChangeInsideTheWindowIsRequired) {
 }
 
 TEST(TrackerLaneChangeLogic, ChangeBeyondTheWindowIsNotYetRequired) {
-  const LaneChangeDecision d = decide_lane_change({}, Plan({0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, plan_with_commands({0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1}));
   EXPECT_FALSE(d.lane_change_required);
   EXPECT_EQ(d.end_point.l_lanes, 0.0);
 }
@@ -47,7 +47,7 @@ TEST(TrackerLaneChangeLogic, ThresholdIsStrict) {
   // k = 4, commands 0,0,0,1: std = sqrt(3) / 4 = 0.4330.
   LaneChangeLogicOptions options;
   options.k = 4;
-  const LanePlan plan = Plan({0, 0, 0, 1, 1, 1});
+  const LanePlan plan = plan_with_commands({0, 0, 0, 1, 1, 1});
   options.epsilon_l = 0.44;
   EXPECT_FALSE(decide_lane_change(options, plan).lane_change_required);
   options.epsilon_l = 0.43;
@@ -57,14 +57,14 @@ TEST(TrackerLaneChangeLogic, ThresholdIsStrict) {
 TEST(TrackerLaneChangeLogic, PaperEndPointUsesPlannedLanePosition) {
   LaneChangeLogicOptions options;
   options.end_lane = EndLane::kPlannedLanePosition;
-  const LanePlan plan = Plan({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1});
+  const LanePlan plan = plan_with_commands({0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1});
   const LaneChangeDecision d = decide_lane_change(options, plan);
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_EQ(d.end_point.l_lanes, plan.lane[8]);
 }
 
 TEST(TrackerLaneChangeLogic, ShortPlanIsExaminedAsFarAsItGoes) {
-  const LaneChangeDecision d = decide_lane_change({}, Plan({0, 1, 1}));
+  const LaneChangeDecision d = decide_lane_change({}, plan_with_commands({0, 1, 1}));
   EXPECT_TRUE(d.lane_change_required);
   EXPECT_DOUBLE_EQ(d.end_point.s_m, 100.0 + 17.0 * 0.4 * 3);
   EXPECT_EQ(d.end_point.l_lanes, 1.0);
@@ -73,10 +73,10 @@ TEST(TrackerLaneChangeLogic, ShortPlanIsExaminedAsFarAsItGoes) {
 TEST(TrackerLaneChangeLogic, RejectsBadOptions) {
   LaneChangeLogicOptions options;
   options.k = 0;
-  EXPECT_THROW(decide_lane_change(options, Plan({0, 0})), std::invalid_argument);
+  EXPECT_THROW(decide_lane_change(options, plan_with_commands({0, 0})), std::invalid_argument);
   options = {};
   options.epsilon_l = -1.0;
-  EXPECT_THROW(decide_lane_change(options, Plan({0, 0})), std::invalid_argument);
+  EXPECT_THROW(decide_lane_change(options, plan_with_commands({0, 0})), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 namespace gnep::tracker {
 namespace {
 
-LanePlan ThreeSteps() {
+LanePlan three_steps() {
   LanePlan plan;
   plan.step_s = 0.4;
   plan.s_m = {0.0, 4.0, 8.4, 13.2};
@@ -18,7 +18,7 @@ LanePlan ThreeSteps() {
 }
 
 TEST(TrackerLanePlan, SpeedIsInterpolatedAndHeld) {
-  const LanePlan plan = ThreeSteps();
+  const LanePlan plan = three_steps();
   EXPECT_DOUBLE_EQ(planned_speed_at(plan, 0.0), 10.0);
   EXPECT_DOUBLE_EQ(planned_speed_at(plan, 0.2), 10.5);
   EXPECT_DOUBLE_EQ(planned_speed_at(plan, 0.7), 11.75);
@@ -27,8 +27,8 @@ TEST(TrackerLanePlan, SpeedIsInterpolatedAndHeld) {
 }
 
 TEST(TrackerLanePlan, ValidateNamesTheField) {
-  EXPECT_NO_THROW(validate(ThreeSteps()));
-  LanePlan plan = ThreeSteps();
+  EXPECT_NO_THROW(validate(three_steps()));
+  LanePlan plan = three_steps();
   plan.speed_mps.pop_back();
   try {
     validate(plan);
@@ -36,10 +36,10 @@ TEST(TrackerLanePlan, ValidateNamesTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("speed_mps"), std::string::npos);
   }
-  plan = ThreeSteps();
+  plan = three_steps();
   plan.lane_command = {0.0};
   EXPECT_THROW(validate(plan), std::invalid_argument);
-  plan = ThreeSteps();
+  plan = three_steps();
   plan.step_s = 0.0;
   EXPECT_THROW(validate(plan), std::invalid_argument);
   EXPECT_THROW(validate(LanePlan{}), std::invalid_argument);

@@ -21,7 +21,7 @@ namespace {
 constexpr double kControlPeriod = 0.1;  // NMPC re-solved at 10 Hz
 constexpr double kLaneWidth = 3.2;
 
-LanePlan ConstantSpeedPlan(double speed) {
+LanePlan constant_speed_plan(double speed) {
   LanePlan plan;
   for (int k = 0; k <= 10; ++k) {
     plan.s_m.push_back(speed * 0.4 * k);
@@ -47,10 +47,10 @@ struct LoopResult {
 
 // Drives the car (model (20) plus a steering-angle state moved at the
 // NMPC's steering rate) along `path` at `speed` for `duration_s`.
-LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path, double speed,
+LoopResult run_closed_loop(const NmpcOptions& options, const LaneChangePath& path, double speed,
                          VehicleState car, double duration_s) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
-  const LanePlan plan = ConstantSpeedPlan(speed);
+  const LanePlan plan = constant_speed_plan(speed);
   const KinematicModelParams model;
   Nmpc nmpc(options);
   double steer = 0.0;
@@ -91,7 +91,7 @@ LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path,
   return r;
 }
 
-NmpcOptions WithBackend(NmpcBackend backend) {
+NmpcOptions with_backend(NmpcBackend backend) {
   NmpcOptions options;
   options.backend = backend;
   return options;
@@ -99,8 +99,8 @@ NmpcOptions WithBackend(NmpcBackend backend) {
 
 // Options under which either backend solves to convergence (the real-time
 // iteration stops after 3 SQP steps by default).
-NmpcOptions Converging(NmpcBackend backend) {
-  NmpcOptions options = WithBackend(backend);
+NmpcOptions converging(NmpcBackend backend) {
+  NmpcOptions options = with_backend(backend);
   options.rti.max_sqp_iterations = 100;
   return options;
 }
@@ -116,7 +116,7 @@ INSTANTIATE_TEST_SUITE_P(Backend, TrackerNmpcBackends,
 TEST_P(TrackerNmpcBackends, TracksAStraightLine) {
   const LaneChangePath path({0.0, 0.0}, {2000.0, 0.0}, kLaneWidth, {});
   const LoopResult r =
-      RunClosedLoop(WithBackend(GetParam()), path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
+      run_closed_loop(with_backend(GetParam()), path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
   EXPECT_LT(std::abs(r.final_heading_error), 0.01);
@@ -133,7 +133,7 @@ TEST_P(TrackerNmpcBackends, TracksAStraightLine) {
 TEST_P(TrackerNmpcBackends, TracksALaneChange) {
   const LaneChangePath path({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
   const LoopResult r =
-      RunClosedLoop(WithBackend(GetParam()), path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
+      run_closed_loop(with_backend(GetParam()), path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LE(r.max_cross_track_m, 0.3);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
@@ -142,7 +142,7 @@ TEST_P(TrackerNmpcBackends, TracksALaneChange) {
   EXPECT_LE(r.max_abs_steer, NmpcLimits{}.steering_max_rad + 1e-3);
 }
 
-std::vector<ReferencePose> StraightReference(double speed) {
+std::vector<ReferencePose> straight_reference(double speed) {
   std::vector<ReferencePose> ref;
   for (int i = 0; i <= 11; ++i) ref.push_back({speed * 0.5 * i, 0.0, 0.0, speed});
   return ref;
@@ -151,9 +151,9 @@ std::vector<ReferencePose> StraightReference(double speed) {
 // Solving the same problem again from the (unshifted) previous solution
 // takes next to no iterations; a reset goes back to a cold start.
 TEST_P(TrackerNmpcBackends, WarmStartFromThePreviousSolution) {
-  Nmpc nmpc(Converging(GetParam()));
+  Nmpc nmpc(converging(GetParam()));
   const NmpcState start{0.0, 0.4, 0.02, 15.0, 0.0};
-  const std::vector<ReferencePose> ref = StraightReference(15.0);
+  const std::vector<ReferencePose> ref = straight_reference(15.0);
   const NmpcSolution cold = nmpc.solve(start, ref, 0.0);
   ASSERT_EQ(cold.status, NmpcStatus::kOptimal);
   const NmpcSolution warm = nmpc.solve(start, ref, 0.0);
@@ -179,11 +179,11 @@ TEST_P(TrackerNmpcBackends, WarmStartFromThePreviousSolution) {
 // Reference headings a full turn away from the car's are the same heading.
 TEST_P(TrackerNmpcBackends, ReferenceHeadingsAreUnwrapped) {
   constexpr double kTwoPi = 6.283185307179586;
-  std::vector<ReferencePose> ref = StraightReference(10.0);
-  Nmpc plain(WithBackend(GetParam()));
+  std::vector<ReferencePose> ref = straight_reference(10.0);
+  Nmpc plain(with_backend(GetParam()));
   const NmpcSolution a = plain.solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   for (ReferencePose& pose : ref) pose.heading_rad += kTwoPi;
-  Nmpc wrapped(WithBackend(GetParam()));
+  Nmpc wrapped(with_backend(GetParam()));
   const NmpcSolution b = wrapped.solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   EXPECT_NEAR(a.cost, b.cost, 1e-9);
   EXPECT_NEAR(b.cost, 0.0, 1e-6);
@@ -194,19 +194,19 @@ TEST_P(TrackerNmpcBackends, ReferenceHeadingsAreUnwrapped) {
 // matter. The car starts past the 0.5 rad limit; the rate is bounded by
 // 0.5 rad/s, so after the first 0.5 s step delta_1 >= delta_0 - 0.25.
 TEST_P(TrackerNmpcBackends, SlackAbsorbsAnInfeasibleSteeringBound) {
-  NmpcOptions options = Converging(GetParam());
+  NmpcOptions options = converging(GetParam());
   options.weights.state << 0.0, 0.0, 0.0, 0.0, 1e-3;
   options.weights.terminal = options.weights.state;
   // delta_0 = 0.7: reachable (omega_0 = -0.4), but a whisker of slack is
   // cheaper than the last bit of rate: minimising 10 w^2 + 1e4 eps^2 with
   // eps = 0.7 + 0.5 w - 0.5 gives eps = 8e-4.
   Nmpc feasible(options);
-  const NmpcSolution s = feasible.solve({0.0, 0.0, 0.0, 5.0, 0.7}, StraightReference(5.0), 0.0);
+  const NmpcSolution s = feasible.solve({0.0, 0.0, 0.0, 5.0, 0.7}, straight_reference(5.0), 0.0);
   EXPECT_EQ(s.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(s.steering_slack, 8e-4, 2e-4);
   // delta_0 = 0.9: even at full rate delta_1 = 0.65, so eps_theta = 0.15.
   Nmpc infeasible(options);
-  const NmpcSolution far = infeasible.solve({0.0, 0.0, 0.0, 5.0, 0.9}, StraightReference(5.0), 0.0);
+  const NmpcSolution far = infeasible.solve({0.0, 0.0, 0.0, 5.0, 0.9}, straight_reference(5.0), 0.0);
   EXPECT_EQ(far.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(far.controls[0].steering_rate_radps, -0.5, 1e-6);
   EXPECT_NEAR(far.steering_slack, 0.15, 1e-3);
@@ -215,9 +215,9 @@ TEST_P(TrackerNmpcBackends, SlackAbsorbsAnInfeasibleSteeringBound) {
 
 // A state with NaN in it is a numerical error, never a crash, on both.
 TEST_P(TrackerNmpcBackends, NanStateIsANumericalError) {
-  Nmpc nmpc(WithBackend(GetParam()));
+  Nmpc nmpc(with_backend(GetParam()));
   const double nan = std::nan("");
-  const NmpcSolution& s = nmpc.solve({0.0, nan, 0.0, 15.0, 0.0}, StraightReference(15.0), 0.1);
+  const NmpcSolution& s = nmpc.solve({0.0, nan, 0.0, 15.0, 0.0}, straight_reference(15.0), 0.1);
   EXPECT_EQ(s.status, NmpcStatus::kNumericalError);
   EXPECT_FALSE(has_solution(s.status));
 }

@@ -11,13 +11,13 @@
 namespace gnep::tracker {
 namespace {
 
-std::vector<ReferencePose> StraightReference(double speed, double y) {
+std::vector<ReferencePose> straight_reference(double speed, double y) {
   std::vector<ReferencePose> ref;
   for (int i = 0; i <= 11; ++i) ref.push_back({speed * 0.5 * i, y, 0.0, speed});
   return ref;
 }
 
-NmpcOptions Ipopt(bool explicit_slack_bounds) {
+NmpcOptions ipopt_options(bool explicit_slack_bounds) {
   NmpcOptions options;
   options.backend = NmpcBackend::kIpopt;
   options.ipopt.explicit_slack_bounds = explicit_slack_bounds;
@@ -30,13 +30,13 @@ NmpcOptions Ipopt(bool explicit_slack_bounds) {
 // degenerate bound (zero slack, zero multiplier) and every solve crawls
 // towards it; left implied, the same solutions come in fewer iterations.
 TEST(TrackerNmpcIpopt, ImpliedSlackBoundsSameSolutionsFewerIterations) {
-  Nmpc with_bounds(Ipopt(true));
-  Nmpc implied(Ipopt(false));
+  Nmpc with_bounds(ipopt_options(true));
+  Nmpc implied(ipopt_options(false));
   int iterations_with = 0, iterations_implied = 0;
   for (int tick = 0; tick < 30; ++tick) {
     const double y = tick % 2 == 0 ? 0.3 : -0.3;
     const NmpcState state{1.5 * tick, 0.0, 0.0, 15.0, 0.0};
-    const std::vector<ReferencePose> ref = StraightReference(15.0, y);
+    const std::vector<ReferencePose> ref = straight_reference(15.0, y);
     for (ReferencePose& pose : const_cast<std::vector<ReferencePose>&>(ref)) pose.x += state.x;
     const NmpcSolution& a = with_bounds.solve(state, ref, 0.1);
     const NmpcSolution& b = implied.solve(state, ref, 0.1);
@@ -56,15 +56,15 @@ TEST(TrackerNmpcIpopt, ImpliedSlackBoundsSameSolutionsFewerIterations) {
 
 TEST(TrackerNmpcIpopt, BudgetsEndASolveWithTheirStatus) {
   const NmpcState state{0.0, 0.5, 0.05, 14.0, 0.0};
-  const std::vector<ReferencePose> ref = StraightReference(15.0, 0.0);
-  NmpcOptions options = Ipopt(false);
+  const std::vector<ReferencePose> ref = straight_reference(15.0, 0.0);
+  NmpcOptions options = ipopt_options(false);
   options.ipopt.max_iterations = 1;
   Nmpc few(options);
   const NmpcSolution& a = few.solve(state, ref, 0.0);
   EXPECT_EQ(a.status, NmpcStatus::kIterationLimit);
   EXPECT_EQ(a.iterations, 1);
   EXPECT_TRUE(std::isfinite(a.controls[0].steering_rate_radps));
-  options = Ipopt(false);
+  options = ipopt_options(false);
   options.ipopt.max_cpu_time_s = 1e-9;
   Nmpc quick(options);
   const NmpcSolution& b = quick.solve(state, ref, 0.0);

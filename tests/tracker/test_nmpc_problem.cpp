@@ -34,11 +34,11 @@ class StringJournal : public Ipopt::Journal {
   void FlushBufferImpl() override {}
 };
 
-double Uniform(std::mt19937_64& g, double lo, double hi) {
+double uniform(std::mt19937_64& g, double lo, double hi) {
   return lo + (hi - lo) * static_cast<double>(g() >> 11) * 0x1.0p-53;
 }
 
-std::vector<StateVector> Reference(int steps) {
+std::vector<StateVector> reference_states(int steps) {
   std::vector<StateVector> ref;
   for (int j = 0; j <= steps; ++j) {
     ref.push_back(
@@ -51,31 +51,31 @@ std::vector<StateVector> Reference(int steps) {
 // nonlinearity active (non-zero heading, speed and steering at every stage).
 // Near the reference the objective is small, so Ipopt's forward differences
 // are not drowned in rounding error.
-Iterate RandomPoint(const Layout& layout, const NmpcOptions& options,
+Iterate random_point(const Layout& layout, const NmpcOptions& options,
                     const std::vector<StateVector>& reference, std::uint64_t seed) {
   std::mt19937_64 g(seed);
   Iterate it;
   it.x.resize(layout.variables());
   for (int i = 0; i < layout.steps; ++i) {
-    it.x[layout.control(i)] = Uniform(g, -2.0, 2.0);
-    it.x[layout.control(i) + 1] = Uniform(g, 0.8 * options.limits.steering_rate_min_radps,
+    it.x[layout.control(i)] = uniform(g, -2.0, 2.0);
+    it.x[layout.control(i) + 1] = uniform(g, 0.8 * options.limits.steering_rate_min_radps,
                                           0.8 * options.limits.steering_rate_max_radps);
     const int s = layout.state(i + 1);
     const StateVector& r = reference[i + 1];
-    it.x[s + kX] = r(kX) + Uniform(g, -0.3, 0.3);
-    it.x[s + kY] = r(kY) + Uniform(g, -0.3, 0.3);
-    it.x[s + kHeading] = r(kHeading) + Uniform(g, -0.1, 0.1);
-    it.x[s + kSpeed] = r(kSpeed) + Uniform(g, -1.0, 1.0);
-    it.x[s + kSteer] = Uniform(g, -0.45, 0.45);
+    it.x[s + kX] = r(kX) + uniform(g, -0.3, 0.3);
+    it.x[s + kY] = r(kY) + uniform(g, -0.3, 0.3);
+    it.x[s + kHeading] = r(kHeading) + uniform(g, -0.1, 0.1);
+    it.x[s + kSpeed] = r(kSpeed) + uniform(g, -1.0, 1.0);
+    it.x[s + kSteer] = uniform(g, -0.45, 0.45);
   }
-  it.x[layout.steering_slack()] = Uniform(g, 0.005, 0.02);
-  it.x[layout.acceleration_slack()] = Uniform(g, 0.005, 0.02);
+  it.x[layout.steering_slack()] = uniform(g, 0.005, 0.02);
+  it.x[layout.acceleration_slack()] = uniform(g, 0.005, 0.02);
   return it;
 }
 
 // Runs the derivative checker on `problem` at its starting point and returns
 // Ipopt's output.
-std::string RunDerivativeChecker(const Ipopt::SmartPtr<NmpcProblem>& problem) {
+std::string run_derivative_checker(const Ipopt::SmartPtr<NmpcProblem>& problem) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
@@ -103,9 +103,9 @@ TEST_P(TrackerNmpcProblemDerivatives, DerivativeCheckerFindsNoErrors) {
   for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     Ipopt::SmartPtr<NmpcProblem> problem = new NmpcProblem(options);
     const StateVector x0 = (StateVector() << -44.0, -1.6, 0.0, 15.0, 0.1).finished();
-    const std::vector<StateVector> ref = Reference(options.horizon_steps);
-    problem->set_data(x0, ref, RandomPoint(problem->layout(), options, ref, seed), false);
-    const std::string output = RunDerivativeChecker(problem);
+    const std::vector<StateVector> ref = reference_states(options.horizon_steps);
+    problem->set_data(x0, ref, random_point(problem->layout(), options, ref, seed), false);
+    const std::string output = run_derivative_checker(problem);
     EXPECT_NE(output.find("Starting derivative checker for second derivatives"), std::string::npos)
         << output;
     EXPECT_NE(output.find("No errors detected by derivative checker."), std::string::npos)
@@ -134,9 +134,9 @@ class WrongHessian : public NmpcProblem {
 TEST(TrackerNmpcProblem, DerivativeCheckerCatchesAWrongHessian) {
   const NmpcOptions options;
   Ipopt::SmartPtr<NmpcProblem> problem = new WrongHessian(options);
-  const std::vector<StateVector> ref = Reference(options.horizon_steps);
-  problem->set_data(ref[0], ref, RandomPoint(problem->layout(), options, ref, 9), false);
-  const std::string output = RunDerivativeChecker(problem);
+  const std::vector<StateVector> ref = reference_states(options.horizon_steps);
+  problem->set_data(ref[0], ref, random_point(problem->layout(), options, ref, 9), false);
+  const std::string output = run_derivative_checker(problem);
   EXPECT_NE(output.find("Derivative checker detected"), std::string::npos) << output;
 }
 
@@ -148,15 +148,15 @@ TEST(TrackerNmpcProblem, EveryDeclaredNonzeroIsNonzero) {
   const NmpcOptions options;
   NmpcProblem problem(options);
   const Layout& layout = problem.layout();
-  const std::vector<StateVector> ref = Reference(options.horizon_steps);
-  const Iterate point = RandomPoint(layout, options, ref, 11);
+  const std::vector<StateVector> ref = reference_states(options.horizon_steps);
+  const Iterate point = random_point(layout, options, ref, 11);
   problem.set_data((StateVector() << -44.0, -1.6, 0.0, 15.0, 0.1).finished(), ref, point, false);
   Ipopt::Index n, m, nnz_jac, nnz_hess;
   Ipopt::TNLP::IndexStyleEnum style;
   ASSERT_TRUE(problem.get_nlp_info(n, m, nnz_jac, nnz_hess, style));
   std::mt19937_64 g(12);
   std::vector<double> lambda(m);
-  for (double& l : lambda) l = Uniform(g, 0.5, 2.0) * (g() % 2 == 0 ? 1.0 : -1.0);
+  for (double& l : lambda) l = uniform(g, 0.5, 2.0) * (g() % 2 == 0 ? 1.0 : -1.0);
   std::vector<double> jac(nnz_jac), hess(nnz_hess);
   ASSERT_TRUE(problem.eval_jac_g(n, point.x.data(), true, m, nnz_jac, nullptr, nullptr, jac.data()));
   ASSERT_TRUE(problem.eval_h(n, point.x.data(), true, 1.0, m, lambda.data(), true, nnz_hess, nullptr,
@@ -187,7 +187,7 @@ TEST(TrackerNmpcProblem, LayoutIsDenseAndDisjoint) {
 TEST(TrackerNmpcProblem, CostIsZeroOnTheReference) {
   const NmpcOptions options;
   NmpcProblem problem(options);
-  const std::vector<StateVector> ref = Reference(options.horizon_steps);
+  const std::vector<StateVector> ref = reference_states(options.horizon_steps);
   Iterate start;
   start.x.assign(problem.layout().variables(), 0.0);
   for (int j = 1; j <= options.horizon_steps; ++j) {

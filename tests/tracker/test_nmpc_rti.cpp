@@ -22,7 +22,7 @@ constexpr double kLaneWidth = 3.2;
 const StraightRoad kRoad({0.0, 0.0}, 0.0, kLaneWidth);
 
 // A plan at `speed` that accelerates by `accel` per second (capped at 17).
-LanePlan Plan(double speed, double accel) {
+LanePlan steady_plan(double speed, double accel) {
   LanePlan plan;
   double s = 0.0;
   for (int k = 0; k <= 10; ++k) {
@@ -36,11 +36,11 @@ LanePlan Plan(double speed, double accel) {
   return plan;
 }
 
-std::vector<ReferencePose> Reference(const LaneChangePath& path, double speed, double accel) {
-  return sample_reference({}, kRoad, path, 0.0, Plan(speed, accel), 0.0);
+std::vector<ReferencePose> reference_along(const LaneChangePath& path, double speed, double accel) {
+  return sample_reference({}, kRoad, path, 0.0, steady_plan(speed, accel), 0.0);
 }
 
-NmpcOptions Ipopt() {
+NmpcOptions ipopt_options() {
   NmpcOptions options;
   options.backend = NmpcBackend::kIpopt;
   options.ipopt.tolerance = 1e-10;
@@ -49,7 +49,7 @@ NmpcOptions Ipopt() {
   return options;
 }
 
-NmpcOptions ConvergedRti() {
+NmpcOptions converged_rti_options() {
   NmpcOptions options;
   options.rti.max_sqp_iterations = 200;
   options.rti.step_tolerance = 1e-9;
@@ -62,23 +62,23 @@ struct Problem {
   std::vector<ReferencePose> reference;
 };
 
-std::vector<Problem> Problems() {
+std::vector<Problem> problems() {
   const LaneChangePath straight({0.0, 0.0}, {2000.0, 0.0}, kLaneWidth, {});
   const LaneChangePath change({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
   return {
-      {"offset from a straight line", {0.0, 0.5, 0.05, 14.0, 0.0}, Reference(straight, 15.0, 0.0)},
-      {"lane change at 17 m/s", {0.0, 0.0, 0.0, 17.0, 0.0}, Reference(change, 17.0, 0.0)},
-      {"lane change while braking", {0.0, 0.2, -0.02, 16.0, 0.05}, Reference(change, 15.0, -1.0)},
+      {"offset from a straight line", {0.0, 0.5, 0.05, 14.0, 0.0}, reference_along(straight, 15.0, 0.0)},
+      {"lane change at 17 m/s", {0.0, 0.0, 0.0, 17.0, 0.0}, reference_along(change, 17.0, 0.0)},
+      {"lane change while braking", {0.0, 0.2, -0.02, 16.0, 0.05}, reference_along(change, 15.0, -1.0)},
       // Acceleration slack active: the plan asks for 3 m/s^2, (18d) allows 2.
-      {"start from standstill", {0.0, 0.0, 0.0, 0.0, 0.0}, Reference(change, 0.0, 3.0)},
+      {"start from standstill", {0.0, 0.0, 0.0, 0.0, 0.0}, reference_along(change, 0.0, 3.0)},
   };
 }
 
 // Iterated until its steps vanish, the SQP stops at Ipopt's optimum.
 TEST(TrackerNmpcRti, IteratedToConvergenceItReachesIpoptsOptimum) {
-  for (const Problem& p : Problems()) {
-    Nmpc rti(ConvergedRti());
-    Nmpc ipopt(Ipopt());
+  for (const Problem& p : problems()) {
+    Nmpc rti(converged_rti_options());
+    Nmpc ipopt(ipopt_options());
     const NmpcSolution& a = rti.solve(p.state, p.reference, 0.0);
     const NmpcSolution& b = ipopt.solve(p.state, p.reference, 0.0);
     ASSERT_EQ(a.status, NmpcStatus::kOptimal) << p.name;
@@ -97,16 +97,16 @@ TEST(TrackerNmpcRti, IteratedToConvergenceItReachesIpoptsOptimum) {
                 a.iterations, a.qp_iterations, b.iterations, b.cost);
   }
   // The standstill problem does use its slack.
-  Nmpc ipopt(Ipopt());
-  EXPECT_GT(ipopt.solve(Problems().back().state, Problems().back().reference, 0.0).acceleration_slack,
+  Nmpc ipopt(ipopt_options());
+  EXPECT_GT(ipopt.solve(problems().back().state, problems().back().reference, 0.0).acceleration_slack,
             0.1);
 }
 
-// One step per Solve on an unchanged problem: the line search makes the cost
+// One step per solve() on an unchanged problem: the line search makes the cost
 // fall at every step, down to Ipopt's optimum, even from standstill with the
 // reference tens of metres ahead.
 TEST(TrackerNmpcRti, EachStepLowersTheCost) {
-  for (const Problem& p : Problems()) {
+  for (const Problem& p : problems()) {
     NmpcOptions options;
     options.rti.max_sqp_iterations = 1;
     Nmpc rti(options);
@@ -123,7 +123,7 @@ TEST(TrackerNmpcRti, EachStepLowersTheCost) {
       }
     }
     EXPECT_EQ(status, NmpcStatus::kOptimal) << p.name;
-    Nmpc ipopt(Ipopt());
+    Nmpc ipopt(ipopt_options());
     EXPECT_NEAR(previous, ipopt.solve(p.state, p.reference, 0.0).cost, 1e-4 * (1.0 + previous))
         << p.name;
     std::printf("%s: converged in %d real-time iterations\n", p.name, steps);
@@ -144,7 +144,7 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
   std::optional<LaneChangePath> change;
   const KinematicModelParams model;
   Nmpc rti;
-  Nmpc ipopt(Ipopt());
+  Nmpc ipopt(ipopt_options());
   VehicleState car{0.0, 0.0, 17.0, 0.0, 0.0};
   double steer = 0.0;
   double worst_a = 0.0, worst_w = 0.0, worst_budget_a = 0.0, worst_budget_w = 0.0;
@@ -153,7 +153,7 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
     const core::RoadPose here = kRoad.to_road({car.x, car.y});
     if (p == 20) change.emplace(here, core::RoadPose{here.s_m + 60.0, 1.0}, kLaneWidth, TrajectoryGeneratorOptions{});
     const LaneChangePath& path = change ? *change : keep;
-    const LanePlan plan = Plan(p < 60 ? 17.0 : 14.0, 0.0);
+    const LanePlan plan = steady_plan(p < 60 ? 17.0 : 14.0, 0.0);
     const std::vector<ReferencePose> ref =
         sample_reference({}, kRoad, path, path.arc_length_at(here.s_m), plan, 0.0);
     const NmpcState state{car.x, car.y, car.theta, car.v, steer};
@@ -194,7 +194,7 @@ TEST(TrackerNmpcRti, QpBudgetHitKeepsThePreviousIterate) {
   NmpcOptions options;
   options.rti.qp_max_iterations = 1;
   Nmpc rti(options);
-  const Problem p = Problems()[1];
+  const Problem p = problems()[1];
   const NmpcSolution& s = rti.solve(p.state, p.reference, 0.0);
   EXPECT_EQ(s.status, NmpcStatus::kIterationLimit);
   EXPECT_FALSE(has_solution(s.status));

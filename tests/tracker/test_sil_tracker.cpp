@@ -15,7 +15,7 @@ constexpr double kStep = 0.1;  // SUMO's default step length
 // Right lane centre on y = 0, road along +x: l = y / 3.2.
 const StraightRoad kRoad({0.0, 0.0}, 0.0, 3.2);
 
-SilTrackerOptions NoiseFree() {
+SilTrackerOptions noise_free() {
   SilTrackerOptions options;
   options.noise_covariance.setZero();
   return options;
@@ -26,7 +26,7 @@ struct LaneRun {
   double max_abs_steer = 0.0;
 };
 
-LaneRun Drive(SilTracker& tracker, double lane_command, double duration_s) {
+LaneRun drive(SilTracker& tracker, double lane_command, double duration_s) {
   LaneRun run;
   const int steps = static_cast<int>(std::lround(duration_s / kStep));
   for (int i = 0; i < steps; ++i) {
@@ -45,7 +45,7 @@ class TrackerSilLaneChange : public ::testing::TestWithParam<double> {};
 
 // Last time (s) the lane is more than 0.05 from the target, plus one step:
 // the lane change is settled from then on.
-double SettlingTime(const LaneRun& run, double target) {
+double settling_time(const LaneRun& run, double target) {
   double settled_s = 0.0;
   for (std::size_t i = 0; i < run.lane.size(); ++i) {
     if (std::abs(run.lane[i] - target) > 0.05) settled_s = (i + 2) * kStep;
@@ -55,11 +55,11 @@ double SettlingTime(const LaneRun& run, double target) {
 
 TEST_P(TrackerSilLaneChange, SettlesInFiveSecondsWithoutOvershoot) {
   const double speed = GetParam();
-  SilTracker tracker(NoiseFree(), {0.0, 0.0, speed, 0.0, 0.0}, 1);
-  const LaneRun run = Drive(tracker, 1.0, 20.0);
+  SilTracker tracker(noise_free(), {0.0, 0.0, speed, 0.0, 0.0}, 1);
+  const LaneRun run = drive(tracker, 1.0, 20.0);
   const double peak = *std::max_element(run.lane.begin(), run.lane.end());
   EXPECT_LE(peak - 1.0, 0.01) << "overshoot at " << speed << " m/s";
-  EXPECT_LE(SettlingTime(run, 1.0), 5.0 + 1e-9) << speed << " m/s";
+  EXPECT_LE(settling_time(run, 1.0), 5.0 + 1e-9) << speed << " m/s";
   EXPECT_NEAR(run.lane.back(), 1.0, 0.005);
   EXPECT_LE(run.max_abs_steer, SteeringLimits{}.max_rad);
   EXPECT_NEAR(tracker.speed(), speed, 1e-9);  // u_a = 0, a = 0: speed unchanged
@@ -70,12 +70,12 @@ INSTANTIATE_TEST_SUITE_P(Speeds, TrackerSilLaneChange, ::testing::Values(5.0, 8.
 // k2 is the smallest lane gain that settles in 5 s at every speed (the
 // tuning criterion of steering_law.h): 2 % less and some speed takes longer.
 TEST(TrackerSilTracker, LaneGainIsTheSmallestThatSettlesInFiveSeconds) {
-  SilTrackerOptions options = NoiseFree();
+  SilTrackerOptions options = noise_free();
   options.steering.gains.k2 *= 0.98;
   double slowest_s = 0.0;
   for (double speed : {5.0, 8.0, 11.0, 14.0, 17.0}) {
     SilTracker tracker(options, {0.0, 0.0, speed, 0.0, 0.0}, 1);
-    slowest_s = std::max(slowest_s, SettlingTime(Drive(tracker, 1.0, 20.0), 1.0));
+    slowest_s = std::max(slowest_s, settling_time(drive(tracker, 1.0, 20.0), 1.0));
   }
   EXPECT_GT(slowest_s, 5.0 + 1e-9);
 }
@@ -86,7 +86,7 @@ TEST(TrackerSilTracker, LaneGainIsTheSmallestThatSettlesInFiveSeconds) {
 // seeds 1-3).
 TEST(TrackerSilTracker, KeepsLaneAt17UnderNoise) {
   SilTracker tracker(SilTrackerOptions{}, {0.0, 0.0, 17.0, 0.0, 0.0}, 2024);
-  const LaneRun run = Drive(tracker, 0.0, 60.0);
+  const LaneRun run = drive(tracker, 0.0, 60.0);
   double sum_sq = 0.0;
   for (double l : run.lane) {
     ASSERT_LE(std::abs(l), 0.05);
@@ -101,7 +101,7 @@ TEST(TrackerSilTracker, KeepsLaneAt17UnderNoise) {
 // 0.014-0.019, deviation after 5 s 0.037-0.039).
 TEST(TrackerSilTracker, LaneChangeUnderNoiseSettles) {
   SilTracker tracker(SilTrackerOptions{}, {0.0, 0.0, 17.0, 0.0, 0.0}, 5);
-  const LaneRun run = Drive(tracker, 1.0, 20.0);
+  const LaneRun run = drive(tracker, 1.0, 20.0);
   const double peak = *std::max_element(run.lane.begin(), run.lane.end());
   EXPECT_LE(peak - 1.0, 0.05);
   for (std::size_t i = 49; i < run.lane.size(); ++i) {
@@ -129,7 +129,7 @@ TEST(TrackerSilTracker, SameSeedSameRunOtherSeedOtherRun) {
 }
 
 TEST(TrackerSilTracker, NoiseFreeAccelerationFollowsLag) {
-  SilTrackerOptions options = NoiseFree();
+  SilTrackerOptions options = noise_free();
   SilTracker tracker(options, {}, 0);
   for (int i = 0; i < 30; ++i) tracker.step({1.0, 0.0}, {0.0, 0.0}, kStep);
   const double tau = options.model.tau_s;

@@ -8,19 +8,19 @@
 namespace gnep::tracker {
 namespace {
 
-SteeringLawInput OnLaneCentre(double speed) {
+SteeringLawInput on_lane_centre(double speed) {
   SteeringLawInput in;
   in.speed_mps = speed;
   return in;
 }
 
 TEST(TrackerSteeringLaw, ZeroErrorsGiveZeroSteer) {
-  EXPECT_EQ(steering_angle({}, OnLaneCentre(17.0)), 0.0);
+  EXPECT_EQ(steering_angle({}, on_lane_centre(17.0)), 0.0);
 }
 
 TEST(TrackerSteeringLaw, HeadingTermIsK1TimesHeadingError) {
   SteeringLawOptions options;
-  SteeringLawInput in = OnLaneCentre(17.0);
+  SteeringLawInput in = on_lane_centre(17.0);
   in.road_heading_rad = 0.3;
   in.vehicle_heading_rad = 0.25;
   EXPECT_NEAR(steering_angle(options, in), options.gains.k1 * 0.05, 1e-15);
@@ -29,7 +29,7 @@ TEST(TrackerSteeringLaw, HeadingTermIsK1TimesHeadingError) {
 TEST(TrackerSteeringLaw, LaneTermMatchesEquation21) {
   SteeringLawOptions options;
   options.gains = {0.4, 0.6, 1.0, 1.0};
-  SteeringLawInput in = OnLaneCentre(17.0);
+  SteeringLawInput in = on_lane_centre(17.0);
   in.lane_command = 1.0;
   in.lane_position = 0.2;
   EXPECT_NEAR(steering_angle(options, in), std::atan(0.6 * 0.8 / (17.0 + 1.0)), 1e-15);
@@ -40,7 +40,7 @@ TEST(TrackerSteeringLaw, LaneTermMatchesEquation21) {
 }
 
 TEST(TrackerSteeringLaw, HeadingErrorIsWrapped) {
-  SteeringLawInput in = OnLaneCentre(10.0);
+  SteeringLawInput in = on_lane_centre(10.0);
   in.road_heading_rad = 3.1;
   in.vehicle_heading_rad = -3.1;  // 0.083 rad to the left of the road
   const double expected = SteeringGains{}.k1 * (6.2 - 2.0 * 3.14159265358979323846);
@@ -50,7 +50,7 @@ TEST(TrackerSteeringLaw, HeadingErrorIsWrapped) {
 TEST(TrackerSteeringLaw, ClampsToLimits) {
   SteeringLawOptions options;
   options.limits = {-0.3, 0.2};
-  SteeringLawInput in = OnLaneCentre(1.0);
+  SteeringLawInput in = on_lane_centre(1.0);
   in.road_heading_rad = 1.5;
   EXPECT_EQ(steering_angle(options, in), 0.2);
   in.road_heading_rad = -1.5;
@@ -58,7 +58,7 @@ TEST(TrackerSteeringLaw, ClampsToLimits) {
 }
 
 TEST(TrackerSteeringLaw, NegativeSpeedTreatedAsStandstill) {
-  SteeringLawInput in = OnLaneCentre(-0.5);
+  SteeringLawInput in = on_lane_centre(-0.5);
   in.lane_command = 1.0;
   SteeringLawInput at_rest = in;
   at_rest.speed_mps = 0.0;

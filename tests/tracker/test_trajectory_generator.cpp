@@ -10,7 +10,7 @@ namespace {
 
 constexpr double kLaneWidth = 3.2;
 
-void ExpectPose(const PathPose& pose, double s, double lane, double heading, double tol) {
+void expect_pose(const PathPose& pose, double s, double lane, double heading, double tol) {
   EXPECT_NEAR(pose.position.s_m, s, tol);
   EXPECT_NEAR(pose.position.l_lanes, lane, tol);
   EXPECT_NEAR(pose.heading_rad, heading, tol);
@@ -19,7 +19,7 @@ void ExpectPose(const PathPose& pose, double s, double lane, double heading, dou
 TEST(TrackerTrajectoryGenerator, SameLaneIsAStraightLine) {
   const LaneChangePath path({10.0, 1.0}, {60.0, 1.0}, kLaneWidth, {});
   EXPECT_EQ(path.corner_radius_m(), 0.0);
-  ExpectPose(path.at(25.0), 35.0, 1.0, 0.0, 1e-12);
+  expect_pose(path.at(25.0), 35.0, 1.0, 0.0, 1e-12);
   EXPECT_DOUBLE_EQ(path.arc_length_at(35.0), 25.0);
 }
 
@@ -35,11 +35,11 @@ TEST(TrackerTrajectoryGenerator, LaneChangeHandCase) {
   // The arcs end where the straight starts: 2 R sin g + m cos g = d.
   EXPECT_NEAR(2 * 150.0 * std::sin(g) + path.straight_length_m() * std::cos(g), 54.0, 1e-9);
 
-  ExpectPose(path.at(0.0), 100.0, 0.0, 0.0, 1e-12);
-  ExpectPose(path.at(path.length_m()), 154.0, 1.0, 0.0, 1e-9);
-  ExpectPose(path.at(path.length_m() + 10.0), 164.0, 1.0, 0.0, 1e-9);
+  expect_pose(path.at(0.0), 100.0, 0.0, 0.0, 1e-12);
+  expect_pose(path.at(path.length_m()), 154.0, 1.0, 0.0, 1e-9);
+  expect_pose(path.at(path.length_m() + 10.0), 164.0, 1.0, 0.0, 1e-9);
   // Symmetric about its middle: half a lane at s = 127 m.
-  ExpectPose(path.at(path.length_m() / 2), 127.0, 0.5, g, 1e-9);
+  expect_pose(path.at(path.length_m() / 2), 127.0, 0.5, g, 1e-9);
 }
 
 // Heading is continuous and the curvature never exceeds 1/R, everywhere.
@@ -62,7 +62,7 @@ TEST(TrackerTrajectoryGenerator, HeadingContinuousCurvatureBounded) {
       ASSERT_NEAR(std::atan2(dl, ds), 0.5 * (a.heading_rad + b.heading_rad), h / (4 * r) + 1e-9)
           << arc;
     }
-    ExpectPose(path.at(path.length_m()), end_s, 0.0, 0.0, 1e-9);
+    expect_pose(path.at(path.length_m()), end_s, 0.0, 0.0, 1e-9);
   }
 }
 
@@ -72,7 +72,7 @@ TEST(TrackerTrajectoryGenerator, ShortLaneChangeShrinksTheRadius) {
   const LaneChangePath path({0.0, 0.0}, {25.0, 1.0}, kLaneWidth, {});
   EXPECT_NEAR(path.corner_radius_m(), (25.0 * 25.0 + 3.2 * 3.2) / (4 * 3.2), 1e-9);
   EXPECT_NEAR(path.straight_length_m(), 0.0, 1e-6);
-  ExpectPose(path.at(path.length_m()), 25.0, 1.0, 0.0, 1e-9);
+  expect_pose(path.at(path.length_m()), 25.0, 1.0, 0.0, 1e-9);
 }
 
 TEST(TrackerTrajectoryGenerator, EndPointTooNearIsPushedOut) {
@@ -88,7 +88,7 @@ TEST(TrackerTrajectoryGenerator, ArcLengthAtInvertsAt) {
   }
 }
 
-LanePlan ConstantSpeedPlan(double speed) {
+LanePlan constant_speed_plan(double speed) {
   LanePlan plan;
   for (int k = 0; k <= 10; ++k) {
     plan.s_m.push_back(speed * 0.4 * k);
@@ -103,7 +103,7 @@ TEST(TrackerTrajectoryGenerator, SamplesAtTheNmpcStep) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
   const LaneChangePath path({0.0, 0.0}, {1000.0, 0.0}, kLaneWidth, {});
   const std::vector<ReferencePose> ref =
-      sample_reference({}, road, path, 3.0, ConstantSpeedPlan(17.0), 0.0);
+      sample_reference({}, road, path, 3.0, constant_speed_plan(17.0), 0.0);
   ASSERT_EQ(ref.size(), 12u);
   for (std::size_t i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(ref[i].x, 3.0 + 17.0 * 0.5 * i, 1e-9);
@@ -118,7 +118,7 @@ TEST(TrackerTrajectoryGenerator, SamplesAtTheNmpcStep) {
 TEST(TrackerTrajectoryGenerator, ReachableSpeedsStartAtTheCarAndRespectTheLimits) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
   const LaneChangePath path({0.0, 0.0}, {1000.0, 0.0}, kLaneWidth, {});
-  const LanePlan plan = ConstantSpeedPlan(10.0);
+  const LanePlan plan = constant_speed_plan(10.0);
   // The car at 14 m/s, the plan at 10: down at 3 m/s^2 (1.5 m/s per 0.5 s)
   // until the plan's speed is reached.
   const std::vector<ReferencePose> down =
@@ -136,7 +136,7 @@ TEST(TrackerTrajectoryGenerator, ReachableSpeedsStartAtTheCarAndRespectTheLimits
   EXPECT_DOUBLE_EQ(up[4].speed_mps, 10.0);
   // Never below 0, even from a negative measured speed.
   const std::vector<ReferencePose> stop =
-      sample_reference({}, road, path, 0.0, ConstantSpeedPlan(0.0), 0.0,
+      sample_reference({}, road, path, 0.0, constant_speed_plan(0.0), 0.0,
                       ReachableSpeed{-0.2, -3.0, 2.0});
   for (const ReferencePose& pose : stop) EXPECT_GE(pose.speed_mps, 0.0);
   EXPECT_THROW(sample_reference({}, road, path, 0.0, plan, 0.0, ReachableSpeed{6.0, 1.0, 2.0}),
@@ -144,7 +144,7 @@ TEST(TrackerTrajectoryGenerator, ReachableSpeedsStartAtTheCarAndRespectTheLimits
 }
 
 TEST(TrackerTrajectoryGenerator, SpeedFollowsThePlanAndPositionIntegratesIt) {
-  LanePlan plan = ConstantSpeedPlan(10.0);
+  LanePlan plan = constant_speed_plan(10.0);
   for (std::size_t k = 0; k < plan.speed_mps.size(); ++k) plan.speed_mps[k] = 10.0 + 0.4 * k;
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
   const LaneChangePath path({0.0, 0.0}, {1000.0, 0.0}, kLaneWidth, {});
@@ -160,7 +160,7 @@ TEST(TrackerTrajectoryGenerator, RotatedRoadAndLaneChangeInCartesian) {
   const StraightRoad road({10.0, 20.0}, heading, kLaneWidth);
   const LaneChangePath path({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
   const std::vector<ReferencePose> ref =
-      sample_reference({}, road, path, 0.0, ConstantSpeedPlan(10.0), 0.0);
+      sample_reference({}, road, path, 0.0, constant_speed_plan(10.0), 0.0);
   EXPECT_NEAR(ref[0].x, 10.0, 1e-12);
   EXPECT_NEAR(ref[0].y, 20.0, 1e-12);
   EXPECT_NEAR(ref[0].heading_rad, heading, 1e-12);

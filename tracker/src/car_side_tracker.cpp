@@ -63,7 +63,7 @@ void CarSideTracker::update_path(const core::RoadPose& here) {
 }
 
 CarCommand CarSideTracker::update(const NmpcState& measured, double time_s) {
-  if (!plan_) throw std::logic_error("CarSideTracker::Update: no plan yet (call SetPlan)");
+  if (!plan_) throw std::logic_error("CarSideTracker::update: no plan yet (call set_plan)");
   const core::RoadPose here = road_.to_road({measured.x, measured.y});
   update_path(here);
   std::optional<ReachableSpeed> reachable;

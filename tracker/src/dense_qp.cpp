@@ -74,7 +74,7 @@ const DenseQpResult& DenseQpSolver::solve(const Eigen::MatrixXd& H, const Eigen:
                                           const DenseQpOptions& options) {
   if (H.rows() != n_ || H.cols() != n_ || g.size() != n_ || C.rows() != m_ || C.cols() != n_ ||
       d.size() != m_) {
-    throw std::invalid_argument("DenseQpSolver::Solve: problem sizes differ from the solver's");
+    throw std::invalid_argument("DenseQpSolver::solve: problem sizes differ from the solver's");
   }
   DenseQpResult& r = result_;
   Eigen::VectorXd& z = r.z;

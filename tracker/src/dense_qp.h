@@ -43,7 +43,7 @@ struct DenseQpResult {
 
 class DenseQpSolver {
  public:
-  // Sizes of the problems Solve takes (its workspace is allocated once).
+  // Sizes of the problems solve() takes (its workspace is allocated once).
   DenseQpSolver(int variables, int constraints);
 
   // Throws std::invalid_argument when the sizes do not match.

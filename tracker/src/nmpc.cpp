@@ -93,7 +93,7 @@ const NmpcSolution& Nmpc::solve(const NmpcState& state, const std::vector<Refere
   const int steps = m.options.horizon_steps;
   if (reference.size() != static_cast<std::size_t>(steps + 1)) {
     throw std::invalid_argument(
-        "Nmpc::Solve: reference: expected horizon_steps + 1 = " + std::to_string(steps + 1) +
+        "Nmpc::solve: reference: expected horizon_steps + 1 = " + std::to_string(steps + 1) +
         " poses, got " + std::to_string(reference.size()));
   }
   const auto wall_start = std::chrono::steady_clock::now();

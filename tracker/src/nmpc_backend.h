@@ -17,10 +17,10 @@ class Backend {
   virtual ~Backend() = default;
   // One solve of (18): X_0 = initial_state, targets X_0^ref..X_T^ref (headings
   // already unwrapped, steering entry the reference steering), elapsed_s since
-  // the previous Solve. Fills everything in `out` but the timing.
+  // the previous solve(). Fills everything in `out` but the timing.
   virtual void solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
                      double elapsed_s, NmpcSolution& out) = 0;
-  // The next Solve starts cold (zero controls).
+  // The next solve() starts cold (zero controls).
   virtual void reset_warm_start() = 0;
 };
 

@@ -1,4 +1,4 @@
-// The real-time-iteration backend of the NMPC: per Solve, at most
+// The real-time-iteration backend of the NMPC: per solve(), at most
 // max_sqp_iterations Gauss-Newton SQP steps on (18) in single-shooting form,
 // from the previous solution shifted in time.
 //

@@ -42,7 +42,7 @@ SilTracker::SilTracker(const SilTrackerOptions& options, const VehicleState& ini
     : options_(validated(options)), state_(initial_state), noise_(options.noise_covariance, seed) {}
 
 void SilTracker::step(const TrackerCommands& commands, const RoadGeometry& road, double dt_s) {
-  if (!(dt_s > 0.0)) throw std::invalid_argument("SilTracker::Step: expected dt_s > 0");
+  if (!(dt_s > 0.0)) throw std::invalid_argument("SilTracker::step: expected dt_s > 0");
   const double sub_dt = dt_s / options_.substeps;
   const double normal_x = -std::sin(road.road_heading_rad);
   const double normal_y = std::cos(road.road_heading_rad);

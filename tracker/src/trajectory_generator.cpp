@@ -105,7 +105,7 @@ std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& op
                      reachable->max_acceleration_mps2 >= 0.0 &&
                      std::isfinite(reachable->start_speed_mps))) {
     throw std::invalid_argument(
-        "SampleReference: reachable: expected min_acceleration_mps2 <= 0 <= "
+        "sample_reference: reachable: expected min_acceleration_mps2 <= 0 <= "
         "max_acceleration_mps2 and a finite start_speed_mps");
   }
   std::vector<ReferencePose> samples;

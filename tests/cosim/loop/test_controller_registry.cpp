@@ -57,7 +57,7 @@ TEST(ControllerRegistry, TheOptionsCarryTheCommandLineAndTheScenariosPlannerFiel
   const MpcControllerOptions o = mpc_controller_options("gnep", c);
   EXPECT_EQ(o.plant, PlantKind::kIdeal);
   EXPECT_EQ(o.planner.solver, planner::SolverKind::kEnumeration);
-  EXPECT_EQ(o.planner.solver_settings.time_limit_s, 0.25);
+  EXPECT_EQ(o.planner.solver_options.time_limit_s, 0.25);
   EXPECT_EQ(o.planner.gne_epsilon, 0.02);
   EXPECT_FALSE(o.planner.compute_nash_gap);
   EXPECT_EQ(o.planner.channel.latency_steps, 3);
@@ -83,7 +83,7 @@ TEST(ControllerRegistry, UnsetFieldsKeepThePlannersDefaults) {
   const MpcControllerOptions o = mpc_controller_options("baseline", PlannerOptions{});
   const planner::GnepOptions defaults;
   EXPECT_EQ(o.planner.solver, planner::SolverKind::kBranchAndBound);
-  EXPECT_EQ(o.planner.solver_settings.time_limit_s, defaults.solver_settings.time_limit_s);  // none
+  EXPECT_EQ(o.planner.solver_options.time_limit_s, defaults.solver_options.time_limit_s);  // none
   EXPECT_EQ(o.planner.best_response_rounds, 1);
   EXPECT_EQ(o.planner.mpc.horizon_steps, defaults.mpc.horizon_steps);
   EXPECT_EQ(o.planner.mpc.weights.lane, defaults.mpc.weights.lane);

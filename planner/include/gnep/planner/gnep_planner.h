@@ -66,7 +66,7 @@ const char* to_string(NeighbourSource source);
 struct GnepOptions {
   MpcParams mpc;
   SolverKind solver = SolverKind::kBranchAndBound;
-  SolverOptions solver_settings;
+  SolverOptions solver_options;
   V2vChannelOptions channel;
   // Which vehicles enter a CAV's MIQP (the paper's sensor model; both
   // planners use it).

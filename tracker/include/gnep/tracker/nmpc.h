@@ -145,7 +145,7 @@ struct NmpcIpoptOptions {
   int mumps_mem_percent = 10;
   int print_level = 0;
   // Any further Ipopt options, applied after the above (but before the
-  // warm-start options, which Solve sets each time).
+  // warm-start options, which solve() sets each time).
   std::map<std::string, std::string> ipopt_string_options;
   std::map<std::string, double> ipopt_numeric_options;
   std::map<std::string, int> ipopt_integer_options;
@@ -153,7 +153,7 @@ struct NmpcIpoptOptions {
 
 // How the real-time iteration runs.
 struct NmpcRtiOptions {
-  // SQP steps per Solve at most (fewer once a step falls below
+  // SQP steps per solve() at most (fewer once a step falls below
   // step_tolerance). 1 is the pure real-time iteration of ACADO. On the
   // recorded ViL loop, whose references jump (a lane-change path laid or
   // dropped, a replanned speed profile), one step leaves u_0 up to 0.47 m/s^2
@@ -229,7 +229,7 @@ struct NmpcSolution {
   int iterations = 0;
   // Interior-point iterations of the QPs (real-time iteration only).
   int qp_iterations = 0;
-  // The whole Solve call: warm start, linearisation, solver.
+  // The whole solve() call: warm start, linearisation, solver.
   double solve_time_s = 0.0;  // wall clock
   double cpu_time_s = 0.0;    // CPU time of the calling thread (load-independent)
   double cost = 0.0;          // (18a) at the returned point
@@ -253,7 +253,7 @@ class Nmpc {
   // pose i at time i * step_s from now; pose 0 is not penalised since X_0 is
   // fixed). The reference headings are unwrapped to be continuous from the
   // current heading. The initial guess is the previous solution shifted by
-  // elapsed_s (the time since the previous Solve, typically the control
+  // elapsed_s (the time since the previous solve(), typically the control
   // period) and rolled out from `state`; the first call, or a call after
   // reset_warm_start(), starts from zero controls.
   const NmpcSolution& solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
