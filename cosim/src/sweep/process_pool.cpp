@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <exception>
 #include <map>
 #include <stdexcept>
 #include <thread>
@@ -53,16 +54,25 @@ bool ProcessPool::run(const std::vector<ProcessSpec>& specs, const OnDone& on_do
   };
   std::map<pid_t, Running> running;
   std::size_t next = 0;
+  // A job that cannot start ends the starting, not the children already
+  // running: they are waited for as usual, so that none is left unreaped
+  // and their outcomes (a sweep's finished runs) still reach on_done.
+  std::exception_ptr start_failure;
   auto last_tick = Clock::now();
-  while (next < specs.size() || !running.empty()) {
+  while ((next < specs.size() && !start_failure) || !running.empty()) {
     if (StopSignals::requested()) {
       for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
       for (const auto& [pid, r] : running) ::waitpid(pid, nullptr, 0);
+      if (start_failure) std::rethrow_exception(start_failure);
       return false;
     }
-    while (next < specs.size() && static_cast<int>(running.size()) < max_parallel_) {
-      running[spawn(specs[next])] = {next, Clock::now()};
-      ++next;
+    while (!start_failure && next < specs.size() && static_cast<int>(running.size()) < max_parallel_) {
+      try {
+        running[spawn(specs[next])] = {next, Clock::now()};
+        ++next;
+      } catch (const std::runtime_error&) {
+        start_failure = std::current_exception();
+      }
     }
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);
@@ -78,6 +88,7 @@ bool ProcessPool::run(const std::vector<ProcessSpec>& specs, const OnDone& on_do
       last_tick = Clock::now();
     }
   }
+  if (start_failure) std::rethrow_exception(start_failure);
   on_tick();
   return true;
 }

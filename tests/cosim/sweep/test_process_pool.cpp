@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cerrno>
 #include <csignal>
 #include <map>
 #include <set>
@@ -81,6 +84,37 @@ TEST(ProcessPool, AProgramThatCannotStartIsAnErrorNamingIt) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_gnep_program"), std::string::npos) << e.what();
   }
+}
+
+// A later job that cannot start must not strand the ones already running:
+// they run to their end and are reaped (their outcomes reported, so a sweep
+// keeps their results), nothing more starts, and then the error comes.
+TEST(ProcessPool, AJobThatCannotStartLeavesNoChildBehind) {
+  const auto dir = fresh_temp_dir("process_pool_late_failure");
+  const auto pid_file = dir / "pid0";
+  std::vector<ProcessSpec> specs{
+      shell("echo $$ > " + pid_file.string() + "; sleep 0.5; echo done", dir / "log0"),
+      {{"/nonexistent_gnep_program"}, dir / "log1"},
+      shell("echo started", dir / "log2"),
+  };
+  std::map<std::size_t, ProcessOutcome> done;
+  try {
+    ProcessPool(3).run(specs, [&](std::size_t i, const ProcessOutcome& o) { done.emplace(i, o); }, [] {});
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent_gnep_program"), std::string::npos) << e.what();
+  }
+  errno = 0;
+  EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1);
+  EXPECT_EQ(errno, ECHILD) << "a child of this process is left";
+  ASSERT_TRUE(std::filesystem::exists(pid_file)) << "the first job never ran";
+  const pid_t pid = std::stoi(read_text(pid_file));
+  EXPECT_NE(::kill(pid, 0), 0) << "child " << pid << " still exists";
+  ASSERT_EQ(done.count(0), 1u) << "the started job's outcome was not reported";
+  EXPECT_TRUE(done.at(0).ok());
+  EXPECT_EQ(read_text(dir / "log0"), "done\n");
+  EXPECT_EQ(done.count(2), 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "log2")) << "a job started after the failure";
 }
 
 TEST(ProcessPool, SigtermStopsTheRunningChildrenByPidAndStartsNoMore) {

@@ -30,7 +30,10 @@ class ProcessPool {
 
   // Runs every spec, calling on_done as each child ends and on_tick about
   // five times a second. SIGINT or SIGTERM stop it: the running children get
-  // SIGTERM, are waited for, and run() returns false.
+  // SIGTERM, are waited for, and run() returns false. A job that cannot
+  // start (std::runtime_error naming its program) starts no more: the
+  // children already running are waited for, on_done called for each, and
+  // then the error is thrown.
   bool run(const std::vector<ProcessSpec>& specs, const OnDone& on_done, const OnTick& on_tick);
 
  private:
