@@ -15,22 +15,15 @@
 #include "gnep/tracker/kinematic_model.h"
 #include "gnep/tracker/trajectory_generator.h"
 
+#include "tracker_test_support.h"
+
 namespace gnep::tracker {
 namespace {
 
 constexpr double kControlPeriod = 0.1;  // NMPC re-solved at 10 Hz
 constexpr double kLaneWidth = 3.2;
 
-LanePlan constant_speed_plan(double speed) {
-  LanePlan plan;
-  for (int k = 0; k <= 10; ++k) {
-    plan.s_m.push_back(speed * 0.4 * k);
-    plan.speed_mps.push_back(speed);
-    plan.lane.push_back(0.0);
-    if (k < 10) plan.lane_command.push_back(0.0);
-  }
-  return plan;
-}
+using testing::constant_speed_plan;
 
 struct LoopResult {
   double max_cross_track_m = 0.0;  // from the path, over the whole run

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tracker_test_support.h"
+
 namespace gnep::tracker {
 namespace {
 
@@ -88,16 +90,7 @@ TEST(TrackerTrajectoryGenerator, ArcLengthAtInvertsAt) {
   }
 }
 
-LanePlan constant_speed_plan(double speed) {
-  LanePlan plan;
-  for (int k = 0; k <= 10; ++k) {
-    plan.s_m.push_back(speed * 0.4 * k);
-    plan.speed_mps.push_back(speed);
-    plan.lane.push_back(0.0);
-    if (k < 10) plan.lane_command.push_back(0.0);
-  }
-  return plan;
-}
+using testing::constant_speed_plan;
 
 TEST(TrackerTrajectoryGenerator, SamplesAtTheNmpcStep) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
