@@ -15,22 +15,15 @@
 #include "gnep/tracker/kinematic_model.h"
 #include "gnep/tracker/trajectory_generator.h"
 
+#include "tracker_test_support.h"
+
 namespace gnep::tracker {
 namespace {
 
 constexpr double kControlPeriod = 0.1;  // NMPC re-solved at 10 Hz
 constexpr double kLaneWidth = 3.2;
 
-LanePlan ConstantSpeedPlan(double speed) {
-  LanePlan plan;
-  for (int k = 0; k <= 10; ++k) {
-    plan.s_m.push_back(speed * 0.4 * k);
-    plan.speed_mps.push_back(speed);
-    plan.lane.push_back(0.0);
-    if (k < 10) plan.lane_command.push_back(0.0);
-  }
-  return plan;
-}
+using testing::constant_speed_plan;
 
 struct LoopResult {
   double max_cross_track_m = 0.0;  // from the path, over the whole run
@@ -47,17 +40,17 @@ struct LoopResult {
 
 // Drives the car (model (20) plus a steering-angle state moved at the
 // NMPC's steering rate) along `path` at `speed` for `duration_s`.
-LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path, double speed,
+LoopResult run_closed_loop(const NmpcOptions& options, const LaneChangePath& path, double speed,
                          VehicleState car, double duration_s) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
-  const LanePlan plan = ConstantSpeedPlan(speed);
+  const LanePlan plan = constant_speed_plan(speed);
   const KinematicModelParams model;
   Nmpc nmpc(options);
   double steer = 0.0;
   LoopResult r;
   const int periods = static_cast<int>(std::lround(duration_s / kControlPeriod));
   for (int p = 0; p < periods; ++p) {
-    const RoadPoint here = road.to_road({car.x, car.y});
+    const core::RoadPose here = road.to_road({car.x, car.y});
     const double arc = path.arc_length_at(here.s_m);
     const std::vector<ReferencePose> ref = sample_reference({}, road, path, arc, plan, 0.0);
     const NmpcSolution& sol =
@@ -73,14 +66,14 @@ LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path,
       car = rk4_step(model, car, {u.acceleration_mps2, steer}, kControlPeriod / 10);
     }
     r.max_abs_steer = std::max(r.max_abs_steer, std::abs(steer));
-    const RoadPoint now = road.to_road({car.x, car.y});
-    const RoadPose on_path = path.at(path.arc_length_at(now.s_m));
-    const double cross_track = (now.lane - on_path.lane) * kLaneWidth;
+    const core::RoadPose now = road.to_road({car.x, car.y});
+    const PathPose on_path = path.at(path.arc_length_at(now.s_m));
+    const double cross_track = (now.l_lanes - on_path.position.l_lanes) * kLaneWidth;
     r.max_cross_track_m = std::max(r.max_cross_track_m, std::abs(cross_track));
     r.final_cross_track_m = cross_track;
     r.final_heading_error = car.theta - on_path.heading_rad;
     r.final_speed_error = car.v - speed;
-    r.max_lane = std::max(r.max_lane, now.lane);
+    r.max_lane = std::max(r.max_lane, now.l_lanes);
   }
   std::printf(
       "max cross-track %.3f m, final %.4f m, heading %.4f rad, speed %.3f m/s, "
@@ -91,7 +84,7 @@ LoopResult RunClosedLoop(const NmpcOptions& options, const LaneChangePath& path,
   return r;
 }
 
-NmpcOptions WithBackend(NmpcBackend backend) {
+NmpcOptions with_backend(NmpcBackend backend) {
   NmpcOptions options;
   options.backend = backend;
   return options;
@@ -99,8 +92,8 @@ NmpcOptions WithBackend(NmpcBackend backend) {
 
 // Options under which either backend solves to convergence (the real-time
 // iteration stops after 3 SQP steps by default).
-NmpcOptions Converging(NmpcBackend backend) {
-  NmpcOptions options = WithBackend(backend);
+NmpcOptions converging(NmpcBackend backend) {
+  NmpcOptions options = with_backend(backend);
   options.rti.max_sqp_iterations = 100;
   // These tests are about the optimum, not the real-time budget: under the
   // sanitizers Ipopt needs several times the 0.05 s default.
@@ -119,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(Backend, TrackerNmpcBackends,
 TEST_P(TrackerNmpcBackends, TracksAStraightLine) {
   const LaneChangePath path({0.0, 0.0}, {2000.0, 0.0}, kLaneWidth, {});
   const LoopResult r =
-      RunClosedLoop(WithBackend(GetParam()), path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
+      run_closed_loop(with_backend(GetParam()), path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
   EXPECT_LT(std::abs(r.final_heading_error), 0.01);
@@ -136,7 +129,7 @@ TEST_P(TrackerNmpcBackends, TracksAStraightLine) {
 TEST_P(TrackerNmpcBackends, TracksALaneChange) {
   const LaneChangePath path({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
   const LoopResult r =
-      RunClosedLoop(WithBackend(GetParam()), path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
+      run_closed_loop(with_backend(GetParam()), path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LE(r.max_cross_track_m, 0.3);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
@@ -145,7 +138,7 @@ TEST_P(TrackerNmpcBackends, TracksALaneChange) {
   EXPECT_LE(r.max_abs_steer, NmpcLimits{}.steering_max_rad + 1e-3);
 }
 
-std::vector<ReferencePose> StraightReference(double speed) {
+std::vector<ReferencePose> straight_reference(double speed) {
   std::vector<ReferencePose> ref;
   for (int i = 0; i <= 11; ++i) ref.push_back({speed * 0.5 * i, 0.0, 0.0, speed});
   return ref;
@@ -154,9 +147,9 @@ std::vector<ReferencePose> StraightReference(double speed) {
 // Solving the same problem again from the (unshifted) previous solution
 // takes next to no iterations; a reset goes back to a cold start.
 TEST_P(TrackerNmpcBackends, WarmStartFromThePreviousSolution) {
-  Nmpc nmpc(Converging(GetParam()));
+  Nmpc nmpc(converging(GetParam()));
   const NmpcState start{0.0, 0.4, 0.02, 15.0, 0.0};
-  const std::vector<ReferencePose> ref = StraightReference(15.0);
+  const std::vector<ReferencePose> ref = straight_reference(15.0);
   const NmpcSolution cold = nmpc.solve(start, ref, 0.0);
   ASSERT_EQ(cold.status, NmpcStatus::kOptimal);
   const NmpcSolution warm = nmpc.solve(start, ref, 0.0);
@@ -182,11 +175,11 @@ TEST_P(TrackerNmpcBackends, WarmStartFromThePreviousSolution) {
 // Reference headings a full turn away from the car's are the same heading.
 TEST_P(TrackerNmpcBackends, ReferenceHeadingsAreUnwrapped) {
   constexpr double kTwoPi = 6.283185307179586;
-  std::vector<ReferencePose> ref = StraightReference(10.0);
-  Nmpc plain(WithBackend(GetParam()));
+  std::vector<ReferencePose> ref = straight_reference(10.0);
+  Nmpc plain(with_backend(GetParam()));
   const NmpcSolution a = plain.solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   for (ReferencePose& pose : ref) pose.heading_rad += kTwoPi;
-  Nmpc wrapped(WithBackend(GetParam()));
+  Nmpc wrapped(with_backend(GetParam()));
   const NmpcSolution b = wrapped.solve({0.0, 0.0, 0.0, 10.0, 0.0}, ref, 0.0);
   EXPECT_NEAR(a.cost, b.cost, 1e-9);
   EXPECT_NEAR(b.cost, 0.0, 1e-6);
@@ -197,19 +190,19 @@ TEST_P(TrackerNmpcBackends, ReferenceHeadingsAreUnwrapped) {
 // matter. The car starts past the 0.5 rad limit; the rate is bounded by
 // 0.5 rad/s, so after the first 0.5 s step delta_1 >= delta_0 - 0.25.
 TEST_P(TrackerNmpcBackends, SlackAbsorbsAnInfeasibleSteeringBound) {
-  NmpcOptions options = Converging(GetParam());
+  NmpcOptions options = converging(GetParam());
   options.weights.state << 0.0, 0.0, 0.0, 0.0, 1e-3;
   options.weights.terminal = options.weights.state;
   // delta_0 = 0.7: reachable (omega_0 = -0.4), but a whisker of slack is
   // cheaper than the last bit of rate: minimising 10 w^2 + 1e4 eps^2 with
   // eps = 0.7 + 0.5 w - 0.5 gives eps = 8e-4.
   Nmpc feasible(options);
-  const NmpcSolution s = feasible.solve({0.0, 0.0, 0.0, 5.0, 0.7}, StraightReference(5.0), 0.0);
+  const NmpcSolution s = feasible.solve({0.0, 0.0, 0.0, 5.0, 0.7}, straight_reference(5.0), 0.0);
   EXPECT_EQ(s.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(s.steering_slack, 8e-4, 2e-4);
   // delta_0 = 0.9: even at full rate delta_1 = 0.65, so eps_theta = 0.15.
   Nmpc infeasible(options);
-  const NmpcSolution far = infeasible.solve({0.0, 0.0, 0.0, 5.0, 0.9}, StraightReference(5.0), 0.0);
+  const NmpcSolution far = infeasible.solve({0.0, 0.0, 0.0, 5.0, 0.9}, straight_reference(5.0), 0.0);
   EXPECT_EQ(far.status, NmpcStatus::kOptimal);
   EXPECT_NEAR(far.controls[0].steering_rate_radps, -0.5, 1e-6);
   EXPECT_NEAR(far.steering_slack, 0.15, 1e-3);
@@ -218,9 +211,9 @@ TEST_P(TrackerNmpcBackends, SlackAbsorbsAnInfeasibleSteeringBound) {
 
 // A state with NaN in it is a numerical error, never a crash, on both.
 TEST_P(TrackerNmpcBackends, NanStateIsANumericalError) {
-  Nmpc nmpc(WithBackend(GetParam()));
+  Nmpc nmpc(with_backend(GetParam()));
   const double nan = std::nan("");
-  const NmpcSolution& s = nmpc.solve({0.0, nan, 0.0, 15.0, 0.0}, StraightReference(15.0), 0.1);
+  const NmpcSolution& s = nmpc.solve({0.0, nan, 0.0, 15.0, 0.0}, straight_reference(15.0), 0.1);
   EXPECT_EQ(s.status, NmpcStatus::kNumericalError);
   EXPECT_FALSE(has_solution(s.status));
 }
