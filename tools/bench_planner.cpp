@@ -22,11 +22,11 @@
 // solving thread's CPU times (on a shared machine the wall clock also counts
 // the time the thread waited for a core, the CPU time does not).
 #include <algorithm>
-#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -58,9 +58,8 @@ struct Stats {
   }
   void print(const char* what, const char* core) const {
     if (ms.empty()) return;
-    std::printf("%-30s %-11s n=%-5zu wall ms: %s | cpu ms: %s | proven optimal %.4f\n", what, core,
-                ms.size(), percentiles(ms).c_str(), percentiles(cpu_ms).c_str(),
-                optimal / static_cast<double>(ms.size()));
+    std::printf("%-30s %-11s n=%-5zu wall ms: %s | cpu ms: %s | proven optimal %.4f\n", what, core, ms.size(),
+                percentiles(ms).c_str(), percentiles(cpu_ms).c_str(), optimal / static_cast<double>(ms.size()));
   }
 };
 
@@ -98,14 +97,12 @@ void closed_loop(const std::vector<SolverKind>& cores) {
         ++gap_n[c];
       }
       one.print(name, to_string(cores[c]));
-      std::printf("    ego at %.1f m after %.0f s, min gap %.2f m\n", run.ego_final_s_m, o.duration_s,
-                  run.min_gap_m);
+      std::printf("    ego at %.1f m after %.0f s, min gap %.2f m\n", run.ego_final_s_m, o.duration_s, run.min_gap_m);
     }
   }
   for (size_t c = 0; c < cores.size(); ++c) {
     all[c].print("closed loop, all", to_string(cores[c]));
-    std::printf("    Nikaido-Isoda gap per step: max %.4g, mean of means %.4g\n", gap_max[c],
-                gap_sum[c] / gap_n[c]);
+    std::printf("    Nikaido-Isoda gap per step: max %.4g, mean of means %.4g\n", gap_max[c], gap_sum[c] / gap_n[c]);
   }
 }
 
@@ -160,8 +157,7 @@ std::vector<MpcProblem> small_set(int count, uint64_t seed) {
   std::shuffle(pool.begin(), pool.end(), rng);
   for (const MpcProblem& full : pool) {
     if (static_cast<int>(out.size()) >= count / 2) break;
-    const MpcProblem pb = nearest_neighbours(truncate_horizon(full, 3 + static_cast<int>(rng() % 3)),
-                                             1 + rng() % 2);
+    const MpcProblem pb = nearest_neighbours(truncate_horizon(full, 3 + static_cast<int>(rng() % 3)), 1 + rng() % 2);
     if (lateral_decision_margin(pb) >= 1e-4 && enumeration_leaf_count(pb) <= 256) out.push_back(pb);
   }
   while (static_cast<int>(out.size()) < count) {
@@ -187,8 +183,7 @@ void small_vs_bonmin(int count) {
     const MpcSolution b = bonmin_solver->solve(pb);
     ours.add(a.info);
     bonmin.add(b.info);
-    worst = std::max(worst, std::abs(a.info.objective - b.info.objective) /
-                                std::max(1.0, std::abs(b.info.objective)));
+    worst = std::max(worst, std::abs(a.info.objective - b.info.objective) / std::max(1.0, std::abs(b.info.objective)));
   }
   ours.print("small T<=5", "bnb");
   bonmin.print("small T<=5", "bonmin B-BB");
@@ -236,8 +231,8 @@ int write_instances_from_dumps(const std::vector<std::string>& dump_dirs, const 
     if (written >= count) break;
     const MiqpInstance recorded = read_instance(file);
     if (!recorded.mpc || recorded.mpc->neighbours.empty()) continue;
-    const MpcProblem pb = nearest_neighbours(truncate_horizon(*recorded.mpc, 3 + static_cast<int>(rng() % 3)),
-                                             1 + rng() % 2);
+    const MpcProblem pb =
+        nearest_neighbours(truncate_horizon(*recorded.mpc, 3 + static_cast<int>(rng() % 3)), 1 + rng() % 2);
     if (lateral_decision_margin(pb) < 1e-4 || enumeration_leaf_count(pb) > 256) continue;
     written += write_with_reference(pb, out_dir, "run", written);
   }

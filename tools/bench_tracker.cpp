@@ -85,8 +85,8 @@ LanePlan synthetic_plan(const Scenario& scenario, double s, double t, double til
 
 // Largest distance between a pose of `current` and the pose the previous
 // reference had at the same time (interpolated): how far the reference moved.
-double reference_shift(const std::vector<ReferencePose>& previous,
-                      const std::vector<ReferencePose>& current, double shift_steps) {
+double reference_shift(const std::vector<ReferencePose>& previous, const std::vector<ReferencePose>& current,
+                       double shift_steps) {
   double worst = 0.0;
   for (std::size_t i = 0; i + 1 < current.size(); ++i) {
     const double position = i + shift_steps;
@@ -145,20 +145,18 @@ struct Loop {
   std::vector<ReferencePose> previous_reference;
 };
 
-void tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double t,
-          double tilt_mps2) {
+void tick(Loop& loop, const Scenario& scenario, const StraightRoad& road, double t, double tilt_mps2) {
   const KinematicModelParams model;
   loop.car_side.set_plan(synthetic_plan(scenario, loop.car.x, t, tilt_mps2), t);
-  const CarCommand cmd =
-      loop.car_side.update({loop.car.x, loop.car.y, loop.car.theta, loop.car.v, loop.steer}, t);
+  const CarCommand cmd = loop.car_side.update({loop.car.x, loop.car.y, loop.car.theta, loop.car.v, loop.steer}, t);
   const NmpcSolution& solution = loop.car_side.nmpc().solution();
   loop.wall_ms.push_back(1e3 * solution.solve_time_s);
   loop.cpu_ms.push_back(1e3 * solution.cpu_time_s);
   loop.iterations.push_back(solution.iterations);
   ++loop.statuses[to_string(cmd.status)];
   if (!loop.previous_reference.empty()) {
-    loop.shift_m.push_back(reference_shift(loop.previous_reference, loop.car_side.reference(),
-                                          kPeriod / loop.config.nmpc.step_s));
+    loop.shift_m.push_back(
+        reference_shift(loop.previous_reference, loop.car_side.reference(), kPeriod / loop.config.nmpc.step_s));
   }
   loop.previous_reference = loop.car_side.reference();
   for (int k = 0; k < 10; ++k) {
@@ -189,9 +187,9 @@ void report(const Loop& loop) {
       "  %-5s wall [ms] p50 %6.3f p99 %6.3f max %7.3f | CPU [ms] p50 %6.3f p99 %6.3f max %7.3f"
       " | iterations mean %5.2f max %3.0f | lane error %.4f | %s\n",
       loop.config.name.c_str(), gnep::core::percentile(loop.wall_ms, 50.0), gnep::core::percentile(loop.wall_ms, 99.0),
-      gnep::core::percentile(loop.wall_ms, 100.0), gnep::core::percentile(loop.cpu_ms, 50.0), gnep::core::percentile(loop.cpu_ms, 99.0),
-      gnep::core::percentile(loop.cpu_ms, 100.0), mean_iterations, gnep::core::percentile(loop.iterations, 100.0),
-      loop.max_lane_error, statuses.c_str());
+      gnep::core::percentile(loop.wall_ms, 100.0), gnep::core::percentile(loop.cpu_ms, 50.0),
+      gnep::core::percentile(loop.cpu_ms, 99.0), gnep::core::percentile(loop.cpu_ms, 100.0), mean_iterations,
+      gnep::core::percentile(loop.iterations, 100.0), loop.max_lane_error, statuses.c_str());
 }
 
 void bench_nmpc(const Scenario& scenario, double duration_s, bool paced) {
@@ -210,9 +208,8 @@ void bench_nmpc(const Scenario& scenario, double duration_s, bool paced) {
     // end of the others' time slice.
     for (std::size_t i = 0; i < loops.size(); ++i) {
       if (paced) {
-        std::this_thread::sleep_until(
-            start + std::chrono::duration_cast<Clock::duration>(
-                        std::chrono::duration<double>(t + static_cast<double>(i) * phase_s)));
+        std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
+                                                  std::chrono::duration<double>(t + static_cast<double>(i) * phase_s)));
       }
       tick(*loops[(p + i) % loops.size()], scenario, road, t, tilt_mps2);
     }
@@ -220,8 +217,8 @@ void bench_nmpc(const Scenario& scenario, double duration_s, bool paced) {
   std::printf(
       "NMPC (0.5 s x 11) closed loop, %s plans%s: %.0f s at 10 Hz, lane changes every 16 s, %d "
       "solves per configuration; reference shift per tick p50 %.2f m, p99 %.2f m\n",
-      scenario.name, paced ? ", paced on the wall clock" : "", duration_s, ticks, gnep::core::percentile(loops.back()->shift_m, 50.0),
-      gnep::core::percentile(loops.back()->shift_m, 99.0));
+      scenario.name, paced ? ", paced on the wall clock" : "", duration_s, ticks,
+      gnep::core::percentile(loops.back()->shift_m, 50.0), gnep::core::percentile(loops.back()->shift_m, 99.0));
   for (const auto& loop : loops) report(*loop);
 }
 
@@ -231,24 +228,22 @@ void bench_sil() {
   const StraightRoad road({0.0, 0.0}, 0.0, 3.2);
   std::vector<SilTracker> trackers;
   for (int v = 0; v < kVehicles; ++v) {
-    trackers.emplace_back(SilTrackerOptions{}, VehicleState{15.0 * v, 0.0, 10.0, 0.0, 0.0},
-                          100 + v);
+    trackers.emplace_back(SilTrackerOptions{}, VehicleState{15.0 * v, 0.0, 10.0, 0.0, 0.0}, 100 + v);
   }
   const auto start = Clock::now();
   for (int i = 0; i < kSteps; ++i) {
     const double lane_command = (i / 100) % 2;  // a lane change every 10 s
     for (SilTracker& tracker : trackers) {
-      tracker.step({0.0, lane_command}, RoadGeometry::on_straight_road(road, tracker.state()),
-                   kPeriod);
+      tracker.step({0.0, lane_command}, RoadGeometry::on_straight_road(road, tracker.state()), kPeriod);
     }
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   const double ns_per_step = 1e9 * seconds / (static_cast<double>(kSteps) * kVehicles);
   const int substeps = SilTrackerOptions{}.substeps;
-  std::printf("SiL tracker: %d vehicles x %d steps of 0.1 s (%d RK4 sub-steps each, noise on)\n",
-              kVehicles, kSteps, substeps);
-  std::printf("  %.0f ns per vehicle step (%.0f ns per sub-step); checksum %.3f\n", ns_per_step,
-              ns_per_step / substeps, trackers[0].x() + trackers[3].y());
+  std::printf("SiL tracker: %d vehicles x %d steps of 0.1 s (%d RK4 sub-steps each, noise on)\n", kVehicles, kSteps,
+              substeps);
+  std::printf("  %.0f ns per vehicle step (%.0f ns per sub-step); checksum %.3f\n", ns_per_step, ns_per_step / substeps,
+              trackers[0].x() + trackers[3].y());
 }
 
 }  // namespace

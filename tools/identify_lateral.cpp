@@ -210,8 +210,6 @@ int count_changes(const std::vector<LateralRecord>& records) {
   return n;
 }
 
-
-
 FitResult fit(const std::vector<LateralRecord>& records, FitCriterion criterion, bool fit_gain) {
   FitOptions options;
   options.criterion = criterion;
@@ -222,8 +220,8 @@ FitResult fit(const std::vector<LateralRecord>& records, FitCriterion criterion,
 }
 
 void print_fit(const char* name, const FitResult& f) {
-  std::printf("  %-28s omega_n = %.4f rad/s  zeta = %.4f  K_l = %.4f  (rms %.4f lane, %d evaluations, %s)\n",
-              name, f.params.omega_n_radps, f.params.zeta, f.params.lateral_gain, f.rms, f.evaluations,
+  std::printf("  %-28s omega_n = %.4f rad/s  zeta = %.4f  K_l = %.4f  (rms %.4f lane, %d evaluations, %s)\n", name,
+              f.params.omega_n_radps, f.params.zeta, f.params.lateral_gain, f.rms, f.evaluations,
               identify::to_string(f.status).c_str());
 }
 
@@ -277,14 +275,13 @@ void print_per_speed_fits(const std::vector<LateralRecord>& records, const Args&
     const bool horizon = a.criterion == FitCriterion::kHorizon;
     std::printf("  %5g | %6.3f  %6.3f  %s |   %7.4f   |    %7.4f     |   %.4f / %.4f\n", v, f.params.omega_n_radps,
                 f.params.zeta, poles(f.params).c_str(), identify::summarise(horizon ? own.horizon : own.one_step).rms,
-                identify::summarise(horizon ? pool.horizon : pool.one_step).rms,
-                identify::summarise(own.one_step).p99, identify::summarise(pool.one_step).p99);
+                identify::summarise(horizon ? pool.horizon : pool.one_step).rms, identify::summarise(own.one_step).p99,
+                identify::summarise(pool.one_step).p99);
   }
 }
 
 void print_gain_spread(const std::vector<LateralRecord>& records, const Args& a) {
-  std::printf("\nK_l fitted freely per seed (all speeds, %s criterion):\n ",
-              identify::to_string(a.criterion).c_str());
+  std::printf("\nK_l fitted freely per seed (all speeds, %s criterion):\n ", identify::to_string(a.criterion).c_str());
   double sum = 0.0, sum_sq = 0.0;
   for (double s : a.seeds) {
     const FitResult f = fit(with_seed(records, static_cast<std::uint64_t>(s)), a.criterion, true);
@@ -300,10 +297,12 @@ void print_gain_spread(const std::vector<LateralRecord>& records, const Args& a)
 
 void print_step_responses(const Args& a, const planner::ModelParams& fitted) {
   const double w = tracker::SilTrackerOptions{}.lane_width_m;
-  std::printf("\nNoise-free step response 0 -> 1 from rest on the lane centre. delta_0: the steer the law\n"
-              "applies at once (model (20) has no steering dynamics), a_0 = v^2 sin(beta_0) / L_m its\n"
-              "path's lateral acceleration; peak v_lat and a_lat from the observed l_dot (a_lat over 0.1 s):\n");
-  std::printf("  speed |  t90   overshoot settle5%% | delta_0   a_0  | peak v_lat  a_lat | (7) fitted: t90 overshoot\n");
+  std::printf(
+      "\nNoise-free step response 0 -> 1 from rest on the lane centre. delta_0: the steer the law\n"
+      "applies at once (model (20) has no steering dynamics), a_0 = v^2 sin(beta_0) / L_m its\n"
+      "path's lateral acceleration; peak v_lat and a_lat from the observed l_dot (a_lat over 0.1 s):\n");
+  std::printf(
+      "  speed |  t90   overshoot settle5%% | delta_0   a_0  | peak v_lat  a_lat | (7) fitted: t90 overshoot\n");
   std::printf("  (m/s) |  (s)    (lane)     (s)    |  (rad)  (m/s2) |   (m/s)    (m/s2) |             (s)   (lane)\n");
   identify::ModelLateralPlant model_plant(fitted, 0.0, 0.0, 0);
   const identify::StepResponse m = identify::step_response(model_plant, 20.0, 0.1);
@@ -311,9 +310,9 @@ void print_step_responses(const Args& a, const planner::ModelParams& fitted) {
     const identify::StepResponse t = tracker_step_response(a.gains, v);
     const double delta0 = steer_at_step(a.gains, v);
     const double accel0 = lateral_acceleration_at_step(a.gains, v);
-    std::printf("  %5g | %5.1f   %6.3f    %5.1f    | %6.3f  %5.1f  |   %5.2f     %5.1f  |            %5.1f  %6.3f\n",
-                v, t.time_to_90_percent_s, t.overshoot_lane, t.settling_time_s, delta0, accel0,
-                t.peak_lane_rate * w, t.peak_lane_accel * w, m.time_to_90_percent_s, m.overshoot_lane);
+    std::printf("  %5g | %5.1f   %6.3f    %5.1f    | %6.3f  %5.1f  |   %5.2f     %5.1f  |            %5.1f  %6.3f\n", v,
+                t.time_to_90_percent_s, t.overshoot_lane, t.settling_time_s, delta0, accel0, t.peak_lane_rate * w,
+                t.peak_lane_accel * w, m.time_to_90_percent_s, m.overshoot_lane);
   }
 }
 
@@ -325,8 +324,8 @@ void print_lane_keeping(const Args& a) {
   }
 }
 
-void write_csv(const std::string& path, const std::vector<LateralRecord>& records,
-               const planner::ModelParams& before, const planner::ModelParams& after) {
+void write_csv(const std::string& path, const std::vector<LateralRecord>& records, const planner::ModelParams& before,
+               const planner::ModelParams& after) {
   std::ofstream out(path + ".tmp");
   if (!out) throw UsageError("--csv: cannot write " + path);
   // pred_*: the one-step (0.4 s) prediction of lane made 0.4 s earlier.
@@ -335,15 +334,14 @@ void write_csv(const std::string& path, const std::vector<LateralRecord>& record
     // One-step predictions made at k - 4, aligned to sample k.
     std::vector<double> pb(r.lane.size(), NAN), pa(r.lane.size(), NAN);
     for (int which = 0; which < 2; ++which) {
-      const identify::PredictionErrors e =
-          identify::prediction_errors({r}, which == 0 ? before : after, {});
+      const identify::PredictionErrors e = identify::prediction_errors({r}, which == 0 ? before : after, {});
       std::vector<double>& p = which == 0 ? pb : pa;
       for (std::size_t k = 0; k < e.one_step.size(); ++k) p[k + 4] = r.lane[k + 4] + e.one_step[k];
     }
     for (std::size_t k = 0; k < r.lane.size(); ++k) {
       out << r.label << ',' << r.speed_mps << ',' << r.seed << ',' << k * r.dt_s << ',' << r.lane[k] << ','
-          << r.lane_rate[k] << ',' << (k < r.command.size() ? r.command[k] : r.command.back()) << ','
-          << pb[k] << ',' << pa[k] << '\n';
+          << r.lane_rate[k] << ',' << (k < r.command.size() ? r.command[k] : r.command.back()) << ',' << pb[k] << ','
+          << pa[k] << '\n';
     }
   }
   out.close();
@@ -379,18 +377,21 @@ double k2_for_settling(tracker::SteeringGains gains, const std::vector<double>& 
 }
 
 int tune(const Args& a) {
-  std::printf("identify_lateral --tune %g: for each k1 (k3 = 1, k4 = 0.1), k2 = the smallest gain whose\n"
-              "noise-free lane change settles within 5 %% of a lane in %g s at every speed of", a.settle_target_s,
-              a.settle_target_s);
+  std::printf(
+      "identify_lateral --tune %g: for each k1 (k3 = 1, k4 = 0.1), k2 = the smallest gain whose\n"
+      "noise-free lane change settles within 5 %% of a lane in %g s at every speed of",
+      a.settle_target_s, a.settle_target_s);
   for (double v : a.speeds) std::printf(" %g", v);
   std::printf(" m/s;\nthen (7) identified on that tracker (%s criterion, K_l = 1), seeds",
               identify::to_string(a.criterion).c_str());
   for (double s : a.seeds) std::printf(" %g", s);
   std::printf(".\n");
-  std::printf("   k1     k2   | omega_n   zeta  | rms     one-step p99  horizon p99 | overshoot  a_0 max  "
-              "a_lat max | keep rms\n");
-  std::printf("               |  (rad/s)        |       (lane)                     |  (lane)    (m/s2)   "
-              "(m/s2)   | (lane)\n");
+  std::printf(
+      "   k1     k2   | omega_n   zeta  | rms     one-step p99  horizon p99 | overshoot  a_0 max  "
+      "a_lat max | keep rms\n");
+  std::printf(
+      "               |  (rad/s)        |       (lane)                     |  (lane)    (m/s2)   "
+      "(m/s2)   | (lane)\n");
   const double w = tracker::SilTrackerOptions{}.lane_width_m;
   double best_rms = INFINITY, best_k1 = NAN;
   for (int i = 0; i <= 16; ++i) {
@@ -411,9 +412,8 @@ int tune(const Args& a) {
       lateral = std::max(lateral, r.peak_lane_accel * w);
     }
     std::printf("  %4.1f  %5.3f | %7.3f %7.3f | %.4f    %.4f       %.4f     |  %.3f     %5.1f    %5.1f   | %.4f\n",
-                gains.k1, gains.k2, f.params.omega_n_radps, f.params.zeta, f.rms,
-                identify::summarise(e.one_step).p99, identify::summarise(e.horizon).p99, overshoot, accel0,
-                lateral, lane_keeping(gains, 1).rms);
+                gains.k1, gains.k2, f.params.omega_n_radps, f.params.zeta, f.rms, identify::summarise(e.one_step).p99,
+                identify::summarise(e.horizon).p99, overshoot, accel0, lateral, lane_keeping(gains, 1).rms);
     if (f.rms < best_rms) {
       best_rms = f.rms;
       best_k1 = gains.k1;
@@ -429,8 +429,8 @@ int run(const Args& a) {
   const std::vector<LateralRecord> records = record_all(a, a.gains);
   std::size_t samples = 0;
   for (const auto& r : records) samples += r.command.size();
-  std::printf("identify_lateral: SiL tracker gains k1..k4 = %g, %g, %g, %g; speeds", a.gains.k1, a.gains.k2,
-              a.gains.k3, a.gains.k4);
+  std::printf("identify_lateral: SiL tracker gains k1..k4 = %g, %g, %g, %g; speeds", a.gains.k1, a.gains.k2, a.gains.k3,
+              a.gains.k4);
   for (double v : a.speeds) std::printf(" %g", v);
   std::printf(" m/s; seeds");
   for (double s : a.seeds) std::printf(" %g", s);
@@ -444,8 +444,7 @@ int run(const Args& a) {
   print_fit("K_l free:", free_gain);
   const FitResult fixed_gain = fit(records, a.criterion, false);
   print_fit("K_l = 1 (the identified):", fixed_gain);
-  const FitCriterion other =
-      a.criterion == FitCriterion::kHorizon ? FitCriterion::kOneStep : FitCriterion::kHorizon;
+  const FitCriterion other = a.criterion == FitCriterion::kHorizon ? FitCriterion::kOneStep : FitCriterion::kHorizon;
   const FitResult other_fit = fit(records, other, false);
   print_fit(("K_l = 1, " + identify::to_string(other) + " criterion:").c_str(), other_fit);
   print_gain_spread(records, a);

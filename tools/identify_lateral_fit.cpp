@@ -64,8 +64,8 @@ LanePredictor lane_predictor(const LateralStep& step, int steps) {
 
 // Calls sink(error, is_one_step, is_in_full_horizon) for every grid point.
 template <typename Sink>
-void visit_record_errors(const LateralRecord& r, const LateralStep& step, int per_grid,
-                         int horizon_steps, Sink&& sink) {
+void visit_record_errors(const LateralRecord& r, const LateralStep& step, int per_grid, int horizon_steps,
+                         Sink&& sink) {
   const int n = static_cast<int>(r.command.size());
   const int full = per_grid * horizon_steps;
   const LanePredictor p = lane_predictor(step, full);
@@ -117,8 +117,8 @@ std::vector<double> affine(const std::vector<double>& a, const std::vector<doubl
 
 }  // namespace
 
-TrackerLateralPlant::TrackerLateralPlant(const tracker::SilTrackerOptions& options,
-                                         double speed_mps, std::uint64_t seed)
+TrackerLateralPlant::TrackerLateralPlant(const tracker::SilTrackerOptions& options, double speed_mps,
+                                         std::uint64_t seed)
     : road_({0.0, 0.0}, 0.0, options.lane_width_m),
       tracker_(options, {0.0, 0.0, speed_mps, 0.0, 0.0}, seed),
       speed_mps_(speed_mps) {}
@@ -134,16 +134,12 @@ void TrackerLateralPlant::step(double lane_command, double dt_s) {
   // dynamics, so it does not disturb them.
   constexpr double kSpeedGainPerS = 0.5;
   const double accel_command = kSpeedGainPerS * (speed_mps_ - tracker_.speed());
-  tracker_.step({accel_command, lane_command},
-                tracker::RoadGeometry::on_straight_road(road_, tracker_.state()), dt_s);
+  tracker_.step({accel_command, lane_command}, tracker::RoadGeometry::on_straight_road(road_, tracker_.state()), dt_s);
 }
 
-ModelLateralPlant::ModelLateralPlant(const planner::ModelParams& params, double lane_noise_std,
-                                     double rate_noise_std, std::uint64_t seed)
-    : params_(params),
-      lane_noise_std_(lane_noise_std),
-      rate_noise_std_(rate_noise_std),
-      normals_(seed) {}
+ModelLateralPlant::ModelLateralPlant(const planner::ModelParams& params, double lane_noise_std, double rate_noise_std,
+                                     std::uint64_t seed)
+    : params_(params), lane_noise_std_(lane_noise_std), rate_noise_std_(rate_noise_std), normals_(seed) {}
 
 void ModelLateralPlant::step(double lane_command, double dt_s) {
   const LateralStep s = lateral_step(params_, dt_s);
@@ -153,8 +149,7 @@ void ModelLateralPlant::step(double lane_command, double dt_s) {
   state_.lane_rate = x(1) + rate_noise_std_ * normals_.next();
 }
 
-LateralRecord record_responses(LateralPlant& plant, const ExperimentOptions& options,
-                               std::uint64_t schedule_seed) {
+LateralRecord record_responses(LateralPlant& plant, const ExperimentOptions& options, std::uint64_t schedule_seed) {
   if (options.dwell_choices_s.empty()) {
     throw std::invalid_argument("ExperimentOptions.dwell_choices_s: expected at least one dwell");
   }
@@ -193,13 +188,12 @@ void visit_errors(const std::vector<LateralRecord>& records, const planner::Mode
     if (r.lane.size() != r.command.size() + 1 || r.lane_rate.size() != r.lane.size()) {
       throw std::invalid_argument("LateralRecord " + r.label + ": expected N+1 observations for N commands");
     }
-    visit_record_errors(r, lateral_step(params, r.dt_s), samples_per_grid_step(r, options),
-                        options.horizon_steps, sink);
+    visit_record_errors(r, lateral_step(params, r.dt_s), samples_per_grid_step(r, options), options.horizon_steps,
+                        sink);
   }
 }
 
-PredictionErrors prediction_errors(const std::vector<LateralRecord>& records,
-                                   const planner::ModelParams& params,
+PredictionErrors prediction_errors(const std::vector<LateralRecord>& records, const planner::ModelParams& params,
                                    const PredictionOptions& options) {
   PredictionErrors out;
   visit_errors(records, params, options, [&](double error, bool one_step, bool horizon) {
@@ -236,17 +230,12 @@ ErrorStats summarise(const std::vector<double>& errors) {
   return s;
 }
 
-std::string to_string(FitCriterion criterion) {
-  return criterion == FitCriterion::kOneStep ? "one-step" : "horizon";
-}
+std::string to_string(FitCriterion criterion) { return criterion == FitCriterion::kOneStep ? "one-step" : "horizon"; }
 
-std::string to_string(FitStatus status) {
-  return status == FitStatus::kConverged ? "converged" : "evaluation_limit";
-}
+std::string to_string(FitStatus status) { return status == FitStatus::kConverged ? "converged" : "evaluation_limit"; }
 
-FitResult fit_lateral_model(const std::vector<LateralRecord>& records,
-                            const planner::ModelParams& initial, const FitOptions& fit,
-                            const PredictionOptions& prediction) {
+FitResult fit_lateral_model(const std::vector<LateralRecord>& records, const planner::ModelParams& initial,
+                            const FitOptions& fit, const PredictionOptions& prediction) {
   FitResult result;
   auto cost = [&](const std::vector<double>& p) {
     ++result.evaluations;

@@ -40,8 +40,7 @@ class LateralPlant {
 // speed is held near its start value by a proportional acceleration command.
 class TrackerLateralPlant : public LateralPlant {
  public:
-  TrackerLateralPlant(const tracker::SilTrackerOptions& options, double speed_mps,
-                      std::uint64_t seed);
+  TrackerLateralPlant(const tracker::SilTrackerOptions& options, double speed_mps, std::uint64_t seed);
   LateralObservation observe() const override;
   void step(double lane_command, double dt_s) override;
   const tracker::SilTracker& tracker() const { return tracker_; }
@@ -56,8 +55,8 @@ class TrackerLateralPlant : public LateralPlant {
 // l_dot after each step: the plant whose parameters a fit must recover.
 class ModelLateralPlant : public LateralPlant {
  public:
-  ModelLateralPlant(const planner::ModelParams& params, double lane_noise_std,
-                    double rate_noise_std, std::uint64_t seed);
+  ModelLateralPlant(const planner::ModelParams& params, double lane_noise_std, double rate_noise_std,
+                    std::uint64_t seed);
   LateralObservation observe() const override { return state_; }
   void step(double lane_command, double dt_s) override;
 
@@ -75,9 +74,9 @@ class ModelLateralPlant : public LateralPlant {
 // of 0 reverses a change that is still under way, as the planner may.
 struct ExperimentOptions {
   double duration_s = 120.0;
-  double dt_s = 0.1;                 // SUMO's default step
-  double first_change_s = 2.0;       // lane keeping before the first change
-  double lane_tolerance = 0.1;       // delta_l of (9), MpcParams' default
+  double dt_s = 0.1;            // SUMO's default step
+  double first_change_s = 2.0;  // lane keeping before the first change
+  double lane_tolerance = 0.1;  // delta_l of (9), MpcParams' default
   std::vector<double> dwell_choices_s = {0.0, 0.0, 0.4, 1.2, 3.0, 6.0};
 };
 
@@ -93,8 +92,7 @@ struct LateralRecord {
   std::vector<double> command;
 };
 
-LateralRecord record_responses(LateralPlant& plant, const ExperimentOptions& options,
-                               std::uint64_t schedule_seed);
+LateralRecord record_responses(LateralPlant& plant, const ExperimentOptions& options, std::uint64_t schedule_seed);
 
 // The planner's prediction grid: dt_h and T.
 struct PredictionOptions {
@@ -112,8 +110,7 @@ struct PredictionErrors {
   std::vector<double> horizon;
 };
 
-PredictionErrors prediction_errors(const std::vector<LateralRecord>& records,
-                                   const planner::ModelParams& params,
+PredictionErrors prediction_errors(const std::vector<LateralRecord>& records, const planner::ModelParams& params,
                                    const PredictionOptions& options);
 
 // What the fit minimises: the mean squared one-step error, or the mean
@@ -139,7 +136,7 @@ struct FitOptions {
   FitCriterion criterion = FitCriterion::kHorizon;
   bool fit_lateral_gain = true;  // false: K_l stays at the initial value
   int max_evaluations = 600;
-  double tolerance = 1e-10;      // on the spread of the simplex's costs
+  double tolerance = 1e-10;  // on the spread of the simplex's costs
 };
 
 enum class FitStatus { kConverged, kEvaluationLimit };
@@ -154,9 +151,8 @@ struct FitResult {
 
 // Nelder-Mead over (log omega_n, log zeta[, K_l]) from `initial`
 // (deterministic: no random restarts).
-FitResult fit_lateral_model(const std::vector<LateralRecord>& records,
-                            const planner::ModelParams& initial, const FitOptions& fit,
-                            const PredictionOptions& prediction);
+FitResult fit_lateral_model(const std::vector<LateralRecord>& records, const planner::ModelParams& initial,
+                            const FitOptions& fit, const PredictionOptions& prediction);
 
 // Noise-free step response of a plant from lane 0 to command 1.
 struct StepResponse {

@@ -46,7 +46,8 @@ ParsedOptions parse_options(const std::vector<OptionSpec>& specs, const std::vec
 
 void reject_repeated_options(const std::vector<OptionSpec>& specs, const ParsedOptions& parsed) {
   for (const auto& spec : specs) {
-    if (parsed.get_all(spec.name).size() > 1) throw field_error("command line", spec.name, "the option once", "it twice");
+    if (parsed.get_all(spec.name).size() > 1)
+      throw field_error("command line", spec.name, "the option once", "it twice");
   }
 }
 
@@ -54,8 +55,10 @@ std::string format_options_help(const std::vector<OptionSpec>& specs) {
   std::string out;
   for (const auto& spec : specs) {
     std::string left = "  " + spec.name + (spec.value_name.empty() ? "" : " " + spec.value_name);
-    if (left.size() < 26) left.resize(26, ' ');
-    else left += "\n" + std::string(26, ' ');
+    if (left.size() < 26)
+      left.resize(26, ' ');
+    else
+      left += "\n" + std::string(26, ' ');
     // Continuation lines of a long help text line up under its first line.
     std::string help = spec.help;
     for (std::size_t pos = 0; (pos = help.find('\n', pos)) != std::string::npos; pos += 27) {

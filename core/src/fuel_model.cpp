@@ -5,8 +5,7 @@
 namespace gnep::core {
 
 double tractive_acceleration(const FuelModelParams& params, double speed_mps, double accel_mps2) {
-  return accel_mps2 + params.beta_per_m * speed_mps * speed_mps +
-         params.rolling_resistance * params.gravity_mps2;
+  return accel_mps2 + params.beta_per_m * speed_mps * speed_mps + params.rolling_resistance * params.gravity_mps2;
 }
 
 double fuel_rate_g_per_s(const FuelModelParams& params, double speed_mps, double accel_mps2) {

@@ -55,20 +55,18 @@ Miqp split_integer_equalities(const Miqp& in) {
 // The Big-M MIQP as a Bonmin TMINLP: linear rows, constant Hessian.
 class MiqpTminlp final : public Bonmin::TMINLP {
  public:
-  explicit MiqpTminlp(const Miqp& m)
-      : m_(m), jac_(merged(m.rows)), hess_(merged(m.hessian)) {
+  explicit MiqpTminlp(const Miqp& m) : m_(m), jac_(merged(m.rows)), hess_(merged(m.hessian)) {
     nonlinear_.assign(static_cast<size_t>(m.num_variables()), false);
     for (const Triplet& t : hess_) nonlinear_[t.row] = nonlinear_[t.col] = true;
     if (static_cast<int>(m.branching_priority.size()) == m.num_variables()) {
       branching_.size = m.num_variables();
       branching_.priorities = new int[static_cast<size_t>(m.num_variables())];
-      for (int i = 0; i < m.num_variables(); ++i)
-        branching_.priorities[i] = m.branching_priority[i];
+      for (int i = 0; i < m.num_variables(); ++i) branching_.priorities[i] = m.branching_priority[i];
     }
   }
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
-                    Ipopt::Index& nnz_h, Ipopt::TNLP::IndexStyleEnum& style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    Ipopt::TNLP::IndexStyleEnum& style) override {
     n = m_.num_variables();
     m = m_.num_rows();
     nnz_jac = static_cast<Ipopt::Index>(jac_.size());
@@ -79,24 +77,29 @@ class MiqpTminlp final : public Bonmin::TMINLP {
   bool get_variables_types(Ipopt::Index n, VariableType* types) override {
     for (Ipopt::Index i = 0; i < n; ++i) {
       switch (m_.variable_types[i]) {
-        case gnep::planner::VariableType::kContinuous: types[i] = CONTINUOUS; break;
-        case gnep::planner::VariableType::kBinary: types[i] = BINARY; break;
-        case gnep::planner::VariableType::kInteger: types[i] = INTEGER; break;
+        case gnep::planner::VariableType::kContinuous:
+          types[i] = CONTINUOUS;
+          break;
+        case gnep::planner::VariableType::kBinary:
+          types[i] = BINARY;
+          break;
+        case gnep::planner::VariableType::kInteger:
+          types[i] = INTEGER;
+          break;
       }
     }
     return true;
   }
   bool get_variables_linearity(Ipopt::Index n, Ipopt::TNLP::LinearityType* t) override {
-    for (Ipopt::Index i = 0; i < n; ++i)
-      t[i] = nonlinear_[i] ? Ipopt::TNLP::NON_LINEAR : Ipopt::TNLP::LINEAR;
+    for (Ipopt::Index i = 0; i < n; ++i) t[i] = nonlinear_[i] ? Ipopt::TNLP::NON_LINEAR : Ipopt::TNLP::LINEAR;
     return true;
   }
   bool get_constraints_linearity(Ipopt::Index m, Ipopt::TNLP::LinearityType* t) override {
     for (Ipopt::Index r = 0; r < m; ++r) t[r] = Ipopt::TNLP::LINEAR;
     return true;
   }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu,
-                       Ipopt::Index m, Ipopt::Number* gl, Ipopt::Number* gu) override {
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m, Ipopt::Number* gl,
+                       Ipopt::Number* gu) override {
     for (Ipopt::Index i = 0; i < n; ++i) {
       xl[i] = finite_or_ipopt_inf(m_.var_lower[i]);
       xu[i] = finite_or_ipopt_inf(m_.var_upper[i]);
@@ -107,10 +110,9 @@ class MiqpTminlp final : public Bonmin::TMINLP {
     }
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*,
-                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
-    for (Ipopt::Index i = 0; i < n; ++i)
-      x[i] = std::min(std::max(0.0, m_.var_lower[i]), m_.var_upper[i]);
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
+                          bool, Ipopt::Number*) override {
+    for (Ipopt::Index i = 0; i < n; ++i) x[i] = std::min(std::max(0.0, m_.var_lower[i]), m_.var_upper[i]);
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
@@ -125,16 +127,16 @@ class MiqpTminlp final : public Bonmin::TMINLP {
     }
     return true;
   }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m,
-              Ipopt::Number* g) override {
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
     for (Ipopt::Index r = 0; r < m; ++r) g[r] = 0.0;
     for (const Triplet& t : jac_) g[t.row] += t.value * x[t.col];
     return true;
   }
-  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index nele,
-                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index nele, Ipopt::Index* iRow,
+                  Ipopt::Index* jCol, Ipopt::Number* values) override {
     for (Ipopt::Index e = 0; e < nele; ++e) {
-      if (values) values[e] = jac_[e].value;
+      if (values)
+        values[e] = jac_[e].value;
       else {
         iRow[e] = jac_[e].row;
         jCol[e] = jac_[e].col;
@@ -142,11 +144,11 @@ class MiqpTminlp final : public Bonmin::TMINLP {
     }
     return true;
   }
-  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor,
-              Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index nele, Ipopt::Index* iRow,
-              Ipopt::Index* jCol, Ipopt::Number* values) override {
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index, const Ipopt::Number*,
+              bool, Ipopt::Index nele, Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
     for (Ipopt::Index e = 0; e < nele; ++e) {  // lower triangle; rows are linear
-      if (values) values[e] = obj_factor * hess_[e].value;
+      if (values)
+        values[e] = obj_factor * hess_[e].value;
       else {
         iRow[e] = hess_[e].row;
         jCol[e] = hess_[e].col;
@@ -160,9 +162,7 @@ class MiqpTminlp final : public Bonmin::TMINLP {
     if (x) solution_.assign(x, x + n);
     final_objective_ = obj;
   }
-  const BranchingInfo* branchingInfo() const override {
-    return branching_.size > 0 ? &branching_ : nullptr;
-  }
+  const BranchingInfo* branchingInfo() const override { return branching_.size > 0 ? &branching_ : nullptr; }
   const SosInfo* sosConstraints() const override { return nullptr; }
 
   TMINLP::SolverReturn final_status_ = MINLP_ERROR;
@@ -185,8 +185,7 @@ void set_options(Bonmin::BonminSetup& setup, const SolverOptions& s, const Bonmi
   opt->SetNumericValue("bonmin.allowable_fraction_gap", s.relative_gap);
   opt->SetNumericValue("bonmin.integer_tolerance", o.integer_tolerance);
   if (std::isfinite(s.time_limit_s)) opt->SetNumericValue("bonmin.time_limit", s.time_limit_s);
-  if (s.node_limit >= 0)
-    opt->SetIntegerValue("bonmin.node_limit", static_cast<int>(s.node_limit));
+  if (s.node_limit >= 0) opt->SetIntegerValue("bonmin.node_limit", static_cast<int>(s.node_limit));
   const int log = s.verbosity > 0 ? 1 : 0;
   opt->SetIntegerValue("bonmin.bb_log_level", log);
   opt->SetIntegerValue("bonmin.nlp_log_level", log);
@@ -208,8 +207,8 @@ class BoundReportingBab : public Bonmin::Bab {
 };
 
 // One Bonmin run on `miqp` (integer equalities split, see above).
-MiqpResult run_bonmin(const Miqp& miqp, const SolverOptions& settings,
-                      const BonminOptions& options, double bound_relax_factor) {
+MiqpResult run_bonmin(const Miqp& miqp, const SolverOptions& settings, const BonminOptions& options,
+                      double bound_relax_factor) {
   MiqpResult res;
   const Miqp split = split_integer_equalities(miqp);
   Ipopt::SmartPtr<MiqpTminlp> tminlp = new MiqpTminlp(split);
@@ -230,8 +229,7 @@ MiqpResult run_bonmin(const Miqp& miqp, const SolverOptions& settings,
       res.info.objective = miqp.objective(res.x);
     }
     res.info.bound = bab.proven_bound();
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const bool out_of_time = elapsed >= settings.time_limit_s;
     switch (bab.mipStatus()) {
       case Bonmin::Bab::FeasibleOptimal:
@@ -241,12 +239,10 @@ MiqpResult run_bonmin(const Miqp& miqp, const SolverOptions& settings,
         res.info.status = SolveStatus::kInfeasible;
         break;
       case Bonmin::Bab::Feasible:
-        res.info.status = out_of_time ? SolveStatus::kTimeLimitWithIncumbent
-                                      : SolveStatus::kNodeLimitWithIncumbent;
+        res.info.status = out_of_time ? SolveStatus::kTimeLimitWithIncumbent : SolveStatus::kNodeLimitWithIncumbent;
         break;
       case Bonmin::Bab::NoSolutionKnown:
-        res.info.status = out_of_time ? SolveStatus::kTimeLimitNoIncumbent
-                                      : SolveStatus::kNodeLimitNoIncumbent;
+        res.info.status = out_of_time ? SolveStatus::kTimeLimitNoIncumbent : SolveStatus::kNodeLimitNoIncumbent;
         break;
       default:
         res.info.status = SolveStatus::kNumericalError;
@@ -280,8 +276,7 @@ bool fix_integers(const Miqp& miqp, const std::vector<double>& x, Miqp* fixed) {
   for (int i = 0; i < miqp.num_variables(); ++i) {
     const bool integer = miqp.variable_types[i] != VariableType::kContinuous;
     if (integer) rounded[i] = std::round(x[i]);
-    fixed->add_variable(miqp.variable_names[i], VariableType::kContinuous,
-                        integer ? rounded[i] : miqp.var_lower[i],
+    fixed->add_variable(miqp.variable_names[i], VariableType::kContinuous, integer ? rounded[i] : miqp.var_lower[i],
                         integer ? rounded[i] : miqp.var_upper[i]);
   }
   fixed->hessian = miqp.hessian;
@@ -304,8 +299,7 @@ bool fix_integers(const Miqp& miqp, const std::vector<double>& x, Miqp* fixed) {
 
 }  // namespace
 
-MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverOptions& settings,
-                             const BonminOptions& options) {
+MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverOptions& settings, const BonminOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   // B-BB with Ipopt's default bound relaxation (an interior point needs an
   // interior, and split equalities have none without it).
@@ -334,10 +328,8 @@ MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverOptions& settings,
   // hair below the unpolished incumbent).
   if (has_solution(res.info.status)) res.info.bound = std::min(res.info.bound, res.info.objective);
   if (has_solution(res.info.status))
-    res.info.gap = std::max(0.0, res.info.objective - res.info.bound) /
-                   std::max(1.0, std::abs(res.info.objective));
-  res.info.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    res.info.gap = std::max(0.0, res.info.objective - res.info.bound) / std::max(1.0, std::abs(res.info.objective));
+  res.info.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   reject_non_finite(res.info);
   return res;
 }

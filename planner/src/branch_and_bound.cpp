@@ -6,10 +6,10 @@
 
 #include "condensed_qp.h"
 #include "flip_bounds.h"
+#include "gnep/core/thread_clock.h"
 #include "lane_tree.h"
 #include "longitudinal_qp.h"
 #include "search_limits.h"
-#include "gnep/core/thread_clock.h"
 
 namespace gnep::planner {
 
@@ -54,7 +54,7 @@ struct BnbWorkspace {
   LaneTree tree;
   FlipBounds flips;
   std::vector<Frame> frames;
-  std::vector<SavedQp> saved;  // versions still open in a frame, oldest first
+  std::vector<SavedQp> saved;             // versions still open in a frame, oldest first
   std::vector<Disjunction> disjunctions;  // on the current path, in the order they came
   std::vector<int> decisions;             // undo log: disjunctions decided on the path
   std::vector<int> slot;                  // [j (T+1) + k] -> disjunction index, -1
@@ -141,8 +141,8 @@ class Search {
         for (int i = 0; i < n.num_children; ++i) {
           const int c = n.first_child + i;
           if (std::isinf(tree.node(c).best_leaf_cost)) continue;  // a dead end
-          until = std::min(until, overlaps(tree.node(c), j) ? ws_.certain_until[static_cast<size_t>(c * J_ + j)]
-                                                            : n.depth);
+          until =
+              std::min(until, overlaps(tree.node(c), j) ? ws_.certain_until[static_cast<size_t>(c * J_ + j)] : n.depth);
         }
         ws_.certain_until[static_cast<size_t>(t * J_ + j)] = until;
       }
@@ -333,8 +333,7 @@ class Search {
     const int k = n.depth;
     if (n.change != 0) {  // (10) at step k-1: v + eps_1 >= v_low (|du| - gamma)
       qp_.add_row({RowKind::kSpeed, k - 1, 1.0, kSlackLaneSpeed,
-                   p.lane_change_min_speed_mps * (n.change - p.lane_change_speed_tolerance) -
-                       ws_.data.v_free(k - 1)});
+                   p.lane_change_min_speed_mps * (n.change - p.lane_change_speed_tolerance) - ws_.data.v_free(k - 1)});
       note_row();
     }
     for (int j = 0; j < J_; ++j)
@@ -534,10 +533,10 @@ class Search {
   detail::BnbWorkspace& ws_;
   detail::LongitudinalQp& qp_;
   int T_ = 0, J_ = 0;
-  int depth_ = 0;      // frames in use
-  int saved_ = 0;      // saved iterates in use
+  int depth_ = 0;                       // frames in use
+  int saved_ = 0;                       // saved iterates in use
   int version_ = 0, next_version_ = 1;  // of the QP's current state
-  bool dirty_ = false;  // rows added since the last QP solve
+  bool dirty_ = false;                  // rows added since the last QP solve
   double incumbent_ = kInf;
   int best_leaf_ = -1;  // tree leaf of the incumbent; -1: none or the warm start's
   bool warm_incumbent_ = false;

@@ -11,9 +11,9 @@
 #include <stdexcept>
 
 #include "condensed_qp.h"
+#include "gnep/core/thread_clock.h"
 #include "lane_sequences.h"
 #include "search_limits.h"
-#include "gnep/core/thread_clock.h"
 
 namespace gnep::planner {
 
@@ -34,8 +34,7 @@ struct Disjunction {
 
 class Search {
  public:
-  Search(const MpcProblem& pb, const SolverOptions& s, const WarmStart* warm)
-      : pb_(pb), limits_(s), warm_(warm) {}
+  Search(const MpcProblem& pb, const SolverOptions& s, const WarmStart* warm) : pb_(pb), limits_(s), warm_(warm) {}
 
   MpcSolution run() {
     MpcSolution sol;
@@ -77,8 +76,7 @@ class Search {
     for (size_t j = 0; j < pb_.neighbours.size(); ++j)
       for (size_t w = 0; w < warm_->neighbour_ids.size() && w < warm_->sides.size(); ++w) {
         if (warm_->neighbour_ids[w] != pb_.neighbours[j].id) continue;
-        for (int k = 0; k <= T && k < static_cast<int>(warm_->sides[w].size()); ++k)
-          hints_[j][k] = warm_->sides[w][k];
+        for (int k = 0; k <= T && k < static_cast<int>(warm_->sides[w].size()); ++k) hints_[j][k] = warm_->sides[w][k];
       }
   }
 
@@ -86,12 +84,10 @@ class Search {
   std::vector<int> sequence_order() const {
     std::vector<int> order(sequences_.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return sequences_[a].lateral_cost < sequences_[b].lateral_cost;
-    });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return sequences_[a].lateral_cost < sequences_[b].lateral_cost; });
     if (warm_) {
-      auto it = std::find_if(order.begin(), order.end(),
-                             [&](int i) { return sequences_[i].u_l == warm_->u_l; });
+      auto it = std::find_if(order.begin(), order.end(), [&](int i) { return sequences_[i].u_l == warm_->u_l; });
       if (it != order.end()) std::rotate(order.begin(), it, it + 1);
     }
     return order;

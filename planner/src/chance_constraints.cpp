@@ -26,8 +26,7 @@ double upper_quantile_guess(double p) {
 }  // namespace
 
 double standard_normal_quantile(double p) {
-  if (!(p > 0.0 && p < 1.0))
-    throw std::invalid_argument("standard_normal_quantile: expected 0 < p < 1");
+  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("standard_normal_quantile: expected 0 < p < 1");
   if (p < 0.5) return -standard_normal_quantile(1.0 - p);
   if (p == 0.5) return 0.0;
   // Newton on Phi(x) = p from the guess. Phi is concave for x > 0, so after
@@ -48,13 +47,12 @@ double prediction_error_sigma(const PredictionErrorModel& m, double growth_scale
   return std::sqrt(m.position_m * m.position_m + speed * speed + accel * accel);
 }
 
-std::vector<double> chance_constraint_gaps(const ChanceConstraintParams& c,
-                                           const PredictionErrorModel& m, const MpcParams& mpc) {
+std::vector<double> chance_constraint_gaps(const ChanceConstraintParams& c, const PredictionErrorModel& m,
+                                           const MpcParams& mpc) {
   if (!(c.alpha >= 0.5 && c.alpha < 1.0))
     throw std::invalid_argument("ChanceConstraintParams.alpha: expected 0.5 <= alpha < 1");
   if (!(m.position_m >= 0.0) || !(m.speed_mps >= 0.0) || !(m.accel_mps2 >= 0.0) || !(c.growth_scale >= 0.0))
-    throw std::invalid_argument(
-        "ChanceConstraintParams: expected error model sigmas and growth_scale >= 0");
+    throw std::invalid_argument("ChanceConstraintParams: expected error model sigmas and growth_scale >= 0");
   const double z = standard_normal_quantile(c.alpha);
   std::vector<double> gaps;
   for (int k = 0; k <= mpc.horizon_steps; ++k)

@@ -25,8 +25,10 @@ void for_each_square(const LongitudinalShape& sh, Term&& term) {
 
 Eigen::VectorXd padded_row(const LongitudinalShape& sh, const Eigen::MatrixXd* M, int k) {
   Eigen::VectorXd r = Eigen::VectorXd::Zero(sh.num_variables());
-  if (M) r.head(sh.T) = M->row(k).transpose();
-  else r(k) = 1.0;
+  if (M)
+    r.head(sh.T) = M->row(k).transpose();
+  else
+    r(k) = 1.0;
   return r;
 }
 
@@ -43,8 +45,7 @@ void box_range(const Row& c, double lo, double hi, double* min, double* max) {
 void box_ranges(const MpcParams& p, LongitudinalShape* sh) {
   const int T = sh->T;
   const double lo = p.u_a_min_mps2, hi = p.u_a_max_mps2;
-  for (auto* v : {&sh->step_min, &sh->step_max, &sh->accel_min, &sh->accel_max})
-    v->assign(static_cast<size_t>(T), 0.0);
+  for (auto* v : {&sh->step_min, &sh->step_max, &sh->accel_min, &sh->accel_max}) v->assign(static_cast<size_t>(T), 0.0);
   for (int k = 0; k < T; ++k) {
     box_range(sh->S.row(k + 1) - sh->S.row(k), lo, hi, &sh->step_min[k], &sh->step_max[k]);
     box_range(sh->A.row(k), lo, hi, &sh->accel_min[k], &sh->accel_max[k]);
@@ -80,8 +81,7 @@ void build_longitudinal_shape(const MpcParams& p, LongitudinalShape* sh) {
     const Eigen::VectorXd r = padded_row(*sh, M, k);
     sh->H.noalias() += 2.0 * w * r * r.transpose();
   });
-  for (int i = 0; i < kNumSlacks; ++i)
-    sh->H(sh->slack(i), sh->slack(i)) += 2.0 * p.slack_weights.quadratic;
+  for (int i = 0; i < kNumSlacks; ++i) sh->H(sh->slack(i), sh->slack(i)) += 2.0 * p.slack_weights.quadratic;
   box_ranges(p, sh);
 }
 
@@ -89,15 +89,13 @@ bool shape_matches(const LongitudinalShape& sh, const MpcParams& p) {
   const MpcParams& o = sh.params;
   const CostWeights &a = o.weights, &b = p.weights;
   const SlackWeights &x = o.slack_weights, &y = p.slack_weights;
-  return o.horizon_steps == p.horizon_steps && o.dt_s == p.dt_s &&
-         o.u_a_min_mps2 == p.u_a_min_mps2 && o.u_a_max_mps2 == p.u_a_max_mps2 &&
-         o.model.tau_s == p.model.tau_s && o.model.lateral_gain == p.model.lateral_gain &&
-         o.model.omega_n_radps == p.model.omega_n_radps && o.model.zeta == p.model.zeta &&
-         a.speed == b.speed && a.accel == b.accel && a.lane == b.lane &&
+  return o.horizon_steps == p.horizon_steps && o.dt_s == p.dt_s && o.u_a_min_mps2 == p.u_a_min_mps2 &&
+         o.u_a_max_mps2 == p.u_a_max_mps2 && o.model.tau_s == p.model.tau_s &&
+         o.model.lateral_gain == p.model.lateral_gain && o.model.omega_n_radps == p.model.omega_n_radps &&
+         o.model.zeta == p.model.zeta && a.speed == b.speed && a.accel == b.accel && a.lane == b.lane &&
          a.terminal_position == b.terminal_position && a.terminal_speed == b.terminal_speed &&
-         a.terminal_accel == b.terminal_accel && a.terminal_lane == b.terminal_lane &&
-         x.lane_speed == y.lane_speed && x.speed_bound == y.speed_bound &&
-         x.collision == y.collision && x.quadratic == y.quadratic;
+         a.terminal_accel == b.terminal_accel && a.terminal_lane == b.terminal_lane && x.lane_speed == y.lane_speed &&
+         x.speed_bound == y.speed_bound && x.collision == y.collision && x.quadratic == y.quadratic;
 }
 
 void condense_data(const LongitudinalShape& sh, const MpcProblem& pb, LongitudinalData* d) {
@@ -177,18 +175,15 @@ void add_base_constraints(const CondensedLongitudinal& c, const MpcProblem& pb, 
   }
 }
 
-void add_lane_change_speed_row(const CondensedLongitudinal& c, const MpcProblem& pb, int k,
-                               int change, DenseQp& qp) {
+void add_lane_change_speed_row(const CondensedLongitudinal& c, const MpcProblem& pb, int k, int change, DenseQp& qp) {
   const MpcParams& p = pb.params;
   Eigen::VectorXd r = Eigen::VectorXd::Zero(c.num_variables());
   r.head(c.T) = c.V.row(k).transpose();
   r(c.slack(kSlackLaneSpeed)) = 1.0;
-  qp.add_constraint(r, p.lane_change_min_speed_mps * (change - p.lane_change_speed_tolerance) -
-                           c.v_free(k));
+  qp.add_constraint(r, p.lane_change_min_speed_mps * (change - p.lane_change_speed_tolerance) - c.v_free(k));
 }
 
-void add_side_row(const CondensedLongitudinal& c, int k, bool behind, double limit_m,
-                  DenseQp& qp) {
+void add_side_row(const CondensedLongitudinal& c, int k, bool behind, double limit_m, DenseQp& qp) {
   Eigen::VectorXd r = Eigen::VectorXd::Zero(c.num_variables());
   r(c.slack(kSlackCollision)) = 1.0;
   if (behind) {  // -s_k + eps_3 >= -limit

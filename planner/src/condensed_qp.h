@@ -37,18 +37,17 @@ bool shape_matches(const LongitudinalShape& shape, const MpcParams& params);
 
 struct LongitudinalData {
   Eigen::VectorXd g;
-  double constant = 0;                      // objective = 0.5 y'Hy + g'y + constant
-  Eigen::VectorXd s_free, v_free, a_free;   // zero-input response, k = 0..T
+  double constant = 0;                     // objective = 0.5 y'Hy + g'y + constant
+  Eigen::VectorXd s_free, v_free, a_free;  // zero-input response, k = 0..T
 };
 
 // Fills `data` for the problem's state; reuses its storage.
-void condense_data(const LongitudinalShape& shape, const MpcProblem& problem,
-                   LongitudinalData* data);
+void condense_data(const LongitudinalShape& shape, const MpcProblem& problem, LongitudinalData* data);
 
 // Shape and data in one (the classic search, bnb-classic).
 struct CondensedLongitudinal {
   int T = 0;
-  Eigen::MatrixXd H;    // (T+3) x (T+3), positive definite
+  Eigen::MatrixXd H;  // (T+3) x (T+3), positive definite
   Eigen::VectorXd g;
   double constant = 0;  // objective = 0.5 y'Hy + g'y + constant
   // s_k = s_free(k) + S.row(k) u, likewise v; rows k = 0..T.
@@ -57,25 +56,21 @@ struct CondensedLongitudinal {
 
   int num_variables() const { return T + 3; }
   int slack(int i) const { return T + i; }
-  double position(const Eigen::VectorXd& y, int k) const {
-    return s_free(k) + S.row(k).dot(y.head(T));
-  }
+  double position(const Eigen::VectorXd& y, int k) const { return s_free(k) + S.row(k).dot(y.head(T)); }
 };
 
 CondensedLongitudinal condense(const MpcProblem& problem);
 
 // Rows that hold for every lane sequence: u_a bounds, soft speed bounds at
 // k = 1..T, slacks >= 0, and (10) with Delta u_k = 0 at k = 0..T-1.
-void add_base_constraints(const CondensedLongitudinal& c, const MpcProblem& problem,
-                          DenseQp& qp);
+void add_base_constraints(const CondensedLongitudinal& c, const MpcProblem& problem, DenseQp& qp);
 
 // (10) at step k when the lane command changes there by |Delta u| = change:
 // v_k + eps_1 >= v_low (change - gamma).
-void add_lane_change_speed_row(const CondensedLongitudinal& c, const MpcProblem& problem,
-                               int k, int change, DenseQp& qp);
+void add_lane_change_speed_row(const CondensedLongitudinal& c, const MpcProblem& problem, int k, int change,
+                               DenseQp& qp);
 
 // (11b) (ego behind: s_k - eps_3 <= limit) or (11c) (ego ahead: s_k + eps_3 >= limit).
-void add_side_row(const CondensedLongitudinal& c, int k, bool behind, double limit_m,
-                  DenseQp& qp);
+void add_side_row(const CondensedLongitudinal& c, int k, bool behind, double limit_m, DenseQp& qp);
 
 }  // namespace gnep::planner::detail

@@ -8,11 +8,16 @@ namespace gnep::planner {
 
 const char* to_string(QpStatus s) {
   switch (s) {
-    case QpStatus::kOptimal: return "Optimal";
-    case QpStatus::kInfeasible: return "Infeasible";
-    case QpStatus::kCutoff: return "Cutoff";
-    case QpStatus::kIterationLimit: return "IterationLimit";
-    case QpStatus::kNotConvex: return "NotConvex";
+    case QpStatus::kOptimal:
+      return "Optimal";
+    case QpStatus::kInfeasible:
+      return "Infeasible";
+    case QpStatus::kCutoff:
+      return "Cutoff";
+    case QpStatus::kIterationLimit:
+      return "IterationLimit";
+    case QpStatus::kNotConvex:
+      return "NotConvex";
   }
   return "?";
 }
@@ -30,8 +35,7 @@ void rotate_columns(Eigen::MatrixXd& M, int a, int b, double c, double s) {
 
 }  // namespace
 
-DenseQp::DenseQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                 DenseQpOptions settings)
+DenseQp::DenseQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, DenseQpOptions settings)
     : settings_(settings),
       H_(std::make_shared<const Eigen::MatrixXd>(H)),
       g_(std::make_shared<const Eigen::VectorXd>(g)) {
@@ -73,15 +77,12 @@ void DenseQp::add_constraint(const Eigen::Ref<const Eigen::VectorXd>& c, double 
   is_active_(m) = false;
 }
 
-double DenseQp::violation_tolerance(int i) const {
-  return settings_.feasibility_tol * (1.0 + std::abs(d_(i)));
-}
+double DenseQp::violation_tolerance(int i) const { return settings_.feasibility_tol * (1.0 + std::abs(d_(i))); }
 
 QpStatus DenseQp::solve(double cutoff) {
   if (!convex_) return QpStatus::kNotConvex;
   const int n = num_variables(), m = num_constraints();
-  const int max_iterations =
-      settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n + m) + 100;
+  const int max_iterations = settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n + m) + 100;
   int budget = max_iterations;
   Eigen::VectorXd dvec(n), z(n), r(n);
   while (true) {

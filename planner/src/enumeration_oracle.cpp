@@ -40,8 +40,7 @@ class BoundPropagator {
   }
 
  private:
-  bool tighten_row(int r, std::vector<double>& lb, std::vector<double>& ub,
-                   bool* changed) const {
+  bool tighten_row(int r, std::vector<double>& lb, std::vector<double>& ub, bool* changed) const {
     const SparseRow& row = rows_[r];
     // Activity bounds, counting infinite contributions separately.
     double min_act = 0, max_act = 0;
@@ -49,8 +48,14 @@ class BoundPropagator {
     for (size_t i = 0; i < row.cols.size(); ++i) {
       const double a = row.vals[i], lo = lb[row.cols[i]], hi = ub[row.cols[i]];
       const double cmin = a > 0 ? a * lo : a * hi, cmax = a > 0 ? a * hi : a * lo;
-      if (std::isinf(cmin)) ++min_inf; else min_act += cmin;
-      if (std::isinf(cmax)) ++max_inf; else max_act += cmax;
+      if (std::isinf(cmin))
+        ++min_inf;
+      else
+        min_act += cmin;
+      if (std::isinf(cmax))
+        ++max_inf;
+      else
+        max_act += cmax;
     }
     const double lo_r = m_.row_lower[r], up_r = m_.row_upper[r];
     const double tol = 1e-7 * (1.0 + std::abs(lo_r) + std::abs(up_r));
@@ -62,10 +67,14 @@ class BoundPropagator {
       const double cmin = a > 0 ? a * lb[c] : a * ub[c], cmax = a > 0 ? a * ub[c] : a * lb[c];
       // Activity of the other terms.
       double rest_min = kInf, rest_max = kInf;
-      if (min_inf == 0) rest_min = min_act - cmin;
-      else if (min_inf == 1 && std::isinf(cmin)) rest_min = min_act;
-      if (max_inf == 0) rest_max = max_act - cmax;
-      else if (max_inf == 1 && std::isinf(cmax)) rest_max = max_act;
+      if (min_inf == 0)
+        rest_min = min_act - cmin;
+      else if (min_inf == 1 && std::isinf(cmin))
+        rest_min = min_act;
+      if (max_inf == 0)
+        rest_max = max_act - cmax;
+      else if (max_inf == 1 && std::isinf(cmax))
+        rest_max = max_act;
       // lo_r - rest_max <= a x <= up_r - rest_min
       double new_lo = -kInf, new_hi = kInf;
       if (!std::isinf(up_r) && !std::isinf(rest_min)) {
@@ -81,8 +90,8 @@ class BoundPropagator {
     return true;
   }
 
-  bool update(int c, double new_lo, double new_hi, std::vector<double>& lb,
-              std::vector<double>& ub, bool* changed) const {
+  bool update(int c, double new_lo, double new_hi, std::vector<double>& lb, std::vector<double>& ub,
+              bool* changed) const {
     const bool integer = m_.variable_types[c] != VariableType::kContinuous;
     // Loosen every derived bound a little (never cut a feasible point) and
     // accept only real improvements (no endless creeping).
@@ -183,12 +192,10 @@ class LeafQp {
 
   // Solves the leaf with the pinned variables at `values` (integers) or their
   // fixed bound. Returns false if infeasible; numerical trouble sets *error.
-  bool solve(const std::vector<double>& x_pinned_full, std::vector<double>* x,
-             double* objective, bool* error) const {
+  bool solve(const std::vector<double>& x_pinned_full, std::vector<double>* x, double* objective, bool* error) const {
     Eigen::VectorXd rhs(A_.rows());
     for (size_t e = 0; e < eq_rows_.size(); ++e) rhs(e) = m_.row_lower[eq_rows_[e]];
-    for (size_t p = 0; p < pinned_.size(); ++p)
-      rhs(eq_rows_.size() + p) = x_pinned_full[pinned_[p]];
+    for (size_t p = 0; p < pinned_.size(); ++p) rhs(eq_rows_.size() + p) = x_pinned_full[pinned_[p]];
     const Eigen::VectorXd xp = P_ * rhs;
     if ((A_ * xp - rhs).norm() > 1e-7 * (1.0 + rhs.norm())) return false;  // inconsistent
     Eigen::VectorXd c = Eigen::VectorXd::Map(m_.linear.data(), n_);
@@ -263,9 +270,7 @@ class Enumerator {
   }
 
  private:
-  double elapsed() const {
-    return std::chrono::duration<double>(Clock::now() - start_).count();
-  }
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
   bool stop() {
     if (settings_.node_limit >= 0 && leaves_ >= settings_.node_limit) stopped_nodes_ = true;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace gnep::planner::detail {
 
 namespace {
@@ -13,9 +12,7 @@ namespace {
 // convex and piecewise linear in e2, so the minimum is at e2 = 0 or at its
 // first breakpoint.
 double cheapest_slacks(double need, double hard, double soft, double slope, double q3, double q2) {
-  auto cost = [&](double e2) {
-    return 0.5 * q3 * std::max(0.0, need - std::min(hard, soft + slope * e2)) + q2 * e2;
-  };
+  auto cost = [&](double e2) { return 0.5 * q3 * std::max(0.0, need - std::min(hard, soft + slope * e2)) + q2 * e2; };
   double best = cost(0.0);
   if (slope > 0.0 && soft < std::min(hard, need)) best = std::min(best, cost((std::min(hard, need) - soft) / slope));
   return best;
@@ -24,8 +21,8 @@ double cheapest_slacks(double need, double hard, double soft, double slope, doub
 bool weights_non_negative(const MpcParams& p) {
   const CostWeights& q = p.weights;
   const SlackWeights& w = p.slack_weights;
-  for (double v : {q.speed, q.accel, q.lane, q.terminal_position, q.terminal_speed, q.terminal_accel,
-                   q.terminal_lane, w.lane_speed, w.speed_bound, w.collision, w.quadratic})
+  for (double v : {q.speed, q.accel, q.lane, q.terminal_position, q.terminal_speed, q.terminal_accel, q.terminal_lane,
+                   w.lane_speed, w.speed_bound, w.collision, w.quadratic})
     if (!(v >= 0.0)) return false;
   return true;
 }
@@ -44,8 +41,8 @@ void FlipBounds::compute(const MpcProblem& pb, const LongitudinalShape& sh, cons
   // discrete model is [1, dt, alpha, 0, 0] and s takes no lane input.
   const LinearModel& m = sh.model;
   const double dt_v = m.A(kS, kV), alpha = m.A(kS, kA), beta = m.B(kS, kUa);
-  const bool decomposes = m.A(kS, kS) == 1.0 && m.A(kS, kL) == 0.0 && m.A(kS, kLdot) == 0.0 &&
-                          m.B(kS, kUl) == 0.0 && dt_v > 0.0;
+  const bool decomposes =
+      m.A(kS, kS) == 1.0 && m.A(kS, kL) == 0.0 && m.A(kS, kLdot) == 0.0 && m.B(kS, kUl) == 0.0 && dt_v > 0.0;
   max_step_.assign(static_cast<size_t>(T), 0.0);
   min_step_.assign(static_cast<size_t>(T), 0.0);
   max_soft_.assign(static_cast<size_t>(T), std::numeric_limits<double>::infinity());
@@ -66,8 +63,10 @@ void FlipBounds::compute(const MpcProblem& pb, const LongitudinalShape& sh, cons
       const double moved = nb.s_m[static_cast<size_t>(k + 1)] - nb.s_m[static_cast<size_t>(k)];
       const size_t i = static_cast<size_t>(j * stride_ + k);
       // Behind at k, ahead at k+1; ahead at k, behind at k+1: each side's own reach.
-      const double behind_ahead = collision_reach(pb, j, k, GapSide::kBehind) + collision_reach(pb, j, k + 1, GapSide::kAhead);
-      const double ahead_behind = collision_reach(pb, j, k, GapSide::kAhead) + collision_reach(pb, j, k + 1, GapSide::kBehind);
+      const double behind_ahead =
+          collision_reach(pb, j, k, GapSide::kBehind) + collision_reach(pb, j, k + 1, GapSide::kAhead);
+      const double ahead_behind =
+          collision_reach(pb, j, k, GapSide::kAhead) + collision_reach(pb, j, k + 1, GapSide::kBehind);
       behind_to_ahead_[i] = cheapest_slacks(moved + behind_ahead, max_step_[k], max_soft_[k], dt_v, q3, q2);
       ahead_to_behind_[i] = cheapest_slacks(-moved + ahead_behind, -min_step_[k], -min_soft_[k], dt_v, q3, q2);
     }

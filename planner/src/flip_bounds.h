@@ -26,8 +26,7 @@ class FlipBounds {
  public:
   // For the problem's neighbours; zero bounds (no pruning) when a weight of
   // (5a) is negative and the argument above fails.
-  void compute(const MpcProblem& problem, const LongitudinalShape& shape,
-               const LongitudinalData& data);
+  void compute(const MpcProblem& problem, const LongitudinalShape& shape, const LongitudinalData& data);
   // Bound for neighbour j with side `from` at step k and the other side at k+1
   // (1 <= k < T).
   double flip(int j, int k, Side from) const {

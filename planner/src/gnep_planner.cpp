@@ -13,8 +13,10 @@ namespace gnep::planner {
 
 const char* to_string(NeighbourSource source) {
   switch (source) {
-    case NeighbourSource::kSharedIntention: return "intention";
-    case NeighbourSource::kPrediction: return "prediction";
+    case NeighbourSource::kSharedIntention:
+      return "intention";
+    case NeighbourSource::kPrediction:
+      return "prediction";
   }
   return "?";
 }
@@ -24,10 +26,10 @@ GnepPlanner::GnepPlanner(GnepOptions options)
       solver_(make_solver(options_.solver, options_.solver_options)),
       predictor_(std::make_shared<BaselinePredictor>()),
       board_(options_.channel),
-      chance_gaps_preceding_(chance_constraint_gaps(options_.chance_constraints,
-                                                    options_.chance_constraints.preceding, options_.mpc)),
-      chance_gaps_trailing_(chance_constraint_gaps(options_.chance_constraints,
-                                                   options_.chance_constraints.trailing, options_.mpc)) {}
+      chance_gaps_preceding_(
+          chance_constraint_gaps(options_.chance_constraints, options_.chance_constraints.preceding, options_.mpc)),
+      chance_gaps_trailing_(
+          chance_constraint_gaps(options_.chance_constraints, options_.chance_constraints.trailing, options_.mpc)) {}
 
 void GnepPlanner::set_predictor(std::shared_ptr<const Predictor> predictor) {
   if (!predictor) throw std::invalid_argument("GnepPlanner::set_predictor: null predictor");
@@ -41,9 +43,8 @@ MpcProblem GnepPlanner::build_problem(const VehicleObservation& ego,
   pb.x0 = to_state(ego);
   const auto it = memory_.find(ego.id);
   const int last_lane = pb.params.num_lanes - 1;
-  pb.previous_lane_command =
-      it != memory_.end() ? it->second.lane_command
-                          : std::clamp(static_cast<int>(std::lround(ego.l_lane)), 0, last_lane);
+  pb.previous_lane_command = it != memory_.end() ? it->second.lane_command
+                                                 : std::clamp(static_cast<int>(std::lround(ego.l_lane)), 0, last_lane);
   pb.v_ref_mps = ego.speed_preference_mps;
   pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, pb.params);
   pb.ego_length_m = ego.length_m;
@@ -57,8 +58,7 @@ EgoContext GnepPlanner::ego_context(const VehicleObservation& ego, double time_s
   EgoContext c;
   c.observation = ego;
   const auto it = memory_.find(ego.id);
-  if (it != memory_.end() && it->second.has_posted &&
-      time_s - it->second.posted.plan_time_s < p.horizon_steps * p.dt_s)
+  if (it != memory_.end() && it->second.has_posted && time_s - it->second.posted.plan_time_s < p.horizon_steps * p.dt_s)
     c.trajectory = shift_intention_states(it->second.posted, p.model, time_s, p.dt_s, p.horizon_steps);
   else
     c.trajectory = constant_speed_states(ego, p);
@@ -66,7 +66,7 @@ EgoContext GnepPlanner::ego_context(const VehicleObservation& ego, double time_s
 }
 
 NeighbourTrajectory GnepPlanner::modelled_neighbour(const VehicleObservation& v, NeighbourRole role,
-                                                   const EgoContext& context) const {
+                                                    const EgoContext& context) const {
   NeighbourTrajectory nb = predictor_->predict(v, role, context, options_.mpc);
   // The chance constraints are the planner's to decide: (16a) keeps the gap
   // behind the immediate preceding vehicle, (16b) the gap ahead of the
@@ -99,8 +99,7 @@ std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
       delivered = board_.latest(ego.id, v.id, step_);
       intent = delivered.get();
       const auto withdrawn = withdrawn_until_s_.find(v.id);
-      if (intent && withdrawn != withdrawn_until_s_.end() && intent->plan_time_s <= withdrawn->second)
-        intent = nullptr;
+      if (intent && withdrawn != withdrawn_until_s_.end() && intent->plan_time_s <= withdrawn->second) intent = nullptr;
     }
     if (intent && time_s - intent->plan_time_s < horizon_s) {
       out.push_back(shift_intention(*intent, p.model, time_s, p.dt_s, p.horizon_steps));
@@ -152,8 +151,8 @@ void GnepPlanner::dump(const MpcProblem& pb, const std::string& id) const {
   write_instance(options_.dump_directory + "/" + name + id + ".json", make_instance(pb));
 }
 
-CavPlan GnepPlanner::plan_one(const VehicleObservation& ego,
-                              const std::vector<VehicleObservation>& all, double time_s) {
+CavPlan GnepPlanner::plan_one(const VehicleObservation& ego, const std::vector<VehicleObservation>& all,
+                              double time_s) {
   const MpcParams& p = options_.mpc;
   int shared = 0;
   std::vector<NeighbourTrajectory> nbs = neighbours_of(ego, all, time_s, nullptr, &shared);
@@ -258,11 +257,9 @@ NashGapReport GnepPlanner::measure_nash_gap(const std::vector<VehicleObservation
 PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObservation>& vehicles) {
   std::set<std::string> ids;
   for (const auto& v : vehicles) {
-    if (!ids.insert(v.id).second)
-      throw std::invalid_argument("GnepPlanner::plan: duplicate vehicle id '" + v.id + "'");
+    if (!ids.insert(v.id).second) throw std::invalid_argument("GnepPlanner::plan: duplicate vehicle id '" + v.id + "'");
     if (v.is_cav && !(v.speed_preference_mps > 0.0))
-      throw std::invalid_argument("GnepPlanner::plan: CAV '" + v.id +
-                                  "': speed_preference_mps must be > 0");
+      throw std::invalid_argument("GnepPlanner::plan: CAV '" + v.id + "': speed_preference_mps must be > 0");
     if (!(v.accel_noise_band_mps2 >= 0.0 && v.accel_noise_band_mps2 <= limits::kMaxAccel_mps2))
       throw std::invalid_argument("GnepPlanner::plan: vehicle '" + v.id +
                                   "': accel_noise_band_mps2 must be >= 0 and within the acceleration limit");
@@ -301,13 +298,13 @@ PlanningStepResult GnepPlanner::plan(double time_s, const std::vector<VehicleObs
     if (result.nash_gap.equilibrium) break;
   }
   for (const CavPlan& p : result.plans) memory_[p.id].lane_command = p.u_l;  // now applied
-  index_.reset();  // it refers to `vehicles`
+  index_.reset();                                                            // it refers to `vehicles`
   ++step_;
   return result;
 }
 
-VehicleObservation advance_ideal(const VehicleObservation& v, const CavPlan& plan,
-                                 const ModelParams& model, double dt_s) {
+VehicleObservation advance_ideal(const VehicleObservation& v, const CavPlan& plan, const ModelParams& model,
+                                 double dt_s) {
   const State x = propagate_ideal(model, to_state(v), plan.u_a_mps2, plan.u_l, dt_s);
   VehicleObservation out = v;
   out.s_m = x(kS);

@@ -57,7 +57,8 @@ MiqpResult solve_with_gurobi(const Miqp& m, const SolverOptions& s) {
   for (int r = 0; r < m.num_rows() && ok; ++r) {
     const int nz = static_cast<int>(idx[r].size());
     const double lo = m.row_lower[r], up = m.row_upper[r];
-    if (lo == up) ok = GRBaddconstr(model, nz, idx[r].data(), val[r].data(), GRB_EQUAL, lo, nullptr) == 0;
+    if (lo == up)
+      ok = GRBaddconstr(model, nz, idx[r].data(), val[r].data(), GRB_EQUAL, lo, nullptr) == 0;
     else {
       if (!std::isinf(lo))
         ok = GRBaddconstr(model, nz, idx[r].data(), val[r].data(), GRB_GREATER_EQUAL, lo, nullptr) == 0;
@@ -81,13 +82,16 @@ MiqpResult solve_with_gurobi(const Miqp& m, const SolverOptions& s) {
     double nodes = 0;
     GRBgetdblattr(model, "NodeCount", &nodes);
     res.info.nodes = static_cast<int64_t>(nodes);
-    if (status == GRB_OPTIMAL) res.info.status = SolveStatus::kOptimal;
-    else if (status == GRB_INFEASIBLE) res.info.status = SolveStatus::kInfeasible;
+    if (status == GRB_OPTIMAL)
+      res.info.status = SolveStatus::kOptimal;
+    else if (status == GRB_INFEASIBLE)
+      res.info.status = SolveStatus::kInfeasible;
     else if (status == GRB_TIME_LIMIT)
       res.info.status = count > 0 ? SolveStatus::kTimeLimitWithIncumbent : SolveStatus::kTimeLimitNoIncumbent;
     else if (status == GRB_NODE_LIMIT)
       res.info.status = count > 0 ? SolveStatus::kNodeLimitWithIncumbent : SolveStatus::kNodeLimitNoIncumbent;
-    else fail("unexpected status");
+    else
+      fail("unexpected status");
   }
   if (model) GRBfreemodel(model);
   GRBfreeenv(env);

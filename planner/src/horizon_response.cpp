@@ -2,8 +2,7 @@
 
 namespace gnep::planner::detail {
 
-HorizonResponse::HorizonResponse(const MpcProblem& pb)
-    : model(discretize_zoh(pb.params.model, pb.params.dt_s)) {
+HorizonResponse::HorizonResponse(const MpcProblem& pb) : model(discretize_zoh(pb.params.model, pb.params.dt_s)) {
   const int T = pb.params.horizon_steps;
   free.resize(static_cast<size_t>(T) + 1);
   free[0] = pb.x0;
@@ -16,8 +15,7 @@ HorizonResponse::HorizonResponse(const MpcProblem& pb)
   }
 }
 
-void HorizonResponse::range(int k, int component, int input, double lo, double hi,
-                            double* min, double* max) const {
+void HorizonResponse::range(int k, int component, int input, double lo, double hi, double* min, double* max) const {
   *min = *max = free[k](component);
   for (int j = 0; j < k; ++j) {
     const double g = gain(k, j, component, input);

@@ -9,8 +9,8 @@
 namespace gnep::planner::detail {
 
 struct HorizonResponse {
-  LinearModel model;              // discrete model at dt_h
-  std::vector<State> free;        // k = 0..T, zero inputs
+  LinearModel model;                // discrete model at dt_h
+  std::vector<State> free;          // k = 0..T, zero inputs
   std::vector<InputMatrix> markov;  // m = 0..T-1
 
   HorizonResponse(const MpcProblem& problem);
@@ -20,8 +20,7 @@ struct HorizonResponse {
   }
   // Interval of x_k[component] when input `input` ranges over [lo, hi] at
   // every step and the other input is zero.
-  void range(int k, int component, int input, double lo, double hi, double* min,
-             double* max) const;
+  void range(int k, int component, int input, double lo, double hi, double* min, double* max) const;
 };
 
 }  // namespace gnep::planner::detail

@@ -16,8 +16,8 @@ double uniform(std::mt19937_64& rng, double lo, double hi) {
 
 // A neighbour at constant acceleration (speed clipped to [0, 17]) whose lane
 // position follows the lateral model (7) under a held lane command.
-NeighbourTrajectory make_neighbour(const MpcParams& p, std::string id, double s, double v,
-                                   double a, double l, int lane_command) {
+NeighbourTrajectory make_neighbour(const MpcParams& p, std::string id, double s, double v, double a, double l,
+                                   int lane_command) {
   const LinearModel d = discretize_zoh(p.model, p.dt_s);
   NeighbourTrajectory nb;
   nb.id = std::move(id);
@@ -37,8 +37,7 @@ NeighbourTrajectory make_neighbour(const MpcParams& p, std::string id, double s,
 
 }  // namespace
 
-MpcProblem random_scenario_problem(std::mt19937_64& rng, const MpcParams& params,
-                                   const RandomInstanceOptions& opt) {
+MpcProblem random_scenario_problem(std::mt19937_64& rng, const MpcParams& params, const RandomInstanceOptions& opt) {
   static const double kPreferences[4] = {17.0, 14.0, 11.0, 8.0};
   MpcProblem pb;
   pb.params = params;
@@ -63,8 +62,7 @@ MpcProblem random_scenario_problem(std::mt19937_64& rng, const MpcParams& params
   pb.v_ref_mps = kPreferences[std::uniform_int_distribution<int>(0, 3)(rng)];
   pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, params);
   if (opt.num_neighbours >= 1)  // the impeding vehicle, ahead on the right lane
-    pb.neighbours.push_back(make_neighbour(params, "iv", s0 + uniform(rng, 10.0, 90.0), 5.0,
-                                           0.0, 0.0, 0));
+    pb.neighbours.push_back(make_neighbour(params, "iv", s0 + uniform(rng, 10.0, 90.0), 5.0, 0.0, 0.0, 0));
   for (int j = 1; j < opt.num_neighbours; ++j) {
     // Other CAVs in the platoon, about 15 m apart, ahead or behind.
     const int slot = std::uniform_int_distribution<int>(-2, 2)(rng);
@@ -76,9 +74,8 @@ MpcProblem random_scenario_problem(std::mt19937_64& rng, const MpcParams& params
       command = 1 - lane;
       l = lane + (command - lane) * uniform(rng, 0.0, 0.5);
     }
-    pb.neighbours.push_back(make_neighbour(params, "cav" + std::to_string(j), s,
-                                           uniform(rng, 0.0, 17.0), uniform(rng, -1.0, 1.0),
-                                           l, command));
+    pb.neighbours.push_back(make_neighbour(params, "cav" + std::to_string(j), s, uniform(rng, 0.0, 17.0),
+                                           uniform(rng, -1.0, 1.0), l, command));
   }
   return pb;
 }
@@ -159,8 +156,7 @@ PaperScenarioRun run_paper_scenario(const PaperScenarioOptions& opt) {
         v.s_m += v.speed_mps * plant_dt;
         continue;
       }
-      const auto it = std::find_if(r.plans.begin(), r.plans.end(),
-                                   [&](const CavPlan& p) { return p.id == v.id; });
+      const auto it = std::find_if(r.plans.begin(), r.plans.end(), [&](const CavPlan& p) { return p.id == v.id; });
       v = advance_ideal(v, *it, opt.planner.mpc.model, plant_dt);
     }
     for (size_t a = 0; a < vehicles.size(); ++a)

@@ -7,8 +7,7 @@ namespace gnep::planner {
 
 IntentBoard::IntentBoard(V2vChannelOptions options) : options_(options), rng_(options.seed) {}
 
-void IntentBoard::post(const Intention& intention, int64_t step,
-                       const std::vector<std::string>& receivers) {
+void IntentBoard::post(const Intention& intention, int64_t step, const std::vector<std::string>& receivers) {
   std::bernoulli_distribution lose(options_.loss_probability);
   const auto shared = std::make_shared<const Intention>(intention);
   auto& from_sender = links_[intention.vehicle_id];
@@ -41,8 +40,8 @@ std::shared_ptr<const Intention> IntentBoard::latest(const std::string& receiver
   return best ? best->intention : nullptr;
 }
 
-std::vector<State> shift_intention_states(const Intention& in, const ModelParams& model,
-                                          double now_s, double dt_s, int T) {
+std::vector<State> shift_intention_states(const Intention& in, const ModelParams& model, double now_s, double dt_s,
+                                          int T) {
   const int n = static_cast<int>(in.controls.size());
   const double offset = now_s - in.plan_time_s;
   // Every sample sits the same fraction into a step of the intention when
@@ -73,8 +72,7 @@ std::vector<State> shift_intention_states(const Intention& in, const ModelParams
   return out;
 }
 
-NeighbourTrajectory shift_intention(const Intention& in, const ModelParams& model, double now_s,
-                                    double dt_s, int T) {
+NeighbourTrajectory shift_intention(const Intention& in, const ModelParams& model, double now_s, double dt_s, int T) {
   NeighbourTrajectory nb;
   nb.id = in.vehicle_id;
   nb.length_m = in.length_m;

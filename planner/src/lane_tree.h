@@ -13,10 +13,10 @@
 namespace gnep::planner::detail {
 
 struct LaneTreeNode {
-  int depth = 0;    // k
+  int depth = 0;  // k
   int parent = -1;
-  int command = 0;  // u_{k-1}; at the root the command applied until now
-  int change = 0;   // |u_{k-1} - u_{k-2}|: (10) applies at step k-1
+  int command = 0;              // u_{k-1}; at the root the command applied until now
+  int change = 0;               // |u_{k-1} - u_{k-2}|: (10) applies at step k-1
   double l = 0.0, l_dot = 0.0;  // lateral state at step k
   // Lane terms of (2a) over steps < k (with the terminal term at k = T), and
   // the smallest full lateral cost of a sequence below (inf: none).

@@ -67,8 +67,8 @@ void LongitudinalQp::add_row(const QpRow& row) {
   if (row.kind == RowKind::kSpeed) term = v_at_ + row.k;
   if (row.kind == RowKind::kPosition) term = s_at_ + row.k;
   const int slack_term = row.slack >= 0 ? T_ + row.slack : zero_at_;
-  StoredRow s{row.kind, row.k, row.slack, term, slack_term, row.sign * inv,
-              row.slack >= 0 ? inv : 0.0, row.rhs * inv, 0.0};
+  StoredRow s{row.kind,      row.k, row.slack, term, slack_term, row.sign * inv, row.slack >= 0 ? inv : 0.0,
+              row.rhs * inv, 0.0};
   s.tol = settings_.feasibility_tol * (1.0 + std::abs(s.rhs_n));
   if (static_cast<int>(rows_.size()) == m_) {
     rows_.push_back(s);
@@ -114,10 +114,17 @@ double LongitudinalQp::value(const StoredRow& r) const {
 double LongitudinalQp::dot(const StoredRow& r, const Eigen::VectorXd& v) const {
   double q = 0.0;
   switch (r.kind) {
-    case RowKind::kSlackOnly: break;
-    case RowKind::kCommand: q = v(r.k); break;
-    case RowKind::kSpeed: q = V_.row(r.k).head(r.k).dot(v.head(r.k)); break;
-    case RowKind::kPosition: q = S_.row(r.k).head(r.k).dot(v.head(r.k)); break;
+    case RowKind::kSlackOnly:
+      break;
+    case RowKind::kCommand:
+      q = v(r.k);
+      break;
+    case RowKind::kSpeed:
+      q = V_.row(r.k).head(r.k).dot(v.head(r.k));
+      break;
+    case RowKind::kPosition:
+      q = S_.row(r.k).head(r.k).dot(v.head(r.k));
+      break;
   }
   double out = r.sign_n * q;
   if (r.slack >= 0) out += r.slack_n * v(T_ + r.slack);
@@ -168,8 +175,7 @@ int LongitudinalQp::most_violated() {
 
 QpStatus LongitudinalQp::solve(double cutoff) {
   if (!convex_) return QpStatus::kNotConvex;
-  const int max_iterations =
-      settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n_ + m_) + 100;
+  const int max_iterations = settings_.max_iterations > 0 ? settings_.max_iterations : 10 * (n_ + m_) + 100;
   int budget = max_iterations;
   bool moved = false;
   while (true) {

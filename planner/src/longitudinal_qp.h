@@ -92,10 +92,10 @@ class LongitudinalQp {
     int k;
     int slack;
     int term, slack_term;  // indices into quantities_
-    double sign_n;   // sign / ||row||
-    double slack_n;  // 1 / ||row|| when there is a slack, else 0
-    double rhs_n;    // rhs / ||row||
-    double tol;      // violation tolerance
+    double sign_n;         // sign / ||row||
+    double slack_n;        // 1 / ||row|| when there is a slack, else 0
+    double rhs_n;          // rhs / ||row||
+    double tol;            // violation tolerance
   };
 
   // Refreshes quantities_ from x_: one pass of the [s, v, a] recursion.

@@ -25,8 +25,7 @@ int Miqp::add_row(std::string name, double lower, double upper) {
 
 double Miqp::objective(const std::vector<double>& x) const {
   double f = constant;
-  for (const Triplet& t : hessian)
-    f += (t.row == t.col ? 0.5 : 1.0) * t.value * x[t.row] * x[t.col];
+  for (const Triplet& t : hessian) f += (t.row == t.col ? 0.5 : 1.0) * t.value * x[t.row] * x[t.col];
   for (int i = 0; i < num_variables(); ++i) f += linear[i] * x[i];
   return f;
 }
@@ -35,12 +34,10 @@ double Miqp::max_violation(const std::vector<double>& x) const {
   std::vector<double> ax(static_cast<size_t>(num_rows()), 0.0);
   for (const Triplet& t : rows) ax[t.row] += t.value * x[t.col];
   double worst = 0.0;
-  for (int r = 0; r < num_rows(); ++r)
-    worst = std::max({worst, row_lower[r] - ax[r], ax[r] - row_upper[r]});
+  for (int r = 0; r < num_rows(); ++r) worst = std::max({worst, row_lower[r] - ax[r], ax[r] - row_upper[r]});
   for (int i = 0; i < num_variables(); ++i) {
     worst = std::max({worst, var_lower[i] - x[i], x[i] - var_upper[i]});
-    if (variable_types[i] != VariableType::kContinuous)
-      worst = std::max(worst, std::abs(x[i] - std::round(x[i])));
+    if (variable_types[i] != VariableType::kContinuous) worst = std::max(worst, std::abs(x[i] - std::round(x[i])));
   }
   return worst;
 }
@@ -66,35 +63,30 @@ class BigMBuilder {
   }
 
  private:
-  static std::string at(const char* name, int k) {
-    return std::string(name) + "[" + std::to_string(k) + "]";
-  }
+  static std::string at(const char* name, int k) { return std::string(name) + "[" + std::to_string(k) + "]"; }
 
   void add_variables() {
     static const char* kStateNames[kStateDim] = {"s", "v", "a", "l", "l_dot"};
     for (int k = 0; k <= T_; ++k)
       for (int c = 0; c < kStateDim; ++c) {
         const bool given = k == 0;  // x_0 is the measured state
-        m_.add_variable(at(kStateNames[c], k), VariableType::kContinuous,
-                        given ? pb_.x0(c) : -kInf, given ? pb_.x0(c) : kInf);
+        m_.add_variable(at(kStateNames[c], k), VariableType::kContinuous, given ? pb_.x0(c) : -kInf,
+                        given ? pb_.x0(c) : kInf);
       }
     for (int k = 0; k < T_; ++k)
-      m_.add_variable(at("u_a", k), VariableType::kContinuous, p_.u_a_min_mps2,
-                      p_.u_a_max_mps2);
+      m_.add_variable(at("u_a", k), VariableType::kContinuous, p_.u_a_min_mps2, p_.u_a_max_mps2);
     const double held = pb_.previous_lane_command;
     for (int k = 0; k < T_; ++k)
       m_.add_variable(at("u_l", k), VariableType::kInteger, pb_.hold_lane ? held : 0.0,
                       pb_.hold_lane ? held : p_.num_lanes - 1.0);
-    static const char* kSlackNames[kNumSlacks] = {"eps_lane_speed", "eps_speed_bound",
-                                                  "eps_collision"};
+    static const char* kSlackNames[kNumSlacks] = {"eps_lane_speed", "eps_speed_bound", "eps_collision"};
     for (const char* s : kSlackNames) m_.add_variable(s, VariableType::kContinuous, 0.0, kInf);
-    static const char* kBinaryNames[BigMLayout::kNumBinaries] = {
-        "lambda", "mu_below", "mu_above", "sigma_front", "sigma_rear"};
+    static const char* kBinaryNames[BigMLayout::kNumBinaries] = {"lambda", "mu_below", "mu_above", "sigma_front",
+                                                                 "sigma_rear"};
     for (int j = 0; j < L_.num_neighbours; ++j)
       for (int k = 1; k <= T_; ++k)
         for (const char* b : kBinaryNames)
-          m_.add_variable(std::string(b) + "[" + std::to_string(j) + "][" +
-                              std::to_string(k) + "]",
+          m_.add_variable(std::string(b) + "[" + std::to_string(j) + "][" + std::to_string(k) + "]",
                           VariableType::kBinary, 0.0, 1.0);
   }
 
@@ -148,8 +140,7 @@ class BigMBuilder {
     const LinearModel& d = resp_.model;
     for (int k = 0; k < T_; ++k)
       for (int c = 0; c < kStateDim; ++c) {
-        const int r = m_.add_row("dynamics[" + std::to_string(k) + "][" +
-                                     std::to_string(c) + "]", 0.0, 0.0);
+        const int r = m_.add_row("dynamics[" + std::to_string(k) + "][" + std::to_string(c) + "]", 0.0, 0.0);
         coef(r, L_.state(k + 1, c), 1.0);
         for (int i = 0; i < kStateDim; ++i) coef(r, L_.state(k, i), -d.A(c, i));
         coef(r, L_.accel_command(k), -d.B(c, kUa));

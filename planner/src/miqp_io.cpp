@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -59,8 +59,7 @@ class Reader {
   std::vector<double> reals(const json& v, const std::string& field) const {
     if (!v.is_array()) fail(field, "an array of numbers");
     std::vector<double> out;
-    for (size_t i = 0; i < v.size(); ++i)
-      out.push_back(real(v[i], field + "[" + std::to_string(i) + "]", 0.0));
+    for (size_t i = 0; i < v.size(); ++i) out.push_back(real(v[i], field + "[" + std::to_string(i) + "]", 0.0));
     return out;
   }
   std::vector<Triplet> triplets(const json& v, const std::string& field) const {
@@ -83,23 +82,36 @@ json params_to_json(const MpcParams& p) {
   const SlackWeights& s = p.slack_weights;
   return {{"horizon_steps", p.horizon_steps},
           {"dt_s", p.dt_s},
-          {"model", {{"tau_s", p.model.tau_s}, {"lateral_gain", p.model.lateral_gain},
-                     {"omega_n_radps", p.model.omega_n_radps}, {"zeta", p.model.zeta}}},
-          {"weights", {{"speed", w.speed}, {"accel", w.accel}, {"lane", w.lane},
-                       {"terminal_position", w.terminal_position},
-                       {"terminal_speed", w.terminal_speed},
-                       {"terminal_accel", w.terminal_accel},
-                       {"terminal_lane", w.terminal_lane}}},
-          {"slack_weights", {{"lane_speed", s.lane_speed}, {"speed_bound", s.speed_bound},
-                             {"collision", s.collision}, {"quadratic", s.quadratic}}},
-          {"v_min_mps", p.v_min_mps}, {"v_max_mps", p.v_max_mps},
-          {"u_a_min_mps2", p.u_a_min_mps2}, {"u_a_max_mps2", p.u_a_max_mps2},
+          {"model",
+           {{"tau_s", p.model.tau_s},
+            {"lateral_gain", p.model.lateral_gain},
+            {"omega_n_radps", p.model.omega_n_radps},
+            {"zeta", p.model.zeta}}},
+          {"weights",
+           {{"speed", w.speed},
+            {"accel", w.accel},
+            {"lane", w.lane},
+            {"terminal_position", w.terminal_position},
+            {"terminal_speed", w.terminal_speed},
+            {"terminal_accel", w.terminal_accel},
+            {"terminal_lane", w.terminal_lane}}},
+          {"slack_weights",
+           {{"lane_speed", s.lane_speed},
+            {"speed_bound", s.speed_bound},
+            {"collision", s.collision},
+            {"quadratic", s.quadratic}}},
+          {"v_min_mps", p.v_min_mps},
+          {"v_max_mps", p.v_max_mps},
+          {"u_a_min_mps2", p.u_a_min_mps2},
+          {"u_a_max_mps2", p.u_a_max_mps2},
           {"lane_tolerance", p.lane_tolerance},
           {"lane_change_min_speed_mps", p.lane_change_min_speed_mps},
           {"lane_change_speed_tolerance", p.lane_change_speed_tolerance},
-          {"gap_margin_m", p.gap_margin_m}, {"lane_width_m", p.lane_width_m},
+          {"gap_margin_m", p.gap_margin_m},
+          {"lane_width_m", p.lane_width_m},
           {"lateral_margin_lane", p.lateral_margin_lane},
-          {"reference_lane", p.reference_lane}, {"num_lanes", p.num_lanes}};
+          {"reference_lane", p.reference_lane},
+          {"num_lanes", p.num_lanes}};
 }
 
 MpcParams params_from_json(const json& j, const Reader& r, const std::string& path) {
@@ -156,8 +168,8 @@ MpcParams params_from_json(const json& j, const Reader& r, const std::string& pa
 json mpc_to_json(const MpcProblem& pb) {
   json nbs = json::array();
   for (const auto& nb : pb.neighbours) {
-    json j = {{"id", nb.id}, {"length_m", nb.length_m}, {"width_m", nb.width_m},
-              {"s_m", nb.s_m}, {"l_lane", nb.l_lane}};
+    json j = {
+        {"id", nb.id}, {"length_m", nb.length_m}, {"width_m", nb.width_m}, {"s_m", nb.s_m}, {"l_lane", nb.l_lane}};
     if (!nb.extra_gap_behind_m.empty()) j["extra_gap_behind_m"] = nb.extra_gap_behind_m;  // optional
     if (!nb.extra_gap_ahead_m.empty()) j["extra_gap_ahead_m"] = nb.extra_gap_ahead_m;     // optional
     nbs.push_back(std::move(j));
@@ -165,8 +177,10 @@ json mpc_to_json(const MpcProblem& pb) {
   json out = {{"params", params_to_json(pb.params)},
               {"x0", std::vector<double>(pb.x0.data(), pb.x0.data() + kStateDim)},
               {"previous_lane_command", pb.previous_lane_command},
-              {"v_ref_mps", pb.v_ref_mps}, {"s_ref_m", pb.s_ref_m},
-              {"ego_length_m", pb.ego_length_m}, {"ego_width_m", pb.ego_width_m},
+              {"v_ref_mps", pb.v_ref_mps},
+              {"s_ref_m", pb.s_ref_m},
+              {"ego_length_m", pb.ego_length_m},
+              {"ego_width_m", pb.ego_width_m},
               {"neighbours", nbs}};
   if (pb.hold_lane) out["hold_lane"] = true;  // optional, default false
   return out;
@@ -224,14 +238,14 @@ const char* type_code(VariableType t) {
 json miqp_to_json(const Miqp& m) {
   json vars = json::array(), rows = json::array(), hess = json::array(), coef = json::array();
   for (int i = 0; i < m.num_variables(); ++i)
-    vars.push_back({m.variable_names[i], type_code(m.variable_types[i]), number(m.var_lower[i]),
-                    number(m.var_upper[i])});
+    vars.push_back(
+        {m.variable_names[i], type_code(m.variable_types[i]), number(m.var_lower[i]), number(m.var_upper[i])});
   for (int r = 0; r < m.num_rows(); ++r)
     rows.push_back({m.row_names[r], number(m.row_lower[r]), number(m.row_upper[r])});
   for (const Triplet& t : m.hessian) hess.push_back({t.row, t.col, t.value});
   for (const Triplet& t : m.rows) coef.push_back({t.row, t.col, t.value});
-  return {{"variables", vars}, {"hessian", hess}, {"linear", m.linear},
-          {"constant", m.constant}, {"rows", rows}, {"coefficients", coef}};
+  return {{"variables", vars},      {"hessian", hess}, {"linear", m.linear},
+          {"constant", m.constant}, {"rows", rows},    {"coefficients", coef}};
 }
 
 Miqp miqp_from_json(const json& j, const Reader& r) {
@@ -247,23 +261,23 @@ Miqp miqp_from_json(const json& j, const Reader& r) {
     const std::string t = v[1].get<std::string>();
     if (t != "C" && t != "B" && t != "I") r.fail(f, "type C, B or I");
     m.add_variable(v[0].get<std::string>(),
-                   t == "C" ? VariableType::kContinuous : t == "B" ? VariableType::kBinary : VariableType::kInteger,
+                   t == "C"   ? VariableType::kContinuous
+                   : t == "B" ? VariableType::kBinary
+                              : VariableType::kInteger,
                    r.real(v[2], f, -kInf), r.real(v[3], f, kInf));
   }
   const json& rows = r.at(j, "rows", "miqp.");
   if (!rows.is_array()) r.fail("miqp.rows", "an array");
   for (size_t i = 0; i < rows.size(); ++i) {
     const std::string f = "miqp.rows[" + std::to_string(i) + "]";
-    if (!rows[i].is_array() || rows[i].size() != 3 || !rows[i][0].is_string())
-      r.fail(f, "[name, lower, upper]");
+    if (!rows[i].is_array() || rows[i].size() != 3 || !rows[i][0].is_string()) r.fail(f, "[name, lower, upper]");
     m.add_row(rows[i][0].get<std::string>(), r.real(rows[i][1], f, -kInf), r.real(rows[i][2], f, kInf));
   }
   m.hessian = r.triplets(r.at(j, "hessian", "miqp."), "miqp.hessian");
   m.rows = r.triplets(r.at(j, "coefficients", "miqp."), "miqp.coefficients");
   m.linear = r.reals(r.at(j, "linear", "miqp."), "miqp.linear");
   m.constant = r.real(r.at(j, "constant", "miqp."), "miqp.constant", 0.0);
-  if (static_cast<int>(m.linear.size()) != m.num_variables())
-    r.fail("miqp.linear", "one value per variable");
+  if (static_cast<int>(m.linear.size()) != m.num_variables()) r.fail("miqp.linear", "one value per variable");
   for (const Triplet& t : m.hessian)
     if (t.row < 0 || t.col < 0 || t.row >= m.num_variables() || t.col > t.row)
       r.fail("miqp.hessian", "lower-triangle entries with valid variable indices");
@@ -325,7 +339,9 @@ class FieldTracker {
       case json::parse_event_t::key:
         if (!frames_.empty() && parsed.is_string()) frames_.back().key = parsed.get<std::string>();
         break;
-      case json::parse_event_t::value: count_element(); break;
+      case json::parse_event_t::value:
+        count_element();
+        break;
     }
     return true;
   }
@@ -333,8 +349,10 @@ class FieldTracker {
   std::string current() const {
     std::string path;
     for (const Frame& f : frames_) {
-      if (f.array) path += "[" + std::to_string(f.index + 1) + "]";  // the next element
-      else if (!f.key.empty()) path += (path.empty() ? "" : ".") + f.key;
+      if (f.array)
+        path += "[" + std::to_string(f.index + 1) + "]";  // the next element
+      else if (!f.key.empty())
+        path += (path.empty() ? "" : ".") + f.key;
     }
     return path;
   }
@@ -371,9 +389,12 @@ MiqpInstance instance_from_object(const json& j, const Reader& r) {
     r.fail("version", "the integer 1" + (j.contains("version") ? ", got " + j["version"].dump() : std::string()));
   MiqpInstance inst;
   if (j.contains("mpc")) inst.mpc = mpc_from_json(j["mpc"], r);
-  if (j.contains("miqp")) inst.miqp = miqp_from_json(j["miqp"], r);
-  else if (inst.mpc) inst.miqp = build_big_m_miqp(*inst.mpc);
-  else r.fail("miqp", "\"miqp\" or \"mpc\" to be present");
+  if (j.contains("miqp"))
+    inst.miqp = miqp_from_json(j["miqp"], r);
+  else if (inst.mpc)
+    inst.miqp = build_big_m_miqp(*inst.mpc);
+  else
+    r.fail("miqp", "\"miqp\" or \"mpc\" to be present");
   if (j.contains("reference")) {
     const json& ref = r.object(j["reference"], "reference");
     const json& objective = r.at(ref, "objective", "reference.");

@@ -46,8 +46,8 @@ void require_positive_up_to(double v, double hi, const Name& field, const char* 
 
 void require_integer_in(long long v, long long lo, long long hi, const char* field) {
   if (v >= lo && v <= hi) return;
-  throw ProblemError(field, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                                std::to_string(v));
+  throw ProblemError(
+      field, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
 }
 
 double square(double x) { return x * x; }
@@ -63,14 +63,12 @@ void validate_model(const ModelParams& m) {
 void validate_weights(const MpcParams& p) {
   using limits::kMaxWeight;
   const CostWeights& w = p.weights;
-  for (const auto& [v, name] : {std::pair{w.speed, "speed"}, std::pair{w.lane, "lane"},
-                                std::pair{w.terminal_position, "terminal_position"},
-                                std::pair{w.terminal_speed, "terminal_speed"},
-                                std::pair{w.terminal_accel, "terminal_accel"},
-                                std::pair{w.terminal_lane, "terminal_lane"}})
+  for (const auto& [v, name] :
+       {std::pair{w.speed, "speed"}, std::pair{w.lane, "lane"}, std::pair{w.terminal_position, "terminal_position"},
+        std::pair{w.terminal_speed, "terminal_speed"}, std::pair{w.terminal_accel, "terminal_accel"},
+        std::pair{w.terminal_lane, "terminal_lane"}})
     require_in(v, 0.0, kMaxWeight, [n = name] { return std::string("params.weights.") + n; });
-  require_in(w.accel, limits::kMinConvexWeight, kMaxWeight, "params.weights.accel",
-             " (> 0 for strict convexity)");
+  require_in(w.accel, limits::kMinConvexWeight, kMaxWeight, "params.weights.accel", " (> 0 for strict convexity)");
   const SlackWeights& s = p.slack_weights;
   for (const auto& [v, name] : {std::pair{s.lane_speed, "lane_speed"}, std::pair{s.speed_bound, "speed_bound"},
                                 std::pair{s.collision, "collision"}})
@@ -146,19 +144,17 @@ void validate_neighbour(const NeighbourTrajectory& nb, const MpcParams& p, size_
 
 }  // namespace
 
-double default_terminal_reference(const State& x0, double v_ref_mps,
-                                  const MpcParams& params) {
+double default_terminal_reference(const State& x0, double v_ref_mps, const MpcParams& params) {
   return x0(kS) + v_ref_mps * params.horizon_steps * params.dt_s;
 }
 
 void validate(const MpcProblem& pb) {
   const MpcParams& p = pb.params;
   validate_params(p);
-  require(pb.previous_lane_command >= 0 && pb.previous_lane_command < p.num_lanes,
-          "previous_lane_command", "a lane in [0, num_lanes)");
+  require(pb.previous_lane_command >= 0 && pb.previous_lane_command < p.num_lanes, "previous_lane_command",
+          "a lane in [0, num_lanes)");
   validate_state(pb);
-  for (size_t j = 0; j < pb.neighbours.size(); ++j)
-    validate_neighbour(pb.neighbours[j], p, j);
+  for (size_t j = 0; j < pb.neighbours.size(); ++j) validate_neighbour(pb.neighbours[j], p, j);
 }
 
 ObstacleGeometry obstacle_geometry(const MpcProblem& pb, int j) {
@@ -166,8 +162,7 @@ ObstacleGeometry obstacle_geometry(const MpcProblem& pb, int j) {
   const double w = pb.params.lane_width_m;
   ObstacleGeometry g;
   g.half_length_m = 0.5 * (pb.ego_length_m + nb.length_m);
-  g.half_band_lane = 0.5 * nb.width_m / w + 0.5 * pb.ego_width_m / w +
-                     pb.params.lateral_margin_lane;
+  g.half_band_lane = 0.5 * nb.width_m / w + 0.5 * pb.ego_width_m / w + pb.params.lateral_margin_lane;
   return g;
 }
 
@@ -179,17 +174,15 @@ double collision_reach(const MpcProblem& pb, int j, int k, GapSide side) {
   return reach;
 }
 
-std::vector<State> simulate(const MpcProblem& pb, const std::vector<double>& u_a,
-                            const std::vector<int>& u_l) {
+std::vector<State> simulate(const MpcProblem& pb, const std::vector<double>& u_a, const std::vector<int>& u_l) {
   return simulate(pb, discretize_zoh(pb.params.model, pb.params.dt_s), u_a, u_l);
 }
 
-std::vector<State> simulate(const MpcProblem& pb, const LinearModel& d,
-                            const std::vector<double>& u_a, const std::vector<int>& u_l) {
+std::vector<State> simulate(const MpcProblem& pb, const LinearModel& d, const std::vector<double>& u_a,
+                            const std::vector<int>& u_l) {
   std::vector<State> x(u_a.size() + 1);
   x[0] = pb.x0;
-  for (size_t k = 0; k < u_a.size(); ++k)
-    x[k + 1] = d.A * x[k] + d.B * Control(u_a[k], u_l[k]);
+  for (size_t k = 0; k < u_a.size(); ++k) x[k + 1] = d.A * x[k] + d.B * Control(u_a[k], u_l[k]);
   return x;
 }
 
@@ -219,8 +212,8 @@ bool lane_sequence_admissible(const MpcProblem& pb, const std::vector<int>& u_l)
   return admissible_with(pb, discretize_zoh(pb.params.model, pb.params.dt_s), u_l);
 }
 
-double tracking_cost(const MpcProblem& pb, const std::vector<State>& x,
-                     const std::vector<double>& u_a, const std::vector<int>& u_l) {
+double tracking_cost(const MpcProblem& pb, const std::vector<State>& x, const std::vector<double>& u_a,
+                     const std::vector<int>& u_l) {
   const CostWeights& q = pb.params.weights;
   const double lref = pb.params.reference_lane;
   const int T = pb.params.horizon_steps;
@@ -237,15 +230,13 @@ double tracking_cost(const MpcProblem& pb, const std::vector<State>& x,
   return J;
 }
 
-FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb,
-                                               const std::vector<double>& u_a,
+FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb, const std::vector<double>& u_a,
                                                const std::vector<int>& u_l) {
   return evaluate_fixed_controls(pb, discretize_zoh(pb.params.model, pb.params.dt_s), u_a, u_l);
 }
 
 FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb, const LinearModel& d,
-                                               const std::vector<double>& u_a,
-                                               const std::vector<int>& u_l) {
+                                               const std::vector<double>& u_a, const std::vector<int>& u_l) {
   const MpcParams& p = pb.params;
   const int T = p.horizon_steps;
   FixedControlEvaluation ev;
@@ -257,14 +248,12 @@ FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb, const Linea
   double* eps = ev.slacks;
   int prev = pb.previous_lane_command;
   for (int k = 0; k < T; ++k) {  // (10): v_k + eps_1 >= v_low (|du| - gamma)
-    const double need = p.lane_change_min_speed_mps *
-                        (std::abs(u_l[k] - prev) - p.lane_change_speed_tolerance);
+    const double need = p.lane_change_min_speed_mps * (std::abs(u_l[k] - prev) - p.lane_change_speed_tolerance);
     eps[kSlackLaneSpeed] = std::max(eps[kSlackLaneSpeed], need - x[k](kV));
     prev = u_l[k];
   }
   for (int k = 1; k <= T; ++k) {
-    eps[kSlackSpeedBound] = std::max({eps[kSlackSpeedBound], p.v_min_mps - x[k](kV),
-                                      x[k](kV) - p.v_max_mps});
+    eps[kSlackSpeedBound] = std::max({eps[kSlackSpeedBound], p.v_min_mps - x[k](kV), x[k](kV) - p.v_max_mps});
   }
   for (size_t j = 0; j < pb.neighbours.size(); ++j) {
     const auto& nb = pb.neighbours[j];
@@ -280,8 +269,7 @@ FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& pb, const Linea
   const SlackWeights& w = p.slack_weights;
   const double lin[kNumSlacks] = {w.lane_speed, w.speed_bound, w.collision};
   ev.cost = tracking_cost(pb, x, u_a, u_l);
-  for (int i = 0; i < kNumSlacks; ++i)
-    ev.cost += lin[i] * eps[i] + w.quadratic * eps[i] * eps[i];
+  for (int i = 0; i < kNumSlacks; ++i) ev.cost += lin[i] * eps[i] + w.quadratic * eps[i] * eps[i];
   return ev;
 }
 

@@ -16,11 +16,9 @@ struct Candidate {
 };
 
 void check(const NeighbourSelectionOptions& o, int num_lanes) {
-  if (!(o.range_m >= 0.0))
-    throw std::invalid_argument("NeighbourSelectionOptions.range_m: expected >= 0");
+  if (!(o.range_m >= 0.0)) throw std::invalid_argument("NeighbourSelectionOptions.range_m: expected >= 0");
   if (o.preceding_per_lane < 0 || o.trailing_per_lane < 0)
-    throw std::invalid_argument(
-        "NeighbourSelectionOptions.preceding_per_lane/trailing_per_lane: expected >= 0");
+    throw std::invalid_argument("NeighbourSelectionOptions.preceding_per_lane/trailing_per_lane: expected >= 0");
   if (num_lanes < 1) throw std::invalid_argument("select_neighbours: expected num_lanes >= 1");
 }
 
@@ -32,8 +30,7 @@ int lane_of(double l_lane, int num_lanes) {
 
 std::vector<SelectedNeighbour> select_neighbours(const VehicleObservation& ego,
                                                  const std::vector<VehicleObservation>& all,
-                                                 const NeighbourSelectionOptions& options,
-                                                 int num_lanes) {
+                                                 const NeighbourSelectionOptions& options, int num_lanes) {
   check(options, num_lanes);
   const int ego_lane = lane_of(ego.l_lane, num_lanes);
   std::vector<Candidate> candidates;
@@ -108,9 +105,9 @@ std::vector<SelectedNeighbour> NeighbourIndex::select(const VehicleObservation& 
   };
   for (int lane = std::max(0, ego_lane - 1); lane <= std::min(num_lanes_ - 1, ego_lane + 1); ++lane) {
     const std::vector<Entry>& entries = lanes_[static_cast<size_t>(lane)];
-    const long first_ahead = std::lower_bound(entries.begin(), entries.end(), ego.s_m,
-                                              [](const Entry& e, double s) { return e.s_m < s; }) -
-                             entries.begin();
+    const long first_ahead =
+        std::lower_bound(entries.begin(), entries.end(), ego.s_m, [](const Entry& e, double s) { return e.s_m < s; }) -
+        entries.begin();
     take_nearest(entries, first_ahead, +1, lane, true, options.preceding_per_lane);
     take_nearest(entries, first_ahead - 1, -1, lane, false, options.trailing_per_lane);
   }

@@ -40,17 +40,14 @@ class SearchLimits {
     return reason_ != SolveStatus::kOptimal;
   }
 
-  double elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
 
   // True if a node QP's status is a failure, which is recorded for report():
   // Infeasible (numerical, see SolveInfo::infeasible_nodes), an iteration
   // limit, or a Hessian found not positive definite.
   bool node_failed(QpStatus st) {
     if (st == QpStatus::kInfeasible) ++infeasible_nodes_;
-    const bool failed =
-        st == QpStatus::kInfeasible || st == QpStatus::kIterationLimit || st == QpStatus::kNotConvex;
+    const bool failed = st == QpStatus::kInfeasible || st == QpStatus::kIterationLimit || st == QpStatus::kNotConvex;
     numerical_error_ = numerical_error_ || failed;
     return failed;
   }

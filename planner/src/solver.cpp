@@ -4,25 +4,34 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gnep/core/thread_clock.h"
 #include "gnep/planner/bonmin_backend.h"
 #include "gnep/planner/branch_and_bound.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/gurobi_backend.h"
-#include "gnep/core/thread_clock.h"
 
 namespace gnep::planner {
 
 const char* to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::kOptimal: return "Optimal";
-    case SolveStatus::kTimeLimitWithIncumbent: return "TimeLimitWithIncumbent";
-    case SolveStatus::kTimeLimitNoIncumbent: return "TimeLimitNoIncumbent";
-    case SolveStatus::kNodeLimitWithIncumbent: return "NodeLimitWithIncumbent";
-    case SolveStatus::kNodeLimitNoIncumbent: return "NodeLimitNoIncumbent";
-    case SolveStatus::kInfeasible: return "Infeasible";
-    case SolveStatus::kNumericalError: return "NumericalError";
-    case SolveStatus::kInvalidProblem: return "InvalidProblem";
-    case SolveStatus::kBackendUnavailable: return "BackendUnavailable";
+    case SolveStatus::kOptimal:
+      return "Optimal";
+    case SolveStatus::kTimeLimitWithIncumbent:
+      return "TimeLimitWithIncumbent";
+    case SolveStatus::kTimeLimitNoIncumbent:
+      return "TimeLimitNoIncumbent";
+    case SolveStatus::kNodeLimitWithIncumbent:
+      return "NodeLimitWithIncumbent";
+    case SolveStatus::kNodeLimitNoIncumbent:
+      return "NodeLimitNoIncumbent";
+    case SolveStatus::kInfeasible:
+      return "Infeasible";
+    case SolveStatus::kNumericalError:
+      return "NumericalError";
+    case SolveStatus::kInvalidProblem:
+      return "InvalidProblem";
+    case SolveStatus::kBackendUnavailable:
+      return "BackendUnavailable";
   }
   return "?";
 }
@@ -59,24 +68,28 @@ SolverKind parse_solver_kind(const std::string& name) {
   if (name == "bonmin") return SolverKind::kBonmin;
   if (name == "enumeration") return SolverKind::kEnumeration;
   if (name == "gurobi") return SolverKind::kGurobi;
-  throw std::invalid_argument("solver: expected one of bnb, bnb-classic, bonmin, enumeration, gurobi; got '" +
-                              name + "'");
+  throw std::invalid_argument("solver: expected one of bnb, bnb-classic, bonmin, enumeration, gurobi; got '" + name +
+                              "'");
 }
 
 const char* to_string(SolverKind k) {
   switch (k) {
-    case SolverKind::kBranchAndBound: return "bnb";
-    case SolverKind::kBranchAndBoundClassic: return "bnb-classic";
-    case SolverKind::kBonmin: return "bonmin";
-    case SolverKind::kEnumeration: return "enumeration";
-    case SolverKind::kGurobi: return "gurobi";
+    case SolverKind::kBranchAndBound:
+      return "bnb";
+    case SolverKind::kBranchAndBoundClassic:
+      return "bnb-classic";
+    case SolverKind::kBonmin:
+      return "bonmin";
+    case SolverKind::kEnumeration:
+      return "enumeration";
+    case SolverKind::kGurobi:
+      return "gurobi";
   }
   return "?";
 }
 
 WarmStart plan_warm_start(const std::vector<double>& u_a, const std::vector<int>& u_l,
-                          const std::vector<std::string>& neighbour_ids,
-                          const std::vector<std::vector<Side>>& sides) {
+                          const std::vector<std::string>& neighbour_ids, const std::vector<std::vector<Side>>& sides) {
   WarmStart w;
   w.u_a = u_a;
   w.u_l = u_l;
@@ -85,8 +98,7 @@ WarmStart plan_warm_start(const std::vector<double>& u_a, const std::vector<int>
   return w;
 }
 
-MpcSolution extract_solution(const MpcProblem& pb, const BigMLayout& L,
-                             const MiqpResult& res) {
+MpcSolution extract_solution(const MpcProblem& pb, const BigMLayout& L, const MiqpResult& res) {
   MpcSolution sol;
   sol.info = res.info;
   if (!has_solution(res.info.status) || res.x.empty()) return sol;
@@ -112,9 +124,7 @@ namespace {
 
 using MiqpBackend = MiqpResult (*)(const Miqp&, const SolverOptions&);
 
-MiqpResult bonmin_default(const Miqp& m, const SolverOptions& s) {
-  return solve_with_bonmin(m, s);
-}
+MiqpResult bonmin_default(const Miqp& m, const SolverOptions& s) { return solve_with_bonmin(m, s); }
 
 // Any backend that solves the Big-M MIQP itself.
 class BigMSolver final : public MpcSolver {
@@ -136,8 +146,7 @@ class BigMSolver final : public MpcSolver {
       return bad;
     }
     MpcSolution sol = extract_solution(problem, layout, backend_(miqp, settings_));
-    sol.info.solve_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    sol.info.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (settings_.measure_cpu_time) sol.info.cpu_time_s = core::thread_cpu_seconds() - cpu;
     return sol;
   }
@@ -152,7 +161,8 @@ class BigMSolver final : public MpcSolver {
 
 std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverOptions& settings) {
   switch (kind) {
-    case SolverKind::kBranchAndBound: return std::make_unique<BranchAndBoundSolver>(settings);
+    case SolverKind::kBranchAndBound:
+      return std::make_unique<BranchAndBoundSolver>(settings);
     case SolverKind::kBranchAndBoundClassic:
       return std::make_unique<ClassicBranchAndBoundSolver>(settings);
     case SolverKind::kBonmin:

@@ -77,8 +77,7 @@ LinearModel discretize_zoh(const ModelParams& params, double dt_s) {
   return d;
 }
 
-State propagate_ideal(const ModelParams& params, const State& x, double u_a,
-                      double u_l, double dt_s) {
+State propagate_ideal(const ModelParams& params, const State& x, double u_a, double u_l, double dt_s) {
   const LinearModel d = discretize_zoh(params, dt_s);
   return d.A * x + d.B * Control(u_a, u_l);
 }

@@ -1,26 +1,23 @@
 #pragma once
 // Helpers shared by the cosim tests: temporary folders, files and running the
 // gnep-cosim program as a user would.
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 namespace gnep::cosim::testing {
 
 inline std::filesystem::path fresh_temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("gnep_test_" + name + "_" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() / ("gnep_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
 }
 
-inline void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream(file) << text;
-}
+inline void write_text(const std::filesystem::path& file, const std::string& text) { std::ofstream(file) << text; }
 
 inline std::string read_text(const std::filesystem::path& file) {
   std::ifstream in(file);

@@ -38,8 +38,7 @@ bool within(double v, double lo, double hi) { return std::isfinite(v) && v >= lo
 
 void check_position(vil::PlanFrame frame, const PlanPosition& p) {
   const double l_bound = frame == vil::PlanFrame::kRoad ? vil::kMaxAbsLaneOffset : vil::kMaxAbsNetCoordinate_m;
-  require(within(p.s_or_x_m, -vil::kMaxAbsNetCoordinate_m, vil::kMaxAbsNetCoordinate_m),
-          "accepted s/x in range");
+  require(within(p.s_or_x_m, -vil::kMaxAbsNetCoordinate_m, vil::kMaxAbsNetCoordinate_m), "accepted s/x in range");
   require(within(p.l_or_y, -l_bound, l_bound), "accepted l/y in range");
 }
 

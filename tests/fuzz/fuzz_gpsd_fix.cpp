@@ -70,8 +70,7 @@ void check_heading(const vil::GnssFix& fix, const vil::PoseMeasurement& m) {
   require(m.heading_rad.has_value() == fix.track_deg.has_value(), "a heading exactly when the fix has a track");
   if (!fix.track_deg || !std::isfinite(*fix.track_deg)) return;
   const double h = *m.heading_rad;
-  require(std::isfinite(h) && h > -kPi && h <= kPi, "heading of a finite track is in (-pi, pi]",
-          std::to_string(h));
+  require(std::isfinite(h) && h > -kPi && h <= kPi, "heading of a finite track is in (-pi, pi]", std::to_string(h));
   // Beyond 1e6 degrees the conversion to radians alone rounds off more than
   // a tolerance worth stating; the range check above still applies there.
   if (std::abs(*fix.track_deg) <= 1e6) {
@@ -96,7 +95,8 @@ void check_wire(const vil::PoseMeasurement& m) {
   require(same_bits(g.time_s, m.time_s) && same_bits(g.geo.lat_deg, m.geo.lat_deg) &&
               same_bits(g.geo.lon_deg, m.geo.lon_deg) && g.frame == m.frame,
           "time and position survive the wire");
-  require(g.heading_rad.has_value() == m.heading_rad.has_value() && (!g.heading_rad || same_bits(*g.heading_rad, *m.heading_rad)),
+  require(g.heading_rad.has_value() == m.heading_rad.has_value() &&
+              (!g.heading_rad || same_bits(*g.heading_rad, *m.heading_rad)),
           "heading survives the wire");
   require(g.speed_mps.has_value() == m.speed_mps.has_value() && (!g.speed_mps || same_bits(*g.speed_mps, *m.speed_mps)),
           "speed survives the wire");
@@ -107,11 +107,12 @@ void run(const std::uint8_t* data, std::size_t size) {
   const vil::GnssFix fix = read_fix(in);
   const vil::PoseMeasurement m = vil::to_pose_measurement(fix);
   require(m.frame == vil::PositionFrame::kGeodetic, "the measurement is geodetic");
-  require(same_bits(m.time_s, fix.time_s) && same_bits(m.geo.lat_deg, fix.lat_deg) &&
-              same_bits(m.geo.lon_deg, fix.lon_deg),
-          "time and position are the fix's");
-  require(m.speed_mps.has_value() == fix.speed_mps.has_value() && (!m.speed_mps || same_bits(*m.speed_mps, *fix.speed_mps)),
-          "speed is the fix's");
+  require(
+      same_bits(m.time_s, fix.time_s) && same_bits(m.geo.lat_deg, fix.lat_deg) && same_bits(m.geo.lon_deg, fix.lon_deg),
+      "time and position are the fix's");
+  require(
+      m.speed_mps.has_value() == fix.speed_mps.has_value() && (!m.speed_mps || same_bits(*m.speed_mps, *fix.speed_mps)),
+      "speed is the fix's");
   require(!m.accel_mps2, "no acceleration from a fix");
   check_heading(fix, m);
   const bool valid = vil::pose_problem(m).empty();

@@ -81,8 +81,9 @@ void check_solution(const MpcProblem& p, const planner::MpcSolution& s, const ch
           "a solution has T controls and T + 1 states", solver);
   const double tol = 1e-6;
   for (int k = 0; k < T; ++k) {
-    require(std::isfinite(s.u_a[k]) && s.u_a[k] >= p.params.u_a_min_mps2 - tol && s.u_a[k] <= p.params.u_a_max_mps2 + tol,
-            "accelerations within [u_a_min, u_a_max]", solver);
+    require(
+        std::isfinite(s.u_a[k]) && s.u_a[k] >= p.params.u_a_min_mps2 - tol && s.u_a[k] <= p.params.u_a_max_mps2 + tol,
+        "accelerations within [u_a_min, u_a_max]", solver);
     require(s.u_l[k] >= 0 && s.u_l[k] < p.params.num_lanes, "lane commands on the road", solver);
   }
   for (const auto& x : s.states) require(x.allFinite(), "finite states", solver);
@@ -131,6 +132,5 @@ void run(const std::uint8_t* data, std::size_t size) {
 }  // namespace gnep::fuzz
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size,
-                                  "nothing but the reader's std::runtime_error is thrown");
+  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size, "nothing but the reader's std::runtime_error is thrown");
 }

@@ -19,10 +19,10 @@
 //    has a line; a protocol number is one of the ELM327's (0 to C) with a
 //    name.
 #include <cmath>
-#include <iterator>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <vector>

@@ -71,10 +71,9 @@ bool same_message(const PoseMessage& a, const PoseMessage& b) {
 bool differs_only_where_absent(const std::vector<std::uint8_t>& encoded, const std::uint8_t* received,
                                const PoseMessage& m) {
   const std::size_t payload = vil::kFrameHeaderBytes;
-  const std::pair<std::size_t, bool> optional_fields[] = {
-      {payload + 18, m.pose.heading_rad.has_value()},
-      {payload + 26, m.pose.speed_mps.has_value()},
-      {payload + 34, m.pose.accel_mps2.has_value()}};
+  const std::pair<std::size_t, bool> optional_fields[] = {{payload + 18, m.pose.heading_rad.has_value()},
+                                                          {payload + 26, m.pose.speed_mps.has_value()},
+                                                          {payload + 34, m.pose.accel_mps2.has_value()}};
   bool every_byte_equal = true;
   for (std::size_t i = 0; i < vil::kFrameHeaderBytes + vil::kPosePayloadBytes; ++i) {
     if (encoded[i] == received[i]) continue;
@@ -89,8 +88,8 @@ bool differs_only_where_absent(const std::vector<std::uint8_t>& encoded, const s
   return !every_byte_equal || std::equal(encoded.begin(), encoded.end(), received);
 }
 
-void check_round_trip(const vil::AuthKey& key, const PoseMessage& m, const std::uint8_t* received,
-                      std::size_t size, double now_s) {
+void check_round_trip(const vil::AuthKey& key, const PoseMessage& m, const std::uint8_t* received, std::size_t size,
+                      double now_s) {
   require(size == vil::kPoseFrameBytes, "accepted datagram has the pose frame's size");
   const std::vector<std::uint8_t> encoded = vil::encode_pose(key, m);
   require(encoded.size() == vil::kPoseFrameBytes, "encoded pose has the pose frame's size");

@@ -116,6 +116,5 @@ void run(const std::uint8_t* data, std::size_t size) {
 }  // namespace gnep::fuzz
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size,
-                                  "nothing but core::InputError is thrown");
+  return gnep::fuzz::run_guarded(gnep::fuzz::run, data, size, "nothing but core::InputError is thrown");
 }

@@ -49,8 +49,8 @@ class FixedIntegerTnlp final : public Ipopt::TNLP {
     }
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*,
-                          Ipopt::Index, bool, Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
+                          bool, Ipopt::Number*) override {
     for (Ipopt::Index i = 0; i < n; ++i) x[i] = std::clamp(0.0, lower_[i], upper_[i]);
     return true;
   }
@@ -75,7 +75,8 @@ class FixedIntegerTnlp final : public Ipopt::TNLP {
                   Ipopt::Index* col, Ipopt::Number* values) override {
     size_t i = 0;
     for (const auto& [rc, v] : jac_) {
-      if (values) values[i] = v;
+      if (values)
+        values[i] = v;
       else {
         row[i] = rc.first;
         col[i] = rc.second;
@@ -88,7 +89,8 @@ class FixedIntegerTnlp final : public Ipopt::TNLP {
               bool, Ipopt::Index, Ipopt::Index* row, Ipopt::Index* col, Ipopt::Number* values) override {
     size_t i = 0;
     for (const auto& [rc, v] : hess_) {
-      if (values) values[i] = obj_factor * v;
+      if (values)
+        values[i] = obj_factor * v;
       else {
         row[i] = rc.first;
         col[i] = rc.second;

@@ -32,8 +32,8 @@ EgoContext ego_at(double s, double v, double v_r) {
 }
 
 NeighbourTrajectory predict(const VehicleObservation& v, const EgoContext& ego,
-                            NeighbourRole role = NeighbourRole::kOther,
-                            const BaselinePredictorParams& c = kPaper, const MpcParams& p = {}) {
+                            NeighbourRole role = NeighbourRole::kOther, const BaselinePredictorParams& c = kPaper,
+                            const MpcParams& p = {}) {
   return BaselinePredictor(c).predict(v, role, ego, p);
 }
 
@@ -46,7 +46,7 @@ TEST(planner_baseline_predictor, AccelerationBandOnTheMeasurement) {
   EXPECT_EQ(baseline_acceleration(0.5, 14.0, 14.0, kPaper), 0.0);     // already at v_r
   EXPECT_EQ(baseline_acceleration(-0.35, 5.0, 14.0, kPaper), -2.94);  // braking while moving
   EXPECT_EQ(baseline_acceleration(-0.34, 5.0, 14.0, kPaper), 0.0);
-  EXPECT_EQ(baseline_acceleration(-2.0, 0.0, 14.0, kPaper), 0.0);     // standing: no reversing
+  EXPECT_EQ(baseline_acceleration(-2.0, 0.0, 14.0, kPaper), 0.0);  // standing: no reversing
 }
 
 // ---- (13b)-(13c): integration with the saturations ---------------------------------
@@ -59,7 +59,7 @@ TEST(planner_baseline_predictor, AcceleratesAtA0UpToTheSpeedLimit) {
   EXPECT_NEAR(nb.s_m[5], 100.0 + 10.0 * 2.0 + 0.5 * 1.15 * 4.0, 1e-12);  // t = 2 s: 122.3
   // Past the saturation: s = s0 + v_max t - (v_max - v)^2 / (2 a_0) = 100 + 136 - 49/2.3.
   EXPECT_NEAR(nb.s_m[20], 100.0 + 17.0 * 8.0 - 49.0 / 2.3, 1e-9);  // 214.696
-  EXPECT_NEAR(nb.s_m[20] - nb.s_m[19], 17.0 * 0.4, 1e-9);        // at the limit
+  EXPECT_NEAR(nb.s_m[20] - nb.s_m[19], 17.0 * 0.4, 1e-9);          // at the limit
 }
 
 TEST(planner_baseline_predictor, BrakesAtB0ToAStopAndNeverReverses) {
@@ -110,7 +110,6 @@ TEST(planner_baseline_predictor, AVehiclesOwnNoiseBandWidensTheBand) {
   EXPECT_DOUBLE_EQ(with_vehicle_noise_band(kPaper, human).accel_noise_band_mps2, 0.35);
 }
 
-
 TEST(planner_baseline_predictor, DesiredSpeedOfTheTrailingVehicle) {
   EXPECT_EQ(idm_desired_speed(10.0, 14.0), 14.0);  // slower than v_r: v_0 = v_r
   EXPECT_EQ(idm_desired_speed(16.0, 14.0), 16.0);  // faster: its own speed
@@ -143,8 +142,8 @@ TEST(planner_baseline_predictor, TrailingVehicleFollowsTheEgosPlanByHand) {
   // 15 m/s: gap 50 - 30 - 5 = 15 m, dv = 5, v_0 = v_r = 17.
   BaselinePredictorParams c = kPaper;
   c.idm_substep_s = 0.4;
-  const NeighbourTrajectory nb = predict(vehicle(30.0, 15.0), ego_at(50.0, 10.0, 17.0),
-                                         NeighbourRole::kImmediateTrailing, c);
+  const NeighbourTrajectory nb =
+      predict(vehicle(30.0, 15.0), ego_at(50.0, 10.0, 17.0), NeighbourRole::kImmediateTrailing, c);
   const double a = idm_acceleration(15.0, 5.0, 15.0, 17.0, c);
   EXPECT_NEAR(a, -7.479041844686355, 1e-9);
   EXPECT_NEAR(nb.s_m[1], 30.0 + 15.0 * 0.4 + 0.5 * a * 0.16, 1e-12);  // 35.4017
@@ -157,8 +156,7 @@ TEST(planner_baseline_predictor, TrailingVehicleSettlesBehindTheEgo) {
   // and ends near the IDM equilibrium gap s*(10, 0) / sqrt(1 - (10/17)^4) = 14.9 m,
   // never closer than s_0 = 4 m.
   const EgoContext ego = ego_at(50.0, 10.0, 17.0);
-  const NeighbourTrajectory nb =
-      predict(vehicle(30.0, 15.0), ego, NeighbourRole::kImmediateTrailing);
+  const NeighbourTrajectory nb = predict(vehicle(30.0, 15.0), ego, NeighbourRole::kImmediateTrailing);
   for (int k = 0; k <= 20; ++k) {
     const double gap = 50.0 + 10.0 * k * 0.4 - nb.s_m[k] - 5.0;
     EXPECT_GT(gap, 4.0) << k;
@@ -176,11 +174,9 @@ TEST(planner_baseline_predictor, TrailingVehicleStopsBehindAStoppingEgo) {
   EgoContext ego = ego_at(40.0, 10.0, 17.0);
   for (int k = 0; k <= p.horizon_steps; ++k) {
     const double t = std::min(k * p.dt_s, 2.5);  // stops after 2.5 s at 4 m/s^2
-    ego.trajectory.push_back(
-        (State() << 40.0 + 10.0 * t - 2.0 * t * t, 10.0 - 4.0 * t, 0.0, 0.0, 0.0).finished());
+    ego.trajectory.push_back((State() << 40.0 + 10.0 * t - 2.0 * t * t, 10.0 - 4.0 * t, 0.0, 0.0, 0.0).finished());
   }
-  const NeighbourTrajectory nb =
-      predict(vehicle(20.0, 10.0), ego, NeighbourRole::kImmediateTrailing, kPaper, p);
+  const NeighbourTrajectory nb = predict(vehicle(20.0, 10.0), ego, NeighbourRole::kImmediateTrailing, kPaper, p);
   const double ego_rear = 40.0 + 12.5 - 2.5;
   // Stops behind the ego, at about the stand-still gap s_0 = 4 m; never reverses.
   EXPECT_GT(ego_rear - (nb.s_m[20] + 2.5), 3.0);
@@ -196,8 +192,7 @@ TEST(planner_baseline_predictor, TrailingVehicleStopsBehindAStoppingEgo) {
 TEST(planner_baseline_predictor, TrailingVehicleDesiredSpeedOnAFreeRoad) {
   // The ego 1 km ahead: no interaction to speak of.
   // Slower than v_r = 10: v_0 = 10, it accelerates towards 10 but not beyond.
-  NeighbourTrajectory nb =
-      predict(vehicle(0.0, 8.0), ego_at(1000.0, 10.0, 10.0), NeighbourRole::kImmediateTrailing);
+  NeighbourTrajectory nb = predict(vehicle(0.0, 8.0), ego_at(1000.0, 10.0, 10.0), NeighbourRole::kImmediateTrailing);
   EXPECT_GT(nb.s_m[20], 8.0 * 8.0 + 1.0);
   EXPECT_LT(nb.s_m[20], 10.0 * 8.0);
   // Faster than v_r: v_0 is its own 16 m/s, it keeps it (up to the tiny s* term).
@@ -208,8 +203,7 @@ TEST(planner_baseline_predictor, TrailingVehicleDesiredSpeedOnAFreeRoad) {
 TEST(planner_baseline_predictor, RejectsAnEgoTrajectoryOfTheWrongLength) {
   EgoContext ego = ego_at(50.0, 10.0, 17.0);
   ego.trajectory.resize(3, State::Zero());
-  EXPECT_THROW(predict(vehicle(0.0, 10.0), ego, NeighbourRole::kImmediateTrailing),
-               std::invalid_argument);
+  EXPECT_THROW(predict(vehicle(0.0, 10.0), ego, NeighbourRole::kImmediateTrailing), std::invalid_argument);
 }
 
 // ---- (15): lateral ------------------------------------------------------------------
@@ -241,8 +235,7 @@ TEST(planner_baseline_predictor, ConstantLaneRateSaturatesAtTheNextLane) {
 
 TEST(planner_baseline_predictor, PredictCombinesLongitudinalAndLateral) {
   // Changing to the left at 0.4 lane/s from 0.2: reaches lane 1 after 2 s (k = 5).
-  const NeighbourTrajectory nb =
-      predict(vehicle(10.0, 12.0, 0.0, 0.2, 0.4), ego_at(0.0, 10.0, 17.0));
+  const NeighbourTrajectory nb = predict(vehicle(10.0, 12.0, 0.0, 0.2, 0.4), ego_at(0.0, 10.0, 17.0));
   ASSERT_EQ(nb.l_lane.size(), 21u);
   EXPECT_EQ(nb.id, "nv");
   EXPECT_TRUE(nb.extra_gap_behind_m.empty());

@@ -44,8 +44,7 @@ TEST(planner_branch_and_bound, MatchesEnumerationOnRandomSmallInstances) {
     ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << i;
     ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << i;
     EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
-        << "instance " << i << ": bnb " << ours.info.objective << " enumeration "
-        << oracle.info.objective;
+        << "instance " << i << ": bnb " << ours.info.objective << " enumeration " << oracle.info.objective;
     ++i;
   }
 }
@@ -80,8 +79,7 @@ TEST(planner_branch_and_bound, MatchesEnumerationWithExtraGaps) {
     ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << i;
     ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << i;
     EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
-        << "instance " << i << ": bnb " << ours.info.objective << " enumeration "
-        << oracle.info.objective;
+        << "instance " << i << ": bnb " << ours.info.objective << " enumeration " << oracle.info.objective;
     const FixedControlEvaluation ev = evaluate_fixed_controls(pb, ours.u_a, ours.u_l);
     EXPECT_NEAR(ev.cost, ours.info.objective, 1e-7 * std::max(1.0, ours.info.objective));
     changed += relative_difference(ours.info.objective, bnb.solve(plain).info.objective) > 1e-6;

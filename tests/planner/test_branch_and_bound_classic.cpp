@@ -42,8 +42,7 @@ TEST(planner_branch_and_bound_classic, MatchesEnumerationOfTheBigMMiqp) {
     ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << solved;
     ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << solved;
     EXPECT_LT(scaled(ours.info.objective, oracle.info.objective), 1e-6)
-        << "instance " << solved << ": classic " << ours.info.objective << ", enumeration "
-        << oracle.info.objective;
+        << "instance " << solved << ": classic " << ours.info.objective << ", enumeration " << oracle.info.objective;
     ++solved;
   }
 }

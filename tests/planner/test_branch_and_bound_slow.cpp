@@ -55,7 +55,7 @@ int assignments_per_instance() {
   }
   return static_cast<int>(n);
 }
-constexpr int kChunks = 4;  // (b) in parts, so that two cores share it
+constexpr int kChunks = 4;           // (b) in parts, so that two cores share it
 constexpr double kTolerance = 1e-6;  // relative, as for the T <= 5 comparisons
 // Leaf-QP optima closer to the B&B's than this (relative) go to Ipopt: a
 // hundred times the leaf QP's accuracy.
@@ -248,15 +248,24 @@ void no_random_assignment_beats_the_optimum(int chunk) {
     ++checked;
   }
   EXPECT_GE(tested, per_instance * checked);
-  std::printf("(b) part %d: %d instances, %d assignments, %d distinct within %.0e of the optimum decided by "
-              "Ipopt (%d of them ties within %.0e), smallest relative margin over the optimum %.2e (%.0f s)\n",
-              chunk, checked, tested, by_ipopt, kScreen, ties, kTolerance, smallest_margin, elapsed_s(start));
+  std::printf(
+      "(b) part %d: %d instances, %d assignments, %d distinct within %.0e of the optimum decided by "
+      "Ipopt (%d of them ties within %.0e), smallest relative margin over the optimum %.2e (%.0f s)\n",
+      chunk, checked, tested, by_ipopt, kScreen, ties, kTolerance, smallest_margin, elapsed_s(start));
 }
 
-TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart0) { no_random_assignment_beats_the_optimum(0); }
-TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart1) { no_random_assignment_beats_the_optimum(1); }
-TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart2) { no_random_assignment_beats_the_optimum(2); }
-TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart3) { no_random_assignment_beats_the_optimum(3); }
+TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart0) {
+  no_random_assignment_beats_the_optimum(0);
+}
+TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart1) {
+  no_random_assignment_beats_the_optimum(1);
+}
+TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart2) {
+  no_random_assignment_beats_the_optimum(2);
+}
+TEST(planner_branch_and_bound_slow, NoRandomAssignmentBeatsTheOptimumPart3) {
+  no_random_assignment_beats_the_optimum(3);
+}
 
 }  // namespace
 }  // namespace gnep::planner

@@ -35,9 +35,9 @@ TEST(planner_chance_constraints, TighteningGrowsWithThePredictionStepByHand) {
   const std::vector<double> gaps = chance_constraint_gaps({}, m, mpc);
   ASSERT_EQ(gaps.size(), 21u);
   const double z = 1.6448536269514722;
-  EXPECT_NEAR(gaps[0], z * 0.2, 1e-12);                                    // the position error alone
-  EXPECT_NEAR(gaps[5], z * std::sqrt(0.04 + 1.0 + 2.56), 1e-12);            // t = 2 s: 3.1210 m
-  EXPECT_NEAR(gaps[20], z * std::sqrt(0.04 + 16.0 + 25.6 * 25.6), 1e-9);      // t = 8 s: 42.64 m
+  EXPECT_NEAR(gaps[0], z * 0.2, 1e-12);                                   // the position error alone
+  EXPECT_NEAR(gaps[5], z * std::sqrt(0.04 + 1.0 + 2.56), 1e-12);          // t = 2 s: 3.1210 m
+  EXPECT_NEAR(gaps[20], z * std::sqrt(0.04 + 16.0 + 25.6 * 25.6), 1e-9);  // t = 8 s: 42.64 m
   for (int k = 1; k <= 20; ++k) EXPECT_GT(gaps[k], gaps[k - 1]) << k;
   // The growth scale multiplies the speed and acceleration terms only.
   ChanceConstraintParams doubled;

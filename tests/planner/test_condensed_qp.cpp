@@ -11,9 +11,7 @@
 namespace gnep::planner::detail {
 namespace {
 
-double draw(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
+double draw(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 std::vector<double> random_u_a(std::mt19937_64& rng, const MpcParams& p) {
   std::vector<double> u(p.horizon_steps);
@@ -35,8 +33,7 @@ double lateral_terms(const MpcProblem& pb, const std::vector<State>& x, const st
   const double r = pb.params.reference_lane;
   const int T = pb.params.horizon_steps;
   double J = q.terminal_lane * (x[T](kL) - r) * (x[T](kL) - r);
-  for (int k = 0; k < T; ++k)
-    J += q.lane * ((x[k](kL) - r) * (x[k](kL) - r) + (u_l[k] - r) * (u_l[k] - r));
+  for (int k = 0; k < T; ++k) J += q.lane * ((x[k](kL) - r) * (x[k](kL) - r) + (u_l[k] - r) * (u_l[k] - r));
   return J;
 }
 
@@ -52,12 +49,11 @@ TEST(planner_condensed_qp, TheCondensedObjectiveEqualsTheMpcCostOf2AtRandomInput
     // Weights away from their defaults, so that a term taken with the wrong
     // weight shows.
     CostWeights& q = p.weights;
-    for (double* w : {&q.speed, &q.accel, &q.lane, &q.terminal_position, &q.terminal_speed,
-                      &q.terminal_accel, &q.terminal_lane})
+    for (double* w :
+         {&q.speed, &q.accel, &q.lane, &q.terminal_position, &q.terminal_speed, &q.terminal_accel, &q.terminal_lane})
       *w = draw(rng, 0.01, 20.0);
     SlackWeights& sw = p.slack_weights;
-    for (double* w : {&sw.lane_speed, &sw.speed_bound, &sw.collision, &sw.quadratic})
-      *w = draw(rng, 0.1, 1e3);
+    for (double* w : {&sw.lane_speed, &sw.speed_bound, &sw.collision, &sw.quadratic}) *w = draw(rng, 0.1, 1e3);
     const MpcProblem pb = random_scenario_problem(rng, p);
     const std::vector<double> u_a = random_u_a(rng, p);
     std::vector<int> u_l(p.horizon_steps);
@@ -69,8 +65,7 @@ TEST(planner_condensed_qp, TheCondensedObjectiveEqualsTheMpcCostOf2AtRandomInput
     for (int i = 0; i < kNumSlacks; ++i) expected += lin[i] * eps[i] + sw.quadratic * eps[i] * eps[i];
     const CondensedLongitudinal c = condense(pb);
     ASSERT_EQ(c.num_variables(), p.horizon_steps + kNumSlacks);
-    EXPECT_NEAR(objective(c, stack(u_a, eps)), expected, 1e-10 * (1.0 + std::abs(expected)))
-        << "T " << p.horizon_steps;
+    EXPECT_NEAR(objective(c, stack(u_a, eps)), expected, 1e-10 * (1.0 + std::abs(expected))) << "T " << p.horizon_steps;
   }
 }
 
@@ -138,7 +133,7 @@ TEST(planner_condensed_qp, OneShapeServesEveryStateWithTheSameParameters) {
   EXPECT_TRUE(changed([](MpcParams& q) { q.weights.terminal_position = 1.0; }));
   EXPECT_TRUE(changed([](MpcParams& q) { q.slack_weights.quadratic = 2.0; }));
   EXPECT_TRUE(changed([](MpcParams& q) { q.slack_weights.collision = 2.0; }));  // condense_data reads it from the shape
-  EXPECT_TRUE(changed([](MpcParams& q) { q.u_a_max_mps2 = 2.0; }));              // the ranges
+  EXPECT_TRUE(changed([](MpcParams& q) { q.u_a_max_mps2 = 2.0; }));             // the ranges
 }
 
 TEST(planner_condensed_qp, StepAndAccelerationRangesBoundEveryCommandInTheBox) {

@@ -8,8 +8,8 @@ namespace gnep::planner {
 namespace {
 
 // Checks the KKT conditions of min 0.5x'Hx+g'x s.t. Cx >= d at x.
-void expect_kkt(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& C,
-                const Eigen::VectorXd& d, const Eigen::VectorXd& x) {
+void expect_kkt(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& C, const Eigen::VectorXd& d,
+                const Eigen::VectorXd& x) {
   const Eigen::VectorXd s = C * x - d;
   EXPECT_GT(s.minCoeff(), -1e-8);
   std::vector<int> active;
@@ -95,7 +95,7 @@ TEST(planner_dense_qp, WarmStartEqualsColdStart) {
 
 TEST(planner_dense_qp, DetectsInfeasibility) {
   DenseQp qp(Eigen::MatrixXd::Identity(2, 2), Eigen::Vector2d::Zero());
-  qp.add_constraint(Eigen::Vector2d(1, 1), 2);     // x + y >= 2
+  qp.add_constraint(Eigen::Vector2d(1, 1), 2);      // x + y >= 2
   qp.add_constraint(Eigen::Vector2d(-1, 0), -0.5);  // x <= 0.5
   qp.add_constraint(Eigen::Vector2d(0, -1), -0.5);  // y <= 0.5
   EXPECT_EQ(qp.solve(), QpStatus::kInfeasible);

@@ -25,8 +25,8 @@ VehicleObservation cav(const std::string& id, double s, double l, double v, doub
 }
 
 std::vector<VehicleObservation> paper_start() {
-  std::vector<VehicleObservation> v = {cav("cav1", 0, 0, 0, 17), cav("cav2", 15, 0, 0, 14),
-                                       cav("cav3", 30, 0, 0, 11), cav("cav4", 45, 0, 0, 8)};
+  std::vector<VehicleObservation> v = {cav("cav1", 0, 0, 0, 17), cav("cav2", 15, 0, 0, 14), cav("cav3", 30, 0, 0, 11),
+                                       cav("cav4", 45, 0, 0, 8)};
   VehicleObservation iv;
   iv.id = "iv";
   iv.s_m = 200;
@@ -93,7 +93,8 @@ std::vector<double> recomputed_gaps(const GnepPlanner& planner, const std::vecto
     const VehicleObservation& ego = *std::find_if(all.begin(), all.end(), [&](auto& v) { return v.id == plan.id; });
     std::vector<NeighbourTrajectory> nbs;
     for (const CavPlan& other : r.plans)
-      if (other.id != plan.id) nbs.push_back(shift_intention(other.intention, p.model, time_s, p.dt_s, p.horizon_steps));
+      if (other.id != plan.id)
+        nbs.push_back(shift_intention(other.intention, p.model, time_s, p.dt_s, p.horizon_steps));
     for (const auto& v : all)
       if (!v.is_cav) nbs.push_back(ConstantSpeedPredictor().predict(v, NeighbourRole::kOther, {}, p));
     const MpcProblem pb = planner.build_problem(ego, nbs);
@@ -197,8 +198,7 @@ TEST(planner_gnep_planner, CallbackSeesEverySolve) {
   // All in the right lane: up to two ahead and two behind, nearest first;
   // the IV (200 m) is 170 m ahead of cav3 (within 250 m).
   const std::vector<std::vector<std::string>> expected = {
-      {"cav2", "cav3"}, {"cav1", "cav3", "cav4"}, {"cav2", "cav4", "cav1", "iv"},
-      {"cav3", "cav2", "iv"}};
+      {"cav2", "cav3"}, {"cav1", "cav3", "cav4"}, {"cav2", "cav4", "cav1", "iv"}, {"cav3", "cav2", "iv"}};
   EXPECT_EQ(seen, expected);
 }
 
@@ -217,8 +217,7 @@ std::map<std::string, MpcProblem> last_step_problems(GnepOptions o, int steps) {
 }
 
 const NeighbourTrajectory& neighbour(const MpcProblem& pb, const std::string& id) {
-  return *std::find_if(pb.neighbours.begin(), pb.neighbours.end(),
-                       [&](const auto& nb) { return nb.id == id; });
+  return *std::find_if(pb.neighbours.begin(), pb.neighbours.end(), [&](const auto& nb) { return nb.id == id; });
 }
 
 TEST(planner_gnep_planner, BaselinePredictsCavsInsteadOfTakingTheirIntentions) {
@@ -230,8 +229,8 @@ TEST(planner_gnep_planner, BaselinePredictsCavsInsteadOfTakingTheirIntentions) {
   baseline.share_intentions = false;
   const MpcProblem shared = last_step_problems(gnep, 2).at("cav2");
   const MpcProblem predicted = last_step_problems(baseline, 2).at("cav2");
-  EXPECT_GT(neighbour(shared, "cav4").s_m.back(), 45.0 + 10.0);    // from the board
-  EXPECT_EQ(neighbour(predicted, "cav4").s_m.back(), 45.0);        // predicted
+  EXPECT_GT(neighbour(shared, "cav4").s_m.back(), 45.0 + 10.0);  // from the board
+  EXPECT_EQ(neighbour(predicted, "cav4").s_m.back(), 45.0);      // predicted
   EXPECT_EQ(neighbour(predicted, "cav3").s_m.back(), 30.0);
   // Chance constraints (16): the baseline's immediate preceding vehicle (cav3)
   // gets the gap behind it only (16a), the immediate trailing one (cav1) the

@@ -38,8 +38,8 @@ TEST(planner_horizon_response, TheAffineMapReproducesASimulatedTrajectoryOfModel
       for (int c = 0; c < kStateDim; ++c) {
         double xk = h.free[k](c);
         for (int j = 0; j < T; ++j) xk += h.gain(k, j, c, kUa) * u_a[j] + h.gain(k, j, c, kUl) * u_l[j];
-        EXPECT_TRUE(close(xk, x[k](c))) << "T " << T << " k " << k << " component " << c
-                                        << ": map " << xk << ", simulated " << x[k](c);
+        EXPECT_TRUE(close(xk, x[k](c))) << "T " << T << " k " << k << " component " << c << ": map " << xk
+                                        << ", simulated " << x[k](c);
       }
   }
 }
@@ -75,7 +75,10 @@ TEST(planner_horizon_response, RangeIsTheTightIntervalOverTheInputBox) {
   const MpcProblem pb = random_scenario_problem(rng, p);
   const HorizonResponse h(pb);
   const int T = p.horizon_steps;
-  struct Case { int input; double lo, hi; };
+  struct Case {
+    int input;
+    double lo, hi;
+  };
   for (const Case cs : {Case{kUa, p.u_a_min_mps2, p.u_a_max_mps2}, Case{kUl, 0.0, 1.0}}) {
     for (int k = 0; k <= T; ++k)
       for (int c = 0; c < kStateDim; ++c) {

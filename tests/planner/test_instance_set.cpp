@@ -68,8 +68,7 @@ TEST(planner_instance_set, StoredMiqpIsTheBigMFormulationOfItsMpc) {
     ASSERT_EQ(rebuilt.num_variables(), inst.miqp.num_variables()) << f;
     ASSERT_EQ(rebuilt.num_rows(), inst.miqp.num_rows()) << f;
     ASSERT_EQ(rebuilt.rows.size(), inst.miqp.rows.size()) << f;
-    for (size_t i = 0; i < rebuilt.rows.size(); ++i)
-      EXPECT_EQ(rebuilt.rows[i].value, inst.miqp.rows[i].value) << f;
+    for (size_t i = 0; i < rebuilt.rows.size(); ++i) EXPECT_EQ(rebuilt.rows[i].value, inst.miqp.rows[i].value) << f;
     EXPECT_EQ(rebuilt.row_upper, inst.miqp.row_upper) << f;
   }
 }

@@ -59,8 +59,8 @@ TEST(planner_lane_sequences, TheSequencesAreExactlyThoseOfABruteForceEnumeration
         std::set<std::vector<int>> got_set;
         for (const LaneSequence& s : got) got_set.insert(s.u_l);
         EXPECT_EQ(got_set.size(), got.size()) << "a sequence listed twice";
-        EXPECT_EQ(got_set, expected) << lanes << " lanes, T " << T << ", l0 " << pb.x0(kL)
-                                     << ", u_-1 " << pb.previous_lane_command;
+        EXPECT_EQ(got_set, expected) << lanes << " lanes, T " << T << ", l0 " << pb.x0(kL) << ", u_-1 "
+                                     << pb.previous_lane_command;
         total += expected.size();
         rejected += static_cast<size_t>(std::pow(lanes, T)) - expected.size();
       }

@@ -33,8 +33,9 @@ TEST(planner_lane_tree, ItsLeavesAreTheAdmissibleSequencesWithTheirLateralCosts)
     std::sort(expected.begin(), expected.end());
     EXPECT_EQ(leaves, expected) << "T = " << p.horizon_steps;  // costs to the last bit
     EXPECT_EQ(tree.node(0).best_leaf_cost,
-              std::min_element(expected.begin(), expected.end(),
-                               [](const auto& a, const auto& b) { return a.second < b.second; })->second);
+              std::min_element(expected.begin(), expected.end(), [](const auto& a, const auto& b) {
+                return a.second < b.second;
+              })->second);
   }
 }
 

@@ -45,8 +45,8 @@ std::vector<QpRow> random_rows(const Fixture& f, std::mt19937_64& rng, int count
     const int k = 1 + static_cast<int>(rng() % T);
     const double sign = unit(rng) < 0.5 ? 1.0 : -1.0;
     if (unit(rng) < 0.5)  // a speed cap or floor on v_k
-      rows.push_back({RowKind::kSpeed, k, sign, kSlackSpeedBound,
-                      sign * (8.0 + 6.0 * unit(rng)) - sign * f.data.v_free(k)});
+      rows.push_back(
+          {RowKind::kSpeed, k, sign, kSlackSpeedBound, sign * (8.0 + 6.0 * unit(rng)) - sign * f.data.v_free(k)});
     else  // a position gap behind or ahead
       rows.push_back({RowKind::kPosition, k, sign, kSlackCollision,
                       sign * (f.data.s_free(k) + (unit(rng) - 0.5) * 20.0) - sign * f.data.s_free(k)});

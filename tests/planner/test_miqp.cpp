@@ -76,8 +76,7 @@ TEST(planner_miqp, SolutionsOfTheMpcAreFeasiblePointsWithTheSameObjective) {
       for (int k = 1; k <= L.horizon_steps; ++k) {
         if (x[L.binary(j, k, BigMLayout::kLambda)] < 0.5) continue;
         std::vector<double> flipped = x;
-        std::swap(flipped[L.binary(j, k, BigMLayout::kSigmaFront)],
-                  flipped[L.binary(j, k, BigMLayout::kSigmaRear)]);
+        std::swap(flipped[L.binary(j, k, BigMLayout::kSigmaFront)], flipped[L.binary(j, k, BigMLayout::kSigmaRear)]);
         EXPECT_GT(m.max_violation(flipped), 1e-3);
         j = L.num_neighbours;
         break;
@@ -111,8 +110,8 @@ TEST(planner_miqp, ExtraGapTightensTheOrderingRowsOfItsStep) {
   EXPECT_LT(m.max_violation(x), 1e-8);
   EXPECT_LE(s.states[2](kS), 40.0 - 10.5 + 1e-9);
   x[L.state(2, kS)] = 40.0 - 8.0;  // at the untightened limit
-  const int front = static_cast<int>(
-      std::find(m.row_names.begin(), m.row_names.end(), "front[0][2]") - m.row_names.begin());
+  const int front =
+      static_cast<int>(std::find(m.row_names.begin(), m.row_names.end(), "front[0][2]") - m.row_names.begin());
   double ax = 0.0;
   for (const Triplet& t : m.rows)
     if (t.row == front) ax += t.value * x[t.col];

@@ -74,8 +74,8 @@ TEST(planner_mpc_problem, LaneChangeBelowMinimumSpeedNeedsSlack) {
   const auto ev = evaluate_fixed_controls(pb, {0.0, 0.0, 0.0}, {1, 1, 1});
   ASSERT_TRUE(ev.admissible);
   const MpcParams& p = pb.params;
-  EXPECT_NEAR(ev.slacks[kSlackLaneSpeed],
-              p.lane_change_min_speed_mps * (1 - p.lane_change_speed_tolerance) - 1.0, 1e-12);
+  EXPECT_NEAR(ev.slacks[kSlackLaneSpeed], p.lane_change_min_speed_mps * (1 - p.lane_change_speed_tolerance) - 1.0,
+              1e-12);
 }
 
 TEST(planner_mpc_problem, CollisionSlackIsTheSmallerIntrusion) {

@@ -19,13 +19,10 @@ VehicleObservation at(const std::string& id, double s, double l) {
 }
 
 // id -> role of the selected vehicles.
-std::map<std::string, NeighbourRole> selected(const VehicleObservation& ego,
-                                              const std::vector<VehicleObservation>& all,
-                                              int num_lanes = 2,
-                                              const NeighbourSelectionOptions& o = {}) {
+std::map<std::string, NeighbourRole> selected(const VehicleObservation& ego, const std::vector<VehicleObservation>& all,
+                                              int num_lanes = 2, const NeighbourSelectionOptions& o = {}) {
   std::map<std::string, NeighbourRole> out;
-  for (const SelectedNeighbour& n : select_neighbours(ego, all, o, num_lanes))
-    out[all[n.index].id] = n.role;
+  for (const SelectedNeighbour& n : select_neighbours(ego, all, o, num_lanes)) out[all[n.index].id] = n.role;
   return out;
 }
 
@@ -33,16 +30,28 @@ TEST(planner_neighbour_selection, TwoAheadAndTwoBehindPerLane) {
   const VehicleObservation ego = at("ego", 100, 0);
   const std::vector<VehicleObservation> all = {
       ego,
-      at("r_a1", 110, 0), at("r_a2", 130, 0.1), at("r_a3", 150, 0),  // ego lane, ahead
-      at("r_b1", 90, 0), at("r_b2", 70, -0.1), at("r_b3", 50, 0),    // ego lane, behind
-      at("l_a1", 105, 1), at("l_a2", 120, 0.9), at("l_a3", 140, 1),  // left lane, ahead
-      at("l_b1", 99, 1), at("l_b2", 95, 1.1), at("l_b3", 60, 1),     // left lane, behind
+      at("r_a1", 110, 0),
+      at("r_a2", 130, 0.1),
+      at("r_a3", 150, 0),  // ego lane, ahead
+      at("r_b1", 90, 0),
+      at("r_b2", 70, -0.1),
+      at("r_b3", 50, 0),  // ego lane, behind
+      at("l_a1", 105, 1),
+      at("l_a2", 120, 0.9),
+      at("l_a3", 140, 1),  // left lane, ahead
+      at("l_b1", 99, 1),
+      at("l_b2", 95, 1.1),
+      at("l_b3", 60, 1),  // left lane, behind
   };
   using R = NeighbourRole;
-  const std::map<std::string, R> expected = {
-      {"r_a1", R::kImmediatePreceding}, {"r_a2", R::kOther}, {"r_b1", R::kImmediateTrailing},
-      {"r_b2", R::kOther}, {"l_a1", R::kOther}, {"l_a2", R::kOther}, {"l_b1", R::kOther},
-      {"l_b2", R::kOther}};
+  const std::map<std::string, R> expected = {{"r_a1", R::kImmediatePreceding},
+                                             {"r_a2", R::kOther},
+                                             {"r_b1", R::kImmediateTrailing},
+                                             {"r_b2", R::kOther},
+                                             {"l_a1", R::kOther},
+                                             {"l_a2", R::kOther},
+                                             {"l_b1", R::kOther},
+                                             {"l_b2", R::kOther}};
   EXPECT_EQ(selected(ego, all), expected);
 }
 
@@ -57,8 +66,8 @@ TEST(planner_neighbour_selection, RangeIs250mInclusive) {
 }
 
 TEST(planner_neighbour_selection, OnlyAdjacentLanesOfTheRoad) {
-  const std::vector<VehicleObservation> all = {at("lane0", 110, 0), at("lane1", 110, 1),
-                                               at("lane2", 110, 2), at("changing", 120, 1.6)};
+  const std::vector<VehicleObservation> all = {at("lane0", 110, 0), at("lane1", 110, 1), at("lane2", 110, 2),
+                                               at("changing", 120, 1.6)};
   // Ego in lane 0 of 3: lane 2 is not adjacent; the changing vehicle (1.6) is in lane 2.
   auto s = selected(at("ego", 100, 0), all, 3);
   EXPECT_EQ(s.size(), 2u);
@@ -83,8 +92,7 @@ TEST(planner_neighbour_selection, EgoLaneFromItsPositionAndTiesCountAsAhead) {
 
 TEST(planner_neighbour_selection, NearestFirstAndCountsAreOptions) {
   const VehicleObservation ego = at("ego", 0, 0);
-  const std::vector<VehicleObservation> all = {at("far", 40, 0), ego, at("near", 10, 0),
-                                               at("mid", -20, 0)};
+  const std::vector<VehicleObservation> all = {at("far", 40, 0), ego, at("near", 10, 0), at("mid", -20, 0)};
   NeighbourSelectionOptions o;
   const auto order = select_neighbours(ego, all, o, 2);
   ASSERT_EQ(order.size(), 3u);

@@ -25,7 +25,7 @@ TEST(planner_search_limits, PruneThresholdIsTheIncumbentLessTheLargerGapToleranc
   s.absolute_gap = 1e-3;
   s.relative_gap = 1e-2;
   const SearchLimits limits(s);
-  EXPECT_DOUBLE_EQ(limits.prune_threshold(50.0), 50.0 - 0.5);  // relative wins
+  EXPECT_DOUBLE_EQ(limits.prune_threshold(50.0), 50.0 - 0.5);   // relative wins
   EXPECT_DOUBLE_EQ(limits.prune_threshold(0.01), 0.01 - 1e-3);  // absolute wins
   EXPECT_TRUE(std::isinf(limits.prune_threshold(kInf)));
 }

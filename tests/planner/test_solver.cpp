@@ -10,8 +10,8 @@
 #include "gnep/planner/bonmin_backend.h"
 #include "gnep/planner/enumeration_oracle.h"
 #include "gnep/planner/gurobi_backend.h"
-#include "gnep/planner/miqp_io.h"
 #include "gnep/planner/instance_generator.h"
+#include "gnep/planner/miqp_io.h"
 
 namespace gnep::planner {
 namespace {
@@ -55,7 +55,8 @@ TEST(planner_solver, EveryBackendGivesTheSameOptimumThroughTheInterface) {
   // Extracted controls reproduce the objective.
   for (const MpcSolution* s : {&a, &b, &e}) {
     ASSERT_EQ(s->u_a.size(), 3u);
-    EXPECT_NEAR(evaluate_fixed_controls(pb, s->u_a, s->u_l).cost, s->info.objective, 1e-5 * std::max(1.0, s->info.objective));
+    EXPECT_NEAR(evaluate_fixed_controls(pb, s->u_a, s->u_l).cost, s->info.objective,
+                1e-5 * std::max(1.0, s->info.objective));
   }
 }
 

@@ -164,8 +164,7 @@ TEST_P(TrackerCarSideTrackerBackends, BrakesInLaneWhenThePlanBrakesHarderThanThe
   const StopLog unreachable = hard_stop(GetParam(), false);
   EXPECT_GT(unreachable.max_abs_lane, 1.0);  // the defect the option removes
   std::printf("in lane: max |l| %.4f, %.2f m/s after 2 s, stopped after %.1f s; unreachable: max |l| %.2f\n",
-              in_lane.max_abs_lane, in_lane.speed_after_2s, in_lane.stopped_after_s,
-              unreachable.max_abs_lane);
+              in_lane.max_abs_lane, in_lane.speed_after_2s, in_lane.stopped_after_s, unreachable.max_abs_lane);
 }
 
 TEST(TrackerCarSideTracker, RequiresAPlanAndConsistentOptions) {

@@ -41,8 +41,7 @@ TEST(TrackerDenseQp, BoxWithIdentityIsAProjection) {
   C << Eigen::MatrixXd::Identity(n, n), -Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd d = Eigen::VectorXd::Constant(2 * n, 1.0);  // -1 <= z <= 1
   DenseQpSolver solver(n, 2 * n);
-  const DenseQpResult& r =
-      solver.solve(Eigen::MatrixXd::Identity(n, n), q, C, d, DenseQpOptions{});
+  const DenseQpResult& r = solver.solve(Eigen::MatrixXd::Identity(n, n), q, C, d, DenseQpOptions{});
   ASSERT_EQ(r.status, DenseQpStatus::kSolved);
   Eigen::VectorXd expected(n);
   expected << -1.0, 0.2, 0.0, 1.0, -0.9;
@@ -102,8 +101,7 @@ TEST(TrackerDenseQp, BudgetAndBadInputHaveTheirStatus) {
   C2(0, 0) = 1.0;
   C2(1, 0) = -1.0;
   DenseQpSolver small(4, 2);
-  EXPECT_NE(small.solve(H, q, C2, Eigen::Vector2d(-1.0, -1.0), {}).status,
-            DenseQpStatus::kSolved);
+  EXPECT_NE(small.solve(H, q, C2, Eigen::Vector2d(-1.0, -1.0), {}).status, DenseQpStatus::kSolved);
   Eigen::VectorXd nan_q = q;
   nan_q(2) = std::nan("");
   EXPECT_EQ(solver.solve(H, nan_q, C, d, {}).status, DenseQpStatus::kNumericalError);

@@ -20,8 +20,7 @@ planner::ModelParams lateral(double omega_n, double zeta, double gain) {
   return p;
 }
 
-std::vector<LateralRecord> model_records(const planner::ModelParams& truth, double lane_noise,
-                                         double rate_noise) {
+std::vector<LateralRecord> model_records(const planner::ModelParams& truth, double lane_noise, double rate_noise) {
   std::vector<LateralRecord> records;
   for (std::uint64_t seed : {1u, 2u}) {
     ModelLateralPlant plant(truth, lane_noise, rate_noise, seed);
@@ -30,8 +29,7 @@ std::vector<LateralRecord> model_records(const planner::ModelParams& truth, doub
   return records;
 }
 
-std::vector<LateralRecord> tracker_records(const std::vector<double>& speeds,
-                                           const std::vector<std::uint64_t>& seeds) {
+std::vector<LateralRecord> tracker_records(const std::vector<double>& speeds, const std::vector<std::uint64_t>& seeds) {
   std::vector<LateralRecord> records;
   for (double v : speeds) {
     for (std::uint64_t seed : seeds) {
@@ -57,8 +55,7 @@ TEST(IdentifyLateral, ModelPredictsItsOwnRecordExactly) {
   ASSERT_GT(e.horizon.size(), 30000u);
   EXPECT_LT(summarise(e.one_step).max, 1e-12);
   EXPECT_LT(summarise(e.horizon).max, 1e-12);
-  EXPECT_GT(summarise(prediction_errors(model_records(truth, 0.0, 0.0), lateral(2.0, 0.8, 1.0), {}).horizon).max,
-            0.01);
+  EXPECT_GT(summarise(prediction_errors(model_records(truth, 0.0, 0.0), lateral(2.0, 0.8, 1.0), {}).horizon).max, 0.01);
 }
 
 // One 0.4 s step of the error computation equals the planner's own ZOH step
@@ -133,8 +130,7 @@ TEST(IdentifyLateral, CommittedDefaultsAreTheTrackersIdentifiedModel) {
   EXPECT_NEAR(slow_pole(f.params), slow_pole(defaults), 0.05 * slow_pole(defaults));
   EXPECT_EQ(defaults.lateral_gain, 1.0);
 
-  const double guess_rms =
-      std::sqrt(mean_square_error(records, lateral(1.5, 1.0, 1.0), {}, FitCriterion::kHorizon));
+  const double guess_rms = std::sqrt(mean_square_error(records, lateral(1.5, 1.0, 1.0), {}, FitCriterion::kHorizon));
   EXPECT_GT(guess_rms, 3.0 * defaults_rms);
   // The figure of the closing note, on this subset: one-step (0.4 s)
   // error p99 (tool, all runs: 0.018 lane with the defaults).

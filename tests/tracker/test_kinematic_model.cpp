@@ -7,8 +7,8 @@
 namespace gnep::tracker {
 namespace {
 
-VehicleState integrate(const KinematicModelParams& params, VehicleState state,
-                       const ModelInput& input, double duration_s, int steps) {
+VehicleState integrate(const KinematicModelParams& params, VehicleState state, const ModelInput& input,
+                       double duration_s, int steps) {
   const double dt = duration_s / steps;
   for (int i = 0; i < steps; ++i) state = rk4_step(params, state, input, dt);
   return state;
@@ -42,8 +42,7 @@ TEST(TrackerKinematicModel, AccelerationLagMatchesAnalyticWithFourthOrderError) 
   const double t = 3.0;
   const double decay = std::exp(-t / params.tau_s);
   const double v_exact = u * (t - params.tau_s * (1.0 - decay));
-  const double x_exact =
-      u * (0.5 * t * t - params.tau_s * t + params.tau_s * params.tau_s * (1.0 - decay));
+  const double x_exact = u * (0.5 * t * t - params.tau_s * t + params.tau_s * params.tau_s * (1.0 - decay));
 
   const VehicleState coarse = integrate(params, {}, {u, 0.0}, t, 30);
   const VehicleState fine = integrate(params, {}, {u, 0.0}, t, 60);
@@ -77,8 +76,7 @@ TEST(TrackerKinematicModel, ConstantSteerDrivesACircle) {
   double max_radius_error = 0.0;
   for (int i = 0; i < 2000; ++i) {  // 20 s, about 40 tau
     state = rk4_step(params, state, {0.0, steer}, dt);
-    max_radius_error =
-        std::max(max_radius_error, std::abs(std::hypot(state.x - cx, state.y - cy) - radius));
+    max_radius_error = std::max(max_radius_error, std::abs(std::hypot(state.x - cx, state.y - cy) - radius));
   }
   EXPECT_LT(max_radius_error, 1e-8 * radius);
   const double v_settled = v0 + a0 * params.tau_s;

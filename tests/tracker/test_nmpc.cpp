@@ -40,8 +40,8 @@ struct LoopResult {
 
 // Drives the car (model (20) plus a steering-angle state moved at the
 // NMPC's steering rate) along `path` at `speed` for `duration_s`.
-LoopResult run_closed_loop(const NmpcOptions& options, const LaneChangePath& path, double speed,
-                         VehicleState car, double duration_s) {
+LoopResult run_closed_loop(const NmpcOptions& options, const LaneChangePath& path, double speed, VehicleState car,
+                           double duration_s) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
   const LanePlan plan = constant_speed_plan(speed);
   const KinematicModelParams model;
@@ -53,8 +53,7 @@ LoopResult run_closed_loop(const NmpcOptions& options, const LaneChangePath& pat
     const core::RoadPose here = road.to_road({car.x, car.y});
     const double arc = path.arc_length_at(here.s_m);
     const std::vector<ReferencePose> ref = sample_reference({}, road, path, arc, plan, 0.0);
-    const NmpcSolution& sol =
-        nmpc.solve({car.x, car.y, car.theta, car.v, steer}, ref, kControlPeriod);
+    const NmpcSolution& sol = nmpc.solve({car.x, car.y, car.theta, car.v, steer}, ref, kControlPeriod);
     ++r.solves;
     if (!has_solution(sol.status)) ++r.failed_solves;
     r.max_solve_s = std::max(r.max_solve_s, sol.solve_time_s);
@@ -78,9 +77,8 @@ LoopResult run_closed_loop(const NmpcOptions& options, const LaneChangePath& pat
   std::printf(
       "max cross-track %.3f m, final %.4f m, heading %.4f rad, speed %.3f m/s, "
       "max lane %.4f, max steer %.3f, max rate %.3f, max solve %.1f ms, failed %d/%d\n",
-      r.max_cross_track_m, r.final_cross_track_m, r.final_heading_error, r.final_speed_error,
-      r.max_lane, r.max_abs_steer, r.max_abs_steer_rate, 1e3 * r.max_solve_s, r.failed_solves,
-      r.solves);
+      r.max_cross_track_m, r.final_cross_track_m, r.final_heading_error, r.final_speed_error, r.max_lane,
+      r.max_abs_steer, r.max_abs_steer_rate, 1e3 * r.max_solve_s, r.failed_solves, r.solves);
   return r;
 }
 
@@ -111,8 +109,7 @@ INSTANTIATE_TEST_SUITE_P(Backend, TrackerNmpcBackends,
 // slow. Tolerances after 8 s: 0.05 m cross-track, 0.01 rad, 0.1 m/s.
 TEST_P(TrackerNmpcBackends, TracksAStraightLine) {
   const LaneChangePath path({0.0, 0.0}, {2000.0, 0.0}, kLaneWidth, {});
-  const LoopResult r =
-      run_closed_loop(with_backend(GetParam()), path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
+  const LoopResult r = run_closed_loop(with_backend(GetParam()), path, 15.0, {0.0, 0.5, 14.0, 0.0, 0.05}, 8.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);
   EXPECT_LT(std::abs(r.final_heading_error), 0.01);
@@ -128,8 +125,7 @@ TEST_P(TrackerNmpcBackends, TracksAStraightLine) {
 // hard bounds, steering angle within its soft bounds.
 TEST_P(TrackerNmpcBackends, TracksALaneChange) {
   const LaneChangePath path({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
-  const LoopResult r =
-      run_closed_loop(with_backend(GetParam()), path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
+  const LoopResult r = run_closed_loop(with_backend(GetParam()), path, 17.0, {0.0, 0.0, 17.0, 0.0, 0.0}, 12.0);
   EXPECT_EQ(r.failed_solves, 0);
   EXPECT_LE(r.max_cross_track_m, 0.3);
   EXPECT_LT(std::abs(r.final_cross_track_m), 0.05);

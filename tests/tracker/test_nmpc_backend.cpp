@@ -31,8 +31,8 @@ TEST(TrackerNmpcBackend, RollOutChainsTheModelsSteps) {
   ASSERT_EQ(states.size(), 4u);
   StateVector x = x0;
   for (int i = 0; i < 3; ++i) {
-    x = euler_step(x, ControlVector(u[2 * i], u[2 * i + 1]), 0.5 * options.wheelbase_m,
-                  lookahead_time_s(options), options.step_s);
+    x = euler_step(x, ControlVector(u[2 * i], u[2 * i + 1]), 0.5 * options.wheelbase_m, lookahead_time_s(options),
+                   options.step_s);
     EXPECT_EQ(states[i + 1], x);
   }
   EXPECT_EQ(states[0], x0);
@@ -51,8 +51,8 @@ TEST(TrackerNmpcBackend, TrackingCostWeighsEachTerm) {
   states[2](kY) = 1.0;  // terminal weight on y
   u[3] = 2.0;           // steering rate of u_1
   const NmpcWeights& w = options.weights;
-  const double expected = w.state(kY) + w.terminal(kY) + 4.0 * w.control(1) +
-                          w.steering_slack * 0.01 + w.acceleration_slack * 0.04;
+  const double expected =
+      w.state(kY) + w.terminal(kY) + 4.0 * w.control(1) + w.steering_slack * 0.01 + w.acceleration_slack * 0.04;
   EXPECT_NEAR(tracking_cost(options, states, u.data(), targets, 0.1, 0.2), expected, 1e-9);
 }
 

@@ -49,8 +49,7 @@ TEST(TrackerNmpcIpopt, ImpliedSlackBoundsSameSolutionsFewerIterations) {
     iterations_with += a.iterations;
     iterations_implied += b.iterations;
   }
-  std::printf("iterations over 30 solves: %d with the bounds, %d implied\n", iterations_with,
-              iterations_implied);
+  std::printf("iterations over 30 solves: %d with the bounds, %d implied\n", iterations_with, iterations_implied);
   EXPECT_LT(iterations_implied, iterations_with);
 }
 

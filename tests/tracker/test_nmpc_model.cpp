@@ -52,10 +52,8 @@ TEST(TrackerNmpcModel, SideSlipDerivativesMatchFiniteDifferences) {
   const double h = 1e-5;
   for (double d = -0.6; d <= 0.6; d += 0.05) {
     const SideSlip s = evaluate_side_slip(d);
-    EXPECT_NEAR(s.first, (evaluate_side_slip(d + h).value - evaluate_side_slip(d - h).value) / (2 * h),
-                1e-8);
-    EXPECT_NEAR(s.second, (evaluate_side_slip(d + h).first - evaluate_side_slip(d - h).first) / (2 * h),
-                1e-7);
+    EXPECT_NEAR(s.first, (evaluate_side_slip(d + h).value - evaluate_side_slip(d - h).value) / (2 * h), 1e-8);
+    EXPECT_NEAR(s.second, (evaluate_side_slip(d + h).first - evaluate_side_slip(d - h).first) / (2 * h), 1e-7);
   }
 }
 
@@ -77,10 +75,8 @@ TEST_P(TrackerNmpcModelDerivatives, JacobianAndHessiansMatchFiniteDifferences) {
     const Eigen::Vector3d jacobian_column = (plus.value - minus.value) / (2 * h);
     EXPECT_LT((jacobian_column - k.jacobian.col(c)).cwiseAbs().maxCoeff(), 1e-7) << c;
     for (int r = 0; r < 3; ++r) {
-      const Eigen::Vector3d hessian_column =
-          (plus.jacobian.row(r) - minus.jacobian.row(r)).transpose() / (2 * h);
-      EXPECT_LT((hessian_column - k.hessian[r].col(c)).cwiseAbs().maxCoeff(), 1e-6)
-          << "r " << r << " c " << c;
+      const Eigen::Vector3d hessian_column = (plus.jacobian.row(r) - minus.jacobian.row(r)).transpose() / (2 * h);
+      EXPECT_LT((hessian_column - k.hessian[r].col(c)).cwiseAbs().maxCoeff(), 1e-6) << "r " << r << " c " << c;
       EXPECT_TRUE(k.hessian[r].isApprox(k.hessian[r].transpose(), 1e-15));
     }
   }

@@ -9,8 +9,8 @@
 #include <random>
 #include <string>
 
-#include <IpIpoptApplication.hpp>
 #include <gtest/gtest.h>
+#include <IpIpoptApplication.hpp>
 
 namespace gnep::tracker::nmpc_detail {
 namespace {
@@ -22,11 +22,8 @@ class StringJournal : public Ipopt::Journal {
   std::string text;
 
  protected:
-  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override {
-    text += str;
-  }
-  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format,
-                  va_list ap) override {
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override { text += str; }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* format, va_list ap) override {
     char buffer[4096];
     std::vsnprintf(buffer, sizeof buffer, format, ap);
     text += buffer;
@@ -41,8 +38,7 @@ double uniform(std::mt19937_64& g, double lo, double hi) {
 std::vector<StateVector> reference_states(int steps) {
   std::vector<StateVector> ref;
   for (int j = 0; j <= steps; ++j) {
-    ref.push_back(
-        (StateVector() << 8.0 * (j - 5.5), 0.3 * (j - 5.5), 0.05 * j, 16.0, 0.0).finished());
+    ref.push_back((StateVector() << 8.0 * (j - 5.5), 0.3 * (j - 5.5), 0.05 * j, 16.0, 0.0).finished());
   }
   return ref;
 }
@@ -51,15 +47,15 @@ std::vector<StateVector> reference_states(int steps) {
 // nonlinearity active (non-zero heading, speed and steering at every stage).
 // Near the reference the objective is small, so Ipopt's forward differences
 // are not drowned in rounding error.
-Iterate random_point(const Layout& layout, const NmpcOptions& options,
-                    const std::vector<StateVector>& reference, std::uint64_t seed) {
+Iterate random_point(const Layout& layout, const NmpcOptions& options, const std::vector<StateVector>& reference,
+                     std::uint64_t seed) {
   std::mt19937_64 g(seed);
   Iterate it;
   it.x.resize(layout.variables());
   for (int i = 0; i < layout.steps; ++i) {
     it.x[layout.control(i)] = uniform(g, -2.0, 2.0);
-    it.x[layout.control(i) + 1] = uniform(g, 0.8 * options.limits.steering_rate_min_radps,
-                                          0.8 * options.limits.steering_rate_max_radps);
+    it.x[layout.control(i) + 1] =
+        uniform(g, 0.8 * options.limits.steering_rate_min_radps, 0.8 * options.limits.steering_rate_max_radps);
     const int s = layout.state(i + 1);
     const StateVector& r = reference[i + 1];
     it.x[s + kX] = r(kX) + uniform(g, -0.3, 0.3);
@@ -106,26 +102,22 @@ TEST_P(TrackerNmpcProblemDerivatives, DerivativeCheckerFindsNoErrors) {
     const std::vector<StateVector> ref = reference_states(options.horizon_steps);
     problem->set_data(x0, ref, random_point(problem->layout(), options, ref, seed), false);
     const std::string output = run_derivative_checker(problem);
-    EXPECT_NE(output.find("Starting derivative checker for second derivatives"), std::string::npos)
-        << output;
-    EXPECT_NE(output.find("No errors detected by derivative checker."), std::string::npos)
-        << "seed " << seed << ":\n"
-        << output;
+    EXPECT_NE(output.find("Starting derivative checker for second derivatives"), std::string::npos) << output;
+    EXPECT_NE(output.find("No errors detected by derivative checker."), std::string::npos) << "seed " << seed << ":\n"
+                                                                                           << output;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Discretisation, TrackerNmpcProblemDerivatives,
-                         ::testing::Values(true, false));
+INSTANTIATE_TEST_SUITE_P(Discretisation, TrackerNmpcProblemDerivatives, ::testing::Values(true, false));
 
 // The checker is not vacuous: a Hessian with one wrong entry is caught.
 class WrongHessian : public NmpcProblem {
  public:
   using NmpcProblem::NmpcProblem;
-  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
-              Ipopt::Index m, const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess,
-              Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
-    const bool ok = NmpcProblem::eval_h(n, x, new_x, obj_factor, m, lambda, new_lambda, nele_hess,
-                                        iRow, jCol, values);
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
+              const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index* iRow,
+              Ipopt::Index* jCol, Ipopt::Number* values) override {
+    const bool ok = NmpcProblem::eval_h(n, x, new_x, obj_factor, m, lambda, new_lambda, nele_hess, iRow, jCol, values);
     if (values != nullptr) values[nele_hess / 2] += 0.5;
     return ok;
   }
@@ -159,8 +151,8 @@ TEST(TrackerNmpcProblem, EveryDeclaredNonzeroIsNonzero) {
   for (double& l : lambda) l = uniform(g, 0.5, 2.0) * (g() % 2 == 0 ? 1.0 : -1.0);
   std::vector<double> jac(nnz_jac), hess(nnz_hess);
   ASSERT_TRUE(problem.eval_jac_g(n, point.x.data(), true, m, nnz_jac, nullptr, nullptr, jac.data()));
-  ASSERT_TRUE(problem.eval_h(n, point.x.data(), true, 1.0, m, lambda.data(), true, nnz_hess, nullptr,
-                             nullptr, hess.data()));
+  ASSERT_TRUE(
+      problem.eval_h(n, point.x.data(), true, 1.0, m, lambda.data(), true, nnz_hess, nullptr, nullptr, hess.data()));
   for (int k = 0; k < nnz_jac; ++k) EXPECT_NE(jac[k], 0.0) << "Jacobian entry " << k;
   for (int k = 0; k < nnz_hess; ++k) EXPECT_NE(hess[k], 0.0) << "Hessian entry " << k;
   // Per stage: dynamics 5 + 2 (u) + 13 (X_i, not for i = 0); (18c) and (18d)

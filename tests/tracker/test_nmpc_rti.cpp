@@ -85,21 +85,19 @@ TEST(TrackerNmpcRti, IteratedToConvergenceItReachesIpoptsOptimum) {
     ASSERT_EQ(b.status, NmpcStatus::kOptimal) << p.name;
     EXPECT_NEAR(a.cost, b.cost, 1e-7 * (1.0 + b.cost)) << p.name;
     for (std::size_t i = 0; i < a.controls.size(); ++i) {
-      EXPECT_NEAR(a.controls[i].acceleration_mps2, b.controls[i].acceleration_mps2, 1e-5)
-          << p.name << ", step " << i;
+      EXPECT_NEAR(a.controls[i].acceleration_mps2, b.controls[i].acceleration_mps2, 1e-5) << p.name << ", step " << i;
       EXPECT_NEAR(a.controls[i].steering_rate_radps, b.controls[i].steering_rate_radps, 1e-5)
           << p.name << ", step " << i;
       EXPECT_NEAR(a.states[i + 1].y, b.states[i + 1].y, 1e-5) << p.name << ", step " << i;
     }
     EXPECT_NEAR(a.acceleration_slack, b.acceleration_slack, 1e-5) << p.name;
     EXPECT_NEAR(a.steering_slack, b.steering_slack, 1e-5) << p.name;
-    std::printf("%s: %d SQP steps (%d QP iterations), Ipopt %d iterations, cost %.6f\n", p.name,
-                a.iterations, a.qp_iterations, b.iterations, b.cost);
+    std::printf("%s: %d SQP steps (%d QP iterations), Ipopt %d iterations, cost %.6f\n", p.name, a.iterations,
+                a.qp_iterations, b.iterations, b.cost);
   }
   // The standstill problem does use its slack.
   Nmpc ipopt(ipopt_options());
-  EXPECT_GT(ipopt.solve(problems().back().state, problems().back().reference, 0.0).acceleration_slack,
-            0.1);
+  EXPECT_GT(ipopt.solve(problems().back().state, problems().back().reference, 0.0).acceleration_slack, 0.1);
 }
 
 // One step per solve() on an unchanged problem: the line search makes the cost
@@ -124,8 +122,7 @@ TEST(TrackerNmpcRti, EachStepLowersTheCost) {
     }
     EXPECT_EQ(status, NmpcStatus::kOptimal) << p.name;
     Nmpc ipopt(ipopt_options());
-    EXPECT_NEAR(previous, ipopt.solve(p.state, p.reference, 0.0).cost, 1e-4 * (1.0 + previous))
-        << p.name;
+    EXPECT_NEAR(previous, ipopt.solve(p.state, p.reference, 0.0).cost, 1e-4 * (1.0 + previous)) << p.name;
     std::printf("%s: converged in %d real-time iterations\n", p.name, steps);
   }
 }
@@ -154,16 +151,14 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
     if (p == 20) change.emplace(here, core::RoadPose{here.s_m + 60.0, 1.0}, kLaneWidth, TrajectoryGeneratorOptions{});
     const LaneChangePath& path = change ? *change : keep;
     const LanePlan plan = steady_plan(p < 60 ? 17.0 : 14.0, 0.0);
-    const std::vector<ReferencePose> ref =
-        sample_reference({}, kRoad, path, path.arc_length_at(here.s_m), plan, 0.0);
+    const std::vector<ReferencePose> ref = sample_reference({}, kRoad, path, path.arc_length_at(here.s_m), plan, 0.0);
     const NmpcState state{car.x, car.y, car.theta, car.v, steer};
     const NmpcSolution& a = rti.solve(state, ref, 0.1);
     const NmpcSolution& b = ipopt.solve(state, ref, 0.1);
     ASSERT_TRUE(has_solution(a.status));
     ASSERT_EQ(b.status, NmpcStatus::kOptimal);
     const double da = std::abs(a.controls[0].acceleration_mps2 - b.controls[0].acceleration_mps2);
-    const double dw =
-        std::abs(a.controls[0].steering_rate_radps - b.controls[0].steering_rate_radps);
+    const double dw = std::abs(a.controls[0].steering_rate_radps - b.controls[0].steering_rate_radps);
     if (a.status == NmpcStatus::kOptimal) {
       worst_a = std::max(worst_a, da);
       worst_w = std::max(worst_w, dw);
@@ -177,9 +172,9 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
       car = rk4_step(model, car, {a.controls[0].acceleration_mps2, steer}, 0.01);
     }
   }
-  std::printf("converged ticks: |da| %.2g |dw| %.2g; %d ticks on budget: |da| %.2g |dw| %.2g\n",
-              worst_a, worst_w, budget_spent, worst_budget_a, worst_budget_w);
-  EXPECT_GE(budget_spent, 1);  // the jumps do use the budget
+  std::printf("converged ticks: |da| %.2g |dw| %.2g; %d ticks on budget: |da| %.2g |dw| %.2g\n", worst_a, worst_w,
+              budget_spent, worst_budget_a, worst_budget_w);
+  EXPECT_GE(budget_spent, 1);   // the jumps do use the budget
   EXPECT_LE(budget_spent, 15);  // at most a tenth of the ticks
   EXPECT_LE(worst_a, 1e-3);
   EXPECT_LE(worst_w, 3e-4);

@@ -114,8 +114,7 @@ TEST(TrackerSilTracker, SameSeedSameRunOtherSeedOtherRun) {
     SilTracker tracker(SilTrackerOptions{}, {0.0, 0.0, 10.0, 0.0, 0.0}, seed);
     std::vector<double> trace;
     for (int i = 0; i < 200; ++i) {
-      tracker.step({0.5, i < 50 ? 0.0 : 1.0}, RoadGeometry::on_straight_road(kRoad, tracker.state()),
-                   kStep);
+      tracker.step({0.5, i < 50 ? 0.0 : 1.0}, RoadGeometry::on_straight_road(kRoad, tracker.state()), kStep);
       const VehicleState& s = tracker.state();
       trace.insert(trace.end(), {s.x, s.y, s.v, s.a, s.theta});
     }

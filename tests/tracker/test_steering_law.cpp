@@ -14,9 +14,7 @@ SteeringLawInput on_lane_centre(double speed) {
   return in;
 }
 
-TEST(TrackerSteeringLaw, ZeroErrorsGiveZeroSteer) {
-  EXPECT_EQ(steering_angle({}, on_lane_centre(17.0)), 0.0);
-}
+TEST(TrackerSteeringLaw, ZeroErrorsGiveZeroSteer) { EXPECT_EQ(steering_angle({}, on_lane_centre(17.0)), 0.0); }
 
 TEST(TrackerSteeringLaw, HeadingTermIsK1TimesHeadingError) {
   SteeringLawOptions options;

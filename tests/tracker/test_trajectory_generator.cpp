@@ -61,8 +61,7 @@ TEST(TrackerTrajectoryGenerator, HeadingContinuousCurvatureBounded) {
       const double ds = b.position.s_m - a.position.s_m;
       const double dl = (b.position.l_lanes - a.position.l_lanes) * kLaneWidth;
       ASSERT_NEAR(std::hypot(ds, dl), h, 1e-9) << arc;
-      ASSERT_NEAR(std::atan2(dl, ds), 0.5 * (a.heading_rad + b.heading_rad), h / (4 * r) + 1e-9)
-          << arc;
+      ASSERT_NEAR(std::atan2(dl, ds), 0.5 * (a.heading_rad + b.heading_rad), h / (4 * r) + 1e-9) << arc;
     }
     expect_pose(path.at(path.length_m()), end_s, 0.0, 0.0, 1e-9);
   }
@@ -95,8 +94,7 @@ using testing::constant_speed_plan;
 TEST(TrackerTrajectoryGenerator, SamplesAtTheNmpcStep) {
   const StraightRoad road({0.0, 0.0}, 0.0, kLaneWidth);
   const LaneChangePath path({0.0, 0.0}, {1000.0, 0.0}, kLaneWidth, {});
-  const std::vector<ReferencePose> ref =
-      sample_reference({}, road, path, 3.0, constant_speed_plan(17.0), 0.0);
+  const std::vector<ReferencePose> ref = sample_reference({}, road, path, 3.0, constant_speed_plan(17.0), 0.0);
   ASSERT_EQ(ref.size(), 12u);
   for (std::size_t i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(ref[i].x, 3.0 + 17.0 * 0.5 * i, 1e-9);
@@ -129,11 +127,9 @@ TEST(TrackerTrajectoryGenerator, ReachableSpeedsStartAtTheCarAndRespectTheLimits
   EXPECT_DOUBLE_EQ(up[4].speed_mps, 10.0);
   // Never below 0, even from a negative measured speed.
   const std::vector<ReferencePose> stop =
-      sample_reference({}, road, path, 0.0, constant_speed_plan(0.0), 0.0,
-                      ReachableSpeed{-0.2, -3.0, 2.0});
+      sample_reference({}, road, path, 0.0, constant_speed_plan(0.0), 0.0, ReachableSpeed{-0.2, -3.0, 2.0});
   for (const ReferencePose& pose : stop) EXPECT_GE(pose.speed_mps, 0.0);
-  EXPECT_THROW(sample_reference({}, road, path, 0.0, plan, 0.0, ReachableSpeed{6.0, 1.0, 2.0}),
-               std::invalid_argument);
+  EXPECT_THROW(sample_reference({}, road, path, 0.0, plan, 0.0, ReachableSpeed{6.0, 1.0, 2.0}), std::invalid_argument);
 }
 
 TEST(TrackerTrajectoryGenerator, SpeedFollowsThePlanAndPositionIntegratesIt) {
@@ -152,8 +148,7 @@ TEST(TrackerTrajectoryGenerator, RotatedRoadAndLaneChangeInCartesian) {
   const double heading = 1.0;
   const StraightRoad road({10.0, 20.0}, heading, kLaneWidth);
   const LaneChangePath path({0.0, 0.0}, {54.0, 1.0}, kLaneWidth, {});
-  const std::vector<ReferencePose> ref =
-      sample_reference({}, road, path, 0.0, constant_speed_plan(10.0), 0.0);
+  const std::vector<ReferencePose> ref = sample_reference({}, road, path, 0.0, constant_speed_plan(10.0), 0.0);
   EXPECT_NEAR(ref[0].x, 10.0, 1e-12);
   EXPECT_NEAR(ref[0].y, 20.0, 1e-12);
   EXPECT_NEAR(ref[0].heading_rad, heading, 1e-12);

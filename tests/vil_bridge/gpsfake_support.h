@@ -42,7 +42,6 @@ inline std::string nmea_angle(double deg, bool latitude) {
   return text;
 }
 
-
 // A free loopback TCP port (free when this returns; gpsd binds it next).
 inline std::uint16_t free_tcp_port() {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);

@@ -154,8 +154,8 @@ TEST(CommandMessage, ProblemsNameTheField) {
   EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) { c.accel_command_mps2 = NAN; }), "accel_command_mps2"));
   EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) { c.lane_command = -1; }), "lane_command"));
   EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) { c.plan_time_s = INFINITY; }), "plan_time_s"));
-  EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) { c.lane_change_end->l_or_y = 20; }),
-                                "lane_change_end.l_lanes"));
+  EXPECT_TRUE(
+      testing::contains(problem([](CommandMessage& c) { c.lane_change_end->l_or_y = 20; }), "lane_change_end.l_lanes"));
   EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) { c.trajectory[3].time_offset_s = 0.4; }),
                                 "trajectory[3].time_offset_s"));
   EXPECT_TRUE(testing::contains(problem([](CommandMessage& c) { c.trajectory[5].speed_mps = -200; }),
@@ -187,7 +187,8 @@ TEST(CommandMessage, AuthenticButInvalidValues) {
   EXPECT_EQ(check([](CommandMessage& c) { c.accel_command_mps2 = NAN; }), DecodeStatus::kInvalidValue);
   EXPECT_EQ(check([](CommandMessage& c) { c.lane_command = 200; }), DecodeStatus::kInvalidValue);
   EXPECT_EQ(check([](CommandMessage& c) { c.trajectory[4].time_offset_s = 0.0; }), DecodeStatus::kInvalidValue);
-  EXPECT_EQ(check([](CommandMessage& c) { c.trajectory[1].position.s_or_x_m = INFINITY; }), DecodeStatus::kInvalidValue);
+  EXPECT_EQ(check([](CommandMessage& c) { c.trajectory[1].position.s_or_x_m = INFINITY; }),
+            DecodeStatus::kInvalidValue);
   EXPECT_EQ(check([](CommandMessage& c) { c.frame = static_cast<PlanFrame>(3); }), DecodeStatus::kInvalidValue);
   EXPECT_EQ(d.counters().count(DecodeStatus::kInvalidValue), 5u);
   // A point count that disagrees with the payload length.
@@ -209,7 +210,8 @@ TEST(CommandMessage, DamagedPacketsAreCountedUnderTheRightReason) {
   const auto bytes = encode_command(key, plan(3));
   CommandDecoder d(key);
   CommandMessage out;
-  for (std::size_t n = 0; n < bytes.size(); ++n) EXPECT_EQ(d.decode(bytes.data(), n, kNow, out), DecodeStatus::kTruncated);
+  for (std::size_t n = 0; n < bytes.size(); ++n)
+    EXPECT_EQ(d.decode(bytes.data(), n, kNow, out), DecodeStatus::kTruncated);
   EXPECT_EQ(d.counters().count(DecodeStatus::kTruncated), bytes.size());
   // Every bit of the signed part and the tag: past the header's first 8 bytes
   // all are BadTag. The length bytes: BadLength unless the flip makes another
@@ -229,9 +231,8 @@ TEST(CommandMessage, DamagedPacketsAreCountedUnderTheRightReason) {
       f[byte] ^= static_cast<std::uint8_t>(1u << bit);
       const std::size_t length = (std::size_t{f[6]} << 8) | f[7];
       const bool allowed = length >= 44 && (length - 44) % 32 == 0 && (length - 44) / 32 <= kMaxPlanPoints;
-      const DecodeStatus want =
-          !allowed ? DecodeStatus::kBadLength
-                   : (length > 44 + 3 * 32 ? DecodeStatus::kTruncated : DecodeStatus::kBadLength);
+      const DecodeStatus want = !allowed ? DecodeStatus::kBadLength
+                                         : (length > 44 + 3 * 32 ? DecodeStatus::kTruncated : DecodeStatus::kBadLength);
       EXPECT_EQ(d.decode(f, kNow, out), want) << byte << ":" << bit << " length " << length;
     }
   }
@@ -258,7 +259,13 @@ TEST(CommandMessage, RandomBytesNeverPass) {
       const std::size_t points = rng() % (kMaxPlanPoints + 1);
       const std::size_t length = kCommandFixedPayloadBytes + points * kPlanPointBytes;
       packet.resize(kFrameHeaderBytes + length + kTagBytes);
-      const std::uint8_t head[8] = {'G', 'N', 'V', 'L', kProtocolVersion, 2, static_cast<std::uint8_t>(length >> 8),
+      const std::uint8_t head[8] = {'G',
+                                    'N',
+                                    'V',
+                                    'L',
+                                    kProtocolVersion,
+                                    2,
+                                    static_cast<std::uint8_t>(length >> 8),
                                     static_cast<std::uint8_t>(length)};
       std::copy(head, head + 8, packet.begin());
       CommandMessage out;

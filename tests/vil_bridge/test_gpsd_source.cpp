@@ -11,11 +11,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fcntl.h>
 #include <map>
 #include <thread>
 
@@ -33,7 +33,7 @@ using testing::Gpsfake;
 using testing::nmea_angle;
 using testing::with_checksum;
 
-constexpr double kLat0 = 34.795;   // the ITIC test track (Sec. III-D)
+constexpr double kLat0 = 34.795;  // the ITIC test track (Sec. III-D)
 constexpr double kLon0 = -82.31;
 constexpr double kSpeed_mps = 10.0;
 constexpr int kEpochs = 40;

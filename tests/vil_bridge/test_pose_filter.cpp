@@ -79,8 +79,9 @@ TEST(PoseFilter, ConvergesOnANoisyConstantAccelerationStream) {
     accel.add(e.accel_mps2 - line.a);
     heading.add(e.heading_rad - line.heading);
   }
-  std::printf("converged: rms/max position %.4f/%.4f m, speed %.4f/%.4f m/s, accel %.4f/%.4f m/s^2, heading %.5f/%.5f rad\n",
-              pos.rms(), pos.max, speed.rms(), speed.max, accel.rms(), accel.max, heading.rms(), heading.max);
+  std::printf(
+      "converged: rms/max position %.4f/%.4f m, speed %.4f/%.4f m/s, accel %.4f/%.4f m/s^2, heading %.5f/%.5f rad\n",
+      pos.rms(), pos.max, speed.rms(), speed.max, accel.rms(), accel.max, heading.rms(), heading.max);
   // Converged: on average better than each measurement (2 cm per axis, i.e.
   // 2.8 cm radial; 0.03 m/s; 0.1 m/s^2), never worse than three times it.
   EXPECT_LT(pos.rms(), o.position_std_m);
@@ -158,7 +159,8 @@ TEST(PoseFilter, FollowsACurve) {
     if (t < 3.0) continue;
     const StateEstimate e = *f.estimate_at(kT0 + t + 0.1);
     const double p1 = omega * (t + 0.1);
-    max_pos = std::max(max_pos, std::hypot(e.position.x_m - radius * std::sin(p1), e.position.y_m - radius * (1 - std::cos(p1))));
+    max_pos = std::max(
+        max_pos, std::hypot(e.position.x_m - radius * std::sin(p1), e.position.y_m - radius * (1 - std::cos(p1))));
     max_heading = std::max(max_heading, std::abs(core::wrap_rad_excl_minus_pi(e.heading_rad - p1)));
   }
   EXPECT_LT(max_pos, 0.06);

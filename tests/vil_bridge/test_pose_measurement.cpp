@@ -52,11 +52,11 @@ TEST(PoseMeasurement, ProblemsNameTheFieldAndTheRange) {
 }
 
 TEST(PoseMeasurement, CourseAndHeadingConventions) {
-  EXPECT_NEAR(heading_from_course_deg(90.0), 0.0, 1e-12);         // east
-  EXPECT_NEAR(heading_from_course_deg(0.0), kPi / 2, 1e-12);       // north
-  EXPECT_NEAR(heading_from_course_deg(180.0), -kPi / 2, 1e-12);    // south
-  EXPECT_NEAR(heading_from_course_deg(270.0), kPi, 1e-12);         // west
-  EXPECT_NEAR(heading_from_course_deg(45.0), kPi / 4, 1e-12);      // north-east
+  EXPECT_NEAR(heading_from_course_deg(90.0), 0.0, 1e-12);        // east
+  EXPECT_NEAR(heading_from_course_deg(0.0), kPi / 2, 1e-12);     // north
+  EXPECT_NEAR(heading_from_course_deg(180.0), -kPi / 2, 1e-12);  // south
+  EXPECT_NEAR(heading_from_course_deg(270.0), kPi, 1e-12);       // west
+  EXPECT_NEAR(heading_from_course_deg(45.0), kPi / 4, 1e-12);    // north-east
   for (double c = 0.0; c < 360.0; c += 7.5) EXPECT_NEAR(course_deg_from_heading(heading_from_course_deg(c)), c, 1e-9);
   EXPECT_NEAR(core::wrap_rad_excl_minus_pi(3 * kPi), kPi, 1e-12);
   EXPECT_NEAR(core::wrap_rad_excl_minus_pi(-kPi), kPi, 1e-12);

@@ -172,10 +172,14 @@ TEST(PoseMessage, EveryFlippedBitIsCaughtUnderItsReason) {
       auto flipped = bytes;
       flipped[byte] ^= static_cast<std::uint8_t>(1u << bit);
       DecodeStatus want = DecodeStatus::kBadTag;
-      if (byte < 4) want = DecodeStatus::kBadMagic;
-      else if (byte == 4) want = DecodeStatus::kUnsupportedVersion;
-      else if (byte == 5) want = DecodeStatus::kWrongType;
-      else if (byte < 8) want = DecodeStatus::kBadLength;  // a pose payload is exactly 42 bytes
+      if (byte < 4)
+        want = DecodeStatus::kBadMagic;
+      else if (byte == 4)
+        want = DecodeStatus::kUnsupportedVersion;
+      else if (byte == 5)
+        want = DecodeStatus::kWrongType;
+      else if (byte < 8)
+        want = DecodeStatus::kBadLength;  // a pose payload is exactly 42 bytes
       ++expected[static_cast<std::size_t>(want)];
       PoseMessage out;
       EXPECT_EQ(d.decode(flipped, kNow, out), want) << "byte " << byte << " bit " << bit;
@@ -217,7 +221,8 @@ TEST(PoseMessage, RandomBytesNeverPassAndAreAllCounted) {
   EXPECT_EQ(c.total(), static_cast<std::uint64_t>(kPackets));
   EXPECT_EQ(c.count(DecodeStatus::kBadTag), static_cast<std::uint64_t>(with_header));
   // Random first bytes are almost never "GNVL".
-  EXPECT_GE(c.count(DecodeStatus::kBadMagic) + c.count(DecodeStatus::kTruncated), static_cast<std::uint64_t>(kPackets - with_header));
+  EXPECT_GE(c.count(DecodeStatus::kBadMagic) + c.count(DecodeStatus::kTruncated),
+            static_cast<std::uint64_t>(kPackets - with_header));
 }
 
 TEST(PoseMessage, WrongKeyIsBadTag) {
@@ -352,8 +357,12 @@ TEST(PoseMessage, MixedFuzzNeverCrashesAndNothingBadPasses) {
         for (int f = 0; f < flips; ++f) packet[rng() % packet.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
         break;
       }
-      case 1: packet.resize(rng() % packet.size()); break;
-      case 2: packet.resize(packet.size() + 1 + rng() % 64, static_cast<std::uint8_t>(rng())); break;
+      case 1:
+        packet.resize(rng() % packet.size());
+        break;
+      case 2:
+        packet.resize(packet.size() + 1 + rng() % 64, static_cast<std::uint8_t>(rng()));
+        break;
       case 3: {
         const auto& other = valid[static_cast<std::size_t>(rng() % valid.size())];
         const std::size_t cut = rng() % packet.size();

@@ -14,7 +14,7 @@ TEST(ReplayGuard, SequenceNumbersMustIncreasePerSender) {
   EXPECT_EQ(g.check_and_accept(1, 100, kNow, kNow), DecodeStatus::kOk);
   EXPECT_EQ(g.check_and_accept(1, 100, kNow, kNow), DecodeStatus::kReplayed);
   EXPECT_EQ(g.check_and_accept(1, 101, kNow, kNow), DecodeStatus::kOk);
-  EXPECT_EQ(g.check_and_accept(1, 105, kNow, kNow), DecodeStatus::kOk);  // gaps are fine (losses)
+  EXPECT_EQ(g.check_and_accept(1, 105, kNow, kNow), DecodeStatus::kOk);          // gaps are fine (losses)
   EXPECT_EQ(g.check_and_accept(1, 103, kNow, kNow), DecodeStatus::kOutOfOrder);  // never seen, but late
   EXPECT_EQ(g.check_and_accept(1, 101, kNow, kNow), DecodeStatus::kReplayed);
   EXPECT_EQ(g.check_and_accept(1, 100, kNow, kNow), DecodeStatus::kReplayed);

@@ -124,7 +124,8 @@ TEST(UdpEndpoint, DatagramsCarryTheKernelsReceiveTime) {
 TEST(UdpEndpoint, MaxDatagramsBoundsOnePoll) {
   UdpReceiver receiver(UdpAddress{"127.0.0.1", 0});
   UdpSender sender(UdpAddress{"127.0.0.1", receiver.port()});
-  for (int i = 0; i < 10; ++i) ASSERT_EQ(sender.send(std::vector<std::uint8_t>{std::uint8_t(i)}).status, SendStatus::kSent);
+  for (int i = 0; i < 10; ++i)
+    ASSERT_EQ(sender.send(std::vector<std::uint8_t>{std::uint8_t(i)}).status, SendStatus::kSent);
   ASSERT_TRUE(receiver.wait_readable(2.0));
   std::vector<Datagram> got;
   EXPECT_EQ(receiver.receive_pending(got, 4), 4u);

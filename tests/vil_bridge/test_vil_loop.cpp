@@ -93,8 +93,8 @@ PoseErrors pose_errors_at_injection(const std::filesystem::path& injections, con
   PoseErrors e;
   for (const auto& inj : injected) {
     const double t = inj[0];
-    auto hi = std::lower_bound(real.begin(), real.end(), t,
-                               [](const std::vector<double>& r, double x) { return r[0] < x; });
+    auto hi =
+        std::lower_bound(real.begin(), real.end(), t, [](const std::vector<double>& r, double x) { return r[0] < x; });
     if (hi == real.begin() || hi == real.end()) continue;  // outside the car's drive
     const auto& b = *hi;
     const auto& a = *(hi - 1);
@@ -123,11 +123,12 @@ PoseErrors at_speed(const PoseErrors& all, double min_speed_mps) {
 }
 
 void print_errors(const char* what, const PoseErrors& e) {
-  std::printf("%s: pose error at injection (%zu steps, car up to %.1f m/s): along-road p50 %.3f / p99 %.3f / max %.3f m,"
-              " lateral p50 %.3f / p99 %.3f / max %.3f m\n",
-              what, e.along_m.size(), e.max_speed_mps, core::percentile(e.along_m, 50),
-              core::percentile(e.along_m, 99), core::percentile(e.along_m, 100), core::percentile(e.lateral_m, 50),
-              core::percentile(e.lateral_m, 99), core::percentile(e.lateral_m, 100));
+  std::printf(
+      "%s: pose error at injection (%zu steps, car up to %.1f m/s): along-road p50 %.3f / p99 %.3f / max %.3f m,"
+      " lateral p50 %.3f / p99 %.3f / max %.3f m\n",
+      what, e.along_m.size(), e.max_speed_mps, core::percentile(e.along_m, 50), core::percentile(e.along_m, 99),
+      core::percentile(e.along_m, 100), core::percentile(e.lateral_m, 50), core::percentile(e.lateral_m, 99),
+      core::percentile(e.lateral_m, 100));
 }
 
 std::string spread_text(const nlohmann::json& block) {
@@ -192,14 +193,15 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   const double along_p99 = core::percentile(errors.along_m, 99), lateral_p99 = core::percentile(errors.lateral_m, 99);
   const auto& split = vil["vil"]["latency_split"];
   print_errors("ViL sub-scenario 1", errors);
-  std::printf("ViL latency fix -> injection instant p50 %.2f / p99 %.2f ms: network + decode %s (network %s, in the"
-              " socket until the step's poll + decode %s), filter %s, wait for the step %s; steps overrun %ld of %ld"
-              " (worst %.2f ms)\n",
-              vil["vil"]["latency_ms_p50"].get<double>(), vil["vil"]["latency_ms_p99"].get<double>(),
-              spread_text(split["network_decode_ms"]).c_str(), spread_text(split["network_ms"]).c_str(),
-              spread_text(split["queued_decode_ms"]).c_str(), spread_text(split["filter_ms"]).c_str(),
-              spread_text(split["step_wait_ms"]).c_str(), vil["vil"]["step_overruns"].get<long>(),
-              vil["vil"]["paced_steps"].get<long>(), vil["vil"]["worst_overrun_ms"].get<double>());
+  std::printf(
+      "ViL latency fix -> injection instant p50 %.2f / p99 %.2f ms: network + decode %s (network %s, in the"
+      " socket until the step's poll + decode %s), filter %s, wait for the step %s; steps overrun %ld of %ld"
+      " (worst %.2f ms)\n",
+      vil["vil"]["latency_ms_p50"].get<double>(), vil["vil"]["latency_ms_p99"].get<double>(),
+      spread_text(split["network_decode_ms"]).c_str(), spread_text(split["network_ms"]).c_str(),
+      spread_text(split["queued_decode_ms"]).c_str(), spread_text(split["filter_ms"]).c_str(),
+      spread_text(split["step_wait_ms"]).c_str(), vil["vil"]["step_overruns"].get<long>(),
+      vil["vil"]["paced_steps"].get<long>(), vil["vil"]["worst_overrun_ms"].get<double>());
   EXPECT_LE(lateral_p99, kLateralErrorP99Max_m);
   EXPECT_LE(along_p99, kAlongErrorP99Max_m);
   // The parts add up to the whole, pose by pose, so their medians cannot
@@ -218,10 +220,11 @@ TEST(VilLoop, CarEmulatorDrivesTheEgoThroughSubScenario1) {
   const double start_s = obd["stretch"]["start_s"].get<double>(), stop_s = obd["stretch"]["stop_s"].get<double>();
   const double measured = obd["fuel_g"].get<double>();
   const double car_g = car_fuel_between(dir / "car_fuel.csv", start_s, stop_s);
-  std::printf("ViL OBD fuel %.3f g, car (17) %.3f g over the same %.2f s (%+.2f %%); bridge's (17) of the ego %.3f g;"
-              " cut-off %.2f s, readings %d, drops %s\n",
-              measured, car_g, stop_s - start_s, 100.0 * (measured - car_g) / car_g, obd["model_fuel_g"].get<double>(),
-              obd["cutoff_s"].get<double>(), obd["readings"].get<int>(), obd["drops"].dump().c_str());
+  std::printf(
+      "ViL OBD fuel %.3f g, car (17) %.3f g over the same %.2f s (%+.2f %%); bridge's (17) of the ego %.3f g;"
+      " cut-off %.2f s, readings %d, drops %s\n",
+      measured, car_g, stop_s - start_s, 100.0 * (measured - car_g) / car_g, obd["model_fuel_g"].get<double>(),
+      obd["cutoff_s"].get<double>(), obd["readings"].get<int>(), obd["drops"].dump().c_str());
   EXPECT_LE(std::abs(measured - car_g) / car_g, kObdFuelBand)
       << "OBD " << measured << " g, car (17) " << car_g << " g; " << obd;
 

@@ -34,15 +34,15 @@ struct CarAndBridge {
   // once both ended. Their output goes to DIR/car.log and DIR/bridge.log.
   void run(const std::string& car_options, const std::string& bridge_options) {
     std::thread car([&] {
-      car_status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " +
-                                commands + " --key-file " + key + " " + car_options + " >" + (dir / "car.log").string() +
-                                " 2>&1")
-                                   .c_str());
+      car_status =
+          std::system((std::string(GNEP_CAR_SIM_BINARY) + " --poses-to " + poses + " --commands-on " + commands +
+                       " --key-file " + key + " " + car_options + " >" + (dir / "car.log").string() + " 2>&1")
+                          .c_str());
     });
-    bridge_status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --source " + poses + " --command-to " +
-                                 commands + " --key-file " + key + " " + bridge_options + " >" +
-                                 (dir / "bridge.log").string() + " 2>&1")
-                                    .c_str());
+    bridge_status =
+        std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --source " + poses + " --command-to " + commands +
+                     " --key-file " + key + " " + bridge_options + " >" + (dir / "bridge.log").string() + " 2>&1")
+                        .c_str());
     car.join();
   }
 

@@ -21,8 +21,8 @@ inline AuthKey test_key(std::uint8_t seed = 0) {
 }
 
 inline std::filesystem::path fresh_temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("gnep_vil_test_" + name + "_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("gnep_vil_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -57,7 +57,8 @@ inline std::vector<TrajectoryRow> trajectory_rows(const std::string& csv_text, c
     std::stringstream fields(line);
     for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
     if (f.size() < 8 || f[1] != vehicle) continue;
-    rows.push_back({std::stod(f[0]), std::stod(f[3]), std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7])});
+    rows.push_back(
+        {std::stod(f[0]), std::stod(f[3]), std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7])});
   }
   return rows;
 }

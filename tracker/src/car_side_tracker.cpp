@@ -42,8 +42,8 @@ void CarSideTracker::set_plan(const LanePlan& plan, double plan_time_s) {
 
 void CarSideTracker::update_path(const core::RoadPose& here) {
   const double wanted_lane = decision_.end_point.l_lanes;
-  const bool retarget = mode_ == CarSideMode::kChangingLane &&
-                        std::abs(wanted_lane - target_lane_) > options_.lane_tolerance;
+  const bool retarget =
+      mode_ == CarSideMode::kChangingLane && std::abs(wanted_lane - target_lane_) > options_.lane_tolerance;
   if (mode_ == CarSideMode::kChangingLane && !retarget && here.s_m < path_->end().s_m) {
     return;  // keep driving the lane change already laid out
   }
@@ -51,13 +51,11 @@ void CarSideTracker::update_path(const core::RoadPose& here) {
   const double width = road_.lane_width_m();
   if (std::abs(here.l_lanes - target_lane_) > options_.lane_tolerance) {
     // P_end from the plan; the path starts at the car, wherever it is.
-    path_.emplace(here, core::RoadPose{decision_.end_point.s_m, target_lane_}, width,
-                  options_.trajectory);
+    path_.emplace(here, core::RoadPose{decision_.end_point.s_m, target_lane_}, width, options_.trajectory);
     mode_ = CarSideMode::kChangingLane;
   } else {
-    path_.emplace(core::RoadPose{here.s_m, target_lane_},
-                  core::RoadPose{here.s_m + kLaneKeepingLengthM, target_lane_}, width,
-                  options_.trajectory);
+    path_.emplace(core::RoadPose{here.s_m, target_lane_}, core::RoadPose{here.s_m + kLaneKeepingLengthM, target_lane_},
+                  width, options_.trajectory);
     mode_ = CarSideMode::kLaneKeeping;
   }
 }
@@ -71,11 +69,10 @@ CarCommand CarSideTracker::update(const NmpcState& measured, double time_s) {
   // visibly and the car coasts; see below.)
   if (options_.reachable_reference_speeds && std::isfinite(measured.speed_mps)) {
     const NmpcLimits& limits = options_.nmpc.limits;
-    reachable = ReachableSpeed{measured.speed_mps, limits.acceleration_min_mps2,
-                               limits.acceleration_max_mps2};
+    reachable = ReachableSpeed{measured.speed_mps, limits.acceleration_min_mps2, limits.acceleration_max_mps2};
   }
-  reference_ = sample_reference(options_.trajectory, road_, *path_, path_->arc_length_at(here.s_m),
-                               *plan_, time_s - plan_time_s_, reachable);
+  reference_ = sample_reference(options_.trajectory, road_, *path_, path_->arc_length_at(here.s_m), *plan_,
+                                time_s - plan_time_s_, reachable);
   const double elapsed_s = last_update_s_ ? time_s - *last_update_s_ : 0.0;
   last_update_s_ = time_s;
   const NmpcSolution& solution = nmpc_.solve(measured, reference_, elapsed_s);

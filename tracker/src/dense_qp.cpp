@@ -19,9 +19,12 @@ double max_norm(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.lpNor
 
 const char* to_string(DenseQpStatus status) {
   switch (status) {
-    case DenseQpStatus::kSolved: return "Solved";
-    case DenseQpStatus::kIterationLimit: return "IterationLimit";
-    case DenseQpStatus::kNumericalError: return "NumericalError";
+    case DenseQpStatus::kSolved:
+      return "Solved";
+    case DenseQpStatus::kIterationLimit:
+      return "IterationLimit";
+    case DenseQpStatus::kNumericalError:
+      return "NumericalError";
   }
   return "?";
 }
@@ -69,11 +72,9 @@ double DenseQpSolver::step_to_boundary() const {
   return alpha;
 }
 
-const DenseQpResult& DenseQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                                          const Eigen::MatrixXd& C, const Eigen::VectorXd& d,
-                                          const DenseQpOptions& options) {
-  if (H.rows() != n_ || H.cols() != n_ || g.size() != n_ || C.rows() != m_ || C.cols() != n_ ||
-      d.size() != m_) {
+const DenseQpResult& DenseQpSolver::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& C,
+                                          const Eigen::VectorXd& d, const DenseQpOptions& options) {
+  if (H.rows() != n_ || H.cols() != n_ || g.size() != n_ || C.rows() != m_ || C.cols() != n_ || d.size() != m_) {
     throw std::invalid_argument("DenseQpSolver::solve: problem sizes differ from the solver's");
   }
   DenseQpResult& r = result_;
@@ -100,8 +101,7 @@ const DenseQpResult& DenseQpSolver::solve(const Eigen::MatrixXd& H, const Eigen:
       r.status = DenseQpStatus::kNumericalError;
       return r;
     }
-    if (max_norm(r_primal_) <= options.tolerance * d_scale &&
-        max_norm(r_dual_) <= options.tolerance * g_scale &&
+    if (max_norm(r_primal_) <= options.tolerance * d_scale && max_norm(r_dual_) <= options.tolerance * g_scale &&
         mu <= options.tolerance * (1.0 + std::abs(objective))) {
       r.status = DenseQpStatus::kSolved;
       return r;
@@ -120,8 +120,7 @@ const DenseQpResult& DenseQpSolver::solve(const Eigen::MatrixXd& H, const Eigen:
     rc_ = s.cwiseProduct(lambda);
     direction(C, rc_);
     const double alpha_affine = std::min(1.0, step_to_boundary());
-    const double mu_affine =
-        m_ > 0 ? (s + alpha_affine * ds_).dot(lambda + alpha_affine * dlambda_) / m_ : 0.0;
+    const double mu_affine = m_ > 0 ? (s + alpha_affine * ds_).dot(lambda + alpha_affine * dlambda_) / m_ : 0.0;
     const double sigma = mu > 0.0 ? std::pow(mu_affine / mu, 3) : 0.0;
     // Corrector: centring towards sigma mu plus the second-order term.
     rc_ = s.cwiseProduct(lambda) + ds_.cwiseProduct(dlambda_);

@@ -47,9 +47,8 @@ class DenseQpSolver {
   DenseQpSolver(int variables, int constraints);
 
   // Throws std::invalid_argument when the sizes do not match.
-  const DenseQpResult& solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-                             const Eigen::MatrixXd& C, const Eigen::VectorXd& d,
-                             const DenseQpOptions& options);
+  const DenseQpResult& solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::MatrixXd& C,
+                             const Eigen::VectorXd& d, const DenseQpOptions& options);
 
  private:
   // The Newton step for complementarity target r_c (s o lambda - r_c = 0),

@@ -9,8 +9,8 @@ double side_slip_angle(double steering_angle) {
   return std::atan(0.5 * std::tan(steering_angle));
 }
 
-VehicleState::Vector state_derivative(const KinematicModelParams& params,
-                                     const VehicleState::Vector& state, const ModelInput& input) {
+VehicleState::Vector state_derivative(const KinematicModelParams& params, const VehicleState::Vector& state,
+                                      const ModelInput& input) {
   const double v = state(2);
   const double a = state(3);
   const double theta = state(4);
@@ -25,8 +25,8 @@ VehicleState::Vector state_derivative(const KinematicModelParams& params,
   return derivative;
 }
 
-VehicleState rk4_step(const KinematicModelParams& params, const VehicleState& state,
-                     const ModelInput& input, double dt_s) {
+VehicleState rk4_step(const KinematicModelParams& params, const VehicleState& state, const ModelInput& input,
+                      double dt_s) {
   const VehicleState::Vector x = state.to_vector();
   const VehicleState::Vector k1 = state_derivative(params, x, input);
   const VehicleState::Vector k2 = state_derivative(params, x + 0.5 * dt_s * k1, input);

@@ -17,8 +17,7 @@ void validate(const LanePlan& plan) {
     throw std::invalid_argument("LanePlan.lane: expected as many entries as s_m");
   }
   if (plan.lane_command.size() + 1 != states && plan.lane_command.size() != states) {
-    throw std::invalid_argument(
-        "LanePlan.lane_command: expected one entry fewer than s_m, or as many");
+    throw std::invalid_argument("LanePlan.lane_command: expected one entry fewer than s_m, or as many");
   }
 }
 

@@ -14,21 +14,30 @@ using nmpc_detail::StateVector;
 
 const char* to_string(NmpcBackend backend) {
   switch (backend) {
-    case NmpcBackend::kRealTimeIteration: return "rti";
-    case NmpcBackend::kIpopt: return "ipopt";
+    case NmpcBackend::kRealTimeIteration:
+      return "rti";
+    case NmpcBackend::kIpopt:
+      return "ipopt";
   }
   return "?";
 }
 
 const char* to_string(NmpcStatus status) {
   switch (status) {
-    case NmpcStatus::kOptimal: return "Optimal";
-    case NmpcStatus::kAcceptable: return "Acceptable";
-    case NmpcStatus::kRealTimeIteration: return "RealTimeIteration";
-    case NmpcStatus::kIterationLimit: return "IterationLimit";
-    case NmpcStatus::kTimeLimit: return "TimeLimit";
-    case NmpcStatus::kInfeasible: return "Infeasible";
-    case NmpcStatus::kNumericalError: return "NumericalError";
+    case NmpcStatus::kOptimal:
+      return "Optimal";
+    case NmpcStatus::kAcceptable:
+      return "Acceptable";
+    case NmpcStatus::kRealTimeIteration:
+      return "RealTimeIteration";
+    case NmpcStatus::kIterationLimit:
+      return "IterationLimit";
+    case NmpcStatus::kTimeLimit:
+      return "TimeLimit";
+    case NmpcStatus::kInfeasible:
+      return "Infeasible";
+    case NmpcStatus::kNumericalError:
+      return "NumericalError";
   }
   return "?";
 }
@@ -52,8 +61,7 @@ void validate(const NmpcOptions& options) {
   require(w.steering_slack > 0.0, "weights.steering_slack: expected > 0");
   require(w.acceleration_slack > 0.0, "weights.acceleration_slack: expected > 0");
   const NmpcLimits& l = options.limits;
-  require(l.steering_min_rad < l.steering_max_rad,
-          "limits: expected steering_min_rad < steering_max_rad");
+  require(l.steering_min_rad < l.steering_max_rad, "limits: expected steering_min_rad < steering_max_rad");
   require(l.acceleration_min_mps2 < l.acceleration_max_mps2,
           "limits: expected acceleration_min_mps2 < acceleration_max_mps2");
   require(l.steering_rate_min_radps < l.steering_rate_max_radps,
@@ -87,33 +95,28 @@ Nmpc::Nmpc(const NmpcOptions& options) {
 
 Nmpc::~Nmpc() = default;
 
-const NmpcSolution& Nmpc::solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
-                                double elapsed_s) {
+const NmpcSolution& Nmpc::solve(const NmpcState& state, const std::vector<ReferencePose>& reference, double elapsed_s) {
   Impl& m = *impl_;
   const int steps = m.options.horizon_steps;
   if (reference.size() != static_cast<std::size_t>(steps + 1)) {
-    throw std::invalid_argument(
-        "Nmpc::solve: reference: expected horizon_steps + 1 = " + std::to_string(steps + 1) +
-        " poses, got " + std::to_string(reference.size()));
+    throw std::invalid_argument("Nmpc::solve: reference: expected horizon_steps + 1 = " + std::to_string(steps + 1) +
+                                " poses, got " + std::to_string(reference.size()));
   }
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = core::thread_cpu_seconds();
   const StateVector x0 =
-      (StateVector() << state.x, state.y, state.heading_rad, state.speed_mps, state.steering_rad)
-          .finished();
+      (StateVector() << state.x, state.y, state.heading_rad, state.speed_mps, state.steering_rad).finished();
   // Headings continuous from the current one, so that a reference at
   // +179 deg and a car at -179 deg are 2 deg apart, not 358.
   m.targets.clear();
   double heading = state.heading_rad;
   for (const ReferencePose& pose : reference) {
     heading += wrap_angle(pose.heading_rad - heading);
-    m.targets.push_back(
-        (StateVector() << pose.x, pose.y, heading, pose.speed_mps, 0.0).finished());
+    m.targets.push_back((StateVector() << pose.x, pose.y, heading, pose.speed_mps, 0.0).finished());
   }
   m.backend->solve(x0, m.targets, elapsed_s, m.solution);
   m.solution.cpu_time_s = core::thread_cpu_seconds() - cpu_start;
-  m.solution.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  m.solution.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return m.solution;
 }
 

@@ -5,8 +5,7 @@
 
 namespace gnep::tracker::nmpc_detail {
 
-void shift_blocks(const double* source, double* target, int offset, int stride, int size,
-                 int blocks, double shift) {
+void shift_blocks(const double* source, double* target, int offset, int stride, int size, int blocks, double shift) {
   for (int i = 0; i < blocks; ++i) {
     const double position = std::min(i + shift, static_cast<double>(blocks - 1));
     const int k = static_cast<int>(std::floor(position));
@@ -21,7 +20,7 @@ void shift_blocks(const double* source, double* target, int offset, int stride, 
 }
 
 void roll_out(const NmpcOptions& options, const StateVector& initial_state, const double* controls,
-             std::vector<StateVector>& states) {
+              std::vector<StateVector>& states) {
   const int steps = options.horizon_steps;
   const double rear_length_m = 0.5 * options.wheelbase_m;
   const double lookahead_s = lookahead_time_s(options);
@@ -33,9 +32,8 @@ void roll_out(const NmpcOptions& options, const StateVector& initial_state, cons
   }
 }
 
-double tracking_cost(const NmpcOptions& options, const std::vector<StateVector>& states,
-                    const double* controls, const std::vector<StateVector>& targets,
-                    double steering_slack, double acceleration_slack) {
+double tracking_cost(const NmpcOptions& options, const std::vector<StateVector>& states, const double* controls,
+                     const std::vector<StateVector>& targets, double steering_slack, double acceleration_slack) {
   const NmpcWeights& w = options.weights;
   const int steps = options.horizon_steps;
   double cost = 0.0;

@@ -16,12 +16,18 @@ namespace {
 
 NmpcStatus from_ipopt(Ipopt::ApplicationReturnStatus status) {
   switch (status) {
-    case Ipopt::Solve_Succeeded: return NmpcStatus::kOptimal;
-    case Ipopt::Solved_To_Acceptable_Level: return NmpcStatus::kAcceptable;
-    case Ipopt::Maximum_Iterations_Exceeded: return NmpcStatus::kIterationLimit;
-    case Ipopt::Maximum_CpuTime_Exceeded: return NmpcStatus::kTimeLimit;
-    case Ipopt::Infeasible_Problem_Detected: return NmpcStatus::kInfeasible;
-    default: return NmpcStatus::kNumericalError;
+    case Ipopt::Solve_Succeeded:
+      return NmpcStatus::kOptimal;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return NmpcStatus::kAcceptable;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return NmpcStatus::kIterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return NmpcStatus::kTimeLimit;
+    case Ipopt::Infeasible_Problem_Detected:
+      return NmpcStatus::kInfeasible;
+    default:
+      return NmpcStatus::kNumericalError;
   }
 }
 
@@ -37,8 +43,7 @@ void apply_options(const NmpcIpoptOptions& opts, Ipopt::OptionsList& o) {
   o.SetIntegerValue("min_refinement_steps", opts.min_refinement_steps);
   auto accepted = [](bool ok, const std::string& field, const std::string& name) {
     if (!ok) {
-      throw std::invalid_argument("NmpcOptions.ipopt." + field + ": Ipopt rejected option '" +
-                                  name + "'");
+      throw std::invalid_argument("NmpcOptions.ipopt." + field + ": Ipopt rejected option '" + name + "'");
     }
   };
   for (const auto& [name, value] : opts.ipopt_string_options) {
@@ -65,10 +70,9 @@ class IpoptBackend : public Backend {
     }
   }
 
-  void solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
-             double elapsed_s, NmpcSolution& out) override {
-    const bool with_multipliers =
-        has_previous_ && previous_has_multipliers_ && options_.ipopt.warm_start_multipliers;
+  void solve(const StateVector& initial_state, const std::vector<StateVector>& targets, double elapsed_s,
+             NmpcSolution& out) override {
+    const bool with_multipliers = has_previous_ && previous_has_multipliers_ && options_.ipopt.warm_start_multipliers;
     const Iterate guess = initial_guess(initial_state, elapsed_s, with_multipliers);
     problem_->set_data(initial_state, targets, guess, with_multipliers);
     set_warm_start_options(with_multipliers);
@@ -81,8 +85,7 @@ class IpoptBackend : public Backend {
  private:
   Iterate initial_guess(const StateVector& x0, double elapsed_s, bool with_multipliers) const;
   void set_warm_start_options(bool with_multipliers);
-  void publish(const StateVector& x0, const Iterate& guess, Ipopt::ApplicationReturnStatus status,
-               NmpcSolution& out);
+  void publish(const StateVector& x0, const Iterate& guess, Ipopt::ApplicationReturnStatus status, NmpcSolution& out);
 
   NmpcOptions options_;
   Layout layout_;
@@ -93,8 +96,7 @@ class IpoptBackend : public Backend {
   Iterate previous_;
 };
 
-Iterate IpoptBackend::initial_guess(const StateVector& x0, double elapsed_s,
-                                   bool with_multipliers) const {
+Iterate IpoptBackend::initial_guess(const StateVector& x0, double elapsed_s, bool with_multipliers) const {
   Iterate guess;
   guess.x.assign(layout_.variables(), 0.0);
   const int steps = layout_.steps;
@@ -147,10 +149,9 @@ void IpoptBackend::set_warm_start_options(bool with_multipliers) {
   }
 }
 
-void IpoptBackend::publish(const StateVector& x0, const Iterate& guess,
-                           Ipopt::ApplicationReturnStatus status, NmpcSolution& out) {
-  const bool have_result =
-      problem_->result().x.size() == static_cast<std::size_t>(layout_.variables());
+void IpoptBackend::publish(const StateVector& x0, const Iterate& guess, Ipopt::ApplicationReturnStatus status,
+                           NmpcSolution& out) {
+  const bool have_result = problem_->result().x.size() == static_cast<std::size_t>(layout_.variables());
   const std::vector<double>& x = have_result ? problem_->result().x : guess.x;
   out.backend = NmpcBackend::kIpopt;
   out.status = have_result ? from_ipopt(status) : NmpcStatus::kNumericalError;

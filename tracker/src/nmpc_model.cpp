@@ -12,12 +12,11 @@ SideSlip evaluate_side_slip(double steer) {
   const double t = std::tan(steer);
   const double sec2 = 1.0 + t * t;
   const double denominator = 1.0 + r * r * t * t;
-  return {std::atan(r * t), r * sec2 / denominator,
-          2.0 * r * t * sec2 * (1.0 - r * r) / (denominator * denominator)};
+  return {std::atan(r * t), r * sec2 / denominator, 2.0 * r * t * sec2 * (1.0 - r * r) / (denominator * denominator)};
 }
 
-KinematicTerms evaluate_kinematic_terms(double heading, double speed, double steer,
-                                      double rear_length_m, double lookahead_s) {
+KinematicTerms evaluate_kinematic_terms(double heading, double speed, double steer, double rear_length_m,
+                                        double lookahead_s) {
   const SideSlip b = evaluate_side_slip(steer);
   const double v = speed;
   const double cb = std::cos(b.value);
@@ -64,10 +63,10 @@ KinematicTerms evaluate_kinematic_terms(double heading, double speed, double ste
   return k;
 }
 
-StateVector euler_step(const StateVector& state, const ControlVector& control, double rear_length_m,
-                      double lookahead_s, double dt_s) {
-  const KinematicTerms k = evaluate_kinematic_terms(state(kHeading), state(kSpeed), state(kSteer),
-                                                  rear_length_m, lookahead_s);
+StateVector euler_step(const StateVector& state, const ControlVector& control, double rear_length_m, double lookahead_s,
+                       double dt_s) {
+  const KinematicTerms k =
+      evaluate_kinematic_terms(state(kHeading), state(kSpeed), state(kSteer), rear_length_m, lookahead_s);
   StateVector derivative;
   derivative << k.value, control(kAcceleration), control(kSteerRate);
   return state + dt_s * derivative;

@@ -39,8 +39,8 @@ struct KinematicTerms {
   std::array<Eigen::Matrix3d, 3> hessian;  // d^2 value_r / d z d z, per r
 };
 
-KinematicTerms evaluate_kinematic_terms(double heading, double speed, double steer,
-                                      double rear_length_m, double lookahead_s);
+KinematicTerms evaluate_kinematic_terms(double heading, double speed, double steer, double rear_length_m,
+                                        double lookahead_s);
 
 // The side-slip angle b(delta) and its first two derivatives.
 struct SideSlip {
@@ -51,7 +51,7 @@ struct SideSlip {
 SideSlip evaluate_side_slip(double steer);
 
 // One step of length dt_s of the model above.
-StateVector euler_step(const StateVector& state, const ControlVector& control, double rear_length_m,
-                      double lookahead_s, double dt_s);
+StateVector euler_step(const StateVector& state, const ControlVector& control, double rear_length_m, double lookahead_s,
+                       double dt_s);
 
 }  // namespace gnep::tracker::nmpc_detail

@@ -28,12 +28,11 @@ NmpcProblem::NmpcProblem(const NmpcOptions& options)
   const std::vector<double> zeros(layout_.variables(), 0.0);
   const std::vector<double> no_multipliers(layout_.constraints(), 0.0);
   visit_jacobian(zeros.data(), [this](int, int, double) { ++jacobian_nonzeros_; });
-  visit_hessian(zeros.data(), 1.0, no_multipliers.data(),
-               [this](int, int, double) { ++hessian_nonzeros_; });
+  visit_hessian(zeros.data(), 1.0, no_multipliers.data(), [this](int, int, double) { ++hessian_nonzeros_; });
 }
 
 void NmpcProblem::set_data(const StateVector& initial_state, const std::vector<StateVector>& reference,
-                      const Iterate& start, bool start_has_multipliers) {
+                           const Iterate& start, bool start_has_multipliers) {
   initial_state_ = initial_state;
   reference_ = reference;
   start_ = start;
@@ -65,8 +64,8 @@ double NmpcProblem::cost(const double* x) const {
   return cost + w.steering_slack * eps_theta * eps_theta + w.acceleration_slack * eps_a * eps_a;
 }
 
-bool NmpcProblem::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
-                               Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) {
+bool NmpcProblem::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                               IndexStyleEnum& index_style) {
   n = layout_.variables();
   m = layout_.constraints();
   nnz_jac_g = jacobian_nonzeros_;
@@ -75,8 +74,8 @@ bool NmpcProblem::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& n
   return true;
 }
 
-bool NmpcProblem::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u,
-                                  Ipopt::Index m, Ipopt::Number* g_l, Ipopt::Number* g_u) {
+bool NmpcProblem::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                                  Ipopt::Number* g_l, Ipopt::Number* g_u) {
   const NmpcLimits& lim = options_.limits;
   std::fill(x_l, x_l + n, -kInfinity);
   std::fill(x_u, x_u + n, kInfinity);
@@ -104,9 +103,8 @@ bool NmpcProblem::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Num
   return true;
 }
 
-bool NmpcProblem::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                                     Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m,
-                                     bool init_lambda, Ipopt::Number* lambda) {
+bool NmpcProblem::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                                     Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) {
   if (init_x) std::copy(start_.x.begin(), start_.x.end(), x);
   if ((init_z || init_lambda) && !start_has_multipliers_) return false;
   if (init_z) {
@@ -137,15 +135,13 @@ bool NmpcProblem::eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
   return true;
 }
 
-bool NmpcProblem::eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index,
-                         Ipopt::Number* g) {
+bool NmpcProblem::eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) {
   const double eps_theta = x[layout_.steering_slack()];
   const double eps_a = x[layout_.acceleration_slack()];
   for (int i = 0; i < layout_.steps; ++i) {
     const Eigen::Map<const ControlVector> u(x + layout_.control(i));
     Eigen::Map<StateVector>(g + layout_.dynamics_row(i)) =
-        state_at(x, i + 1) -
-        euler_step(state_at(x, i), u, rear_length_m_, lookahead_s_, options_.step_s);
+        state_at(x, i + 1) - euler_step(state_at(x, i), u, rear_length_m_, lookahead_s_, options_.step_s);
     g[layout_.acceleration_row(i)] = u(kAcceleration) - eps_a;
     g[layout_.acceleration_row(i) + 1] = u(kAcceleration) + eps_a;
   }
@@ -196,8 +192,7 @@ void NmpcProblem::visit_jacobian(const double* x, Sink&& sink) const {
 }
 
 template <class Sink>
-void NmpcProblem::visit_hessian(const double* x, double obj_factor, const double* lambda,
-                               Sink&& sink) const {
+void NmpcProblem::visit_hessian(const double* x, double obj_factor, const double* lambda, Sink&& sink) const {
   const NmpcWeights& w = options_.weights;
   const double dt = options_.step_s;
   for (int i = 0; i < layout_.steps; ++i) {
@@ -213,8 +208,8 @@ void NmpcProblem::visit_hessian(const double* x, double obj_factor, const double
     const bool feeds_dynamics = j < layout_.steps;
     if (feeds_dynamics) {
       const StateVector xj = state_at(x, j);
-      const KinematicTerms k = evaluate_kinematic_terms(xj(kHeading), xj(kSpeed), xj(kSteer),
-                                                      rear_length_m_, lookahead_s_);
+      const KinematicTerms k =
+          evaluate_kinematic_terms(xj(kHeading), xj(kSpeed), xj(kSteer), rear_length_m_, lookahead_s_);
       const double* mult = lambda + layout_.dynamics_row(j);
       for (int r = 0; r < 3; ++r) curvature -= dt * mult[r] * k.hessian[r];
     }
@@ -230,12 +225,11 @@ void NmpcProblem::visit_hessian(const double* x, double obj_factor, const double
     }
   }
   sink(layout_.steering_slack(), layout_.steering_slack(), 2.0 * obj_factor * w.steering_slack);
-  sink(layout_.acceleration_slack(), layout_.acceleration_slack(),
-       2.0 * obj_factor * w.acceleration_slack);
+  sink(layout_.acceleration_slack(), layout_.acceleration_slack(), 2.0 * obj_factor * w.acceleration_slack);
 }
 
-bool NmpcProblem::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
-                             Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) {
+bool NmpcProblem::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index* iRow,
+                             Ipopt::Index* jCol, Ipopt::Number* values) {
   int k = 0;
   if (values == nullptr) {
     const std::vector<double> zeros(layout_.variables(), 0.0);
@@ -250,9 +244,9 @@ bool NmpcProblem::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::
   return true;
 }
 
-bool NmpcProblem::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor,
-                         Ipopt::Index, const Ipopt::Number* lambda, bool, Ipopt::Index,
-                         Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) {
+bool NmpcProblem::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
+                         const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                         Ipopt::Number* values) {
   int k = 0;
   if (values == nullptr) {
     const std::vector<double> zeros(layout_.variables(), 0.0);
@@ -268,10 +262,9 @@ bool NmpcProblem::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Numb
   return true;
 }
 
-void NmpcProblem::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n,
-                                    const Ipopt::Number* x, const Ipopt::Number* z_L,
-                                    const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number*,
-                                    const Ipopt::Number* lambda, Ipopt::Number obj_value,
+void NmpcProblem::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
+                                    const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                                    const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number obj_value,
                                     const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
   result_status_ = status;
   result_cost_ = obj_value;

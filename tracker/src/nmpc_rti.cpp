@@ -60,8 +60,8 @@ class RtiBackend : public Backend {
     qp_options_.tolerance = options.rti.qp_tolerance;
   }
 
-  void solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
-             double elapsed_s, NmpcSolution& out) override;
+  void solve(const StateVector& initial_state, const std::vector<StateVector>& targets, double elapsed_s,
+             NmpcSolution& out) override;
   void reset_warm_start() override { has_previous_ = false; }
 
  private:
@@ -75,22 +75,21 @@ class RtiBackend : public Backend {
   // (what the NLP would pick for them); sets steering_slack_ and
   // acceleration_slack_.
   double evaluate_merit(const StateVector& initial_state, const std::vector<StateVector>& targets,
-               const Eigen::VectorXd& u);
+                        const Eigen::VectorXd& u);
   // Backtracking along the QP's step z from guess_ (whose merit is `merit`,
   // updated): the first of 1, 1/2, 1/4, ... that achieves a fraction of the
   // decrease the QP predicts. Returns the step length taken (0: none).
   double line_search(const StateVector& initial_state, const std::vector<StateVector>& targets,
-                    const Eigen::VectorXd& z, double& merit);
+                     const Eigen::VectorXd& z, double& merit);
   void build_cost(const std::vector<StateVector>& targets);
   void build_constraints();
-  void publish(const StateVector& initial_state, const std::vector<StateVector>& targets,
-               NmpcSolution& out);
+  void publish(const StateVector& initial_state, const std::vector<StateVector>& targets, NmpcSolution& out);
 
   NmpcOptions options_;
   int steps_;
   Eigen::VectorXd controls_;  // the previous solution [a_0, omega_0, a_1, ...]
   bool has_previous_ = false;
-  Eigen::VectorXd guess_;     // the SQP iterate U
+  Eigen::VectorXd guess_;  // the SQP iterate U
   double steering_slack_ = 0.0;
   double acceleration_slack_ = 0.0;
   std::vector<StateVector> states_;  // rollout of guess_
@@ -105,8 +104,7 @@ class RtiBackend : public Backend {
   DenseQpOptions qp_options_;
 };
 
-void RtiBackend::linearise(const StateVector& initial_state,
-                           const std::vector<StateVector>& targets) {
+void RtiBackend::linearise(const StateVector& initial_state, const std::vector<StateVector>& targets) {
   roll_out(options_, initial_state, guess_.data(), states_);
   const double dt = options_.step_s;
   const double rear_length_m = 0.5 * options_.wheelbase_m;
@@ -114,8 +112,7 @@ void RtiBackend::linearise(const StateVector& initial_state,
   sensitivities_[0].setZero();
   for (int i = 0; i < steps_; ++i) {
     const StateVector& x = states_[i];
-    const KinematicTerms k = evaluate_kinematic_terms(x(kHeading), x(kSpeed), x(kSteer),
-                                                    rear_length_m, lookahead_s);
+    const KinematicTerms k = evaluate_kinematic_terms(x(kHeading), x(kSpeed), x(kSteer), rear_length_m, lookahead_s);
     const SensitivityMatrix& s = sensitivities_[i];
     SensitivityMatrix& next = sensitivities_[i + 1];
     // Causality: X_j depends on u_0..u_{j-1} only, columns 0..2j-1.
@@ -140,8 +137,7 @@ void RtiBackend::build_cost(const std::vector<StateVector>& targets) {
     const int live = 2 * j;
     const auto s = sensitivities_[j].leftCols(live);
     hessian_.topLeftCorner(live, live).noalias() += s.transpose() * q.asDiagonal() * s;
-    gradient_.head(live).noalias() +=
-        s.transpose() * q.cwiseProduct(states_[j] - targets[j]);
+    gradient_.head(live).noalias() += s.transpose() * q.cwiseProduct(states_[j] - targets[j]);
   }
   for (int i = 0; i < steps_; ++i) {
     for (int c = 0; c < 2; ++c) {
@@ -191,7 +187,7 @@ void RtiBackend::build_constraints() {
 }
 
 double RtiBackend::evaluate_merit(const StateVector& initial_state, const std::vector<StateVector>& targets,
-                         const Eigen::VectorXd& u) {
+                                  const Eigen::VectorXd& u) {
   const NmpcLimits& lim = options_.limits;
   roll_out(options_, initial_state, u.data(), trial_states_);
   double steer_excess = 0.0;
@@ -207,9 +203,8 @@ double RtiBackend::evaluate_merit(const StateVector& initial_state, const std::v
   return tracking_cost(options_, trial_states_, u.data(), targets, steer_excess, accel_excess);
 }
 
-double RtiBackend::line_search(const StateVector& initial_state,
-                              const std::vector<StateVector>& targets, const Eigen::VectorXd& z,
-                              double& merit) {
+double RtiBackend::line_search(const StateVector& initial_state, const std::vector<StateVector>& targets,
+                               const Eigen::VectorXd& z, double& merit) {
   const NmpcWeights& w = options_.weights;
   const int nu = 2 * steps_;
   // The QP's model of the merit at the full step, relative to the current
@@ -236,8 +231,8 @@ double RtiBackend::line_search(const StateVector& initial_state,
   return 0.0;
 }
 
-void RtiBackend::solve(const StateVector& initial_state, const std::vector<StateVector>& targets,
-                       double elapsed_s, NmpcSolution& out) {
+void RtiBackend::solve(const StateVector& initial_state, const std::vector<StateVector>& targets, double elapsed_s,
+                       NmpcSolution& out) {
   if (has_previous_) {
     const double shift = std::max(0.0, elapsed_s / options_.step_s);
     shift_blocks(controls_.data(), guess_.data(), 0, 2, 2, steps_, shift);
@@ -258,8 +253,7 @@ void RtiBackend::solve(const StateVector& initial_state, const std::vector<State
     if (qp.status != DenseQpStatus::kSolved) {
       // Keep the iterate from before this step: a half-solved QP's step can
       // violate the hard steering-rate bounds.
-      status = qp.status == DenseQpStatus::kIterationLimit ? NmpcStatus::kIterationLimit
-                                                           : NmpcStatus::kNumericalError;
+      status = qp.status == DenseQpStatus::kIterationLimit ? NmpcStatus::kIterationLimit : NmpcStatus::kNumericalError;
       break;
     }
     const double step = line_search(initial_state, targets, qp.z, merit);
@@ -282,14 +276,12 @@ void RtiBackend::solve(const StateVector& initial_state, const std::vector<State
   has_previous_ = true;
 }
 
-void RtiBackend::publish(const StateVector& initial_state, const std::vector<StateVector>& targets,
-                         NmpcSolution& out) {
+void RtiBackend::publish(const StateVector& initial_state, const std::vector<StateVector>& targets, NmpcSolution& out) {
   roll_out(options_, initial_state, guess_.data(), states_);
   out.backend = NmpcBackend::kRealTimeIteration;
   out.steering_slack = steering_slack_;
   out.acceleration_slack = acceleration_slack_;
-  out.cost = tracking_cost(options_, states_, guess_.data(), targets, steering_slack_,
-                          acceleration_slack_);
+  out.cost = tracking_cost(options_, states_, guess_.data(), targets, steering_slack_, acceleration_slack_);
   out.states.clear();
   for (const StateVector& x : states_) out.states.push_back(to_nmpc_state(x));
   out.controls.clear();
@@ -298,8 +290,6 @@ void RtiBackend::publish(const StateVector& initial_state, const std::vector<Sta
 
 }  // namespace
 
-std::unique_ptr<Backend> make_rti_backend(const NmpcOptions& options) {
-  return std::make_unique<RtiBackend>(options);
-}
+std::unique_ptr<Backend> make_rti_backend(const NmpcOptions& options) { return std::make_unique<RtiBackend>(options); }
 
 }  // namespace gnep::tracker::nmpc_detail

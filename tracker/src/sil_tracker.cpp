@@ -28,8 +28,7 @@ Eigen::Matrix<double, 5, 5> default_noise_covariance() {
   return std_dev.cwiseAbs2().asDiagonal();
 }
 
-RoadGeometry RoadGeometry::from_lateral_offset(double road_heading_rad, double offset_m,
-                                             double lane_width_m) {
+RoadGeometry RoadGeometry::from_lateral_offset(double road_heading_rad, double offset_m, double lane_width_m) {
   return {road_heading_rad, offset_m / lane_width_m};
 }
 
@@ -37,8 +36,7 @@ RoadGeometry RoadGeometry::on_straight_road(const StraightRoad& road, const Vehi
   return {road.heading_rad(), road.to_road({state.x, state.y}).l_lanes};
 }
 
-SilTracker::SilTracker(const SilTrackerOptions& options, const VehicleState& initial_state,
-                       std::uint64_t seed)
+SilTracker::SilTracker(const SilTrackerOptions& options, const VehicleState& initial_state, std::uint64_t seed)
     : options_(validated(options)), state_(initial_state), noise_(options.noise_covariance, seed) {}
 
 void SilTracker::step(const TrackerCommands& commands, const RoadGeometry& road, double dt_s) {
@@ -58,8 +56,7 @@ void SilTracker::step(const TrackerCommands& commands, const RoadGeometry& road,
     law.lane_position = road.lane_position + lateral_shift_m / options_.lane_width_m;
     law.speed_mps = state_.v;
     steering_angle_ = tracker::steering_angle(options_.steering, law);
-    state_ =
-        rk4_step(options_.model, state_, {commands.acceleration_command, steering_angle_}, sub_dt);
+    state_ = rk4_step(options_.model, state_, {commands.acceleration_command, steering_angle_}, sub_dt);
   }
   if (!noise_.is_zero()) {
     state_ = VehicleState::from_vector(state_.to_vector() + noise_.sample());

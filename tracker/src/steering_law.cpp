@@ -24,8 +24,7 @@ void validate(const SteeringLawOptions& options) {
     throw std::invalid_argument("SteeringLawOptions.limits: expected min_rad < max_rad");
   }
   if (!(options.gains.k3 >= 0.0) || !(options.gains.k4 > 0.0)) {
-    throw std::invalid_argument(
-        "SteeringLawOptions.gains: expected k3 >= 0 and k4 > 0 so that k3 * v + k4 > 0");
+    throw std::invalid_argument("SteeringLawOptions.gains: expected k3 >= 0 and k4 > 0 so that k3 * v + k4 > 0");
   }
 }
 

@@ -27,8 +27,7 @@ LaneChangePath::LaneChangePath(core::RoadPose start, core::RoadPose end, double 
                                const TrajectoryGeneratorOptions& options)
     : start_(start), end_lane_(end.l_lanes), lane_width_m_(lane_width_m) {
   validate(options);
-  if (!(lane_width_m > 0.0))
-    throw std::invalid_argument("LaneChangePath: lane_width_m must be > 0");
+  if (!(lane_width_m > 0.0)) throw std::invalid_argument("LaneChangePath: lane_width_m must be > 0");
   length_along_m_ = std::max(end.s_m - start.s_m, options.min_transition_length_m);
   const double lateral_m = (end.l_lanes - start.l_lanes) * lane_width_m;
   side_ = lateral_m < 0.0 ? -1.0 : 1.0;
@@ -67,13 +66,12 @@ PathPose LaneChangePath::at(double arc_m) const {
   }
   if (arc_m <= arc_m_ + straight_m_) {  // the straight connecting line
     const double along_line = arc_m - arc_m_;
-    return from_local(r * std::sin(g) + along_line * std::cos(g),
-                     r * (1.0 - std::cos(g)) + along_line * std::sin(g), g);
+    return from_local(r * std::sin(g) + along_line * std::cos(g), r * (1.0 - std::cos(g)) + along_line * std::sin(g),
+                      g);
   }
   if (arc_m <= length_m()) {  // second arc, turning back to the road direction
     const double heading = g - (arc_m - arc_m_ - straight_m_) / r;
-    return from_local(length_along_m_ - r * std::sin(heading),
-                     offset_m_ - r * (1.0 - std::cos(heading)), heading);
+    return from_local(length_along_m_ - r * std::sin(heading), offset_m_ - r * (1.0 - std::cos(heading)), heading);
   }
   return from_local(length_along_m_ + (arc_m - length_m()), offset_m_, 0.0);
 }
@@ -94,15 +92,12 @@ double LaneChangePath::arc_length_at(double s_m) const {
   return length_m() + (along - length_along_m_);
 }
 
-std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& options,
-                                           const StraightRoad& road, const LaneChangePath& path,
-                                           double start_arc_m, const LanePlan& plan,
-                                           double plan_age_s,
-                                           const std::optional<ReachableSpeed>& reachable) {
+std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& options, const StraightRoad& road,
+                                            const LaneChangePath& path, double start_arc_m, const LanePlan& plan,
+                                            double plan_age_s, const std::optional<ReachableSpeed>& reachable) {
   validate(options);
   validate(plan);
-  if (reachable && !(reachable->min_acceleration_mps2 <= 0.0 &&
-                     reachable->max_acceleration_mps2 >= 0.0 &&
+  if (reachable && !(reachable->min_acceleration_mps2 <= 0.0 && reachable->max_acceleration_mps2 >= 0.0 &&
                      std::isfinite(reachable->start_speed_mps))) {
     throw std::invalid_argument(
         "sample_reference: reachable: expected min_acceleration_mps2 <= 0 <= "

@@ -76,7 +76,7 @@ AuthKey parse_auth_key_hex(const std::string& text, const std::string& where) {
     if (v < 0) {
       OPENSSL_cleanse(bytes.data(), bytes.size());
       throw core::field_error(where + ":" + std::to_string(line), "key", "hexadecimal digits",
-                               shown(c) + " (column " + std::to_string(column) + ")");
+                              shown(c) + " (column " + std::to_string(column) + ")");
     }
     if (pending < 0) {
       pending = v;
@@ -86,22 +86,20 @@ AuthKey parse_auth_key_hex(const std::string& text, const std::string& where) {
     }
     if (bytes.size() > kMaxKeyBytes) {
       OPENSSL_cleanse(bytes.data(), bytes.size());
-      throw core::field_error(where, "key", "at most " + std::to_string(kMaxKeyBytes) + " bytes",
-                               "more");
+      throw core::field_error(where, "key", "at most " + std::to_string(kMaxKeyBytes) + " bytes", "more");
     }
   }
   if (pending >= 0) {
     OPENSSL_cleanse(bytes.data(), bytes.size());
-    throw core::field_error(where, "key", "an even number of hexadecimal digits (two per byte)",
-                             "an odd number");
+    throw core::field_error(where, "key", "an even number of hexadecimal digits (two per byte)", "an odd number");
   }
   if (bytes.size() < kMinKeyBytes) {
     const std::size_t n = bytes.size();
     OPENSSL_cleanse(bytes.data(), bytes.size());
-    throw core::field_error(where, "key",
-                             "at least " + std::to_string(kMinKeyBytes) + " bytes (" +
-                                 std::to_string(2 * kMinKeyBytes) + " hex digits)",
-                             std::to_string(n) + " bytes");
+    throw core::field_error(
+        where, "key",
+        "at least " + std::to_string(kMinKeyBytes) + " bytes (" + std::to_string(2 * kMinKeyBytes) + " hex digits)",
+        std::to_string(n) + " bytes");
   }
   return AuthKey(std::move(bytes));
 }
@@ -129,8 +127,7 @@ AuthTag hmac_sha256(const AuthKey& key, const std::uint8_t* data, std::size_t si
   AuthTag tag{};
   unsigned int length = 0;
   // HMAC() (one-shot) is part of OpenSSL 3's non-deprecated API.
-  if (HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), data, size, tag.data(), &length) ==
-          nullptr ||
+  if (HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), data, size, tag.data(), &length) == nullptr ||
       length != kTagBytes) {
     throw std::runtime_error("HMAC-SHA256 failed in libcrypto");
   }

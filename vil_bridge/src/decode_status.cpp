@@ -4,19 +4,32 @@ namespace gnep::vil {
 
 const char* to_string(DecodeStatus status) {
   switch (status) {
-    case DecodeStatus::kOk: return "Ok";
-    case DecodeStatus::kTruncated: return "Truncated";
-    case DecodeStatus::kBadMagic: return "BadMagic";
-    case DecodeStatus::kUnsupportedVersion: return "UnsupportedVersion";
-    case DecodeStatus::kWrongType: return "WrongType";
-    case DecodeStatus::kBadLength: return "BadLength";
-    case DecodeStatus::kBadTag: return "BadTag";
-    case DecodeStatus::kInvalidValue: return "InvalidValue";
-    case DecodeStatus::kStaleTimestamp: return "StaleTimestamp";
-    case DecodeStatus::kFutureTimestamp: return "FutureTimestamp";
-    case DecodeStatus::kReplayed: return "Replayed";
-    case DecodeStatus::kOutOfOrder: return "OutOfOrder";
-    case DecodeStatus::kTooManySenders: return "TooManySenders";
+    case DecodeStatus::kOk:
+      return "Ok";
+    case DecodeStatus::kTruncated:
+      return "Truncated";
+    case DecodeStatus::kBadMagic:
+      return "BadMagic";
+    case DecodeStatus::kUnsupportedVersion:
+      return "UnsupportedVersion";
+    case DecodeStatus::kWrongType:
+      return "WrongType";
+    case DecodeStatus::kBadLength:
+      return "BadLength";
+    case DecodeStatus::kBadTag:
+      return "BadTag";
+    case DecodeStatus::kInvalidValue:
+      return "InvalidValue";
+    case DecodeStatus::kStaleTimestamp:
+      return "StaleTimestamp";
+    case DecodeStatus::kFutureTimestamp:
+      return "FutureTimestamp";
+    case DecodeStatus::kReplayed:
+      return "Replayed";
+    case DecodeStatus::kOutOfOrder:
+      return "OutOfOrder";
+    case DecodeStatus::kTooManySenders:
+      return "TooManySenders";
   }
   return "Unknown";
 }

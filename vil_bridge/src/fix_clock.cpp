@@ -19,9 +19,12 @@ void require(bool ok, const char* field, const std::string& expected, double got
 
 const char* to_string(ClockPolicy policy) {
   switch (policy) {
-    case ClockPolicy::kAuto: return "auto";
-    case ClockPolicy::kFix: return "fix";
-    case ClockPolicy::kReceive: return "receive";
+    case ClockPolicy::kAuto:
+      return "auto";
+    case ClockPolicy::kFix:
+      return "fix";
+    case ClockPolicy::kReceive:
+      return "receive";
   }
   return "?";
 }
@@ -35,8 +38,8 @@ ClockPolicy parse_clock_policy(const std::string& text, const std::string& where
 
 void FixClockOptions::validate() const {
   require(std::isfinite(window_s) && window_s > 0.0, "window_s", "a positive number of seconds", window_s);
-  require(std::isfinite(jump_threshold_s) && jump_threshold_s > 0.0, "jump_threshold_s",
-          "a positive number of seconds", jump_threshold_s);
+  require(std::isfinite(jump_threshold_s) && jump_threshold_s > 0.0, "jump_threshold_s", "a positive number of seconds",
+          jump_threshold_s);
   require(jump_confirm_fixes >= 1, "jump_confirm_fixes", "at least 1", jump_confirm_fixes);
 }
 
@@ -44,9 +47,12 @@ FixClock::FixClock(FixClockOptions options) : options_(options) { options_.valid
 
 std::optional<double> FixClock::offset_s() const {
   switch (options_.policy) {
-    case ClockPolicy::kFix: return 0.0;
-    case ClockPolicy::kReceive: return std::nullopt;
-    case ClockPolicy::kAuto: return estimate_s_;
+    case ClockPolicy::kFix:
+      return 0.0;
+    case ClockPolicy::kReceive:
+      return std::nullopt;
+    case ClockPolicy::kAuto:
+      return estimate_s_;
   }
   return std::nullopt;
 }
@@ -84,8 +90,10 @@ double FixClock::to_host(double fix_time_s, double receive_time_s) {
     return fix_time_s + *estimate_s_;
   }
   if (sample.delay_s > *estimate_s_ + options_.jump_threshold_s) {
-    if (++above_streak_ >= options_.jump_confirm_fixes) window_.clear();
-    else return fix_time_s + *estimate_s_;  // late, or the first fixes of a step: wait and see
+    if (++above_streak_ >= options_.jump_confirm_fixes)
+      window_.clear();
+    else
+      return fix_time_s + *estimate_s_;  // late, or the first fixes of a step: wait and see
   }
   above_streak_ = 0;
   add_sample(sample);

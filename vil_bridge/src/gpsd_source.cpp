@@ -17,7 +17,7 @@ constexpr const char* kScheme = "gpsd://";
 
 [[noreturn]] void bad_address(const std::string& text, const std::string& where, const std::string& why) {
   throw core::field_error(where, "address", "gpsd://HOST[:PORT] (PORT 1-65535, default 2947)",
-                           "'" + text + "' (" + why + ")");
+                          "'" + text + "' (" + why + ")");
 }
 
 std::optional<double> finite(double v) {
@@ -154,8 +154,8 @@ GpsdPollStatus GpsdSource::poll(std::vector<GnssFix>& out, double wait_s, std::s
     fix.horizontal_error_m = finite(f.eph);
     if (g.have_last) {
       const bool newer = fix.time_s > g.last.time_s;
-      const bool adds = fix.time_s == g.last.time_s && ((fix.speed_mps && !g.last.speed_mps) ||
-                                                        (fix.track_deg && !g.last.track_deg));
+      const bool adds =
+          fix.time_s == g.last.time_s && ((fix.speed_mps && !g.last.speed_mps) || (fix.track_deg && !g.last.track_deg));
       if (!newer && !adds) {
         ++counters_.repeated_time;
         continue;

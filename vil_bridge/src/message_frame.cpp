@@ -29,8 +29,8 @@ std::vector<std::uint8_t> seal_frame(const AuthKey& key, const FrameHeader& head
   return w.take();
 }
 
-DecodeStatus open_frame(const AuthKey& key, const std::uint8_t* data, std::size_t size,
-                        MessageType expected, PayloadLengthRule rule, OpenedFrame& out) {
+DecodeStatus open_frame(const AuthKey& key, const std::uint8_t* data, std::size_t size, MessageType expected,
+                        PayloadLengthRule rule, OpenedFrame& out) {
   if (data == nullptr) size = 0;
   for (std::size_t i = 0; i < sizeof kFrameMagic; ++i) {
     if (i >= size) return DecodeStatus::kTruncated;
@@ -67,8 +67,6 @@ DecodeStatus open_frame(const AuthKey& key, const std::uint8_t* data, std::size_
   return DecodeStatus::kOk;
 }
 
-std::uint64_t first_sequence_from_clock() {
-  return static_cast<std::uint64_t>(std::llround(wall_clock_s() * 1e6));
-}
+std::uint64_t first_sequence_from_clock() { return static_cast<std::uint64_t>(std::llround(wall_clock_s() * 1e6)); }
 
 }  // namespace gnep::vil

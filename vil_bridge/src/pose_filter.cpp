@@ -52,11 +52,16 @@ void set_rotated_block(cv::Mat& P, int first, double h, double along, double acr
 
 const char* to_string(FilterUpdateStatus status) {
   switch (status) {
-    case FilterUpdateStatus::kInitialised: return "Initialised";
-    case FilterUpdateStatus::kUpdated: return "Updated";
-    case FilterUpdateStatus::kOutOfOrder: return "OutOfOrder";
-    case FilterUpdateStatus::kWrongFrame: return "WrongFrame";
-    case FilterUpdateStatus::kInvalidMeasurement: return "InvalidMeasurement";
+    case FilterUpdateStatus::kInitialised:
+      return "Initialised";
+    case FilterUpdateStatus::kUpdated:
+      return "Updated";
+    case FilterUpdateStatus::kOutOfOrder:
+      return "OutOfOrder";
+    case FilterUpdateStatus::kWrongFrame:
+      return "WrongFrame";
+    case FilterUpdateStatus::kInvalidMeasurement:
+      return "InvalidMeasurement";
   }
   return "Unknown";
 }
@@ -210,7 +215,8 @@ std::optional<StateEstimate> PoseFilter::estimate_at(double time_s) const {
   const double mean = 0.5 * (pxx + pyy);
   const double radius = std::sqrt(0.25 * (pxx - pyy) * (pxx - pyy) + pxy * pxy);
   e.position_std_m = std::sqrt(std::max(0.0, mean + radius));
-  const double var_along = c * c * P.at<double>(VX, VX) + 2 * c * s * P.at<double>(VX, VY) + s * s * P.at<double>(VY, VY);
+  const double var_along =
+      c * c * P.at<double>(VX, VX) + 2 * c * s * P.at<double>(VX, VY) + s * s * P.at<double>(VY, VY);
   e.speed_std_mps = std::sqrt(std::max(0.0, var_along));
   return e;
 }

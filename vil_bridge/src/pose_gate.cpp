@@ -20,10 +20,14 @@ void require(bool ok, const char* field, const char* expected, double got) {
 
 const char* to_string(PoseDropReason reason) {
   switch (reason) {
-    case PoseDropReason::kInvalidValue: return "invalid_value";
-    case PoseDropReason::kNoFix: return "no_fix";
-    case PoseDropReason::kOffRoad: return "off_road";
-    case PoseDropReason::kImplausibleJump: return "implausible_jump";
+    case PoseDropReason::kInvalidValue:
+      return "invalid_value";
+    case PoseDropReason::kNoFix:
+      return "no_fix";
+    case PoseDropReason::kOffRoad:
+      return "off_road";
+    case PoseDropReason::kImplausibleJump:
+      return "implausible_jump";
   }
   return "?";
 }
@@ -39,8 +43,8 @@ void PoseGateOptions::validate() const {
           speed_limit_mps);
   require(std::isfinite(speed_margin_factor) && speed_margin_factor >= 1.0, "speed_margin_factor",
           "a factor of at least 1", speed_margin_factor);
-  require(std::isfinite(position_slack_m) && position_slack_m >= 0.0, "position_slack_m",
-          "a non-negative distance", position_slack_m);
+  require(std::isfinite(position_slack_m) && position_slack_m >= 0.0, "position_slack_m", "a non-negative distance",
+          position_slack_m);
 }
 
 PoseGate::PoseGate(PoseGateOptions options) : options_(options) { options_.validate(); }

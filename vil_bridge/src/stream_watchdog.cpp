@@ -6,9 +6,12 @@ namespace gnep::vil {
 
 const char* to_string(StreamState state) {
   switch (state) {
-    case StreamState::kNeverSeen: return "NeverSeen";
-    case StreamState::kFresh: return "Fresh";
-    case StreamState::kStale: return "Stale";
+    case StreamState::kNeverSeen:
+      return "NeverSeen";
+    case StreamState::kFresh:
+      return "Fresh";
+    case StreamState::kStale:
+      return "Stale";
   }
   return "Unknown";
 }

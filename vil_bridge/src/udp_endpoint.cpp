@@ -22,9 +22,9 @@ constexpr const char* kScheme = "udp://";
 
 [[noreturn]] void bad_address(const std::string& text, const std::string& where, const std::string& why) {
   throw core::field_error(where, "address",
-                           "udp://ADDR:PORT (ADDR a numeric IPv4 address, a numeric IPv6 address in "
-                           "brackets, or localhost; PORT 1-65535)",
-                           "'" + text + "' (" + why + ")");
+                          "udp://ADDR:PORT (ADDR a numeric IPv4 address, a numeric IPv6 address in "
+                          "brackets, or localhost; PORT 1-65535)",
+                          "'" + text + "' (" + why + ")");
 }
 
 socklen_t to_sockaddr(const UdpAddress& a, sockaddr_storage& out) {
@@ -111,8 +111,7 @@ UdpAddress parse_udp_address(const std::string& text, const std::string& where, 
       bad_address(text, where, host.empty() ? "no address" : "not a numeric IPv4 address");
     }
   }
-  if (port_text.empty() || port_text.size() > 5 ||
-      port_text.find_first_not_of("0123456789") != std::string::npos) {
+  if (port_text.empty() || port_text.size() > 5 || port_text.find_first_not_of("0123456789") != std::string::npos) {
     bad_address(text, where, "the port is not a number");
   }
   const long port = std::stol(port_text);
@@ -218,11 +217,16 @@ UdpAddress UdpReceiver::local_address() const {
 
 const char* to_string(SendStatus status) {
   switch (status) {
-    case SendStatus::kSent: return "Sent";
-    case SendStatus::kWouldBlock: return "WouldBlock";
-    case SendStatus::kRefused: return "Refused";
-    case SendStatus::kTooLarge: return "TooLarge";
-    case SendStatus::kFailed: return "Failed";
+    case SendStatus::kSent:
+      return "Sent";
+    case SendStatus::kWouldBlock:
+      return "WouldBlock";
+    case SendStatus::kRefused:
+      return "Refused";
+    case SendStatus::kTooLarge:
+      return "TooLarge";
+    case SendStatus::kFailed:
+      return "Failed";
   }
   return "Unknown";
 }
@@ -275,9 +279,12 @@ SendResult UdpSender::send(const std::uint8_t* data, std::size_t size) {
 #endif
     case ENOBUFS:
       return {SendStatus::kWouldBlock, error};
-    case ECONNREFUSED: return {SendStatus::kRefused, error};
-    case EMSGSIZE: return {SendStatus::kTooLarge, error};
-    default: return {SendStatus::kFailed, error};
+    case ECONNREFUSED:
+      return {SendStatus::kRefused, error};
+    case EMSGSIZE:
+      return {SendStatus::kTooLarge, error};
+    default:
+      return {SendStatus::kFailed, error};
   }
 }
 

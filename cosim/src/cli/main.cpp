@@ -56,9 +56,10 @@ int dispatch(const std::vector<std::string>& args) {
   if (args[0] == "vil") return gnep::vil::vil_command(rest);
   if (args[0] == "obd-fuel") return gnep::vil::obd::run_obd_fuel_command(rest, std::cout, std::cerr);
 #endif
-  throw gnep::core::InputError("command line: unknown command '" + args[0] +
-                               "' (expected run, sweep, sweep-status, sweep-collect, sweep-task, solve, vil or obd-fuel; "
-                               "see gnep-cosim --help)");
+  throw gnep::core::InputError(
+      "command line: unknown command '" + args[0] +
+      "' (expected run, sweep, sweep-status, sweep-collect, sweep-task, solve, vil or obd-fuel; "
+      "see gnep-cosim --help)");
 }
 
 }  // namespace

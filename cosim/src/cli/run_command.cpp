@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "gnep/core/command_line.h"
+#include "gnep/core/input_error.h"
 #include "gnep/cosim/loop/controller.h"
 #include "gnep/cosim/loop/cosim_run.h"
-#include "gnep/core/input_error.h"
 #include "gnep/planner/gnep_planner.h"
 
 namespace gnep::cosim {
@@ -21,24 +21,37 @@ std::string planner_list() {
 
 const std::vector<core::OptionSpec>& run_options() {
   static const std::vector<core::OptionSpec> specs = {
-      {"--scenario", "FILE", "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml,\nthe paper's sub-scenario 1)"},
+      {"--scenario", "FILE",
+       "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml,\nthe paper's sub-scenario 1)"},
       {"--planner", "NAME", "who drives the CAVs: " + planner_list() + " (default: sumo)"},
       {"--seed", "N", "seed of every random draw in the run, SUMO's included (default: 1)"},
       {"--out", "DIR", "output directory (default: runs/SCENARIO-PLANNER-seedN)"},
-      {"--solver", "NAME", "MIQP solver of gnep/baseline: bnb (ours, exact; default),\nbnb-classic (the same search before issue 11, for before/after figures),\nbonmin (Bonmin B-BB, reference; slow), enumeration (tiny horizons)"},
-      {"--solver-time-limit", "S", "wall-clock limit per MIQP solve in s; the best incumbent and its\ngap are used at the limit (default: none)"},
-      {"--plant", "NAME", "what moves taken-over CAVs: tracker (the SiL tracker with noise,\npaper Appendix A; default) or ideal (the MPC's own model)"},
-      {"--gne-iterations", "K|auto", "at most K best-response rounds per planning step, stopping once\nevery CAV's Nikaido-Isoda gap is <= --gne-epsilon; auto: up to " +
-                                       std::to_string(planner::kAutoBestResponseRounds) + " (default: 1, Algorithm 1)"},
+      {"--solver", "NAME",
+       "MIQP solver of gnep/baseline: bnb (ours, exact; default),\nbnb-classic (the same search before issue 11, for "
+       "before/after figures),\nbonmin (Bonmin B-BB, reference; slow), enumeration (tiny horizons)"},
+      {"--solver-time-limit", "S",
+       "wall-clock limit per MIQP solve in s; the best incumbent and its\ngap are used at the limit (default: none)"},
+      {"--plant", "NAME",
+       "what moves taken-over CAVs: tracker (the SiL tracker with noise,\npaper Appendix A; default) or ideal (the "
+       "MPC's own model)"},
+      {"--gne-iterations", "K|auto",
+       "at most K best-response rounds per planning step, stopping once\nevery CAV's Nikaido-Isoda gap is <= "
+       "--gne-epsilon; auto: up to " +
+           std::to_string(planner::kAutoBestResponseRounds) + " (default: 1, Algorithm 1)"},
       {"--gne-epsilon", "E", "epsilon of the equilibrium test, in units of the MPC cost\n(default: 1e-3)"},
-      {"--no-ni-gap", "", "do not measure the Nikaido-Isoda gap (a pure speed run; no\nbest-response rounds beyond the first)"},
+      {"--no-ni-gap", "",
+       "do not measure the Nikaido-Isoda gap (a pure speed run; no\nbest-response rounds beyond the first)"},
       {"--v2v-latency", "STEPS", "V2V latency of shared intentions in planning steps (default: 0)"},
       {"--v2v-loss", "P", "probability that a shared intention is lost (default: 0)"},
       {"--dump-miqp", "DIR", "write every MIQP solved to DIR (gnep-cosim solve reads them)"},
       {"--intentions", "", "also write DIR/intentions.csv, every shared intention of every step"},
-      {"--predictions", "", "also write DIR/predictions.csv, every prediction of an immediate\npreceding or trailing vehicle (tools/identify_prediction_error.py)"},
+      {"--predictions", "",
+       "also write DIR/predictions.csv, every prediction of an immediate\npreceding or trailing vehicle "
+       "(tools/identify_prediction_error.py)"},
       {"--gui", "", "run in sumo-gui over TraCI, paced for watching"},
-      {"--traci", "HOST:PORT", "join a SUMO already running with --remote-port PORT\n(it must have loaded the scenario's net and vehicle types)"},
+      {"--traci", "HOST:PORT",
+       "join a SUMO already running with --remote-port PORT\n(it must have loaded the scenario's net and vehicle "
+       "types)"},
       {"--traci-order", "N", "this client's order among the shared SUMO's clients (default: 1)"},
       {"--video", "FILE", "also write a bird's-eye MP4 of the run to FILE"},
       {"--quiet", "", "no progress lines"},
@@ -61,7 +74,8 @@ void print_result(const nlohmann::json& s, const std::filesystem::path& out) {
   }
   const auto& g = s["group"];
   std::printf("  %-7s %9.2f %14.2f %14.2f %8s\n", "group", g["energy_g"].get<double>(),
-              g["energy_sumo_g"].get<double>(), fmt(g["travel_time_s"]), g["all_reached_end"].get<bool>() ? "yes" : "NO");
+              g["energy_sumo_g"].get<double>(), fmt(g["travel_time_s"]),
+              g["all_reached_end"].get<bool>() ? "yes" : "NO");
   if (!s["scenario"]["traffic"].is_null()) {
     // Flow-weighted means over the vehicles that covered the travel distance.
     for (const char* which : {"all", "cavs", "humans"}) {
@@ -110,7 +124,8 @@ planner::SolverKind solver_kind(const std::string& name) {
   try {
     return planner::parse_solver_kind(name);
   } catch (const std::invalid_argument&) {
-    throw core::field_error("command line", "--solver", "bnb, bnb-classic, bonmin, enumeration or gurobi", "'" + name + "'");
+    throw core::field_error("command line", "--solver", "bnb, bnb-classic, bonmin, enumeration or gurobi",
+                            "'" + name + "'");
   }
 }
 
@@ -124,8 +139,10 @@ PlannerOptions planner_config(const core::ParsedOptions& parsed) {
   if (auto e = parsed.get("--gne-epsilon")) config.gne_epsilon = parse_epsilon(*e);
   config.ni_gap = !parsed.has("--no-ni-gap");
   if (!config.ni_gap && config.gne_rounds.value_or(1) > 1)
-    throw core::InputError("command line: --no-ni-gap leaves nothing to stop best-response rounds on; drop --gne-iterations");
-  if (auto l = parsed.get("--v2v-latency")) config.v2v_latency_steps = static_cast<int>(core::parse_count("--v2v-latency", *l, 0, 100));
+    throw core::InputError(
+        "command line: --no-ni-gap leaves nothing to stop best-response rounds on; drop --gne-iterations");
+  if (auto l = parsed.get("--v2v-latency"))
+    config.v2v_latency_steps = static_cast<int>(core::parse_count("--v2v-latency", *l, 0, 100));
   if (auto p = parsed.get("--v2v-loss")) config.v2v_loss_probability = parse_probability("--v2v-loss", *p);
   if (auto t = parsed.get("--solver-time-limit")) config.solver_time_limit_s = parse_seconds("--solver-time-limit", *t);
   config.dump_miqp_dir = parsed.get("--dump-miqp").value_or("");
@@ -164,8 +181,8 @@ int run_command(const std::vector<std::string>& args) {
     if (!parsed.has("--traci")) throw core::InputError("command line: --traci-order needs --traci HOST:PORT");
     options.sumo.order = static_cast<int>(core::parse_count("--traci-order", *order, 1, 1000));
   }
-  options.out_dir = parsed.get("--out").value_or(
-      "runs/" + options.scenario.name + "-" + options.planner + "-seed" + std::to_string(options.seed));
+  options.out_dir = parsed.get("--out").value_or("runs/" + options.scenario.name + "-" + options.planner + "-seed" +
+                                                 std::to_string(options.seed));
   if (parsed.has("--quiet")) options.progress_period_s = 0.0;
   if (auto video = parsed.get("--video")) {
     options.video_file = *video;

@@ -6,10 +6,10 @@
 #include <thread>
 
 #include "gnep/core/command_line.h"
-#include "gnep/cosim/loop/controller.h"
 #include "gnep/core/input_error.h"
-#include "gnep/cosim/sweep/process_pool.h"
+#include "gnep/cosim/loop/controller.h"
 #include "gnep/cosim/loop/scenario.h"
+#include "gnep/cosim/sweep/process_pool.h"
 #include "gnep/cosim/sweep/slurm_engine.h"
 #include "gnep/cosim/sweep/sweep_collect.h"
 #include "gnep/cosim/sweep/sweep_plan.h"
@@ -33,22 +33,29 @@ std::string join(const std::vector<std::string>& items) {
 
 const std::vector<core::OptionSpec>& sweep_options() {
   static const std::vector<core::OptionSpec> specs = {
-      {"--out", "DIR", "sweep directory (required); a sweep started again in the same\n"
-                       "DIR skips the runs that are complete"},
+      {"--out", "DIR",
+       "sweep directory (required); a sweep started again in the same\n"
+       "DIR skips the runs that are complete"},
       {"--set", "paper|all|penetration",
        "paper: the four sub-scenarios of Table I (default);\nall: the 24 permutations of (17, 14, 11, 8) m/s;\n"
-       "penetration: the base scenario's mixed traffic with a share of its\ninserted vehicles CAVs (see --penetrations)"},
-      {"--penetrations", "LIST", "with --set penetration: comma-separated shares of CAVs in %,\n"
-                                 "whole numbers in [0, 100] (default: 0,25,50,75,100)"},
+       "penetration: the base scenario's mixed traffic with a share of its\ninserted vehicles CAVs (see "
+       "--penetrations)"},
+      {"--penetrations", "LIST",
+       "with --set penetration: comma-separated shares of CAVs in %,\n"
+       "whole numbers in [0, 100] (default: 0,25,50,75,100)"},
       {"--trials", "N", "trials per sub-scenario and planner; trial k has seed SEED + k (default: 3)"},
       {"--jobs", "J", "runs at a time (default: the number of cores, " + std::to_string(default_jobs()) + ")"},
-      {"--planners", "LIST", "comma-separated planners (default: those this build has of\ngnep,baseline,sumo: " +
-                                 join(controller_names()) + ")"},
+      {"--planners", "LIST",
+       "comma-separated planners (default: those this build has of\ngnep,baseline,sumo: " + join(controller_names()) +
+           ")"},
       {"--seed", "SEED", "seed of trial 0 (default: 1)"},
-      {"--scenario", "FILE", "base scenario whose speed preferences are permuted, or whose\nmixed traffic "
-                             "--set penetration automates (default:\nsumo_nets/scenarios/paper_1.yaml; with "
-                             "--set penetration mixed_16.yaml)"},
-      {"--no-figures", "", "skip the figures (DIR/figures/*.png, drawn by tools/plot_figures.py\nwith Debian's /usr/bin/python3 and matplotlib)"},
+      {"--scenario", "FILE",
+       "base scenario whose speed preferences are permuted, or whose\nmixed traffic "
+       "--set penetration automates (default:\nsumo_nets/scenarios/paper_1.yaml; with "
+       "--set penetration mixed_16.yaml)"},
+      {"--no-figures", "",
+       "skip the figures (DIR/figures/*.png, drawn by tools/plot_figures.py\nwith Debian's /usr/bin/python3 and "
+       "matplotlib)"},
       {"--help", "", "this text"},
   };
   static const std::vector<core::OptionSpec> with_slurm = [] {
@@ -66,7 +73,8 @@ std::vector<std::string> parse_planners(const std::string& text) {
   for (std::string name; std::getline(in, name, ',');) {
     const auto known = controller_names();
     if (std::find(known.begin(), known.end(), name) == known.end()) {
-      throw core::field_error("command line", "--planners", "a comma-separated list of " + join(known), "'" + name + "'");
+      throw core::field_error("command line", "--planners", "a comma-separated list of " + join(known),
+                              "'" + name + "'");
     }
     if (std::find(planners.begin(), planners.end(), name) == planners.end()) planners.push_back(name);
   }
@@ -169,7 +177,8 @@ int run_sweep_locally(const SweepOptions& options, const std::vector<SweepJob>& 
 // --engine and its --slurm-* options; the latter only with slurm.
 bool slurm_engine_chosen(const core::ParsedOptions& parsed) {
   const std::string engine = parsed.get("--engine").value_or("local");
-  if (engine != "local" && engine != "slurm") throw core::field_error("command line", "--engine", "local or slurm", "'" + engine + "'");
+  if (engine != "local" && engine != "slurm")
+    throw core::field_error("command line", "--engine", "local or slurm", "'" + engine + "'");
   if (engine == "local") {
     for (const auto& spec : slurm_option_specs()) {
       if (spec.name != "--engine" && parsed.has(spec.name)) {

@@ -33,7 +33,8 @@ DirAndOptions parse_dir_command(const std::vector<std::string>& args, const std:
   }
   result.parsed = core::parse_options(specs, rest, command);
   if (result.dir.empty() && !result.parsed.has("--help")) {
-    throw core::InputError("command line: " + command + " needs a sweep directory (see 'gnep-cosim " + command + " --help')");
+    throw core::InputError("command line: " + command + " needs a sweep directory (see 'gnep-cosim " + command +
+                           " --help')");
   }
   return result;
 }
@@ -93,9 +94,9 @@ int sweep_status_command(const std::vector<std::string>& args) {
 
 int sweep_task_command(const std::vector<std::string>& args) {
   const std::vector<core::OptionSpec> specs = {{"--sweep", "DIR", "the sweep directory"},
-                                         {"--tasks", "FILE", "the task map (DIR/slurm/N/tasks.tsv)"},
-                                         {"--index", "K", "the line of the task map to run"},
-                                         kHelp};
+                                               {"--tasks", "FILE", "the task map (DIR/slurm/N/tasks.tsv)"},
+                                               {"--index", "K", "the line of the task map to run"},
+                                               kHelp};
   const core::ParsedOptions parsed = core::parse_options(specs, args, "sweep-task");
   if (parsed.has("--help")) {
     std::cout << "usage: gnep-cosim sweep-task --sweep DIR --tasks FILE --index K\n\n"

@@ -58,8 +58,8 @@ void use_plant_states(TrafficSnapshot& snapshot, const std::vector<CavPoseComman
 void print_progress(const TrafficSnapshot& snapshot, const std::string& ego_id, double start_s) {
   const VehicleState* ego = snapshot.find(ego_id);
   if (ego == nullptr) return;
-  std::fprintf(stderr, "  t = %6.1f s   ego s = %6.1f m   v = %5.2f m/s   lane %.2f\n",
-               snapshot.time_s - start_s, ego->pose.s_m, ego->speed_mps, ego->pose.l_lanes);
+  std::fprintf(stderr, "  t = %6.1f s   ego s = %6.1f m   v = %5.2f m/s   lane %.2f\n", snapshot.time_s - start_s,
+               ego->pose.s_m, ego->speed_mps, ego->pose.l_lanes);
 }
 
 void record_deadline(RealTimeStats& stats, std::chrono::steady_clock::time_point deadline) {
@@ -83,7 +83,7 @@ struct Loop {
   CavController& controller;
   RunMetrics& metrics;
   TrajectoryLog& log;
-  BirdseyeVideo* video;  // null: no video
+  BirdseyeVideo* video;      // null: no video
   IntentionLog* intentions;  // null: not asked for
   const RunOptions& options;
   std::string ego_id;
@@ -160,8 +160,8 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   if (const Scenario& sc = options.scenario; sc.traffic.enabled()) {
     // The flows outlast the run: warm-up, the longest run, and one step.
     routes = options.out_dir / "traffic.rou.xml";
-    write_file_atomically(routes, traffic_routes_xml(sc.traffic, sc.road_edge,
-                                                     sc.traffic.warmup_s + sc.max_time_s + sc.step_length_s));
+    write_file_atomically(
+        routes, traffic_routes_xml(sc.traffic, sc.road_edge, sc.traffic.warmup_s + sc.max_time_s + sc.step_length_s));
   }
   const SumoArgs args = sumo_args(options.scenario, options.seed, options.out_dir / "sumo_messages.log", routes);
   std::unique_ptr<SumoConnection> sumo = connect_sumo(options.sumo, args);
@@ -184,12 +184,13 @@ nlohmann::json run_cosim(const RunOptions& options, std::unique_ptr<CavControlle
   std::unique_ptr<BirdseyeVideo> video;
   if (!options.video_file.empty()) {
     if (options.video_file.has_parent_path()) std::filesystem::create_directories(options.video_file.parent_path());
-    video = std::make_unique<BirdseyeVideo>(options.video_file, 1.0 / options.scenario.step_length_s,
-                                            setup.lane_width_m);
+    video =
+        std::make_unique<BirdseyeVideo>(options.video_file, 1.0 / options.scenario.step_length_s, setup.lane_width_m);
   }
   IntentionLog intentions;
-  Loop step_loop{*sumo,       road,    reader, *controller, metrics, log, video.get(),
-                 options.write_intentions ? &intentions : nullptr, options, setup.ego_id};
+  Loop step_loop{*sumo,   road,        reader,      *controller,
+                 metrics, log,         video.get(), options.write_intentions ? &intentions : nullptr,
+                 options, setup.ego_id};
   const LoopResult loop = step_loop.run();
 
   RunFacts facts;

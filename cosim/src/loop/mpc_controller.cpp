@@ -111,7 +111,7 @@ void MpcController::create_plants(const TrafficSnapshot& now) {
       plants_[v->id] = std::make_unique<IdealPlant>(initial_state(*v), options_.planner.mpc.model, setup_.lane_width_m);
     } else {
       plants_[v->id] = std::make_unique<SilTrackerPlant>(*setup_.road, initial_state(*v), options_.tracker,
-                                                          cav_seed(setup_.seed, i));
+                                                         cav_seed(setup_.seed, i));
     }
   }
 }
@@ -154,8 +154,7 @@ std::vector<planner::VehicleObservation> MpcController::observe(const TrafficSna
   return observations;
 }
 
-void MpcController::record_plan_following(const std::vector<planner::VehicleObservation>& observed,
-                                          double time_s) {
+void MpcController::record_plan_following(const std::vector<planner::VehicleObservation>& observed, double time_s) {
   const planner::MpcParams& p = options_.planner.mpc;
   for (const auto& o : observed) {
     const auto it = recent_plans_.find(o.id);
@@ -196,7 +195,8 @@ void MpcController::plan(const TrafficSnapshot& now) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = core::thread_cpu_seconds();
   const planner::PlanningStepResult result = planner_->plan(now.time_s, observed);
-  step_wall_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count());
+  step_wall_ms_.push_back(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start).count());
   step_cpu_ms_.push_back((core::thread_cpu_seconds() - cpu_start) * 1e3);
   intentions_.clear();
   for (const auto& p : result.plans) {
@@ -292,8 +292,8 @@ void MpcController::write_outputs(const std::filesystem::path& out_dir) const {
     std::string rounds;
     for (double m : s.round_max) rounds += (rounds.empty() ? "" : ";") + format_number(m);
     for (const auto& [id, g] : s.per_cav)
-      csv << s.time_s << "," << id << "," << (std::isnan(g) ? "" : format_number(g)) << "," << s.rounds << ","
-          << rounds << "\n";
+      csv << s.time_s << "," << id << "," << (std::isnan(g) ? "" : format_number(g)) << "," << s.rounds << "," << rounds
+          << "\n";
   }
   write_file_atomically(out_dir / "ni_gap.csv", csv.str());
 }
@@ -325,8 +325,9 @@ nlohmann::json MpcController::mpc_summary() const {
     gap_sum += g;
   }
   return {{"solver",
-           {{"name", options_.planner.solver == planner::SolverKind::kBranchAndBound ? "bnb"
-                                                                                      : planner::to_string(options_.planner.solver)},
+           {{"name", options_.planner.solver == planner::SolverKind::kBranchAndBound
+                         ? "bnb"
+                         : planner::to_string(options_.planner.solver)},
             {"solves", solve_times_ms_.size()},
             {"time_ms_p50", number_or_null(core::percentile(solve_times_ms_, 50))},
             {"time_ms_p99", number_or_null(core::percentile(solve_times_ms_, 99))},

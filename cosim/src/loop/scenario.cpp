@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <set>
-#include <system_error>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
+#include <system_error>
 
 #include "gnep/core/input_error.h"
 #include "gnep/planner/gnep_planner.h"
@@ -23,41 +23,45 @@
 namespace gnep::cosim {
 namespace {
 
-void read_impeding(const FieldReader& r, const YAML::Node& node, const std::string& prefix,
-                   ImpedingVehicleSpec& iv) {
-  r.each_field(node, prefix, {
-      {"enabled", [&](auto& n, auto& f) { iv.enabled = r.boolean(n, f); }},
-      {"start_m", [&](auto& n, auto& f) { iv.start_m = r.number(n, f, -1000.0, 10000.0, "m"); }},
-      {"max_speed_mps", [&](auto& n, auto& f) { iv.max_speed_mps = r.number(n, f, 0.1, 40.0, "m/s"); }},
-      {"start_speed_mps", [&](auto& n, auto& f) { iv.start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
-      {"lane", [&](auto& n, auto& f) { iv.lane = r.integer(n, f, 0, 1); }},
-      {"type", [&](auto& n, auto& f) { iv.type_id = r.text(n, f); }},
-  });
+void read_impeding(const FieldReader& r, const YAML::Node& node, const std::string& prefix, ImpedingVehicleSpec& iv) {
+  r.each_field(
+      node, prefix,
+      {
+          {"enabled", [&](auto& n, auto& f) { iv.enabled = r.boolean(n, f); }},
+          {"start_m", [&](auto& n, auto& f) { iv.start_m = r.number(n, f, -1000.0, 10000.0, "m"); }},
+          {"max_speed_mps", [&](auto& n, auto& f) { iv.max_speed_mps = r.number(n, f, 0.1, 40.0, "m/s"); }},
+          {"start_speed_mps", [&](auto& n, auto& f) { iv.start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
+          {"lane", [&](auto& n, auto& f) { iv.lane = r.integer(n, f, 0, 1); }},
+          {"type", [&](auto& n, auto& f) { iv.type_id = r.text(n, f); }},
+      });
 }
 
 void read_fuel(const FieldReader& r, const YAML::Node& node, const std::string& prefix, FuelModelParams& fuel) {
-  r.each_field(node, prefix, {
-      {"p0_g_per_s", [&](auto& n, auto& f) { fuel.p0_g_per_s = r.number(n, f, 0.0, 10.0, "g/s"); }},
-      {"p1_g_s2_per_m2", [&](auto& n, auto& f) { fuel.p1_g_s2_per_m2 = r.number(n, f, 0.0, 10.0, "g s^2/m^2"); }},
-      {"beta_per_m", [&](auto& n, auto& f) { fuel.beta_per_m = r.number(n, f, 0.0, 0.01, "1/m"); }},
-      {"rolling_resistance", [&](auto& n, auto& f) { fuel.rolling_resistance = r.number(n, f, 0.0, 0.1, ""); }},
-      {"u_max_mps2", [&](auto& n, auto& f) { fuel.u_max_mps2 = r.number(n, f, 0.1, 20.0, "m/s^2"); }},
-  });
+  r.each_field(
+      node, prefix,
+      {
+          {"p0_g_per_s", [&](auto& n, auto& f) { fuel.p0_g_per_s = r.number(n, f, 0.0, 10.0, "g/s"); }},
+          {"p1_g_s2_per_m2", [&](auto& n, auto& f) { fuel.p1_g_s2_per_m2 = r.number(n, f, 0.0, 10.0, "g s^2/m^2"); }},
+          {"beta_per_m", [&](auto& n, auto& f) { fuel.beta_per_m = r.number(n, f, 0.0, 0.01, "1/m"); }},
+          {"rolling_resistance", [&](auto& n, auto& f) { fuel.rolling_resistance = r.number(n, f, 0.0, 0.1, ""); }},
+          {"u_max_mps2", [&](auto& n, auto& f) { fuel.u_max_mps2 = r.number(n, f, 0.1, 20.0, "m/s^2"); }},
+      });
 }
 
 void read_planner(const FieldReader& r, const YAML::Node& node, const std::string& prefix, MpcOverrides& m) {
-  r.each_field(node, prefix, {
-      {"horizon_steps", [&](auto& n, auto& f) { m.horizon_steps = r.integer(n, f, 1, 100); }},
-      {"lane_weight", [&](auto& n, auto& f) { m.lane_weight = r.number(n, f, 0.0, 1e4, "per lane^2"); }},
-      {"chance_alpha", [&](auto& n, auto& f) {
-         m.chance_alpha = r.number(n, f, 0.5, 0.999999, "");
-       }},
-      {"chance_error_scale", [&](auto& n, auto& f) { m.chance_error_scale = r.number(n, f, 0.0, 100.0, ""); }},
-      {"gne_iterations", [&](auto& n, auto& f) {
-         m.gne_rounds = n.IsScalar() && n.Scalar() == "auto" ? planner::kAutoBestResponseRounds
-                                                             : r.integer(n, f, 1, 100);
-       }},
-  });
+  r.each_field(
+      node, prefix,
+      {
+          {"horizon_steps", [&](auto& n, auto& f) { m.horizon_steps = r.integer(n, f, 1, 100); }},
+          {"lane_weight", [&](auto& n, auto& f) { m.lane_weight = r.number(n, f, 0.0, 1e4, "per lane^2"); }},
+          {"chance_alpha", [&](auto& n, auto& f) { m.chance_alpha = r.number(n, f, 0.5, 0.999999, ""); }},
+          {"chance_error_scale", [&](auto& n, auto& f) { m.chance_error_scale = r.number(n, f, 0.0, 100.0, ""); }},
+          {"gne_iterations",
+           [&](auto& n, auto& f) {
+             m.gne_rounds =
+                 n.IsScalar() && n.Scalar() == "auto" ? planner::kAutoBestResponseRounds : r.integer(n, f, 1, 100);
+           }},
+      });
 }
 
 std::vector<double> read_speed_preferences(const FieldReader& r, const YAML::Node& node, const std::string& field) {
@@ -85,35 +89,43 @@ Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesyst
   s.source_file = file;
   s.name = file.stem().string();
   bool has_net = false;
-  r.each_field(root, "", {
-      {"name", [&](auto& n, auto& f) { s.name = r.text(n, f); }},
-      {"description", [&](auto& n, auto& f) { r.prose(n, f); }},
-      {"net_file", [&](auto& n, auto& f) { s.net_file = r.existing_file(n, f); has_net = true; }},
-      {"additional_files", [&](auto& n, auto& f) {
-         // The vehicle types cav_type and impeding_vehicle.type name come from
-         // these files: a run without any cannot spawn its vehicles.
-         const std::string expected = "a list of one or more file names (the vehicle types)";
-         if (!n.IsSequence()) throw r.error(n, f, expected);
-         if (n.size() == 0) throw core::field_error(r.where(n), f, expected, "an empty list");
-         for (std::size_t i = 0; i < n.size(); ++i) {
-           s.additional_files.push_back(r.existing_file(n[i], f + "[" + std::to_string(i) + "]"));
-         }
-       }},
-      {"road_edge", [&](auto& n, auto& f) { s.road_edge = r.text(n, f); }},
-      {"road_origin_m", [&](auto& n, auto& f) { s.road_origin_m = r.number(n, f, 0.0, 10000.0, "m"); }},
-      {"speed_preferences_mps", [&](auto& n, auto& f) { s.speed_preferences_mps = read_speed_preferences(r, n, f); }},
-      {"cav_spacing_m", [&](auto& n, auto& f) { s.cav_spacing_m = r.number(n, f, 6.0, 500.0, "m"); }},
-      {"cav_start_speed_mps", [&](auto& n, auto& f) { s.cav_start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
-      {"cav_start_lane", [&](auto& n, auto& f) { s.cav_start_lane = r.integer(n, f, 0, 1); }},
-      {"cav_type", [&](auto& n, auto& f) { s.cav_type_id = r.text(n, f); }},
-      {"travel_distance_m", [&](auto& n, auto& f) { s.travel_distance_m = r.number(n, f, 1.0, 10000.0, "m"); }},
-      {"impeding_vehicle", [&](auto& n, auto& f) { read_impeding(r, n, f, s.impeding); }},
-      {"traffic", [&](auto& n, auto& f) { read_traffic(r, n, f, s.traffic); }},
-      {"step_length_s", [&](auto& n, auto& f) { read_step_length(r, n, f, s.step_length_s); }},
-      {"max_time_s", [&](auto& n, auto& f) { s.max_time_s = r.number(n, f, 1.0, 36000.0, "s"); }},
-      {"fuel_model", [&](auto& n, auto& f) { read_fuel(r, n, f, s.fuel); }},
-      {"planner", [&](auto& n, auto& f) { read_planner(r, n, f, s.planner); }},
-  });
+  r.each_field(
+      root, "",
+      {
+          {"name", [&](auto& n, auto& f) { s.name = r.text(n, f); }},
+          {"description", [&](auto& n, auto& f) { r.prose(n, f); }},
+          {"net_file",
+           [&](auto& n, auto& f) {
+             s.net_file = r.existing_file(n, f);
+             has_net = true;
+           }},
+          {"additional_files",
+           [&](auto& n, auto& f) {
+             // The vehicle types cav_type and impeding_vehicle.type name come from
+             // these files: a run without any cannot spawn its vehicles.
+             const std::string expected = "a list of one or more file names (the vehicle types)";
+             if (!n.IsSequence()) throw r.error(n, f, expected);
+             if (n.size() == 0) throw core::field_error(r.where(n), f, expected, "an empty list");
+             for (std::size_t i = 0; i < n.size(); ++i) {
+               s.additional_files.push_back(r.existing_file(n[i], f + "[" + std::to_string(i) + "]"));
+             }
+           }},
+          {"road_edge", [&](auto& n, auto& f) { s.road_edge = r.text(n, f); }},
+          {"road_origin_m", [&](auto& n, auto& f) { s.road_origin_m = r.number(n, f, 0.0, 10000.0, "m"); }},
+          {"speed_preferences_mps",
+           [&](auto& n, auto& f) { s.speed_preferences_mps = read_speed_preferences(r, n, f); }},
+          {"cav_spacing_m", [&](auto& n, auto& f) { s.cav_spacing_m = r.number(n, f, 6.0, 500.0, "m"); }},
+          {"cav_start_speed_mps", [&](auto& n, auto& f) { s.cav_start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
+          {"cav_start_lane", [&](auto& n, auto& f) { s.cav_start_lane = r.integer(n, f, 0, 1); }},
+          {"cav_type", [&](auto& n, auto& f) { s.cav_type_id = r.text(n, f); }},
+          {"travel_distance_m", [&](auto& n, auto& f) { s.travel_distance_m = r.number(n, f, 1.0, 10000.0, "m"); }},
+          {"impeding_vehicle", [&](auto& n, auto& f) { read_impeding(r, n, f, s.impeding); }},
+          {"traffic", [&](auto& n, auto& f) { read_traffic(r, n, f, s.traffic); }},
+          {"step_length_s", [&](auto& n, auto& f) { read_step_length(r, n, f, s.step_length_s); }},
+          {"max_time_s", [&](auto& n, auto& f) { s.max_time_s = r.number(n, f, 1.0, 36000.0, "s"); }},
+          {"fuel_model", [&](auto& n, auto& f) { read_fuel(r, n, f, s.fuel); }},
+          {"planner", [&](auto& n, auto& f) { read_planner(r, n, f, s.planner); }},
+      });
   if (!has_net) throw core::field_error(file.string(), "net_file", "the SUMO net to load", "nothing (field missing)");
   return s;
 }
@@ -151,14 +163,15 @@ Scenario load_scenario(const std::filesystem::path& file) {
                            (why == "not found" ? why : "cannot be opened (" + why + ")"));
   }
   // The run records the file's name in summary.json, which must be UTF-8.
-  if (!valid_utf8(file.string())) throw core::InputError(printable(file.string()) + ": scenario file name is not valid UTF-8");
+  if (!valid_utf8(file.string()))
+    throw core::InputError(printable(file.string()) + ": scenario file name is not valid UTF-8");
   FieldReader reader(file);
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::Exception& e) {
     throw core::InputError(file.string() + ":" + std::to_string(e.mark.line + 1) +
-                     ": not valid YAML: " + printable(e.msg));
+                           ": not valid YAML: " + printable(e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) throw core::InputError(file.string() + ": scenario file is empty");
   return parse(reader, root, file);
@@ -194,8 +207,7 @@ std::string scenario_to_yaml(const Scenario& s) {
     << "  start_speed_mps: " << s.impeding.start_speed_mps << "\n"
     << "  lane: " << s.impeding.lane << "\n"
     << "  type: " << quoted(s.impeding.type_id) << "\n"
-    << traffic_to_yaml(s.traffic)
-    << "step_length_s: " << s.step_length_s << "\n"
+    << traffic_to_yaml(s.traffic) << "step_length_s: " << s.step_length_s << "\n"
     << "max_time_s: " << s.max_time_s << "\n"
     << "fuel_model:\n"
     << "  p0_g_per_s: " << s.fuel.p0_g_per_s << "\n"

@@ -35,11 +35,11 @@ inline std::size_t utf8_sequence_length(const std::string& text, std::size_t i) 
   if (n == 0 || b > 0xf4 || i + n > text.size()) return 0;
   for (std::size_t k = 1; k < n; ++k)
     if ((byte(i + k) & 0xc0) != 0x80) return 0;
-  if (n == 2 && b < 0xc2) return 0;                                   // overlong
-  if (n == 3 && b == 0xe0 && byte(i + 1) < 0xa0) return 0;            // overlong
-  if (n == 3 && b == 0xed && byte(i + 1) >= 0xa0) return 0;           // surrogate
-  if (n == 4 && b == 0xf0 && byte(i + 1) < 0x90) return 0;            // overlong
-  if (n == 4 && b == 0xf4 && byte(i + 1) >= 0x90) return 0;           // > U+10FFFF
+  if (n == 2 && b < 0xc2) return 0;                          // overlong
+  if (n == 3 && b == 0xe0 && byte(i + 1) < 0xa0) return 0;   // overlong
+  if (n == 3 && b == 0xed && byte(i + 1) >= 0xa0) return 0;  // surrogate
+  if (n == 4 && b == 0xf0 && byte(i + 1) < 0x90) return 0;   // overlong
+  if (n == 4 && b == 0xf4 && byte(i + 1) >= 0x90) return 0;  // > U+10FFFF
   return n;
 }
 
@@ -53,7 +53,8 @@ inline bool valid_utf8(const std::string& text) {
 }
 
 inline bool has_control_character(const std::string& text) {
-  return std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+  return std::any_of(text.begin(), text.end(),
+                     [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
 }
 
 // Text from the file as an error message may quote it: one line, valid
@@ -65,9 +66,12 @@ inline std::string printable(const std::string& text) {
   for (std::size_t i = 0; i < text.size() && out.size() < kMaxQuoted;) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     const std::size_t n = utf8_sequence_length(text, i);
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else if (c == '\r') out += "\\r";
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else if (c == '\r')
+      out += "\\r";
     else if (n == 0 || c < 0x20 || c == 0x7f) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "\\x%02x", c);
@@ -104,16 +108,18 @@ class FieldReader {
 
   core::InputError error(const YAML::Node& node, const std::string& field, const std::string& expected) const {
     std::string got;
-    if (node.IsScalar()) got = "'" + printable(node.Scalar()) + "'";
-    else if (node.IsSequence()) got = "a list";
-    else if (node.IsMap()) got = "a mapping";
+    if (node.IsScalar())
+      got = "'" + printable(node.Scalar()) + "'";
+    else if (node.IsSequence())
+      got = "a list";
+    else if (node.IsMap())
+      got = "a mapping";
     return core::field_error(where(node), field, expected, got);
   }
 
-  double number(const YAML::Node& node, const std::string& field, double lo, double hi,
-                const std::string& unit) const {
-    const std::string expected = "a number in [" + format_number(lo) + ", " + format_number(hi) + "]" +
-                                 (unit.empty() ? "" : " " + unit);
+  double number(const YAML::Node& node, const std::string& field, double lo, double hi, const std::string& unit) const {
+    const std::string expected =
+        "a number in [" + format_number(lo) + ", " + format_number(hi) + "]" + (unit.empty() ? "" : " " + unit);
     if (!node.IsScalar()) throw error(node, field, expected);
     double value = 0.0;
     try {
@@ -162,7 +168,8 @@ class FieldReader {
     path = path.lexically_normal();
     std::string why = "not found";
     if (!is_file(path, &why)) {
-      throw core::field_error(where(node), field, "an existing file", "'" + printable(path.string()) + "' (" + why + ")");
+      throw core::field_error(where(node), field, "an existing file",
+                              "'" + printable(path.string()) + "' (" + why + ")");
     }
     return path;
   }
@@ -187,7 +194,7 @@ class FieldReader {
         std::string known;
         for (const auto& [name, unused] : handlers) known += (known.empty() ? "" : ", ") + name;
         throw core::field_error(where(entry.first), field, "one of the known fields (" + known + ")",
-                          "an unknown field");
+                                "an unknown field");
       }
       handler->second(entry.second, field);
     }
@@ -196,6 +203,5 @@ class FieldReader {
  private:
   std::filesystem::path file_;
 };
-
 
 }  // namespace gnep::cosim

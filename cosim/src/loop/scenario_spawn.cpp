@@ -23,8 +23,8 @@ std::vector<PatternVehicle> scenario_vehicles(const Scenario& scenario, unsigned
   if (scenario.traffic.mixed_insertion.enabled()) return insertion_pattern(scenario.traffic.mixed_insertion, 2, seed);
   std::vector<PatternVehicle> column;
   for (std::size_t i = 0; i < scenario.speed_preferences_mps.size(); ++i) {
-    column.push_back({cav_id(i), true, scenario.cav_start_lane, cav_start_s(scenario, i),
-                      scenario.speed_preferences_mps[i]});
+    column.push_back(
+        {cav_id(i), true, scenario.cav_start_lane, cav_start_s(scenario, i), scenario.speed_preferences_mps[i]});
   }
   return column;
 }
@@ -142,8 +142,8 @@ void check_against_net(const Scenario& scenario, SumoConnection& sumo) {
     throw core::field_error(where(scenario), "cav_spacing_m",
                             "at least " + metres(needed) + " m centre to centre (vehicle type '" +
                                 scenario.cav_type_id + "': length " + metres(cav.length_m) + " m + minGap " +
-                                metres(cav.min_gap_m) + " m + tau " + metres(cav.tau_s) +
-                                " s x cav_start_speed_mps" + (v0 > 0.0 ? " + 0.05 m" : "") + ")",
+                                metres(cav.min_gap_m) + " m + tau " + metres(cav.tau_s) + " s x cav_start_speed_mps" +
+                                (v0 > 0.0 ? " + 0.05 m" : "") + ")",
                             metres(scenario.cav_spacing_m) + " m");
   }
 }
@@ -177,8 +177,7 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
   }
   const std::vector<PatternVehicle> vehicles = scenario_vehicles(scenario, seed);
   for (const PatternVehicle& v : vehicles) {
-    const std::string type =
-        v.cav ? scenario.cav_type_id : human_type_for_lane(scenario.traffic, v.lane);
+    const std::string type = v.cav ? scenario.cav_type_id : human_type_for_lane(scenario.traffic, v.lane);
     const double length = v.cav ? cav_length : sumo.type_length_m(type);
     sumo.add_vehicle(v.id, kRouteId, type, v.lane, v.s_m + scenario.road_origin_m + length / 2,
                      scenario_start_speed_mps(scenario));
@@ -212,7 +211,8 @@ ControlSetup spawn_scenario(SumoConnection& sumo, const RoadFrame& road, const S
     }
   }
   for (const PatternVehicle& v : vehicles) {
-    if (!v.cav && !departed.count(v.id)) throw std::runtime_error("SUMO did not insert " + v.id + " (start position blocked?)");
+    if (!v.cav && !departed.count(v.id))
+      throw std::runtime_error("SUMO did not insert " + v.id + " (start position blocked?)");
   }
   if (scenario.impeding.enabled) {
     if (!departed.count(kImpedingVehicleId)) {

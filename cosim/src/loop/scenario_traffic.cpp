@@ -39,55 +39,61 @@ CarFollowingModel read_car_following(const FieldReader& r, const YAML::Node& n, 
 TrafficFlowSpec read_flow(const FieldReader& r, const YAML::Node& node, const std::string& prefix) {
   TrafficFlowSpec flow;
   bool has_rate = false, has_period = false;
-  r.each_field(node, prefix, {
-      {"lane", [&](auto& n, auto& f) { flow.lane = r.integer(n, f, 0, 1); }},
-      {"vehicles_per_hour", [&](auto& n, auto& f) {
-         flow.vehicles_per_hour = r.number(n, f, 1.0, 3600.0, "vehicles/h");
-         has_rate = true;
-       }},
-      {"period_s", [&](auto& n, auto& f) {
-         flow.vehicles_per_hour = 3600.0 / r.number(n, f, 1.0, 3600.0, "s");
-         has_period = true;
-       }},
-      {"speed_factor", [&](auto& n, auto& f) { flow.speed_factor = r.number(n, f, 0.2, 2.0, ""); }},
-      {"speed_dev", [&](auto& n, auto& f) { flow.speed_dev = r.number(n, f, 0.0, 1.0, ""); }},
-      {"depart_speed", [&](auto& n, auto& f) { flow.depart_speed = read_depart_speed(r, n, f); }},
-      {"car_following", [&](auto& n, auto& f) { flow.car_following = read_car_following(r, n, f); }},
-  });
+  r.each_field(node, prefix,
+               {
+                   {"lane", [&](auto& n, auto& f) { flow.lane = r.integer(n, f, 0, 1); }},
+                   {"vehicles_per_hour",
+                    [&](auto& n, auto& f) {
+                      flow.vehicles_per_hour = r.number(n, f, 1.0, 3600.0, "vehicles/h");
+                      has_rate = true;
+                    }},
+                   {"period_s",
+                    [&](auto& n, auto& f) {
+                      flow.vehicles_per_hour = 3600.0 / r.number(n, f, 1.0, 3600.0, "s");
+                      has_period = true;
+                    }},
+                   {"speed_factor", [&](auto& n, auto& f) { flow.speed_factor = r.number(n, f, 0.2, 2.0, ""); }},
+                   {"speed_dev", [&](auto& n, auto& f) { flow.speed_dev = r.number(n, f, 0.0, 1.0, ""); }},
+                   {"depart_speed", [&](auto& n, auto& f) { flow.depart_speed = read_depart_speed(r, n, f); }},
+                   {"car_following", [&](auto& n, auto& f) { flow.car_following = read_car_following(r, n, f); }},
+               });
   if (has_rate && has_period) {
     throw r.error(node, prefix, "vehicles_per_hour or period_s, not both");
   }
   return flow;
 }
 
-void read_cav_speed(const FieldReader& r, const YAML::Node& node, const std::string& prefix,
-                    CavSpeedDistribution& d) {
-  r.each_field(node, prefix, {
-      {"mean_mps", [&](auto& n, auto& f) { d.mean_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
-      {"dev_mps", [&](auto& n, auto& f) { d.dev_mps = r.number(n, f, 0.0, 20.0, "m/s"); }},
-      {"min_mps", [&](auto& n, auto& f) { d.min_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
-      {"max_mps", [&](auto& n, auto& f) { d.max_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
-  });
+void read_cav_speed(const FieldReader& r, const YAML::Node& node, const std::string& prefix, CavSpeedDistribution& d) {
+  r.each_field(node, prefix,
+               {
+                   {"mean_mps", [&](auto& n, auto& f) { d.mean_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
+                   {"dev_mps", [&](auto& n, auto& f) { d.dev_mps = r.number(n, f, 0.0, 20.0, "m/s"); }},
+                   {"min_mps", [&](auto& n, auto& f) { d.min_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
+                   {"max_mps", [&](auto& n, auto& f) { d.max_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
+               });
   if (d.min_mps > d.max_mps) throw r.error(node, prefix, "min_mps <= max_mps");
 }
 
 void read_mixed(const FieldReader& r, const YAML::Node& node, const std::string& prefix, MixedInsertionSpec& m) {
   bool has_cavs = false, has_penetration = false;
-  r.each_field(node, prefix, {
-      {"cavs", [&](auto& n, auto& f) {
-         m.cavs = r.integer(n, f, 0, kMaxCavs);
-         has_cavs = true;
-       }},
-      {"cav_penetration", [&](auto& n, auto& f) {
-         m.cav_penetration = r.number(n, f, 0.0, 1.0, "");
-         has_penetration = true;
-       }},
-      {"vehicles", [&](auto& n, auto& f) { m.vehicles = r.integer(n, f, 1, kMaxPatternVehicles); }},
-      // Below a vehicle length per lane (2 x spacing) the slots would overlap.
-      {"spacing_m", [&](auto& n, auto& f) { m.spacing_m = r.number(n, f, 3.0, 500.0, "m"); }},
-      {"speed_mps", [&](auto& n, auto& f) { m.speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
-      {"cav_speed", [&](auto& n, auto& f) { read_cav_speed(r, n, f, m.cav_speed); }},
-  });
+  r.each_field(node, prefix,
+               {
+                   {"cavs",
+                    [&](auto& n, auto& f) {
+                      m.cavs = r.integer(n, f, 0, kMaxCavs);
+                      has_cavs = true;
+                    }},
+                   {"cav_penetration",
+                    [&](auto& n, auto& f) {
+                      m.cav_penetration = r.number(n, f, 0.0, 1.0, "");
+                      has_penetration = true;
+                    }},
+                   {"vehicles", [&](auto& n, auto& f) { m.vehicles = r.integer(n, f, 1, kMaxPatternVehicles); }},
+                   // Below a vehicle length per lane (2 x spacing) the slots would overlap.
+                   {"spacing_m", [&](auto& n, auto& f) { m.spacing_m = r.number(n, f, 3.0, 500.0, "m"); }},
+                   {"speed_mps", [&](auto& n, auto& f) { m.speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
+                   {"cav_speed", [&](auto& n, auto& f) { read_cav_speed(r, n, f, m.cav_speed); }},
+               });
   if (m.vehicles == 0) {
     // Without the slot count the CAVs and their share define it.
     if (m.cavs == 0) throw r.error(node, prefix + ".cavs", "the number of CAVs, at least 1 (or vehicles)");
@@ -96,35 +102,37 @@ void read_mixed(const FieldReader& r, const YAML::Node& node, const std::string&
   }
   if (has_cavs && has_penetration) throw r.error(node, prefix, "cavs or cav_penetration with vehicles, not both");
   if (!has_cavs) m.cavs = static_cast<int>(std::lround(m.cav_penetration * m.vehicles));
-  if (m.cavs > m.vehicles) throw r.error(node, prefix + ".cavs", "at most vehicles (" + std::to_string(m.vehicles) + ")");
-  if (m.cavs > kMaxCavs) throw r.error(node, prefix + ".cav_penetration", "at most " + std::to_string(kMaxCavs) + " CAVs");
+  if (m.cavs > m.vehicles)
+    throw r.error(node, prefix + ".cavs", "at most vehicles (" + std::to_string(m.vehicles) + ")");
+  if (m.cavs > kMaxCavs)
+    throw r.error(node, prefix + ".cav_penetration", "at most " + std::to_string(kMaxCavs) + " CAVs");
   m.cav_penetration = static_cast<double>(m.cavs) / m.vehicles;
 }
 
 }  // namespace
 
-const char* to_string(CarFollowingModel model) {
-  return model == CarFollowingModel::kIdm ? "IDM" : "Krauss";
-}
+const char* to_string(CarFollowingModel model) { return model == CarFollowingModel::kIdm ? "IDM" : "Krauss"; }
 
 void read_traffic(const FieldReader& r, const YAML::Node& node, const std::string& prefix, TrafficSpec& traffic) {
-  r.each_field(node, prefix, {
-      {"mixed_insertion", [&](auto& n, auto& f) { read_mixed(r, n, f, traffic.mixed_insertion); }},
-      {"warmup_s", [&](auto& n, auto& f) { traffic.warmup_s = r.number(n, f, 0.0, 3600.0, "s"); }},
-      {"flows", [&](auto& n, auto& f) {
-         if (!n.IsSequence() || n.size() < 1 || n.size() > kMaxFlows) {
-           throw r.error(n, f, "a list of 1 to " + std::to_string(kMaxFlows) + " flows, one per lane");
-         }
-         std::set<int> lanes;
-         for (std::size_t i = 0; i < n.size(); ++i) {
-           const std::string item = f + "[" + std::to_string(i) + "]";
-           traffic.flows.push_back(read_flow(r, n[i], item));
-           if (!lanes.insert(traffic.flows.back().lane).second) {
-             throw r.error(n[i], item + ".lane", "a lane no other flow uses");
-           }
-         }
-       }},
-  });
+  r.each_field(node, prefix,
+               {
+                   {"mixed_insertion", [&](auto& n, auto& f) { read_mixed(r, n, f, traffic.mixed_insertion); }},
+                   {"warmup_s", [&](auto& n, auto& f) { traffic.warmup_s = r.number(n, f, 0.0, 3600.0, "s"); }},
+                   {"flows",
+                    [&](auto& n, auto& f) {
+                      if (!n.IsSequence() || n.size() < 1 || n.size() > kMaxFlows) {
+                        throw r.error(n, f, "a list of 1 to " + std::to_string(kMaxFlows) + " flows, one per lane");
+                      }
+                      std::set<int> lanes;
+                      for (std::size_t i = 0; i < n.size(); ++i) {
+                        const std::string item = f + "[" + std::to_string(i) + "]";
+                        traffic.flows.push_back(read_flow(r, n[i], item));
+                        if (!lanes.insert(traffic.flows.back().lane).second) {
+                          throw r.error(n[i], item + ".lane", "a lane no other flow uses");
+                        }
+                      }
+                    }},
+               });
   // The pattern's humans are of the flows' vehicle types.
   if (traffic.mixed_insertion.enabled() && !traffic.enabled()) {
     throw r.error(node, prefix + ".flows", "flows for the humans of mixed_insertion (field missing)");
@@ -154,8 +162,7 @@ std::string traffic_to_yaml(const TrafficSpec& traffic) {
     } else {
       y << "    cav_penetration: " << m.cav_penetration << "\n";
     }
-    y
-      << "    spacing_m: " << m.spacing_m << "\n"
+    y << "    spacing_m: " << m.spacing_m << "\n"
       << "    speed_mps: " << m.speed_mps << "\n"
       << "    cav_speed: {mean_mps: " << m.cav_speed.mean_mps << ", dev_mps: " << m.cav_speed.dev_mps
       << ", min_mps: " << m.cav_speed.min_mps << ", max_mps: " << m.cav_speed.max_mps << "}\n";
@@ -214,9 +221,9 @@ std::string traffic_routes_xml(const TrafficSpec& traffic, const std::string& ed
   x << "    <route id=\"traffic_route\" edges=\"" << edge << "\"/>\n";
   for (std::size_t i = 0; i < traffic.flows.size(); ++i) {
     const TrafficFlowSpec& f = traffic.flows[i];
-    x << "    <flow id=\"flow" << i << "\" type=\"" << traffic_type_id(i) << "\" route=\"traffic_route\" begin=\"0\" end=\""
-      << end_time_s << "\" vehsPerHour=\"" << f.vehicles_per_hour << "\" departLane=\"" << f.lane
-      << "\" departPos=\"base\" departSpeed=\"" << f.depart_speed << "\"/>\n";
+    x << "    <flow id=\"flow" << i << "\" type=\"" << traffic_type_id(i)
+      << "\" route=\"traffic_route\" begin=\"0\" end=\"" << end_time_s << "\" vehsPerHour=\"" << f.vehicles_per_hour
+      << "\" departLane=\"" << f.lane << "\" departPos=\"base\" departSpeed=\"" << f.depart_speed << "\"/>\n";
   }
   x << "</routes>\n";
   return x.str();

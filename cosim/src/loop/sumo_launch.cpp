@@ -7,7 +7,8 @@ namespace gnep::cosim {
 SumoEndpoint parse_traci_endpoint(const std::string& text) {
   const auto colon = text.rfind(':');
   const std::string expected = "HOST:PORT with PORT in [1, 65535]";
-  if (colon == std::string::npos || colon == 0) throw core::field_error("command line", "--traci", expected, "'" + text + "'");
+  if (colon == std::string::npos || colon == 0)
+    throw core::field_error("command line", "--traci", expected, "'" + text + "'");
   SumoEndpoint endpoint;
   endpoint.mode = SumoMode::kJoin;
   endpoint.host = text.substr(0, colon);
@@ -18,7 +19,8 @@ SumoEndpoint parse_traci_endpoint(const std::string& text) {
   } catch (const std::exception&) {
     throw core::field_error("command line", "--traci", expected, "'" + text + "'");
   }
-  if (endpoint.port < 1 || endpoint.port > 65535) throw core::field_error("command line", "--traci", expected, "'" + text + "'");
+  if (endpoint.port < 1 || endpoint.port > 65535)
+    throw core::field_error("command line", "--traci", expected, "'" + text + "'");
   return endpoint;
 }
 
@@ -32,19 +34,29 @@ SumoArgs sumo_args(const Scenario& scenario, std::uint64_t seed, const std::file
     args.insert(args.end(), {"--additional-files", files});
   }
   args.insert(args.end(), {
-      "--step-length", std::to_string(scenario.step_length_s),
-      "--seed", std::to_string(seed),
-      "--no-step-log", "true",
-      "--duration-log.disable", "true",
-      // Physical contact only (not the car-following minGap), reported, not resolved.
-      "--collision.action", "warn",
-      "--collision.mingap-factor", "0",
-      "--collision.check-junctions", "true",
-      // A stuck vehicle must stay stuck: teleporting it would fake a travel time.
-      "--time-to-teleport", "-1",
-      "--error-log", log_file.string(),
-      "--no-warnings", "true",
-  });
+                              "--step-length",
+                              std::to_string(scenario.step_length_s),
+                              "--seed",
+                              std::to_string(seed),
+                              "--no-step-log",
+                              "true",
+                              "--duration-log.disable",
+                              "true",
+                              // Physical contact only (not the car-following minGap), reported, not resolved.
+                              "--collision.action",
+                              "warn",
+                              "--collision.mingap-factor",
+                              "0",
+                              "--collision.check-junctions",
+                              "true",
+                              // A stuck vehicle must stay stuck: teleporting it would fake a travel time.
+                              "--time-to-teleport",
+                              "-1",
+                              "--error-log",
+                              log_file.string(),
+                              "--no-warnings",
+                              "true",
+                          });
   return args;
 }
 

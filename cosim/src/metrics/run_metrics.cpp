@@ -195,8 +195,8 @@ bool RunMetrics::run_complete() const {
 }
 
 int RunMetrics::collision_count(const std::string& source) const {
-  return static_cast<int>(std::count_if(events_.begin(), events_.end(),
-                                        [&](const CollisionEvent& e) { return e.source == source; }));
+  return static_cast<int>(
+      std::count_if(events_.begin(), events_.end(), [&](const CollisionEvent& e) { return e.source == source; }));
 }
 
 }  // namespace gnep::cosim

@@ -25,9 +25,12 @@ struct View {
 cv::Scalar colour_of(const VehicleState& v, const std::string& ego_id) {
   if (v.id == ego_id) return kEgo;
   switch (v.role) {
-    case VehicleRole::kCav: return kCav;
-    case VehicleRole::kImpeding: return kImpeding;
-    case VehicleRole::kTraffic: return kTraffic;
+    case VehicleRole::kCav:
+      return kCav;
+    case VehicleRole::kImpeding:
+      return kImpeding;
+    case VehicleRole::kTraffic:
+      return kTraffic;
   }
   return kTraffic;
 }
@@ -37,8 +40,8 @@ cv::Scalar colour_of(const VehicleState& v, const std::string& ego_id) {
 BirdseyeVideo::BirdseyeVideo(std::filesystem::path file, double fps, double lane_width_m, VideoOptions options)
     : file_(std::move(file)), lane_width_m_(lane_width_m), options_(options) {
   // OpenCV picks the container from the extension, so the temporary keeps it.
-  temporary_ = file_.parent_path() / ("." + file_.stem().string() + "." + std::to_string(::getpid()) + ".tmp" +
-                                      file_.extension().string());
+  temporary_ = file_.parent_path() /
+               ("." + file_.stem().string() + "." + std::to_string(::getpid()) + ".tmp" + file_.extension().string());
   writer_ = std::make_unique<cv::VideoWriter>(temporary_.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
                                               cv::Size(options_.width_px, options_.height_px));
   if (!writer_->isOpened()) throw std::runtime_error(file_.string() + ": cannot open a video writer (MP4, mp4v)");
@@ -63,7 +66,8 @@ void BirdseyeVideo::add_frame(const TrafficSnapshot& snapshot, const std::string
   cv::rectangle(frame, cv::Rect2d(0, view.road_top_px, options_.width_px, view.road_height_px), kAsphalt, cv::FILLED);
   // Lane centres are at y = (l + 0.5) * lane width from the right road edge.
   for (double s = std::floor(view.s0_m / 10.0) * 10.0; s < view.s0_m + options_.view_length_m; s += 10.0) {
-    cv::line(frame, view.at(s, lane_width_m_, road_width_m), view.at(s + 5.0, lane_width_m_, road_width_m), kMarking, 1);
+    cv::line(frame, view.at(s, lane_width_m_, road_width_m), view.at(s + 5.0, lane_width_m_, road_width_m), kMarking,
+             1);
   }
   auto to_px = [&](double s, double l) { return view.at(s, (l + 0.5) * lane_width_m_, road_width_m); };
   for (const auto& intention : intentions) {

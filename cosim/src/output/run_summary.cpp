@@ -10,9 +10,9 @@ nlohmann::json number_or_null(double value) {
 namespace {
 
 nlohmann::json fuel_to_json(const FuelModelParams& f) {
-  return {{"p0_g_per_s", f.p0_g_per_s},     {"p1_g_s2_per_m2", f.p1_g_s2_per_m2},
-          {"beta_per_m", f.beta_per_m},     {"rolling_resistance", f.rolling_resistance},
-          {"u_max_mps2", f.u_max_mps2},     {"gravity_mps2", f.gravity_mps2}};
+  return {{"p0_g_per_s", f.p0_g_per_s}, {"p1_g_s2_per_m2", f.p1_g_s2_per_m2},
+          {"beta_per_m", f.beta_per_m}, {"rolling_resistance", f.rolling_resistance},
+          {"u_max_mps2", f.u_max_mps2}, {"gravity_mps2", f.gravity_mps2}};
 }
 
 // Only what the scenario set; the planner's defaults for the rest are in the

@@ -15,10 +15,9 @@ TrajectoryLog::TrajectoryLog() { rows_ << std::setprecision(10) << header(); }
 
 void TrajectoryLog::record(const TrafficSnapshot& snapshot) {
   for (const auto& v : snapshot.vehicles) {
-    rows_ << snapshot.time_s << ',' << v.id << ',' << role_name(v.role) << ',' << v.pose.s_m << ','
-          << v.pose.l_lanes << ',' << v.centre.x_m << ',' << v.centre.y_m << ',' << v.speed_mps << ','
-          << v.accel_mps2 << ',' << v.heading_rel_road_rad << ',' << v.lane_index << ','
-          << v.sumo_fuel_mg_per_s << '\n';
+    rows_ << snapshot.time_s << ',' << v.id << ',' << role_name(v.role) << ',' << v.pose.s_m << ',' << v.pose.l_lanes
+          << ',' << v.centre.x_m << ',' << v.centre.y_m << ',' << v.speed_mps << ',' << v.accel_mps2 << ','
+          << v.heading_rel_road_rad << ',' << v.lane_index << ',' << v.sumo_fuel_mg_per_s << '\n';
   }
 }
 

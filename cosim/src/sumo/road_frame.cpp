@@ -27,9 +27,7 @@ RoadFrame::RoadFrame(SumoConnection& sumo, std::string edge_id, double origin_la
   edge_length_m_ = std::min(sumo_.lane_length_m(edge_id_, 0), sumo_.lane_length_m(edge_id_, 1));
 }
 
-double RoadFrame::clamp_lane_pos(double lane_pos_m) const {
-  return std::clamp(lane_pos_m, 0.0, edge_length_m_);
-}
+double RoadFrame::clamp_lane_pos(double lane_pos_m) const { return std::clamp(lane_pos_m, 0.0, edge_length_m_); }
 
 RoadPose RoadFrame::to_road(PointXY point) const {
   const SumoRoadPosition road = sumo_.convert_road(point);
@@ -58,8 +56,7 @@ PointXY RoadFrame::to_xy(RoadPose pose) const {
   const double lane_pos = clamp_lane_pos(pose.s_m + origin_lane_pos_m_);
   const PointXY right = sumo_.convert_2d(edge_id_, lane_pos, 0);
   const PointXY left = sumo_.convert_2d(edge_id_, lane_pos, 1);
-  return {right.x_m + pose.l_lanes * (left.x_m - right.x_m),
-          right.y_m + pose.l_lanes * (left.y_m - right.y_m)};
+  return {right.x_m + pose.l_lanes * (left.x_m - right.x_m), right.y_m + pose.l_lanes * (left.y_m - right.y_m)};
 }
 
 double RoadFrame::heading_rad(double s_m) const {

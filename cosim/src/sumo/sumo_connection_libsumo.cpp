@@ -10,8 +10,9 @@ namespace gnep::cosim {
 std::unique_ptr<SumoConnection> start_embedded_sumo(const SumoArgs& args) {
   // libsumo keeps its simulation in process-wide state and cannot hold two.
   if (libsumo::Simulation::isLoaded()) {
-    throw std::runtime_error("libsumo: a simulation is already running in this process "
-                             "(libsumo allows one per process)");
+    throw std::runtime_error(
+        "libsumo: a simulation is already running in this process "
+        "(libsumo allows one per process)");
   }
   std::vector<std::string> command = {"sumo"};
   command.insert(command.end(), args.begin(), args.end());

@@ -9,9 +9,12 @@ namespace gnep::cosim {
 
 const char* role_name(VehicleRole role) {
   switch (role) {
-    case VehicleRole::kCav: return "cav";
-    case VehicleRole::kImpeding: return "impeding";
-    case VehicleRole::kTraffic: return "traffic";
+    case VehicleRole::kCav:
+      return "cav";
+    case VehicleRole::kImpeding:
+      return "impeding";
+    case VehicleRole::kTraffic:
+      return "traffic";
   }
   return "traffic";
 }

@@ -70,7 +70,8 @@ std::vector<int> parse_array_task_ids(const std::string& spec) {
     }
     const auto colon = part.find(':');  // "0-9:2": a step
     const int first = parse_index(part.substr(0, dash));
-    const int last = parse_index(part.substr(dash + 1, colon == std::string::npos ? std::string::npos : colon - dash - 1));
+    const int last =
+        parse_index(part.substr(dash + 1, colon == std::string::npos ? std::string::npos : colon - dash - 1));
     const int step = colon == std::string::npos ? 1 : parse_index(part.substr(colon + 1));
     if (last < first || step < 1) throw std::invalid_argument("not an array task range: '" + part + "'");
     for (int i = first; i <= last; i += step) out.push_back(i);
@@ -104,9 +105,9 @@ std::vector<SlurmTaskRecord> parse_scontrol_jobs(const std::string& text) {
 }
 
 bool is_final_slurm_state(const std::string& state) {
-  static const std::vector<std::string> final_states = {"COMPLETED", "CANCELLED", "FAILED",    "TIMEOUT",
-                                                        "OUT_OF_MEMORY", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL",
-                                                        "DEADLINE",  "SPECIAL_EXIT"};
+  static const std::vector<std::string> final_states = {"COMPLETED",     "CANCELLED",   "FAILED",    "TIMEOUT",
+                                                        "OUT_OF_MEMORY", "NODE_FAIL",   "PREEMPTED", "BOOT_FAIL",
+                                                        "DEADLINE",      "SPECIAL_EXIT"};
   return std::find(final_states.begin(), final_states.end(), state) != final_states.end();
 }
 

@@ -7,8 +7,8 @@
 #include <regex>
 #include <thread>
 
-#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/core/input_error.h"
+#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/cosim/sweep/slurm_client.h"
 #include "gnep/cosim/sweep/slurm_submission.h"
 #include "gnep/cosim/sweep/stop_signals.h"
@@ -49,9 +49,9 @@ std::vector<std::string> checked_sbatch_args(const core::ParsedOptions& parsed) 
                       a.rfind("-a", 0) == 0 || a.rfind("-d", 0) == 0;
     if (a.empty() || a[0] != '-' || a.find('\n') != std::string::npos || ours) {
       throw core::field_error("command line", "--slurm-sbatch-arg",
-                        "one sbatch option such as --account=NAME (not --array, --dependency or --parsable, "
-                        "which the sweep sets)",
-                        "'" + a + "'");
+                              "one sbatch option such as --account=NAME (not --array, --dependency or --parsable, "
+                              "which the sweep sets)",
+                              "'" + a + "'");
     }
   }
   return args;
@@ -80,8 +80,8 @@ void refuse_if_active(const std::filesystem::path& dir) {
   std::string ids;
   for (const auto& id : previous->job_ids()) ids += (ids.empty() ? "" : ",") + id;
   throw core::InputError(dir.string() + ": submission " + std::to_string(previous->number) + " (jobs " + ids + ") is " +
-                   (queued ? "still queued or running" : "of unknown state (squeue failed)") +
-                   "; wait for it (gnep-cosim sweep-status " + dir.string() + ") or scancel " + ids + " first");
+                         (queued ? "still queued or running" : "of unknown state (squeue failed)") +
+                         "; wait for it (gnep-cosim sweep-status " + dir.string() + ") or scancel " + ids + " first");
 }
 
 std::string submit(SlurmSubmission& submission, const std::vector<std::string>& args) {
@@ -116,8 +116,8 @@ void print_submitted(const SlurmSubmission& s, const std::filesystem::path& dir)
     ids += a.job_id + ",";
   }
   ids += s.collect_job_id;
-  std::cout << "sweep: submitted " << s.task_runs.size() << " run(s) to Slurm: array job" << (s.arrays.size() > 1 ? "s " : " ")
-            << arrays << ", then collect job " << s.collect_job_id << "\n"
+  std::cout << "sweep: submitted " << s.task_runs.size() << " run(s) to Slurm: array job"
+            << (s.arrays.size() > 1 ? "s " : " ") << arrays << ", then collect job " << s.collect_job_id << "\n"
             << "sweep: job scripts, task map and logs in " << s.dir.string() << "\n"
             << "sweep: follow with   squeue -j " << ids << "   or   gnep-cosim sweep-status " << dir.string() << "\n"
             << "sweep: the tables are " << (dir / "table.md").string() << " and " << (dir / "table.csv").string()
@@ -128,7 +128,9 @@ void print_submitted(const SlurmSubmission& s, const std::filesystem::path& dir)
 class SubmissionWatcher {
  public:
   SubmissionWatcher(const SlurmSubmission& submission, std::vector<SweepJob> task_jobs, int total)
-      : submission_(submission), task_jobs_(std::move(task_jobs)), reported_(task_jobs_.size(), false),
+      : submission_(submission),
+        task_jobs_(std::move(task_jobs)),
+        reported_(task_jobs_.size(), false),
         progress_(total, total - static_cast<int>(task_jobs_.size())) {}
 
   // 0, 1 (failed runs, or the collect job failed) or 130 (stopped waiting).
@@ -172,7 +174,8 @@ class SubmissionWatcher {
       const SweepJob& job = task_jobs_[i];
       // A stat first: reading job.json of every waiting run each poll would
       // load a shared filesystem for nothing.
-      if (!std::filesystem::exists(job.run_dir / "summary.json") && !std::filesystem::exists(job.run_dir / "failed.json")) {
+      if (!std::filesystem::exists(job.run_dir / "summary.json") &&
+          !std::filesystem::exists(job.run_dir / "failed.json")) {
         continue;
       }
       const RunState state = run_state(job);
@@ -227,28 +230,33 @@ class SubmissionWatcher {
 
 const std::vector<core::OptionSpec>& slurm_option_specs() {
   static const std::vector<core::OptionSpec> specs = {
-      {"--engine", "local|slurm", "local: J processes on this machine (default); slurm: a Slurm job\n"
-                                  "array, one task per incomplete run, and a collect job after it;\n"
-                                  "DIR must be on a filesystem the cluster's nodes share"},
+      {"--engine", "local|slurm",
+       "local: J processes on this machine (default); slurm: a Slurm job\n"
+       "array, one task per incomplete run, and a collect job after it;\n"
+       "DIR must be on a filesystem the cluster's nodes share"},
       {"--slurm-partition", "NAME", "partition of the sweep's jobs (default: the cluster's default)"},
-      {"--slurm-time", "TIME", "time limit per run, in sbatch's form (MM, HH:MM:SS, D-HH:MM...)\n"
-                               "(default: the partition's)"},
+      {"--slurm-time", "TIME",
+       "time limit per run, in sbatch's form (MM, HH:MM:SS, D-HH:MM...)\n"
+       "(default: the partition's)"},
       {"--slurm-mem", "SIZE", "memory per run, e.g. 2G (default: the partition's)"},
       {"--slurm-max-running", "N", "at most N runs at a time (the array's %N throttle)"},
       {"--slurm-sbatch-arg", "ARG", "one more sbatch option for every job, e.g. --account=NAME\n(repeatable)"},
-      {"--wait", "", "with --engine slurm: follow the jobs to the end with the progress\n"
-                     "line and the local engine's exit status"},
+      {"--wait", "",
+       "with --engine slurm: follow the jobs to the end with the progress\n"
+       "line and the local engine's exit status"},
   };
   return specs;
 }
 
 SlurmOptions parse_slurm_options(const core::ParsedOptions& parsed) {
   SlurmOptions o;
-  o.partition = checked(parsed, "--slurm-partition", "[A-Za-z0-9_.,-]+", "a partition name (or a comma-separated list)");
+  o.partition =
+      checked(parsed, "--slurm-partition", "[A-Za-z0-9_.,-]+", "a partition name (or a comma-separated list)");
   o.time = checked(parsed, "--slurm-time", "([0-9]+-)?[0-9]+(:[0-9]+){0,2}|UNLIMITED|INFINITE",
                    "a time limit as sbatch takes it: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS");
   o.mem = checked(parsed, "--slurm-mem", "[0-9]+[KMGT]?", "a size such as 2048, 500M or 2G");
-  if (auto n = parsed.get("--slurm-max-running")) o.max_running = static_cast<int>(core::parse_count("--slurm-max-running", *n, 1, 1000000));
+  if (auto n = parsed.get("--slurm-max-running"))
+    o.max_running = static_cast<int>(core::parse_count("--slurm-max-running", *n, 1, 1000000));
   o.sbatch_args = checked_sbatch_args(parsed);
   o.wait = parsed.has("--wait");
   return o;
@@ -258,7 +266,7 @@ void check_slurm_sweep_dir(const std::filesystem::path& dir) {
   const std::string text = dir.string();
   if (!dir.is_absolute() || text.find_first_of(" \t\n%'\"\\") != std::string::npos) {
     throw core::field_error("command line", "--out", "with --engine slurm, a folder without spaces, quotes or '%'",
-                      "'" + text + "'");
+                            "'" + text + "'");
   }
 }
 

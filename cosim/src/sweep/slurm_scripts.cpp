@@ -31,8 +31,9 @@ std::string environment_lines(const SlurmScriptContext& c) {
   if (!c.slurm_bin_dir.empty() && system_path.find(":" + c.slurm_bin_dir + ":") == std::string::npos) {
     path = c.slurm_bin_dir + ":" + path;
   }
-  std::string lines = "  PATH=" + shell_quote(path) + " \\\n  LC_ALL=C \\\n  MPLCONFIGDIR=" +
-                      shell_quote((c.submission_dir / "matplotlib").string()) + " \\\n";
+  std::string lines = "  PATH=" + shell_quote(path) +
+                      " \\\n  LC_ALL=C \\\n  MPLCONFIGDIR=" + shell_quote((c.submission_dir / "matplotlib").string()) +
+                      " \\\n";
   if (!c.slurm_conf.empty()) lines += "  SLURM_CONF=" + shell_quote(c.slurm_conf) + " \\\n";
   if (!c.sumo_home.empty()) lines += "  SUMO_HOME=" + shell_quote(c.sumo_home) + " \\\n";
   for (const char* v : {"SLURM_JOB_ID", "SLURM_ARRAY_JOB_ID", "SLURM_ARRAY_TASK_ID"}) {
@@ -51,20 +52,28 @@ std::filesystem::path collect_script_file(const SlurmScriptContext& c) { return 
 std::string task_script(const SlurmScriptContext& c) {
   const std::string tasks = (c.submission_dir / "tasks.tsv").string();
   return "#!/bin/bash\n"
-         "# One run of the sweep in " + c.sweep_dir.string() + ": array task K runs the run\n"
-         "# on line K + OFFSET of " + tasks + "\n"
+         "# One run of the sweep in " +
+         c.sweep_dir.string() +
+         ": array task K runs the run\n"
+         "# on line K + OFFSET of " +
+         tasks +
+         "\n"
          "# (OFFSET, the script's argument, is 0 unless the sweep is split into several\n"
          "# arrays). The run writes into its folder under runs/; a failure leaves\n"
          "# failed.json there.\n"
          "#\n"
          "# Written by gnep-cosim sweep --engine slurm, which submits it with\n"
-         "#   sbatch --array=0-(COUNT-1)[%N] " + task_script_file(c).string() + " OFFSET\n"
+         "#   sbatch --array=0-(COUNT-1)[%N] " +
+         task_script_file(c).string() +
+         " OFFSET\n"
          "# (the exact commands are in jobs.json). To run task K by hand on a machine\n"
          "# that sees the sweep directory:\n"
-         "#   SLURM_ARRAY_TASK_ID=K bash " + task_script_file(c).string() + "\n" +
+         "#   SLURM_ARRAY_TASK_ID=K bash " +
+         task_script_file(c).string() + "\n" +
          resource_lines(c, "gnep-sweep-" + sweep_name(c), (c.submission_dir / "logs" / "task-%A_%a.log").string()) +
          "set -eu\n"
-         "index=$(( ${1:-0} + ${SLURM_ARRAY_TASK_ID:?is not set: submit with sbatch --array, or set it to run a task by hand} ))\n"
+         "index=$(( ${1:-0} + ${SLURM_ARRAY_TASK_ID:?is not set: submit with sbatch --array, or set it to run a task "
+         "by hand} ))\n"
          "# The run sees this environment only.\n"
          "exec /usr/bin/env -i \\\n" +
          environment_lines(c) + "  " + shell_quote(c.program) + " sweep-task --sweep " +
@@ -73,14 +82,19 @@ std::string task_script(const SlurmScriptContext& c) {
 
 std::string collect_script(const SlurmScriptContext& c) {
   return "#!/bin/bash\n"
-         "# The collect step of the sweep in " + c.sweep_dir.string() + ": after every array\n"
+         "# The collect step of the sweep in " +
+         c.sweep_dir.string() +
+         ": after every array\n"
          "# task has ended (however it ended), it records Slurm's state in the failed.json\n"
          "# of tasks that left no result, and writes table.md, table.csv and the\n"
          "# figures, as the local engine does.\n"
          "#\n"
          "# Written by gnep-cosim sweep --engine slurm, which submits it with\n"
-         "#   sbatch --dependency=afterany:ARRAY_JOB_ID " + collect_script_file(c).string() + "\n"
-         "# By hand: bash " + collect_script_file(c).string() + "\n" +
+         "#   sbatch --dependency=afterany:ARRAY_JOB_ID " +
+         collect_script_file(c).string() +
+         "\n"
+         "# By hand: bash " +
+         collect_script_file(c).string() + "\n" +
          resource_lines(c, "gnep-collect-" + sweep_name(c), (c.submission_dir / "logs" / "collect-%j.log").string()) +
          "set -eu\n"
          "exec /usr/bin/env -i \\\n" +

@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/core/input_error.h"
+#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/cosim/sweep/sweep_runs.h"
 
 namespace gnep::cosim {
@@ -33,9 +33,8 @@ int latest_number(const std::filesystem::path& slurm_dir) {
 }
 
 nlohmann::json slurm_fields(const SlurmTaskRecord& record, const std::string& note) {
-  nlohmann::json slurm = {{"state", record.state},
-                          {"array_job_id", record.array_job_id},
-                          {"array_task_id", record.array_task_id}};
+  nlohmann::json slurm = {
+      {"state", record.state}, {"array_job_id", record.array_job_id}, {"array_task_id", record.array_task_id}};
   if (!record.job_id.empty() && record.job_id != record.array_job_id) slurm["job_id"] = record.job_id;
   if (!record.exit_code.empty()) slurm["exit_code"] = record.exit_code;
   if (!record.reason.empty() && record.reason != "None") slurm["reason"] = record.reason;
@@ -51,8 +50,10 @@ bool record_outcome(const SweepJob& job, const SlurmTaskRecord& record, const st
   if (failure && failure->is_object() && failure->value("job", nlohmann::json()) == job.spec()) {
     if ((*failure).contains("slurm") && (*failure)["slurm"].contains("state")) return false;
     nlohmann::json slurm = slurm_fields(record, note);
-    if ((*failure).contains("slurm") && (*failure)["slurm"].is_object()) (*failure)["slurm"].update(slurm);
-    else (*failure)["slurm"] = slurm;
+    if ((*failure).contains("slurm") && (*failure)["slurm"].is_object())
+      (*failure)["slurm"].update(slurm);
+    else
+      (*failure)["slurm"] = slurm;
     write_file_atomically(file, failure->dump(2) + "\n");
     return true;
   }
@@ -117,7 +118,8 @@ std::vector<std::filesystem::path> parse_task_map(const std::string& text, const
     const auto tab = line.find('\t');
     const std::string index = line.substr(0, tab);
     if (tab == std::string::npos || index != std::to_string(runs.size())) {
-      throw core::field_error(at, "task index", "'" + std::to_string(runs.size()) + "<TAB>RUN_FOLDER'", "'" + line + "'");
+      throw core::field_error(at, "task index", "'" + std::to_string(runs.size()) + "<TAB>RUN_FOLDER'",
+                              "'" + line + "'");
     }
     const std::filesystem::path run = line.substr(tab + 1);
     if (run.empty() || run.is_absolute()) {
@@ -163,8 +165,8 @@ std::optional<SlurmSubmission> latest_submission(const std::filesystem::path& sw
   if (!jobs) return s;  // the submission stopped before sbatch answered
   try {
     for (const auto& a : jobs->at("arrays")) {
-      s.arrays.push_back({a.at("job_id").get<std::string>(), a.at("offset").get<std::size_t>(),
-                          a.at("count").get<std::size_t>()});
+      s.arrays.push_back(
+          {a.at("job_id").get<std::string>(), a.at("offset").get<std::size_t>(), a.at("count").get<std::size_t>()});
     }
     s.collect_job_id = jobs->at("collect_job_id").get<std::string>();
     s.commands = jobs->at("sbatch_commands").get<std::vector<std::string>>();
@@ -182,8 +184,9 @@ std::vector<SweepJob> jobs_of_tasks(const SlurmSubmission& submission, const std
   for (const auto& run : submission.task_runs) {
     auto it = by_folder.find(run);
     if (it == by_folder.end()) {
-      throw core::InputError(submission.task_map_file().string() + ": run folder " + run.string() + " is not in the plan of " +
-                       (sweep_dir / "sweep.json").string() + " (was the sweep changed after it was submitted?)");
+      throw core::InputError(submission.task_map_file().string() + ": run folder " + run.string() +
+                             " is not in the plan of " + (sweep_dir / "sweep.json").string() +
+                             " (was the sweep changed after it was submitted?)");
     }
     jobs.push_back(*it->second);
   }

@@ -27,7 +27,8 @@ void draw_figures(const std::filesystem::path& dir, const std::string& scenario)
                          dir / "figures.log"};
   bool ok = false;
   try {
-    ProcessPool(1).run({spec}, [&](std::size_t, const ProcessOutcome& o) { ok = o.ok(); }, [] {});
+    ProcessPool(1).run(
+        {spec}, [&](std::size_t, const ProcessOutcome& o) { ok = o.ok(); }, [] {});
   } catch (const std::exception& e) {
     std::cerr << "sweep: figures not drawn: " << e.what() << "\n";
     return;

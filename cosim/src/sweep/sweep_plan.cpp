@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <optional>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "gnep/core/input_error.h"
@@ -36,9 +36,12 @@ std::string permutation_name(const std::vector<double>& speeds) {
 }  // namespace
 
 nlohmann::json SweepJob::spec() const {
-  nlohmann::json spec = {{"scenario", scenario_name}, {"speed_preferences_mps", speed_preferences_mps},
-                         {"planner", planner},        {"trial", trial},
-                         {"seed", seed},              {"scenario_hash", scenario_hash}};
+  nlohmann::json spec = {{"scenario", scenario_name},
+                         {"speed_preferences_mps", speed_preferences_mps},
+                         {"planner", planner},
+                         {"trial", trial},
+                         {"seed", seed},
+                         {"scenario_hash", scenario_hash}};
   // Only in a penetration sweep, so the runs of existing sweeps stay complete.
   if (penetration_percent) spec["cav_penetration_percent"] = *penetration_percent;
   return spec;
@@ -220,8 +223,9 @@ void write_sweep_scenarios(const SweepOptions& options, const std::vector<SweepJ
     const Scenario scenario = job->penetration_percent ? penetration_scenario(base, name, *job->penetration_percent)
                                                        : sweep_scenario(base, name, job->speed_preferences_mps);
     write_file_atomically(options.out_dir / "scenarios" / (name + ".yaml"),
-                          "# Written by gnep-cosim sweep from " + std::filesystem::absolute(options.base_scenario).string() +
-                              "\n" + scenario_to_yaml(scenario));
+                          "# Written by gnep-cosim sweep from " +
+                              std::filesystem::absolute(options.base_scenario).string() + "\n" +
+                              scenario_to_yaml(scenario));
   }
 }
 

@@ -17,7 +17,9 @@ std::string clock_text(double seconds) {
 }  // namespace
 
 SweepProgress::SweepProgress(int total, int already_done)
-    : total_(total), skipped_(already_done), terminal_(::isatty(STDERR_FILENO) == 1),
+    : total_(total),
+      skipped_(already_done),
+      terminal_(::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()) {
   if (skipped_ > 0) std::fprintf(stderr, "sweep: %d of %d runs already complete, skipped\n", skipped_, total_);
 }

@@ -5,8 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "gnep/cosim/output/atomic_file.h"
 #include "gnep/core/input_error.h"
+#include "gnep/cosim/output/atomic_file.h"
 
 namespace gnep::cosim {
 namespace {
@@ -48,7 +48,7 @@ SweepOptions read_sweep_manifest(const std::filesystem::path& dir) {
   const auto manifest = read_json(file);
   if (!manifest || !manifest->is_object()) {
     throw core::InputError(file.string() + ": missing or not JSON; is " + dir.string() +
-                     " a sweep directory (written by gnep-cosim sweep)?");
+                           " a sweep directory (written by gnep-cosim sweep)?");
   }
   SweepOptions options;
   options.out_dir = dir;
@@ -60,10 +60,12 @@ SweepOptions read_sweep_manifest(const std::filesystem::path& dir) {
     for (int p : options.penetrations_percent) {
       if (p < 0 || p > 100) throw core::field_error(file.string(), "penetrations_percent", expected, std::to_string(p));
     }
-    if (options.penetrations_percent.empty()) throw core::field_error(file.string(), "penetrations_percent", expected, "[]");
+    if (options.penetrations_percent.empty())
+      throw core::field_error(file.string(), "penetrations_percent", expected, "[]");
   }
   options.trials = manifest_field<int>(*manifest, "trials", file, "a whole number >= 1");
-  if (options.trials < 1) throw core::field_error(file.string(), "trials", "a whole number >= 1", std::to_string(options.trials));
+  if (options.trials < 1)
+    throw core::field_error(file.string(), "trials", "a whole number >= 1", std::to_string(options.trials));
   options.planners = manifest_field<std::vector<std::string>>(*manifest, "planners", file, "a list of planner names");
   options.base_seed = manifest_field<std::uint64_t>(*manifest, "base_seed", file, "a whole number");
   options.base_scenario = manifest_field<std::string>(*manifest, "base_scenario", file, "a file name");
@@ -102,9 +104,12 @@ std::vector<std::size_t> incomplete_runs(const std::vector<SweepRecord>& records
 
 std::string to_string(RunState state) {
   switch (state) {
-    case RunState::kDone: return "done";
-    case RunState::kFailed: return "failed";
-    case RunState::kPending: return "pending";
+    case RunState::kDone:
+      return "done";
+    case RunState::kFailed:
+      return "failed";
+    case RunState::kPending:
+      return "pending";
   }
   return "unknown";
 }
@@ -113,7 +118,8 @@ RunState run_state(const SweepJob& job) {
   if (complete_result(job)) return RunState::kDone;
   const auto failure = read_json(job.run_dir / "failed.json");
   // A failure of another configuration is stale: that run is simply not done.
-  if (failure && failure->is_object() && failure->value("job", nlohmann::json()) == job.spec()) return RunState::kFailed;
+  if (failure && failure->is_object() && failure->value("job", nlohmann::json()) == job.spec())
+    return RunState::kFailed;
   return RunState::kPending;
 }
 

@@ -42,12 +42,15 @@ std::string failure_reason(const std::filesystem::path& failed_json) {
   const auto f = read_json(failed_json);
   if (!f || !f->is_object()) return "failed.json unreadable";
   std::string why;
-  if (f->contains("slurm") && (*f)["slurm"].contains("state")) why = "Slurm " + (*f)["slurm"]["state"].get<std::string>();
+  if (f->contains("slurm") && (*f)["slurm"].contains("state"))
+    why = "Slurm " + (*f)["slurm"]["state"].get<std::string>();
   const int signal = f->value("signal", 0);
   const int exit_status = f->value("exit_status", -1);
   std::string process;
-  if (signal != 0) process = "signal " + std::to_string(signal);
-  else if (exit_status >= 0) process = "exit status " + std::to_string(exit_status);
+  if (signal != 0)
+    process = "signal " + std::to_string(signal);
+  else if (exit_status >= 0)
+    process = "exit status " + std::to_string(exit_status);
   if (!process.empty()) why += (why.empty() ? "" : ", ") + process;
   return why.empty() ? "no result" : why;
 }
@@ -60,8 +63,12 @@ SweepStatus sweep_status(const std::filesystem::path& dir) {
   if (const auto submission = latest_submission(dir)) status.slurm = slurm_status(*submission, plan, dir);
   for (const auto& job : plan) {
     switch (run_state(job)) {
-      case RunState::kDone: ++status.done; break;
-      case RunState::kPending: ++status.pending; break;
+      case RunState::kDone:
+        ++status.done;
+        break;
+      case RunState::kPending:
+        ++status.pending;
+        break;
       case RunState::kFailed:
         ++status.failed;
         status.failures.push_back(run_label(job) + ": " + failure_reason(job.run_dir / "failed.json") + "; " +

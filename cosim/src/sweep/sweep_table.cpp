@@ -22,10 +22,10 @@ const std::map<std::string, std::vector<double>>& paper_table_1() {
 }
 
 struct Metric {
-  std::string name;    // column heading
-  std::string key;     // csv key
-  bool group;          // group or ego
-  bool travel_time;    // travel time or energy
+  std::string name;  // column heading
+  std::string key;   // csv key
+  bool group;        // group or ego
+  bool travel_time;  // travel time or energy
 };
 
 const std::vector<Metric>& metrics() {
@@ -41,8 +41,7 @@ const std::vector<Metric>& metrics() {
 // A run without CAVs (0 % penetration) has no ego.
 double figure(const nlohmann::json& s, const Metric& m, const std::string& energy_key) {
   if (!m.group && !s.value("ego_id", nlohmann::json()).is_string()) return NAN;
-  const nlohmann::json& node =
-      m.group ? s["group"] : s["vehicles"][s["ego_id"].get<std::string>()];
+  const nlohmann::json& node = m.group ? s["group"] : s["vehicles"][s["ego_id"].get<std::string>()];
   const nlohmann::json& value = node[m.travel_time ? "travel_time_s" : energy_key];
   return value.is_number() ? value.get<double>() : NAN;
 }
@@ -221,8 +220,8 @@ void improvement_table(std::ostringstream& md, std::ostringstream& csv, const In
       const bool paper_cell = with_paper && paper != paper_table_1().end();
       if (paper_cell) md << " (paper " << paper->second[i] << ")";
       md << " |";
-      csv << scenario << ",\"" << label << "\"," << planner << "," << reference << "," << energy_key << ","
-          << m.key << "," << (s.n ? std::to_string(s.mean) : "") << "," << (s.n > 1 ? std::to_string(s.sd) : "") << ","
+      csv << scenario << ",\"" << label << "\"," << planner << "," << reference << "," << energy_key << "," << m.key
+          << "," << (s.n ? std::to_string(s.mean) : "") << "," << (s.n > 1 ? std::to_string(s.sd) : "") << ","
           << number(s.ci_low) << "," << number(s.ci_high) << "," << s.n << ","
           << (paper_cell ? std::to_string(paper->second[i]) : "") << "\n";
     }
@@ -236,7 +235,8 @@ void improvement_table(std::ostringstream& md, std::ostringstream& csv, const In
 
 void absolute_table(std::ostringstream& md, const Index& index, const std::vector<std::string>& planners) {
   md << "### Mean figures per planner (fuel model (17); travel times in s)\n\n"
-     << "| " << index.heading << " | planner | runs | energy ego [g] | energy group [g] | travel time ego [s] | "
+     << "| " << index.heading
+     << " | planner | runs | energy ego [g] | energy group [g] | travel time ego [s] | "
         "travel time group [s] | collisions |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [scenario, label] : index.scenarios) {
     for (const auto& planner : planners) {
@@ -296,8 +296,8 @@ void group_table(std::ostringstream& md, std::ostringstream& csv, const Index& i
         const Stats st = stats(xs);
         md << " " << cell(st) << " |";
         csv << scenario << ",\"" << label << "\"," << planner << "," << m.group << "," << m.key << ","
-            << number(st.mean) << "," << number(st.sd) << "," << number(st.ci_low) << "," << number(st.ci_high)
-            << "," << st.n << "\n";
+            << number(st.mean) << "," << number(st.sd) << "," << number(st.ci_low) << "," << number(st.ci_high) << ","
+            << st.n << "\n";
       }
       int arrived = 0, cavs = 0, sumo = 0, geometric = 0;
       for (const auto& [trial, s] : by_trial) {
@@ -353,7 +353,8 @@ SweepTables make_sweep_tables(const std::vector<SweepRecord>& records) {
   }
   std::vector<std::string> missing;
   for (const auto& r : records) {
-    if (!r.summary) missing.push_back(r.job.scenario_name + "/" + r.job.planner + "/trial" + std::to_string(r.job.trial));
+    if (!r.summary)
+      missing.push_back(r.job.scenario_name + "/" + r.job.planner + "/trial" + std::to_string(r.job.trial));
   }
   if (!missing.empty()) {
     md << "### Runs without a result\n\n";

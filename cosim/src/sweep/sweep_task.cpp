@@ -22,8 +22,10 @@ nlohmann::json slurm_identity() {
     const char* value = std::getenv(var);
     if (!value || !*value) continue;
     // As scontrol's record has it, so that the collect step's additions agree.
-    if (std::string(key) == "array_task_id") slurm[key] = std::atoi(value);
-    else slurm[key] = value;
+    if (std::string(key) == "array_task_id")
+      slurm[key] = std::atoi(value);
+    else
+      slurm[key] = value;
   }
   return slurm.empty() ? nlohmann::json() : nlohmann::json{{"slurm", slurm}};
 }
@@ -34,9 +36,9 @@ SweepJob task_job(const SweepTaskRequest& request, const std::vector<SweepJob>& 
   submission.task_runs = read_task_map(request.task_map);
   if (request.index >= submission.task_runs.size()) {
     throw core::field_error("command line", "--index",
-                      "a task index below " + std::to_string(submission.task_runs.size()) + " (the lines of " +
-                          request.task_map.string() + ")",
-                      std::to_string(request.index));
+                            "a task index below " + std::to_string(submission.task_runs.size()) + " (the lines of " +
+                                request.task_map.string() + ")",
+                            std::to_string(request.index));
   }
   return jobs_of_tasks(submission, plan, request.sweep_dir)[request.index];
 }
@@ -53,8 +55,8 @@ int run_sweep_task(const SweepTaskRequest& request) {
   prepare_run_dir(job);
   std::cout << "sweep-task: running " << run_label(job) << " in " << job.run_dir.string() << std::endl;
   ProcessOutcome outcome;
-  const bool finished = ProcessPool(1).run({run_spec(job, plan, self_path())},
-                                           [&](std::size_t, const ProcessOutcome& o) { outcome = o; }, [] {});
+  const bool finished = ProcessPool(1).run(
+      {run_spec(job, plan, self_path())}, [&](std::size_t, const ProcessOutcome& o) { outcome = o; }, [] {});
   // Slurm signals the whole process group, so the run may end of the SIGTERM
   // before the pool sees its own.
   if (!finished || outcome.signal == SIGTERM) {

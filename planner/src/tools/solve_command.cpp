@@ -16,7 +16,9 @@ namespace {
 
 const std::vector<core::OptionSpec>& solve_options() {
   static const std::vector<core::OptionSpec> specs = {
-      {"--solver", "NAME", "bnb (ours, exact; default), bonmin (Bonmin B-BB), enumeration\n(every integer assignment; tiny instances only)"},
+      {"--solver", "NAME",
+       "bnb (ours, exact; default), bonmin (Bonmin B-BB), enumeration\n(every integer assignment; tiny instances "
+       "only)"},
       {"--time-limit", "S", "wall-clock limit in s (default: none)"},
       {"--help", "", "this text"},
   };
@@ -28,10 +30,14 @@ planner::SolveInfo solve(const planner::MiqpInstance& instance, planner::SolverK
   if (instance.mpc) return planner::make_solver(kind, settings)->solve(*instance.mpc).info;
   // Without the MPC structure only the backends that take a Big-M MIQP apply.
   switch (kind) {
-    case planner::SolverKind::kBonmin: return planner::solve_with_bonmin(instance.miqp, settings).info;
-    case planner::SolverKind::kEnumeration: return planner::solve_by_enumeration(instance.miqp, settings).info;
+    case planner::SolverKind::kBonmin:
+      return planner::solve_with_bonmin(instance.miqp, settings).info;
+    case planner::SolverKind::kEnumeration:
+      return planner::solve_by_enumeration(instance.miqp, settings).info;
     default:
-      throw core::InputError(file + ": the instance has no \"mpc\" section, which the bnb solver needs; use --solver bonmin or enumeration");
+      throw core::InputError(
+          file +
+          ": the instance has no \"mpc\" section, which the bnb solver needs; use --solver bonmin or enumeration");
   }
 }
 
@@ -68,7 +74,8 @@ int solve_command(const std::vector<std::string>& args) {
     std::cout << solve_command_help();
     return 0;
   }
-  if (file.empty()) throw core::InputError("command line: solve needs an instance FILE (see 'gnep-cosim solve --help')");
+  if (file.empty())
+    throw core::InputError("command line: solve needs an instance FILE (see 'gnep-cosim solve --help')");
   const std::string solver_name = parsed.get("--solver").value_or("bnb");
   planner::SolverKind kind;
   try {
@@ -92,11 +99,11 @@ int solve_command(const std::vector<std::string>& args) {
   }
   const planner::SolveInfo info = solve(instance, kind, settings, file);
   if (info.status == planner::SolveStatus::kInvalidProblem) throw core::InputError(file + ": " + info.message);
-  std::printf("instance   %s\nsolver     %s\nstatus     %s\nobjective  %.12g\nbound      %.12g\ngap        %.3g\n"
-              "nodes      %lld\ninfeasible %lld node QPs (numerical)\ntime_ms    %.3f\n",
-              file.c_str(), solver_name.c_str(), planner::to_string(info.status), info.objective, info.bound, info.gap,
-              static_cast<long long>(info.nodes), static_cast<long long>(info.infeasible_nodes),
-              info.solve_time_s * 1e3);
+  std::printf(
+      "instance   %s\nsolver     %s\nstatus     %s\nobjective  %.12g\nbound      %.12g\ngap        %.3g\n"
+      "nodes      %lld\ninfeasible %lld node QPs (numerical)\ntime_ms    %.3f\n",
+      file.c_str(), solver_name.c_str(), planner::to_string(info.status), info.objective, info.bound, info.gap,
+      static_cast<long long>(info.nodes), static_cast<long long>(info.infeasible_nodes), info.solve_time_s * 1e3);
   if (instance.reference_objective) {
     const double ref = *instance.reference_objective;
     std::printf("reference  %.12g (%s), relative difference %.3g\n", ref, instance.reference_solver.c_str(),

@@ -34,8 +34,8 @@ void expect_input_error(const Cli& c, const ProcessResult& r, const std::vector<
 }
 
 std::string scenario_with(const std::string& extra) {
-  return "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n" +
-         "additional_files: [" + (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n" + extra;
+  return "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n" + "additional_files: [" +
+         (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n" + extra;
 }
 
 TEST(Cli, HelpDocumentsEveryRunOption) {
@@ -125,15 +125,18 @@ TEST(Cli, WhatTheScenarioNamesIsCheckedAgainstTheLoadedFilesBeforeSpawning) {
   // At the limits the checks state, SUMO inserts every vehicle and the run works.
   write_text(c.dir / "edge.yaml", scenario_with("max_time_s: 1\ncav_spacing_m: 7.5\n"
                                                 "impeding_vehicle:\n  start_speed_mps: 5\n"));
-  const ProcessResult ok = c.run("run --quiet --scenario " + (c.dir / "edge.yaml").string() + " --out " + c.out().string());
+  const ProcessResult ok =
+      c.run("run --quiet --scenario " + (c.dir / "edge.yaml").string() + " --out " + c.out().string());
   EXPECT_EQ(ok.exit_status, 0) << ok.err;
   // A moving column: 7.5 m + tau v = 17.5 m at 10 m/s is refused by SUMO
   // ("did not insert cav2" before), so the check asks for the margin on top.
   write_text(c.dir / "moving.yaml", scenario_with("max_time_s: 1\ncav_start_speed_mps: 10\ncav_spacing_m: 17.5\n"));
-  expect_input_error(c, c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string()),
+  expect_input_error(c,
+                     c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string()),
                      {"moving.yaml", "'cav_spacing_m'", "at least 17.55 m"});
   write_text(c.dir / "moving.yaml", scenario_with("max_time_s: 1\ncav_start_speed_mps: 10\ncav_spacing_m: 17.55\n"));
-  const ProcessResult moving = c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string());
+  const ProcessResult moving =
+      c.run("run --quiet --scenario " + (c.dir / "moving.yaml").string() + " --out " + c.out().string());
   EXPECT_EQ(moving.exit_status, 0) << moving.err;
 }
 
@@ -149,7 +152,8 @@ TEST(Cli, BadOptions) {
   expect_input_error(c, c.run("run --traci nohost --out " + c.out().string()), {"--traci", "HOST:PORT"});
   expect_input_error(c, c.run("fly"), {"'fly'"});
   expect_input_error(c, c.run("run --planner gnep --plant magic --out " + c.out().string()), {"--plant", "'magic'"});
-  expect_input_error(c, c.run("run --planner gnep --solver simplex --out " + c.out().string()), {"--solver", "'simplex'"});
+  expect_input_error(c, c.run("run --planner gnep --solver simplex --out " + c.out().string()),
+                     {"--solver", "'simplex'"});
 }
 
 TEST(Cli, GuiRunsTheScenarioInSumoGuiOverTraci) {
@@ -186,22 +190,23 @@ TEST(Cli, SolveExitStatusTellsBadInputFromNoSolution) {
   // The reproducers of issue 17 (tests/planner/data/bad_input/README.md).
   const Cli c = cli("solve_exit");
   const std::filesystem::path bad = std::filesystem::path(GNEP_SOURCE_DIR) / "tests/planner/data/bad_input";
-  for (const auto& [file, field] : std::vector<std::pair<std::string, std::string>>{
-           {"v_ref_huge.json", "'mpc.v_ref_mps'"},
-           {"speed_weight_huge.json", "'mpc.params.weights.speed'"},
-           {"dt_huge.json", "'mpc.params.dt_s'"},
-           {"lane_width_tiny.json", "'mpc.params.lane_width_m'"},
-           {"num_lanes_huge.json", "'mpc.params.num_lanes'"},
-           {"horizon_wraps.json", "'mpc.params.horizon_steps'"},
-           {"number_overflow.json", "'mpc.s_ref_m'"},
-           {"format_not_a_string.json", "'format'"},
-           {"version_a_string.json", "'version'"},
-           {"reference_solver_a_number.json", "'reference.solver'"}}) {
+  for (const auto& [file, field] :
+       std::vector<std::pair<std::string, std::string>>{{"v_ref_huge.json", "'mpc.v_ref_mps'"},
+                                                        {"speed_weight_huge.json", "'mpc.params.weights.speed'"},
+                                                        {"dt_huge.json", "'mpc.params.dt_s'"},
+                                                        {"lane_width_tiny.json", "'mpc.params.lane_width_m'"},
+                                                        {"num_lanes_huge.json", "'mpc.params.num_lanes'"},
+                                                        {"horizon_wraps.json", "'mpc.params.horizon_steps'"},
+                                                        {"number_overflow.json", "'mpc.s_ref_m'"},
+                                                        {"format_not_a_string.json", "'format'"},
+                                                        {"version_a_string.json", "'version'"},
+                                                        {"reference_solver_a_number.json", "'reference.solver'"}}) {
     for (const char* solver : {"bnb", "bonmin"})
       expect_input_error(c, c.run("solve " + (bad / file).string() + " --solver " + solver), {file, field});
   }
   // Read, but no solution: exit 3 with the status printed, never Optimal nan.
-  const ProcessResult none = c.run("solve " + (bad / "miqp_objective_overflows.json").string() + " --solver enumeration");
+  const ProcessResult none =
+      c.run("solve " + (bad / "miqp_objective_overflows.json").string() + " --solver enumeration");
   EXPECT_EQ(none.exit_status, 3) << none.out << none.err;
   EXPECT_NE(none.out.find("status     NumericalError"), std::string::npos) << none.out;
   const ProcessResult help = c.run("solve --help");

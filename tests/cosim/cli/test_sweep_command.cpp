@@ -77,9 +77,9 @@ TEST(SweepCommand, FailedRunsAreRecordedAndTheSweepGoesOn) {
   const auto dir = fresh_temp_dir("sweep_fail");
   // Loads fine, but 5 km of travel does not fit the 1.5 km road: each run
   // fails once SUMO has loaded the net.
-  write_text(dir / "base.yaml", "net_file: " + (testing::data_dir() / "two_lane/two_lane.net.xml").string() +
-                                    "\nadditional_files: [" + (testing::data_dir() / "two_lane/vtypes.add.xml").string() +
-                                    "]\ntravel_distance_m: 5000\n");
+  write_text(dir / "base.yaml",
+             "net_file: " + (testing::data_dir() / "two_lane/two_lane.net.xml").string() + "\nadditional_files: [" +
+                 (testing::data_dir() / "two_lane/vtypes.add.xml").string() + "]\ntravel_distance_m: 5000\n");
   const auto r = run_process(sweep(dir / "s", "--trials 1 --scenario " + (dir / "base.yaml").string()), dir);
   EXPECT_EQ(r.exit_status, 1) << r.err;
   EXPECT_NE(r.err.find("4 run(s) failed"), std::string::npos) << r.err;
@@ -108,8 +108,8 @@ TEST(SweepCommand, BadPenetrationValuesNameTheOption) {
       {"--set penetration --penetrations 0,50,50", "--penetrations"},
       {"--set penetration --penetrations 0,x", "--penetrations"},
       {"--set penetration --penetrations 0,1", "--penetrations"},  // both 0 CAVs of 32 slots
-      {"--penetrations 25", "--penetrations"},                    // without --set penetration
-      {"--set penetration --scenario " + paper_1, "--scenario"},    // no mixed traffic to automate
+      {"--penetrations 25", "--penetrations"},                     // without --set penetration
+      {"--set penetration --scenario " + paper_1, "--scenario"},   // no mixed traffic to automate
   };
   for (const auto& [options, option] : cases) {
     const auto r = run_process(sweep(dir / "s", options), dir);
@@ -125,12 +125,13 @@ TEST(SweepCommand, BadPenetrationValuesNameTheOption) {
 // shares and the traffic groups, and a restart reuses every run.
 TEST(SweepCommand, PenetrationSweepRunsEveryShareAndTabulatesTheGroups) {
   const auto dir = fresh_temp_dir("sweep_penetration");
-  write_text(dir / "mixed.yaml",
-             "net_file: " + (testing::data_dir() / "two_lane/two_lane.net.xml").string() +
-                 "\nadditional_files: [" + (testing::data_dir() / "two_lane/vtypes.add.xml").string() +
-                 "]\nimpeding_vehicle: {enabled: false}\ntravel_distance_m: 100\nmax_time_s: 40\n"
-                 "traffic:\n  warmup_s: 20\n  flows: [{lane: 0, vehicles_per_hour: 300}, {lane: 1, vehicles_per_hour: 300}]\n"
-                 "  mixed_insertion: {cavs: 2, cav_penetration: 0.5}\n");
+  write_text(
+      dir / "mixed.yaml",
+      "net_file: " + (testing::data_dir() / "two_lane/two_lane.net.xml").string() + "\nadditional_files: [" +
+          (testing::data_dir() / "two_lane/vtypes.add.xml").string() +
+          "]\nimpeding_vehicle: {enabled: false}\ntravel_distance_m: 100\nmax_time_s: 40\n"
+          "traffic:\n  warmup_s: 20\n  flows: [{lane: 0, vehicles_per_hour: 300}, {lane: 1, vehicles_per_hour: 300}]\n"
+          "  mixed_insertion: {cavs: 2, cav_penetration: 0.5}\n");
   const std::string options =
       "--set penetration --penetrations 0,50,100 --trials 1 --scenario " + (dir / "mixed.yaml").string();
   const auto r = run_process(sweep(dir / "s", options), dir);

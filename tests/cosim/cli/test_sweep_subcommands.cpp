@@ -28,9 +28,8 @@ TEST(SweepSubcommands, SlurmJobScriptsRunByHandGiveTheLocalEnginesTables) {
   ASSERT_TRUE(std::filesystem::exists(task) && std::filesystem::exists(collect));
   // The scripts need nothing from the caller's environment.
   for (int k = 0; k < 4; ++k) {
-    const auto t = run_process("env -i PATH=/nonexistent SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " /bin/bash " +
-                                   task.string(),
-                               dir);
+    const auto t = run_process(
+        "env -i PATH=/nonexistent SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " /bin/bash " + task.string(), dir);
     EXPECT_EQ(t.exit_status, 0) << t.out << t.err;
   }
   const auto c = run_process("env -i PATH=/nonexistent /bin/bash " + collect.string(), dir);
@@ -58,9 +57,9 @@ TEST(SweepSubcommands, StatusCountsDoneFailedAndPendingOfALocalSweep) {
   EXPECT_EQ(status.out.find("slurm"), std::string::npos) << "no Slurm submission: " << status.out;
   // One run failed, one never ran.
   std::filesystem::remove(s / "runs/paper_2/sumo/trial0/summary.json");
-  testing::write_text(s / "runs/paper_2/sumo/trial0/failed.json",
-                      read_text(s / "runs/paper_2/sumo/trial0/job.json").insert(0, "{\"exit_status\": 3, \"job\": ") +
-                          "}");
+  testing::write_text(
+      s / "runs/paper_2/sumo/trial0/failed.json",
+      read_text(s / "runs/paper_2/sumo/trial0/job.json").insert(0, "{\"exit_status\": 3, \"job\": ") + "}");
   std::filesystem::remove_all(s / "runs/paper_4");
   status = run_process(kBinary + " sweep-status " + s.string(), dir);
   EXPECT_EQ(status.exit_status, 1);

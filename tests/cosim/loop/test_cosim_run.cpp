@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -113,4 +113,3 @@ TEST(CosimRun, TakenOverCavsGoWhereTheControllerPutsThem) {
 
 }  // namespace
 }  // namespace gnep::cosim
-

@@ -16,8 +16,12 @@ using testing::write_text;
 // A valid scenario that points at the committed net, for the error cases to spoil.
 std::string valid_yaml() {
   return "name: t\n"
-         "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n"
-         "additional_files: [" + (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n"
+         "net_file: " +
+         (data_dir() / "two_lane/two_lane.net.xml").string() +
+         "\n"
+         "additional_files: [" +
+         (data_dir() / "two_lane/vtypes.add.xml").string() +
+         "]\n"
          "speed_preferences_mps: [17, 14]\n";
 }
 
@@ -42,7 +46,8 @@ std::string load_error(const std::string& yaml, const std::string& name = "bad")
 }
 
 TEST(Scenario, PaperSubScenariosLoad) {
-  const std::vector<std::vector<double>> expected = {{17, 14, 11, 8}, {11, 14, 17, 8}, {14, 11, 17, 8}, {17, 14, 8, 11}};
+  const std::vector<std::vector<double>> expected = {
+      {17, 14, 11, 8}, {11, 14, 17, 8}, {14, 11, 17, 8}, {17, 14, 8, 11}};
   for (int i = 1; i <= 4; ++i) {
     const Scenario s = load_scenario(data_dir() / "scenarios" / ("paper_" + std::to_string(i) + ".yaml"));
     EXPECT_EQ(s.name, "paper_" + std::to_string(i));
@@ -55,9 +60,7 @@ TEST(Scenario, PaperSubScenariosLoad) {
   }
 }
 
-TEST(Scenario, DefaultFileIsSubScenario1) {
-  EXPECT_EQ(load_scenario(default_scenario_file()).name, "paper_1");
-}
+TEST(Scenario, DefaultFileIsSubScenario1) { EXPECT_EQ(load_scenario(default_scenario_file()).name, "paper_1"); }
 
 TEST(Scenario, OmittedFieldsTakeTheDefaults) {
   const auto dir = fresh_temp_dir("scenario_defaults");
@@ -93,11 +96,15 @@ TEST(Scenario, YamlRoundTripKeepsFreeTextFields) {
   const auto dir = fresh_temp_dir("scenario_free_text");
   write_text(dir / "f.yaml",
              "name: \"a: b # c\"\n"
-             "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n"
-             "additional_files: [" + (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n"
-             "cav_type: \"[cav]\"\n"
-             "road_edge: \"r\\\\\\\"oad\"\n"
-             "impeding_vehicle: {type: \"~\"}\n");
+             "net_file: " +
+                 (data_dir() / "two_lane/two_lane.net.xml").string() +
+                 "\n"
+                 "additional_files: [" +
+                 (data_dir() / "two_lane/vtypes.add.xml").string() +
+                 "]\n"
+                 "cav_type: \"[cav]\"\n"
+                 "road_edge: \"r\\\\\\\"oad\"\n"
+                 "impeding_vehicle: {type: \"~\"}\n");
   const Scenario s = load_scenario(dir / "f.yaml");
   EXPECT_EQ(s.name, "a: b # c");
   EXPECT_EQ(s.cav_type_id, "[cav]");
@@ -114,8 +121,9 @@ TEST(Scenario, YamlRoundTripKeepsFreeTextFields) {
 
 TEST(Scenario, PlannerSectionSetsOnlyWhatItNames) {
   const auto dir = fresh_temp_dir("scenario_planner");
-  write_text(dir / "p.yaml", valid_yaml() + "planner:\n  horizon_steps: 12\n  lane_weight: 3\n"
-                                            "  chance_alpha: 0.9\n  chance_error_scale: 0.5\n  gne_iterations: auto\n");
+  write_text(dir / "p.yaml", valid_yaml() +
+                                 "planner:\n  horizon_steps: 12\n  lane_weight: 3\n"
+                                 "  chance_alpha: 0.9\n  chance_error_scale: 0.5\n  gne_iterations: auto\n");
   const Scenario s = load_scenario(dir / "p.yaml");
   EXPECT_EQ(s.planner.horizon_steps, 12);
   EXPECT_EQ(s.planner.lane_weight, 3.0);
@@ -182,8 +190,9 @@ TEST(Scenario, WrongTypeSaysWhatWasExpected) {
 
 TEST(Scenario, OutOfRangeValues) {
   EXPECT_NE(load_error(valid_yaml() + "cav_spacing_m: 2\n").find("'cav_spacing_m'"), std::string::npos);
-  EXPECT_NE(load_error(valid_yaml() + "impeding_vehicle: {max_speed_mps: -5}\n").find("'impeding_vehicle.max_speed_mps'"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(valid_yaml() + "impeding_vehicle: {max_speed_mps: -5}\n").find("'impeding_vehicle.max_speed_mps'"),
+      std::string::npos);
   EXPECT_NE(load_error(valid_yaml() + "cav_start_lane: 2\n").find("'cav_start_lane'"), std::string::npos);
   EXPECT_NE(load_error(valid_yaml() + "cav_start_lane: 0.5\n").find("an integer"), std::string::npos);
   EXPECT_NE(load_error(valid_yaml() + "max_time_s: .nan\n").find("'max_time_s'"), std::string::npos);
@@ -223,7 +232,8 @@ std::string committed_error(const std::string& name) {
 
 TEST(Scenario, ANonScalarKeyIsNamedNotABadConversion) {
   const std::string m = committed_error("key_not_a_scalar.yaml");
-  EXPECT_NE(m.find("key_not_a_scalar.yaml:4: field '(top level)': expected a field name as a key"), std::string::npos) << m;
+  EXPECT_NE(m.find("key_not_a_scalar.yaml:4: field '(top level)': expected a field name as a key"), std::string::npos)
+      << m;
 }
 
 TEST(Scenario, ADuplicateKeyIsRejected) {
@@ -248,7 +258,8 @@ TEST(Scenario, InvalidUtf8InTheNameFailsAtLoad) {
   const auto dir = fresh_temp_dir("scenario_utf8");
   write_text(dir / "s.yaml", valid_yaml() + "description: \"Stra\u00dfe\\nzweite Zeile\"\n");
   EXPECT_NO_THROW(load_scenario(dir / "s.yaml"));
-  EXPECT_NE(load_error("name: \"a\\tb\"\n" + valid_yaml().substr(8), "tab_name").find("field 'name'"), std::string::npos);
+  EXPECT_NE(load_error("name: \"a\\tb\"\n" + valid_yaml().substr(8), "tab_name").find("field 'name'"),
+            std::string::npos);
 }
 
 TEST(Scenario, APathLongerThanTheSystemAllowsIsNamed) {
@@ -260,7 +271,8 @@ TEST(Scenario, APathLongerThanTheSystemAllowsIsNamed) {
     load_scenario(long_scenario);
     ADD_FAILURE();
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("scenario file cannot be opened (File name too long)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scenario file cannot be opened (File name too long)"), std::string::npos)
+        << e.what();
     EXPECT_LT(std::string(e.what()).size(), 400u) << "the path is shortened";
   }
 }

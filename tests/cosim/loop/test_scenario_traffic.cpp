@@ -16,8 +16,8 @@ using testing::fresh_temp_dir;
 using testing::write_text;
 
 std::string with_traffic(const std::string& traffic) {
-  return "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n" +
-         "additional_files: [" + (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n" + traffic;
+  return "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\n" + "additional_files: [" +
+         (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n" + traffic;
 }
 
 Scenario load(const std::string& yaml, const std::string& name) {
@@ -132,7 +132,8 @@ TEST(ScenarioTraffic, ReadsTheMixedInsertionAndKeepsItInTheRoundTrip) {
 
 TEST(ScenarioTraffic, VehiclesFixTheSlotsAndAllowNoCavs) {
   const std::string flows = "traffic:\n  flows: [{lane: 0}]\n  mixed_insertion: ";
-  const MixedInsertionSpec none = load(with_traffic(flows + "{vehicles: 20, cavs: 0}\n"), "none").traffic.mixed_insertion;
+  const MixedInsertionSpec none =
+      load(with_traffic(flows + "{vehicles: 20, cavs: 0}\n"), "none").traffic.mixed_insertion;
   EXPECT_TRUE(none.enabled());
   EXPECT_EQ(none.cavs, 0);
   EXPECT_EQ(none.vehicles, 20);
@@ -193,8 +194,7 @@ TEST(ScenarioTraffic, RouteFileHasATypeAndAFlowPerLane) {
                      "vehsPerHour=\"700\" departLane=\"0\""),
             std::string::npos)
       << xml;
-  EXPECT_NE(xml.find("vehsPerHour=\"500\" departLane=\"1\" departPos=\"base\" departSpeed=\"12.5\""),
-            std::string::npos)
+  EXPECT_NE(xml.find("vehsPerHour=\"500\" departLane=\"1\" departPos=\"base\" departSpeed=\"12.5\""), std::string::npos)
       << xml;
 }
 

@@ -36,11 +36,11 @@ TEST(TrafficInsertion, ClearStretchRemovesExactlyTheVehiclesWhoseBodyOverlapsIt)
   const RoadStretch stretch{100.0, 200.0};
   // 2 m either side of each boundary: far more than a car moves from rest in
   // the one step that inserts them.
-  s.add("ahead_of_it", 0, stretch.to_s_m + length + 2.0);   // rear 2 m past the end
-  s.add("rear_inside", 1, stretch.to_s_m + length - 2.0);   // rear 2 m inside
+  s.add("ahead_of_it", 0, stretch.to_s_m + length + 2.0);  // rear 2 m past the end
+  s.add("rear_inside", 1, stretch.to_s_m + length - 2.0);  // rear 2 m inside
   s.add("middle", 0, 150.0);
-  s.add("front_inside", 1, stretch.from_s_m + 2.0);         // front 2 m inside
-  s.add("behind_it", 0, stretch.from_s_m - 2.0);            // front 2 m short of it
+  s.add("front_inside", 1, stretch.from_s_m + 2.0);  // front 2 m inside
+  s.add("behind_it", 0, stretch.from_s_m - 2.0);     // front 2 m short of it
   s.sumo->step();
   ASSERT_EQ(s.present().size(), 5u) << "SUMO did not insert every vehicle";
   EXPECT_EQ(clear_stretch(*s.sumo, s.scenario.road_origin_m, stretch), 3);

@@ -192,7 +192,7 @@ TEST(TrafficRun, MixedPatternInsertsEverySlot) {
     preferences.insert(p);
   }
   EXPECT_GE(preferences.size(), 10u);  // drawn, not one value
-  std::map<std::string, Row> first;  // each vehicle's first row
+  std::map<std::string, Row> first;    // each vehicle's first row
   for (const Row& r : rows_of(a.out_dir / "trajectories.csv")) first.emplace(r.id, r);
   int humans = 0;
   for (const auto& [id, r] : first) {

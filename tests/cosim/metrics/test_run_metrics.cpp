@@ -54,9 +54,8 @@ TEST_F(RunMetricsTest, NothingIsAddedAfterTheEnd) {
 TEST_F(RunMetricsTest, MinGapCountsOnlyLaterallyOverlappingVehicles) {
   metrics.start(at(0.0, {vehicle("cav1", 0.0, 0.0, 5.0)}));
   // iv 8 m ahead in the same lane: gap 3 m; cav2 alongside in the left lane.
-  metrics.record_step(at(0.1, {vehicle("cav1", 0.5, 0.0, 5.0), vehicle("iv", 8.5, 0.0, 5.0),
-                               vehicle("cav2", 1.0, 1.0, 5.0)}),
-                      0.1, {});
+  metrics.record_step(
+      at(0.1, {vehicle("cav1", 0.5, 0.0, 5.0), vehicle("iv", 8.5, 0.0, 5.0), vehicle("cav2", 1.0, 1.0, 5.0)}), 0.1, {});
   EXPECT_DOUBLE_EQ(metrics.cavs().at("cav1").min_gap_m, 3.0);
 }
 
@@ -92,12 +91,11 @@ VehicleState human(const std::string& id, double s, double fuel_g_per_s) {
 TEST_F(RunMetricsTest, HumansAndTheFlowWeightedGroups) {
   metrics.measure_traffic(20.0, 100.0);
   metrics.start(at(0.0, {vehicle("cav1", 0.0, 0.0, 10.0), human("h_start", 5.0, 2.0), human("h_far", 90.0, 1.0)}));
-  metrics.record_step(at(1.0, {vehicle("cav1", 10.0, 0.0, 10.0), human("h_start", 15.0, 2.0),
-                               human("h_late", 0.0, 3.0), human("h_far", 100.0, 1.0)}),
+  metrics.record_step(at(1.0, {vehicle("cav1", 10.0, 0.0, 10.0), human("h_start", 15.0, 2.0), human("h_late", 0.0, 3.0),
+                               human("h_far", 100.0, 1.0)}),
                       1.0, {});
-  metrics.record_step(at(2.0, {vehicle("cav1", 20.0, 0.0, 10.0), human("h_start", 25.0, 2.0),
-                               human("h_late", 10.0, 3.0)}),
-                      1.0, {});
+  metrics.record_step(
+      at(2.0, {vehicle("cav1", 20.0, 0.0, 10.0), human("h_start", 25.0, 2.0), human("h_late", 10.0, 3.0)}), 1.0, {});
   metrics.record_step(at(3.0, {vehicle("cav1", 30.0, 0.0, 10.0), human("h_late", 30.0, 3.0)}), 1.0, {});
 
   ASSERT_EQ(metrics.humans().size(), 2u);
@@ -140,10 +138,11 @@ TEST(RunMetricsWait, TheRunLastsUntilTheWaitedHumansArrive) {
   metrics.start(at(0.0, {human("hv1", 0.0, 1.0), human("hv2", 10.0, 1.0), human("flow0.3", 30.0, 1.0)}));
   EXPECT_TRUE(metrics.all_reached_end());  // no CAVs
   EXPECT_FALSE(metrics.run_complete());
-  metrics.record_step(at(1.0, {human("hv1", 10.0, 1.0), human("hv2", 30.0, 1.0), human("flow0.3", 40.0, 1.0)}), 1.0, {});
+  metrics.record_step(at(1.0, {human("hv1", 10.0, 1.0), human("hv2", 30.0, 1.0), human("flow0.3", 40.0, 1.0)}), 1.0,
+                      {});
   EXPECT_FALSE(metrics.run_complete());  // hv2 arrived, hv1 not yet
   metrics.record_step(at(2.0, {human("hv1", 20.0, 1.0), human("hv2", 40.0, 1.0)}), 1.0, {});
-  EXPECT_TRUE(metrics.run_complete());   // flow0.3 is measured but not waited for
+  EXPECT_TRUE(metrics.run_complete());  // flow0.3 is measured but not waited for
   EXPECT_FALSE(metrics.humans().at("flow0.3").reached_end);
   // One waited for that is never measured keeps the run to its time limit.
   RunMetrics never({}, FuelModelParams{}, 3.2);

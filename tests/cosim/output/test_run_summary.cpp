@@ -79,8 +79,10 @@ TEST(RunSummary, CarriesTheRunsFactsMetricsAndTheControllersFields) {
     EXPECT_EQ(v["reached_end"], m.reached_end);
     EXPECT_EQ(v["start_s_m"], m.start_s_m);
     EXPECT_EQ(v["end_s_m"], m.end_s_m);
-    if (m.reached_end) EXPECT_EQ(v["travel_time_s"], m.travel_time_s);
-    else EXPECT_TRUE(v["travel_time_s"].is_null()) << id;
+    if (m.reached_end)
+      EXPECT_EQ(v["travel_time_s"], m.travel_time_s);
+    else
+      EXPECT_TRUE(v["travel_time_s"].is_null()) << id;
   }
   ASSERT_TRUE(metrics.cavs().at("cav1").reached_end);
   ASSERT_FALSE(metrics.cavs().at("cav2").reached_end);

@@ -65,8 +65,7 @@ TEST_F(RoadFrameTest, TheRoadsTrueBearingIsGridEastMinusTheMeridianConvergence) 
   constexpr double kPi = 3.14159265358979323846;
   const auto [lon0, lat0] = sumo->xy_to_geo(road->to_xy({0.0, 0.0}));
   const auto [lon1, lat1] = sumo->xy_to_geo(road->to_xy({100.0, 0.0}));
-  const double bearing_deg =
-      std::atan2((lon1 - lon0) * std::cos(lat0 * kPi / 180.0), lat1 - lat0) * 180.0 / kPi;
+  const double bearing_deg = std::atan2((lon1 - lon0) * std::cos(lat0 * kPi / 180.0), lat1 - lat0) * 180.0 / kPi;
   // UTM convergence: (lon - lon_0) sin(lat), lon_0 = -81 for zone 17.
   const double convergence_deg = (lon0 + 81.0) * std::sin(lat0 * kPi / 180.0);
   EXPECT_NEAR(convergence_deg, -0.75, 0.01);
@@ -76,9 +75,7 @@ TEST_F(RoadFrameTest, TheRoadsTrueBearingIsGridEastMinusTheMeridianConvergence) 
   EXPECT_NEAR(due_east.l_lanes * 3.2, -0.35, 0.01);
 }
 
-TEST_F(RoadFrameTest, PointOffTheRoadIsAnError) {
-  EXPECT_THROW(road->to_road({5000.0, 300.0}), std::runtime_error);
-}
+TEST_F(RoadFrameTest, PointOffTheRoadIsAnError) { EXPECT_THROW(road->to_road({5000.0, 300.0}), std::runtime_error); }
 
 // The 5 km net (issue 15, tools/build_net.sh): SUMO loads it through its
 // scenario, the road is 5000 m long, and it is geo-referenced as the 1.5 km
@@ -121,9 +118,9 @@ TEST(FiveKmNet, LoadsWithItsLengthAndTheShortNetsGeoReference) {
 }
 
 TEST(SumoAngle, ConvertsBetweenNavigationalAndMathematicalConventions) {
-  EXPECT_NEAR(heading_rad_to_sumo_angle(0.0), 90.0, 1e-12);            // east
-  EXPECT_NEAR(heading_rad_to_sumo_angle(M_PI / 2), 0.0, 1e-12);        // north
-  EXPECT_NEAR(sumo_angle_to_heading_rad(180.0), -M_PI / 2, 1e-12);     // south
+  EXPECT_NEAR(heading_rad_to_sumo_angle(0.0), 90.0, 1e-12);         // east
+  EXPECT_NEAR(heading_rad_to_sumo_angle(M_PI / 2), 0.0, 1e-12);     // north
+  EXPECT_NEAR(sumo_angle_to_heading_rad(180.0), -M_PI / 2, 1e-12);  // south
   EXPECT_NEAR(sumo_angle_to_heading_rad(heading_rad_to_sumo_angle(0.3)), 0.3, 1e-12);
 }
 

@@ -35,9 +35,10 @@ int free_port() {
 TEST(TraciJoin, RunsTheScenarioInASharedSumo) {
   const auto dir = fresh_temp_dir("traci_join");
   const int port = free_port();
-  const std::string sumo = std::string(SUMO_BINARY) + " --net-file " + (data_dir() / "two_lane/two_lane.net.xml").string() +
-                           " --additional-files " + (data_dir() / "two_lane/vtypes.add.xml").string() +
-                           " --remote-port " + std::to_string(port) + " --num-clients 1 --no-step-log true" +
+  const std::string sumo = std::string(SUMO_BINARY) + " --net-file " +
+                           (data_dir() / "two_lane/two_lane.net.xml").string() + " --additional-files " +
+                           (data_dir() / "two_lane/vtypes.add.xml").string() + " --remote-port " +
+                           std::to_string(port) + " --num-clients 1 --no-step-log true" +
                            " --collision.action warn --collision.mingap-factor 0 --time-to-teleport -1";
   std::thread server([&] { run_process(sumo, dir); });
   const auto out = dir / "out";
@@ -67,8 +68,8 @@ TEST(TraciJoin, AJoinedSumoGetsTheFlowsOnlyFromTheRunsRouteFile) {
   auto join = [&](const std::string& routes, const std::filesystem::path& out) {
     const int port = free_port();
     std::string sumo = std::string(SUMO_BINARY) + " --net-file " + (data_dir() / "two_lane/two_lane.net.xml").string() +
-                       " --additional-files " + (data_dir() / "two_lane/vtypes.add.xml").string() +
-                       " --remote-port " + std::to_string(port) + " --num-clients 1 --no-step-log true" +
+                       " --additional-files " + (data_dir() / "two_lane/vtypes.add.xml").string() + " --remote-port " +
+                       std::to_string(port) + " --num-clients 1 --no-step-log true" +
                        " --step-length 0.1 --seed 1 --collision.action warn --collision.mingap-factor 0" +
                        " --time-to-teleport -1";
     if (!routes.empty()) sumo += " --route-files " + routes;

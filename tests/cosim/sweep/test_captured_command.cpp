@@ -18,9 +18,9 @@ TEST(CapturedCommand, CapturesStdoutStderrAndTheExitStatus) {
 TEST(CapturedCommand, OutputLargerThanAPipeOnBothStreamsIsReadWhole) {
   // 1 MB on each stream, interleaved: reading one pipe at a time would block
   // the child on the other.
-  const CapturedOutput r = run_captured(
-      {"sh", "-c", "i=0; while [ $i -lt 16 ]; do head -c 65536 /dev/zero | tr '\\0' a; "
-                   "head -c 65536 /dev/zero | tr '\\0' b >&2; i=$((i+1)); done"});
+  const CapturedOutput r = run_captured({"sh", "-c",
+                                         "i=0; while [ $i -lt 16 ]; do head -c 65536 /dev/zero | tr '\\0' a; "
+                                         "head -c 65536 /dev/zero | tr '\\0' b >&2; i=$((i+1)); done"});
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.out, std::string(16 * 65536, 'a'));
   EXPECT_EQ(r.err, std::string(16 * 65536, 'b'));

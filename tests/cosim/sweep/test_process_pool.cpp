@@ -37,9 +37,8 @@ TEST(ProcessPool, RunsEveryJobAtMostKAtOnceAndReportsEachExitStatus) {
     // Each child holds a file in `live` while it runs and notes how many it saw.
     const std::string mark = (live / std::to_string(i)).string();
     specs.push_back(shell("touch " + mark + "; ls " + live.string() + " | wc -l > " +
-                              (dir / ("seen" + std::to_string(i))).string() +
-                              "; echo out " + std::to_string(i) + "; echo err >&2; sleep 0.5; rm " + mark +
-                              "; exit " + std::to_string(i),
+                              (dir / ("seen" + std::to_string(i))).string() + "; echo out " + std::to_string(i) +
+                              "; echo err >&2; sleep 0.5; rm " + mark + "; exit " + std::to_string(i),
                           dir / ("log" + std::to_string(i))));
   }
   std::map<std::size_t, ProcessOutcome> done;
@@ -69,8 +68,8 @@ TEST(ProcessPool, RunsEveryJobAtMostKAtOnceAndReportsEachExitStatus) {
 TEST(ProcessPool, AChildEndedByASignalReportsTheSignal) {
   const auto dir = fresh_temp_dir("process_pool_signal");
   ProcessOutcome got;
-  ProcessPool(1).run({shell("kill -KILL $$", dir / "log")}, [&](std::size_t, const ProcessOutcome& o) { got = o; },
-                     [] {});
+  ProcessPool(1).run(
+      {shell("kill -KILL $$", dir / "log")}, [&](std::size_t, const ProcessOutcome& o) { got = o; }, [] {});
   EXPECT_EQ(got.signal, SIGKILL);
   EXPECT_FALSE(got.ok());
 }
@@ -78,8 +77,8 @@ TEST(ProcessPool, AChildEndedByASignalReportsTheSignal) {
 TEST(ProcessPool, AProgramThatCannotStartIsAnErrorNamingIt) {
   const auto dir = fresh_temp_dir("process_pool_missing");
   try {
-    ProcessPool(1).run({{{"/nonexistent_gnep_program"}, dir / "log"}}, [](std::size_t, const ProcessOutcome&) {},
-                       [] {});
+    ProcessPool(1).run(
+        {{{"/nonexistent_gnep_program"}, dir / "log"}}, [](std::size_t, const ProcessOutcome&) {}, [] {});
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_gnep_program"), std::string::npos) << e.what();
@@ -99,7 +98,8 @@ TEST(ProcessPool, AJobThatCannotStartLeavesNoChildBehind) {
   };
   std::map<std::size_t, ProcessOutcome> done;
   try {
-    ProcessPool(3).run(specs, [&](std::size_t i, const ProcessOutcome& o) { done.emplace(i, o); }, [] {});
+    ProcessPool(3).run(
+        specs, [&](std::size_t i, const ProcessOutcome& o) { done.emplace(i, o); }, [] {});
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_gnep_program"), std::string::npos) << e.what();

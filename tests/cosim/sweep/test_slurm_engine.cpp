@@ -36,12 +36,13 @@ std::string why_no_cluster() {
     return "needs the Debian packages munge slurmctld slurmd slurm-client (tools/setup.sh installs them)";
   }
   const char* conf = std::getenv("SLURM_CONF");
-  if (!conf || !std::filesystem::exists(conf)) return "no private cluster (SLURM_CONF); run through ctest (fixture slurm_cluster)";
+  if (!conf || !std::filesystem::exists(conf))
+    return "no private cluster (SLURM_CONF); run through ctest (fixture slurm_cluster)";
   return "";
 }
 
-#define SKIP_WITHOUT_CLUSTER()                                                                         \
-  if (const std::string why = why_no_cluster(); !why.empty()) GTEST_SKIP() << why;                     \
+#define SKIP_WITHOUT_CLUSTER()                                                     \
+  if (const std::string why = why_no_cluster(); !why.empty()) GTEST_SKIP() << why; \
   ASSERT_TRUE(std::filesystem::exists(kReference / "table.csv")) << "the fixture slurm_reference did not run"
 
 std::string first_match(const std::string& text, const std::string& pattern) {

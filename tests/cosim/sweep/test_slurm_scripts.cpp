@@ -25,9 +25,9 @@ bool has(const std::string& text, const std::string& part) { return text.find(pa
 TEST(SlurmScripts, TaskScriptAsksForTheResourcesAndRunsTheTaskInACleanEnvironment) {
   const std::string s = task_script(context());
   EXPECT_EQ(s.rfind("#!/bin/bash\n", 0), 0u);
-  for (const char* line : {"#SBATCH --partition=short\n", "#SBATCH --time=0:30:00\n", "#SBATCH --mem=2G\n",
-                           "#SBATCH --cpus-per-task=1\n", "#SBATCH --chdir=/shared/study\n",
-                           "#SBATCH --output=/shared/study/slurm/3/logs/task-%A_%a.log\n"}) {
+  for (const char* line :
+       {"#SBATCH --partition=short\n", "#SBATCH --time=0:30:00\n", "#SBATCH --mem=2G\n", "#SBATCH --cpus-per-task=1\n",
+        "#SBATCH --chdir=/shared/study\n", "#SBATCH --output=/shared/study/slurm/3/logs/task-%A_%a.log\n"}) {
     EXPECT_TRUE(has(s, line)) << line << s;
   }
   // #SBATCH lines count only before the first command.
@@ -36,8 +36,9 @@ TEST(SlurmScripts, TaskScriptAsksForTheResourcesAndRunsTheTaskInACleanEnvironmen
   EXPECT_TRUE(has(s, "PATH=/opt/slurm/bin:/usr/local/bin:/usr/bin:/bin")) << s;
   EXPECT_TRUE(has(s, "SLURM_CONF=/etc/slurm-test/slurm.conf")) << s;
   EXPECT_TRUE(has(s, "index=$(( ${1:-0} + ${SLURM_ARRAY_TASK_ID:?")) << s;
-  EXPECT_TRUE(has(s, "/opt/gnep/build/gnep-cosim sweep-task --sweep /shared/study --tasks "
-                     "/shared/study/slurm/3/tasks.tsv --index \"$index\"\n"))
+  EXPECT_TRUE(has(s,
+                  "/opt/gnep/build/gnep-cosim sweep-task --sweep /shared/study --tasks "
+                  "/shared/study/slurm/3/tasks.tsv --index \"$index\"\n"))
       << s;
 }
 

@@ -35,9 +35,9 @@ TEST(SlurmSubmission, TaskMapRoundTripsAndRejectsWhatItDidNotWrite) {
   const std::string text = format_task_map(runs);
   EXPECT_NE(text.find("0\truns/paper_1/gnep/trial0\n1\truns/paper_3/baseline/trial2\n"), std::string::npos) << text;
   EXPECT_EQ(parse_task_map(text, "tasks.tsv"), runs);
-  EXPECT_THROW(parse_task_map("1\truns/a\n", "tasks.tsv"), core::InputError);         // indices start at 0
-  EXPECT_THROW(parse_task_map("0 runs/a\n", "tasks.tsv"), core::InputError);          // no tab
-  EXPECT_THROW(parse_task_map("0\t/abs/runs/a\n", "tasks.tsv"), core::InputError);    // relative folders only
+  EXPECT_THROW(parse_task_map("1\truns/a\n", "tasks.tsv"), core::InputError);       // indices start at 0
+  EXPECT_THROW(parse_task_map("0 runs/a\n", "tasks.tsv"), core::InputError);        // no tab
+  EXPECT_THROW(parse_task_map("0\t/abs/runs/a\n", "tasks.tsv"), core::InputError);  // relative folders only
   try {
     parse_task_map("0\truns/a\n2\truns/b\n", "DIR/tasks.tsv");
     FAIL();
@@ -84,10 +84,10 @@ class SlurmOutcomes : public ::testing::Test {
 };
 
 TEST_F(SlurmOutcomes, FinishedTasksWithoutAResultNameSlurmsState) {
-  write_text(plan_[0].run_dir / "summary.json", "{}");              // task 0: complete
-  record_failure(plan_[1], ProcessOutcome{-1, 15, 0.0});            // task 1: stopped by SIGTERM
-  record_failure(plan_[2], ProcessOutcome{1, 0, 0.0});              // task 2: the run failed
-  write_text(plan_[3].run_dir / "run.log", "started\n");            // task 3: killed, left only its log
+  write_text(plan_[0].run_dir / "summary.json", "{}");    // task 0: complete
+  record_failure(plan_[1], ProcessOutcome{-1, 15, 0.0});  // task 1: stopped by SIGTERM
+  record_failure(plan_[2], ProcessOutcome{1, 0, 0.0});    // task 2: the run failed
+  write_text(plan_[3].run_dir / "run.log", "started\n");  // task 3: killed, left only its log
   // task 4: no record at all (cancelled while pending); array 50: forgotten.
   const std::vector<SlurmTaskRecord> records = {record("40", 0, "COMPLETED"), record("40", 1, "CANCELLED", "0:15"),
                                                 record("40", 2, "FAILED", "1:0"), record("40", 3, "TIMEOUT")};
@@ -107,10 +107,9 @@ TEST_F(SlurmOutcomes, FinishedTasksWithoutAResultNameSlurmsState) {
 }
 
 TEST_F(SlurmOutcomes, TasksStillQueuedOrRunningAreLeftAlone) {
-  const std::vector<SlurmTaskRecord> records = {record("40", 0, "RUNNING"), record("40", 1, "PENDING"),
-                                                record("40", 2, "PENDING"), record("40", 3, "COMPLETING"),
-                                                record("40", 4, "PENDING"), record("50", 0, "PENDING"),
-                                                record("50", 1, "PENDING"), record("50", 2, "PENDING")};
+  const std::vector<SlurmTaskRecord> records = {
+      record("40", 0, "RUNNING"), record("40", 1, "PENDING"), record("40", 2, "PENDING"), record("40", 3, "COMPLETING"),
+      record("40", 4, "PENDING"), record("50", 0, "PENDING"), record("50", 1, "PENDING"), record("50", 2, "PENDING")};
   EXPECT_EQ(record_slurm_outcomes(submission_, plan_, records), 0);
   for (const auto& job : plan_) EXPECT_EQ(run_state(job), RunState::kPending);
 }

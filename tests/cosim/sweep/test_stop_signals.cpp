@@ -21,7 +21,8 @@ TEST(StopSignals, SigintAndSigtermAreStopRequestsOnlyWhileInstalled) {
 }
 
 TEST(StopSignals, TheHandlersBeforeAreRestored) {
-  struct sigaction mine {}, old_int {}, old_term {};
+  struct sigaction mine {
+  }, old_int{}, old_term{};
   mine.sa_handler = own_handler;
   sigemptyset(&mine.sa_mask);
   sigaction(SIGINT, &mine, &old_int);

@@ -93,7 +93,8 @@ TEST(SweepPlan, PenetrationSetExpandsEveryShareOfTheSameTraffic) {
     EXPECT_EQ(s.traffic.mixed_insertion.vehicles, 32) << percent;
     EXPECT_EQ(s.traffic.mixed_insertion.cavs, cavs) << percent;
     EXPECT_EQ(pattern_size(s.traffic.mixed_insertion), 32) << percent;
-    EXPECT_EQ(traffic_routes_xml(s.traffic, s.road_edge, 100.0), traffic_routes_xml(base.traffic, base.road_edge, 100.0));
+    EXPECT_EQ(traffic_routes_xml(s.traffic, s.road_edge, 100.0),
+              traffic_routes_xml(base.traffic, base.road_edge, 100.0));
     // What the sweep writes is what it planned.
     const auto file = testing::fresh_temp_dir("pen_scenario") / "pen.yaml";
     testing::write_text(file, scenario_to_yaml(s));

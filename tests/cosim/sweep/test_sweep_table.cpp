@@ -7,7 +7,8 @@ namespace {
 
 nlohmann::json summary(double ego_energy, double group_energy, double ego_time, nlohmann::json group_time) {
   return {{"ego_id", "cav1"},
-          {"vehicles", {{"cav1", {{"energy_g", ego_energy}, {"energy_sumo_g", ego_energy * 2}, {"travel_time_s", ego_time}}}}},
+          {"vehicles",
+           {{"cav1", {{"energy_g", ego_energy}, {"energy_sumo_g", ego_energy * 2}, {"travel_time_s", ego_time}}}}},
           {"group", {{"energy_g", group_energy}, {"energy_sumo_g", group_energy * 2}, {"travel_time_s", group_time}}},
           {"collisions", {{"sumo", 0}, {"geometric", 0}}}};
 }
@@ -62,10 +63,9 @@ TEST(SweepTable, ConfidenceIntervalUsesStudentsT) {
 }
 
 TEST(SweepTable, UnpairedOrMissingFiguresAreNotAvailable) {
-  const std::vector<SweepRecord> records = {record("gnep", 0, summary(90, 400, 50, nullptr)),
-                                            record("baseline", 0, summary(100, 500, 50, 250)),
-                                            record("gnep", 1, summary(70, 400, 50, 200)),
-                                            record("baseline", 1, std::nullopt)};
+  const std::vector<SweepRecord> records = {
+      record("gnep", 0, summary(90, 400, 50, nullptr)), record("baseline", 0, summary(100, 500, 50, 250)),
+      record("gnep", 1, summary(70, 400, 50, 200)), record("baseline", 1, std::nullopt)};
   const SweepTables t = make_sweep_tables(records);
   // Only trial 0 pairs up: 10 % with no spread; the group travel time is null there.
   EXPECT_NE(t.markdown.find("| 10.0 (paper 8.2) |"), std::string::npos) << t.markdown;
@@ -78,18 +78,22 @@ TEST(SweepTable, UnpairedOrMissingFiguresAreNotAvailable) {
 nlohmann::json traffic_summary(int cavs, double all_g, double all_s, double cav_g, double cav_s, double human_g,
                                double human_s) {
   auto group = [](int n, double g, double s) {
-    return nlohmann::json{{"vehicles", n}, {"arrived", n},
+    return nlohmann::json{{"vehicles", n},
+                          {"arrived", n},
                           {"energy_sumo_g_mean", n ? nlohmann::json(g) : nlohmann::json(nullptr)},
                           {"travel_time_s_mean", n ? nlohmann::json(s) : nlohmann::json(nullptr)}};
   };
-  nlohmann::json s = cavs ? summary(cav_g, cav_g * cavs, cav_s, cav_s * cavs)
-                          : nlohmann::json{{"ego_id", nullptr},
-                                           {"vehicles", nlohmann::json::object()},
-                                           {"group", {{"energy_g", 0.0}, {"energy_sumo_g", 0.0}, {"travel_time_s", nullptr}}},
-                                           {"collisions", {{"sumo", 0}, {"geometric", 0}}}};
+  nlohmann::json s =
+      cavs ? summary(cav_g, cav_g * cavs, cav_s, cav_s * cavs)
+           : nlohmann::json{{"ego_id", nullptr},
+                            {"vehicles", nlohmann::json::object()},
+                            {"group", {{"energy_g", 0.0}, {"energy_sumo_g", 0.0}, {"travel_time_s", nullptr}}},
+                            {"collisions", {{"sumo", 0}, {"geometric", 0}}}};
   s["scenario"] = {{"traffic", {{"warmup_s", 150}}}};
-  s["traffic"] = {{"groups", {{"all", group(40, all_g, all_s)}, {"cavs", group(cavs, cav_g, cav_s)},
-                              {"humans", group(40 - cavs, human_g, human_s)}}}};
+  s["traffic"] = {{"groups",
+                   {{"all", group(40, all_g, all_s)},
+                    {"cavs", group(cavs, cav_g, cav_s)},
+                    {"humans", group(40 - cavs, human_g, human_s)}}}};
   return s;
 }
 

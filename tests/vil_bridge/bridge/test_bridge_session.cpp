@@ -80,8 +80,8 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
     pose.accel_mps2 = 0.0;
     const auto packet = car.encode(pose);
     sender.send(packet);
-    if (!last.empty() && bad % 3 == 0) sender.send(last);                                   // replayed
-    if (bad % 3 == 1) sender.send(impostor.encode(pose));                                   // wrong key
+    if (!last.empty() && bad % 3 == 0) sender.send(last);                                          // replayed
+    if (bad % 3 == 1) sender.send(impostor.encode(pose));                                          // wrong key
     if (bad % 3 == 2) sender.send(std::vector<std::uint8_t>(packet.begin(), packet.begin() + 9));  // truncated
     ++bad;
     last = packet;

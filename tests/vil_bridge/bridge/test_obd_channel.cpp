@@ -89,9 +89,8 @@ TEST(ObdChannel, LiveFigureEqualsObdFuelOnItsLog) {
   EXPECT_NEAR(live.fuel_g, 0.5 * window, 0.15 * window);
 
   std::ostringstream out, err;
-  ASSERT_EQ(obd::run_obd_fuel_command({log, "--start", seconds_text(stretch.start_s), "--stop",
-                                       seconds_text(stretch.stop_s)},
-                                      out, err),
+  ASSERT_EQ(obd::run_obd_fuel_command(
+                {log, "--start", seconds_text(stretch.start_s), "--stop", seconds_text(stretch.stop_s)}, out, err),
             0)
       << err.str();
   const auto offline = nlohmann::json::parse(out.str());

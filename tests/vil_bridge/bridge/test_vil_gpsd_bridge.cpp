@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -38,7 +38,7 @@ struct LogSpec {
 
 struct Log {
   std::string nmea;
-  std::vector<core::RoadPose> path;  // where the good epochs put the car
+  std::vector<core::RoadPose> path;    // where the good epochs put the car
   std::vector<core::PointXY> path_xy;  // the same in the net
   double lane_width_m = 0.0;
 };
@@ -115,12 +115,13 @@ VilRun run_vil_on(const std::string& name, const Log& log, double max_time_s, co
   if (!gpsfake.started()) return run;
   // gpsd binds its port shortly after gpsfake starts; on a loaded machine
   // that took over 0.5 s, so wait for it.
-  for (int i = 0; i < 50 && !testing::tcp_port_open(port); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  run.status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet " + extra_args + " --max-time " +
-                            std::to_string(static_cast<int>(max_time_s)) + " --source gpsd://127.0.0.1:" +
-                            std::to_string(port) + " --out " + (dir / "out").string() + " >" +
-                            (dir / "vil.log").string() + " 2>&1")
-                               .c_str());
+  for (int i = 0; i < 50 && !testing::tcp_port_open(port); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  run.status =
+      std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet " + extra_args + " --max-time " +
+                   std::to_string(static_cast<int>(max_time_s)) + " --source gpsd://127.0.0.1:" + std::to_string(port) +
+                   " --out " + (dir / "out").string() + " >" + (dir / "vil.log").string() + " 2>&1")
+                      .c_str());
   gpsfake.stop();
   run.output = testing::read_text(dir / "vil.log");
   if (run.status != 0) return run;
@@ -161,8 +162,8 @@ double distance_to_path(const std::vector<core::PointXY>& path, core::PointXY p)
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const double dx = path[i + 1].x_m - path[i].x_m, dy = path[i + 1].y_m - path[i].y_m;
     const double len2 = dx * dx + dy * dy;
-    const double u = len2 > 0 ? std::clamp(((p.x_m - path[i].x_m) * dx + (p.y_m - path[i].y_m) * dy) / len2, 0.0, 1.0)
-                              : 0.0;
+    const double u =
+        len2 > 0 ? std::clamp(((p.x_m - path[i].x_m) * dx + (p.y_m - path[i].y_m) * dy) / len2, 0.0, 1.0) : 0.0;
     best = std::min(best, std::hypot(path[i].x_m + u * dx - p.x_m, path[i].y_m + u * dy - p.y_m));
   }
   return best;
@@ -232,10 +233,11 @@ TEST(VilGpsdBridge, ADriveRecordedDaysAgoReplaysLikeALiveOne) {
   EXPECT_TRUE(testing::contains(run.output, "vil: clock auto: offset (host - fix) ")) << run.output;
   EXPECT_EQ(vil["estimate_off_road_steps"], 0) << vil;
   const Following f = following(run, log, spec.lane, spec.speed_mps);
-  std::printf("days-ago replay: offset %.3f s beyond 3 days; ego rows %zu, max distance to the logged path %.4f m, "
-              "lateral p99 %.4f m, coverage %.1f %%, speed error max %.3f m/s, overshoot past the end %.2f m\n",
-              offset - kDaysAgo_s, f.rows, f.max_distance_m, f.lateral_p99_m, 100 * f.coverage, f.speed_error_mps,
-              f.overshoot_m);
+  std::printf(
+      "days-ago replay: offset %.3f s beyond 3 days; ego rows %zu, max distance to the logged path %.4f m, "
+      "lateral p99 %.4f m, coverage %.1f %%, speed error max %.3f m/s, overshoot past the end %.2f m\n",
+      offset - kDaysAgo_s, f.rows, f.max_distance_m, f.lateral_p99_m, 100 * f.coverage, f.speed_error_mps,
+      f.overshoot_m);
   EXPECT_GT(f.rows, 150u);
   EXPECT_LE(f.max_distance_m, 1.0);
   EXPECT_LE(f.lateral_p99_m, 0.3);

@@ -31,10 +31,10 @@ TEST(BridgeSession, AnAbsentObdAdapterIsCountedAndNeverEndsTheRun) {
     UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));
     port = probe.port();
   }
-  const std::string command = std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 2 --source udp://127.0.0.1:" +
-                              std::to_string(port) + " --key-file " + (dir / "vil.key").string() + " --obd " +
-                              (dir / "ttyOBD").string() + " --obd-log " + (dir / "obd.csv").string() + " --out " +
-                              (dir / "out").string() + " >" + (dir / "vil.log").string() + " 2>&1";
+  const std::string command =
+      std::string(GNEP_COSIM_BINARY) + " vil --quiet --max-time 2 --source udp://127.0.0.1:" + std::to_string(port) +
+      " --key-file " + (dir / "vil.key").string() + " --obd " + (dir / "ttyOBD").string() + " --obd-log " +
+      (dir / "obd.csv").string() + " --out " + (dir / "out").string() + " >" + (dir / "vil.log").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << testing::read_text(dir / "vil.log");
   EXPECT_TRUE(testing::contains(testing::read_text(dir / "vil.log"), "gave no full round of readings"));
   const auto s = nlohmann::json::parse(testing::read_text(dir / "out/summary.json"));
@@ -62,10 +62,10 @@ TEST(BridgeSession, BadObdOptionsAreOneLineAndExitCode2) {
       {"--obd-log x.csv", "gnep-cosim: command line: field '--obd-log': needs --obd DEV[:BAUD] (the adapter to log)\n"},
   };
   for (const auto& [options, message] : cases) {
-    const int status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --source udp://127.0.0.1:1 --out " +
-                                    (dir / "out").string() + " " + options + " >" + (dir / "err.log").string() +
-                                    " 2>&1")
-                                       .c_str());
+    const int status =
+        std::system((std::string(GNEP_COSIM_BINARY) + " vil --source udp://127.0.0.1:1 --out " +
+                     (dir / "out").string() + " " + options + " >" + (dir / "err.log").string() + " 2>&1")
+                        .c_str());
     EXPECT_EQ(WEXITSTATUS(status), 2) << options;
     EXPECT_EQ(testing::read_text(dir / "err.log"), message) << options;
   }

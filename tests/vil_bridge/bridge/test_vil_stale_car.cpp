@@ -113,10 +113,11 @@ TEST(VilStaleCar, OtherCavsPredictASilentCarAndTakeItsIntentionBackWhenItReturns
       if (tick >= kMaxTicksToSwitch) EXPECT_TRUE(intention) << r.ego << " at " << r.plan_time_s << ", tick " << tick;
     }
   }
-  std::printf("silent car %s: fresh at %.1f s, stale at %.1f s (0.5 s after its last pose), fresh again at %.1f s;"
-              " other CAVs predicted it from planning tick %d after it went stale (%d neighbour records while"
-              " stale), took its new intention from tick %d after it returned (%d records after, %d before)\n",
-              kEgo, fresh_s, stale_s, back_s, first_predicted_tick, stale_rows, first_back_tick, back_rows, before_rows);
+  std::printf(
+      "silent car %s: fresh at %.1f s, stale at %.1f s (0.5 s after its last pose), fresh again at %.1f s;"
+      " other CAVs predicted it from planning tick %d after it went stale (%d neighbour records while"
+      " stale), took its new intention from tick %d after it returned (%d records after, %d before)\n",
+      kEgo, fresh_s, stale_s, back_s, first_predicted_tick, stale_rows, first_back_tick, back_rows, before_rows);
   ASSERT_GT(before_rows, 10) << "the car was another CAV's neighbour before the outage";
   ASSERT_GT(stale_rows, 5) << "and during it";
   ASSERT_GT(back_rows, 10) << "and after it";

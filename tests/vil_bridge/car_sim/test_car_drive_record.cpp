@@ -17,10 +17,10 @@ TEST(CarDriveRecord, IntegratesTheModelOverTheTimeSinceTheLastRecord) {
   const auto dir = testing::fresh_temp_dir("drive_record");
   const core::FuelModelParams model;
   CarDriveRecord drive(model, (dir / "fuel.csv").string());
-  drive.record(10.0, 0.0, 0.0);   // the first record integrates nothing
-  drive.record(12.0, 0.0, 0.0);   // 2 s idling: p0
-  drive.record(12.5, 15.0, 1.0);  // 0.5 s accelerating
-  drive.record(13.0, 15.0, -3.0); // 0.5 s braking: no fuel
+  drive.record(10.0, 0.0, 0.0);    // the first record integrates nothing
+  drive.record(12.0, 0.0, 0.0);    // 2 s idling: p0
+  drive.record(12.5, 15.0, 1.0);   // 0.5 s accelerating
+  drive.record(13.0, 15.0, -3.0);  // 0.5 s braking: no fuel
   const double expected = 2.0 * model.p0_g_per_s + 0.5 * core::fuel_rate_g_per_s(model, 15.0, 1.0);
   EXPECT_NEAR(drive.fuel_g(), expected, 1e-12);
   EXPECT_EQ(drive.records(), 4u);

@@ -58,7 +58,6 @@ TEST(CarObdAdapter, AnswersTheReaderFromTheDrive) {
   EXPECT_GT(adapter.commands(), 5u);
 }
 
-
 TEST(CarObdAdapter, FuelModelInputsAreTheModelsParametersFieldByField) {
   core::FuelModelParams m;
   m.p0_g_per_s = 0.11;

@@ -16,8 +16,8 @@
 namespace gnep::vil::car_sim {
 namespace {
 
-const std::vector<std::string> kRequired = {"--poses-to", "udp://127.0.0.1:50710", "--commands-on",
-                                            "udp://127.0.0.1:50711", "--key-file", "vil.key"};
+const std::vector<std::string> kRequired = {
+    "--poses-to", "udp://127.0.0.1:50710", "--commands-on", "udp://127.0.0.1:50711", "--key-file", "vil.key"};
 
 std::vector<std::string> with(std::vector<std::string> extra) {
   std::vector<std::string> args = kRequired;
@@ -55,11 +55,12 @@ TEST(CarSimCli, DefaultsMatchTheTwoLaneNet) {
 
 TEST(CarSimCli, ReadsEveryOption) {
   const CarSimOptions c =
-      parse_car_sim_command_line(with({"--sender-id", "7", "--seed", "18446744073709551615", "--pose-rate-hz", "50",
-                                       "--road-origin", "-1.5,2e3", "--road-heading-deg", "90", "--lane-width",
-                                       "3.5", "--idle-timeout", "0.5", "--max-time", "12", "--obd-pty",
-                                       "/tmp/ttyOBD", "--fuel-log", "fuel.csv", "--truth-log", "truth.csv",
-                                       "--pose-gap", "30,2.5"}))
+      parse_car_sim_command_line(with({"--sender-id",        "7",           "--seed",        "18446744073709551615",
+                                       "--pose-rate-hz",     "50",          "--road-origin", "-1.5,2e3",
+                                       "--road-heading-deg", "90",          "--lane-width",  "3.5",
+                                       "--idle-timeout",     "0.5",         "--max-time",    "12",
+                                       "--obd-pty",          "/tmp/ttyOBD", "--fuel-log",    "fuel.csv",
+                                       "--truth-log",        "truth.csv",   "--pose-gap",    "30,2.5"}))
           .config;
   EXPECT_EQ(c.truth_log, "truth.csv");
   ASSERT_TRUE(c.pose_gap.has_value());
@@ -101,14 +102,13 @@ TEST(CarSimCli, BadOptionsNameTheOptionAndWhatWasExpected) {
   EXPECT_EQ(error_of(with({"--bogus"})), "command line: unknown option '--bogus' (see 'gnep-car-sim --help')");
   EXPECT_EQ(error_of(with({"--truth-log", ""})), "command line: field '--truth-log': expected a file name, got ''");
   for (const char* gap : {"30", "30,0", "-1,2", "30,x", "30,2,1"}) {
-    EXPECT_NE(error_of(with({"--pose-gap", gap})).find("field '--pose-gap': expected START,LENGTH"),
-              std::string::npos)
+    EXPECT_NE(error_of(with({"--pose-gap", gap})).find("field '--pose-gap': expected START,LENGTH"), std::string::npos)
         << gap;
   }
   EXPECT_NE(error_of({"--poses-to", "udp://127.0.0.1:1", "--key-file", "k"}).find("field '--commands-on'"),
             std::string::npos);
-  const std::string address = error_of({"--poses-to", "127.0.0.1:50710", "--commands-on", "udp://127.0.0.1:1",
-                                        "--key-file", "k"});
+  const std::string address =
+      error_of({"--poses-to", "127.0.0.1:50710", "--commands-on", "udp://127.0.0.1:1", "--key-file", "k"});
   EXPECT_NE(address.find("--poses-to"), std::string::npos) << address;
   EXPECT_NE(address.find("expected udp://ADDR:PORT"), std::string::npos) << address;
 }
@@ -118,9 +118,9 @@ TEST(CarSimCli, BadOptionsNameTheOptionAndWhatWasExpected) {
 TEST(CarSimCli, BinaryExitsTwoWithOneLineNamingTheOption) {
   const auto dir = testing::fresh_temp_dir("car_sim_cli");
   const auto run = [&](const std::string& args) {
-    const int status = std::system((std::string(GNEP_CAR_SIM_BINARY) + " " + args + " >" + (dir / "out").string() +
-                                    " 2>" + (dir / "err").string())
-                                       .c_str());
+    const int status = std::system(
+        (std::string(GNEP_CAR_SIM_BINARY) + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string())
+            .c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
   EXPECT_EQ(run("--help"), 0);

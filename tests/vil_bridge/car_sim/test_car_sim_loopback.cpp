@@ -155,8 +155,7 @@ struct ReceivedPose {
 
 TEST(CarSimLoopback, TracksAStraightPlanAndStopsWhenIdle) {
   Fixture f("car_sim_loopback");
-  Child car(f.args({"--sender-id", "5", "--seed", "3", "--idle-timeout", "1", "--max-time", "60"}), f.out(),
-            f.err());
+  Child car(f.args({"--sender-id", "5", "--seed", "3", "--idle-timeout", "1", "--max-time", "60"}), f.out(), f.err());
   ASSERT_TRUE(car.running_ok());
 
   // The car sends nothing before its first command.

@@ -10,8 +10,8 @@ namespace gnep::vil::car_sim {
 namespace {
 
 // A road-frame command with points at the given offsets, s, l and speed.
-CommandMessage command(const std::vector<double>& offsets, const std::vector<double>& s,
-                       const std::vector<double>& l, const std::vector<double>& v, int lane_command = 0) {
+CommandMessage command(const std::vector<double>& offsets, const std::vector<double>& s, const std::vector<double>& l,
+                       const std::vector<double>& v, int lane_command = 0) {
   CommandMessage c;
   c.plan_time_s = 1000.0;
   c.frame = PlanFrame::kRoad;

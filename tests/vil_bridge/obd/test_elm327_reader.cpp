@@ -32,8 +32,8 @@ TEST(Elm327Reader, InitialisesDiscoversAndPollsInOrder) {
   EmulatedCar car(obd_sim::full_profile(), test::steady_engine(test::cruising()));
   reach_polling(car);
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(car.poll_until_reading(1).reading);
-  const std::vector<std::string> expected{"ATZ",   "ATE0", "ATL0", "ATS0", "ATH0", "ATSP0", "0100", "ATDPN",
-                                          "0120",  "0140", "0110", "0144", "0104", "010D", "010C"};
+  const std::vector<std::string> expected{"ATZ",  "ATE0", "ATL0", "ATS0", "ATH0", "ATSP0", "0100", "ATDPN",
+                                          "0120", "0140", "0110", "0144", "0104", "010D",  "010C"};
   EXPECT_EQ(car.emulator.commands(), expected);
   const ReaderStats& s = car.reader.stats();
   EXPECT_EQ(s.adapter_banner, "ELM327 v1.5");
@@ -55,12 +55,23 @@ TEST(Elm327Reader, ReadingsCarryTheValuesAndTheReplyTimes) {
   const EngineState e = test::cruising();
   for (const auto& r : got) {
     switch (r.pid) {
-      case 0x10: EXPECT_DOUBLE_EQ(r.value, e.maf_g_per_s); break;
-      case 0x44: EXPECT_DOUBLE_EQ(r.value, e.lambda_commanded); break;
-      case 0x04: EXPECT_NEAR(r.value, e.load_pct, 100.0 / 255.0 / 2); break;
-      case 0x0D: EXPECT_DOUBLE_EQ(r.value, e.speed_kmh); break;
-      case 0x0C: EXPECT_DOUBLE_EQ(r.value, e.rpm); break;
-      default: ADD_FAILURE() << "unexpected PID " << int(r.pid);
+      case 0x10:
+        EXPECT_DOUBLE_EQ(r.value, e.maf_g_per_s);
+        break;
+      case 0x44:
+        EXPECT_DOUBLE_EQ(r.value, e.lambda_commanded);
+        break;
+      case 0x04:
+        EXPECT_NEAR(r.value, e.load_pct, 100.0 / 255.0 / 2);
+        break;
+      case 0x0D:
+        EXPECT_DOUBLE_EQ(r.value, e.speed_kmh);
+        break;
+      case 0x0C:
+        EXPECT_DOUBLE_EQ(r.value, e.rpm);
+        break;
+      default:
+        ADD_FAILURE() << "unexpected PID " << int(r.pid);
     }
   }
   // Each request is one reply time of the simulated clock after the last.
@@ -102,9 +113,9 @@ TEST(Elm327Reader, WidebandSensorOneWhenThereIsNoCommandedRatio) {
 // reader keeps reading.
 struct FaultCase {
   Fault fault;
-  std::optional<ReplyStatus> drop;     // the request is lost, counted here
-  std::optional<AdapterEvent> event;   // or it survives, with this event counted
-  bool reinitialises = false;          // the reader restarts the adapter from ATZ
+  std::optional<ReplyStatus> drop;    // the request is lost, counted here
+  std::optional<AdapterEvent> event;  // or it survives, with this event counted
+  bool reinitialises = false;         // the reader restarts the adapter from ATZ
 };
 
 std::ostream& operator<<(std::ostream& os, const FaultCase& c) { return os << obd_sim::to_string(c.fault); }
@@ -165,8 +176,7 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{Fault::kUnplug, ReplyStatus::kDeviceLost, AdapterEvent::kOpenFailed, true},
                       FaultCase{Fault::kEchoOn, {}, AdapterEvent::kEchoStripped},
                       FaultCase{Fault::kNoise, {}, AdapterEvent::kNoiseStripped},
-                      FaultCase{Fault::kSearching, {}, AdapterEvent::kSearching},
-                      FaultCase{Fault::kSplitReply, {}, {}},
+                      FaultCase{Fault::kSearching, {}, AdapterEvent::kSearching}, FaultCase{Fault::kSplitReply, {}, {}},
                       FaultCase{Fault::kLatePrompt, {}, {}}),
     [](const ::testing::TestParamInfo<FaultCase>& info) { return std::string(obd_sim::to_string(info.param.fault)); });
 
@@ -220,23 +230,23 @@ TEST(Elm327Reader, ADeadAdapterIsRetriedUnderBackoff) {
 // case of (19) in it. Signals are linear within each phase and jump between
 // phases (throttle lift-offs, a gear change).
 struct Phase {
-  double t0, t1;      // s
-  double v0, v1;      // km/h
+  double t0, t1;  // s
+  double v0, v1;  // km/h
   double load_pct;
   double maf0, maf1;  // g/s
   double lambda;
 };
 
 constexpr Phase kDrive[] = {
-    {0, 5, 0, 0, 25, 3.0, 3.0, 1.0},       // idle at standstill: fuelled (below 10 mph)
-    {5, 20, 0, 60, 60, 8.0, 25.0, 0.95},   // accelerating, slightly rich
-    {20, 40, 60, 60, 30, 8.0, 8.0, 1.0},   // cruise
-    {40, 50, 60, 30, 8, 3.0, 3.0, 1.0},    // overrun: cut by (19) though MAF is not zero
-    {50, 60, 30, 30, 18, 5.0, 5.0, 1.02},  // light cruise just above the threshold: fuelled
-    {60, 70, 30, 10, 10, 2.5, 2.5, 1.0},   // coasting down: cut until 10 mph, fuelled below
-    {70, 80, 8, 8, 10, 2.5, 2.5, 1.0},     // crawling below 10 mph at low load: fuelled
-    {80, 100, 8, 50, 70, 20.0, 20.0, 0.9}, // hard acceleration, enriched
-    {100, 125, 50, 50, 28, 7.0, 7.0, 1.0}, // cruise
+    {0, 5, 0, 0, 25, 3.0, 3.0, 1.0},        // idle at standstill: fuelled (below 10 mph)
+    {5, 20, 0, 60, 60, 8.0, 25.0, 0.95},    // accelerating, slightly rich
+    {20, 40, 60, 60, 30, 8.0, 8.0, 1.0},    // cruise
+    {40, 50, 60, 30, 8, 3.0, 3.0, 1.0},     // overrun: cut by (19) though MAF is not zero
+    {50, 60, 30, 30, 18, 5.0, 5.0, 1.02},   // light cruise just above the threshold: fuelled
+    {60, 70, 30, 10, 10, 2.5, 2.5, 1.0},    // coasting down: cut until 10 mph, fuelled below
+    {70, 80, 8, 8, 10, 2.5, 2.5, 1.0},      // crawling below 10 mph at low load: fuelled
+    {80, 100, 8, 50, 70, 20.0, 20.0, 0.9},  // hard acceleration, enriched
+    {100, 125, 50, 50, 28, 7.0, 7.0, 1.0},  // cruise
 };
 
 EngineState drive_at(double t) {
@@ -325,18 +335,19 @@ INSTANTIATE_TEST_SUITE_P(ReplyTimes, ScriptedDrive, ::testing::Values(0.02, 0.05
 // The same drive with one bad reply every 25 requests, every kind in turn
 // (silence and unplugging included): the figure holds.
 TEST(Elm327Reader, ScriptedDriveWithBadRepliesStillMatches) {
-  const std::vector<Fault> faults{Fault::kNoData,     Fault::kStopped,          Fault::kEchoOn,      Fault::kNoise,
-                                  Fault::kSplitReply, Fault::kCanError,         Fault::kSearching,   Fault::kCorruptLine,
-                                  Fault::kLatePrompt, Fault::kUnknownCommand,   Fault::kBusInitError, Fault::kDataError,
-                                  Fault::kSilence,    Fault::kLowVoltageReset,  Fault::kUnplug,      Fault::kBufferFull,
-                                  Fault::kUnableToConnect};
+  const std::vector<Fault> faults{Fault::kNoData,         Fault::kStopped,         Fault::kEchoOn,
+                                  Fault::kNoise,          Fault::kSplitReply,      Fault::kCanError,
+                                  Fault::kSearching,      Fault::kCorruptLine,     Fault::kLatePrompt,
+                                  Fault::kUnknownCommand, Fault::kBusInitError,    Fault::kDataError,
+                                  Fault::kSilence,        Fault::kLowVoltageReset, Fault::kUnplug,
+                                  Fault::kBufferFull,     Fault::kUnableToConnect};
   const double expected = hand_computed_fuel_g(2.0, 120.0);
   Elm327ReaderOptions options = test::fast_reader_options();
   options.query_timeout_s = 0.1;  // the silences cost real time; the emulator answers in well under 0.1 s
   const DriveResult d = drive(0.02, 25, faults, options);
   std::cout << "scripted drive with bad replies: hand-computed (19) " << expected << " g, reader " << d.summary.fuel_g
-            << " g (" << 100.0 * (d.summary.fuel_g - expected) / expected << " %), drops "
-            << d.stats.drops.summary() << "\n";
+            << " g (" << 100.0 * (d.summary.fuel_g - expected) / expected << " %), drops " << d.stats.drops.summary()
+            << "\n";
   EXPECT_EQ(d.summary.status, ObdFuelStatus::kOk);
   EXPECT_NEAR(d.summary.fuel_g, expected, 0.005 * expected);
   EXPECT_GT(d.stats.drops.count(ReplyStatus::kDeviceLost), 0u);

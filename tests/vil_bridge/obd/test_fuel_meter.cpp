@@ -20,7 +20,10 @@ const LambdaSource kCommanded{LambdaSourceKind::kCommanded, pid::kCommandedEquiv
 // at t + dt/5, load at t + 2dt/5, speed at t + 3dt/5, for t = t0, t0 + dt, ...
 struct Polled {
   Polled(Signal maf, Signal lambda, Signal load_pct, Signal speed_kmh)
-      : maf(std::move(maf)), lambda(std::move(lambda)), load_pct(std::move(load_pct)), speed_kmh(std::move(speed_kmh)) {}
+      : maf(std::move(maf)),
+        lambda(std::move(lambda)),
+        load_pct(std::move(load_pct)),
+        speed_kmh(std::move(speed_kmh)) {}
   Signal maf, lambda, load_pct, speed_kmh;  // lambda may be empty: not polled
   std::uint8_t lambda_pid = pid::kCommandedEquivalenceRatio;
   std::function<bool(std::uint8_t pid, int k)> lost;  // replies that never arrive
@@ -101,7 +104,8 @@ TEST(FuelMeter, RampIntegratesExactly) {
   ObdFuelMeter m(kCommanded);
   m.start(0.5);
   m.stop(9.5);
-  feed_polled(m, [](double t) { return 2.928 * t; }, constant(1.0), constant(50.0), constant(60.0), 0.0, 10.0);
+  feed_polled(
+      m, [](double t) { return 2.928 * t; }, constant(1.0), constant(50.0), constant(60.0), 0.0, 10.0);
   // rate = 0.2 t g/s; integral over [0.5, 9.5] = 0.1 (9.5^2 - 0.5^2) = 9.0 g.
   EXPECT_NEAR(m.summary().fuel_g, 9.0, 1e-9);
 }
@@ -113,8 +117,8 @@ TEST(FuelMeter, ACutOffStepIsPlacedInsideItsSamplingInterval) {
   m.start(0.1);
   m.stop(10.0);
   // Load samples at 0.04 + 0.1 k; the step happens at 5.1, between 5.04 and 5.14.
-  feed_polled(m, constant(14.64), constant(1.0), [](double t) { return t < 5.1 ? 40.0 : 8.0; }, constant(60.0),
-              0.0, 10.0);
+  feed_polled(
+      m, constant(14.64), constant(1.0), [](double t) { return t < 5.1 ? 40.0 : 8.0; }, constant(60.0), 0.0, 10.0);
   const auto s = m.summary();
   EXPECT_GE(s.fuel_g, 5.04 - 0.1);
   EXPECT_LE(s.fuel_g, 5.14 - 0.1);
@@ -132,7 +136,7 @@ TEST(FuelMeter, AnInputSilentLongerThanMaxGapIsAGapNotFuel) {
   EXPECT_EQ(s.status, ObdFuelStatus::kGaps);
   EXPECT_EQ(s.gaps, 1u);
   EXPECT_NEAR(s.covered_s + s.gap_s, 8.0, 1e-9);
-  EXPECT_NEAR(s.gap_s, 3.1, 1e-9);  // from the last speed sample to the next
+  EXPECT_NEAR(s.gap_s, 3.1, 1e-9);                 // from the last speed sample to the next
   EXPECT_NEAR(s.fuel_g, s.covered_s * 1.0, 1e-9);  // only covered time is integrated
 }
 

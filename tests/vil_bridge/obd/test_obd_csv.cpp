@@ -35,7 +35,8 @@ TEST(ObdCsv, ReadsReadingsSkippingCommentsAndBlankLines) {
 TEST(ObdCsv, BadRowsAreSkippedCountedAndTheFirstNamed) {
   const std::pair<std::string, std::string> cases[] = {
       {"time_s,pid,value\n1.0,0x10\n", "drive.csv:2: field 'row': expected 3 fields (time_s,pid,value), got 2"},
-      {"time_s,pid,value\n1.0,0x10,5\nabc,0x10,5\n", "drive.csv:3: field 'time_s': expected a number of seconds, got 'abc'"},
+      {"time_s,pid,value\n1.0,0x10,5\nabc,0x10,5\n",
+       "drive.csv:3: field 'time_s': expected a number of seconds, got 'abc'"},
       {"time_s,pid,value\n2.0,0x10,5\n1.0,0x10,5\n", "drive.csv:3: field 'time_s': time goes backwards (1.0 after 2)"},
       {"time_s,pid,value\n1.0,0x1G,5\n", "drive.csv:2: field 'pid': expected a PID in hex (0x10 or 10), got '0x1G'"},
       {"time_s,pid,value\n1.0,0x104,5\n", "drive.csv:2: field 'pid': expected a PID in hex (0x10 or 10), got '0x104'"},
@@ -64,7 +65,8 @@ TEST(ObdCsv, BadRowsAreSkippedCountedAndTheFirstNamed) {
 
 TEST(ObdCsv, ABadFileIsAnError) {
   const std::pair<std::string, std::string> cases[] = {
-      {"time,pid,value\n1.0,0x10,5\n", "drive.csv:1: field 'header': expected 'time_s,pid,value', got 'time,pid,value'"},
+      {"time,pid,value\n1.0,0x10,5\n",
+       "drive.csv:1: field 'header': expected 'time_s,pid,value', got 'time,pid,value'"},
       {"# only a comment\n", "drive.csv:2: field 'header': no header line 'time_s,pid,value' (empty file?)"},
   };
   for (const auto& [text, message] : cases) {
@@ -85,7 +87,8 @@ TEST(ObdCsv, MissingFileIsAnError) {
 TEST(ObdCsv, WhatTheWriterWritesTheReaderReads) {
   std::ostringstream out;
   ObdCsvWriter w(out);
-  const std::vector<ObdReading> readings{{12.345678, 0x10, 5.23}, {12.4, 0x44, 31129.0 / 32768.0}, {12.5, 0x0C, 1726.25}};
+  const std::vector<ObdReading> readings{
+      {12.345678, 0x10, 5.23}, {12.4, 0x44, 31129.0 / 32768.0}, {12.5, 0x0C, 1726.25}};
   for (const auto& r : readings) w.write(r);
   const auto back = parse(out.str());
   ASSERT_FALSE(back.error) << back.error->to_string();

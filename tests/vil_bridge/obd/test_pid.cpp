@@ -11,7 +11,7 @@ TEST(Pid, DecodesEachQuantityInItsUnit) {
   EXPECT_DOUBLE_EQ(*decode_value(pid::kEngineLoad, {0x33}), 20.0);         // 51 * 100 / 255
   EXPECT_DOUBLE_EQ(*decode_value(pid::kEngineRpm, {0x1A, 0xF8}), 1726.0);  // 6904 / 4
   EXPECT_DOUBLE_EQ(*decode_value(pid::kVehicleSpeed, {0x3C}), 60.0);
-  EXPECT_DOUBLE_EQ(*decode_value(pid::kMafRate, {0x01, 0xF4}), 5.0);       // 500 / 100
+  EXPECT_DOUBLE_EQ(*decode_value(pid::kMafRate, {0x01, 0xF4}), 5.0);  // 500 / 100
   EXPECT_DOUBLE_EQ(*decode_value(pid::kCommandedEquivalenceRatio, {0x80, 0x00}), 1.0);
   EXPECT_DOUBLE_EQ(*decode_value(pid::kCommandedEquivalenceRatio, {0x79, 0x99}), 31129.0 / 32768.0);
   // Wideband: lambda in A,B; the voltage or current in C,D is not the value.

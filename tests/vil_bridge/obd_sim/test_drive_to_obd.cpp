@@ -25,7 +25,7 @@ TEST(DriveToObd, ModelFuelRateIs17) {
   const double u_t = 0.5 + m.beta_per_m * 225.0 + 0.012 * 9.81;
   EXPECT_NEAR(model_fuel_rate_g_per_s(15.0, 0.5, m), 0.371 + 0.127 * u_t * 15.0, 1e-12);
   EXPECT_NEAR(model_fuel_rate_g_per_s(0.0, 0.0, m), 0.371, 1e-12);  // standstill: u_t = C_rr g > 0
-  EXPECT_EQ(model_fuel_rate_g_per_s(15.0, -1.0, m), 0.0);          // braking
+  EXPECT_EQ(model_fuel_rate_g_per_s(15.0, -1.0, m), 0.0);           // braking
   EXPECT_NEAR(model_fuel_rate_g_per_s(10.0, 9.0, m), 0.371 + 0.127 * 4.0 * 10.0, 1e-12);  // saturated at u_max
 }
 

@@ -44,11 +44,11 @@ TEST(Elm327Emulator, EncodesThePidsPerJ1979) {
   // The first request searches for the protocol.
   EXPECT_EQ(all_bytes(em.handle("010D", 0.0)), "SEARCHING...\r41 0D 3C \r\r>");
   EXPECT_EQ(all_bytes(em.handle("ATDPN", 0.0)), "A6\r\r>");
-  EXPECT_EQ(all_bytes(em.handle("010C", 0.0)), "41 0C 1A F8 \r\r>");       // 1726 rpm * 4 = 0x1AF8
-  EXPECT_EQ(all_bytes(em.handle("0110", 0.0)), "41 10 01 F4 \r\r>");       // 5 g/s * 100 = 500
-  EXPECT_EQ(all_bytes(em.handle("0104", 0.0)), "41 04 33 \r\r>");          // 20 % -> 51
-  EXPECT_EQ(all_bytes(em.handle("0144", 0.0)), "41 44 80 00 \r\r>");       // lambda 1 * 32768
-  EXPECT_EQ(all_bytes(em.handle("0134", 0.0)), "41 34 73 33 80 00 \r\r>"); // 0.9 * 32768 = 29491; 0 mA
+  EXPECT_EQ(all_bytes(em.handle("010C", 0.0)), "41 0C 1A F8 \r\r>");        // 1726 rpm * 4 = 0x1AF8
+  EXPECT_EQ(all_bytes(em.handle("0110", 0.0)), "41 10 01 F4 \r\r>");        // 5 g/s * 100 = 500
+  EXPECT_EQ(all_bytes(em.handle("0104", 0.0)), "41 04 33 \r\r>");           // 20 % -> 51
+  EXPECT_EQ(all_bytes(em.handle("0144", 0.0)), "41 44 80 00 \r\r>");        // lambda 1 * 32768
+  EXPECT_EQ(all_bytes(em.handle("0134", 0.0)), "41 34 73 33 80 00 \r\r>");  // 0.9 * 32768 = 29491; 0 mA
   em.handle("ATS0", 0.0);
   EXPECT_EQ(all_bytes(em.handle("010D", 0.0)), "410D3C\r\r>");
 }

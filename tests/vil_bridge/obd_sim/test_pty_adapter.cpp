@@ -39,7 +39,7 @@ TEST(PtyAdapter, ServesTheEmulatorBehindALinkAndAdvancesTheClock) {
   PtyAdapter adapter(em, PtyAdapterOptions{dir.path() + "/tty", clock, 0.5});
   std::string error;
   ASSERT_TRUE(adapter.plug(&error)) << error;
-  struct stat st{};
+  struct stat st {};
   ASSERT_EQ(::lstat(adapter.link_path().c_str(), &st), 0);
   EXPECT_TRUE(S_ISLNK(st.st_mode));
   const int fd = ::open(adapter.link_path().c_str(), O_RDWR | O_NOCTTY);

@@ -65,17 +65,19 @@ BridgeSession::BridgeSession(BridgeOptions options)
       filter_(options_.filter),
       watchdog_(options_.watchdog) {
   if (options_.source.rfind("udp://", 0) == 0) {
-    if (!options_.key) throw core::InputError("command line: a udp:// source needs --key-file (the stream is authenticated)");
+    if (!options_.key)
+      throw core::InputError("command line: a udp:// source needs --key-file (the stream is authenticated)");
     udp_ = std::make_unique<UdpReceiver>(parse_udp_address(options_.source, "--source"));
     decoder_ = std::make_unique<PoseDecoder>(*options_.key);
   } else if (options_.source.rfind("gpsd://", 0) == 0) {
     gpsd_ = std::make_unique<GpsdSource>(parse_gpsd_address(options_.source, "--source"));
   } else {
     throw core::field_error("command line", "--source", "gpsd://HOST:PORT or udp://ADDR:PORT",
-                             "'" + options_.source + "'");
+                            "'" + options_.source + "'");
   }
   if (options_.command_to) {
-    if (!options_.key) throw core::InputError("command line: commands to the car need --key-file (they are authenticated)");
+    if (!options_.key)
+      throw core::InputError("command line: commands to the car need --key-file (they are authenticated)");
     command_sender_ = std::make_unique<UdpSender>(*options_.command_to);
     command_encoder_ = std::make_unique<CommandEncoder>(*options_.key, options_.sender_id);
   }
@@ -100,8 +102,10 @@ void BridgeSession::align_clock(PoseMeasurement& pose, double receive_time_s) {
   const OffsetChange& c = clock_.changes().back();
   std::ostringstream line;
   line << std::fixed << std::setprecision(3) << "vil: clock " << to_string(clock_.options().policy) << ": ";
-  if (c.from_s) line << "fix clock stepped, offset (host - fix) " << *c.from_s << " s -> " << c.to_s << " s\n";
-  else line << "offset (host - fix) " << c.to_s << " s, estimated from the stream\n";
+  if (c.from_s)
+    line << "fix clock stepped, offset (host - fix) " << *c.from_s << " s -> " << c.to_s << " s\n";
+  else
+    line << "offset (host - fix) " << c.to_s << " s, estimated from the stream\n";
   std::cerr << line.str();
 }
 
@@ -256,13 +260,16 @@ void BridgeSession::send_plan(const planner::CavPlan* plan, double sim_time_s) {
     m.lane_command = plan->u_l;
     const auto& states = plan->intention.states;
     for (std::size_t k = 0; k < states.size() && k < kMaxPlanPoints; ++k) {
-      m.trajectory.push_back({static_cast<double>(k) * plan->intention.dt_s, {states[k](0), states[k](3)}, states[k](1)});
+      m.trajectory.push_back(
+          {static_cast<double>(k) * plan->intention.dt_s, {states[k](0), states[k](3)}, states[k](1)});
     }
     m.lane_change_end = lane_change_end(plan->intention);
   }
   const SendResult sent = command_sender_->send(command_encoder_->encode(m, wall_clock_s()));
-  if (sent.status == SendStatus::kSent) ++commands_sent_;
-  else ++command_send_failures_;
+  if (sent.status == SendStatus::kSent)
+    ++commands_sent_;
+  else
+    ++command_send_failures_;
 }
 
 nlohmann::json BridgeSession::latency_split_json() const {
@@ -284,7 +291,8 @@ nlohmann::json BridgeSession::summary() const {
   if (decoder_) {
     for (int status = 0; status <= static_cast<int>(DecodeStatus::kTooManySenders); ++status) {
       const auto s = static_cast<DecodeStatus>(status);
-      if (s != DecodeStatus::kOk && decoder_->counters().count(s) > 0) drops[to_string(s)] = decoder_->counters().count(s);
+      if (s != DecodeStatus::kOk && decoder_->counters().count(s) > 0)
+        drops[to_string(s)] = decoder_->counters().count(s);
     }
   }
   // The bridge's own checks, every reason listed (zeros too); gpsd's reports

@@ -42,8 +42,7 @@ ObdChannel::ObdChannel(ObdChannelOptions options)
   if (!options_.log_file.empty()) {
     log_stream_.open(options_.log_file, std::ios::out | std::ios::trunc);
     if (!log_stream_) {
-      throw core::InputError(options_.log_file + ": field '--obd-log': cannot write it (" + std::strerror(errno) +
-                             ")");
+      throw core::InputError(options_.log_file + ": field '--obd-log': cannot write it (" + std::strerror(errno) + ")");
     }
     log_ = std::make_unique<obd::ObdCsvWriter>(log_stream_);
   }
@@ -73,8 +72,8 @@ bool ObdChannel::wait_for_every_pid(double max_wait_s, std::optional<double> aft
     for (auto it = readings_.rbegin(); it != readings_.rend() && (!after_s || it->t_s > *after_s); ++it) {
       seen.insert(it->pid);
     }
-    const bool all = !polled.empty() && std::all_of(polled.begin(), polled.end(),
-                                                    [&](std::uint8_t p) { return seen.count(p) > 0; });
+    const bool all =
+        !polled.empty() && std::all_of(polled.begin(), polled.end(), [&](std::uint8_t p) { return seen.count(p) > 0; });
     if (all) return true;
     if (clock_s() >= give_up_s) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -100,10 +99,8 @@ nlohmann::json ObdChannel::summary(const ObdStretch& stretch, std::optional<doub
   out["cutoff_s"] = f.cutoff_s;
   const obd::ReaderStats stats = poller_.stats();
   out["model_fuel_g"] = model_fuel_g ? nlohmann::json(*model_fuel_g) : nlohmann::json(nullptr);
-  out["stretch"] = {{"clock", "CLOCK_MONOTONIC"},
-                    {"start_s", stretch.start_s},
-                    {"stop_s", stretch.stop_s},
-                    {"ends", stretch.ends}};
+  out["stretch"] = {
+      {"clock", "CLOCK_MONOTONIC"}, {"start_s", stretch.start_s}, {"stop_s", stretch.stop_s}, {"ends", stretch.ends}};
   out["device"] = options_.device.path;
   out["baud"] = options_.device.baud;
   out["log"] = options_.log_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(options_.log_file);
@@ -121,7 +118,8 @@ nlohmann::json ObdChannel::summary(const ObdStretch& stretch, std::optional<doub
 std::optional<ObdChannelOptions> obd_channel_options(const std::optional<std::string>& device,
                                                      const std::optional<std::string>& log_file) {
   if (!device) {
-    if (log_file) throw core::InputError("command line: field '--obd-log': needs --obd DEV[:BAUD] (the adapter to log)");
+    if (log_file)
+      throw core::InputError("command line: field '--obd-log': needs --obd DEV[:BAUD] (the adapter to log)");
     return std::nullopt;
   }
   std::string error;
@@ -152,8 +150,8 @@ ObdStretch ego_stretch(const nlohmann::json& summary, const std::string& ego, do
           reached ? "the ego reached its end" : "the run ended before the ego reached its end"};
 }
 
-void finish_obd_channel(ObdChannel& channel, const ObdStretch& stretch, const std::string& ego,
-                        nlohmann::json& summary, const std::filesystem::path& summary_file, std::ostream& out) {
+void finish_obd_channel(ObdChannel& channel, const ObdStretch& stretch, const std::string& ego, nlohmann::json& summary,
+                        const std::filesystem::path& summary_file, std::ostream& out) {
   channel.wait_for_every_pid(obd::ObdFuelOptions{}.max_gap_s, stretch.stop_s);
   channel.stop();
   summary["vil"]["obd"] = channel.summary(stretch, summary["vehicles"][ego]["energy_g"].get<double>());

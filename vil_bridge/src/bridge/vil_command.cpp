@@ -18,18 +18,24 @@ const std::vector<core::OptionSpec>& vil_options() {
   static const std::vector<core::OptionSpec> specs = {
       {"--scenario", "FILE", "scenario YAML file (default: sumo_nets/scenarios/paper_1.yaml)"},
       {"--ego", "ID", "the CAV the real car drives (default: cav1, the paper's ego)"},
-      {"--source", "URL", "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT (TPV reports)"},
+      {"--source", "URL",
+       "the car's poses: udp://ADDR:PORT (listen; authenticated stream,\nvil_bridge/PROTOCOL.md) or gpsd://HOST:PORT "
+       "(TPV reports)"},
       {"--key-file", "FILE", "shared HMAC-SHA256 key (hex) of the UDP poses and the commands"},
       {"--command-to", "URL", "udp://ADDR:PORT where the car takes its commands (default: none)"},
-      {"--clock", "POLICY", "the fixes' times: auto (default; estimate the source clock's offset\nfrom the stream), fix (trust them), receive (stamp on arrival)"},
+      {"--clock", "POLICY",
+       "the fixes' times: auto (default; estimate the source clock's offset\nfrom the stream), fix (trust them), "
+       "receive (stamp on arrival)"},
       {"--planner", "NAME", "gnep (default)"},
       {"--seed", "N", "seed of the ghost vehicles' noise and SUMO (default: 1)"},
       {"--max-time", "S", "stop after S simulated (= wall) seconds (default: the scenario's)"},
-      {"--obd", "DEV[:BAUD]", "the car's ELM327 OBD-II adapter, a tty (default 38400 baud): its measured\n"
-                              "fuel over the stretch of (17) goes into summary.json vil.obd (vil_bridge/OBD.md)"},
+      {"--obd", "DEV[:BAUD]",
+       "the car's ELM327 OBD-II adapter, a tty (default 38400 baud): its measured\n"
+       "fuel over the stretch of (17) goes into summary.json vil.obd (vil_bridge/OBD.md)"},
       {"--obd-log", "FILE", "with --obd: the readings as CSV (time_s,pid,value), for gnep-cosim obd-fuel"},
-      {"--neighbours", "", "also write DIR/neighbours.csv: per planning solve, each CAV's neighbours and\n"
-                           "whether it planned against their shared intention or their prediction"},
+      {"--neighbours", "",
+       "also write DIR/neighbours.csv: per planning solve, each CAV's neighbours and\n"
+       "whether it planned against their shared intention or their prediction"},
       {"--out", "DIR", "output directory (required)"},
       {"--quiet", "", "no progress lines"},
       {"--help", "", "this text"},
@@ -91,7 +97,7 @@ int vil_command(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < cavs; ++i) known |= cosim::cav_id(i) == ego;
   if (!known) {
     throw core::field_error("command line", "--ego", "a CAV of the scenario, cav1 ... cav" + std::to_string(cavs),
-                             "'" + ego + "'");
+                            "'" + ego + "'");
   }
 
   std::optional<ObdChannelOptions> obd_opts = obd_channel_options(parsed.get("--obd"), parsed.get("--obd-log"));
@@ -141,9 +147,10 @@ int vil_command(const std::vector<std::string>& args) {
   std::cout << "vil: " << ego << (v["reached_end"].get<bool>() ? " reached its end" : " did NOT reach its end")
             << ", energy " << v["energy_g"] << " g; poses accepted " << summary["vil"]["poses_accepted"]
             << ", latency p50 " << summary["vil"]["latency_ms_p50"] << " ms, p99 " << summary["vil"]["latency_ms_p99"]
-            << " ms; steps overrun " << summary["vil"]["step_overruns"] << " (worst " << summary["vil"]["worst_overrun_ms"]
-            << " ms); collisions sumo " << summary["collisions"]["sumo"] << ", geometric "
-            << summary["collisions"]["geometric"] << "\nvil: wrote " << (run.out_dir / "summary.json").string() << "\n";
+            << " ms; steps overrun " << summary["vil"]["step_overruns"] << " (worst "
+            << summary["vil"]["worst_overrun_ms"] << " ms); collisions sumo " << summary["collisions"]["sumo"]
+            << ", geometric " << summary["collisions"]["geometric"] << "\nvil: wrote "
+            << (run.out_dir / "summary.json").string() << "\n";
   return 0;
 }
 

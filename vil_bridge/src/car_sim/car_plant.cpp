@@ -36,16 +36,14 @@ CarPlant::CarPlant(const CarPlantOptions& options, const tracker::VehicleState& 
 
 void CarPlant::step(double acceleration_command_mps2, double steering_rate_radps) {
   const double dt = options_.step_s;
-  steering_rad_ = std::clamp(steering_rad_ + steering_rate_radps * dt, options_.steering_min_rad,
-                             options_.steering_max_rad);
+  steering_rad_ =
+      std::clamp(steering_rad_ + steering_rate_radps * dt, options_.steering_min_rad, options_.steering_max_rad);
   state_ = tracker::rk4_step(options_.model, state_, {acceleration_command_mps2, steering_rad_}, dt);
   if (!noise_.is_zero()) state_ = tracker::VehicleState::from_vector(state_.to_vector() + noise_.sample());
   state_.v = std::max(0.0, state_.v);
   ++steps_;
 }
 
-tracker::NmpcState CarPlant::measured() const {
-  return {state_.x, state_.y, state_.theta, state_.v, steering_rad_};
-}
+tracker::NmpcState CarPlant::measured() const { return {state_.x, state_.y, state_.theta, state_.v, steering_rad_}; }
 
 }  // namespace gnep::vil::car_sim

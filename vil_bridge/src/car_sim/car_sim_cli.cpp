@@ -35,14 +35,18 @@ const std::vector<core::OptionSpec>& options() {
       {"--lane-width", "M", "lane width in metres (default 3.2)"},
       {"--idle-timeout", "S", "stop after S seconds without a valid command once started (default 5)"},
       {"--max-time", "S", "stop after S seconds in all (default 600)"},
-      {"--obd-pty", "PATH", "emulate the car's ELM327 OBD-II adapter on a pty linked at PATH (MAF, lambda,\n"
-                            "load, speed, rpm from the car's (17) fuel; gnep-cosim vil --obd PATH reads it)"},
-      {"--fuel-log", "FILE", "the car's own drive and (17) fuel, CSV on the monotonic clock\n"
-                             "(time_s,speed_mps,accel_mps2,fuel_rate_g_per_s,fuel_g)"},
-      {"--truth-log", "FILE", "the car's true pose after every plant step, CSV on the wall clock\n"
-                              "(CLOCK_REALTIME): wall_time_s,x_m,y_m,heading_rad,speed_mps,s_m,l_lanes"},
-      {"--pose-gap", "START,LENGTH", "send no pose from START s after the start (the first command) for\n"
-                                     "LENGTH s, while driving on: a localisation outage, for tests"},
+      {"--obd-pty", "PATH",
+       "emulate the car's ELM327 OBD-II adapter on a pty linked at PATH (MAF, lambda,\n"
+       "load, speed, rpm from the car's (17) fuel; gnep-cosim vil --obd PATH reads it)"},
+      {"--fuel-log", "FILE",
+       "the car's own drive and (17) fuel, CSV on the monotonic clock\n"
+       "(time_s,speed_mps,accel_mps2,fuel_rate_g_per_s,fuel_g)"},
+      {"--truth-log", "FILE",
+       "the car's true pose after every plant step, CSV on the wall clock\n"
+       "(CLOCK_REALTIME): wall_time_s,x_m,y_m,heading_rad,speed_mps,s_m,l_lanes"},
+      {"--pose-gap", "START,LENGTH",
+       "send no pose from START s after the start (the first command) for\n"
+       "LENGTH s, while driving on: a localisation outage, for tests"},
       {"--help", "", "this text"},
   };
   return list;
@@ -125,15 +129,18 @@ CarSimCommandLine parse_car_sim_command_line(const std::vector<std::string>& arg
   c.commands_on = parse_udp_address(*parsed.get("--commands-on"), "command line (--commands-on)");
   file_name(parsed, "--key-file", c.key_file);
   if (auto v = parsed.get("--sender-id")) {
-    c.sender_id = static_cast<std::uint32_t>(
-        core::parse_count("--sender-id", *v, 0, std::numeric_limits<std::uint32_t>::max()));
+    c.sender_id =
+        static_cast<std::uint32_t>(core::parse_count("--sender-id", *v, 0, std::numeric_limits<std::uint32_t>::max()));
   }
-  if (auto v = parsed.get("--seed")) c.seed = core::parse_count("--seed", *v, 0, std::numeric_limits<std::uint64_t>::max());
+  if (auto v = parsed.get("--seed"))
+    c.seed = core::parse_count("--seed", *v, 0, std::numeric_limits<std::uint64_t>::max());
   if (auto v = parsed.get("--pose-rate-hz")) c.pose_rate_hz = core::parse_real("--pose-rate-hz", *v, 0.0, 100.0, true);
   if (auto v = parsed.get("--road-origin")) c.road.origin = point("--road-origin", *v);
-  if (auto v = parsed.get("--road-heading-deg")) c.road.heading_deg = core::parse_real("--road-heading-deg", *v, -360.0, 360.0);
+  if (auto v = parsed.get("--road-heading-deg"))
+    c.road.heading_deg = core::parse_real("--road-heading-deg", *v, -360.0, 360.0);
   if (auto v = parsed.get("--lane-width")) c.road.lane_width_m = core::parse_real("--lane-width", *v, 0.0, 10.0, true);
-  if (auto v = parsed.get("--idle-timeout")) c.idle_timeout_s = core::parse_real("--idle-timeout", *v, 0.0, 86400.0, true);
+  if (auto v = parsed.get("--idle-timeout"))
+    c.idle_timeout_s = core::parse_real("--idle-timeout", *v, 0.0, 86400.0, true);
   if (auto v = parsed.get("--max-time")) c.max_time_s = core::parse_real("--max-time", *v, 0.0, 1e6, true);
   if (auto v = parsed.get("--pose-gap")) c.pose_gap = pose_gap("--pose-gap", *v);
   file_name(parsed, "--obd-pty", c.obd_pty);

@@ -25,10 +25,14 @@ const CarSimCoreOptions& validated(const CarSimCoreOptions& options) {
 
 const char* to_string(CommandOutcome outcome) {
   switch (outcome) {
-    case CommandOutcome::kStarted: return "Started";
-    case CommandOutcome::kUsed: return "Used";
-    case CommandOutcome::kKeptLastPlan: return "KeptLastPlan";
-    case CommandOutcome::kRejected: return "Rejected";
+    case CommandOutcome::kStarted:
+      return "Started";
+    case CommandOutcome::kUsed:
+      return "Used";
+    case CommandOutcome::kKeptLastPlan:
+      return "KeptLastPlan";
+    case CommandOutcome::kRejected:
+      return "Rejected";
   }
   return "?";
 }
@@ -147,8 +151,6 @@ PoseMeasurement CarSimCore::pose() const {
   return pose;
 }
 
-core::RoadPose CarSimCore::road_position() const {
-  return road_.to_road({plant_->state().x, plant_->state().y});
-}
+core::RoadPose CarSimCore::road_position() const { return road_.to_road({plant_->state().x, plant_->state().y}); }
 
 }  // namespace gnep::vil::car_sim

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ostream>
 #include <memory>
+#include <ostream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -50,9 +50,12 @@ double percentile_or_zero(std::vector<double> values, double p) {
 
 const char* to_string(StopReason reason) {
   switch (reason) {
-    case StopReason::kIdleTimeout: return "idle timeout";
-    case StopReason::kMaxTime: return "max time";
-    case StopReason::kSignal: return "signal";
+    case StopReason::kIdleTimeout:
+      return "idle timeout";
+    case StopReason::kMaxTime:
+      return "max time";
+    case StopReason::kSignal:
+      return "signal";
   }
   return "?";
 }
@@ -95,8 +98,8 @@ CarSimReport run_car_sim(const CarSimOptions& config, const volatile std::sig_at
   CarSimReport report;
   report.idle_timeout_s = config.idle_timeout_s;
   report.max_time_s = config.max_time_s;
-  log << "gnep-car-sim: waiting for the first command on " << receiver.local_address().to_string()
-      << "; poses go to " << config.poses_to.to_string() << " as sender " << config.sender_id << "\n"
+  log << "gnep-car-sim: waiting for the first command on " << receiver.local_address().to_string() << "; poses go to "
+      << config.poses_to.to_string() << " as sender " << config.sender_id << "\n"
       << std::flush;
 
   const double pose_period_s = 1.0 / config.pose_rate_hz;
@@ -124,8 +127,10 @@ CarSimReport run_car_sim(const CarSimOptions& config, const volatile std::sig_at
       report.reason = StopReason::kIdleTimeout;
       break;
     }
-    if (core.started()) core.advance_to(now);
-    else drive.record(now, 0.0, 0.0);  // idling at standstill
+    if (core.started())
+      core.advance_to(now);
+    else
+      drive.record(now, 0.0, 0.0);  // idling at standstill
 
     datagrams.clear();
     receiver.receive_pending(datagrams);
@@ -156,9 +161,8 @@ CarSimReport run_car_sim(const CarSimOptions& config, const volatile std::sig_at
         const PoseMeasurement pose = core.pose();
         const core::RoadPose at = core.road_position();
         log << "gnep-car-sim: started at s " << fixed(at.s_m, 2) << " m, l " << fixed(at.l_lanes, 2) << " (x "
-            << fixed(pose.net.x_m, 2) << ", y " << fixed(pose.net.y_m, 2) << "), speed "
-            << fixed(*pose.speed_mps, 2) << " m/s"
-            << (command.pose_stream_stale ? "; the bridge sees the pose stream as stale (no pose yet)" : "")
+            << fixed(pose.net.x_m, 2) << ", y " << fixed(pose.net.y_m, 2) << "), speed " << fixed(*pose.speed_mps, 2)
+            << " m/s" << (command.pose_stream_stale ? "; the bridge sees the pose stream as stale (no pose yet)" : "")
             << "\n";
         next_pose_s = core.plant_time_s();
         started_s = core.plant_time_s();
@@ -231,8 +235,8 @@ std::string format_summary(const CarSimReport& r) {
       << (r.poses_withheld > 0 ? "; poses withheld (--pose-gap) " + std::to_string(r.poses_withheld) : "")
       << "; commands received " << r.commands_received << " (used " << r.core.commands_used << ", stale "
       << r.core.commands_stale << ", rejected " << r.core.commands_rejected << ")"
-      << "; command decoder: " << r.command_counters.summary() << "; NMPC solves " << r.core.solve_times_s.size() << " ("
-      << tracker::to_string(r.nmpc_backend) << ", without solution " << r.core.nmpc_not_converged << ", errors "
+      << "; command decoder: " << r.command_counters.summary() << "; NMPC solves " << r.core.solve_times_s.size()
+      << " (" << tracker::to_string(r.nmpc_backend) << ", without solution " << r.core.nmpc_not_converged << ", errors "
       << r.core.control_errors << ")"
       << ", solve time p50 " << fixed(1e3 * percentile_or_zero(r.core.solve_times_s, 50.0), 2) << " ms, p99 "
       << fixed(1e3 * percentile_or_zero(r.core.solve_times_s, 99.0), 2) << " ms, max "

@@ -20,8 +20,7 @@ std::vector<double> derive_lane_commands(int lane_command, const std::vector<dou
   if (lane.size() < 2) throw std::invalid_argument("derive_lane_commands: expected at least 2 lane positions");
   const int steps = static_cast<int>(lane.size()) - 1;  // T
   const double current = lane_command;
-  const double target =
-      std::round(lane_change_end ? lane_change_end->l_or_y : lane.back());
+  const double target = std::round(lane_change_end ? lane_change_end->l_or_y : lane.back());
   std::vector<double> commands(steps, current);
   int switch_step = -1;
   if (target != current) {
@@ -50,8 +49,8 @@ ConvertedPlan command_to_plan(const CommandMessage& command, const PlanConversio
   if (points.empty()) throw std::invalid_argument("trajectory: expected at least 1 point, got none");
   for (std::size_t i = 0; i < points.size(); ++i) {
     const PlanPoint& p = points[i];
-    if (!std::isfinite(p.time_offset_s) || !std::isfinite(p.position.s_or_x_m) ||
-        !std::isfinite(p.position.l_or_y) || !std::isfinite(p.speed_mps)) {
+    if (!std::isfinite(p.time_offset_s) || !std::isfinite(p.position.s_or_x_m) || !std::isfinite(p.position.l_or_y) ||
+        !std::isfinite(p.speed_mps)) {
       throw std::invalid_argument("trajectory[" + std::to_string(i) + "]: expected finite values");
     }
     if (i > 0 && !(p.time_offset_s > points[i - 1].time_offset_s)) {

@@ -43,25 +43,38 @@ double monotonic_now_s() {
 
 const char* to_string(ReaderState state) {
   switch (state) {
-    case ReaderState::kClosed: return "Closed";
-    case ReaderState::kNeedsInit: return "NeedsInit";
-    case ReaderState::kNeedsDiscovery: return "NeedsDiscovery";
-    case ReaderState::kPolling: return "Polling";
+    case ReaderState::kClosed:
+      return "Closed";
+    case ReaderState::kNeedsInit:
+      return "NeedsInit";
+    case ReaderState::kNeedsDiscovery:
+      return "NeedsDiscovery";
+    case ReaderState::kPolling:
+      return "Polling";
   }
   return "Unknown";
 }
 
 const char* to_string(PollStep step) {
   switch (step) {
-    case PollStep::kWaiting: return "Waiting";
-    case PollStep::kOpened: return "Opened";
-    case PollStep::kOpenFailed: return "OpenFailed";
-    case PollStep::kInitialised: return "Initialised";
-    case PollStep::kInitFailed: return "InitFailed";
-    case PollStep::kDiscovered: return "Discovered";
-    case PollStep::kDiscoveryFailed: return "DiscoveryFailed";
-    case PollStep::kQueried: return "Queried";
-    case PollStep::kDeviceLost: return "DeviceLost";
+    case PollStep::kWaiting:
+      return "Waiting";
+    case PollStep::kOpened:
+      return "Opened";
+    case PollStep::kOpenFailed:
+      return "OpenFailed";
+    case PollStep::kInitialised:
+      return "Initialised";
+    case PollStep::kInitFailed:
+      return "InitFailed";
+    case PollStep::kDiscovered:
+      return "Discovered";
+    case PollStep::kDiscoveryFailed:
+      return "DiscoveryFailed";
+    case PollStep::kQueried:
+      return "Queried";
+    case PollStep::kDeviceLost:
+      return "DeviceLost";
   }
   return "Unknown";
 }
@@ -85,10 +98,14 @@ PollResult Elm327Reader::poll_once() {
     return r;
   }
   switch (state_) {
-    case ReaderState::kClosed: return open_device();
-    case ReaderState::kNeedsInit: return initialise();
-    case ReaderState::kNeedsDiscovery: return discover();
-    case ReaderState::kPolling: return query_next();
+    case ReaderState::kClosed:
+      return open_device();
+    case ReaderState::kNeedsInit:
+      return initialise();
+    case ReaderState::kNeedsDiscovery:
+      return discover();
+    case ReaderState::kPolling:
+      return query_next();
   }
   return {};
 }
@@ -144,9 +161,9 @@ Elm327Reader::Exchange Elm327Reader::exchange(std::string_view command, double t
   line += '\r';
   ex.io = port_.write_all(line, timeout_s);
   if (ex.io != IoStatus::kOk) return ex;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(timeout_s));
+  const auto deadline =
+      std::chrono::steady_clock::now() +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_s));
   for (;;) {
     if (auto reply = assembler_.take_reply()) {
       ex.t_s = clock_();
@@ -229,8 +246,7 @@ void Elm327Reader::note_flags(const ReplyFlags& flags) {
 
 // nullopt on failure, with *failure filled in (the state already changed
 // where the failure calls for it).
-std::optional<std::uint32_t> Elm327Reader::read_bitmap(std::uint8_t bitmap_pid, double timeout_s,
-                                                        PollResult* failure) {
+std::optional<std::uint32_t> Elm327Reader::read_bitmap(std::uint8_t bitmap_pid, double timeout_s, PollResult* failure) {
   const Exchange ex = exchange(pid_request(bitmap_pid), timeout_s);
   if (ex.cancelled) {
     *failure = PollResult{};

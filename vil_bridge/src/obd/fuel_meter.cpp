@@ -21,20 +21,28 @@ double rate_at(const ObdFuelMeter::RatePoint& a, const ObdFuelMeter::RatePoint& 
 
 const char* to_string(ObdFuelStatus status) {
   switch (status) {
-    case ObdFuelStatus::kOk: return "Ok";
-    case ObdFuelStatus::kGaps: return "Gaps";
-    case ObdFuelStatus::kIncomplete: return "Incomplete";
-    case ObdFuelStatus::kNoData: return "NoData";
+    case ObdFuelStatus::kOk:
+      return "Ok";
+    case ObdFuelStatus::kGaps:
+      return "Gaps";
+    case ObdFuelStatus::kIncomplete:
+      return "Incomplete";
+    case ObdFuelStatus::kNoData:
+      return "NoData";
   }
   return "Unknown";
 }
 
 const char* to_string(FeedResult result) {
   switch (result) {
-    case FeedResult::kAccepted: return "Accepted";
-    case FeedResult::kUnused: return "Unused";
-    case FeedResult::kOutOfOrder: return "OutOfOrder";
-    case FeedResult::kImplausible: return "Implausible";
+    case FeedResult::kAccepted:
+      return "Accepted";
+    case FeedResult::kUnused:
+      return "Unused";
+    case FeedResult::kOutOfOrder:
+      return "OutOfOrder";
+    case FeedResult::kImplausible:
+      return "Implausible";
   }
   return "Unknown";
 }
@@ -48,10 +56,14 @@ bool ObdFuelMeter::needs(Input input) const {
 
 std::optional<ObdFuelMeter::Input> ObdFuelMeter::input_of(std::uint8_t pid) const {
   switch (pid) {
-    case pid::kMafRate: return kMaf;
-    case pid::kEngineLoad: return kLoad;
-    case pid::kVehicleSpeed: return kSpeed;
-    default: break;
+    case pid::kMafRate:
+      return kMaf;
+    case pid::kEngineLoad:
+      return kLoad;
+    case pid::kVehicleSpeed:
+      return kSpeed;
+    default:
+      break;
   }
   if (needs(kLambda) && pid == lambda_source_.pid) return kLambda;
   return std::nullopt;
@@ -86,9 +98,9 @@ FeedResult ObdFuelMeter::feed(const ObdReading& reading) {
   }
   ever_seen_[*input] = true;
   ++samples_;
-  const double last_queued = pending_.empty() ? (points_.empty() ? -std::numeric_limits<double>::infinity()
-                                                                 : points_.back().t_s)
-                                              : pending_.back();
+  const double last_queued = pending_.empty()
+                                 ? (points_.empty() ? -std::numeric_limits<double>::infinity() : points_.back().t_s)
+                                 : pending_.back();
   if (reading.t_s > last_queued) pending_.push_back(reading.t_s);
   evaluate_ready();
   return FeedResult::kAccepted;
@@ -199,10 +211,14 @@ ObdFuelSummary ObdFuelMeter::summary() const {
   }
   const bool reaches_end = !stop_s_ || points_.back().t_s >= *stop_s_;
   if (!reaches_end) add_gap(hi - std::max(points_.back().t_s, lo));
-  if (out.covered_s <= 0.0) out.status = ObdFuelStatus::kNoData;
-  else if (!reaches_end) out.status = ObdFuelStatus::kIncomplete;
-  else if (out.gap_s > 0.0) out.status = ObdFuelStatus::kGaps;
-  else out.status = ObdFuelStatus::kOk;
+  if (out.covered_s <= 0.0)
+    out.status = ObdFuelStatus::kNoData;
+  else if (!reaches_end)
+    out.status = ObdFuelStatus::kIncomplete;
+  else if (out.gap_s > 0.0)
+    out.status = ObdFuelStatus::kGaps;
+  else
+    out.status = ObdFuelStatus::kOk;
   return out;
 }
 

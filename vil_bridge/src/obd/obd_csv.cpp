@@ -47,10 +47,14 @@ std::optional<std::uint8_t> parse_pid(const std::string& text) {
   unsigned v = 0;
   for (char c : digits) {
     v *= 16;
-    if (c >= '0' && c <= '9') v += static_cast<unsigned>(c - '0');
-    else if (c >= 'a' && c <= 'f') v += static_cast<unsigned>(c - 'a' + 10);
-    else if (c >= 'A' && c <= 'F') v += static_cast<unsigned>(c - 'A' + 10);
-    else return std::nullopt;
+    if (c >= '0' && c <= '9')
+      v += static_cast<unsigned>(c - '0');
+    else if (c >= 'a' && c <= 'f')
+      v += static_cast<unsigned>(c - 'a' + 10);
+    else if (c >= 'A' && c <= 'F')
+      v += static_cast<unsigned>(c - 'A' + 10);
+    else
+      return std::nullopt;
   }
   return static_cast<std::uint8_t>(v);
 }
@@ -78,7 +82,9 @@ struct RowParse {
 };
 
 RowParse parse_row(const std::string& t, double last_t) {
-  const auto bad = [](const std::string& field, const std::string& message) { return RowParse{std::nullopt, field, message}; };
+  const auto bad = [](const std::string& field, const std::string& message) {
+    return RowParse{std::nullopt, field, message};
+  };
   const auto f = split_fields(t);
   if (f.size() != 3) {
     return bad("row", "expected 3 fields (" + std::string(kObdCsvHeader) + "), got " + std::to_string(f.size()));

@@ -65,8 +65,10 @@ std::optional<ParsedArgs> parse_args(const std::vector<std::string>& args, std::
       }
       const std::string& v = args[++i];
       if (a == "--lambda") {
-        if (v == "commanded") out.request.lambda_preference = LambdaPreference::kCommandedFirst;
-        else if (v == "wideband") out.request.lambda_preference = LambdaPreference::kWidebandFirst;
+        if (v == "commanded")
+          out.request.lambda_preference = LambdaPreference::kCommandedFirst;
+        else if (v == "wideband")
+          out.request.lambda_preference = LambdaPreference::kWidebandFirst;
         else {
           *error = "option --lambda: expected 'commanded' or 'wideband', got '" + v + "'";
           return std::nullopt;
@@ -78,10 +80,14 @@ std::optional<ParsedArgs> parse_args(const std::vector<std::string>& args, std::
         *error = "option " + a + ": expected a number, got '" + v + "'";
         return std::nullopt;
       }
-      if (a == "--start") out.request.start_s = *x;
-      else if (a == "--stop") out.request.stop_s = *x;
-      else if (a == "--dfco-load-pct" && *x >= 0.0 && *x <= 100.0) out.request.params.dfco_load_max_pct = *x;
-      else if (a == "--max-gap" && *x > 0.0) out.request.options.max_gap_s = *x;
+      if (a == "--start")
+        out.request.start_s = *x;
+      else if (a == "--stop")
+        out.request.stop_s = *x;
+      else if (a == "--dfco-load-pct" && *x >= 0.0 && *x <= 100.0)
+        out.request.params.dfco_load_max_pct = *x;
+      else if (a == "--max-gap" && *x > 0.0)
+        out.request.options.max_gap_s = *x;
       else if (a == "--dfco-load-pct" || a == "--max-gap") {
         *error = "option " + a + ": value " + v + " is out of range";
         return std::nullopt;

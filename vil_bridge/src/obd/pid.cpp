@@ -17,13 +17,20 @@ int wideband_sensor(std::uint8_t p) {
 
 const char* to_string(Quantity quantity) {
   switch (quantity) {
-    case Quantity::kBitmap: return "Bitmap";
-    case Quantity::kEngineLoad: return "EngineLoad";
-    case Quantity::kEngineRpm: return "EngineRpm";
-    case Quantity::kVehicleSpeed: return "VehicleSpeed";
-    case Quantity::kMafRate: return "MafRate";
-    case Quantity::kLambda: return "Lambda";
-    case Quantity::kUnknown: return "Unknown";
+    case Quantity::kBitmap:
+      return "Bitmap";
+    case Quantity::kEngineLoad:
+      return "EngineLoad";
+    case Quantity::kEngineRpm:
+      return "EngineRpm";
+    case Quantity::kVehicleSpeed:
+      return "VehicleSpeed";
+    case Quantity::kMafRate:
+      return "MafRate";
+    case Quantity::kLambda:
+      return "Lambda";
+    case Quantity::kUnknown:
+      return "Unknown";
   }
   return "Unknown";
 }
@@ -41,11 +48,16 @@ Quantity quantity_of(std::uint8_t p) {
   if (is_bitmap_pid(p)) return Quantity::kBitmap;
   if (is_wideband_lambda_pid(p) || p == pid::kCommandedEquivalenceRatio) return Quantity::kLambda;
   switch (p) {
-    case pid::kEngineLoad: return Quantity::kEngineLoad;
-    case pid::kEngineRpm: return Quantity::kEngineRpm;
-    case pid::kVehicleSpeed: return Quantity::kVehicleSpeed;
-    case pid::kMafRate: return Quantity::kMafRate;
-    default: return Quantity::kUnknown;
+    case pid::kEngineLoad:
+      return Quantity::kEngineLoad;
+    case pid::kEngineRpm:
+      return Quantity::kEngineRpm;
+    case pid::kVehicleSpeed:
+      return Quantity::kVehicleSpeed;
+    case pid::kMafRate:
+      return Quantity::kMafRate;
+    default:
+      return Quantity::kUnknown;
   }
 }
 
@@ -53,11 +65,14 @@ std::size_t data_length(std::uint8_t p) {
   if (is_bitmap_pid(p) || is_wideband_lambda_pid(p)) return 4;
   switch (p) {
     case pid::kEngineLoad:
-    case pid::kVehicleSpeed: return 1;
+    case pid::kVehicleSpeed:
+      return 1;
     case pid::kEngineRpm:
     case pid::kMafRate:
-    case pid::kCommandedEquivalenceRatio: return 2;
-    default: return 0;
+    case pid::kCommandedEquivalenceRatio:
+      return 2;
+    default:
+      return 0;
   }
 }
 
@@ -65,24 +80,36 @@ std::optional<double> decode_value(std::uint8_t p, const std::vector<std::uint8_
   const std::size_t n = data_length(p);
   if (n == 0 || d.size() < n) return std::nullopt;
   switch (quantity_of(p)) {
-    case Quantity::kEngineLoad: return d[0] * 100.0 / 255.0;
-    case Quantity::kEngineRpm: return word(d) / 4.0;
-    case Quantity::kVehicleSpeed: return static_cast<double>(d[0]);
-    case Quantity::kMafRate: return word(d) / 100.0;
+    case Quantity::kEngineLoad:
+      return d[0] * 100.0 / 255.0;
+    case Quantity::kEngineRpm:
+      return word(d) / 4.0;
+    case Quantity::kVehicleSpeed:
+      return static_cast<double>(d[0]);
+    case Quantity::kMafRate:
+      return word(d) / 100.0;
     // 0x44 and the wideband PIDs scale A,B alike: 2/65536 per count.
-    case Quantity::kLambda: return word(d) * 2.0 / 65536.0;
-    default: return std::nullopt;
+    case Quantity::kLambda:
+      return word(d) * 2.0 / 65536.0;
+    default:
+      return std::nullopt;
   }
 }
 
 std::optional<std::pair<double, double>> value_range(std::uint8_t p) {
   switch (quantity_of(p)) {
-    case Quantity::kEngineLoad: return std::make_pair(0.0, 100.0);
-    case Quantity::kEngineRpm: return std::make_pair(0.0, 65535.0 / 4.0);
-    case Quantity::kVehicleSpeed: return std::make_pair(0.0, 255.0);
-    case Quantity::kMafRate: return std::make_pair(0.0, 65535.0 / 100.0);
-    case Quantity::kLambda: return std::make_pair(0.0, 65535.0 * 2.0 / 65536.0);
-    default: return std::nullopt;
+    case Quantity::kEngineLoad:
+      return std::make_pair(0.0, 100.0);
+    case Quantity::kEngineRpm:
+      return std::make_pair(0.0, 65535.0 / 4.0);
+    case Quantity::kVehicleSpeed:
+      return std::make_pair(0.0, 255.0);
+    case Quantity::kMafRate:
+      return std::make_pair(0.0, 65535.0 / 100.0);
+    case Quantity::kLambda:
+      return std::make_pair(0.0, 65535.0 * 2.0 / 65536.0);
+    default:
+      return std::nullopt;
   }
 }
 
@@ -103,15 +130,24 @@ std::string pid_label(std::uint8_t p) {
     return "lambda_o2s" + std::to_string(wideband_sensor(p)) + "_" + kind;
   }
   switch (p) {
-    case pid::kSupported01To20: return "supported_01_20";
-    case pid::kSupported21To40: return "supported_21_40";
-    case pid::kSupported41To60: return "supported_41_60";
-    case pid::kEngineLoad: return "load";
-    case pid::kEngineRpm: return "rpm";
-    case pid::kVehicleSpeed: return "speed";
-    case pid::kMafRate: return "maf";
-    case pid::kCommandedEquivalenceRatio: return "lambda_commanded";
-    default: return "pid_" + pid_hex(p);
+    case pid::kSupported01To20:
+      return "supported_01_20";
+    case pid::kSupported21To40:
+      return "supported_21_40";
+    case pid::kSupported41To60:
+      return "supported_41_60";
+    case pid::kEngineLoad:
+      return "load";
+    case pid::kEngineRpm:
+      return "rpm";
+    case pid::kVehicleSpeed:
+      return "speed";
+    case pid::kMafRate:
+      return "maf";
+    case pid::kCommandedEquivalenceRatio:
+      return "lambda_commanded";
+    default:
+      return "pid_" + pid_hex(p);
   }
 }
 
@@ -131,9 +167,12 @@ std::vector<std::uint8_t> SupportedPids::list() const {
 
 std::string to_string(const LambdaSource& source) {
   switch (source.kind) {
-    case LambdaSourceKind::kCommanded: return "commanded (" + pid_hex(source.pid) + ")";
-    case LambdaSourceKind::kWideband: return "wideband (" + pid_hex(source.pid) + ")";
-    case LambdaSourceKind::kAssumedStoichiometric: return "assumed stoichiometric";
+    case LambdaSourceKind::kCommanded:
+      return "commanded (" + pid_hex(source.pid) + ")";
+    case LambdaSourceKind::kWideband:
+      return "wideband (" + pid_hex(source.pid) + ")";
+    case LambdaSourceKind::kAssumedStoichiometric:
+      return "assumed stoichiometric";
   }
   return "unknown";
 }

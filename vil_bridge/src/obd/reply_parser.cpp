@@ -204,19 +204,27 @@ PidReply parse_pid_reply(std::string_view raw, std::uint8_t pid) {
       case LineKind::kMessage:
         if (!message) message = line.message;
         break;
-      case LineKind::kText: out.flags.noise = true; break;
-      default: break;
+      case LineKind::kText:
+        out.flags.noise = true;
+        break;
+      default:
+        break;
     }
   }
   if (good) {
     out.status = ReplyStatus::kOk;
   } else {
     out.data.clear();
-    if (message) out.status = *message;
-    else if (negative) out.status = ReplyStatus::kNegativeResponse;
-    else if (short_answer) out.status = ReplyStatus::kTooShort;
-    else if (other_hex) out.status = ReplyStatus::kWrongReply;
-    else out.status = ReplyStatus::kMalformed;
+    if (message)
+      out.status = *message;
+    else if (negative)
+      out.status = ReplyStatus::kNegativeResponse;
+    else if (short_answer)
+      out.status = ReplyStatus::kTooShort;
+    else if (other_hex)
+      out.status = ReplyStatus::kWrongReply;
+    else
+      out.status = ReplyStatus::kMalformed;
   }
   return out;
 }
@@ -234,8 +242,10 @@ AtReply parse_at_reply(std::string_view raw, std::string_view command) {
     if (line.kind == LineKind::kMessage && !message) message = line.message;
     if (line.kind == LineKind::kHex || line.kind == LineKind::kText) out.lines.push_back(line.text);
   }
-  if (message) out.status = *message;
-  else out.status = out.lines.empty() ? ReplyStatus::kMalformed : ReplyStatus::kOk;
+  if (message)
+    out.status = *message;
+  else
+    out.status = out.lines.empty() ? ReplyStatus::kMalformed : ReplyStatus::kOk;
   return out;
 }
 
@@ -251,20 +261,34 @@ std::optional<int> parse_protocol_number(const AtReply& reply) {
 
 const char* protocol_name(int number) {
   switch (number) {
-    case 0x0: return "automatic";
-    case 0x1: return "SAE J1850 PWM (41.6 kbaud)";
-    case 0x2: return "SAE J1850 VPW (10.4 kbaud)";
-    case 0x3: return "ISO 9141-2 (5 baud init)";
-    case 0x4: return "ISO 14230-4 KWP (5 baud init)";
-    case 0x5: return "ISO 14230-4 KWP (fast init)";
-    case 0x6: return "ISO 15765-4 CAN (11 bit ID, 500 kbaud)";
-    case 0x7: return "ISO 15765-4 CAN (29 bit ID, 500 kbaud)";
-    case 0x8: return "ISO 15765-4 CAN (11 bit ID, 250 kbaud)";
-    case 0x9: return "ISO 15765-4 CAN (29 bit ID, 250 kbaud)";
-    case 0xA: return "SAE J1939 CAN (29 bit ID, 250 kbaud)";
-    case 0xB: return "USER1 CAN";
-    case 0xC: return "USER2 CAN";
-    default: return "unknown";
+    case 0x0:
+      return "automatic";
+    case 0x1:
+      return "SAE J1850 PWM (41.6 kbaud)";
+    case 0x2:
+      return "SAE J1850 VPW (10.4 kbaud)";
+    case 0x3:
+      return "ISO 9141-2 (5 baud init)";
+    case 0x4:
+      return "ISO 14230-4 KWP (5 baud init)";
+    case 0x5:
+      return "ISO 14230-4 KWP (fast init)";
+    case 0x6:
+      return "ISO 15765-4 CAN (11 bit ID, 500 kbaud)";
+    case 0x7:
+      return "ISO 15765-4 CAN (29 bit ID, 500 kbaud)";
+    case 0x8:
+      return "ISO 15765-4 CAN (11 bit ID, 250 kbaud)";
+    case 0x9:
+      return "ISO 15765-4 CAN (29 bit ID, 250 kbaud)";
+    case 0xA:
+      return "SAE J1939 CAN (29 bit ID, 250 kbaud)";
+    case 0xB:
+      return "USER1 CAN";
+    case 0xC:
+      return "USER2 CAN";
+    default:
+      return "unknown";
   }
 }
 

@@ -60,23 +60,40 @@ std::optional<std::vector<std::uint8_t>> hex_request(const std::string& cmd) {
 
 const char* to_string(Fault fault) {
   switch (fault) {
-    case Fault::kNoData: return "NoData";
-    case Fault::kUnknownCommand: return "UnknownCommand";
-    case Fault::kSearching: return "Searching";
-    case Fault::kStopped: return "Stopped";
-    case Fault::kBusInitError: return "BusInitError";
-    case Fault::kUnableToConnect: return "UnableToConnect";
-    case Fault::kCanError: return "CanError";
-    case Fault::kDataError: return "DataError";
-    case Fault::kBufferFull: return "BufferFull";
-    case Fault::kLowVoltageReset: return "LowVoltageReset";
-    case Fault::kEchoOn: return "EchoOn";
-    case Fault::kNoise: return "Noise";
-    case Fault::kCorruptLine: return "CorruptLine";
-    case Fault::kSplitReply: return "SplitReply";
-    case Fault::kLatePrompt: return "LatePrompt";
-    case Fault::kSilence: return "Silence";
-    case Fault::kUnplug: return "Unplug";
+    case Fault::kNoData:
+      return "NoData";
+    case Fault::kUnknownCommand:
+      return "UnknownCommand";
+    case Fault::kSearching:
+      return "Searching";
+    case Fault::kStopped:
+      return "Stopped";
+    case Fault::kBusInitError:
+      return "BusInitError";
+    case Fault::kUnableToConnect:
+      return "UnableToConnect";
+    case Fault::kCanError:
+      return "CanError";
+    case Fault::kDataError:
+      return "DataError";
+    case Fault::kBufferFull:
+      return "BufferFull";
+    case Fault::kLowVoltageReset:
+      return "LowVoltageReset";
+    case Fault::kEchoOn:
+      return "EchoOn";
+    case Fault::kNoise:
+      return "Noise";
+    case Fault::kCorruptLine:
+      return "CorruptLine";
+    case Fault::kSplitReply:
+      return "SplitReply";
+    case Fault::kLatePrompt:
+      return "LatePrompt";
+    case Fault::kSilence:
+      return "Silence";
+    case Fault::kUnplug:
+      return "Unplug";
   }
   return "Unknown";
 }
@@ -172,12 +189,23 @@ std::vector<std::uint8_t> Elm327Emulator::encode(std::uint8_t pid, const EngineS
     return out;
   }
   switch (pid) {
-    case kLoad: out.push_back(static_cast<std::uint8_t>(clamp_round(e.load_pct * 255.0 / 100.0, 255))); break;
-    case kRpm: push_word(out, clamp_round(e.rpm * 4.0, 0xFFFF)); break;
-    case kSpeed: out.push_back(static_cast<std::uint8_t>(clamp_round(e.speed_kmh, 255))); break;
-    case kMaf: push_word(out, clamp_round(e.maf_g_per_s * 100.0, 0xFFFF)); break;
-    case kLambdaCommanded: push_word(out, clamp_round(e.lambda_commanded * 32768.0, 0xFFFF)); break;
-    default: break;
+    case kLoad:
+      out.push_back(static_cast<std::uint8_t>(clamp_round(e.load_pct * 255.0 / 100.0, 255)));
+      break;
+    case kRpm:
+      push_word(out, clamp_round(e.rpm * 4.0, 0xFFFF));
+      break;
+    case kSpeed:
+      out.push_back(static_cast<std::uint8_t>(clamp_round(e.speed_kmh, 255)));
+      break;
+    case kMaf:
+      push_word(out, clamp_round(e.maf_g_per_s * 100.0, 0xFFFF));
+      break;
+    case kLambdaCommanded:
+      push_word(out, clamp_round(e.lambda_commanded * 32768.0, 0xFFFF));
+      break;
+    default:
+      break;
   }
   return out;
 }
@@ -254,15 +282,33 @@ EmulatorReply Elm327Emulator::obd_reply(const std::string& cmd, std::string_view
     return EmulatorReply{{Chunk{text(echo, lines)}}};
   }
   switch (*fault) {
-    case Fault::kNoData: lines.push_back("NO DATA"); break;
-    case Fault::kUnknownCommand: lines.push_back("?"); break;
-    case Fault::kSearching: lines.insert(lines.end(), {"SEARCHING...", data_line}); break;
-    case Fault::kStopped: lines.push_back("STOPPED"); break;
-    case Fault::kBusInitError: lines.push_back("BUS INIT: ...ERROR"); break;
-    case Fault::kUnableToConnect: lines.push_back("UNABLE TO CONNECT"); break;
-    case Fault::kCanError: lines.push_back("CAN ERROR"); break;
-    case Fault::kDataError: lines.push_back(data_line + "<DATA ERROR"); break;
-    case Fault::kBufferFull: lines.push_back("BUFFER FULL"); break;
+    case Fault::kNoData:
+      lines.push_back("NO DATA");
+      break;
+    case Fault::kUnknownCommand:
+      lines.push_back("?");
+      break;
+    case Fault::kSearching:
+      lines.insert(lines.end(), {"SEARCHING...", data_line});
+      break;
+    case Fault::kStopped:
+      lines.push_back("STOPPED");
+      break;
+    case Fault::kBusInitError:
+      lines.push_back("BUS INIT: ...ERROR");
+      break;
+    case Fault::kUnableToConnect:
+      lines.push_back("UNABLE TO CONNECT");
+      break;
+    case Fault::kCanError:
+      lines.push_back("CAN ERROR");
+      break;
+    case Fault::kDataError:
+      lines.push_back(data_line + "<DATA ERROR");
+      break;
+    case Fault::kBufferFull:
+      lines.push_back("BUFFER FULL");
+      break;
     case Fault::kLowVoltageReset:
       lines.push_back("LV RESET");
       settings_ = Settings{};
@@ -295,8 +341,10 @@ EmulatorReply Elm327Emulator::obd_reply(const std::string& cmd, std::string_view
       all.pop_back();
       return EmulatorReply{{Chunk{all}, Chunk{">", 0.03}}};
     }
-    case Fault::kSilence: return EmulatorReply{};
-    case Fault::kUnplug: return EmulatorReply{{}, true};
+    case Fault::kSilence:
+      return EmulatorReply{};
+    case Fault::kUnplug:
+      return EmulatorReply{{}, true};
   }
   return EmulatorReply{{Chunk{text(echo, lines)}}};
 }

@@ -61,8 +61,7 @@ struct BaselinePredictorParams {
 
 // a_r of (13a) for a vehicle measured at speed v_nv with acceleration a_nv,
 // v_r the ego's desired velocity.
-double baseline_acceleration(double a_nv_mps2, double v_nv_mps, double v_r_mps,
-                             const BaselinePredictorParams& params);
+double baseline_acceleration(double a_nv_mps2, double v_nv_mps, double v_r_mps, const BaselinePredictorParams& params);
 
 // `params` with a~ of (13a) widened to the vehicle's own acceleration noise
 // band (VehicleObservation::accel_noise_band_mps2) where that is wider. Why:
@@ -92,15 +91,13 @@ class BaselinePredictor final : public Predictor {
   explicit BaselinePredictor(BaselinePredictorParams params = {});
   // Throws std::invalid_argument when ego.trajectory is neither empty nor of
   // T+1 states.
-  NeighbourTrajectory predict(const VehicleObservation& vehicle, NeighbourRole role,
-                              const EgoContext& ego, const MpcParams& params) const override;
+  NeighbourTrajectory predict(const VehicleObservation& vehicle, NeighbourRole role, const EgoContext& ego,
+                              const MpcParams& params) const override;
   const BaselinePredictorParams& params() const { return params_; }
 
  private:
-  std::vector<double> free_positions(const VehicleObservation& v, const EgoContext& ego,
-                                     const MpcParams& p) const;
-  std::vector<double> following_positions(const VehicleObservation& v, const EgoContext& ego,
-                                          const MpcParams& p) const;
+  std::vector<double> free_positions(const VehicleObservation& v, const EgoContext& ego, const MpcParams& p) const;
+  std::vector<double> following_positions(const VehicleObservation& v, const EgoContext& ego, const MpcParams& p) const;
 
   BaselinePredictorParams params_;
 };

@@ -27,7 +27,6 @@ struct BonminOptions {
   double polish_tol = 1e-10;
 };
 
-MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverOptions& settings = {},
-                             const BonminOptions& options = {});
+MiqpResult solve_with_bonmin(const Miqp& miqp, const SolverOptions& settings = {}, const BonminOptions& options = {});
 
 }  // namespace gnep::planner

@@ -71,7 +71,7 @@ double standard_normal_quantile(double p);
 // the extra gap of (11b) (preceding) or (11c) (trailing) that makes it the
 // chance constraint (16a) or (16b). Throws std::invalid_argument unless
 // 0.5 <= alpha < 1 and every sigma and the scale are >= 0.
-std::vector<double> chance_constraint_gaps(const ChanceConstraintParams& params,
-                                           const PredictionErrorModel& model, const MpcParams& mpc);
+std::vector<double> chance_constraint_gaps(const ChanceConstraintParams& params, const PredictionErrorModel& model,
+                                           const MpcParams& mpc);
 
 }  // namespace gnep::planner

@@ -40,8 +40,7 @@ const char* to_string(QpStatus status);
 
 class DenseQp {
  public:
-  DenseQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
-          DenseQpOptions settings = {});
+  DenseQp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, DenseQpOptions settings = {});
 
   int num_variables() const { return static_cast<int>(x_.size()); }
   int num_constraints() const { return static_cast<int>(d_.size()); }
@@ -76,8 +75,8 @@ class DenseQp {
   Eigen::MatrixXd J_;      // J J' = H^-1, first q columns span the active normals
   Eigen::MatrixXd R_;      // upper triangular, J(:,0:q)' N = R(0:q,0:q)
   Eigen::VectorXd x_;
-  Eigen::VectorXd u_;      // multipliers of the active constraints
-  Eigen::VectorXi active_; // constraint indices, first q used
+  Eigen::VectorXd u_;       // multipliers of the active constraints
+  Eigen::VectorXi active_;  // constraint indices, first q used
   Eigen::Matrix<bool, Eigen::Dynamic, 1> is_active_;
   int q_ = 0;
   double f_ = 0.0;

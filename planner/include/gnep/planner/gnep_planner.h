@@ -113,8 +113,8 @@ struct GnepOptions {
   // re-solves) with where its trajectory came from and, for a shared
   // intention, that intention's plan time (NaN for a prediction): which
   // version of a neighbour a CAV planned against.
-  std::function<void(double time_s, const std::string& ego_id, const std::string& neighbour_id,
-                     NeighbourSource source, double intention_time_s)>
+  std::function<void(double time_s, const std::string& ego_id, const std::string& neighbour_id, NeighbourSource source,
+                     double intention_time_s)>
       on_neighbour;
 };
 
@@ -151,8 +151,8 @@ struct NashGapReport {
   // Same order as the plans; NaN where the gap could not be measured (the
   // best response found no solution, or the posted plan is inadmissible).
   std::vector<double> per_cav;
-  int unsolved = 0;             // CAVs without a measured gap this round
-  int rounds = 1;               // best-response rounds run this step
+  int unsolved = 0;               // CAVs without a measured gap this round
+  int rounds = 1;                 // best-response rounds run this step
   std::vector<double> round_max;  // max gap after each round (rounds entries)
   // Every CAV's gap measured and <= gne_epsilon after the last round.
   bool equilibrium = false;
@@ -181,8 +181,7 @@ class GnepPlanner {
 
   // The MPC problem CAV `ego` would solve now against the given neighbour
   // trajectories (exposed for tests and tools).
-  MpcProblem build_problem(const VehicleObservation& ego,
-                           std::vector<NeighbourTrajectory> neighbours) const;
+  MpcProblem build_problem(const VehicleObservation& ego, std::vector<NeighbourTrajectory> neighbours) const;
 
  private:
   struct Memory {
@@ -200,18 +199,17 @@ class GnepPlanner {
   // the planner sees them (final_plans == null), or, for the NI gap, every
   // sharing CAV from `final_plans`. `shared` (if given) counts the
   // neighbours that came with an intention.
-  std::vector<NeighbourTrajectory> neighbours_of(
-      const VehicleObservation& ego, const std::vector<VehicleObservation>& all, double time_s,
-      const std::unordered_map<std::string, Intention>* final_plans, int* shared = nullptr) const;
+  std::vector<NeighbourTrajectory> neighbours_of(const VehicleObservation& ego,
+                                                 const std::vector<VehicleObservation>& all, double time_s,
+                                                 const std::unordered_map<std::string, Intention>* final_plans,
+                                                 int* shared = nullptr) const;
   NeighbourTrajectory modelled_neighbour(const VehicleObservation& v, NeighbourRole role,
                                          const EgoContext& context) const;
-  CavPlan plan_one(const VehicleObservation& ego, const std::vector<VehicleObservation>& all,
-                   double time_s);
-  NashGapReport measure_nash_gap(const std::vector<VehicleObservation>& all,
-                                 const std::vector<CavPlan>& plans, double time_s);
-  double nash_gap_of(const VehicleObservation& ego, const CavPlan& plan,
-                     const std::vector<VehicleObservation>& all, double time_s,
-                     const std::unordered_map<std::string, Intention>& final_plans);
+  CavPlan plan_one(const VehicleObservation& ego, const std::vector<VehicleObservation>& all, double time_s);
+  NashGapReport measure_nash_gap(const std::vector<VehicleObservation>& all, const std::vector<CavPlan>& plans,
+                                 double time_s);
+  double nash_gap_of(const VehicleObservation& ego, const CavPlan& plan, const std::vector<VehicleObservation>& all,
+                     double time_s, const std::unordered_map<std::string, Intention>& final_plans);
   WarmStart warm_start(const Memory& memory, double time_s) const;
   // The plan CAV cav_id posted this step (its controls u_a, u_l) as the first
   // incumbent of a re-solve (the Nikaido-Isoda gap), with the sides of its
@@ -233,7 +231,7 @@ class GnepPlanner {
   std::unordered_map<std::string, double> withdrawn_until_s_;
   std::unordered_map<std::string, EgoContext> contexts_;  // this planning step's
   std::unique_ptr<NeighbourIndex> index_;                 // this planning step's vehicles
-  std::vector<std::string> cav_ids_;  // this step's CAVs, input order: every post's receivers
+  std::vector<std::string> cav_ids_;                      // this step's CAVs, input order: every post's receivers
   // (16) tightening per step k = 0..T: (16a) behind the preceding vehicle,
   // (16b) ahead of the trailing one.
   std::vector<double> chance_gaps_preceding_, chance_gaps_trailing_;
@@ -242,7 +240,7 @@ class GnepPlanner {
 
 // The ideal plant: a CAV's observation advanced by dt_s (one SUMO step) under
 // the plan's held commands with the continuous model (8), exactly.
-VehicleObservation advance_ideal(const VehicleObservation& vehicle, const CavPlan& plan,
-                                 const ModelParams& model, double dt_s);
+VehicleObservation advance_ideal(const VehicleObservation& vehicle, const CavPlan& plan, const ModelParams& model,
+                                 double dt_s);
 
 }  // namespace gnep::planner

@@ -47,8 +47,7 @@ class IntentBoard {
 
   // The newest intention from `sender` that reached `receiver` by `step`;
   // null if none has.
-  std::shared_ptr<const Intention> latest(const std::string& receiver, const std::string& sender,
-                                          int64_t step) const;
+  std::shared_ptr<const Intention> latest(const std::string& receiver, const std::string& sender, int64_t step) const;
 
   const V2vChannelOptions& options() const { return options_; }
   int64_t packets_sent() const { return sent_; }
@@ -70,12 +69,12 @@ class IntentBoard {
 // The intention re-sampled at now_s + k dt_s, k = 0..T, using the model (8)
 // between its samples (exact for the shared controls) and constant speed in
 // the current lane after its end.
-NeighbourTrajectory shift_intention(const Intention& intention, const ModelParams& model,
-                                    double now_s, double dt_s, int horizon_steps);
+NeighbourTrajectory shift_intention(const Intention& intention, const ModelParams& model, double now_s, double dt_s,
+                                    int horizon_steps);
 
 // The same re-sampling, as full states (e.g. a CAV's own last plan, shifted
 // to now, for the prediction of its trailing vehicle (14)).
-std::vector<State> shift_intention_states(const Intention& intention, const ModelParams& model,
-                                          double now_s, double dt_s, int horizon_steps);
+std::vector<State> shift_intention_states(const Intention& intention, const ModelParams& model, double now_s,
+                                          double dt_s, int horizon_steps);
 
 }  // namespace gnep::planner

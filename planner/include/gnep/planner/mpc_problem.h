@@ -152,8 +152,7 @@ struct MpcProblem {
 
 // Our reading of s_ref (the paper does not define it): where the vehicle would
 // be at the end of the horizon driving at its preferred speed from now.
-double default_terminal_reference(const State& x0, double v_ref_mps,
-                                  const MpcParams& params);
+double default_terminal_reference(const State& x0, double v_ref_mps, const MpcParams& params);
 
 // The ranges validate() enforces. They are not modelling choices: every value
 // inside them is a road vehicle on a road, and every value outside is a
@@ -220,7 +219,8 @@ class ProblemError : public std::invalid_argument {
  public:
   ProblemError(std::string field, std::string expected)
       : std::invalid_argument("MpcProblem." + field + ": expected " + expected),
-        field_(std::move(field)), expected_(std::move(expected)) {}
+        field_(std::move(field)),
+        expected_(std::move(expected)) {}
   const std::string& field() const { return field_; }
   const std::string& expected() const { return expected_; }
 
@@ -252,22 +252,19 @@ enum class GapSide { kBehind /* (11b), sigma_f */, kAhead /* (11c), sigma_r */ }
 double collision_reach(const MpcProblem& problem, int neighbour, int k, GapSide side);
 
 // States x_0..x_T under the given controls (u_a and u_l of length T).
-std::vector<State> simulate(const MpcProblem& problem,
-                            const std::vector<double>& u_a,
-                            const std::vector<int>& u_l);
+std::vector<State> simulate(const MpcProblem& problem, const std::vector<double>& u_a, const std::vector<int>& u_l);
 // The same with the discrete model of problem.params given (solvers keep it;
 // discretising takes a matrix exponential).
-std::vector<State> simulate(const MpcProblem& problem, const LinearModel& discrete,
-                            const std::vector<double>& u_a, const std::vector<int>& u_l);
+std::vector<State> simulate(const MpcProblem& problem, const LinearModel& discrete, const std::vector<double>& u_a,
+                            const std::vector<int>& u_l);
 
 // Whether a lane command sequence satisfies (9) for all k (and the lane range).
-bool lane_sequence_admissible(const MpcProblem& problem,
-                              const std::vector<int>& u_l);
+bool lane_sequence_admissible(const MpcProblem& problem, const std::vector<int>& u_l);
 
 // The tracking cost (2a) (without slack penalties) of a state/control
 // trajectory, including the constant k = 0 terms.
-double tracking_cost(const MpcProblem& problem, const std::vector<State>& x,
-                     const std::vector<double>& u_a, const std::vector<int>& u_l);
+double tracking_cost(const MpcProblem& problem, const std::vector<State>& x, const std::vector<double>& u_a,
+                     const std::vector<int>& u_l);
 
 struct FixedControlEvaluation {
   bool admissible = false;  // lane sequence satisfies (9) and u_a its bounds
@@ -278,12 +275,9 @@ struct FixedControlEvaluation {
 // The MIQP objective (5a) with the controls fixed: the state follows from the
 // dynamics, the binaries and slacks take their best values (each slack is the
 // smallest that makes its constraints hold). Used for the Nikaido-Isoda gap.
-FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& problem,
-                                               const std::vector<double>& u_a,
+FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& problem, const std::vector<double>& u_a,
                                                const std::vector<int>& u_l);
-FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& problem,
-                                               const LinearModel& discrete,
-                                               const std::vector<double>& u_a,
-                                               const std::vector<int>& u_l);
+FixedControlEvaluation evaluate_fixed_controls(const MpcProblem& problem, const LinearModel& discrete,
+                                               const std::vector<double>& u_a, const std::vector<int>& u_l);
 
 }  // namespace gnep::planner

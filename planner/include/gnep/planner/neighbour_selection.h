@@ -43,8 +43,7 @@ int lane_of(double l_lane, int num_lanes);
 // negative counts, a negative range or num_lanes < 1.
 std::vector<SelectedNeighbour> select_neighbours(const VehicleObservation& ego,
                                                  const std::vector<VehicleObservation>& all,
-                                                 const NeighbourSelectionOptions& options,
-                                                 int num_lanes);
+                                                 const NeighbourSelectionOptions& options, int num_lanes);
 
 // The same selection through an index by lane and position, built once per
 // planning step: each CAV's selection then costs O(log n + k) instead of a

@@ -29,20 +29,19 @@ class Predictor {
   // `role` says whether it is the ego's immediate preceding or trailing
   // vehicle (neighbour_selection.h). Leaves the extra gaps empty: the chance
   // constraints are the planner's decision.
-  virtual NeighbourTrajectory predict(const VehicleObservation& vehicle, NeighbourRole role,
-                                      const EgoContext& ego, const MpcParams& params) const = 0;
+  virtual NeighbourTrajectory predict(const VehicleObservation& vehicle, NeighbourRole role, const EgoContext& ego,
+                                      const MpcParams& params) const = 0;
 };
 
 // Constant speed, constant lane position; ignores the role and the ego.
 class ConstantSpeedPredictor final : public Predictor {
  public:
-  NeighbourTrajectory predict(const VehicleObservation& vehicle, NeighbourRole role,
-                              const EgoContext& ego, const MpcParams& params) const override;
+  NeighbourTrajectory predict(const VehicleObservation& vehicle, NeighbourRole role, const EgoContext& ego,
+                              const MpcParams& params) const override;
 };
 
 // [s, v, a, l, l_dot] at now + k dt_h, k = 0..T, at constant speed and lane
 // position (a = l_dot = 0).
-std::vector<State> constant_speed_states(const VehicleObservation& vehicle,
-                                         const MpcParams& params);
+std::vector<State> constant_speed_states(const VehicleObservation& vehicle, const MpcParams& params);
 
 }  // namespace gnep::planner

@@ -19,10 +19,10 @@ enum class SolveStatus {
   kTimeLimitNoIncumbent,    // stopped at the time limit before any solution
   kNodeLimitWithIncumbent,  // stopped at the node limit; best solution and its gap
   kNodeLimitNoIncumbent,
-  kInfeasible,              // proven infeasible
-  kNumericalError,          // a QP failed (cycling, loss of definiteness)
-  kInvalidProblem,          // malformed input (see SolveInfo::message)
-  kBackendUnavailable,      // the backend is not compiled in (e.g. Gurobi)
+  kInfeasible,          // proven infeasible
+  kNumericalError,      // a QP failed (cycling, loss of definiteness)
+  kInvalidProblem,      // malformed input (see SolveInfo::message)
+  kBackendUnavailable,  // the backend is not compiled in (e.g. Gurobi)
 };
 const char* to_string(SolveStatus status);
 bool has_solution(SolveStatus status);
@@ -47,8 +47,8 @@ struct SolveInfo {
   SolveStatus status = SolveStatus::kNumericalError;
   double objective = std::numeric_limits<double>::infinity();  // incumbent
   double bound = -std::numeric_limits<double>::infinity();     // proven lower bound
-  double gap = std::numeric_limits<double>::infinity();  // (objective-bound)/max(|objective|,1)
-  double solve_time_s = 0.0;  // wall clock
+  double gap = std::numeric_limits<double>::infinity();        // (objective-bound)/max(|objective|,1)
+  double solve_time_s = 0.0;                                   // wall clock
   // CPU time of the solving thread, when SolverOptions::measure_cpu_time is
   // set (bnb, bnb-classic, and the Big-M backends through make_solver):
   // unlike solve_time_s it leaves out the time the thread waited for a core,
@@ -61,7 +61,7 @@ struct SolveInfo {
   // numerical failure: the search counts it and reports NumericalError
   // rather than dropping the subtree as if it were proven empty.
   int64_t infeasible_nodes = 0;
-  std::string message;    // details for errors
+  std::string message;  // details for errors
 };
 
 // Every backend's last step: a solution whose objective (or bound) is not
@@ -84,9 +84,9 @@ enum class Side : int8_t { kNone = 0, kBehind = 1 /* sigma_front */, kAhead = -1
 
 struct MpcSolution {
   SolveInfo info;
-  std::vector<double> u_a;     // T acceleration commands
-  std::vector<int> u_l;        // T lane commands
-  std::vector<State> states;   // x_0..x_T
+  std::vector<double> u_a;    // T acceleration commands
+  std::vector<int> u_l;       // T lane commands
+  std::vector<State> states;  // x_0..x_T
   double slacks[kNumSlacks] = {0.0, 0.0, 0.0};
   std::vector<std::vector<Side>> sides;  // [neighbour][k], k = 0..T (0 unused)
 };
@@ -107,8 +107,7 @@ struct WarmStart {
 // The warm start that makes a plan (its controls, and the sides of a solution
 // for it, [neighbour][k] as in MpcSolution::sides) the first incumbent.
 WarmStart plan_warm_start(const std::vector<double>& u_a, const std::vector<int>& u_l,
-                          const std::vector<std::string>& neighbour_ids,
-                          const std::vector<std::vector<Side>>& sides);
+                          const std::vector<std::string>& neighbour_ids, const std::vector<std::vector<Side>>& sides);
 
 class MpcSolver {
  public:
@@ -118,11 +117,11 @@ class MpcSolver {
 };
 
 enum class SolverKind {
-  kBranchAndBound,  // default: our exact structured B&B (branch_and_bound.h)
+  kBranchAndBound,         // default: our exact structured B&B (branch_and_bound.h)
   kBranchAndBoundClassic,  // the same B&B before issue 11, for comparison (bnb-classic)
-  kBonmin,          // reference: Bonmin B-BB on the Big-M MIQP
-  kEnumeration,     // oracle for tiny instances
-  kGurobi,          // only where CMake found Gurobi
+  kBonmin,                 // reference: Bonmin B-BB on the Big-M MIQP
+  kEnumeration,            // oracle for tiny instances
+  kGurobi,                 // only where CMake found Gurobi
 };
 // "bnb", "bnb-classic", "bonmin", "enumeration", "gurobi"; throws
 // std::invalid_argument.
@@ -131,7 +130,6 @@ const char* to_string(SolverKind kind);
 std::unique_ptr<MpcSolver> make_solver(SolverKind kind, const SolverOptions& settings = {});
 
 // Maps a Big-M MIQP solution vector back to the MPC's quantities.
-MpcSolution extract_solution(const MpcProblem& problem, const BigMLayout& layout,
-                             const MiqpResult& result);
+MpcSolution extract_solution(const MpcProblem& problem, const BigMLayout& layout, const MiqpResult& result);
 
 }  // namespace gnep::planner

@@ -71,7 +71,6 @@ LinearModel discretize_zoh(const ModelParams& params, double dt_s);
 // with the continuous model (8) (exact, no integration error). The plant of
 // `run --plant ideal`: the closed loop without the tracker's error, which
 // isolates the planner's own behaviour from plan following.
-State propagate_ideal(const ModelParams& params, const State& x, double u_a,
-                      double u_l, double dt_s);
+State propagate_ideal(const ModelParams& params, const State& x, double u_a, double u_l, double dt_s);
 
 }  // namespace gnep::planner

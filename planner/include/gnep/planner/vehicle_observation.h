@@ -10,14 +10,14 @@ namespace gnep::planner {
 
 struct VehicleObservation {
   std::string id;
-  double s_m = 0.0;                  // longitudinal position of the vehicle centre
-  double l_lane = 0.0;               // lane position: 0 = right lane centre, 1 = left
+  double s_m = 0.0;     // longitudinal position of the vehicle centre
+  double l_lane = 0.0;  // lane position: 0 = right lane centre, 1 = left
   double speed_mps = 0.0;
   double accel_mps2 = 0.0;
   double lateral_rate_lane_ps = 0.0;  // d l / dt, lane units per second
   double length_m = 5.0;
   double width_m = 1.8;
-  bool is_cav = false;               // plans with GNEP-MPC and shares intentions
+  bool is_cav = false;                // plans with GNEP-MPC and shares intentions
   double speed_preference_mps = 0.0;  // v_ref of (2a), CAVs only
   // How far accel_mps2 may stray from the acceleration the vehicle sustains
   // for a reason other than the sensor (whose band is the a~ of (13a)): a

@@ -44,12 +44,12 @@ struct KinematicModelParams {
 double side_slip_angle(double steering_angle);
 
 // dX/dt = f(X, U), eqs. (20a)-(20e).
-VehicleState::Vector state_derivative(const KinematicModelParams& params,
-                                     const VehicleState::Vector& state, const ModelInput& input);
+VehicleState::Vector state_derivative(const KinematicModelParams& params, const VehicleState::Vector& state,
+                                      const ModelInput& input);
 
 // One classical fourth-order Runge-Kutta step of length dt_s with the input
 // held constant over the step.
-VehicleState rk4_step(const KinematicModelParams& params, const VehicleState& state,
-                     const ModelInput& input, double dt_s);
+VehicleState rk4_step(const KinematicModelParams& params, const VehicleState& state, const ModelInput& input,
+                      double dt_s);
 
 }  // namespace gnep::tracker

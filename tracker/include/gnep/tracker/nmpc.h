@@ -59,13 +59,11 @@ struct NmpcControl {
 // the wheel back to centre, and the steering-rate weight keeps the wheel from
 // snapping.
 struct NmpcWeights {
-  Eigen::Matrix<double, 5, 1> state =
-      (Eigen::Matrix<double, 5, 1>() << 5.0, 5.0, 10.0, 1.0, 1.0).finished();
+  Eigen::Matrix<double, 5, 1> state = (Eigen::Matrix<double, 5, 1>() << 5.0, 5.0, 10.0, 1.0, 1.0).finished();
   Eigen::Vector2d control = Eigen::Vector2d(1.0, 10.0);
   // Terminal weight Q_T: 5 x Q, so the end of the horizon matters more than
   // any single stage (our choice).
-  Eigen::Matrix<double, 5, 1> terminal =
-      (Eigen::Matrix<double, 5, 1>() << 25.0, 25.0, 50.0, 5.0, 5.0).finished();
+  Eigen::Matrix<double, 5, 1> terminal = (Eigen::Matrix<double, 5, 1>() << 25.0, 25.0, 50.0, 5.0, 5.0).finished();
   // Slack weights q_eps_theta, q_eps_a on the squared slacks. Large, so that
   // the soft bounds hold unless the problem is otherwise infeasible (our
   // choice: 1e4 makes a 0.01 rad violation cost as much as a 1 m error).
@@ -230,9 +228,9 @@ struct NmpcSolution {
   // Interior-point iterations of the QPs (real-time iteration only).
   int qp_iterations = 0;
   // The whole solve() call: warm start, linearisation, solver.
-  double solve_time_s = 0.0;  // wall clock
-  double cpu_time_s = 0.0;    // CPU time of the calling thread (load-independent)
-  double cost = 0.0;          // (18a) at the returned point
+  double solve_time_s = 0.0;          // wall clock
+  double cpu_time_s = 0.0;            // CPU time of the calling thread (load-independent)
+  double cost = 0.0;                  // (18a) at the returned point
   std::vector<NmpcState> states;      // X_0 .. X_T (X_0 = the given state)
   std::vector<NmpcControl> controls;  // u_0 .. u_{T-1}
   double steering_slack = 0.0;
@@ -256,8 +254,7 @@ class Nmpc {
   // elapsed_s (the time since the previous solve(), typically the control
   // period) and rolled out from `state`; the first call, or a call after
   // reset_warm_start(), starts from zero controls.
-  const NmpcSolution& solve(const NmpcState& state, const std::vector<ReferencePose>& reference,
-                            double elapsed_s);
+  const NmpcSolution& solve(const NmpcState& state, const std::vector<ReferencePose>& reference, double elapsed_s);
 
   void reset_warm_start();
   const NmpcSolution& solution() const;

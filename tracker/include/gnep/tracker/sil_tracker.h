@@ -51,8 +51,7 @@ struct RoadGeometry {
   double lane_position = 0.0;     // l (lane units)
 
   // From a lateral offset (m, positive left) from the right lane's centre.
-  static RoadGeometry from_lateral_offset(double road_heading_rad, double offset_m,
-                                        double lane_width_m);
+  static RoadGeometry from_lateral_offset(double road_heading_rad, double offset_m, double lane_width_m);
   // For a vehicle on a straight road.
   static RoadGeometry on_straight_road(const StraightRoad& road, const VehicleState& state);
 };
@@ -60,8 +59,7 @@ struct RoadGeometry {
 class SilTracker {
  public:
   // Throws std::invalid_argument naming the bad option.
-  SilTracker(const SilTrackerOptions& options, const VehicleState& initial_state,
-             std::uint64_t seed);
+  SilTracker(const SilTrackerOptions& options, const VehicleState& initial_state, std::uint64_t seed);
 
   // Advances the vehicle by dt_s (> 0) under the commands. Within the step,
   // the lane position is propagated from road.lane_position by projecting the

@@ -99,10 +99,8 @@ struct ReachableSpeed {
 // the plan's k = 0) -- limited by `reachable` if given -- and spaced along
 // the path by integrating that speed (trapezoidal rule). Sampling starts at
 // arc length start_arc_m.
-std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& options,
-                                           const StraightRoad& road, const LaneChangePath& path,
-                                           double start_arc_m, const LanePlan& plan,
-                                           double plan_age_s,
-                                           const std::optional<ReachableSpeed>& reachable = {});
+std::vector<ReferencePose> sample_reference(const TrajectoryGeneratorOptions& options, const StraightRoad& road,
+                                            const LaneChangePath& path, double start_arc_m, const LanePlan& plan,
+                                            double plan_age_s, const std::optional<ReachableSpeed>& reachable = {});
 
 }  // namespace gnep::tracker

@@ -23,7 +23,7 @@ enum class DecodeStatus : std::uint8_t {
   kFutureTimestamp,     // timestamp ahead of the receiver's clock by more than max_lead_s
   kReplayed,            // this sender's sequence number was accepted before
   kOutOfOrder,          // older than this sender's newest accepted sequence number, not seen before
-                       // (or too old to tell)
+                        // (or too old to tell)
   kTooManySenders,      // a new sender id while ReplayOptions::max_senders are already tracked
 };
 

@@ -61,8 +61,8 @@ struct FixClockOptions {
 };
 
 struct OffsetChange {
-  double host_time_s = 0.0;        // when it was detected (receive time)
-  std::optional<double> from_s;    // empty for the first estimate
+  double host_time_s = 0.0;      // when it was detected (receive time)
+  std::optional<double> from_s;  // empty for the first estimate
   double to_s = 0.0;
 };
 

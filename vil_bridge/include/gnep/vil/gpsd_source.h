@@ -18,7 +18,7 @@ namespace gnep::vil {
 
 struct GpsdAddress {
   std::string host;
-  std::uint16_t port = 2947;  // gpsd's IANA-registered port
+  std::uint16_t port = 2947;      // gpsd's IANA-registered port
   std::string to_string() const;  // "gpsd://127.0.0.1:2947"
 };
 
@@ -29,10 +29,10 @@ struct GnssFix {
   double time_s = 0.0;  // the fix's UTC time, seconds since the Unix epoch
   double lat_deg = 0.0;
   double lon_deg = 0.0;
-  std::optional<double> speed_mps;  // speed over ground
-  std::optional<double> track_deg;  // course over ground, degrees clockwise from true north
-  int mode = 0;                     // gpsd's MODE_2D (2) or MODE_3D (3)
-  int status = 0;                   // gpsd's STATUS_* (1 GPS, 2 DGPS, 3 RTK fixed, 4 RTK float, ...)
+  std::optional<double> speed_mps;           // speed over ground
+  std::optional<double> track_deg;           // course over ground, degrees clockwise from true north
+  int mode = 0;                              // gpsd's MODE_2D (2) or MODE_3D (3)
+  int status = 0;                            // gpsd's STATUS_* (1 GPS, 2 DGPS, 3 RTK fixed, 4 RTK float, ...)
   std::optional<double> horizontal_error_m;  // gpsd's eph, when the receiver gives one
 };
 
@@ -41,12 +41,12 @@ struct GnssFix {
 PoseMeasurement to_pose_measurement(const GnssFix& fix);
 
 struct GpsdCounters {
-  std::uint64_t reports = 0;     // every JSON report read
-  std::uint64_t tpv_reports = 0;  // TPV (time-position-velocity) reports
-  std::uint64_t fixes = 0;        // TPV reports turned into a GnssFix
-  std::uint64_t without_fix = 0;  // TPV with mode < 2 (no fix)
+  std::uint64_t reports = 0;              // every JSON report read
+  std::uint64_t tpv_reports = 0;          // TPV (time-position-velocity) reports
+  std::uint64_t fixes = 0;                // TPV reports turned into a GnssFix
+  std::uint64_t without_fix = 0;          // TPV with mode < 2 (no fix)
   std::uint64_t non_finite_position = 0;  // TPV with a fix mode but no finite lat/lon
-  std::uint64_t without_time = 0;  // TPV with a fix but no time (gpsd sends some while it syncs)
+  std::uint64_t without_time = 0;         // TPV with a fix but no time (gpsd sends some while it syncs)
   // TPV of an epoch already passed on that adds nothing to it (no speed or
   // track the earlier one lacked), or older than it: not passed on
   std::uint64_t repeated_time = 0;

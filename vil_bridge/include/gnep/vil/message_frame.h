@@ -64,8 +64,8 @@ struct OpenedFrame {
 // (Truncated / BadLength for trailing bytes), tag (BadTag), timestamp finite
 // and positive (InvalidValue). Returns Ok and fills `out` when all pass.
 // Never reads outside data[0, size).
-DecodeStatus open_frame(const AuthKey& key, const std::uint8_t* data, std::size_t size,
-                        MessageType expected, PayloadLengthRule rule, OpenedFrame& out);
+DecodeStatus open_frame(const AuthKey& key, const std::uint8_t* data, std::size_t size, MessageType expected,
+                        PayloadLengthRule rule, OpenedFrame& out);
 
 // A sender's sequence numbers. They must never repeat under one key, even
 // across restarts of the sender: the receiver drops anything not newer than

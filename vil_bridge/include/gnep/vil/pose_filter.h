@@ -84,8 +84,8 @@ struct StateEstimate {
   // Direction of travel (radians counter-clockwise from +x); when slower than
   // min_speed_for_heading_mps, the last measured (or travelled) heading.
   double heading_rad = 0.0;
-  double speed_mps = 0.0;   // |v|
-  double accel_mps2 = 0.0;  // acceleration along heading_rad
+  double speed_mps = 0.0;       // |v|
+  double accel_mps2 = 0.0;      // acceleration along heading_rad
   double position_std_m = 0.0;  // 1-sigma along the position covariance's major axis
   double speed_std_mps = 0.0;   // 1-sigma of |v| along the heading
   double age_s = 0.0;           // time_s minus the newest measurement's time

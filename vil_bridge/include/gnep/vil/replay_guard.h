@@ -41,8 +41,7 @@ class ReplayGuard {
 
   // Ok, StaleTimestamp, FutureTimestamp, Replayed, OutOfOrder or
   // TooManySenders. Does not change any state.
-  DecodeStatus check(std::uint32_t sender_id, std::uint64_t sequence, double timestamp_s,
-                     double receiver_now_s) const;
+  DecodeStatus check(std::uint32_t sender_id, std::uint64_t sequence, double timestamp_s, double receiver_now_s) const;
   // Records an accepted message; call only after check() returned Ok for it.
   void accept(std::uint32_t sender_id, std::uint64_t sequence);
   // check(), then accept() when it returned Ok.

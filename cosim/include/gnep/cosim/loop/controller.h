@@ -31,7 +31,7 @@ struct ControlSetup {
   const RoadFrame* road = nullptr;  // both live as long as the run
   SumoConnection* sumo = nullptr;
   std::vector<CavSpec> cavs;  // CAV 1 (the ego) first
-  std::string ego_id;  // empty when the scenario has no CAVs (a 0 % penetration run)
+  std::string ego_id;         // empty when the scenario has no CAVs (a 0 % penetration run)
   // The mixed pattern's humans (hv1, ...), whom the run waits for like the CAVs.
   std::vector<std::string> inserted_humans;
   double step_length_s = 0.1;
@@ -94,14 +94,14 @@ struct PlannerOptions {
   // Cap on best-response rounds per planning step (--gne-iterations; auto is
   // planner::kAutoBestResponseRounds). Unset: the scenario's, else 1.
   std::optional<int> gne_rounds;
-  double gne_epsilon = 1e-3;          // epsilon of the epsilon-equilibrium (planner::GnepOptions)
-  bool ni_gap = true;                 // measure the Nikaido-Isoda gap (--no-ni-gap: off)
-  int v2v_latency_steps = 0;          // ideal V2V by default
+  double gne_epsilon = 1e-3;  // epsilon of the epsilon-equilibrium (planner::GnepOptions)
+  bool ni_gap = true;         // measure the Nikaido-Isoda gap (--no-ni-gap: off)
+  int v2v_latency_steps = 0;  // ideal V2V by default
   double v2v_loss_probability = 0.0;
-  double solver_time_limit_s = 0.0;   // 0: none
-  std::string dump_miqp_dir;          // non-empty: record every MIQP solved
-  bool record_predictions = false;    // predictions.csv: the predicted immediate neighbours
-  MpcOverrides mpc;                   // from the scenario's planner section
+  double solver_time_limit_s = 0.0;  // 0: none
+  std::string dump_miqp_dir;         // non-empty: record every MIQP solved
+  bool record_predictions = false;   // predictions.csv: the predicted immediate neighbours
+  MpcOverrides mpc;                  // from the scenario's planner section
 };
 
 // The planners this build has; make_controller throws core::InputError for others.

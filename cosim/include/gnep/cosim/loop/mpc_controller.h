@@ -6,10 +6,10 @@
 // commands through the SUMO steps between two planning steps.
 #include <functional>
 #include <map>
-#include <sstream>
-#include <utility>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gnep/cosim/loop/cav_plant.h"
@@ -69,8 +69,7 @@ class MpcController final : public CavController {
   // intention: count, mean nodes and mean solve time of each group (what
   // makes a solve harder as the CAVs get more; issue 15).
   nlohmann::json by_shared_neighbours() const;
-  void record_nash_gap(double time_s, const std::vector<planner::CavPlan>& plans,
-                       const planner::NashGapReport& gap);
+  void record_nash_gap(double time_s, const std::vector<planner::CavPlan>& plans, const planner::NashGapReport& gap);
 
   std::string name_;
   MpcControllerOptions options_;
@@ -86,7 +85,7 @@ class MpcController final : public CavController {
   long proven_optimal_ = 0;
   long fallbacks_ = 0;
   int64_t infeasible_nodes_ = 0;  // planner::SolveInfo::infeasible_nodes, summed
-  long lanes_held_ = 0;  // plans whose lane change the guard deferred
+  long lanes_held_ = 0;           // plans whose lane change the guard deferred
   // Per plan: B&B nodes (both solves when the guard held the lane), the
   // MIQP's neighbours and how many of them shared an intention.
   std::vector<double> solve_nodes_, solve_neighbours_, solve_shared_neighbours_;
@@ -103,7 +102,7 @@ class MpcController final : public CavController {
   // the plan made kFollowLags[i] planning steps ago predicted for now.
   void record_plan_following(const std::vector<planner::VehicleObservation>& observed, double time_s);
   nlohmann::json plan_following_summary() const;
-  static constexpr int kFollowLags[2] = {1, 4};  // 0.1 s (one SUMO step) and 0.4 s (dt_h)
+  static constexpr int kFollowLags[2] = {1, 4};                          // 0.1 s (one SUMO step) and 0.4 s (dt_h)
   std::map<std::string, std::vector<planner::Intention>> recent_plans_;  // newest last
   std::vector<double> follow_lateral_lane_[2], follow_longitudinal_m_[2];
   std::ostringstream predictions_;  // rows of predictions.csv

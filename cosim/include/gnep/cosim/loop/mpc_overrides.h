@@ -9,10 +9,10 @@
 namespace gnep::cosim {
 
 struct MpcOverrides {
-  std::optional<int> horizon_steps;            // T
-  std::optional<double> lane_weight;           // q_3 (and q_{3,T}) of (2a)
-  std::optional<double> chance_alpha;          // alpha of (16)
-  std::optional<double> chance_error_scale;    // multiplies the growth of (16)'s error models
+  std::optional<int> horizon_steps;          // T
+  std::optional<double> lane_weight;         // q_3 (and q_{3,T}) of (2a)
+  std::optional<double> chance_alpha;        // alpha of (16)
+  std::optional<double> chance_error_scale;  // multiplies the growth of (16)'s error models
   // Best-response rounds per planning step (`gne_iterations: K` or `auto`,
   // which is planner::kAutoBestResponseRounds); the command line's wins.
   std::optional<int> gne_rounds;

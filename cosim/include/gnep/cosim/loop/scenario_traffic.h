@@ -85,8 +85,7 @@ struct TrafficSpec {
 };
 
 // Reads the `traffic:` section (private FieldReader of the loop room).
-void read_traffic(const FieldReader& reader, const YAML::Node& node, const std::string& field,
-                  TrafficSpec& traffic);
+void read_traffic(const FieldReader& reader, const YAML::Node& node, const std::string& field, TrafficSpec& traffic);
 // The section as YAML, every field written (empty when there is no traffic).
 std::string traffic_to_yaml(const TrafficSpec& traffic);
 

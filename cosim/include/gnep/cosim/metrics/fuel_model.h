@@ -7,8 +7,8 @@
 
 namespace gnep::cosim {
 
-using core::FuelModelParams;
 using core::fuel_rate_g_per_s;
+using core::FuelModelParams;
 using core::tractive_acceleration;
 
 // Integrates (17) over a trajectory sampled every dt_s (rectangle rule on the

@@ -62,9 +62,8 @@ class SumoConnection {
   virtual bool has_edge(const std::string& edge_id) = 0;
   virtual double lane_length_m(const std::string& edge_id, int lane_index) = 0;
   virtual void add_route(const std::string& route_id, const std::vector<std::string>& edges) = 0;
-  virtual void add_vehicle(const std::string& vehicle_id, const std::string& route_id,
-                           const std::string& type_id, int lane_index, double front_pos_m,
-                           double speed_mps) = 0;
+  virtual void add_vehicle(const std::string& vehicle_id, const std::string& route_id, const std::string& type_id,
+                           int lane_index, double front_pos_m, double speed_mps) = 0;
   virtual std::vector<std::string> vehicle_ids() = 0;
   // The vehicles that entered the net during the last step (SUMO's own
   // insertions, flows included).
@@ -94,8 +93,7 @@ class SumoConnection {
   virtual void set_lane_change_mode(const std::string& vehicle_id, int mode) = 0;
   // Places the front bumper at `front` with heading angle_deg (SUMO convention)
   // and the given speed, mapped onto the road (keepRoute=2: any lane of the net).
-  virtual void move_to_xy(const std::string& vehicle_id, PointXY front, double angle_deg,
-                          double speed_mps) = 0;
+  virtual void move_to_xy(const std::string& vehicle_id, PointXY front, double angle_deg, double speed_mps) = 0;
 
   // Takes a vehicle out of the simulation, as SUMO does at the end of its route.
   virtual void remove_vehicle(const std::string& vehicle_id) = 0;

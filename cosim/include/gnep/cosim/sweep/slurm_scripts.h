@@ -13,10 +13,10 @@ namespace gnep::cosim {
 
 // How the sweep's jobs ask Slurm for resources (`gnep-cosim sweep --slurm-*`).
 struct SlurmOptions {
-  std::string partition;  // empty: the cluster's default partition
-  std::string time;       // empty: the partition's default time limit
-  std::string mem;        // empty: the partition's default memory
-  int max_running = 0;    // the array's %N throttle; 0: none
+  std::string partition;                 // empty: the cluster's default partition
+  std::string time;                      // empty: the partition's default time limit
+  std::string mem;                       // empty: the partition's default memory
+  int max_running = 0;                   // the array's %N throttle; 0: none
   std::vector<std::string> sbatch_args;  // site-specific flags, passed to every sbatch as given
   bool wait = false;
 };

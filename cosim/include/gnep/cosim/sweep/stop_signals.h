@@ -18,7 +18,8 @@ class StopSignals {
   static bool requested();
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 }  // namespace gnep::cosim

@@ -22,15 +22,15 @@ struct SweepOptions {
   // --set penetration: the shares of the base scenario's mixed pattern that
   // are CAVs, in % (issue 15's five points from none to all).
   std::vector<int> penetrations_percent = {0, 25, 50, 75, 100};
-  int trials = 3;             // the paper's Table I averages three trials
-  int jobs = 2;               // runs at a time; the command's default is the core count
+  int trials = 3;  // the paper's Table I averages three trials
+  int jobs = 2;    // runs at a time; the command's default is the core count
   std::vector<std::string> planners = {"gnep", "baseline", "sumo"};
   std::uint64_t base_seed = 1;
   std::filesystem::path base_scenario;  // the scenario whose speed preferences are permuted
 };
 
 struct SweepJob {
-  std::string scenario_name;  // paper_1 ... or perm_17_14_11_8 or pen_025
+  std::string scenario_name;                  // paper_1 ... or perm_17_14_11_8 or pen_025
   std::vector<double> speed_preferences_mps;  // empty in a penetration sweep (drawn per CAV from the seed)
   std::optional<int> penetration_percent;     // set in a penetration sweep only
   std::string planner;

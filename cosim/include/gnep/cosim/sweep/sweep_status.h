@@ -14,8 +14,8 @@ struct SlurmSweepStatus {
   std::filesystem::path dir;
   std::vector<std::string> array_job_ids;
   std::string collect_job_id;
-  int queued = 0;   // array tasks waiting
-  int running = 0;  // array tasks running
+  int queued = 0;             // array tasks waiting
+  int running = 0;            // array tasks running
   std::string collect_state;  // PENDING, RUNNING, COMPLETED, ... or "" when Slurm no longer knows
   std::string error;          // why Slurm could not be asked, when it could not
 };

@@ -36,11 +36,11 @@
 namespace gnep::vil {
 
 struct BridgeOptions {
-  std::string source;  // "udp://ADDR:PORT" (listen) or "gpsd://HOST:PORT"
-  std::optional<AuthKey> key;  // required for udp sources and for commands
+  std::string source;                    // "udp://ADDR:PORT" (listen) or "gpsd://HOST:PORT"
+  std::optional<AuthKey> key;            // required for udp sources and for commands
   std::optional<UdpAddress> command_to;  // where the plans go; none: not sent
-  FixClockOptions clock;  // which clock the fixes are on (--clock)
-  PoseGateOptions gate;  // which poses are implausible
+  FixClockOptions clock;                 // which clock the fixes are on (--clock)
+  PoseGateOptions gate;                  // which poses are implausible
   PoseFilterOptions filter;
   StreamWatchdogOptions watchdog;
   std::uint32_t sender_id = 100;  // the bridge's id in its command messages
@@ -105,8 +105,7 @@ class BridgeSession {
     double kernel_s;
     double decoded_s;
   };
-  void accept(const PoseMeasurement& pose, Arrival arrival, cosim::SumoConnection& sumo,
-              const cosim::RoadFrame& road);
+  void accept(const PoseMeasurement& pose, Arrival arrival, cosim::SumoConnection& sumo, const cosim::RoadFrame& road);
   // The wall-clock instant SUMO shows sim_time_s: the pacing's, whatever
   // mapping the filter was asked to predict to (they agree once use_pacing
   // is given; the log keeps both so that a run is scored against the

@@ -116,7 +116,7 @@ ObdStretch ego_stretch(const nlohmann::json& summary, const std::string& ego, do
 // meter's max gap, so that every input reaches it), stops the reader, adds
 // summary["vil"]["obd"] (with the ego's (17) fuel beside the measured one),
 // rewrites summary_file atomically and prints one line on `out`.
-void finish_obd_channel(ObdChannel& channel, const ObdStretch& stretch, const std::string& ego,
-                        nlohmann::json& summary, const std::filesystem::path& summary_file, std::ostream& out);
+void finish_obd_channel(ObdChannel& channel, const ObdStretch& stretch, const std::string& ego, nlohmann::json& summary,
+                        const std::filesystem::path& summary_file, std::ostream& out);
 
 }  // namespace gnep::vil

@@ -51,7 +51,7 @@ namespace gnep::vil::car_sim {
 // s = 0 at x = 20 m, along +x, lanes 3.2 m wide).
 struct RoadOptions {
   core::PointXY origin{20.0, -4.8};  // right lane's centre at s = 0 (net x, y in m)
-  double heading_deg = 0.0;                    // direction of travel, counter-clockwise from +x
+  double heading_deg = 0.0;          // direction of travel, counter-clockwise from +x
   double lane_width_m = core::kDefaultLaneWidth_m;
 };
 
@@ -76,10 +76,10 @@ struct CarSimCoreOptions {
 };
 
 enum class CommandOutcome {
-  kStarted,         // the first usable command: the car was placed and took its plan
-  kUsed,            // the plan replaced the previous one
-  kKeptLastPlan,    // flagged pose_stream_stale: the car keeps tracking the last plan
-  kRejected,        // no usable plan in it (problem says why); nothing changed
+  kStarted,       // the first usable command: the car was placed and took its plan
+  kUsed,          // the plan replaced the previous one
+  kKeptLastPlan,  // flagged pose_stream_stale: the car keeps tracking the last plan
+  kRejected,      // no usable plan in it (problem says why); nothing changed
 };
 
 const char* to_string(CommandOutcome outcome);
@@ -94,10 +94,10 @@ struct CarSimStats {
   // NMPC solves whose status has no solution (tracker::has_solution false:
   // a budget hit or a failure; the car still applied a finite command).
   std::uint64_t nmpc_not_converged = 0;
-  std::uint64_t control_errors = 0;  // Update threw; the car coasted with the wheel held
-  std::vector<double> solve_times_s;      // of every NMPC solve, wall clock
-  std::vector<double> solve_cpu_times_s;  // the same solves, CPU time of the thread
-  std::vector<int> nmpc_iterations;       // Ipopt iterations or SQP steps per solve
+  std::uint64_t control_errors = 0;                    // Update threw; the car coasted with the wheel held
+  std::vector<double> solve_times_s;                   // of every NMPC solve, wall clock
+  std::vector<double> solve_cpu_times_s;               // the same solves, CPU time of the thread
+  std::vector<int> nmpc_iterations;                    // Ipopt iterations or SQP steps per solve
   std::map<std::string, std::uint64_t> nmpc_statuses;  // solves per tracker::NmpcStatus name
 };
 
@@ -141,7 +141,7 @@ class CarSimCore {
   tracker::CarSideTracker car_side_;
   std::optional<CarPlant> plant_;
   std::optional<ConvertedPlan> plan_;
-  double start_time_s_ = 0.0;  // car clock at the first command: plant step 0
+  double start_time_s_ = 0.0;     // car clock at the first command: plant step 0
   std::uint64_t step_index_ = 0;  // the plant is at start_time_s_ + step_index_ * step_s
   double acceleration_command_ = 0.0;
   double steering_rate_ = 0.0;

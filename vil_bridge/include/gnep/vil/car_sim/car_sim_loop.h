@@ -72,10 +72,10 @@ struct CarSimReport {
   bool started = false;
   double run_time_s = 0.0;
   std::uint64_t poses_sent = 0;
-  std::uint64_t poses_not_sent = 0;  // the socket refused or failed them
-  std::uint64_t poses_withheld = 0;  // due inside the --pose-gap outage
+  std::uint64_t poses_not_sent = 0;     // the socket refused or failed them
+  std::uint64_t poses_withheld = 0;     // due inside the --pose-gap outage
   std::uint64_t commands_received = 0;  // decoded Ok
-  DropCounters command_counters;         // the decoder's counters
+  DropCounters command_counters;        // the decoder's counters
   CarSimStats core;
   tracker::NmpcBackend nmpc_backend = tracker::NmpcBackend::kRealTimeIteration;
   double idle_timeout_s = 0.0;

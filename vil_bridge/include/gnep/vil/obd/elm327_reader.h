@@ -86,8 +86,8 @@ struct ReaderStats {
   std::string adapter_banner;   // "ELM327 v1.5" (from ATZ)
   std::optional<int> protocol;  // ATDPN
   std::string last_open_error;
-  SupportedPids supported;            // from the bitmaps
-  std::vector<std::uint8_t> polled;   // the PIDs asked for, in polling order
+  SupportedPids supported;           // from the bitmaps
+  std::vector<std::uint8_t> polled;  // the PIDs asked for, in polling order
   LambdaSource lambda_source;
 };
 

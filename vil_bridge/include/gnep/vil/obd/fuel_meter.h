@@ -82,11 +82,11 @@ const char* to_string(FeedResult result);
 struct ObdFuelSummary {
   ObdFuelStatus status = ObdFuelStatus::kNoData;
   double fuel_g = 0.0;
-  double window_s = 0.0;   // the stretch integrated over
-  double covered_s = 0.0;  // time of it with a known fuel rate
-  double gap_s = 0.0;      // time of it without
-  std::uint64_t gaps = 0;  // stretches without
-  double cutoff_s = 0.0;   // time of it under the cut-off rule (19)
+  double window_s = 0.0;          // the stretch integrated over
+  double covered_s = 0.0;         // time of it with a known fuel rate
+  double gap_s = 0.0;             // time of it without
+  std::uint64_t gaps = 0;         // stretches without
+  double cutoff_s = 0.0;          // time of it under the cut-off rule (19)
   std::uint64_t samples = 0;      // readings accepted
   std::uint64_t rate_points = 0;  // instants the rate was evaluated at, inside the stretch
   std::uint64_t unused = 0, out_of_order = 0, implausible = 0;

@@ -38,16 +38,16 @@ const char* to_string(ReplyStatus status);
 
 // What the reader saw or did that is not itself a lost reading.
 enum class AdapterEvent : std::uint8_t {
-  kEchoStripped = 0,      // the adapter echoed the request (echo back on); stripped, ATE0 sent again
-  kSearching,             // "SEARCHING..." before the data: the adapter (re)detected the protocol
-  kNoiseStripped,         // bytes outside printable ASCII or unrecognisable lines around a good reply
-  kStaleBytesDiscarded,   // bytes waiting before a request was sent (a late reply): discarded
-  kBusInitOk,             // "BUS INIT: ...OK" before the data
-  kOpened,                // the device was opened (the first time and every reopen)
-  kOpenFailed,            // an attempt to open the device failed (absent, permission, not a tty)
-  kInitialised,           // the AT initialisation sequence completed
-  kInitFailed,            // the AT initialisation sequence did not complete
-  kDiscoveryFailed,       // the supported-PID bitmaps could not be read (car not answering)
+  kEchoStripped = 0,     // the adapter echoed the request (echo back on); stripped, ATE0 sent again
+  kSearching,            // "SEARCHING..." before the data: the adapter (re)detected the protocol
+  kNoiseStripped,        // bytes outside printable ASCII or unrecognisable lines around a good reply
+  kStaleBytesDiscarded,  // bytes waiting before a request was sent (a late reply): discarded
+  kBusInitOk,            // "BUS INIT: ...OK" before the data
+  kOpened,               // the device was opened (the first time and every reopen)
+  kOpenFailed,           // an attempt to open the device failed (absent, permission, not a tty)
+  kInitialised,          // the AT initialisation sequence completed
+  kInitFailed,           // the AT initialisation sequence did not complete
+  kDiscoveryFailed,      // the supported-PID bitmaps could not be read (car not answering)
 };
 
 inline constexpr std::size_t kAdapterEventCount = 10;

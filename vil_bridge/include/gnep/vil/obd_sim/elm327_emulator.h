@@ -23,10 +23,10 @@ namespace gnep::vil::obd_sim {
 struct EngineState {
   double speed_kmh = 0.0;
   double rpm = 0.0;
-  double load_pct = 0.0;         // calculated load, PID 0x04
-  double maf_g_per_s = 0.0;      // PID 0x10
-  double lambda_commanded = 1.0; // PID 0x44
-  double lambda_wideband = 1.0;  // PIDs 0x24-0x2B, 0x34-0x3B
+  double load_pct = 0.0;          // calculated load, PID 0x04
+  double maf_g_per_s = 0.0;       // PID 0x10
+  double lambda_commanded = 1.0;  // PID 0x44
+  double lambda_wideband = 1.0;   // PIDs 0x24-0x2B, 0x34-0x3B
 };
 
 using EngineScript = std::function<EngineState(double t_s)>;
