@@ -64,6 +64,12 @@ add_test(NAME project.ci_runs_the_readme_test_command
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(project.ci_runs_the_readme_test_command PROPERTIES LABELS unit)
 
+# The layout of .clang-format on every C++ file (tools/check_format.sh; it
+# names the files that differ). Skipped without clang-format 14: another
+# version lays the same code out differently.
+add_test(NAME project.format COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_format.sh)
+set_tests_properties(project.format PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 # The module layering of DESIGN.md (tools/check_layering.py states the rules):
 # no target exports the repo root, planner/ and tracker/ include only their
 # own module, core, Eigen and Ipopt (Bonmin and nlohmann in planner/src), no

@@ -34,6 +34,7 @@ packages=(
   libssl-dev                           # HMAC-SHA256 of the ViL messages (libcrypto)
   python3-matplotlib                   # figures (run under /usr/bin/python3)
   clang-14 libclang-rt-14-dev          # the sanitizer build and libFuzzer harnesses of CI (tools/sanitizer_build.sh)
+  clang-format-14                      # the layout check (tools/check_format.sh, test project.format)
   xvfb xauth                           # a display for the sumo-gui test
   munge slurmctld slurmd slurm-client  # sweep --engine slurm; its tests' private cluster
 )
