@@ -1,8 +1,10 @@
 #include "gnep/vil/udp_endpoint.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 
 #include "gnep/core/input_error.h"
@@ -98,6 +100,38 @@ TEST(UdpEndpoint, LoopbackSendAndReceiveIpv4) {
     ASSERT_EQ(decoder.decode(got[i].bytes, 1.7e9 + 0.1 * i, m), DecodeStatus::kOk);
     EXPECT_EQ(m.pose.net.x_m, double(i));
   }
+}
+
+// An endpoint owns its socket: a move hands it over (the moved-from one is
+// closed and says so), a move-assignment closes the socket it replaces, and
+// nothing is closed twice.
+TEST(UdpEndpoint, MovesHandTheSocketOverAndCloseWhatTheyReplace) {
+  UdpReceiver first(parse_udp_address("udp://127.0.0.1:0", "test", true));
+  const int first_fd = first.native_handle();
+  const std::uint16_t port = first.port();
+  UdpReceiver moved(std::move(first));
+  EXPECT_EQ(moved.native_handle(), first_fd);
+  EXPECT_EQ(moved.port(), port);
+  EXPECT_EQ(first.native_handle(), -1);  // NOLINT(bugprone-use-after-move): the moved-from state is the point
+  EXPECT_FALSE(first.wait_readable(0.0));
+  std::vector<Datagram> got;
+  EXPECT_THROW(first.receive_pending(got), std::runtime_error);
+
+  UdpReceiver other(parse_udp_address("udp://127.0.0.1:0", "test", true));
+  const int other_fd = other.native_handle();
+  other = std::move(moved);
+  EXPECT_EQ(other.native_handle(), first_fd);
+  EXPECT_EQ(::fcntl(other_fd, F_GETFD), -1);  // the replaced socket is closed
+  EXPECT_EQ(errno, EBADF);
+
+  UdpSender sender(UdpAddress{"127.0.0.1", port});
+  UdpSender taken(std::move(sender));
+  EXPECT_EQ(sender.send(std::vector<std::uint8_t>{1}).status, SendStatus::kFailed);  // NOLINT(bugprone-use-after-move)
+  const std::vector<std::uint8_t> one{42};
+  ASSERT_EQ(taken.send(one).status, SendStatus::kSent);
+  ASSERT_TRUE(other.wait_readable(2.0));
+  ASSERT_EQ(other.receive_pending(got), 1u);
+  EXPECT_EQ(got[0].bytes, one);
 }
 
 // The kernel stamps each datagram on arrival (SO_TIMESTAMPNS): between the

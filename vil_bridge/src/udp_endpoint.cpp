@@ -86,6 +86,11 @@ int open_socket(const UdpAddress& a) {
 
 std::string UdpAddress::to_string() const { return std::string(kScheme) + endpoint_text(*this); }
 
+void detail::OwnedFd::reset() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
 UdpAddress parse_udp_address(const std::string& text, const std::string& where, bool allow_port_zero) {
   if (text.compare(0, std::strlen(kScheme), kScheme) != 0) bad_address(text, where, "it does not start with udp://");
   const std::string rest = text.substr(std::strlen(kScheme));
@@ -125,40 +130,21 @@ UdpAddress parse_udp_address(const std::string& text, const std::string& where, 
 UdpReceiver::UdpReceiver(const UdpAddress& address) : buffer_(kMaxDatagramBytes) {
   sockaddr_storage s{};
   const socklen_t length = to_sockaddr(address, s);
-  fd_ = open_socket(address);
+  fd_ = detail::OwnedFd(open_socket(address));
   // The kernel's receive time of every datagram: the pose's latency splits
   // into the network and the wait in the socket until the bridge reads it.
   // Best effort: a kernel without it leaves Datagram::kernel_time_s NaN.
   const int on = 1;
-  ::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&s), length) != 0) {
+  ::setsockopt(fd_.get(), SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
+  if (::bind(fd_.get(), reinterpret_cast<const sockaddr*>(&s), length) != 0) {
     const int error = errno;
-    ::close(fd_);
-    fd_ = -1;
+    fd_.reset();
     socket_failure(address, "bind", error);
   }
 }
 
-UdpReceiver::~UdpReceiver() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
-UdpReceiver::UdpReceiver(UdpReceiver&& other) noexcept : fd_(other.fd_), buffer_(std::move(other.buffer_)) {
-  other.fd_ = -1;
-}
-
-UdpReceiver& UdpReceiver::operator=(UdpReceiver&& other) noexcept {
-  if (this != &other) {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = other.fd_;
-    buffer_ = std::move(other.buffer_);
-    other.fd_ = -1;
-  }
-  return *this;
-}
-
 std::size_t UdpReceiver::receive_pending(std::vector<Datagram>& out, std::size_t max_datagrams) {
-  if (fd_ < 0) throw std::runtime_error("UDP receiver: socket is closed (moved from)");
+  if (!fd_.valid()) throw std::runtime_error("UDP receiver: socket is closed (moved from)");
   buffer_.resize(kMaxDatagramBytes);
   std::size_t received = 0;
   while (received < max_datagrams) {
@@ -172,7 +158,7 @@ std::size_t UdpReceiver::receive_pending(std::vector<Datagram>& out, std::size_t
     message.msg_iovlen = 1;
     message.msg_control = control;
     message.msg_controllen = sizeof control;
-    const ssize_t n = ::recvmsg(fd_, &message, MSG_DONTWAIT);
+    const ssize_t n = ::recvmsg(fd_.get(), &message, MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EINTR) continue;
       if (errno == EAGAIN || errno == EWOULDBLOCK) break;
@@ -196,9 +182,9 @@ std::size_t UdpReceiver::receive_pending(std::vector<Datagram>& out, std::size_t
 }
 
 bool UdpReceiver::wait_readable(double timeout_s) {
-  if (fd_ < 0) return false;
+  if (!fd_.valid()) return false;
   pollfd p{};
-  p.fd = fd_;
+  p.fd = fd_.get();
   p.events = POLLIN;
   const int timeout_ms = timeout_s <= 0.0 ? 0 : static_cast<int>(std::ceil(timeout_s * 1000.0));
   int r;
@@ -211,7 +197,7 @@ bool UdpReceiver::wait_readable(double timeout_s) {
 UdpAddress UdpReceiver::local_address() const {
   sockaddr_storage s{};
   socklen_t length = sizeof s;
-  if (fd_ < 0 || ::getsockname(fd_, reinterpret_cast<sockaddr*>(&s), &length) != 0) return {};
+  if (!fd_.valid() || ::getsockname(fd_.get(), reinterpret_cast<sockaddr*>(&s), &length) != 0) return {};
   return from_sockaddr(s);
 }
 
@@ -234,38 +220,19 @@ const char* to_string(SendStatus status) {
 UdpSender::UdpSender(const UdpAddress& destination) : destination_(destination) {
   sockaddr_storage s{};
   const socklen_t length = to_sockaddr(destination, s);
-  fd_ = open_socket(destination);
-  if (::connect(fd_, reinterpret_cast<const sockaddr*>(&s), length) != 0) {
+  fd_ = detail::OwnedFd(open_socket(destination));
+  if (::connect(fd_.get(), reinterpret_cast<const sockaddr*>(&s), length) != 0) {
     const int error = errno;
-    ::close(fd_);
-    fd_ = -1;
+    fd_.reset();
     socket_failure(destination, "connect", error);
   }
 }
 
-UdpSender::~UdpSender() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
-UdpSender::UdpSender(UdpSender&& other) noexcept : fd_(other.fd_), destination_(std::move(other.destination_)) {
-  other.fd_ = -1;
-}
-
-UdpSender& UdpSender::operator=(UdpSender&& other) noexcept {
-  if (this != &other) {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = other.fd_;
-    destination_ = std::move(other.destination_);
-    other.fd_ = -1;
-  }
-  return *this;
-}
-
 SendResult UdpSender::send(const std::uint8_t* data, std::size_t size) {
-  if (fd_ < 0) return {SendStatus::kFailed, EBADF};
+  if (!fd_.valid()) return {SendStatus::kFailed, EBADF};
   ssize_t n;
   do {
-    n = ::send(fd_, data, size, MSG_DONTWAIT | MSG_NOSIGNAL);
+    n = ::send(fd_.get(), data, size, MSG_DONTWAIT | MSG_NOSIGNAL);
   } while (n < 0 && errno == EINTR);
   if (n >= 0) {
     if (static_cast<std::size_t>(n) == size) return {SendStatus::kSent, 0};

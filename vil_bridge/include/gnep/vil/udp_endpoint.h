@@ -11,9 +11,38 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gnep::vil {
+
+namespace detail {
+// A socket the endpoint owns: closed once, on destruction or reset; moving
+// hands it over and leaves -1 behind (a moved-from endpoint says "closed").
+class OwnedFd {
+ public:
+  OwnedFd() = default;
+  explicit OwnedFd(int fd) : fd_(fd) {}
+  ~OwnedFd() { reset(); }
+  OwnedFd(OwnedFd&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
+  OwnedFd& operator=(OwnedFd&& other) noexcept {
+    if (this != &other) {
+      reset();
+      fd_ = std::exchange(other.fd_, -1);
+    }
+    return *this;
+  }
+  OwnedFd(const OwnedFd&) = delete;
+  OwnedFd& operator=(const OwnedFd&) = delete;
+
+  int get() const { return fd_; }
+  bool valid() const { return fd_ >= 0; }
+  void reset();
+
+ private:
+  int fd_ = -1;
+};
+}  // namespace detail
 
 struct UdpAddress {
   std::string host;  // numeric, without brackets: "127.0.0.1", "::1"
@@ -46,9 +75,8 @@ class UdpReceiver {
   // Binds `address` (port 0: a free port, see port()). Throws
   // std::runtime_error naming the address and the system's reason.
   explicit UdpReceiver(const UdpAddress& address);
-  ~UdpReceiver();
-  UdpReceiver(UdpReceiver&& other) noexcept;
-  UdpReceiver& operator=(UdpReceiver&& other) noexcept;
+  UdpReceiver(UdpReceiver&&) noexcept = default;
+  UdpReceiver& operator=(UdpReceiver&&) noexcept = default;
   UdpReceiver(const UdpReceiver&) = delete;
   UdpReceiver& operator=(const UdpReceiver&) = delete;
 
@@ -63,13 +91,13 @@ class UdpReceiver {
 
   UdpAddress local_address() const;  // the bound address, with the real port
   std::uint16_t port() const { return local_address().port; }
-  int native_handle() const { return fd_; }
+  int native_handle() const { return fd_.get(); }
 
   // Anything longer than the largest frame (message_frame.h) plus margin.
   static constexpr std::size_t kMaxDatagramBytes = 2048;
 
  private:
-  int fd_ = -1;
+  detail::OwnedFd fd_;
   std::vector<std::uint8_t> buffer_;
 };
 
@@ -93,9 +121,8 @@ class UdpSender {
   // Opens a socket connected to `destination` (UDP: no packet is sent).
   // Throws std::runtime_error naming the address.
   explicit UdpSender(const UdpAddress& destination);
-  ~UdpSender();
-  UdpSender(UdpSender&& other) noexcept;
-  UdpSender& operator=(UdpSender&& other) noexcept;
+  UdpSender(UdpSender&&) noexcept = default;
+  UdpSender& operator=(UdpSender&&) noexcept = default;
   UdpSender(const UdpSender&) = delete;
   UdpSender& operator=(const UdpSender&) = delete;
 
@@ -106,7 +133,7 @@ class UdpSender {
   const UdpAddress& destination() const { return destination_; }
 
  private:
-  int fd_ = -1;
+  detail::OwnedFd fd_;
   UdpAddress destination_;
 };
 
