@@ -22,17 +22,12 @@ tracker::VehicleState cartesian(const RoadFrame& road, const PlantState& s) {
   return {centre.x_m, centre.y_m, s.speed_mps, s.accel_mps2, road.heading_rad(s.pose.s_m) + s.heading_rel_road_rad};
 }
 
-double lane_width_at(const RoadFrame& road, double s_m) {
-  const PointXY right = road.to_xy({s_m, 0.0}), left = road.to_xy({s_m, 1.0});
-  return std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
-}
-
 }  // namespace
 
 SilTrackerPlant::SilTrackerPlant(const RoadFrame& road, const PlantState& initial,
                                  const tracker::SilTrackerOptions& options, std::uint64_t seed)
     : road_(road),
-      lane_width_m_(lane_width_at(road, initial.pose.s_m)),
+      lane_width_m_(road.lane_width_m(initial.pose.s_m)),
       tracker_(options, cartesian(road, initial), seed),
       state_(initial) {}
 

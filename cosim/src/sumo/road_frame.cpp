@@ -68,6 +68,11 @@ double RoadFrame::heading_rad(double s_m) const {
   return std::atan2(q.y_m - p.y_m, q.x_m - p.x_m);
 }
 
+double RoadFrame::lane_width_m(double s_m) const {
+  const PointXY right = to_xy({s_m, 0.0}), left = to_xy({s_m, 1.0});
+  return std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
+}
+
 double sumo_angle_to_heading_rad(double angle_deg) { return (90.0 - angle_deg) * kPi / 180.0; }
 
 double heading_rad_to_sumo_angle(double heading_rad) {

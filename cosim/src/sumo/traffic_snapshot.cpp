@@ -42,11 +42,7 @@ int TrafficReader::track_departed() {
   return added;
 }
 
-double TrafficReader::lane_width_m(double s_m) const {
-  const PointXY right = road_.to_xy({s_m, 0.0});
-  const PointXY left = road_.to_xy({s_m, 1.0});
-  return std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
-}
+double TrafficReader::lane_width_m(double s_m) const { return road_.lane_width_m(s_m); }
 
 VehicleState TrafficReader::to_state(const std::string& id, const Tracked& tracked,
                                      const SumoVehicleReading& reading) const {

@@ -34,6 +34,8 @@ TEST_F(RoadFrameTest, LaneCentresSitWhereTheNetPutsThem) {
   const PointXY left = road->to_xy({100.0, 1.0});
   EXPECT_NEAR(left.y_m, -1.6, 1e-9);
   EXPECT_NEAR(road->heading_rad(300.0), 0.0, 1e-12);
+  // One lane unit of l is the 3.2 m between those centres, all along.
+  for (double s : {0.0, 100.0, 1400.0}) EXPECT_NEAR(road->lane_width_m(s), 3.2, 1e-9) << "s " << s;
 }
 
 TEST_F(RoadFrameTest, RoundTripThroughSumo) {

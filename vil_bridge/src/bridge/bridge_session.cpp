@@ -23,11 +23,6 @@ namespace {
 // bridge's suggestion, as the protocol carries one.
 constexpr std::size_t kLaneChangeLookahead = 8;
 
-double lane_width_at(const cosim::RoadFrame& road, double s_m) {
-  const core::PointXY right = road.to_xy({s_m, 0.0}), left = road.to_xy({s_m, 1.0});
-  return std::hypot(left.x_m - right.x_m, left.y_m - right.y_m);
-}
-
 std::optional<PlanPosition> lane_change_end(const planner::Intention& intention) {
   const auto& u = intention.controls;
   if (u.empty() || intention.states.size() <= kLaneChangeLookahead) return std::nullopt;
@@ -224,7 +219,7 @@ std::optional<cosim::PlantState> BridgeSession::car_state(double sim_time_s, con
   s.speed_mps = estimate->speed_mps;
   s.accel_mps2 = estimate->accel_mps2;
   s.heading_rel_road_rad = core::wrap_rad_closed(estimate->heading_rad - road.heading_rad(s.pose.s_m));
-  s.lateral_rate_lanes_per_s = s.speed_mps * std::sin(s.heading_rel_road_rad) / lane_width_at(road, s.pose.s_m);
+  s.lateral_rate_lanes_per_s = s.speed_mps * std::sin(s.heading_rel_road_rad) / road.lane_width_m(s.pose.s_m);
   record_injection(shown_s, instant_s, sim_time_s, s, road, estimate->age_s);
   return s;
 }

@@ -23,6 +23,9 @@ class RoadFrame {
   PointXY to_xy(RoadPose pose) const;
   // Direction of the road at s, radians counter-clockwise from +x.
   double heading_rad(double s_m) const;
+  // Distance between the two lane centres at s (m): the metres of one lane
+  // unit of l there.
+  double lane_width_m(double s_m) const;
   double length_m() const { return edge_length_m_ - origin_lane_pos_m_; }
   const std::string& edge_id() const { return edge_id_; }
 
