@@ -10,6 +10,8 @@
 
 #include <Eigen/Dense>
 
+#include "gnep/core/vehicle_defaults.h"
+
 namespace gnep::planner {
 
 inline constexpr int kStateDim = 5;
@@ -26,9 +28,9 @@ using InputMatrix = Eigen::Matrix<double, kStateDim, kControlDim>;
 
 // Parameters of (6)-(7). The paper gives none of their values.
 struct ModelParams {
-  // tau in (6): lumped powertrain lag. 0.5 s is our choice, a typical value
-  // for the first-order lag of passenger-car acceleration tracking (0.3-0.6 s).
-  double tau_s = 0.5;
+  // tau in (6): lumped powertrain lag; its default and why in
+  // gnep/core/vehicle_defaults.h (shared with the tracked plant (20d)).
+  double tau_s = core::kDefaultPowertrainLag_s;
   // omega_n, zeta and K_l of (7) are identified from our own plant, the SiL
   // tracker (gnep/tracker/steering_law.h), by tools/identify_lateral: lane-command
   // steps 0 <-> 1 (also reversals of changes still under way, as (9) allows)

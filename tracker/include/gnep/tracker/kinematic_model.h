@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "gnep/core/vehicle_defaults.h"
+
 namespace gnep::tracker {
 
 // State X = [x, y, v, a, theta] of (20). (x, y) is the centre of gravity in
@@ -30,13 +32,11 @@ struct ModelInput {
 };
 
 struct KinematicModelParams {
-  // Wheelbase L (m). Default: Mazda CX-7, the paper's ViL car (2.75 m,
-  // manufacturer's specification). The paper splits it L_m = L_p = L/2.
-  double wheelbase_m = 2.75;
-  // Powertrain lag tau of (6)/(20d) (s). The paper gives no value; 0.5 s is our
-  // choice. Keep it equal to the planner's tau so that the planner's model (8)
-  // and the tracked vehicle agree except for noise and the lateral model.
-  double tau_s = 0.5;
+  // Wheelbase L (m) and powertrain lag tau of (20d) (s): the defaults and
+  // their sources are in gnep/core/vehicle_defaults.h, shared with the
+  // planner's model (6) and the NMPC.
+  double wheelbase_m = core::kDefaultWheelbase_m;
+  double tau_s = core::kDefaultPowertrainLag_s;
 };
 
 // Side-slip angle at the centre of gravity, beta = atan(L_m / (L_p + L_m) *

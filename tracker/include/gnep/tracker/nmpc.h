@@ -34,6 +34,7 @@
 
 #include <Eigen/Core>
 
+#include "gnep/core/vehicle_defaults.h"
 #include "gnep/tracker/trajectory_generator.h"
 
 namespace gnep::tracker {
@@ -182,9 +183,8 @@ struct NmpcOptions {
   // Step and horizon: 0.5 s and 11 steps, from the paper.
   double step_s = 0.5;
   int horizon_steps = 11;
-  // wheelbase (m), L_m = L_p = L / 2: the Mazda CX-7's 2.75 m, as the SiL
-  // model.
-  double wheelbase_m = 2.75;
+  // wheelbase (m), L_m = L_p = L / 2: the SiL model's (gnep/core/vehicle_defaults.h).
+  double wheelbase_m = core::kDefaultWheelbase_m;
   // The paper's "Euler discretized kinematic bicycle model with some minor
   // modifications": true (our default) moves the position along the
   // direction of travel at the middle of each step, false is plain explicit
