@@ -26,7 +26,7 @@ sumo_tests='^test_cosim_sumo\.(RoadFrameTest\.RoundTripThroughSumo|CavPlantTest\
 # and the enumeration's runs on recorded and random instances (82 % of the
 # unit label's CPU time in the normal build, 360 of 440 s; five times that
 # under the sanitizers would not fit CI's budget), and the three B&B tests
-# that compare it with enumeration over many random instances (145 of the
+# that compare it with enumeration over many random instances (144 of the
 # 847 s the rest of the label took under the sanitizers). The code they
 # exercise (bnb, bnb-classic, the oracle, the Bonmin backend) runs under the
 # sanitizers in the other planner tests and in the instance harness.

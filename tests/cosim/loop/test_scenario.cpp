@@ -13,17 +13,14 @@ using testing::data_dir;
 using testing::fresh_temp_dir;
 using testing::write_text;
 
-// A valid scenario that points at the committed net, for the error cases to spoil.
-std::string valid_yaml() {
-  return "name: t\n"
-         "net_file: " +
-         (data_dir() / "two_lane/two_lane.net.xml").string() +
-         "\n"
-         "additional_files: [" +
-         (data_dir() / "two_lane/vtypes.add.xml").string() +
-         "]\n"
-         "speed_preferences_mps: [17, 14]\n";
+// The fields that point a scenario at the committed net and its vehicle types.
+std::string committed_net_fields() {
+  return "net_file: " + (data_dir() / "two_lane/two_lane.net.xml").string() + "\nadditional_files: [" +
+         (data_dir() / "two_lane/vtypes.add.xml").string() + "]\n";
 }
+
+// A valid scenario that points at the committed net, for the error cases to spoil.
+std::string valid_yaml() { return "name: t\n" + committed_net_fields() + "speed_preferences_mps: [17, 14]\n"; }
 
 // The error of loading a file that must fail: one line naming the file.
 std::string file_error(const std::filesystem::path& file) {
@@ -94,17 +91,10 @@ TEST(Scenario, YamlRoundTripKeepsEveryField) {
 // YAML reads as null).
 TEST(Scenario, YamlRoundTripKeepsFreeTextFields) {
   const auto dir = fresh_temp_dir("scenario_free_text");
-  write_text(dir / "f.yaml",
-             "name: \"a: b # c\"\n"
-             "net_file: " +
-                 (data_dir() / "two_lane/two_lane.net.xml").string() +
-                 "\n"
-                 "additional_files: [" +
-                 (data_dir() / "two_lane/vtypes.add.xml").string() +
-                 "]\n"
-                 "cav_type: \"[cav]\"\n"
-                 "road_edge: \"r\\\\\\\"oad\"\n"
-                 "impeding_vehicle: {type: \"~\"}\n");
+  write_text(dir / "f.yaml", "name: \"a: b # c\"\n" + committed_net_fields() +
+                                 "cav_type: \"[cav]\"\n"
+                                 "road_edge: \"r\\\\\\\"oad\"\n"
+                                 "impeding_vehicle: {type: \"~\"}\n");
   const Scenario s = load_scenario(dir / "f.yaml");
   EXPECT_EQ(s.name, "a: b # c");
   EXPECT_EQ(s.cav_type_id, "[cav]");
