@@ -94,9 +94,10 @@ TEST(ObdChannel, LiveFigureEqualsObdFuelOnItsLog) {
             0)
       << err.str();
   const auto offline = nlohmann::json::parse(out.str());
-  // The log keeps times to 1 us and values to 9 digits: the same figure to
-  // well within 1e-6 of it.
-  EXPECT_NEAR(offline["fuel_g"].get<double>(), live.fuel_g, 1e-6 * live.fuel_g);
+  // The log keeps times to 1 us: each sample's interval can move by 1 us at
+  // the 1 g/s of this drive (values keep 9 digits, far below that). A bound
+  // of 1e-6 relative failed once by 1.15e-6 (CI, 2026-12-15).
+  EXPECT_NEAR(offline["fuel_g"].get<double>(), live.fuel_g, 1e-6 * 1.0 * static_cast<double>(live.samples + 2));
   EXPECT_EQ(offline["samples"].get<std::uint64_t>(), live.samples);
   EXPECT_EQ(offline["bad_rows"].get<int>(), 0);
 
