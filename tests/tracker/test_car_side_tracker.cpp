@@ -42,6 +42,9 @@ struct DriveLog {
 DriveLog drive(NmpcBackend backend, double switch_time_s, double duration_s) {
   CarSideTrackerOptions options;
   options.nmpc.backend = backend;
+  // The drive is judged on its lanes and modes, not on Ipopt's real-time
+  // CPU limit, which a sanitizer build can exceed (see test_nmpc.cpp).
+  options.nmpc.ipopt.max_cpu_time_s = 10.0;
   CarSideTracker car_side(options, kRoad);
   const KinematicModelParams model;
   VehicleState car{0.0, 0.0, 17.0, 0.0, 0.0};

@@ -82,9 +82,14 @@ LoopResult run_closed_loop(const NmpcOptions& options, const LaneChangePath& pat
   return r;
 }
 
+// The backend's own options, except Ipopt's CPU limit: these tests judge the
+// tracking, and a sanitizer build needs several times the 0.05 s real-time
+// default (one lane-change solve took 102 ms in CI). The limit's own
+// behaviour is tested in test_nmpc_ipopt.cpp; its timing in bench_tracker.
 NmpcOptions with_backend(NmpcBackend backend) {
   NmpcOptions options;
   options.backend = backend;
+  options.ipopt.max_cpu_time_s = 10.0;
   return options;
 }
 
@@ -93,9 +98,6 @@ NmpcOptions with_backend(NmpcBackend backend) {
 NmpcOptions converging(NmpcBackend backend) {
   NmpcOptions options = with_backend(backend);
   options.rti.max_sqp_iterations = 100;
-  // These tests are about the optimum, not the real-time budget: under the
-  // sanitizers Ipopt needs several times the 0.05 s default.
-  options.ipopt.max_cpu_time_s = 10.0;
   return options;
 }
 
