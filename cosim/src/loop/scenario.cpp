@@ -12,6 +12,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "field_table.h"
 #include "gnep/core/input_error.h"
 #include "gnep/planner/gnep_planner.h"
 #include "scenario_fields.h"
@@ -23,45 +24,51 @@
 namespace gnep::cosim {
 namespace {
 
-void read_impeding(const FieldReader& r, const YAML::Node& node, const std::string& prefix, ImpedingVehicleSpec& iv) {
-  r.each_field(
-      node, prefix,
-      {
-          {"enabled", [&](auto& n, auto& f) { iv.enabled = r.boolean(n, f); }},
-          {"start_m", [&](auto& n, auto& f) { iv.start_m = r.number(n, f, -1000.0, 10000.0, "m"); }},
-          {"max_speed_mps", [&](auto& n, auto& f) { iv.max_speed_mps = r.number(n, f, 0.1, 40.0, "m/s"); }},
-          {"start_speed_mps", [&](auto& n, auto& f) { iv.start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
-          {"lane", [&](auto& n, auto& f) { iv.lane = r.integer(n, f, 0, 1); }},
-          {"type", [&](auto& n, auto& f) { iv.type_id = r.text(n, f); }},
-      });
+using ImpedingFields = FieldTable<ImpedingVehicleSpec>;
+using FuelFields = FieldTable<FuelModelParams>;
+using PlannerFields = FieldTable<MpcOverrides>;
+using ScenarioFields = FieldTable<Scenario>;
+
+const ImpedingFields& impeding_fields() {
+  static const ImpedingFields table =
+      ImpedingFields()
+          .boolean("enabled", &ImpedingVehicleSpec::enabled)
+          .number("start_m", &ImpedingVehicleSpec::start_m, -1000.0, 10000.0, "m")
+          .number("max_speed_mps", &ImpedingVehicleSpec::max_speed_mps, 0.1, 40.0, "m/s")
+          .number("start_speed_mps", &ImpedingVehicleSpec::start_speed_mps, 0.0, 40.0, "m/s")
+          .integer("lane", &ImpedingVehicleSpec::lane, 0, 1)
+          .text("type", &ImpedingVehicleSpec::type_id);
+  return table;
 }
 
-void read_fuel(const FieldReader& r, const YAML::Node& node, const std::string& prefix, FuelModelParams& fuel) {
-  r.each_field(
-      node, prefix,
-      {
-          {"p0_g_per_s", [&](auto& n, auto& f) { fuel.p0_g_per_s = r.number(n, f, 0.0, 10.0, "g/s"); }},
-          {"p1_g_s2_per_m2", [&](auto& n, auto& f) { fuel.p1_g_s2_per_m2 = r.number(n, f, 0.0, 10.0, "g s^2/m^2"); }},
-          {"beta_per_m", [&](auto& n, auto& f) { fuel.beta_per_m = r.number(n, f, 0.0, 0.01, "1/m"); }},
-          {"rolling_resistance", [&](auto& n, auto& f) { fuel.rolling_resistance = r.number(n, f, 0.0, 0.1, ""); }},
-          {"u_max_mps2", [&](auto& n, auto& f) { fuel.u_max_mps2 = r.number(n, f, 0.1, 20.0, "m/s^2"); }},
-      });
+const FuelFields& fuel_fields() {
+  static const FuelFields table =
+      FuelFields()
+          .number("p0_g_per_s", &FuelModelParams::p0_g_per_s, 0.0, 10.0, "g/s")
+          .number("p1_g_s2_per_m2", &FuelModelParams::p1_g_s2_per_m2, 0.0, 10.0, "g s^2/m^2")
+          .number("beta_per_m", &FuelModelParams::beta_per_m, 0.0, 0.01, "1/m")
+          .number("rolling_resistance", &FuelModelParams::rolling_resistance, 0.0, 0.1, "")
+          .number("u_max_mps2", &FuelModelParams::u_max_mps2, 0.1, 20.0, "m/s^2");
+  return table;
 }
 
-void read_planner(const FieldReader& r, const YAML::Node& node, const std::string& prefix, MpcOverrides& m) {
-  r.each_field(
-      node, prefix,
-      {
-          {"horizon_steps", [&](auto& n, auto& f) { m.horizon_steps = r.integer(n, f, 1, 100); }},
-          {"lane_weight", [&](auto& n, auto& f) { m.lane_weight = r.number(n, f, 0.0, 1e4, "per lane^2"); }},
-          {"chance_alpha", [&](auto& n, auto& f) { m.chance_alpha = r.number(n, f, 0.5, 0.999999, ""); }},
-          {"chance_error_scale", [&](auto& n, auto& f) { m.chance_error_scale = r.number(n, f, 0.0, 100.0, ""); }},
-          {"gne_iterations",
-           [&](auto& n, auto& f) {
-             m.gne_rounds =
-                 n.IsScalar() && n.Scalar() == "auto" ? planner::kAutoBestResponseRounds : r.integer(n, f, 1, 100);
-           }},
-      });
+const PlannerFields& planner_fields() {
+  static const PlannerFields table =
+      PlannerFields()
+          .optional_integer("horizon_steps", &MpcOverrides::horizon_steps, 1, 100)
+          .optional_number("lane_weight", &MpcOverrides::lane_weight, 0.0, 1e4, "per lane^2")
+          .optional_number("chance_alpha", &MpcOverrides::chance_alpha, 0.5, 0.999999, "")
+          .optional_number("chance_error_scale", &MpcOverrides::chance_error_scale, 0.0, 100.0, "")
+          .field(
+              "gne_iterations",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, MpcOverrides& m) {
+                m.gne_rounds =
+                    n.IsScalar() && n.Scalar() == "auto" ? planner::kAutoBestResponseRounds : r.integer(n, f, 1, 100);
+              },
+              [](YamlOut& y, const std::string& key, const MpcOverrides& m) {
+                if (m.gne_rounds) y.field(key, *m.gne_rounds);
+              });
+  return table;
 }
 
 std::vector<double> read_speed_preferences(const FieldReader& r, const YAML::Node& node, const std::string& field) {
@@ -84,74 +91,92 @@ void read_step_length(const FieldReader& r, const YAML::Node& node, const std::s
   }
 }
 
+std::vector<std::filesystem::path> read_additional_files(const FieldReader& r, const YAML::Node& n,
+                                                         const std::string& f) {
+  // The vehicle types cav_type and impeding_vehicle.type name come from
+  // these files: a run without any cannot spawn its vehicles.
+  const std::string expected = "a list of one or more file names (the vehicle types)";
+  if (!n.IsSequence()) throw r.error(n, f, expected);
+  if (n.size() == 0) throw core::field_error(r.where(n), f, expected, "an empty list");
+  std::vector<std::filesystem::path> files;
+  for (std::size_t i = 0; i < n.size(); ++i) files.push_back(r.existing_file(n[i], f + "[" + std::to_string(i) + "]"));
+  return files;
+}
+
+// A flow sequence on one line: "[a, b]".
+template <class Items>
+std::string flow_list(const Items& items) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "[";
+  for (std::size_t i = 0; i < items.size(); ++i) out << (i ? ", " : "") << items[i];
+  return out.str() + "]";
+}
+
+std::string absolute_quoted(const std::filesystem::path& file) {
+  return quoted(std::filesystem::absolute(file).string());
+}
+
+const ScenarioFields& scenario_fields() {
+  using S = Scenario;
+  static const ScenarioFields table =
+      ScenarioFields()
+          .text("name", &S::name)
+          .field(
+              "description", [](const FieldReader& r, const YAML::Node& n, const std::string& f, S&) { r.prose(n, f); },
+              not_written<S>)
+          .field(
+              "net_file",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, S& s) {
+                s.net_file = r.existing_file(n, f);
+              },
+              [](YamlOut& y, const std::string& key, const S& s) { y.field(key, absolute_quoted(s.net_file)); })
+          .field(
+              "additional_files",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, S& s) {
+                s.additional_files = read_additional_files(r, n, f);
+              },
+              [](YamlOut& y, const std::string& key, const S& s) {
+                std::vector<std::string> files;
+                for (const auto& f : s.additional_files) files.push_back(absolute_quoted(f));
+                y.field(key, flow_list(files));
+              })
+          .text("road_edge", &S::road_edge)
+          .number("road_origin_m", &S::road_origin_m, 0.0, 10000.0, "m")
+          .field(
+              "speed_preferences_mps",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, S& s) {
+                s.speed_preferences_mps = read_speed_preferences(r, n, f);
+              },
+              [](YamlOut& y, const std::string& key, const S& s) { y.field(key, flow_list(s.speed_preferences_mps)); })
+          .number("cav_spacing_m", &S::cav_spacing_m, 6.0, 500.0, "m")
+          .number("cav_start_speed_mps", &S::cav_start_speed_mps, 0.0, 40.0, "m/s")
+          .integer("cav_start_lane", &S::cav_start_lane, 0, 1)
+          .text("cav_type", &S::cav_type_id)
+          .number("travel_distance_m", &S::travel_distance_m, 1.0, 10000.0, "m")
+          .section("impeding_vehicle", &S::impeding, impeding_fields())
+          .enabled_section("traffic", &S::traffic, traffic_fields())
+          .field(
+              "step_length_s",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, S& s) {
+                read_step_length(r, n, f, s.step_length_s);
+              },
+              [](YamlOut& y, const std::string& key, const S& s) { y.field(key, s.step_length_s); })
+          .number("max_time_s", &S::max_time_s, 1.0, 36000.0, "s")
+          .section("fuel_model", &S::fuel, fuel_fields())
+          .section("planner", &S::planner, planner_fields());
+  return table;
+}
+
 Scenario parse(const FieldReader& r, const YAML::Node& root, const std::filesystem::path& file) {
   Scenario s;
   s.source_file = file;
   s.name = file.stem().string();
-  bool has_net = false;
-  r.each_field(
-      root, "",
-      {
-          {"name", [&](auto& n, auto& f) { s.name = r.text(n, f); }},
-          {"description", [&](auto& n, auto& f) { r.prose(n, f); }},
-          {"net_file",
-           [&](auto& n, auto& f) {
-             s.net_file = r.existing_file(n, f);
-             has_net = true;
-           }},
-          {"additional_files",
-           [&](auto& n, auto& f) {
-             // The vehicle types cav_type and impeding_vehicle.type name come from
-             // these files: a run without any cannot spawn its vehicles.
-             const std::string expected = "a list of one or more file names (the vehicle types)";
-             if (!n.IsSequence()) throw r.error(n, f, expected);
-             if (n.size() == 0) throw core::field_error(r.where(n), f, expected, "an empty list");
-             for (std::size_t i = 0; i < n.size(); ++i) {
-               s.additional_files.push_back(r.existing_file(n[i], f + "[" + std::to_string(i) + "]"));
-             }
-           }},
-          {"road_edge", [&](auto& n, auto& f) { s.road_edge = r.text(n, f); }},
-          {"road_origin_m", [&](auto& n, auto& f) { s.road_origin_m = r.number(n, f, 0.0, 10000.0, "m"); }},
-          {"speed_preferences_mps",
-           [&](auto& n, auto& f) { s.speed_preferences_mps = read_speed_preferences(r, n, f); }},
-          {"cav_spacing_m", [&](auto& n, auto& f) { s.cav_spacing_m = r.number(n, f, 6.0, 500.0, "m"); }},
-          {"cav_start_speed_mps", [&](auto& n, auto& f) { s.cav_start_speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
-          {"cav_start_lane", [&](auto& n, auto& f) { s.cav_start_lane = r.integer(n, f, 0, 1); }},
-          {"cav_type", [&](auto& n, auto& f) { s.cav_type_id = r.text(n, f); }},
-          {"travel_distance_m", [&](auto& n, auto& f) { s.travel_distance_m = r.number(n, f, 1.0, 10000.0, "m"); }},
-          {"impeding_vehicle", [&](auto& n, auto& f) { read_impeding(r, n, f, s.impeding); }},
-          {"traffic", [&](auto& n, auto& f) { read_traffic(r, n, f, s.traffic); }},
-          {"step_length_s", [&](auto& n, auto& f) { read_step_length(r, n, f, s.step_length_s); }},
-          {"max_time_s", [&](auto& n, auto& f) { s.max_time_s = r.number(n, f, 1.0, 36000.0, "s"); }},
-          {"fuel_model", [&](auto& n, auto& f) { read_fuel(r, n, f, s.fuel); }},
-          {"planner", [&](auto& n, auto& f) { read_planner(r, n, f, s.planner); }},
-      });
-  if (!has_net) throw core::field_error(file.string(), "net_file", "the SUMO net to load", "nothing (field missing)");
-  return s;
-}
-
-// A YAML double-quoted scalar: names, types and paths are free text
-// (a name "a: b", a path with '#' or a leading '['), which written plain
-// reads back as something else or not at all (found by
-// tests/fuzz/fuzz_scenario.cpp). Control characters cannot occur in what
-// load_scenario accepted, but are escaped anyway so that the file stays
-// one field per line.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto b = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (b < 0x20 || b == 0x7f) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", b);
-      out += escaped;
-    } else {
-      out += c;
-    }
+  scenario_fields().read(r, root, "", s);
+  if (s.net_file.empty()) {
+    throw core::field_error(file.string(), "net_file", "the SUMO net to load", "nothing (field missing)");
   }
-  return out + "\"";
+  return s;
 }
 
 }  // namespace
@@ -178,52 +203,8 @@ Scenario load_scenario(const std::filesystem::path& file) {
 }
 
 std::string scenario_to_yaml(const Scenario& s) {
-  std::ostringstream y;
-  y.precision(17);  // doubles survive the round trip exactly
-  auto list = [&](const auto& items) {
-    y << "[";
-    for (std::size_t i = 0; i < items.size(); ++i) y << (i ? ", " : "") << items[i];
-    y << "]\n";
-  };
-  y << "name: " << quoted(s.name) << "\n";
-  y << "net_file: " << quoted(std::filesystem::absolute(s.net_file).string()) << "\n";
-  std::vector<std::string> additional;
-  for (const auto& f : s.additional_files) additional.push_back(quoted(std::filesystem::absolute(f).string()));
-  y << "additional_files: ";
-  list(additional);
-  y << "road_edge: " << quoted(s.road_edge) << "\n"
-    << "road_origin_m: " << s.road_origin_m << "\n"
-    << "speed_preferences_mps: ";
-  list(s.speed_preferences_mps);
-  y << "cav_spacing_m: " << s.cav_spacing_m << "\n"
-    << "cav_start_speed_mps: " << s.cav_start_speed_mps << "\n"
-    << "cav_start_lane: " << s.cav_start_lane << "\n"
-    << "cav_type: " << quoted(s.cav_type_id) << "\n"
-    << "travel_distance_m: " << s.travel_distance_m << "\n"
-    << "impeding_vehicle:\n"
-    << "  enabled: " << (s.impeding.enabled ? "true" : "false") << "\n"
-    << "  start_m: " << s.impeding.start_m << "\n"
-    << "  max_speed_mps: " << s.impeding.max_speed_mps << "\n"
-    << "  start_speed_mps: " << s.impeding.start_speed_mps << "\n"
-    << "  lane: " << s.impeding.lane << "\n"
-    << "  type: " << quoted(s.impeding.type_id) << "\n"
-    << traffic_to_yaml(s.traffic) << "step_length_s: " << s.step_length_s << "\n"
-    << "max_time_s: " << s.max_time_s << "\n"
-    << "fuel_model:\n"
-    << "  p0_g_per_s: " << s.fuel.p0_g_per_s << "\n"
-    << "  p1_g_s2_per_m2: " << s.fuel.p1_g_s2_per_m2 << "\n"
-    << "  beta_per_m: " << s.fuel.beta_per_m << "\n"
-    << "  rolling_resistance: " << s.fuel.rolling_resistance << "\n"
-    << "  u_max_mps2: " << s.fuel.u_max_mps2 << "\n";
-  const MpcOverrides& m = s.planner;
-  std::ostringstream planner;
-  planner.precision(17);
-  if (m.horizon_steps) planner << "  horizon_steps: " << *m.horizon_steps << "\n";
-  if (m.lane_weight) planner << "  lane_weight: " << *m.lane_weight << "\n";
-  if (m.chance_alpha) planner << "  chance_alpha: " << *m.chance_alpha << "\n";
-  if (m.chance_error_scale) planner << "  chance_error_scale: " << *m.chance_error_scale << "\n";
-  if (m.gne_rounds) planner << "  gne_iterations: " << *m.gne_rounds << "\n";
-  if (!planner.str().empty()) y << "planner:\n" << planner.str();
+  YamlOut y;
+  scenario_fields().write(y, s);
   return y.str();
 }
 

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "field_table.h"
 #include "gnep/cosim/loop/insertion_pattern.h"
 #include "scenario_fields.h"
 
@@ -36,71 +37,78 @@ CarFollowingModel read_car_following(const FieldReader& r, const YAML::Node& n, 
   throw r.error(n, field, "krauss or idm");
 }
 
-TrafficFlowSpec read_flow(const FieldReader& r, const YAML::Node& node, const std::string& prefix) {
-  TrafficFlowSpec flow;
-  bool has_rate = false, has_period = false;
-  r.each_field(node, prefix,
-               {
-                   {"lane", [&](auto& n, auto& f) { flow.lane = r.integer(n, f, 0, 1); }},
-                   {"vehicles_per_hour",
-                    [&](auto& n, auto& f) {
-                      flow.vehicles_per_hour = r.number(n, f, 1.0, 3600.0, "vehicles/h");
-                      has_rate = true;
-                    }},
-                   {"period_s",
-                    [&](auto& n, auto& f) {
-                      flow.vehicles_per_hour = 3600.0 / r.number(n, f, 1.0, 3600.0, "s");
-                      has_period = true;
-                    }},
-                   {"speed_factor", [&](auto& n, auto& f) { flow.speed_factor = r.number(n, f, 0.2, 2.0, ""); }},
-                   {"speed_dev", [&](auto& n, auto& f) { flow.speed_dev = r.number(n, f, 0.0, 1.0, ""); }},
-                   {"depart_speed", [&](auto& n, auto& f) { flow.depart_speed = read_depart_speed(r, n, f); }},
-                   {"car_following", [&](auto& n, auto& f) { flow.car_following = read_car_following(r, n, f); }},
-               });
-  if (has_rate && has_period) {
-    throw r.error(node, prefix, "vehicles_per_hour or period_s, not both");
-  }
-  return flow;
+using FlowFields = FieldTable<TrafficFlowSpec>;
+using CavSpeedFields = FieldTable<CavSpeedDistribution>;
+using MixedFields = FieldTable<MixedInsertionSpec>;
+using TrafficFields = FieldTable<TrafficSpec>;
+
+// Whether the mapping `section` (already read) has the field `key`.
+bool has(const YAML::Node& section, const char* key) { return static_cast<bool>(section[key]); }
+
+const FlowFields& flow_fields() {
+  using F = TrafficFlowSpec;
+  static const FlowFields table =
+      FlowFields()
+          .integer("lane", &F::lane, 0, 1)
+          .number("vehicles_per_hour", &F::vehicles_per_hour, 1.0, 3600.0, "vehicles/h")
+          // The other way to give the rate; the file written gives vehicles_per_hour.
+          .field(
+              "period_s",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, F& flow) {
+                flow.vehicles_per_hour = 3600.0 / r.number(n, f, 1.0, 3600.0, "s");
+              },
+              not_written<F>)
+          .number("speed_factor", &F::speed_factor, 0.2, 2.0, "")
+          .number("speed_dev", &F::speed_dev, 0.0, 1.0, "")
+          .field(
+              "depart_speed",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, F& flow) {
+                flow.depart_speed = read_depart_speed(r, n, f);
+              },
+              [](YamlOut& y, const std::string& key, const F& flow) { y.field(key, flow.depart_speed); })
+          .field(
+              "car_following",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, F& flow) {
+                flow.car_following = read_car_following(r, n, f);
+              },
+              [](YamlOut& y, const std::string& key, const F& flow) {
+                y.field(key, flow.car_following == CarFollowingModel::kIdm ? "idm" : "krauss");
+              })
+          .check([](const FieldReader& r, const YAML::Node& node, const std::string& prefix, F&) {
+            if (has(node, "vehicles_per_hour") && has(node, "period_s")) {
+              throw r.error(node, prefix, "vehicles_per_hour or period_s, not both");
+            }
+          });
+  return table;
 }
 
-void read_cav_speed(const FieldReader& r, const YAML::Node& node, const std::string& prefix, CavSpeedDistribution& d) {
-  r.each_field(node, prefix,
-               {
-                   {"mean_mps", [&](auto& n, auto& f) { d.mean_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
-                   {"dev_mps", [&](auto& n, auto& f) { d.dev_mps = r.number(n, f, 0.0, 20.0, "m/s"); }},
-                   {"min_mps", [&](auto& n, auto& f) { d.min_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
-                   {"max_mps", [&](auto& n, auto& f) { d.max_mps = r.number(n, f, 1.0, 40.0, "m/s"); }},
-               });
-  if (d.min_mps > d.max_mps) throw r.error(node, prefix, "min_mps <= max_mps");
+const CavSpeedFields& cav_speed_fields() {
+  using D = CavSpeedDistribution;
+  static const CavSpeedFields table =
+      CavSpeedFields()
+          .number("mean_mps", &D::mean_mps, 1.0, 40.0, "m/s")
+          .number("dev_mps", &D::dev_mps, 0.0, 20.0, "m/s")
+          .number("min_mps", &D::min_mps, 1.0, 40.0, "m/s")
+          .number("max_mps", &D::max_mps, 1.0, 40.0, "m/s")
+          .check([](const FieldReader& r, const YAML::Node& node, const std::string& prefix, D& d) {
+            if (d.min_mps > d.max_mps) throw r.error(node, prefix, "min_mps <= max_mps");
+          });
+  return table;
 }
 
-void read_mixed(const FieldReader& r, const YAML::Node& node, const std::string& prefix, MixedInsertionSpec& m) {
-  bool has_cavs = false, has_penetration = false;
-  r.each_field(node, prefix,
-               {
-                   {"cavs",
-                    [&](auto& n, auto& f) {
-                      m.cavs = r.integer(n, f, 0, kMaxCavs);
-                      has_cavs = true;
-                    }},
-                   {"cav_penetration",
-                    [&](auto& n, auto& f) {
-                      m.cav_penetration = r.number(n, f, 0.0, 1.0, "");
-                      has_penetration = true;
-                    }},
-                   {"vehicles", [&](auto& n, auto& f) { m.vehicles = r.integer(n, f, 1, kMaxPatternVehicles); }},
-                   // Below a vehicle length per lane (2 x spacing) the slots would overlap.
-                   {"spacing_m", [&](auto& n, auto& f) { m.spacing_m = r.number(n, f, 3.0, 500.0, "m"); }},
-                   {"speed_mps", [&](auto& n, auto& f) { m.speed_mps = r.number(n, f, 0.0, 40.0, "m/s"); }},
-                   {"cav_speed", [&](auto& n, auto& f) { read_cav_speed(r, n, f, m.cav_speed); }},
-               });
+// The CAVs are given as a count or as a share of the slots; with the slot
+// count (what a penetration sweep varies) the share follows from the count.
+void check_mixed(const FieldReader& r, const YAML::Node& node, const std::string& prefix, MixedInsertionSpec& m) {
   if (m.vehicles == 0) {
     // Without the slot count the CAVs and their share define it.
     if (m.cavs == 0) throw r.error(node, prefix + ".cavs", "the number of CAVs, at least 1 (or vehicles)");
     if (m.cav_penetration < 0.01) throw r.error(node, prefix + ".cav_penetration", "a number in [0.01, 1] with cavs");
     return;
   }
-  if (has_cavs && has_penetration) throw r.error(node, prefix, "cavs or cav_penetration with vehicles, not both");
+  const bool has_cavs = has(node, "cavs");
+  if (has_cavs && has(node, "cav_penetration")) {
+    throw r.error(node, prefix, "cavs or cav_penetration with vehicles, not both");
+  }
   if (!has_cavs) m.cavs = static_cast<int>(std::lround(m.cav_penetration * m.vehicles));
   if (m.cavs > m.vehicles)
     throw r.error(node, prefix + ".cavs", "at most vehicles (" + std::to_string(m.vehicles) + ")");
@@ -109,65 +117,83 @@ void read_mixed(const FieldReader& r, const YAML::Node& node, const std::string&
   m.cav_penetration = static_cast<double>(m.cavs) / m.vehicles;
 }
 
+const MixedFields& mixed_fields() {
+  using M = MixedInsertionSpec;
+  static const MixedFields table =
+      MixedFields()
+          .integer("cavs", &M::cavs, 0, kMaxCavs)
+          // With the slot count the share follows from it; written, it would
+          // be a second definition of the CAVs.
+          .field(
+              "vehicles",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, M& m) {
+                m.vehicles = r.integer(n, f, 1, kMaxPatternVehicles);
+              },
+              [](YamlOut& y, const std::string& key, const M& m) {
+                if (m.vehicles > 0) y.field(key, m.vehicles);
+              })
+          .field(
+              "cav_penetration",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, M& m) {
+                m.cav_penetration = r.number(n, f, 0.0, 1.0, "");
+              },
+              [](YamlOut& y, const std::string& key, const M& m) {
+                if (m.vehicles == 0) y.field(key, m.cav_penetration);
+              })
+          // Below a vehicle length per lane (2 x spacing) the slots would overlap.
+          .number("spacing_m", &M::spacing_m, 3.0, 500.0, "m")
+          .number("speed_mps", &M::speed_mps, 0.0, 40.0, "m/s")
+          .section("cav_speed", &M::cav_speed, cav_speed_fields(), MixedFields::Layout::kFlow)
+          .check(check_mixed);
+  return table;
+}
+
+std::vector<TrafficFlowSpec> read_flows(const FieldReader& r, const YAML::Node& n, const std::string& f) {
+  if (!n.IsSequence() || n.size() < 1 || n.size() > kMaxFlows) {
+    throw r.error(n, f, "a list of 1 to " + std::to_string(kMaxFlows) + " flows, one per lane");
+  }
+  std::vector<TrafficFlowSpec> flows;
+  std::set<int> lanes;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string item = f + "[" + std::to_string(i) + "]";
+    flow_fields().read(r, n[i], item, flows.emplace_back());
+    if (!lanes.insert(flows.back().lane).second) throw r.error(n[i], item + ".lane", "a lane no other flow uses");
+  }
+  return flows;
+}
+
+void write_flows(YamlOut& y, const std::string& key, const TrafficSpec& traffic) {
+  y.begin_section(key);
+  for (const TrafficFlowSpec& flow : traffic.flows) {
+    y.begin_item();
+    flow_fields().write(y, flow);
+    y.end_item();
+  }
+  y.end_section();
+}
+
 }  // namespace
 
 const char* to_string(CarFollowingModel model) { return model == CarFollowingModel::kIdm ? "IDM" : "Krauss"; }
 
-void read_traffic(const FieldReader& r, const YAML::Node& node, const std::string& prefix, TrafficSpec& traffic) {
-  r.each_field(node, prefix,
-               {
-                   {"mixed_insertion", [&](auto& n, auto& f) { read_mixed(r, n, f, traffic.mixed_insertion); }},
-                   {"warmup_s", [&](auto& n, auto& f) { traffic.warmup_s = r.number(n, f, 0.0, 3600.0, "s"); }},
-                   {"flows",
-                    [&](auto& n, auto& f) {
-                      if (!n.IsSequence() || n.size() < 1 || n.size() > kMaxFlows) {
-                        throw r.error(n, f, "a list of 1 to " + std::to_string(kMaxFlows) + " flows, one per lane");
-                      }
-                      std::set<int> lanes;
-                      for (std::size_t i = 0; i < n.size(); ++i) {
-                        const std::string item = f + "[" + std::to_string(i) + "]";
-                        traffic.flows.push_back(read_flow(r, n[i], item));
-                        if (!lanes.insert(traffic.flows.back().lane).second) {
-                          throw r.error(n[i], item + ".lane", "a lane no other flow uses");
-                        }
-                      }
-                    }},
-               });
-  // The pattern's humans are of the flows' vehicle types.
-  if (traffic.mixed_insertion.enabled() && !traffic.enabled()) {
-    throw r.error(node, prefix + ".flows", "flows for the humans of mixed_insertion (field missing)");
-  }
-}
-
-std::string traffic_to_yaml(const TrafficSpec& traffic) {
-  if (!traffic.enabled()) return "";
-  std::ostringstream y;
-  y.precision(17);
-  y << "traffic:\n  warmup_s: " << traffic.warmup_s << "\n  flows:\n";
-  for (const TrafficFlowSpec& f : traffic.flows) {
-    y << "    - lane: " << f.lane << "\n"
-      << "      vehicles_per_hour: " << f.vehicles_per_hour << "\n"
-      << "      speed_factor: " << f.speed_factor << "\n"
-      << "      speed_dev: " << f.speed_dev << "\n"
-      << "      depart_speed: " << f.depart_speed << "\n"
-      << "      car_following: " << (f.car_following == CarFollowingModel::kIdm ? "idm" : "krauss") << "\n";
-  }
-  if (const MixedInsertionSpec& m = traffic.mixed_insertion; m.enabled()) {
-    y << "  mixed_insertion:\n"
-      << "    cavs: " << m.cavs << "\n";
-    // With the slot count the share follows from it; written, it would be a
-    // second definition of the CAVs.
-    if (m.vehicles > 0) {
-      y << "    vehicles: " << m.vehicles << "\n";
-    } else {
-      y << "    cav_penetration: " << m.cav_penetration << "\n";
-    }
-    y << "    spacing_m: " << m.spacing_m << "\n"
-      << "    speed_mps: " << m.speed_mps << "\n"
-      << "    cav_speed: {mean_mps: " << m.cav_speed.mean_mps << ", dev_mps: " << m.cav_speed.dev_mps
-      << ", min_mps: " << m.cav_speed.min_mps << ", max_mps: " << m.cav_speed.max_mps << "}\n";
-  }
-  return y.str();
+const FieldTable<TrafficSpec>& traffic_fields() {
+  static const TrafficFields table =
+      TrafficFields()
+          .number("warmup_s", &TrafficSpec::warmup_s, 0.0, 3600.0, "s")
+          .field(
+              "flows",
+              [](const FieldReader& r, const YAML::Node& n, const std::string& f, TrafficSpec& traffic) {
+                traffic.flows = read_flows(r, n, f);
+              },
+              write_flows)
+          .enabled_section("mixed_insertion", &TrafficSpec::mixed_insertion, mixed_fields())
+          // The pattern's humans are of the flows' vehicle types.
+          .check([](const FieldReader& r, const YAML::Node& node, const std::string& prefix, TrafficSpec& traffic) {
+            if (traffic.mixed_insertion.enabled() && !traffic.enabled()) {
+              throw r.error(node, prefix + ".flows", "flows for the humans of mixed_insertion (field missing)");
+            }
+          });
+  return table;
 }
 
 nlohmann::json traffic_to_json(const TrafficSpec& traffic) {

@@ -47,7 +47,7 @@ TEST(ScenarioTraffic, NoSectionMeansNoTrafficAndTheImpedingVehicle) {
   const Scenario s = load(with_traffic(""), "none");
   EXPECT_FALSE(s.traffic.enabled());
   EXPECT_TRUE(s.impeding.enabled);
-  EXPECT_EQ(traffic_to_yaml(s.traffic), "");
+  EXPECT_EQ(scenario_to_yaml(s).find("traffic:"), std::string::npos);
 }
 
 TEST(ScenarioTraffic, ReadsEveryFieldOfEachFlow) {

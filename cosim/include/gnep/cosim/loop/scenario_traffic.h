@@ -12,13 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
-namespace YAML {
-class Node;
-}
-
 namespace gnep::cosim {
 
-class FieldReader;
+template <class T>
+class FieldTable;
 
 enum class CarFollowingModel { kKrauss, kIdm };
 const char* to_string(CarFollowingModel model);  // SUMO's name: "Krauss", "IDM"
@@ -84,10 +81,9 @@ struct TrafficSpec {
   bool enabled() const { return !flows.empty(); }
 };
 
-// Reads the `traffic:` section (private FieldReader of the loop room).
-void read_traffic(const FieldReader& reader, const YAML::Node& node, const std::string& field, TrafficSpec& traffic);
-// The section as YAML, every field written (empty when there is no traffic).
-std::string traffic_to_yaml(const TrafficSpec& traffic);
+// The `traffic:` section's fields, read and written (the loop room's
+// private field tables, field_table.h).
+const FieldTable<TrafficSpec>& traffic_fields();
 
 // The section for summary.json ("configuration used"); null without traffic.
 nlohmann::json traffic_to_json(const TrafficSpec& traffic);
