@@ -13,7 +13,7 @@ target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE
 
 # Tests that start a real SUMO (embedded libsumo, or sumo over TraCI).
 gnep_add_test(NAME test_cosim_sumo
-  SOURCES sumo/test_road_frame.cpp sumo/test_traci_join.cpp loop/test_cosim_run.cpp
+  SOURCES sumo/test_road_frame.cpp sumo/test_traci_join.cpp sumo/test_traffic_snapshot.cpp loop/test_cosim_run.cpp
           loop/test_cav_plant.cpp loop/test_mpc_controller.cpp loop/test_traffic_run.cpp output/test_birdseye_video.cpp
           loop/test_traffic_insertion.cpp loop/test_scenario_spawn.cpp
   LIBS gnep_cosim
