@@ -57,6 +57,7 @@ if(TARGET gnep-car-sim)
       car_sim/test_car_sim_cli.cpp
       car_sim/test_car_sim_core.cpp
       car_sim/test_car_sim_loopback.cpp
+      car_sim/test_car_truth_log.cpp
       car_sim/test_command_to_plan.cpp
     LIBS gnep_car_sim gnep_vil_obd
     LABELS unit)
