@@ -4,7 +4,7 @@ gnep_add_test(NAME test_cosim_unit
           output/test_plan_log.cpp loop/test_scenario.cpp loop/test_scenario_traffic.cpp loop/test_insertion_pattern.cpp
           loop/test_sumo_launch.cpp
           loop/test_controller_registry.cpp
-          sweep/test_sweep_plan.cpp sweep/test_sweep_table.cpp
+          sweep/test_sweep_plan.cpp sweep/test_sweep_progress.cpp sweep/test_sweep_table.cpp
           sweep/test_sweep_runs.cpp sweep/test_slurm_client.cpp sweep/test_slurm_scripts.cpp
           sweep/test_slurm_submission.cpp sweep/test_process_pool.cpp sweep/test_stop_signals.cpp
           sweep/test_captured_command.cpp
