@@ -35,16 +35,22 @@ std::vector<MpcProblem> small_instances(int count, uint64_t seed) {
   return out;
 }
 
+// The B&B's optimum against enumeration of the Big-M MIQP of the same
+// problem: both proven optimal, with the same objective.
+void expect_matches_enumeration(const MpcSolution& ours, const MpcProblem& pb, int i) {
+  const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
+  ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << i;
+  ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << i;
+  EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
+      << "instance " << i << ": bnb " << ours.info.objective << " enumeration " << oracle.info.objective;
+}
+
 TEST(planner_branch_and_bound, MatchesEnumerationOnRandomSmallInstances) {
   BranchAndBoundSolver bnb;
   int i = 0;
   for (const MpcProblem& pb : small_instances(40, 7)) {
     const MpcSolution ours = bnb.solve(pb);
-    const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
-    ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << i;
-    ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << i;
-    EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
-        << "instance " << i << ": bnb " << ours.info.objective << " enumeration " << oracle.info.objective;
+    ASSERT_NO_FATAL_FAILURE(expect_matches_enumeration(ours, pb, i));
     ++i;
   }
 }
@@ -75,11 +81,7 @@ TEST(planner_branch_and_bound, MatchesEnumerationWithExtraGaps) {
   for (const MpcProblem& plain : small_instances(80, 9)) {
     const MpcProblem pb = with_extra_gaps(plain, rng);
     const MpcSolution ours = bnb.solve(pb);
-    const MiqpResult oracle = solve_by_enumeration(build_big_m_miqp(pb));
-    ASSERT_EQ(ours.info.status, SolveStatus::kOptimal) << "instance " << i;
-    ASSERT_EQ(oracle.info.status, SolveStatus::kOptimal) << "instance " << i;
-    EXPECT_LT(relative_difference(ours.info.objective, oracle.info.objective), 1e-6)
-        << "instance " << i << ": bnb " << ours.info.objective << " enumeration " << oracle.info.objective;
+    ASSERT_NO_FATAL_FAILURE(expect_matches_enumeration(ours, pb, i));
     const FixedControlEvaluation ev = evaluate_fixed_controls(pb, ours.u_a, ours.u_l);
     EXPECT_NEAR(ev.cost, ours.info.objective, 1e-7 * std::max(1.0, ours.info.objective));
     changed += relative_difference(ours.info.objective, bnb.solve(plain).info.objective) > 1e-6;
