@@ -62,13 +62,17 @@ class YamlOut {
     start_line() << name << ": " << value << "\n";
   }
   void begin_section(const std::string& name) {
-    pending_.push_back(indentation() + name + ":\n");
+    const bool opens_item = dash_;
+    pending_.push_back({indentation() + name + ":\n", opens_item});
     indent_ += 2;
   }
   void end_section() {
     indent_ -= 2;
-    // Headers are written outermost first, so an unwritten one is the last.
-    if (!pending_.empty()) pending_.pop_back();
+    // Headers are written outermost first, so an unwritten one is the last;
+    // if it was to open a list item, the item's next field opens it instead.
+    if (pending_.empty()) return;
+    dash_ = pending_.back().opens_item;
+    pending_.pop_back();
   }
   // An item of the list section just begun: its first field follows "- ".
   void begin_item() {
@@ -92,7 +96,7 @@ class YamlOut {
     return std::string(dash ? indent_ - 2 : indent_, ' ') + (dash ? "- " : "");
   }
   std::ostream& start_line() {
-    for (const std::string& header : pending_) out_ << header;
+    for (const PendingHeader& header : pending_) out_ << header.text;
     pending_.clear();
     out_ << indentation();
     return out_;
@@ -103,7 +107,11 @@ class YamlOut {
   bool dash_ = false;
   bool inline_ = false;
   bool inline_first_ = false;
-  std::vector<std::string> pending_;
+  struct PendingHeader {
+    std::string text;
+    bool opens_item;
+  };
+  std::vector<PendingHeader> pending_;
 };
 
 template <class T>
