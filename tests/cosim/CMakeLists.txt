@@ -2,7 +2,7 @@ gnep_add_test(NAME test_cosim_unit
   SOURCES metrics/test_fuel_model.cpp metrics/test_geometric_collision.cpp metrics/test_run_metrics.cpp
           output/test_atomic_file.cpp output/test_trajectory_log.cpp output/test_run_summary.cpp
           output/test_plan_log.cpp loop/test_scenario.cpp loop/test_scenario_traffic.cpp loop/test_insertion_pattern.cpp
-          loop/test_sumo_launch.cpp
+          loop/test_sumo_launch.cpp loop/test_field_table.cpp
           loop/test_controller_registry.cpp
           sweep/test_sweep_plan.cpp sweep/test_sweep_progress.cpp sweep/test_sweep_table.cpp
           sweep/test_sweep_runs.cpp sweep/test_slurm_client.cpp sweep/test_slurm_scripts.cpp
@@ -10,6 +10,9 @@ gnep_add_test(NAME test_cosim_unit
           sweep/test_captured_command.cpp
   LIBS gnep_cosim)
 target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
+# test_field_table.cpp tests the loop room's private field tables.
+target_include_directories(test_cosim_unit PRIVATE ${CMAKE_SOURCE_DIR}/cosim/src/loop)
+target_link_libraries(test_cosim_unit PRIVATE yaml-cpp)
 
 # Tests that start a real SUMO (embedded libsumo, or sumo over TraCI).
 gnep_add_test(NAME test_cosim_sumo
