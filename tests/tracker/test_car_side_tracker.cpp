@@ -129,6 +129,7 @@ struct StopLog {
 StopLog hard_stop(NmpcBackend backend, bool reachable) {
   CarSideTrackerOptions options;
   options.nmpc.backend = backend;
+  options.nmpc.ipopt.max_cpu_time_s = 10.0;  // judged on the stop, not the CPU limit (see drive())
   options.reachable_reference_speeds = reachable;
   CarSideTracker car_side(options, kRoad);
   const KinematicModelParams model;
