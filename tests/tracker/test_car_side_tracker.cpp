@@ -39,13 +39,18 @@ struct DriveLog {
   int failed = 0;
 };
 
-DriveLog drive(NmpcBackend backend, double switch_time_s, double duration_s) {
+// The backend's options, except Ipopt's real-time CPU limit: the drives are
+// judged on the car's lanes, modes and stops, and a sanitizer build can
+// exceed the limit (see test_nmpc.cpp).
+CarSideTrackerOptions untimed(NmpcBackend backend) {
   CarSideTrackerOptions options;
   options.nmpc.backend = backend;
-  // The drive is judged on its lanes and modes, not on Ipopt's real-time
-  // CPU limit, which a sanitizer build can exceed (see test_nmpc.cpp).
   options.nmpc.ipopt.max_cpu_time_s = 10.0;
-  CarSideTracker car_side(options, kRoad);
+  return options;
+}
+
+DriveLog drive(NmpcBackend backend, double switch_time_s, double duration_s) {
+  CarSideTracker car_side(untimed(backend), kRoad);
   const KinematicModelParams model;
   VehicleState car{0.0, 0.0, 17.0, 0.0, 0.0};
   double steer = 0.0;
@@ -127,9 +132,7 @@ struct StopLog {
 };
 
 StopLog hard_stop(NmpcBackend backend, bool reachable) {
-  CarSideTrackerOptions options;
-  options.nmpc.backend = backend;
-  options.nmpc.ipopt.max_cpu_time_s = 10.0;  // judged on the stop, not the CPU limit (see drive())
+  CarSideTrackerOptions options = untimed(backend);
   options.reachable_reference_speeds = reachable;
   CarSideTracker car_side(options, kRoad);
   const KinematicModelParams model;

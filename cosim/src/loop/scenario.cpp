@@ -2,15 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <functional>
-#include <map>
-#include <set>
 #include <sstream>
-#include <system_error>
 
 #include "field_table.h"
 #include "gnep/core/input_error.h"
