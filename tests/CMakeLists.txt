@@ -9,6 +9,18 @@ if(GNEP_FUZZ)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${gnep_test_options}")
 endif()
 
+# Unity builds of the test executables: six test files per translation
+# unit. Each test file spent most of its compile time on what every test
+# file repeats (gtest's and the standard library's templates, instantiated
+# and optimised once per file); batched, the test executables of a cold
+# build compile in 118 s instead of 228 s on 2 cores (tools/README.md). A
+# helper in a test file's anonymous namespace must therefore have a name no
+# other test file of its executable uses: shared helpers go in the module's
+# test support header. The sanitizer build (tools/sanitizer_build.sh) turns
+# it off, so that a test file that compiles only thanks to another's
+# includes still fails to build there.
+option(GNEP_UNITY_TESTS "compile the test executables as unity builds" ON)
+
 # The tests mirror the sources: tests/<module>/[<room>/]test_<file>.cpp, one
 # test executable per module (or per kind of test within it).
 # gtest_discover_tests registers every TEST as its own CTest entry, so each runs
@@ -20,6 +32,9 @@ endif()
 function(gnep_add_test)
   cmake_parse_arguments(T "RUN_SERIAL" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
+  if(GNEP_UNITY_TESTS)
+    set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  endif()
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} gnep_test_support GTest::gtest GTest::gtest_main)
   # The helpers every test tree shares are gnep_test_support (tests/support);
   # a module's own helpers (test_support.h, ...) sit in its test folder.

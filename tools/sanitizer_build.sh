@@ -21,7 +21,9 @@ cxx=$(command -v clang++-14 || command -v clang++ || true)
 # -O1: the test code at -O0 compiled 40 % faster but made the tests up to
 # four times slower (the linker keeps one copy of each inline function and
 # template, and the library's calls went to the test code's -O0 copies).
+# One test file per translation unit (no unity build of the tests): here a
+# test file that compiles only through another's includes fails to build.
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DGNEP_SANITIZE=ON -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" "$@" >/dev/null
+  -DGNEP_SANITIZE=ON -DGNEP_UNITY_TESTS=OFF -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" "$@" >/dev/null
 cmake --build build-sanitize -j 2 --target unit_tests test_cosim_sumo fuzz_harnesses

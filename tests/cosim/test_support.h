@@ -16,6 +16,11 @@ using test_support::fresh_temp_dir;
 using test_support::read_text;
 using test_support::write_text;
 
+#ifdef GNEP_COSIM_BINARY
+// The gnep-cosim program of this build (its tests' targets define it).
+inline const std::string kCosimBinary = GNEP_COSIM_BINARY;
+#endif
+
 struct ProcessResult {
   int exit_status = -1;
   std::string out;

@@ -260,6 +260,26 @@ double intrusion(const MpcProblem& pb, const std::vector<State>& x, int j) {
   return worst;
 }
 
+// A neighbour of one_lane_pair: where it starts relative to the ego, its
+// speed and its constant acceleration.
+struct InLane {
+  double ds_m, v_mps, a_mps2;
+};
+
+// One lane, T = 5: the ego at v0 with preference v_ref between a leader and
+// a follower (in_lane's constant-acceleration trajectories).
+MpcProblem one_lane_pair(double v0_mps, double v_ref_mps, InLane leader, InLane follower) {
+  MpcProblem pb;
+  pb.params.horizon_steps = 5;
+  pb.params.num_lanes = 1;
+  pb.x0 << 0.0, v0_mps, 0.0, 0.0, 0.0;
+  pb.v_ref_mps = v_ref_mps;
+  pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, pb.params);
+  pb.neighbours.push_back(in_lane(pb.params, "leader", leader.ds_m, leader.v_mps, leader.a_mps2));
+  pb.neighbours.push_back(in_lane(pb.params, "follower", follower.ds_m, follower.v_mps, follower.a_mps2));
+  return pb;
+}
+
 // One lane, T = 5, the ego at 10 m/s, its preference. A leader 6 m ahead
 // (centre to centre; (11b) wants 8 m) pulls away at 3 m/s^2: no plan keeps
 // its gap over the first steps, so its slack is unavoidable (about 1.7 m).
@@ -269,14 +289,7 @@ double intrusion(const MpcProblem& pb, const std::vector<State>& x, int j) {
 // leader's unavoidable slack, for free; with one slack per neighbour the
 // follower's gap costs its own slack, and holds.
 TEST(planner_branch_and_bound, AnUnavoidableViolationDoesNotLicenseAnotherOne) {
-  MpcProblem pb;
-  pb.params.horizon_steps = 5;
-  pb.params.num_lanes = 1;
-  pb.x0 << 0.0, 10.0, 0.0, 0.0, 0.0;
-  pb.v_ref_mps = 10.0;
-  pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, pb.params);
-  pb.neighbours.push_back(in_lane(pb.params, "leader", 6.0, 10.0, 3.0));
-  pb.neighbours.push_back(in_lane(pb.params, "follower", -12.0, 13.0, 0.0));
+  MpcProblem pb = one_lane_pair(10.0, 10.0, {6.0, 10.0, 3.0}, {-12.0, 13.0, 0.0});
   const MpcSolution sol = solve_three_ways(pb);
   ASSERT_EQ(sol.slacks.collision.size(), 2u);
   EXPECT_GT(sol.slacks.collision[0], 1.0);  // the leader's gap is out of reach
@@ -390,14 +403,7 @@ TEST(planner_branch_and_bound, ATimeGapKeepsTheFollowerBackByItsOwnSpeed) {
 // gap would bind only with the ego behind it; then a random scene with a
 // gap on both neighbours.
 TEST(planner_branch_and_bound, EverySolverKeepsTheSameTimeGap) {
-  MpcProblem pb;
-  pb.params.horizon_steps = 5;
-  pb.params.num_lanes = 1;
-  pb.x0 << 0.0, 12.0, 0.0, 0.0, 0.0;
-  pb.v_ref_mps = 14.0;
-  pb.s_ref_m = default_terminal_reference(pb.x0, pb.v_ref_mps, pb.params);
-  pb.neighbours.push_back(in_lane(pb.params, "leader", 20.0, 10.0, 0.0));
-  pb.neighbours.push_back(in_lane(pb.params, "follower", -15.0, 14.0, 0.0));
+  MpcProblem pb = one_lane_pair(12.0, 14.0, {20.0, 10.0, 0.0}, {-15.0, 14.0, 0.0});
   const MpcSolution without = solve_three_ways(pb);
   for (NeighbourTrajectory& nb : pb.neighbours) nb.follow_time_gap_s = 1.0;
   const MpcSolution with_gap = solve_three_ways(pb);

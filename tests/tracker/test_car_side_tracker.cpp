@@ -13,11 +13,13 @@
 
 #include "gnep/tracker/kinematic_model.h"
 
+#include "tracker_test_support.h"
+
 namespace gnep::tracker {
 namespace {
 
 constexpr double kPeriod = 0.1;  // plans and control at 10 Hz
-const StraightRoad kRoad({0.0, 0.0}, 0.0, 3.2);
+using testing::kRoad;
 
 // The plan a planner would send at time t from the car's position s: 17 m/s,
 // lane command `from` until switch_time_s and `to` after it.

@@ -21,9 +21,8 @@ namespace gnep::tracker {
 namespace {
 
 constexpr double kControlPeriod = 0.1;  // NMPC re-solved at 10 Hz
-constexpr double kLaneWidth = 3.2;
-
 using testing::constant_speed_plan;
+using testing::kLaneWidth;
 
 struct LoopResult {
   double max_cross_track_m = 0.0;  // from the path, over the whole run

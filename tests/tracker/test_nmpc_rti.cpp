@@ -15,11 +15,13 @@
 #include "gnep/tracker/nmpc.h"
 #include "gnep/tracker/trajectory_generator.h"
 
+#include "tracker_test_support.h"
+
 namespace gnep::tracker {
 namespace {
 
-constexpr double kLaneWidth = 3.2;
-const StraightRoad kRoad({0.0, 0.0}, 0.0, kLaneWidth);
+using testing::kLaneWidth;
+using testing::kRoad;
 
 // A plan at `speed` that accelerates by `accel` per second (capped at 17).
 LanePlan steady_plan(double speed, double accel) {
@@ -40,7 +42,7 @@ std::vector<ReferencePose> reference_along(const LaneChangePath& path, double sp
   return sample_reference({}, kRoad, path, 0.0, steady_plan(speed, accel), 0.0);
 }
 
-NmpcOptions ipopt_options() {
+NmpcOptions converged_ipopt_options() {
   NmpcOptions options;
   options.backend = NmpcBackend::kIpopt;
   options.ipopt.tolerance = 1e-10;
@@ -78,7 +80,7 @@ std::vector<Problem> problems() {
 TEST(TrackerNmpcRti, IteratedToConvergenceItReachesIpoptsOptimum) {
   for (const Problem& p : problems()) {
     Nmpc rti(converged_rti_options());
-    Nmpc ipopt(ipopt_options());
+    Nmpc ipopt(converged_ipopt_options());
     const NmpcSolution& a = rti.solve(p.state, p.reference, 0.0);
     const NmpcSolution& b = ipopt.solve(p.state, p.reference, 0.0);
     ASSERT_EQ(a.status, NmpcStatus::kOptimal) << p.name;
@@ -96,7 +98,7 @@ TEST(TrackerNmpcRti, IteratedToConvergenceItReachesIpoptsOptimum) {
                 a.qp_iterations, b.iterations, b.cost);
   }
   // The standstill problem does use its slack.
-  Nmpc ipopt(ipopt_options());
+  Nmpc ipopt(converged_ipopt_options());
   EXPECT_GT(ipopt.solve(problems().back().state, problems().back().reference, 0.0).acceleration_slack, 0.1);
 }
 
@@ -121,7 +123,7 @@ TEST(TrackerNmpcRti, EachStepLowersTheCost) {
       }
     }
     EXPECT_EQ(status, NmpcStatus::kOptimal) << p.name;
-    Nmpc ipopt(ipopt_options());
+    Nmpc ipopt(converged_ipopt_options());
     EXPECT_NEAR(previous, ipopt.solve(p.state, p.reference, 0.0).cost, 1e-4 * (1.0 + previous)) << p.name;
     std::printf("%s: converged in %d real-time iterations\n", p.name, steps);
   }
@@ -141,7 +143,7 @@ TEST(TrackerNmpcRti, ClosedLoopControlsFollowIpopt) {
   std::optional<LaneChangePath> change;
   const KinematicModelParams model;
   Nmpc rti;
-  Nmpc ipopt(ipopt_options());
+  Nmpc ipopt(converged_ipopt_options());
   VehicleState car{0.0, 0.0, 17.0, 0.0, 0.0};
   double steer = 0.0;
   double worst_a = 0.0, worst_w = 0.0, worst_budget_a = 0.0, worst_budget_w = 0.0;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -42,6 +43,20 @@ inline std::string nmea_angle(double deg, bool latitude) {
   std::snprintf(text, sizeof text, latitude ? "%02d%09.6f,%c" : "%03d%09.6f,%c", whole, minutes,
                 latitude ? (deg >= 0 ? 'N' : 'S') : (deg >= 0 ? 'E' : 'W'));
   return text;
+}
+
+// An NMEA hhmmss.ss time of day at Unix time t, and its ddmmyy date in
+// *date.
+inline std::string nmea_time(double t, std::string* date) {
+  const std::time_t whole = static_cast<std::time_t>(std::floor(t));
+  std::tm utc{};
+  gmtime_r(&whole, &utc);
+  char hms[32], dmy[16];
+  std::snprintf(hms, sizeof hms, "%02d%02d%05.2f", utc.tm_hour % 100, utc.tm_min % 100,
+                std::fmod(utc.tm_sec + (t - whole), 100.0));
+  std::snprintf(dmy, sizeof dmy, "%02d%02d%02d", utc.tm_mday % 100, (utc.tm_mon + 1) % 100, utc.tm_year % 100);
+  *date = dmy;
+  return hms;
 }
 
 // A free loopback TCP port (free when this returns; gpsd binds it next).

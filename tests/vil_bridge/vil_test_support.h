@@ -17,6 +17,9 @@ using test_support::fresh_temp_dir;
 using test_support::read_text;
 using test_support::write_text;
 
+// A key file's text: 32 bytes in hex.
+constexpr const char* kTestKeyHex = "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff";
+
 // A 32-byte key whose bytes are seed, seed+1, ...
 inline AuthKey test_key(std::uint8_t seed = 0) {
   std::vector<std::uint8_t> bytes(32);

@@ -17,11 +17,9 @@ using testing::read_text;
 using testing::run_process;
 using testing::write_text;
 
-const std::string kBinary = GNEP_COSIM_BINARY;
-
 struct Cli {
   std::filesystem::path dir;
-  ProcessResult run(const std::string& args) const { return run_process(kBinary + " " + args, dir); }
+  ProcessResult run(const std::string& args) const { return run_process(testing::kCosimBinary + " " + args, dir); }
   std::filesystem::path out() const { return dir / "out"; }
 };
 
@@ -202,7 +200,7 @@ TEST(Cli, GuiRunsTheScenarioInSumoGuiOverTraci) {
   // sumo-gui needs a display: Xvfb (tools/setup.sh installs it) provides one.
   const Cli c = cli("gui");
   write_text(c.dir / "s.yaml", scenario_with("max_time_s: 2\n"));
-  const ProcessResult gui = run_process("xvfb-run -a " + kBinary + " run --gui --quiet --scenario " +
+  const ProcessResult gui = run_process("xvfb-run -a " + testing::kCosimBinary + " run --gui --quiet --scenario " +
                                             (c.dir / "s.yaml").string() + " --out " + c.out().string(),
                                         c.dir);
   ASSERT_EQ(gui.exit_status, 0) << gui.err;

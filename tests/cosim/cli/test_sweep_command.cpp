@@ -20,10 +20,9 @@ using testing::read_text;
 using testing::run_process;
 using testing::write_text;
 
-const std::string kBinary = GNEP_COSIM_BINARY;
-
 std::string sweep(const std::filesystem::path& out, const std::string& extra = "") {
-  return kBinary + " sweep --planners sumo --trials 2 --jobs 2 --no-figures --out " + out.string() + " " + extra;
+  return testing::kCosimBinary + " sweep --planners sumo --trials 2 --jobs 2 --no-figures --out " + out.string() + " " +
+         extra;
 }
 
 TEST(SweepCommand, RestartSkipsCompleteRunsAndGivesTheSameTable) {
@@ -62,7 +61,8 @@ TEST(SweepCommand, KilledAndRestartedSweepMatchesAnUninterruptedOne) {
 
 TEST(SweepCommand, DrawsTheFiguresOfTheFirstSubScenario) {
   const auto dir = fresh_temp_dir("sweep_figures");
-  const auto r = run_process(kBinary + " sweep --planners sumo --trials 1 --out " + (dir / "s").string(), dir);
+  const auto r =
+      run_process(testing::kCosimBinary + " sweep --planners sumo --trials 1 --out " + (dir / "s").string(), dir);
   ASSERT_EQ(r.exit_status, 0) << r.err;
   // With only the sumo planner there is no MPC cost or intention to draw: Fig. 5 only.
   EXPECT_GT(std::filesystem::file_size(dir / "s/figures/fig5_ego_trajectory.png"), 10000u);
@@ -87,9 +87,10 @@ TEST(SweepCommand, FailedRunsAreRecordedAndTheSweepGoesOn) {
 
 TEST(SweepCommand, BadOptionsAreInputErrors) {
   const auto dir = fresh_temp_dir("sweep_bad");
-  EXPECT_EQ(run_process(kBinary + " sweep --trials 2", dir).exit_status, 2);  // no --out
+  EXPECT_EQ(run_process(testing::kCosimBinary + " sweep --trials 2", dir).exit_status, 2);  // no --out
   EXPECT_EQ(run_process(sweep(dir / "s", "--set most"), dir).exit_status, 2);
-  EXPECT_EQ(run_process(kBinary + " sweep --planners warp --out " + (dir / "s").string(), dir).exit_status, 2);
+  EXPECT_EQ(
+      run_process(testing::kCosimBinary + " sweep --planners warp --out " + (dir / "s").string(), dir).exit_status, 2);
   EXPECT_EQ(run_process(sweep(dir / "s", "--jobs 0"), dir).exit_status, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "s"));
 }

@@ -13,8 +13,7 @@ using testing::fresh_temp_dir;
 using testing::read_text;
 using testing::run_process;
 
-const std::string kBinary = GNEP_COSIM_BINARY;
-const std::string kSweep = kBinary + " sweep --planners sumo --trials 1 --no-figures";
+const std::string kSweep = testing::kCosimBinary + " sweep --planners sumo --trials 1 --no-figures";
 
 TEST(SweepSubcommands, SlurmJobScriptsRunByHandGiveTheLocalEnginesTables) {
   const auto dir = fresh_temp_dir("slurm_by_hand");
@@ -51,7 +50,7 @@ TEST(SweepSubcommands, StatusCountsDoneFailedAndPendingOfALocalSweep) {
   const auto dir = fresh_temp_dir("sweep_status");
   const auto s = dir / "s";
   ASSERT_EQ(run_process(kSweep + " --out " + s.string(), dir).exit_status, 0);
-  auto status = run_process(kBinary + " sweep-status " + s.string(), dir);
+  auto status = run_process(testing::kCosimBinary + " sweep-status " + s.string(), dir);
   EXPECT_EQ(status.exit_status, 0) << status.err;
   EXPECT_NE(status.out.find("4 runs, 4 done, 0 failed, 0 pending"), std::string::npos) << status.out;
   EXPECT_EQ(status.out.find("slurm"), std::string::npos) << "no Slurm submission: " << status.out;
@@ -61,12 +60,12 @@ TEST(SweepSubcommands, StatusCountsDoneFailedAndPendingOfALocalSweep) {
       s / "runs/paper_2/sumo/trial0/failed.json",
       read_text(s / "runs/paper_2/sumo/trial0/job.json").insert(0, "{\"exit_status\": 3, \"job\": ") + "}");
   std::filesystem::remove_all(s / "runs/paper_4");
-  status = run_process(kBinary + " sweep-status " + s.string(), dir);
+  status = run_process(testing::kCosimBinary + " sweep-status " + s.string(), dir);
   EXPECT_EQ(status.exit_status, 1);
   EXPECT_NE(status.out.find("4 runs, 2 done, 1 failed, 1 pending"), std::string::npos) << status.out;
   EXPECT_NE(status.out.find("paper_2/sumo/trial0: exit status 3"), std::string::npos) << status.out;
   // sweep-collect writes the tables from what is there.
-  const auto collected = run_process(kBinary + " sweep-collect " + s.string() + " --no-figures", dir);
+  const auto collected = run_process(testing::kCosimBinary + " sweep-collect " + s.string() + " --no-figures", dir);
   EXPECT_EQ(collected.exit_status, 0) << collected.err;
   EXPECT_NE(collected.out.find("2 of 4 runs complete"), std::string::npos) << collected.out;
   EXPECT_NE(read_text(s / "table.md").find("- paper_4/sumo/trial0"), std::string::npos);
@@ -87,9 +86,10 @@ TEST(SweepSubcommands, BadEngineOptionsAreInputErrorsBeforeAnythingIsWritten) {
   }
   EXPECT_EQ(run_process(kSweep + " --engine slurm --out 'with space'", dir).exit_status, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "s"));
-  EXPECT_EQ(run_process(kBinary + " sweep-status " + dir.string(), dir).exit_status, 2);  // no sweep there
-  EXPECT_EQ(run_process(kBinary + " sweep-collect", dir).exit_status, 2);
-  EXPECT_EQ(run_process(kBinary + " sweep-task --sweep " + dir.string(), dir).exit_status, 2);
+  EXPECT_EQ(run_process(testing::kCosimBinary + " sweep-status " + dir.string(), dir).exit_status,
+            2);  // no sweep there
+  EXPECT_EQ(run_process(testing::kCosimBinary + " sweep-collect", dir).exit_status, 2);
+  EXPECT_EQ(run_process(testing::kCosimBinary + " sweep-task --sweep " + dir.string(), dir).exit_status, 2);
 }
 
 }  // namespace

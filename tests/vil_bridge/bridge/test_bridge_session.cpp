@@ -28,7 +28,18 @@
 namespace gnep::vil {
 namespace {
 
-constexpr const char* kKeyHex = "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff";
+// The car of these tests at wall time t: on the right-lane centre (y = -4.8 m
+// in the net), from road s = 0 (x = 20 m) at t0, at 3 m/s.
+PoseMeasurement car_pose(double t, double t0) {
+  PoseMeasurement pose;
+  pose.time_s = t;
+  pose.frame = PositionFrame::kNet;
+  pose.net = {20.0 + 3.0 * (t - t0), -4.8};
+  pose.heading_rad = 0.0;
+  pose.speed_mps = 3.0;
+  pose.accel_mps2 = 0.0;
+  return pose;
+}
 
 // `gnep-cosim vil` run for 8 s on a thread of its own, with its output in
 // DIR/vil.log and DIR/out. It listens for poses on a port of the system's
@@ -37,7 +48,7 @@ constexpr const char* kKeyHex = "00112233445566778899aabbccddeeff001122334455667
 // loop runs, which is when the car's stream starts.
 struct BridgeRun {
   explicit BridgeRun(const std::string& name, const std::string& extra_args = "") : dir(testing::fresh_temp_dir(name)) {
-    std::ofstream(dir / "vil.key") << kKeyHex << "\n";
+    std::ofstream(dir / "vil.key") << testing::kTestKeyHex << "\n";
     const std::string command = std::string(GNEP_COSIM_BINARY) +
                                 " vil --quiet --max-time 8 --source udp://127.0.0.1:0 --command-to udp://127.0.0.1:" +
                                 std::to_string(plans.port()) + " --key-file " + (dir / "vil.key").string() + " --out " +
@@ -74,23 +85,16 @@ TEST(BridgeSession, UdpPosesDriveTheEgoAndBadPacketsAreCounted) {
   const std::string address = bridge.wait_until_running();
   ASSERT_FALSE(address.empty()) << testing::read_text(dir / "vil.log");
   std::atomic<bool>& done = bridge.done;
-  // The car: right-lane centre (y = -4.8 m in the net), from road s = 0
-  // (x = 20 m) at 3 m/s, 20 poses a second.
-  const AuthKey key = parse_auth_key_hex(kKeyHex, "test key");
-  const AuthKey wrong_key = parse_auth_key_hex(std::string(kKeyHex).replace(0, 2, "ff"), "wrong key");
+  // The car (car_pose), 20 poses a second.
+  const AuthKey key = parse_auth_key_hex(testing::kTestKeyHex, "test key");
+  const AuthKey wrong_key = parse_auth_key_hex(std::string(testing::kTestKeyHex).replace(0, 2, "ff"), "wrong key");
   PoseEncoder car(key, 7), impostor(wrong_key, 7);
   UdpSender sender(parse_udp_address(address, "test"));
   const double t0 = wall_clock_s();
   int bad = 0;
   std::vector<std::uint8_t> last;
   while (!done && wall_clock_s() - t0 < 6.0) {
-    PoseMeasurement pose;
-    pose.time_s = wall_clock_s();
-    pose.frame = PositionFrame::kNet;
-    pose.net = {20.0 + 3.0 * (pose.time_s - t0), -4.8};
-    pose.heading_rad = 0.0;
-    pose.speed_mps = 3.0;
-    pose.accel_mps2 = 0.0;
+    const PoseMeasurement pose = car_pose(wall_clock_s(), t0);
     const auto packet = car.encode(pose);
     sender.send(packet);
     if (!last.empty() && bad % 3 == 0) sender.send(last);                                          // replayed
@@ -152,20 +156,14 @@ TEST(BridgeSession, ImplausiblePosesAreDroppedByReasonAndTheEgoNeverJumps) {
   const std::string address = bridge.wait_until_running();
   ASSERT_FALSE(address.empty()) << testing::read_text(dir / "vil.log");
   std::atomic<bool>& done = bridge.done;
-  const AuthKey key = parse_auth_key_hex(kKeyHex, "test key");
+  const AuthKey key = parse_auth_key_hex(testing::kTestKeyHex, "test key");
   PoseEncoder car(key, 7);
   SequenceCounter nan_sequence(first_sequence_from_clock());
   UdpSender sender(parse_udp_address(address, "test"));
   const double t0 = wall_clock_s();
   int off_road = 0, nan = 0, teleported = 0, slot = 0;
   while (!done && wall_clock_s() - t0 < 6.0) {
-    PoseMeasurement pose;
-    pose.time_s = wall_clock_s();
-    pose.frame = PositionFrame::kNet;
-    pose.net = {20.0 + 3.0 * (pose.time_s - t0), -4.8};
-    pose.heading_rad = 0.0;
-    pose.speed_mps = 3.0;
-    pose.accel_mps2 = 0.0;
+    const PoseMeasurement pose = car_pose(wall_clock_s(), t0);
     sender.send(car.encode(pose));
     if (slot >= 20 && slot % 10 == 0) {
       PoseMeasurement bad = pose;
@@ -238,7 +236,7 @@ TEST_P(VilPlanner, TheCarsCommandsCarryThePlanOfThePlannerThatDrives) {
   const auto& dir = bridge.dir;
   const std::string address = bridge.wait_until_running();
   ASSERT_FALSE(address.empty()) << testing::read_text(dir / "vil.log");
-  const AuthKey key = parse_auth_key_hex(kKeyHex, "test key");
+  const AuthKey key = parse_auth_key_hex(testing::kTestKeyHex, "test key");
   PoseEncoder car(key, 7);
   CommandDecoder decoder(key);
   UdpSender sender(parse_udp_address(address, "test"));
@@ -247,13 +245,7 @@ TEST_P(VilPlanner, TheCarsCommandsCarryThePlanOfThePlannerThatDrives) {
   std::vector<Datagram> datagrams;
   const double t0 = wall_clock_s();
   while (!bridge.done && wall_clock_s() - t0 < 6.0) {
-    PoseMeasurement pose;
-    pose.time_s = wall_clock_s();
-    pose.frame = PositionFrame::kNet;
-    pose.net = {20.0 + 3.0 * (pose.time_s - t0), -4.8};
-    pose.heading_rad = 0.0;
-    pose.speed_mps = 3.0;
-    pose.accel_mps2 = 0.0;
+    const PoseMeasurement pose = car_pose(wall_clock_s(), t0);
     sender.send(car.encode(pose));
     datagrams.clear();
     car_commands.receive_pending(datagrams);
@@ -261,7 +253,7 @@ TEST_P(VilPlanner, TheCarsCommandsCarryThePlanOfThePlannerThatDrives) {
       CommandMessage m;
       if (decoder.decode(d.bytes, wall_clock_s(), m) == DecodeStatus::kOk) commands.push_back(m);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the car's 20 Hz stream, in real time
   }
   bridge.join();
   ASSERT_EQ(bridge.status, 0) << testing::read_text(dir / "vil.log");

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "gnep/core/angle.h"
 #include "gnep/core/percentile.h"
 #include "gnep/cosim/loop/scenario.h"
 #include "gnep/cosim/loop/sumo_launch.h"
@@ -34,7 +35,7 @@
 namespace gnep::vil {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 // The ego: the front CAV of tests/vil_bridge/data/free_road_17.yaml, which
 // starts 3 x 15 m ahead of cav1 on the right lane.
 constexpr const char* kEgo = "cav4";
@@ -117,18 +118,6 @@ TruthRow truth_at(const std::vector<TruthRow>& truth, double t) {
           lerp(a.l_lanes, b.l_lanes)};
 }
 
-std::string nmea_time(double t, std::string* date) {
-  const std::time_t whole = static_cast<std::time_t>(std::floor(t));
-  std::tm utc{};
-  gmtime_r(&whole, &utc);
-  char hms[32], dmy[16];
-  std::snprintf(hms, sizeof hms, "%02d%02d%05.2f", utc.tm_hour % 100, utc.tm_min % 100,
-                std::fmod(utc.tm_sec + (t - whole), 100.0));
-  std::snprintf(dmy, sizeof dmy, "%02d%02d%02d", utc.tm_mday % 100, (utc.tm_mon + 1) % 100, utc.tm_year % 100);
-  *date = dmy;
-  return hms;
-}
-
 // GGA + RMC at rate_hz from the standing start through the drive, the log's
 // first epoch at log_start_unix_s (drive time -kStandingS).
 std::string nmea_log(const std::vector<TruthRow>& truth, double rate_hz, double log_start_unix_s,
@@ -146,7 +135,7 @@ std::string nmea_log(const std::vector<TruthRow>& truth, double rate_hz, double 
     std::snprintf(knots, sizeof knots, "%.3f", r.speed_mps / 0.514444);
     std::snprintf(track, sizeof track, "%.2f", course);
     std::string date;
-    const std::string hms = nmea_time(log_start_unix_s + k / rate_hz, &date);
+    const std::string hms = testing::nmea_time(log_start_unix_s + k / rate_hz, &date);
     const std::string la = testing::nmea_angle(lat, true), lo = testing::nmea_angle(lon, false);
     out += testing::with_checksum("GPGGA," + hms + "," + la + "," + lo + ",4,12,0.8,250.0,M,-30.0,M,1.0,0001");
     out += testing::with_checksum("GPRMC," + hms + ",A," + la + "," + lo + "," + knots + "," + track + "," + date +
@@ -191,8 +180,7 @@ RateRun run_at(double rate_hz, const std::string& nmea, double log_start_unix_s,
   // Two sentences per epoch: half the period apart plays the log at its rate.
   testing::Gpsfake gpsfake(port, dir / "drive.nmea", dir / "gpsfake.out", 0.5 / rate_hz);
   if (!gpsfake.started()) return run;
-  for (int i = 0; i < 50 && !testing::tcp_port_open(port); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  test_support::wait_until([&] { return testing::tcp_port_open(port); }, 15.0, 0.1);
   const auto t0 = std::chrono::steady_clock::now();
   run.status = std::system((std::string(GNEP_COSIM_BINARY) + " vil --quiet --scenario " + GNEP_SOURCE_DIR +
                             "/tests/vil_bridge/data/free_road_17.yaml --ego " + kEgo + " --max-time 30 " + extra_args +

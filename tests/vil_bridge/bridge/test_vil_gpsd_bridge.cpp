@@ -44,18 +44,6 @@ struct Log {
   double lane_width_m = 0.0;
 };
 
-std::string nmea_time(double t, std::string* date) {
-  const std::time_t whole = static_cast<std::time_t>(t);
-  std::tm utc{};
-  gmtime_r(&whole, &utc);
-  char hms[32], dmy[16];
-  std::snprintf(hms, sizeof hms, "%02d%02d%05.2f", utc.tm_hour % 100, utc.tm_min % 100,
-                std::fmod(utc.tm_sec + (t - whole), 100.0));
-  std::snprintf(dmy, sizeof dmy, "%02d%02d%02d", utc.tm_mday % 100, (utc.tm_mon + 1) % 100, utc.tm_year % 100);
-  *date = dmy;
-  return hms;
-}
-
 // GGA + RMC per epoch along the right-lane centre from road s = 0; the
 // course over ground is the road's own (true north, from the projection).
 Log nmea_log(const LogSpec& spec) {
@@ -82,7 +70,7 @@ Log nmea_log(const LogSpec& spec) {
     char track[16];
     std::snprintf(track, sizeof track, "%.2f", course < 0 ? course + 360.0 : course);
     std::string date;
-    const std::string hms = nmea_time(spec.start_unix_s + kEpoch_s * k, &date);
+    const std::string hms = testing::nmea_time(spec.start_unix_s + kEpoch_s * k, &date);
     if (kind == Epoch::kNoFix) {
       log.nmea += testing::with_checksum("GPGGA," + hms + ",,,,,0,00,99.9,,M,,M,,");
       log.nmea += testing::with_checksum("GPRMC," + hms + ",V,,,,,,," + date + ",,,N");

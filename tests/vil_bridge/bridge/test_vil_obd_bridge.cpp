@@ -18,14 +18,12 @@
 namespace gnep::vil {
 namespace {
 
-constexpr const char* kKeyHex = "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff";
-
 // --obd with no adapter there: the run goes on and ends as
 // without it, and vil.obd says what happened: no readings, the failed opens
 // counted, no fuel invented.
 TEST(BridgeSession, AnAbsentObdAdapterIsCountedAndNeverEndsTheRun) {
   const auto dir = testing::fresh_temp_dir("bridge_obd_absent");
-  std::ofstream(dir / "vil.key") << kKeyHex << "\n";
+  std::ofstream(dir / "vil.key") << testing::kTestKeyHex << "\n";
   std::uint16_t port = 0;
   {
     UdpReceiver probe(parse_udp_address("udp://127.0.0.1:0", "test", true));

@@ -120,6 +120,8 @@ TEST(PtyAdapter, LateRepliesHoldWhatFollowsAndOutagesLoseIt) {
   em.inject(Fault::kOutage, 0.3);
   t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(::write(fd, "010D\r", 5), 5);
+  // The second request 0.1 s into the 0.3 s outage: the timing is the
+  // behaviour under test.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_EQ(::write(fd, "010C\r", 5), 5);  // lost
   pollfd p{fd, POLLIN, 0};
