@@ -32,6 +32,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import calibration_loop  # noqa: E402
 import identify_prediction_error as ipe  # noqa: E402
 import study_record  # noqa: E402
 import study_sweeps  # noqa: E402
@@ -183,22 +184,14 @@ def main():
     args.out.mkdir(parents=True, exist_ok=True)
     provenance = study_record.Provenance("chance_calibration", args.binary)
     start = committed_models(args.binary, args.work) if args.start == "committed" else STARTS[args.start]
-    models, history, rows = dict(start), [], []
-    for i in range(1, args.iterations + 1):
-        dirs, jobs = run_set(args, f"iteration{i}", models, seeds(args.fit_seeds))
-        rows += [{"set": f"iteration{i}", "sub_scenario": s, **study_record.run_figures(study_record.read_summary(d))}
-                 for d, (s, _) in zip(dirs, jobs)]
-        new = fit(dirs, args.alpha)
-        change = moved(models, new)
-        history.append((i, models, new, change))
-        print(f"calibrate: iteration {i}: ran with {describe(models)}; fitted {describe(new)}; "
-              f"largest change {100 * change:.1f} %", file=sys.stderr, flush=True)
-        models = new
-        if change <= args.tolerance:
-            break
+    models, history, rows = calibration_loop.iterate(
+        lambda name, m, seed_list: run_set(args, name, m, seed_list), lambda dirs: fit(dirs, args.alpha), moved,
+        dict(start), seeds(args.fit_seeds), args.iterations, args.tolerance,
+        lambda i, before, after, change: print(
+            f"calibrate: iteration {i}: ran with {describe(before)}; fitted {describe(after)}; "
+            f"largest change {100 * change:.1f} %", file=sys.stderr, flush=True))
     dirs, jobs = run_set(args, "held_out", models, seeds(args.holdout_seeds))
-    rows += [{"set": "held_out", "sub_scenario": s, **study_record.run_figures(study_record.read_summary(d))}
-             for d, (s, _) in zip(dirs, jobs)]
+    rows += calibration_loop.set_rows("held_out", dirs, jobs)
     table, shares = calibration_table(dirs, models, args.alpha)
     md = ["# Calibration of the chance constraints' error models (16)", "",
           f"Baseline runs of the paper's four sub-scenarios; fit seeds {args.fit_seeds}, held-out seeds "

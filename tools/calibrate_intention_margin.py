@@ -37,6 +37,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import calibration_loop  # noqa: E402
 import identify_prediction_error as ipe  # noqa: E402
 import study_record  # noqa: E402
 import study_sweeps  # noqa: E402
@@ -139,22 +140,17 @@ def main():
     study_record.claim_work("intention_calibration", args.work, args.binary)
     args.out.mkdir(parents=True, exist_ok=True)
     provenance = study_record.Provenance("intention_calibration", args.binary)
-    model, history, rows = committed_model(args) if args.start == "committed" else (0.0, 0.0, 0.0), [], []
-    for i in range(1, args.iterations + 1):
-        dirs, jobs = run_set(args, f"iteration{i}", model, seeds(args.fit_seeds))
-        rows += [{"set": f"iteration{i}", "sub_scenario": s, **study_record.run_figures(study_record.read_summary(d))}
-                 for d, (s, _) in zip(dirs, jobs)]
-        new = fit(read_errors(dirs), args.alpha)
-        change = abs(mean_margin(new) - mean_margin(model)) / max(mean_margin(new), mean_margin(model), 1e-9)
-        history.append((i, model, new, change))
-        print(f"calibrate_intention_margin: iteration {i}: ran with {model}, fitted "
-              f"({new[0]:.4f}, {new[1]:.4f}, {new[2]:.4f}), change {100 * change:.1f} %", file=sys.stderr, flush=True)
-        model = new
-        if change <= args.tolerance:
-            break
+    start = committed_model(args) if args.start == "committed" else (0.0, 0.0, 0.0)
+    model, history, rows = calibration_loop.iterate(
+        lambda name, m, seed_list: run_set(args, name, m, seed_list), lambda dirs: fit(read_errors(dirs), args.alpha),
+        lambda old, new: abs(mean_margin(new) - mean_margin(old)) / max(mean_margin(new), mean_margin(old), 1e-9),
+        start, seeds(args.fit_seeds), args.iterations, args.tolerance,
+        lambda i, before, after, change: print(
+            f"calibrate_intention_margin: iteration {i}: ran with {before}, fitted "
+            f"({after[0]:.4f}, {after[1]:.4f}, {after[2]:.4f}), change {100 * change:.1f} %", file=sys.stderr,
+            flush=True))
     dirs, jobs = run_set(args, "held_out", model, seeds(args.holdout_seeds))
-    rows += [{"set": "held_out", "sub_scenario": s, **study_record.run_figures(study_record.read_summary(d))}
-             for d, (s, _) in zip(dirs, jobs)]
+    rows += calibration_loop.set_rows("held_out", dirs, jobs)
     held = read_errors(dirs)
     z = ipe.normal_quantile(args.alpha)
     steps = sorted(k for _, k in held if k > 0)

@@ -30,6 +30,10 @@ GnepPlanner::GnepPlanner(GnepOptions options)
   ChanceConstraintParams intention;
   intention.alpha = options_.intention_margin.alpha;
   intention_margin_ = chance_constraint_gaps(intention, options_.intention_margin.model, options_.mpc);
+  // A zero model (the default) leaves the rows as the paper's: no margin
+  // at all, decided once here rather than per neighbour and step.
+  if (std::all_of(intention_margin_.begin(), intention_margin_.end(), [](double m) { return m == 0.0; }))
+    intention_margin_.clear();
   const ChanceConstraintParams& c = options_.chance_constraints;
   for (MotionClass motion : kMotionClasses) {
     const auto i = static_cast<std::size_t>(motion);
@@ -129,8 +133,7 @@ std::vector<NeighbourTrajectory> GnepPlanner::neighbours_of(
 }
 
 void GnepPlanner::add_intention_margin(NeighbourTrajectory& nb, double age_s) const {
-  // A zero model (the default) leaves the rows as the paper's.
-  if (std::all_of(intention_margin_.begin(), intention_margin_.end(), [](double m) { return m == 0.0; })) return;
+  if (intention_margin_.empty()) return;  // a zero model
   // An intention `age_s` old is that much further into its own horizon.
   const std::size_t n = nb.s_m.size();
   const std::size_t shift = static_cast<std::size_t>(std::max(0L, std::lround(age_s / options_.mpc.dt_s)));

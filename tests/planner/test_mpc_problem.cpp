@@ -180,7 +180,13 @@ TEST(planner_mpc_problem, ValidateRejectsValuesOutsideThePhysicalRanges) {
   };
   for (const Case& c : cases) {
     MpcProblem pb = cruising(2);
-    pb.neighbours.push_back({"nb", 5.0, 1.8, {10.0, 14.0, 18.0}, {0.0, 0.0, 0.0}, {}, {}});
+    NeighbourTrajectory nb;
+    nb.id = "nb";
+    nb.length_m = 5.0;
+    nb.width_m = 1.8;
+    nb.s_m = {10.0, 14.0, 18.0};
+    nb.l_lane = {0.0, 0.0, 0.0};
+    pb.neighbours.push_back(nb);
     ASSERT_NO_THROW(validate(pb));
     c.spoil(pb);
     try {

@@ -2,19 +2,14 @@
 
 #include <cmath>
 #include <ostream>
-#include <sstream>
 
 #include "gnep/core/input_error.h"
 
 namespace gnep::vil {
 namespace {
 
-void require(bool ok, const char* field, const std::string& expected, double got) {
-  if (ok) return;
-  std::ostringstream g;
-  g << got;
-  throw core::field_error("clock options", field, expected, g.str());
-}
+// The field errors of validate() name this.
+constexpr const char* kWhat = "clock options";
 
 }  // namespace
 
@@ -40,10 +35,11 @@ ClockPolicy parse_clock_policy(const std::string& text, const std::string& where
 }
 
 void FixClockOptions::validate() const {
-  require(std::isfinite(window_s) && window_s > 0.0, "window_s", "a positive number of seconds", window_s);
-  require(std::isfinite(jump_threshold_s) && jump_threshold_s > 0.0, "jump_threshold_s", "a positive number of seconds",
-          jump_threshold_s);
-  require(jump_confirm_fixes >= 1, "jump_confirm_fixes", "at least 1", jump_confirm_fixes);
+  core::require_field(kWhat, std::isfinite(window_s) && window_s > 0.0, "window_s", "a positive number of seconds",
+                      window_s);
+  core::require_field(kWhat, std::isfinite(jump_threshold_s) && jump_threshold_s > 0.0, "jump_threshold_s",
+                      "a positive number of seconds", jump_threshold_s);
+  core::require_field(kWhat, jump_confirm_fixes >= 1, "jump_confirm_fixes", "at least 1", jump_confirm_fixes);
 }
 
 FixClock::FixClock(FixClockOptions options) : options_(options) { options_.validate(); }

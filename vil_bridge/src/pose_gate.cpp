@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <ostream>
-#include <sstream>
 #include <string>
 
 #include "gnep/core/input_error.h"
@@ -10,12 +9,8 @@
 namespace gnep::vil {
 namespace {
 
-void require(bool ok, const char* field, const char* expected, double got) {
-  if (ok) return;
-  std::ostringstream g;
-  g << got;
-  throw core::field_error("pose gate options", field, expected, g.str());
-}
+// The field errors of validate() name this.
+constexpr const char* kWhat = "pose gate options";
 
 }  // namespace
 
@@ -42,12 +37,12 @@ std::uint64_t PoseDropCounts::total() const {
 }
 
 void PoseGateOptions::validate() const {
-  require(std::isfinite(speed_limit_mps) && speed_limit_mps > 0.0, "speed_limit_mps", "a positive speed",
-          speed_limit_mps);
-  require(std::isfinite(speed_margin_factor) && speed_margin_factor >= 1.0, "speed_margin_factor",
-          "a factor of at least 1", speed_margin_factor);
-  require(std::isfinite(position_slack_m) && position_slack_m >= 0.0, "position_slack_m", "a non-negative distance",
-          position_slack_m);
+  core::require_field(kWhat, std::isfinite(speed_limit_mps) && speed_limit_mps > 0.0, "speed_limit_mps",
+                      "a positive speed", speed_limit_mps);
+  core::require_field(kWhat, std::isfinite(speed_margin_factor) && speed_margin_factor >= 1.0, "speed_margin_factor",
+                      "a factor of at least 1", speed_margin_factor);
+  core::require_field(kWhat, std::isfinite(position_slack_m) && position_slack_m >= 0.0, "position_slack_m",
+                      "a non-negative distance", position_slack_m);
 }
 
 PoseGate::PoseGate(PoseGateOptions options) : options_(options) { options_.validate(); }

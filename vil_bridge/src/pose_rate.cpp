@@ -3,19 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "gnep/core/input_error.h"
 
 namespace gnep::vil {
 namespace {
 
-void require(bool ok, const char* field, const char* expected, double got) {
-  if (ok) return;
-  std::ostringstream g;
-  g << got;
-  throw core::field_error("pose rate options", field, expected, g.str());
-}
+// The field errors of validate() name this.
+constexpr const char* kWhat = "pose rate options";
 
 // A relative margin for the comparison with the bound: 17 m/s * 0.5 s is the
 // bound itself and must pass whatever the rounding.
@@ -24,15 +19,18 @@ constexpr double kBoundTolerance = 1e-9;
 }  // namespace
 
 void PoseRateOptions::validate() const {
-  require(window_intervals >= 1, "window_intervals", "at least 1", static_cast<double>(window_intervals));
-  require(min_intervals >= 1 && min_intervals <= window_intervals, "min_intervals", "1 to window_intervals",
-          static_cast<double>(min_intervals));
-  require(std::isfinite(same_epoch_s) && same_epoch_s >= 0.0, "same_epoch_s", "a non-negative time", same_epoch_s);
-  require(std::isfinite(floor_s) && floor_s > 0.0, "floor_s", "a positive time", floor_s);
-  require(tolerated_losses >= 0, "tolerated_losses", "0 or more", tolerated_losses);
-  require(std::isfinite(top_speed_mps) && top_speed_mps > 0.0, "top_speed_mps", "a positive speed", top_speed_mps);
-  require(std::isfinite(max_prediction_m) && max_prediction_m > 0.0, "max_prediction_m", "a positive distance",
-          max_prediction_m);
+  core::require_field(kWhat, window_intervals >= 1, "window_intervals", "at least 1",
+                      static_cast<double>(window_intervals));
+  core::require_field(kWhat, min_intervals >= 1 && min_intervals <= window_intervals, "min_intervals",
+                      "1 to window_intervals", static_cast<double>(min_intervals));
+  core::require_field(kWhat, std::isfinite(same_epoch_s) && same_epoch_s >= 0.0, "same_epoch_s", "a non-negative time",
+                      same_epoch_s);
+  core::require_field(kWhat, std::isfinite(floor_s) && floor_s > 0.0, "floor_s", "a positive time", floor_s);
+  core::require_field(kWhat, tolerated_losses >= 0, "tolerated_losses", "0 or more", tolerated_losses);
+  core::require_field(kWhat, std::isfinite(top_speed_mps) && top_speed_mps > 0.0, "top_speed_mps", "a positive speed",
+                      top_speed_mps);
+  core::require_field(kWhat, std::isfinite(max_prediction_m) && max_prediction_m > 0.0, "max_prediction_m",
+                      "a positive distance", max_prediction_m);
 }
 
 GhostBudget ghost_budget(double period_s, const PoseRateOptions& o) {

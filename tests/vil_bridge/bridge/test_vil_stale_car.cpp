@@ -103,14 +103,20 @@ TEST(VilStaleCar, OtherCavsPredictASilentCarAndTakeItsIntentionBackWhenItReturns
       ++stale_rows;
       const int tick = tick_after(r.plan_time_s, stale_s);
       if (!intention && first_predicted_tick == 0) first_predicted_tick = tick;
-      if (tick >= kMaxTicksToSwitch) EXPECT_FALSE(intention) << r.ego << " at " << r.plan_time_s << ", tick " << tick;
+      if (tick >= kMaxTicksToSwitch) {
+        EXPECT_FALSE(intention) << r.ego << " at " << r.plan_time_s << ", tick " << tick;
+      }
     } else if (r.plan_time_s >= back_s - 1e-6) {
       ++back_rows;
       const int tick = tick_after(r.plan_time_s, back_s);
       // Never the plan from before the silence.
-      if (intention) EXPECT_GE(r.intention_time_s, back_s - 1e-6) << r.ego << " at " << r.plan_time_s;
+      if (intention) {
+        EXPECT_GE(r.intention_time_s, back_s - 1e-6) << r.ego << " at " << r.plan_time_s;
+      }
       if (intention && first_back_tick == 0) first_back_tick = tick;
-      if (tick >= kMaxTicksToSwitch) EXPECT_TRUE(intention) << r.ego << " at " << r.plan_time_s << ", tick " << tick;
+      if (tick >= kMaxTicksToSwitch) {
+        EXPECT_TRUE(intention) << r.ego << " at " << r.plan_time_s << ", tick " << tick;
+      }
     }
   }
   std::printf(

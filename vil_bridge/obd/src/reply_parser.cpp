@@ -365,6 +365,18 @@ std::optional<ReplyStatus> first_message(const Scan& s, ReplyFlags* flags) {
   return message;
 }
 
+// Why a reply without a usable answer failed, most telling first: the
+// adapter's own message, a negative response, an answer too short, an
+// answer to something else, or nothing recognisable.
+ReplyStatus failure_status(const std::optional<ReplyStatus>& message, bool negative, bool short_answer,
+                           bool other_hex) {
+  if (message) return *message;
+  if (negative) return ReplyStatus::kNegativeResponse;
+  if (short_answer) return ReplyStatus::kTooShort;
+  if (other_hex) return ReplyStatus::kWrongReply;
+  return ReplyStatus::kMalformed;
+}
+
 }  // namespace
 
 PidReply parse_pid_reply(std::string_view raw, std::uint8_t pid, ReplyFormat format) {
@@ -400,16 +412,7 @@ PidReply parse_pid_reply(std::string_view raw, std::uint8_t pid, ReplyFormat for
     out.status = ReplyStatus::kOk;
   } else {
     out.data.clear();
-    if (message)
-      out.status = *message;
-    else if (negative)
-      out.status = ReplyStatus::kNegativeResponse;
-    else if (short_answer)
-      out.status = ReplyStatus::kTooShort;
-    else if (other_hex)
-      out.status = ReplyStatus::kWrongReply;
-    else
-      out.status = ReplyStatus::kMalformed;
+    out.status = failure_status(message, negative, short_answer, other_hex);
   }
   return out;
 }
@@ -481,18 +484,9 @@ MultiPidReply parse_multi_pid_reply(std::string_view raw, const std::vector<std:
       if (std::find(out.missing.begin(), out.missing.end(), p) == out.missing.end()) out.missing.push_back(p);
     }
     out.status = ReplyStatus::kDataError;
-  } else if (!out.values.empty())
-    out.status = ReplyStatus::kOk;
-  else if (message)
-    out.status = *message;
-  else if (negative)
-    out.status = ReplyStatus::kNegativeResponse;
-  else if (short_answer)
-    out.status = ReplyStatus::kTooShort;
-  else if (other_hex)
-    out.status = ReplyStatus::kWrongReply;
-  else
-    out.status = ReplyStatus::kMalformed;
+  } else {
+    out.status = out.values.empty() ? failure_status(message, negative, short_answer, other_hex) : ReplyStatus::kOk;
+  }
   return out;
 }
 

@@ -21,4 +21,9 @@ inline InputError field_error(const std::string& where, const std::string& field
   return InputError(message);
 }
 
+// Throws field_error(where, field, expected, got) unless ok: one check of an
+// options struct's validate(), with the offending value printed.
+void require_field(const std::string& where, bool ok, const std::string& field, const std::string& expected,
+                   double got);
+
 }  // namespace gnep::core

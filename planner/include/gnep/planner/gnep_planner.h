@@ -306,7 +306,7 @@ class GnepPlanner {
   // preceding vehicle, (16b) ahead of the trailing one.
   std::array<std::vector<double>, 3> chance_gaps_preceding_, chance_gaps_trailing_;
   FollowingGaps following_gaps_;
-  std::vector<double> intention_margin_;  // per step k = 0..T
+  std::vector<double> intention_margin_;  // per step k = 0..T; empty for a zero model
   // Adds the margin of a shared intention `age_s` old to its extra gaps.
   void add_intention_margin(NeighbourTrajectory& neighbour, double age_s) const;
   int64_t step_ = 0;
