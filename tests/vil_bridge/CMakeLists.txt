@@ -101,7 +101,8 @@ if(TARGET gnep-car-sim)
 endif()
 
 # The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time;
-# a drive of the car emulator at 1, 5, 10 and 20 Hz (about 100 s).
+# a drive of the car emulator at 1, 5, 10 and 20 Hz (the refusal, then four
+# drives side by side: about 40 s).
 gnep_add_test(NAME test_vil_gpsd_bridge
   SOURCES bridge/test_vil_gpsd_bridge.cpp bridge/test_vil_gnss_rates.cpp
   LIBS gnep_vil_bridge gnep_car_sim gnep_cosim

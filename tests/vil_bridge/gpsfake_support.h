@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "gnep/test_support/wait.h"
 
@@ -76,6 +77,29 @@ inline std::uint16_t free_tcp_port() {
   return ntohs(a.sin_port);
 }
 
+// n loopback TCP ports, distinct (all bound at once, then all freed), for n
+// gpsd instances started side by side; empty if the system gave none.
+inline std::vector<std::uint16_t> free_tcp_ports(std::size_t n) {
+  std::vector<int> fds;
+  std::vector<std::uint16_t> ports;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd < 0) break;
+    fds.push_back(fd);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t length = sizeof a;
+    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+        ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &length) != 0)
+      break;
+    ports.push_back(ntohs(a.sin_port));
+  }
+  for (int fd : fds) ::close(fd);
+  if (ports.size() != n) ports.clear();
+  return ports;
+}
+
 // Whether something listens on a loopback TCP port (gpsd, once it is up).
 inline bool tcp_port_open(std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -98,6 +122,11 @@ class Gpsfake {
   Gpsfake(std::uint16_t port, const std::filesystem::path& log, const std::filesystem::path& output,
           double cycle_s = 0.1) {
     ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+    // Everything the child needs is made before the fork: the test may start
+    // several at once from threads, and between fork and exec a child of a
+    // threaded process should call nothing that allocates.
+    const std::string port_text = std::to_string(port);
+    const std::string cycle_text = std::to_string(cycle_s);
     pid_ = ::fork();
     if (pid_ == 0) {
       ::setpgid(0, 0);
@@ -106,9 +135,7 @@ class Gpsfake {
         ::dup2(out, 1);
         ::dup2(out, 2);
       }
-      const std::string port_text = std::to_string(port);
       // -1: feed the log once; -q: quiet; -c: seconds between sentences; -P: port.
-      const std::string cycle_text = std::to_string(cycle_s);
       ::execl(GPSFAKE_BINARY, GPSFAKE_BINARY, "-1", "-q", "-c", cycle_text.c_str(), "-P", port_text.c_str(),
               log.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);

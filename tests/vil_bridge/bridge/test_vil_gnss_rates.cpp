@@ -19,6 +19,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -42,6 +43,9 @@ constexpr const char* kEgo = "cav4";
 constexpr double kStartS_m = 45.0;
 constexpr double kStandingS = 2.0;
 constexpr double kDriveS = 24.0;
+// The receiver rates of the test: 1 Hz (refused, then followed when forced),
+// 5, 10 and 20 Hz.
+constexpr double kRates[] = {1.0, 5.0, 10.0, 20.0};
 // The targets for the pose error at injection at up to 17 m/s (the
 // ViL loop test's): p99 <= 0.3 m lateral, <= 1 m along the road.
 constexpr double kLateralP99Max_m = 0.3;
@@ -169,14 +173,13 @@ std::vector<std::vector<double>> csv_numbers(const std::filesystem::path& file) 
 }
 
 RateRun run_at(double rate_hz, const std::string& nmea, double log_start_unix_s, const std::vector<TruthRow>& truth,
-               const std::string& extra_args = "") {
+               std::uint16_t port, const std::string& extra_args = "") {
   RateRun run;
   run.rate_hz = rate_hz;
   run.dir = testing::fresh_temp_dir("gnss_rate_" + std::to_string(static_cast<int>(rate_hz)) +
                                     (extra_args.empty() ? "" : "_override"));
   const auto& dir = run.dir;
   testing::write_text(dir / "drive.nmea", nmea);
-  const std::uint16_t port = testing::free_tcp_port();
   // Two sentences per epoch: half the period apart plays the log at its rate.
   testing::Gpsfake gpsfake(port, dir / "drive.nmea", dir / "gpsfake.out", 0.5 / rate_hz);
   if (!gpsfake.started()) return run;
@@ -224,12 +227,12 @@ TEST(VilGnssRates, CommonReceiverRatesAreFollowedOrRefusedInOneLine) {
     const cosim::Scenario scenario = cosim::load_scenario(cosim::default_scenario_file());
     const auto dir = testing::fresh_temp_dir("gnss_rates_sumo");
     auto sumo = cosim::start_embedded_sumo(cosim::sumo_args(scenario, 1, dir / "sumo.log"));
-    for (double hz : {1.0, 5.0, 10.0, 20.0}) logs.push_back(nmea_log(truth, hz, log_start_unix_s, *sumo));
+    for (double hz : kRates) logs.push_back(nmea_log(truth, hz, log_start_unix_s, *sumo));
     sumo->close();
   }
 
   // 1 Hz: refused, one line, within 3 s of the first fix.
-  const RateRun one = run_at(1.0, logs[0], log_start_unix_s, truth);
+  const RateRun one = run_at(1.0, logs[0], log_start_unix_s, truth, testing::free_tcp_port());
   ASSERT_TRUE(WIFEXITED(one.status)) << one.output;
   EXPECT_EQ(WEXITSTATUS(one.status), 2) << one.output;
   const auto at = one.output.find("gnep-cosim: pose stream: 1.0 Hz");
@@ -246,9 +249,25 @@ TEST(VilGnssRates, CommonReceiverRatesAreFollowedOrRefusedInOneLine) {
   EXPECT_LE(fixes_s, kRefusalWithinS) << line;
   EXPECT_FALSE(std::filesystem::exists(one.dir / "out/summary.json"));
 
+  // The four drives that are followed run at once: each is a gpsfake of its
+  // own on its own port and a bridge of its own in its own folder, and each
+  // keeps real time by itself (one after the other, the test took 137 s).
+  const std::vector<std::uint16_t> ports = testing::free_tcp_ports(logs.size());
+  ASSERT_EQ(ports.size(), logs.size());
+  std::vector<std::future<RateRun>> drives;
+  drives.push_back(std::async(std::launch::async, [&] {
+    return run_at(1.0, logs[0], log_start_unix_s, truth, ports[0], "--max-prediction-m 34");
+  }));
+  for (std::size_t i = 1; i < logs.size(); ++i) {
+    drives.push_back(std::async(std::launch::async,
+                                [&, i] { return run_at(kRates[i], logs[i], log_start_unix_s, truth, ports[i]); }));
+  }
+  std::vector<RateRun> runs;
+  for (auto& d : drives) runs.push_back(d.get());
+
   // The same stream with the bound raised as the line says: followed, the
   // watchdog's limit two periods, the ghost predicted up to 1 s between fixes.
-  const RateRun forced = run_at(1.0, logs[0], log_start_unix_s, truth, "--max-prediction-m 34");
+  const RateRun& forced = runs[0];
   ASSERT_EQ(forced.status, 0) << forced.output;
   const auto& forced_rate = forced.summary["vil"]["pose_rate"];
   EXPECT_DOUBLE_EQ(forced_rate["stale_after_s"].get<double>(), 2.0) << forced_rate;
@@ -264,8 +283,8 @@ TEST(VilGnssRates, CommonReceiverRatesAreFollowedOrRefusedInOneLine) {
 
   // 5, 10, 20 Hz: followed.
   for (std::size_t i = 1; i < logs.size(); ++i) {
-    const double hz = i == 1 ? 5.0 : i == 2 ? 10.0 : 20.0;
-    const RateRun r = run_at(hz, logs[i], log_start_unix_s, truth);
+    const double hz = kRates[i];
+    const RateRun& r = runs[i];
     ASSERT_EQ(r.status, 0) << hz << " Hz:\n" << r.output;
     const auto& vil = r.summary["vil"];
     const auto& rate = vil["pose_rate"];
