@@ -70,7 +70,7 @@ if(TARGET gnep-car-sim)
 endif()
 
 # The whole ViL loop on loopback, bridge and car emulator as two processes;
-# real time, about 100 s, a 17 m/s drive (~65 s), a car that goes silent
+# real time, about 100 s, a 17 m/s drive (~35 s), a car that goes silent
 # mid-run (~20 s; which version of the car the other CAVs planned against,
 # from neighbours.csv), and a car whose OBD-II adapter hiccups (~25 s). It
 # and the gpsd bridge test below keep real-time loops against the wall clock; beside other tests under -j 2 (the gpsd

@@ -262,13 +262,14 @@ TEST(VilLoop, PoseErrorAtInjectionHoldsAtTheTopSpeed) {
   // about it).
   constexpr double kTopSpeedBand_mps = 1.0;
   // Enough steps near the top speed that their p99 is not the largest one:
-  // 100 steps are 10 s at 17 m/s, a third of the 600 m.
+  // 100 steps are 10 s at 17 m/s. The drive is stopped at 35 s: the car is
+  // at 16 m/s after about 11 s, so about twice that many are scored.
   constexpr std::size_t kMinStepsAtTopSpeed = 100;
   testing::CarAndBridge loop("vil_loop_17");
   const auto& dir = loop.dir;
   loop.run("--idle-timeout 3 --max-time 200 --truth-log " + loop.path("car_truth.csv"),
            std::string("--scenario ") + GNEP_SOURCE_DIR + "/tests/vil_bridge/data/free_road_17.yaml --ego cav4" +
-               " --max-time 60 --out " + loop.path("vil"));
+               " --max-time 35 --out " + loop.path("vil"));
   const int bridge_status = loop.bridge_status, car_status = loop.car_status;
   ASSERT_EQ(bridge_status, 0) << testing::read_text(dir / "bridge.log");
   EXPECT_EQ(car_status, 0) << testing::read_text(dir / "car.log");
