@@ -28,7 +28,6 @@ import argparse
 import os
 import subprocess
 import sys
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -90,27 +89,11 @@ def write_scenario(work, models, scenario):
     (work / f"{scenario}.yaml").write_text(text + "\n")
 
 
-def run_baseline(args, work, scenario, seed):
-    run_dir = work / f"{scenario}_seed{seed}"
-    if (run_dir / "summary.json").is_file():
-        return run_dir
-    cmd = [str(args.binary), "run", "--quiet", "--planner", "baseline", "--predictions", "--seed", str(seed),
-           "--scenario", str(work / f"{scenario}.yaml"), "--out", str(run_dir)]
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit(f"calibrate: {' '.join(cmd)} exited with {result.returncode}: {result.stderr.strip()}")
-    return run_dir
-
-
 def run_set(args, name, models, seed_list):
-    work = args.work / name
-    work.mkdir(parents=True, exist_ok=True)
-    jobs = [(s, seed) for s in study_sweeps.SUB_SCENARIOS for seed in seed_list]
-    for s in study_sweeps.SUB_SCENARIOS:
-        write_scenario(work, models, s)
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        dirs = list(pool.map(lambda j: run_baseline(args, work, *j), jobs))
-    return dirs, jobs
+    return calibration_loop.run_set(
+        args.work / name, study_sweeps.SUB_SCENARIOS, seed_list, lambda work, s: write_scenario(work, models, s),
+        lambda work, s, seed: calibration_loop.run_scenario(
+            "calibrate", args.binary, work, s, seed, ["--planner", "baseline", "--predictions"]), args.jobs)
 
 
 def fit(dirs, alpha):

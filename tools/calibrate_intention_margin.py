@@ -33,7 +33,6 @@ import os
 import subprocess
 import sys
 from collections import defaultdict
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -62,28 +61,12 @@ def write_scenario(work, model, scenario):
     (work / f"{scenario}.yaml").write_text(text)
 
 
-def run_gnep(args, work, scenario, seed):
-    run_dir = work / f"{scenario}_seed{seed}"
-    if (run_dir / "summary.json").is_file():
-        return run_dir
-    cmd = [str(args.binary), "run", "--quiet", "--planner", "gnep", "--intentions", "--seed", str(seed),
-           "--scenario", str(work / f"{scenario}.yaml"), "--out", str(run_dir)]
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit(f"calibrate_intention_margin: {' '.join(cmd)} exited with {result.returncode}: "
-                 f"{result.stderr.strip()}")
-    return run_dir
-
-
 def run_set(args, name, model, seed_list):
-    work = args.work / name
-    work.mkdir(parents=True, exist_ok=True)
-    for s in SCENARIOS:
-        write_scenario(work, model, s)
-    jobs = [(s, seed) for s in SCENARIOS for seed in seed_list]
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        dirs = list(pool.map(lambda j: run_gnep(args, work, *j), jobs))
-    return dirs, jobs
+    return calibration_loop.run_set(
+        args.work / name, SCENARIOS, seed_list, lambda work, s: write_scenario(work, model, s),
+        lambda work, s, seed: calibration_loop.run_scenario(
+            "calibrate_intention_margin", args.binary, work, s, seed, ["--planner", "gnep", "--intentions"]),
+        args.jobs)
 
 
 def read_errors(dirs):

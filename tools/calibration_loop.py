@@ -8,7 +8,37 @@ shared intentions) run with a model, fit a new one from those runs, and
 repeat until the model moves by at most a tolerance; the fitted model is
 then checked on seeds held out from the fit.
 """
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
 import study_record
+
+
+def run_scenario(tool, binary, work, scenario, seed, planner_args):
+    """`gnep-cosim run` of WORK/SCENARIO.yaml at SEED into WORK/SCENARIO_seedSEED; a finished run is kept."""
+    run_dir = work / f"{scenario}_seed{seed}"
+    if (run_dir / "summary.json").is_file():
+        return run_dir
+    cmd = [str(binary), "run", "--quiet", *planner_args, "--seed", str(seed), "--scenario",
+           str(work / f"{scenario}.yaml"), "--out", str(run_dir)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    if result.returncode != 0:
+        sys.exit(f"{tool}: {' '.join(cmd)} exited with {result.returncode}: {result.stderr.strip()}")
+    return run_dir
+
+
+def run_set(work, scenarios, seed_list, write_scenario, run, jobs):
+    """One set of runs: write_scenario(work, scenario) for each scenario, then
+    run(work, scenario, seed) for every scenario x seed, `jobs` at a time.
+    Returns (run directories, [(scenario, seed)])."""
+    work.mkdir(parents=True, exist_ok=True)
+    for s in scenarios:
+        write_scenario(work, s)
+    pairs = [(s, seed) for s in scenarios for seed in seed_list]
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        dirs = list(pool.map(lambda j: run(work, *j), pairs))
+    return dirs, pairs
 
 
 def set_rows(name, dirs, jobs):
