@@ -80,7 +80,7 @@ add_dependencies(unit_tests ${gnep_unit_targets})
 
 # CI runs .ci/run, which must run the README's test command.
 add_test(NAME project.ci_runs_the_readme_test_command
-  COMMAND sh -c "cmd=$(grep -E '^bash tools/setup.sh && ctest ' README.md) && test -n \"$cmd\" && grep -qxF \"$cmd\" .ci/run"
+  COMMAND sh -c "cmd=$(grep -E '^bash tools/setup.sh --tests && ctest ' README.md) && test -n \"$cmd\" && grep -qxF \"$cmd\" .ci/run"
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(project.ci_runs_the_readme_test_command PROPERTIES LABELS unit)
 

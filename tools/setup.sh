@@ -2,20 +2,26 @@
 # Sets up a Debian 12 machine for gnep-cosim and builds it:
 #   1. installs every Debian package the project needs (skipped when all are
 #      already installed; otherwise apt-get, non-interactive);
-#   2. configures CMake in build/ and builds everything (2 parallel jobs,
-#      the size of the machines this project targets).
+#   2. configures CMake in build/ and builds the programs, gnep-cosim and
+#      gnep-car-sim (2 parallel jobs, the size of the machines this project
+#      targets); with --tests, every target: the test executables and the
+#      benchmarks too.
 # Safe to run again: both steps are idempotent.
-#   tools/setup.sh [--packages-only]
+#   tools/setup.sh [--tests] [--packages-only]
+# --tests: also build the tests (the README's test command; ctest needs them).
 # --packages-only: step 1 alone (.ci/run starts the sanitizer build after it,
 # beside the build and the suite).
 set -euo pipefail
 packages_only=0
-case "${1:-}" in
-  "") ;;
-  --packages-only) packages_only=1 ;;
-  -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-  *) echo "setup: unknown option '$1' (try --help)" >&2; exit 2 ;;
-esac
+tests=0
+for arg in "$@"; do
+  case "$arg" in
+    --tests) tests=1 ;;
+    --packages-only) packages_only=1 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "setup: unknown option '$arg' (try --help)" >&2; exit 2 ;;
+  esac
+done
 start_s=$SECONDS
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -65,7 +71,15 @@ flags=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG")
 if [ "${GNEP_DEBUG_INFO:-0}" = 1 ]; then flags=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g -DNDEBUG"); fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${flags[@]}" \
   -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" >/dev/null
-cmake --build build -j 2
-echo "setup: done in $((SECONDS - start_s)) s; the program is build/gnep-cosim"
+# The programs alone unless --tests: the test executables are two fifths of
+# a cold build (118 s of 270 s on 2 cores), which a user who runs scenarios
+# does not need.
+if [ "$tests" = 1 ]; then
+  cmake --build build -j 2
+  echo "setup: done in $((SECONDS - start_s)) s; the program is build/gnep-cosim, the tests run with ctest --test-dir build"
+else
+  cmake --build build -j 2 --target gnep-cosim gnep-car-sim
+  echo "setup: done in $((SECONDS - start_s)) s; the program is build/gnep-cosim (tools/setup.sh --tests also builds the tests)"
+fi
 # .ci/run asks for the wall time, to report it apart from the test suite's.
 if [ -n "${GNEP_SETUP_SECONDS_FILE:-}" ]; then echo $((SECONDS - start_s)) > "$GNEP_SETUP_SECONDS_FILE"; fi
