@@ -79,6 +79,14 @@ def sweep_figure(row, group, travel, energy_key):
     return num(row, f"{prefix}_travel_time_s" if travel else f"{prefix}_{energy_key}")
 
 
+def planner_runs(scenarios, planners, runs):
+    """(scenario, planner, {trial: row}) in table order, for every planner that ran the scenario."""
+    for scenario in scenarios:
+        for planner in planners:
+            if runs[scenario].get(planner):
+                yield scenario, planner, runs[scenario][planner]
+
+
 def sweep_tables(rows, label_of, with_groups):
     """The sweep's tables recomputed: (md tables, table.csv rows, table_groups.csv rows)."""
     scenarios = list(dict.fromkeys(r["sub_scenario"] for r in rows))
@@ -126,41 +134,33 @@ def sweep_tables(rows, label_of, with_groups):
         counts = [c for i in range(4) for c in (better[i], worse[i])]
         tables.append(Table(title, md_rows, after=Num(95, 0, len(scenarios), *counts), label_columns=2))
     md_rows = []
-    for scenario in scenarios:
-        for planner in planners:
-            by_trial = runs[scenario].get(planner)
-            if not by_trial:
-                continue
-            cells = [labels[scenario], planner, Num(len(by_trial))]
-            for key, group, travel in SWEEP_METRICS:
-                values = [sweep_figure(r, group, travel, "energy_g") for r in by_trial.values()]
-                cells.append(Num(*stats_cell(Stats([v for v in values if finite(v)]))))
-            cells.append(Num(sum(num(r, "collisions_sumo") + num(r, "collisions_geometric") for r in by_trial.values())))
-            md_rows.append(cells)
+    for scenario, planner, by_trial in planner_runs(scenarios, planners, runs):
+        cells = [labels[scenario], planner, Num(len(by_trial))]
+        for key, group, travel in SWEEP_METRICS:
+            values = [sweep_figure(r, group, travel, "energy_g") for r in by_trial.values()]
+            cells.append(Num(*stats_cell(Stats([v for v in values if finite(v)]))))
+        cells.append(Num(sum(num(r, "collisions_sumo") + num(r, "collisions_geometric") for r in by_trial.values())))
+        md_rows.append(cells)
     tables.append(Table("Mean figures per planner", md_rows))
     if with_groups:
         md_rows = []
         metrics = [("all", "energy_sumo_g_mean"), ("all", "travel_time_s_mean"), ("cavs", "energy_sumo_g_mean"),
                    ("cavs", "travel_time_s_mean"), ("humans", "energy_sumo_g_mean"), ("humans", "travel_time_s_mean")]
         count = lambda r, key: num(r, key) if finite(num(r, key)) else 0.0
-        for scenario in scenarios:
-            for planner in planners:
-                by_trial = runs[scenario].get(planner)
-                if not by_trial:
-                    continue
-                cells = [labels[scenario], planner, Num(len(by_trial))]
-                for group, key in metrics:
-                    s = Stats([num(r, f"traffic_{group}_{key}") for r in by_trial.values()])
-                    cells.append(Num(*stats_cell(s)))
-                    groups_csv[(scenario, planner, group, key)] = {
-                        "label": labels[scenario], "mean": s.mean, "sd": s.sd, "ci95_low": s.low, "ci95_high": s.high,
-                        "trials": float(s.n)}
-                rs = list(by_trial.values())
-                cells.append(Num(sum(count(r, "traffic_cavs_arrived") for r in rs),
-                                 sum(count(r, "traffic_cavs_vehicles") for r in rs)))
-                cells.append(Num(sum(count(r, "collisions_sumo") for r in rs),
-                                 sum(count(r, "collisions_geometric") for r in rs)))
-                md_rows.append(cells)
+        for scenario, planner, by_trial in planner_runs(scenarios, planners, runs):
+            cells = [labels[scenario], planner, Num(len(by_trial))]
+            for group, key in metrics:
+                s = Stats([num(r, f"traffic_{group}_{key}") for r in by_trial.values()])
+                cells.append(Num(*stats_cell(s)))
+                groups_csv[(scenario, planner, group, key)] = {
+                    "label": labels[scenario], "mean": s.mean, "sd": s.sd, "ci95_low": s.low, "ci95_high": s.high,
+                    "trials": float(s.n)}
+            rs = list(by_trial.values())
+            cells.append(Num(sum(count(r, "traffic_cavs_arrived") for r in rs),
+                             sum(count(r, "traffic_cavs_vehicles") for r in rs)))
+            cells.append(Num(sum(count(r, "collisions_sumo") for r in rs),
+                             sum(count(r, "collisions_geometric") for r in rs)))
+            md_rows.append(cells)
         tables.append(Table("Traffic groups per planner", md_rows))
     return tables, table_csv, groups_csv
 
