@@ -40,7 +40,7 @@ void run_for(ObdChannel& channel, double seconds) {
   const auto until = Steady::now() + std::chrono::duration<double>(seconds);
   while (Steady::now() < until) {
     channel.drain();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the bridge's pace: under test
   }
 }
 

@@ -510,6 +510,7 @@ std::map<std::uint8_t, IntervalStats> sample_intervals(Elm327ReaderOptions optio
   for (int i = 0; i < 100000 && now() < seconds; ++i) {
     const PollResult r = reader.poll_once();
     for (const ObdReading& reading : r.readings) times[reading.pid].push_back(reading.t_s);
+    // The wait the reader asks for, honoured as its poller does: under test.
     if (r.step == PollStep::kWaiting) std::this_thread::sleep_for(std::chrono::duration<double>(r.wait_s));
   }
   std::map<std::uint8_t, IntervalStats> out;
@@ -581,6 +582,7 @@ HiccupRun ride_out(Fault fault, double hiccup_s, Elm327ReaderOptions options = {
     while (monotonic_now_s() < until) {
       const PollResult r = reader.poll_once();
       for (const ObdReading& reading : r.readings) times[reading.pid].push_back(reading.t_s);
+      // The wait the reader asks for, honoured as its poller does: under test.
       if (r.step == PollStep::kWaiting) std::this_thread::sleep_for(std::chrono::duration<double>(r.wait_s));
     }
   };
