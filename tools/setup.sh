@@ -72,7 +72,7 @@ if [ "${GNEP_DEBUG_INFO:-0}" = 1 ]; then flags=("-DCMAKE_CXX_FLAGS_RELWITHDEBINF
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${flags[@]}" \
   -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" >/dev/null
 # The programs alone unless --tests: the test executables are two fifths of
-# a cold build (118 s of 270 s on 2 cores), which a user who runs scenarios
+# a cold build (118 s of 283 s on 2 cores), which a user who runs scenarios
 # does not need.
 if [ "$tests" = 1 ]; then
   cmake --build build -j 2
