@@ -21,16 +21,40 @@ endif()
 # includes still fails to build there.
 option(GNEP_UNITY_TESTS "compile the test executables as unity builds" ON)
 
+# Scheduling. Two kinds of test share the machine:
+# - batch tests compute as fast as they can (the planner's Bonmin and Ipopt
+#   checks, the SUMO runs): one core each, at nice 10;
+# - real-time tests keep loops against the wall clock (the ViL loop on
+#   loopback, the bridge fed by gpsd or UDP): they use a small part of a
+#   core, but must get it when their loop wakes. Beside batch tests at equal
+#   priority the car emulator fell behind on a loaded machine; at nice 10 the
+#   batch tests yield to them, and they run beside the batch tests instead of
+#   alone, at most two at a time.
+# ctest_resources.json (written here from the machine's core count) is the
+# resource spec that ctest reads from the build, so `ctest -j 4` on 2 cores
+# runs two batch tests and up to two real-time ones at once.
+cmake_host_system_information(RESULT gnep_cores QUERY NUMBER_OF_LOGICAL_CORES)
+file(WRITE ${CMAKE_BINARY_DIR}/ctest_resources.json
+  "{\"version\": {\"major\": 1, \"minor\": 0},\n"
+  " \"local\": [{\"cores\": [{\"id\": \"0\", \"slots\": ${gnep_cores}}],\n"
+  "             \"realtime\": [{\"id\": \"0\", \"slots\": 2}]}]}\n")
+set(CTEST_RESOURCE_SPEC_FILE ${CMAKE_BINARY_DIR}/ctest_resources.json PARENT_SCOPE)
+set(GNEP_BATCH_RESOURCES "cores:1")
+set(GNEP_REALTIME_RESOURCES "realtime:1")
+find_program(NICE_BINARY nice REQUIRED)
+set(GNEP_BATCH_LAUNCHER ${NICE_BINARY} -n 10)
+
 # The tests mirror the sources: tests/<module>/[<room>/]test_<file>.cpp, one
 # test executable per module (or per kind of test within it).
 # gtest_discover_tests registers every TEST as its own CTest entry, so each runs
 # in its own process: libsumo allows one simulation per process.
 #
 # gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...]
-#               [RUN_SERIAL])
-# RUN_SERIAL: the test runs with no other test of the suite beside it.
+#               [REALTIME])
+# REALTIME: its tests keep loops against the wall clock (see "Scheduling"
+# below); the others are batch tests.
 function(gnep_add_test)
-  cmake_parse_arguments(T "RUN_SERIAL" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "REALTIME" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   if(GNEP_UNITY_TESTS)
     set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
@@ -48,16 +72,45 @@ function(gnep_add_test)
   if("unit" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY GNEP_UNIT_TEST_TARGETS ${T_NAME})
   endif()
-  set(serial)
-  if(T_RUN_SERIAL)
-    set(serial RUN_SERIAL TRUE)
+  if(T_REALTIME)
+    # COST: with no timings of an earlier run (a fresh build), ctest starts
+    # the highest cost first; the real-time tests are the longest chain.
+    set(resources ${GNEP_REALTIME_RESOURCES})
+    set(cost 1000)
+  else()
+    set(resources ${GNEP_BATCH_RESOURCES})
+    set(cost 0)
+    # CMake before 3.29 has no TEST_LAUNCHER; this property is what it puts
+    # in front of every command of the target's tests (and of the discovery).
+    set_target_properties(${T_NAME} PROPERTIES CROSSCOMPILING_EMULATOR "${GNEP_BATCH_LAUNCHER}")
   endif()
   # A GTEST_SKIP is reported by CTest as skipped, not passed, so that CI
   # (which fails on a test that did not run) sees it.
   gtest_discover_tests(${T_NAME}
     TEST_PREFIX "${T_NAME}."
     DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ${serial})
+    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+               RESOURCE_GROUPS "${resources}" COST ${cost})
+endfunction()
+
+# gnep_schedule_tests(): every test that add_test() registered in the calling
+# directory and that has no resources yet takes a core per PROCESSORS (a
+# CMake before 3.28 sets test properties only from the test's own directory,
+# so each CMakeLists.txt with add_test() calls it last).
+# project.every_test_is_scheduled fails on a test left without resources.
+function(gnep_schedule_tests)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS tests)
+    get_test_property(${t} RESOURCE_GROUPS groups)
+    if(groups)
+      continue()
+    endif()
+    get_test_property(${t} PROCESSORS n)
+    if(NOT n GREATER 1)
+      set(n 1)
+    endif()
+    set_tests_properties(${t} PROPERTIES RESOURCE_GROUPS "cores:${n}")
+  endforeach()
 endfunction()
 
 add_subdirectory(support)
@@ -107,9 +160,9 @@ set_tests_properties(project.layering project.layering_check_detects_violations 
 # study folder that its tool did not write. The second test perturbs a copy
 # of each folder (a runs.csv value, a provenance field, a row, a stray file)
 # and expects each reported.
-add_test(NAME project.results COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_results.py)
+add_test(NAME project.results COMMAND ${GNEP_BATCH_LAUNCHER} /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_results.py)
 add_test(NAME project.results_check_detects_perturbations
-  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_results.py --self-test)
+  COMMAND ${GNEP_BATCH_LAUNCHER} /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_results.py --self-test)
 set_tests_properties(project.results project.results_check_detects_perturbations PROPERTIES LABELS unit TIMEOUT 120)
 
 # Regression on 2 cores: the four sub-scenarios x seeds 1-3 for gnep and
@@ -119,9 +172,17 @@ set_tests_properties(project.results project.results_check_detects_perturbations
 # golden file must fail, the golden file itself must pass.
 if(TARGET gnep-cosim)
   add_test(NAME regression.paper_subscenarios
-    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/regression.py check ${CMAKE_BINARY_DIR})
+    COMMAND ${GNEP_BATCH_LAUNCHER} /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/regression.py check ${CMAKE_BINARY_DIR})
   set_tests_properties(regression.paper_subscenarios PROPERTIES LABELS regression TIMEOUT 600 PROCESSORS 2)
 endif()
 add_test(NAME regression.golden_check_detects_perturbations
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/regression.py self-test ${CMAKE_BINARY_DIR})
 set_tests_properties(regression.golden_check_detects_perturbations PROPERTIES LABELS "regression;unit")
+
+# Every test has its resources (the scheduling above): none runs unplanned
+# beside the real-time ones.
+add_test(NAME project.every_test_is_scheduled
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_scheduling.py ${CMAKE_BINARY_DIR})
+set_tests_properties(project.every_test_is_scheduled PROPERTIES LABELS unit)
+
+gnep_schedule_tests()

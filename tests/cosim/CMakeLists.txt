@@ -88,3 +88,5 @@ if(TARGET gnep-cosim)
       TIMEOUT 600)
   endforeach()
 endif()
+
+gnep_schedule_tests()

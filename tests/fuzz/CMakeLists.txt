@@ -61,3 +61,5 @@ if(NOT GNEP_FUZZ)
   message(STATUS "tests/fuzz: no fuzz tests in this build: the harnesses need clang with libFuzzer in the "
                  "sanitizer build (tools/sanitizer_build.sh; tests/fuzz/README.md)")
 endif()
+
+gnep_schedule_tests()

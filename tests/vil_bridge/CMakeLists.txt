@@ -29,7 +29,8 @@ find_program(GPSFAKE_BINARY gpsfake REQUIRED)
 gnep_add_test(NAME test_vil_gpsd
   SOURCES test_gpsd_source.cpp
   LIBS gnep_vil
-  LABELS gpsd)
+  LABELS gpsd
+  REALTIME)
 target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINARY}")
 
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
@@ -72,16 +73,15 @@ endif()
 # The whole ViL loop on loopback, bridge and car emulator as two processes;
 # real time, about 100 s, a 17 m/s drive (~35 s), a car that goes silent
 # mid-run (~20 s; which version of the car the other CAVs planned against,
-# from neighbours.csv), and a car whose OBD-II adapter hiccups (~25 s). It
-# and the gpsd bridge test below keep real-time loops against the wall clock; beside other tests under -j 2 (the gpsd
-# bridge test, the planner's Bonmin tests) on a loaded machine the car
-# emulator fell behind (collisions, off the road), so they run alone.
+# from neighbours.csv), and a car whose OBD-II adapter hiccups (~25 s).
+# Real-time tests (REALTIME, tests/CMakeLists.txt "Scheduling"), like the
+# gpsd ones and vil_study.
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_vil_loop
     SOURCES test_vil_loop.cpp bridge/test_vil_stale_car.cpp bridge/test_vil_obd_hiccup.cpp
     LIBS gnep_vil gnep_car_sim gnep_vil_obd
     LABELS vil
-    RUN_SERIAL)
+    REALTIME)
   target_compile_definitions(test_vil_loop PRIVATE
     GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
     GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
@@ -91,13 +91,13 @@ endif()
 # tools/vil_study.py (the emulated Table II) end to end, short: one
 # sub-scenario, one seed, both planners, the runs stopped at 15 s; then the
 # same command again (resumed: nothing runs), and a car that dies mid-run (a
-# failed loop, reported). Real-time loops, about a minute, alone.
+# failed loop, reported). Real-time loops, about a minute.
 if(TARGET gnep-car-sim)
   add_test(NAME vil_study.table_runs_provenance_and_a_failing_loop
     COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/vil_bridge/test_vil_study.py
             $<TARGET_FILE:gnep-cosim> $<TARGET_FILE:gnep-car-sim>)
   set_tests_properties(vil_study.table_runs_provenance_and_a_failing_loop PROPERTIES
-    LABELS vil TIMEOUT 300 RUN_SERIAL TRUE)
+    LABELS vil TIMEOUT 300 RESOURCE_GROUPS ${GNEP_REALTIME_RESOURCES} COST 1000)
 endif()
 
 # The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time;
@@ -107,8 +107,10 @@ gnep_add_test(NAME test_vil_gpsd_bridge
   SOURCES bridge/test_vil_gpsd_bridge.cpp bridge/test_vil_gnss_rates.cpp
   LIBS gnep_vil_bridge gnep_car_sim gnep_cosim
   LABELS gpsd
-  RUN_SERIAL)
+  REALTIME)
 target_compile_definitions(test_vil_gpsd_bridge PRIVATE
   GPSFAKE_BINARY="${GPSFAKE_BINARY}"
   GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_gpsd_bridge gnep-cosim)
+
+gnep_schedule_tests()
