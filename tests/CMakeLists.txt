@@ -9,11 +9,13 @@ if(GNEP_FUZZ)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${gnep_test_options}")
 endif()
 
-# Unity builds of the test executables: six test files per translation
+# Unity builds of the test executables: twelve test files per translation
 # unit. Each test file spent most of its compile time on what every test
 # file repeats (gtest's and the standard library's templates, instantiated
-# and optimised once per file); batched, the test executables of a cold
-# build compile in 118 s instead of 228 s on 2 cores (tools/README.md). A
+# and optimised once per file). A cold build of the test executables on 2
+# cores, measured: one file per unit 228 s, six 112 s, twelve 99 s, all of
+# an executable's in one 94 s; twelve keeps the largest unit (the planner's)
+# at about 20 s to recompile after an edit, against 32 s in one. A
 # helper in a test file's anonymous namespace must therefore have a name no
 # other test file of its executable uses: shared helpers go in the module's
 # test support header. The sanitizer build (tools/sanitizer_build.sh) turns
@@ -50,14 +52,18 @@ set(GNEP_BATCH_LAUNCHER ${NICE_BINARY} -n 10)
 # in its own process: libsumo allows one simulation per process.
 #
 # gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...]
-#               [REALTIME])
+#               [REALTIME] [ONE_PROCESS] [RESOURCE_LOCK lock])
 # REALTIME: its tests keep loops against the wall clock (see "Scheduling"
 # below); the others are batch tests.
+# ONE_PROCESS: one CTest entry runs all of the executable's tests in one
+# process, for an executable whose tests start no simulator but whose start
+# is slow (libsumo is bound eagerly, BIND_NOW: 0.14 s a process).
+# RESOURCE_LOCK: no two tests holding the same lock run at once.
 function(gnep_add_test)
-  cmake_parse_arguments(T "REALTIME" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "REALTIME;ONE_PROCESS" "NAME;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   if(GNEP_UNITY_TESTS)
-    set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+    set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
   endif()
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} gnep_test_support GTest::gtest GTest::gtest_main)
   # The helpers every test tree shares are gnep_test_support (tests/support);
@@ -84,13 +90,20 @@ function(gnep_add_test)
     # in front of every command of the target's tests (and of the discovery).
     set_target_properties(${T_NAME} PROPERTIES CROSSCOMPILING_EMULATOR "${GNEP_BATCH_LAUNCHER}")
   endif()
+  set(lock)
+  if(T_RESOURCE_LOCK)
+    set(lock RESOURCE_LOCK ${T_RESOURCE_LOCK})
+  endif()
   # A GTEST_SKIP is reported by CTest as skipped, not passed, so that CI
   # (which fails on a test that did not run) sees it.
-  gtest_discover_tests(${T_NAME}
-    TEST_PREFIX "${T_NAME}."
-    DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
-               RESOURCE_GROUPS "${resources}" COST ${cost})
+  set(properties LABELS "${T_LABELS}" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+                 RESOURCE_GROUPS "${resources}" COST ${cost} ${lock})
+  if(T_ONE_PROCESS)
+    add_test(NAME ${T_NAME} COMMAND ${GNEP_BATCH_LAUNCHER} $<TARGET_FILE:${T_NAME}>)
+    set_tests_properties(${T_NAME} PROPERTIES ${properties})
+  else()
+    gtest_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}." DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  endif()
 endfunction()
 
 # gnep_schedule_tests(): every test that add_test() registered in the calling

@@ -8,7 +8,8 @@ gnep_add_test(NAME test_cosim_unit
           sweep/test_sweep_runs.cpp sweep/test_slurm_client.cpp sweep/test_slurm_scripts.cpp
           sweep/test_slurm_submission.cpp sweep/test_process_pool.cpp sweep/test_stop_signals.cpp
           sweep/test_captured_command.cpp
-  LIBS gnep_cosim)
+  LIBS gnep_cosim
+  ONE_PROCESS)
 target_compile_definitions(test_cosim_unit PRIVATE GNEP_DATA_DIR="${CMAKE_SOURCE_DIR}/sumo_nets")
 # test_field_table.cpp tests the loop room's private field tables.
 target_include_directories(test_cosim_unit PRIVATE ${CMAKE_SOURCE_DIR}/cosim/src/loop)
@@ -57,10 +58,10 @@ if(TARGET gnep-cosim)
   add_test(NAME slurm.cluster_start COMMAND ${GNEP_CLUSTER_SH} start ${GNEP_SLURM_DIR})
   add_test(NAME slurm.cluster_stop COMMAND ${GNEP_CLUSTER_SH} stop ${GNEP_SLURM_DIR})
   add_test(NAME slurm.local_reference
-    COMMAND sh -c "${GNEP_CLUSTER_SH} check && rm -rf ${GNEP_SLURM_REFERENCE_DIR} && exec $<TARGET_FILE:gnep-cosim> sweep --set paper --trials 1 --planners gnep,baseline --jobs 2 --no-figures --out ${GNEP_SLURM_REFERENCE_DIR}")
+    COMMAND sh -c "${GNEP_CLUSTER_SH} check && rm -rf ${GNEP_SLURM_REFERENCE_DIR} && exec $<TARGET_FILE:gnep-cosim> sweep --set paper --trials 1 --planners gnep,baseline --jobs 1 --no-figures --out ${GNEP_SLURM_REFERENCE_DIR}")
   set_tests_properties(slurm.cluster_start PROPERTIES FIXTURES_SETUP slurm_cluster)
   set_tests_properties(slurm.cluster_stop PROPERTIES FIXTURES_CLEANUP slurm_cluster)
-  set_tests_properties(slurm.local_reference PROPERTIES FIXTURES_SETUP slurm_reference PROCESSORS 2)
+  set_tests_properties(slurm.local_reference PROPERTIES FIXTURES_SETUP slurm_reference)
   set_tests_properties(slurm.cluster_start slurm.cluster_stop slurm.local_reference PROPERTIES
     LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300)
 
@@ -74,6 +75,10 @@ if(TARGET gnep-cosim)
     GNEP_SLURM_REFERENCE_DIR="${GNEP_SLURM_REFERENCE_DIR}")
   add_dependencies(test_cosim_slurm gnep-cosim)
   # Listed by hand rather than discovered: their fixture list has a ';'.
+  # One core each (gnep_schedule_tests), although the node runs two tasks
+  # at once: a sweep spends most of its time waiting for Slurm to start
+  # tasks, and a two-core test waited for both cores to be free, which
+  # happened only once every other test had ended.
   foreach(t GivesTheLocalEnginesTables CancelledTasksAreRecordedAndResubmissionRunsOnlyTheMissingRuns)
     add_test(NAME test_cosim_slurm.SlurmSweep.${t}
       COMMAND test_cosim_slurm --gtest_filter=SlurmSweep.${t}
@@ -84,7 +89,6 @@ if(TARGET gnep-cosim)
       ENVIRONMENT SLURM_CONF=${GNEP_SLURM_DIR}/slurm.conf
       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
       RESOURCE_LOCK slurm_node
-      PROCESSORS 2
       TIMEOUT 600)
   endforeach()
 endif()

@@ -19,7 +19,7 @@ MpcProblem recorded() {
   return *read_instance(GNEP_SOURCE_DIR "/tests/planner/data/lane_change_guard/mixed16_seed7_cav9_t170.9.json").mpc;
 }
 
-int neighbour(const MpcProblem& pb, const std::string& id) {
+int neighbour_index(const MpcProblem& pb, const std::string& id) {
   for (size_t j = 0; j < pb.neighbours.size(); ++j)
     if (pb.neighbours[j].id == id) return static_cast<int>(j);
   ADD_FAILURE() << "no neighbour " << id;
@@ -56,7 +56,7 @@ TEST(planner_lane_change_guard, WithOneSlackPerNeighbourTheRecordedOptimumNoLong
   const MpcSolution sol = bnb.solve(pb, nullptr);
   ASSERT_EQ(sol.info.status, SolveStatus::kOptimal);
   EXPECT_EQ(sol.u_l.front(), 0);
-  const int hv7 = neighbour(pb, "hv7");
+  const int hv7 = neighbour_index(pb, "hv7");
   EXPECT_EQ(intrusion(pb, sol, hv7), 0.0);
   EXPECT_LT(sol.slacks.collision[static_cast<size_t>(hv7)], 1e-9);
   EXPECT_GT(sol.slacks.largest_collision(), 1.0);  // a gap in lane 0 is still out of reach
@@ -68,7 +68,7 @@ TEST(planner_lane_change_guard, WithOneSlackPerNeighbourTheRecordedOptimumNoLong
 // vehicle it leaves): the guard keeps the lane instead.
 TEST(planner_lane_change_guard, TheGuardKeepsTheLaneWhenALaneChangeStartsOnASlack) {
   MpcProblem pb = recorded();
-  pb.neighbours.erase(pb.neighbours.begin() + neighbour(pb, "hv7"));
+  pb.neighbours.erase(pb.neighbours.begin() + neighbour_index(pb, "hv7"));
   BranchAndBoundSolver bnb;
   LaneChangeGuardOptions off;
   off.enabled = false;

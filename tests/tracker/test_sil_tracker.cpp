@@ -7,13 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tracker_test_support.h"
+
 namespace gnep::tracker {
 namespace {
 
 constexpr double kStep = 0.1;  // SUMO's default step length
 
 // Right lane centre on y = 0, road along +x: l = y / 3.2.
-const StraightRoad kRoad({0.0, 0.0}, 0.0, 3.2);
+using testing::kRoad;
 
 SilTrackerOptions noise_free() {
   SilTrackerOptions options;

@@ -10,7 +10,7 @@
 namespace gnep::tracker {
 namespace {
 
-constexpr double kLaneWidth = 3.2;
+using testing::kLaneWidth;
 
 void expect_pose(const PathPose& pose, double s, double lane, double heading, double tol) {
   EXPECT_NEAR(pose.position.s_m, s, tol);

@@ -25,12 +25,16 @@ add_subdirectory(obd)
 add_subdirectory(obd_sim)
 
 # The gpsd source against a real gpsd, started by gpsfake on loopback.
+# The gpsd tests hold one lock (gpsfake): run side by side from two test
+# processes, one of them twice read no fix at all from its own gpsd (its own
+# port, its own log; not explained yet), while four gpsfakes started by one
+# process (the GNSS rate test) never failed.
 find_program(GPSFAKE_BINARY gpsfake REQUIRED)
 gnep_add_test(NAME test_vil_gpsd
   SOURCES test_gpsd_source.cpp
   LIBS gnep_vil
   LABELS gpsd
-  REALTIME)
+  REALTIME RESOURCE_LOCK gpsfake)
 target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINARY}")
 
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
@@ -107,7 +111,7 @@ gnep_add_test(NAME test_vil_gpsd_bridge
   SOURCES bridge/test_vil_gpsd_bridge.cpp bridge/test_vil_gnss_rates.cpp
   LIBS gnep_vil_bridge gnep_car_sim gnep_cosim
   LABELS gpsd
-  REALTIME)
+  REALTIME RESOURCE_LOCK gpsfake)
 target_compile_definitions(test_vil_gpsd_bridge PRIVATE
   GPSFAKE_BINARY="${GPSFAKE_BINARY}"
   GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")

@@ -12,7 +12,7 @@
 namespace gnep::vil {
 namespace {
 
-constexpr double kNow = 1.7e9;
+using testing::kNow;
 
 using test_support::hex;
 

@@ -16,7 +16,7 @@
 namespace gnep::vil {
 namespace {
 
-constexpr double kNow = 1.7e9;
+using testing::kNow;
 
 PoseMeasurement net_pose(double time_s = kNow - 0.02) {
   PoseMeasurement p;

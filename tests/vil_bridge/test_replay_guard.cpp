@@ -4,10 +4,12 @@
 
 #include <cmath>
 
+#include "vil_test_support.h"
+
 namespace gnep::vil {
 namespace {
 
-constexpr double kNow = 1.7e9;
+using testing::kNow;
 
 TEST(ReplayGuard, SequenceNumbersMustIncreasePerSender) {
   ReplayGuard g;

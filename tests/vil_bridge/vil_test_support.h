@@ -18,6 +18,9 @@ using test_support::read_text;
 using test_support::write_text;
 
 // A key file's text: 32 bytes in hex.
+// A wall-clock time in seconds (2023-11), for messages stamped "now".
+inline constexpr double kNow = 1.7e9;
+
 constexpr const char* kTestKeyHex = "00112233445566778899aabbccddeeff00112233445566778899aabbccddeeff";
 
 // A 32-byte key whose bytes are seed, seed+1, ...
