@@ -31,15 +31,15 @@ option(GNEP_UNITY_TESTS "compile the test executables as unity builds" ON)
 #   core, but must get it when their loop wakes. Beside batch tests at equal
 #   priority the car emulator fell behind on a loaded machine; at nice 10 the
 #   batch tests yield to them, and they run beside the batch tests instead of
-#   alone, at most two at a time.
+#   alone, at most three at a time.
 # ctest_resources.json (written here from the machine's core count) is the
-# resource spec that ctest reads from the build, so `ctest -j 4` on 2 cores
-# runs two batch tests and up to two real-time ones at once.
+# resource spec that ctest reads from the build, so `ctest -j 5` on 2 cores
+# runs two batch tests and up to three real-time ones at once.
 cmake_host_system_information(RESULT gnep_cores QUERY NUMBER_OF_LOGICAL_CORES)
 file(WRITE ${CMAKE_BINARY_DIR}/ctest_resources.json
   "{\"version\": {\"major\": 1, \"minor\": 0},\n"
   " \"local\": [{\"cores\": [{\"id\": \"0\", \"slots\": ${gnep_cores}}],\n"
-  "             \"realtime\": [{\"id\": \"0\", \"slots\": 2}]}]}\n")
+  "             \"realtime\": [{\"id\": \"0\", \"slots\": 3}]}]}\n")
 set(CTEST_RESOURCE_SPEC_FILE ${CMAKE_BINARY_DIR}/ctest_resources.json PARENT_SCOPE)
 set(GNEP_BATCH_RESOURCES "cores:1")
 set(GNEP_REALTIME_RESOURCES "realtime:1")
@@ -52,15 +52,18 @@ set(GNEP_BATCH_LAUNCHER ${NICE_BINARY} -n 10)
 # in its own process: libsumo allows one simulation per process.
 #
 # gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...]
-#               [REALTIME] [ONE_PROCESS] [RESOURCE_LOCK lock])
+#               [REALTIME] [ONE_PROCESS] [RESOURCE_LOCK lock] [COST c])
 # REALTIME: its tests keep loops against the wall clock (see "Scheduling"
 # below); the others are batch tests.
 # ONE_PROCESS: one CTest entry runs all of the executable's tests in one
 # process, for an executable whose tests start no simulator but whose start
 # is slow (libsumo is bound eagerly, BIND_NOW: 0.14 s a process).
 # RESOURCE_LOCK: no two tests holding the same lock run at once.
+# COST: with no timings of an earlier run (a fresh build), ctest starts the
+# highest cost first; by default 1000 for real-time tests, the longest
+# chains, and 0 for batch tests.
 function(gnep_add_test)
-  cmake_parse_arguments(T "REALTIME;ONE_PROCESS" "NAME;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "REALTIME;ONE_PROCESS" "NAME;RESOURCE_LOCK;COST" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   if(GNEP_UNITY_TESTS)
     set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
@@ -79,8 +82,6 @@ function(gnep_add_test)
     set_property(GLOBAL APPEND PROPERTY GNEP_UNIT_TEST_TARGETS ${T_NAME})
   endif()
   if(T_REALTIME)
-    # COST: with no timings of an earlier run (a fresh build), ctest starts
-    # the highest cost first; the real-time tests are the longest chain.
     set(resources ${GNEP_REALTIME_RESOURCES})
     set(cost 1000)
   else()
@@ -89,6 +90,9 @@ function(gnep_add_test)
     # CMake before 3.29 has no TEST_LAUNCHER; this property is what it puts
     # in front of every command of the target's tests (and of the discovery).
     set_target_properties(${T_NAME} PROPERTIES CROSSCOMPILING_EMULATOR "${GNEP_BATCH_LAUNCHER}")
+  endif()
+  if(T_COST)
+    set(cost ${T_COST})
   endif()
   set(lock)
   if(T_RESOURCE_LOCK)

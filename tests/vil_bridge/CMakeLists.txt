@@ -28,32 +28,36 @@ add_subdirectory(obd_sim)
 # The gpsd tests hold one lock (gpsfake): run side by side from two test
 # processes, one of them twice read no fix at all from its own gpsd (its own
 # port, its own log; not explained yet), while four gpsfakes started by one
-# process (the GNSS rate test) never failed.
+# process (the GNSS rate test) never failed. Their chain under the lock is
+# the suite's longest (about 165 s on 2 cores), so it starts first.
 find_program(GPSFAKE_BINARY gpsfake REQUIRED)
 gnep_add_test(NAME test_vil_gpsd
   SOURCES test_gpsd_source.cpp
   LIBS gnep_vil
   LABELS gpsd
-  REALTIME RESOURCE_LOCK gpsfake)
+  REALTIME RESOURCE_LOCK gpsfake COST 1500)
 target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINARY}")
 
-# The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream.
+# The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream
+# (real time: the stream and the bridge's loop against the wall clock).
 gnep_add_test(NAME test_vil_bridge
   SOURCES bridge/test_bridge_session.cpp bridge/test_vil_obd_bridge.cpp
   LIBS gnep_vil_bridge
-  LABELS sumo)
+  LABELS sumo
+  REALTIME)
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_bridge gnep-cosim)
 
 # The bridge's session and OBD-II channel without SUMO: the channel against
 # the emulated ELM327 on a pty (the live figure against obd-fuel on its log, a
-# vanished and a silent device).
+# vanished and a silent device; real time, mostly waiting).
 gnep_add_test(NAME test_vil_bridge_unit
   SOURCES
     bridge/test_obd_channel.cpp
     bridge/test_scripted_pose_source.cpp
   LIBS gnep_vil_bridge gnep_vil_obd_sim
-  LABELS unit)
+  LABELS unit
+  REALTIME COST 500)
 
 # The car emulator (vil_bridge/car_sim): its pieces without the network, and
 # the gnep-car-sim binary end to end on loopback (the test plays the bridge).
@@ -79,13 +83,14 @@ endif()
 # mid-run (~20 s; which version of the car the other CAVs planned against,
 # from neighbours.csv), and a car whose OBD-II adapter hiccups (~25 s).
 # Real-time tests (REALTIME, tests/CMakeLists.txt "Scheduling"), like the
-# gpsd ones and vil_study.
+# gpsd ones and vil_study; the 100 s drive is the longest single test, so
+# these start before the other real-time ones but the gpsd chain.
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_vil_loop
     SOURCES test_vil_loop.cpp bridge/test_vil_stale_car.cpp bridge/test_vil_obd_hiccup.cpp
     LIBS gnep_vil gnep_car_sim gnep_vil_obd
     LABELS vil
-    REALTIME)
+    REALTIME COST 1200)
   target_compile_definitions(test_vil_loop PRIVATE
     GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
     GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
@@ -111,7 +116,7 @@ gnep_add_test(NAME test_vil_gpsd_bridge
   SOURCES bridge/test_vil_gpsd_bridge.cpp bridge/test_vil_gnss_rates.cpp
   LIBS gnep_vil_bridge gnep_car_sim gnep_cosim
   LABELS gpsd
-  REALTIME RESOURCE_LOCK gpsfake)
+  REALTIME RESOURCE_LOCK gpsfake COST 1500)
 target_compile_definitions(test_vil_gpsd_bridge PRIVATE
   GPSFAKE_BINARY="${GPSFAKE_BINARY}"
   GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
