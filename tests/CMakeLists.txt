@@ -31,7 +31,11 @@ option(GNEP_UNITY_TESTS "compile the test executables as unity builds" ON)
 #   core, but must get it when their loop wakes. Beside batch tests at equal
 #   priority the car emulator fell behind on a loaded machine; at nice 10 the
 #   batch tests yield to them, and they run beside the batch tests instead of
-#   alone, at most three at a time.
+#   alone, at most three at a time. Among them, those that run a whole ViL
+#   loop (SUMO, the planner, the car emulator: bursts of tens of ms of CPU)
+#   run at nice 5, below the light ones whose deadlines are a tenth of a
+#   second (the OBD-II reader on a pty: beside the loops at equal priority
+#   its adapter's initialisation once timed out).
 # ctest_resources.json (written here from the machine's core count) is the
 # resource spec that ctest reads from the build, so `ctest -j 5` on 2 cores
 # runs two batch tests and up to three real-time ones at once.
@@ -45,6 +49,7 @@ set(GNEP_BATCH_RESOURCES "cores:1")
 set(GNEP_REALTIME_RESOURCES "realtime:1")
 find_program(NICE_BINARY nice REQUIRED)
 set(GNEP_BATCH_LAUNCHER ${NICE_BINARY} -n 10)
+set(GNEP_LOOP_LAUNCHER ${NICE_BINARY} -n 5)
 
 # The tests mirror the sources: tests/<module>/[<room>/]test_<file>.cpp, one
 # test executable per module (or per kind of test within it).
@@ -52,18 +57,22 @@ set(GNEP_BATCH_LAUNCHER ${NICE_BINARY} -n 10)
 # in its own process: libsumo allows one simulation per process.
 #
 # gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...]
-#               [REALTIME] [ONE_PROCESS] [RESOURCE_LOCK lock] [COST c])
+#               [REALTIME [NICE n] [SLOTS k]] [RUN_SERIAL] [ONE_PROCESS]
+#               [RESOURCE_LOCK lock] [COST c])
 # REALTIME: its tests keep loops against the wall clock (see "Scheduling"
-# below); the others are batch tests.
+# below); the others are batch tests. NICE: a real-time test's nice value
+# (default 0); SLOTS: the realtime slots it takes (default 1; a test that
+# runs several ViL loops at once takes one per loop, up to all).
 # ONE_PROCESS: one CTest entry runs all of the executable's tests in one
 # process, for an executable whose tests start no simulator but whose start
 # is slow (libsumo is bound eagerly, BIND_NOW: 0.14 s a process).
+# RUN_SERIAL: the test runs with no other test beside it.
 # RESOURCE_LOCK: no two tests holding the same lock run at once.
 # COST: with no timings of an earlier run (a fresh build), ctest starts the
 # highest cost first; by default 1000 for real-time tests, the longest
 # chains, and 0 for batch tests.
 function(gnep_add_test)
-  cmake_parse_arguments(T "REALTIME;ONE_PROCESS" "NAME;RESOURCE_LOCK;COST" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "REALTIME;RUN_SERIAL;ONE_PROCESS" "NAME;RESOURCE_LOCK;COST;NICE;SLOTS" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   if(GNEP_UNITY_TESTS)
     set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
@@ -83,7 +92,13 @@ function(gnep_add_test)
   endif()
   if(T_REALTIME)
     set(resources ${GNEP_REALTIME_RESOURCES})
+    if(T_SLOTS)
+      set(resources "realtime:${T_SLOTS}")
+    endif()
     set(cost 1000)
+    if(T_NICE)
+      set_target_properties(${T_NAME} PROPERTIES CROSSCOMPILING_EMULATOR "${NICE_BINARY};-n;${T_NICE}")
+    endif()
   else()
     set(resources ${GNEP_BATCH_RESOURCES})
     set(cost 0)
@@ -97,6 +112,9 @@ function(gnep_add_test)
   set(lock)
   if(T_RESOURCE_LOCK)
     set(lock RESOURCE_LOCK ${T_RESOURCE_LOCK})
+  endif()
+  if(T_RUN_SERIAL)
+    list(APPEND lock RUN_SERIAL TRUE)
   endif()
   # A GTEST_SKIP is reported by CTest as skipped, not passed, so that CI
   # (which fails on a test that did not run) sees it.

@@ -71,9 +71,9 @@ flags=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG")
 if [ "${GNEP_DEBUG_INFO:-0}" = 1 ]; then flags=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g -DNDEBUG"); fi
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${flags[@]}" \
   -DGNEP_FOLDERS="core;planner;tracker;cosim;vil_bridge" >/dev/null
-# The programs alone unless --tests: the test executables are two fifths of
-# a cold build (118 s of 283 s on 2 cores), which a user who runs scenarios
-# does not need.
+# The programs alone unless --tests: the test executables are 110-116 s on
+# top of the programs' 139-147 s (fresh clones, 2 cores), which a user who
+# runs scenarios does not need.
 if [ "$tests" = 1 ]; then
   cmake --build build -j 2
   echo "setup: done in $((SECONDS - start_s)) s; the program is build/gnep-cosim, the tests run with ctest --test-dir build"

@@ -25,17 +25,17 @@ add_subdirectory(obd)
 add_subdirectory(obd_sim)
 
 # The gpsd source against a real gpsd, started by gpsfake on loopback.
-# The gpsd tests hold one lock (gpsfake): run side by side from two test
-# processes, one of them twice read no fix at all from its own gpsd (its own
-# port, its own log; not explained yet), while four gpsfakes started by one
-# process (the GNSS rate test) never failed. Their chain under the lock is
-# the suite's longest (about 165 s on 2 cores), so it starts first.
-find_program(GPSFAKE_BINARY gpsfake REQUIRED)
+# The gpsd tests run alone (RUN_SERIAL), as they did before the real-time
+# tests ran beside the others. Beside them, under load, the bridge twice got
+# no fix at all from its own gpsd (its own port, its own log; once with no
+# other gpsd running): likely the log played before the bridge, slow to
+# start on the loaded machine, had connected. Not explained yet; they cost
+# the suite about 165 s alone.
 gnep_add_test(NAME test_vil_gpsd
   SOURCES test_gpsd_source.cpp
   LIBS gnep_vil
   LABELS gpsd
-  REALTIME RESOURCE_LOCK gpsfake COST 1500)
+  REALTIME RUN_SERIAL)
 target_compile_definitions(test_vil_gpsd PRIVATE GPSFAKE_BINARY="${GPSFAKE_BINARY}")
 
 # The bridge as a user runs it: gnep-cosim vil with a live UDP pose stream
@@ -44,7 +44,7 @@ gnep_add_test(NAME test_vil_bridge
   SOURCES bridge/test_bridge_session.cpp bridge/test_vil_obd_bridge.cpp
   LIBS gnep_vil_bridge
   LABELS sumo
-  REALTIME)
+  REALTIME NICE 5)
 target_compile_definitions(test_vil_bridge PRIVATE GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
 add_dependencies(test_vil_bridge gnep-cosim)
 
@@ -84,13 +84,13 @@ endif()
 # from neighbours.csv), and a car whose OBD-II adapter hiccups (~25 s).
 # Real-time tests (REALTIME, tests/CMakeLists.txt "Scheduling"), like the
 # gpsd ones and vil_study; the 100 s drive is the longest single test, so
-# these start before the other real-time ones but the gpsd chain.
+# these start before the other real-time ones.
 if(TARGET gnep-car-sim)
   gnep_add_test(NAME test_vil_loop
     SOURCES test_vil_loop.cpp bridge/test_vil_stale_car.cpp bridge/test_vil_obd_hiccup.cpp
     LIBS gnep_vil gnep_car_sim gnep_vil_obd
     LABELS vil
-    REALTIME COST 1200)
+    REALTIME NICE 5 COST 1200)
   target_compile_definitions(test_vil_loop PRIVATE
     GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>"
     GNEP_CAR_SIM_BINARY="$<TARGET_FILE:gnep-car-sim>")
@@ -103,23 +103,31 @@ endif()
 # failed loop, reported). Real-time loops, about a minute.
 if(TARGET gnep-car-sim)
   add_test(NAME vil_study.table_runs_provenance_and_a_failing_loop
-    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/vil_bridge/test_vil_study.py
+    COMMAND ${GNEP_LOOP_LAUNCHER} /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/vil_bridge/test_vil_study.py
             $<TARGET_FILE:gnep-cosim> $<TARGET_FILE:gnep-car-sim>)
   set_tests_properties(vil_study.table_runs_provenance_and_a_failing_loop PROPERTIES
     LABELS vil TIMEOUT 300 RESOURCE_GROUPS ${GNEP_REALTIME_RESOURCES} COST 1000)
 endif()
 
-# The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time;
-# a drive of the car emulator at 1, 5, 10 and 20 Hz (the refusal, then four
-# drives side by side: about 40 s).
+# The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time.
 gnep_add_test(NAME test_vil_gpsd_bridge
-  SOURCES bridge/test_vil_gpsd_bridge.cpp bridge/test_vil_gnss_rates.cpp
+  SOURCES bridge/test_vil_gpsd_bridge.cpp
+  LIBS gnep_vil_bridge gnep_cosim
+  LABELS gpsd
+  REALTIME RUN_SERIAL)
+# A drive of the car emulator at 1, 5, 10 and 20 Hz (the refusal, then four
+# drives side by side: about 40 s). Four ViL loops at once: beside them, the
+# OBD-II tests' adapter timed out (three failures in one run of the suite).
+gnep_add_test(NAME test_vil_gnss_rates
+  SOURCES bridge/test_vil_gnss_rates.cpp
   LIBS gnep_vil_bridge gnep_car_sim gnep_cosim
   LABELS gpsd
-  REALTIME RESOURCE_LOCK gpsfake COST 1500)
-target_compile_definitions(test_vil_gpsd_bridge PRIVATE
-  GPSFAKE_BINARY="${GPSFAKE_BINARY}"
-  GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
-add_dependencies(test_vil_gpsd_bridge gnep-cosim)
+  REALTIME RUN_SERIAL)
+foreach(t test_vil_gpsd_bridge test_vil_gnss_rates)
+  target_compile_definitions(${t} PRIVATE
+    GPSFAKE_BINARY="${GPSFAKE_BINARY}"
+    GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
+  add_dependencies(${t} gnep-cosim)
+endforeach()
 
 gnep_schedule_tests()
