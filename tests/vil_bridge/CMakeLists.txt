@@ -31,6 +31,7 @@ add_subdirectory(obd_sim)
 # other gpsd running): likely the log played before the bridge, slow to
 # start on the loaded machine, had connected. Not explained yet; they cost
 # the suite about 165 s alone.
+find_program(GPSFAKE_BINARY gpsfake REQUIRED)
 gnep_add_test(NAME test_vil_gpsd
   SOURCES test_gpsd_source.cpp
   LIBS gnep_vil
