@@ -35,7 +35,8 @@ option(GNEP_UNITY_TESTS "compile the test executables as unity builds" ON)
 #   loop (SUMO, the planner, the car emulator: bursts of tens of ms of CPU)
 #   run at nice 5, below the light ones whose deadlines are a tenth of a
 #   second (the OBD-II reader on a pty: beside the loops at equal priority
-#   its adapter's initialisation once timed out).
+#   its adapter's initialisation once timed out). The gpsd tests are
+#   real-time too, but still run alone (tests/vil_bridge/CMakeLists.txt).
 # ctest_resources.json (written here from the machine's core count) is the
 # resource spec that ctest reads from the build, so `ctest -j 5` on 2 cores
 # runs two batch tests and up to three real-time ones at once.
@@ -57,12 +58,11 @@ set(GNEP_LOOP_LAUNCHER ${NICE_BINARY} -n 5)
 # in its own process: libsumo allows one simulation per process.
 #
 # gnep_add_test(NAME target SOURCES a.cpp b.cpp LIBS lib... [LABELS l...]
-#               [REALTIME [NICE n] [SLOTS k]] [RUN_SERIAL] [ONE_PROCESS]
+#               [REALTIME [NICE n]] [RUN_SERIAL] [ONE_PROCESS]
 #               [RESOURCE_LOCK lock] [COST c])
 # REALTIME: its tests keep loops against the wall clock (see "Scheduling"
 # below); the others are batch tests. NICE: a real-time test's nice value
-# (default 0); SLOTS: the realtime slots it takes (default 1; a test that
-# runs several ViL loops at once takes one per loop, up to all).
+# (default 0).
 # ONE_PROCESS: one CTest entry runs all of the executable's tests in one
 # process, for an executable whose tests start no simulator but whose start
 # is slow (libsumo is bound eagerly, BIND_NOW: 0.14 s a process).
@@ -72,7 +72,7 @@ set(GNEP_LOOP_LAUNCHER ${NICE_BINARY} -n 5)
 # highest cost first; by default 1000 for real-time tests, the longest
 # chains, and 0 for batch tests.
 function(gnep_add_test)
-  cmake_parse_arguments(T "REALTIME;RUN_SERIAL;ONE_PROCESS" "NAME;RESOURCE_LOCK;COST;NICE;SLOTS" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "REALTIME;RUN_SERIAL;ONE_PROCESS" "NAME;RESOURCE_LOCK;COST;NICE" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   if(GNEP_UNITY_TESTS)
     set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
@@ -92,9 +92,6 @@ function(gnep_add_test)
   endif()
   if(T_REALTIME)
     set(resources ${GNEP_REALTIME_RESOURCES})
-    if(T_SLOTS)
-      set(resources "realtime:${T_SLOTS}")
-    endif()
     set(cost 1000)
     if(T_NICE)
       set_target_properties(${T_NAME} PROPERTIES CROSSCOMPILING_EMULATOR "${NICE_BINARY};-n;${T_NICE}")

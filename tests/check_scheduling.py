@@ -10,6 +10,10 @@ import sys
 def unscheduled(tests):
     out = []
     for t in tests:
+        # gtest_discover_tests' stand-in for an executable this build did not
+        # build (the sanitizer build builds the unit tests only): not a test.
+        if t["name"].endswith("_NOT_BUILT"):
+            continue
         groups = [p["value"] for p in t.get("properties", []) if p["name"] == "RESOURCE_GROUPS"]
         if not groups:
             out.append(t["name"])
