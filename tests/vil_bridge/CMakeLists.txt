@@ -110,25 +110,18 @@ if(TARGET gnep-car-sim)
     LABELS vil TIMEOUT 300 RESOURCE_GROUPS ${GNEP_REALTIME_RESOURCES} COST 1000)
 endif()
 
-# The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time.
+# The bridge with a real gpsd: an NMEA log replayed by gpsfake in real time;
+# a drive of the car emulator at 1, 5, 10 and 20 Hz (the refusal, then four
+# drives side by side: about 40 s; beside those four loops, the OBD-II
+# tests' adapter timed out, three failures in one run of the suite).
 gnep_add_test(NAME test_vil_gpsd_bridge
-  SOURCES bridge/test_vil_gpsd_bridge.cpp
-  LIBS gnep_vil_bridge gnep_cosim
-  LABELS gpsd
-  REALTIME RUN_SERIAL)
-# A drive of the car emulator at 1, 5, 10 and 20 Hz (the refusal, then four
-# drives side by side: about 40 s). Four ViL loops at once: beside them, the
-# OBD-II tests' adapter timed out (three failures in one run of the suite).
-gnep_add_test(NAME test_vil_gnss_rates
-  SOURCES bridge/test_vil_gnss_rates.cpp
+  SOURCES bridge/test_vil_gpsd_bridge.cpp bridge/test_vil_gnss_rates.cpp
   LIBS gnep_vil_bridge gnep_car_sim gnep_cosim
   LABELS gpsd
   REALTIME RUN_SERIAL)
-foreach(t test_vil_gpsd_bridge test_vil_gnss_rates)
-  target_compile_definitions(${t} PRIVATE
-    GPSFAKE_BINARY="${GPSFAKE_BINARY}"
-    GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
-  add_dependencies(${t} gnep-cosim)
-endforeach()
+target_compile_definitions(test_vil_gpsd_bridge PRIVATE
+  GPSFAKE_BINARY="${GPSFAKE_BINARY}"
+  GNEP_COSIM_BINARY="$<TARGET_FILE:gnep-cosim>")
+add_dependencies(test_vil_gpsd_bridge gnep-cosim)
 
 gnep_schedule_tests()
